@@ -1,0 +1,17 @@
+/* zednik/maxima.h - every compile-time maximum of the library in one place.
+ *
+ * All storage is caller-owned and sized by these constants, so a controller
+ * can place it statically. Requests beyond them are refused with a message
+ * naming the field and the maximum. */
+#ifndef ZEDNIK_MAXIMA_H
+#define ZEDNIK_MAXIMA_H
+
+#define ZK_NJ 7              /* joints: track (0) + arm S L U R B T (1..6) */
+#define ZK_NARM 6            /* arm joints 1..6 */
+#define ZK_IK_MAX_BRANCHES 8 /* shoulder x elbow x wrist */
+/* Every branch times the 2 pi variants of q4 and q6 (k in -1..1 each). */
+#define ZK_IK_MAX_SOLUTIONS (ZK_IK_MAX_BRANCHES * 3 * 3)
+#define ZK_MODEL_NAME_MAX 64 /* bytes, including the terminating NUL */
+#define ZK_MSG_MAX 160       /* validation / parse message buffer, bytes */
+
+#endif

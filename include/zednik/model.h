@@ -1,0 +1,84 @@
+/* zednik/model.h - the kinematic model of the cell (SPEC 1): DH rows, joint
+ * types, limits, speeds, the world-to-track and tool transforms, and the
+ * per-row error terms the calibrator fills (SPEC 9).
+ *
+ * A model is plain data. zk_model_validate() checks it and fills the derived
+ * part (`prep`); every function that takes a model expects a validated one.
+ * zk_model_nominal() and zk_model_parse() return validated models; after
+ * changing a field by hand, call zk_model_validate() again.
+ *
+ * Row transform (standard DH plus the error terms and Hayati's beta):
+ *   T_k = Rz(theta + dtheta [+ q_k]) Tz(d + dd [+ q_k]) Tx(a + da)
+ *         Rx(alpha + dalpha) Ry(beta)
+ * T_W^tool0 = world_base * T_0(q0) * ... * T_6(q6); the tool frame of every
+ * pose in requests and on the command line is tool0 * tool (identity by
+ * default, so it is tool0 as in SPEC 1). */
+#ifndef ZEDNIK_MODEL_H
+#define ZEDNIK_MODEL_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "zednik/geometry.h"
+#include "zednik/maxima.h"
+#include "zednik/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum zk_joint_type { ZK_REVOLUTE = 0, ZK_PRISMATIC = 1 } zk_joint_type;
+
+typedef struct zk_joint_t {
+    zk_joint_type type;
+    double theta, d, a, alpha;          /* nominal DH row (rad, m) */
+    double dtheta, dd, da, dalpha, beta;/* error terms, 0 in the nominal model */
+    double min, max;                    /* limits (rad or m) */
+    double vmax;                        /* max speed (rad/s or m/s), > 0 */
+} zk_joint_t;
+
+/* Derived data, filled by zk_model_validate(); never edit by hand. */
+typedef struct zk_model_prep_t {
+    zk_tf_t row[ZK_NJ];    /* Tz(d+dd) Tx(a+da) Rx(alpha+dalpha) Ry(beta) */
+    double theta0[ZK_NJ];  /* theta + dtheta */
+    zk_tf_t tool_inv;      /* inverse of the model's tool transform */
+    int closed_form;       /* 1: rows 1..6 are exactly the nominal structure */
+    /* Arm geometry of the nominal rows, for the closed-form IK and seeds. */
+    double a1, d1, a2, a3, d4, d6, l3, gamma;
+    uint32_t magic;        /* set by zk_model_validate */
+} zk_model_prep_t;
+
+typedef struct zk_model_t {
+    char name[ZK_MODEL_NAME_MAX];
+    zk_joint_t joint[ZK_NJ];  /* 0 = track, 1..6 = S L U R B T */
+    zk_tf_t world_base;       /* T_W^0 */
+    zk_tf_t tool;             /* tool0 -> tool frame */
+    double carriage_height;   /* z of the robot base frame R in W (0.456) */
+    double cable_limit;       /* |q4 + q6| <= cable_limit (3 pi / 4) */
+    zk_model_prep_t prep;
+} zk_model_t;
+
+/* The GP180-120 on its track, SPEC 1.1-1.2 (row 6 d = -0.225). */
+void zk_model_nominal(zk_model_t *out);
+
+/* Checks every field and fills m->prep. On failure msg (may be NULL) names
+ * the field and the rule, e.g. "joint 3 min: must be < max".
+ * ZK_ENONFINITE, ZK_ERANGE or ZK_EMODEL. */
+zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen);
+
+/* 1 if m was validated (and not zeroed since). */
+int zk_model_ready(const zk_model_t *m);
+
+/* Parses the text model format (see README "Model files"); len bytes of
+ * text, no NUL needed. On failure msg names the line: "line 12: unknown
+ * key 'foo'". The result is validated. ZK_EPARSE or a validation status. */
+zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out,
+                         char *msg, size_t msglen);
+
+/* 64-bit FNV-1a over the defining fields (not prep): the model's identity
+ * in logs and heartbeats. */
+uint64_t zk_model_hash(const zk_model_t *m);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

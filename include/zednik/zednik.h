@@ -1,0 +1,15 @@
+/* zednik/zednik.h - the whole public API of libzednik in one include. */
+#ifndef ZEDNIK_ZEDNIK_H
+#define ZEDNIK_ZEDNIK_H
+
+#define ZK_VERSION "0.1.0"
+
+#include "zednik/maxima.h"
+#include "zednik/status.h"
+#include "zednik/geometry.h"
+#include "zednik/model.h"
+#include "zednik/fk.h"
+#include "zednik/ik.h"
+#include "zednik/jacobian.h"
+
+#endif

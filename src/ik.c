@@ -1,0 +1,322 @@
+/* src/ik.c - closed-form IK of the GP180 structure (SPEC 2): the 8 branches,
+ * the 2 pi variants of R and T, admissibility and the nearest-solution rule.
+ *
+ * Geometry (frame B = DH frame 0, after the track row; z along the S axis):
+ * P = tool0 + d6 * z_tool0. All arm offsets lie in the plane spanned by the
+ * S axis and x1 = (cos th1, sin th1, 0); in that plane (u along x1, h up)
+ *   P - S = a2 (sin q2, cos q2) + l3 (sin(q2 + delta), cos(q2 + delta)),
+ * S = (a1, d1), l3 = |(a3, d4)|, delta = gamma - q3, gamma = atan2(-d4, a3).
+ * The wrist: R_3^6 Rx(pi) = Rz(q4) Ry(-q5) Rz(q6), a ZYZ decomposition. */
+#include "zednik/ik.h"
+#include "zednik/fk.h"
+#include "zk_math.h"
+
+#include <string.h>
+
+#define ZK__SING_EPS 1e-12 /* |sin| below which an angle is free */
+#define ZK__REACH_EPS 1e-12 /* |cos elbow| - 1 tolerated as round-off */
+#define ZK__ONLY_FRONT 1u   /* zk__branches filters */
+#define ZK__ONLY_UP 2u
+
+/* Everything about the target that the branches share. */
+typedef struct zk__target_t {
+    double R6[3][3];   /* tool0 rotation in B */
+    double P[3];       /* wrist centre in B */
+    double wz[3];      /* world z axis expressed in B (for the bulge) */
+} zk__target_t;
+
+/* Target tool frame in W -> tool0 in frame B. */
+static void zk__target(const zk_model_t *m, const zk_tf_t *tool_w, double q0,
+                       zk__target_t *t)
+{
+    zk_tf_t F = m->world_base, Binv, tool0, T;
+    double c = cos(m->prep.theta0[0]), s = sin(m->prep.theta0[0]);
+    for (int i = 0; i < 3; i++) F.p[i] += q0 * F.R[i][2];
+    /* F * Rz(theta0) * row0 */
+    zk_tf_t rz;
+    zk_tf_identity(&rz);
+    rz.R[0][0] = c; rz.R[0][1] = -s; rz.R[1][0] = s; rz.R[1][1] = c;
+    zk_tf_mul(&F, &rz, &F);
+    zk_tf_mul(&F, &m->prep.row[0], &F);
+    zk_tf_inv(&F, &Binv);
+    zk_tf_mul(tool_w, &m->prep.tool_inv, &tool0);
+    zk_tf_mul(&Binv, &tool0, &T);
+    memcpy(t->R6, T.R, sizeof T.R);
+    for (int i = 0; i < 3; i++) t->P[i] = T.p[i] + m->prep.d6 * T.R[i][2];
+    for (int i = 0; i < 3; i++) t->wz[i] = F.R[2][i]; /* row 2 of R_W^B */
+}
+
+/* Writes the two wrist solutions for one arm configuration. */
+static void zk__wrist(const double x3[3], const double y3[3], const double z3[3],
+                      const zk__target_t *t, double ref4, double q1, double q2,
+                      double q3, unsigned branch, zk_ik_sol_t *out)
+{
+    /* M = (R_B^3)^T [x6, -y6, -z6] */
+    const double *ax[3] = {x3, y3, z3};
+    double M[3][3];
+    for (int i = 0; i < 3; i++) {
+        const double *r = ax[i];
+        M[i][0] = r[0] * t->R6[0][0] + r[1] * t->R6[1][0] + r[2] * t->R6[2][0];
+        M[i][1] = -(r[0] * t->R6[0][1] + r[1] * t->R6[1][1] + r[2] * t->R6[2][1]);
+        M[i][2] = -(r[0] * t->R6[0][2] + r[1] * t->R6[1][2] + r[2] * t->R6[2][2]);
+    }
+    double sb = hypot(M[0][2], M[1][2]);
+    double b = atan2(sb, M[2][2]);
+    double a_flip, a_noflip;
+    if (sb > ZK__SING_EPS) {
+        a_flip = atan2(M[1][2], M[0][2]);
+        a_noflip = a_flip;
+    } else {
+        /* q4 free: keep it at the reference for both solutions. */
+        a_flip = ref4;
+        a_noflip = ref4 - M_PI;
+    }
+    /* q6 from the accurate combination: a + c away from b = pi, a - c near it. */
+    double c_flip, c_noflip;
+    if (M[2][2] >= 0) {
+        double sum = atan2(M[1][0] - M[0][1], M[0][0] + M[1][1]);
+        c_flip = sum - a_flip;
+        c_noflip = sum - a_noflip;
+    } else {
+        double dif = atan2(-(M[1][0] + M[0][1]), M[1][1] - M[0][0]);
+        c_flip = a_flip - dif;
+        c_noflip = a_noflip - dif;
+    }
+    /* bulge z = cos q4 (wz . x3) + sin q4 (wz . y3) */
+    double bx = zk__dot(t->wz, x3), by = zk__dot(t->wz, y3);
+    double q4n = zk__wrap(a_noflip + M_PI), q4f = zk__wrap(a_flip);
+    zk_ik_sol_t *s = &out[0];
+    s->q[0] = q1; s->q[1] = q2; s->q[2] = q3;
+    s->q[3] = q4n; s->q[4] = b; s->q[5] = zk__wrap(c_noflip + M_PI);
+    s->branch = branch;
+    s->bulge_z = cos(q4n) * bx + sin(q4n) * by;
+    s = &out[1];
+    s->q[0] = q1; s->q[1] = q2; s->q[2] = q3;
+    s->q[3] = q4f; s->q[4] = -b; s->q[5] = zk__wrap(c_flip);
+    s->branch = branch | ZK_IK_FLIP;
+    s->bulge_z = cos(q4f) * bx + sin(q4f) * by;
+}
+
+static int zk__branches(const zk_model_t *m, const zk__target_t *t, const double *ref,
+                        unsigned only, zk_ik_sol_t *out)
+{
+    const zk_model_prep_t *g = &m->prep;
+    const double off1 = M_PI / 2; /* theta offset of row 1 in the structure */
+    double rxy = hypot(t->P[0], t->P[1]);
+    double th = rxy > ZK__SING_EPS ? atan2(t->P[1], t->P[0])
+                                   : off1 + (ref ? ref[0] : 0.0);
+    double ref4 = ref ? zk__wrap(ref[3]) : 0.0;
+    int n = 0;
+    for (int back = 0; back < 2; back++) {
+        if ((only & ZK__ONLY_FRONT) && back) continue;
+        double th1 = back ? th + M_PI : th;
+        double rho = back ? -rxy : rxy;
+        double ux = cos(th1), uy = sin(th1);
+        double du = rho - g->a1, dh = t->P[2] - g->d1;
+        double dd = du * du + dh * dh;
+        double c = (dd - g->a2 * g->a2 - g->l3 * g->l3) / (2.0 * g->a2 * g->l3);
+        if (c > 1.0 + ZK__REACH_EPS || c < -1.0 - ZK__REACH_EPS) continue;
+        if (c > 1.0) c = 1.0;
+        if (c < -1.0) c = -1.0;
+        double ac = acos(c);
+        double q1 = zk__wrap(th1 - off1);
+        double base = atan2(du, dh);
+        for (int down = 0; down < 2; down++) {
+            if ((only & ZK__ONLY_UP) && down) continue;
+            double delta = down ? -ac : ac;
+            double q3 = zk__wrap(g->gamma - delta);
+            double k1 = g->a2 + g->l3 * cos(delta), k2 = g->l3 * sin(delta);
+            double q2 = zk__wrap(base - atan2(k2, k1));
+            double phi = q2 - q3, sp = sin(phi), cp = cos(phi);
+            double x3[3] = {sp * ux, sp * uy, cp};
+            double y3[3] = {-uy, ux, 0};
+            double z3[3] = {-cp * ux, -cp * uy, sp};
+            unsigned br = (back ? ZK_IK_BACK : 0u) | (down ? ZK_IK_ELBOW_DOWN : 0u);
+            zk__wrist(x3, y3, z3, t, ref4, q1, q2, q3, br, &out[n]);
+            n += 2;
+        }
+    }
+    return n;
+}
+
+static zk_status zk__check_in(const zk_model_t *m, const zk_tf_t *tool_w, double q0)
+{
+    if (!zk_model_ready(m) || !tool_w) return ZK_EINVAL;
+    if (!isfinite(q0) || !zk__all_finite(&tool_w->R[0][0], 9) ||
+        !zk__all_finite(tool_w->p, 3))
+        return ZK_ENONFINITE;
+    return ZK_OK;
+}
+
+zk_status zk_ik_branches(const zk_model_t *m, const zk_tf_t *tool_w, double q0,
+                         const double *ref, zk_ik_sol_t out[ZK_IK_MAX_BRANCHES], int *n)
+{
+    zk_status st = zk__check_in(m, tool_w, q0);
+    if (st) return st;
+    if (!out || !n) return ZK_EINVAL;
+    if (ref && !zk__all_finite(ref, ZK_NARM)) return ZK_ENONFINITE;
+    zk__target_t t;
+    zk__target(m, tool_w, q0, &t);
+    *n = zk__branches(m, &t, ref, 0, out);
+    return *n ? ZK_OK : ZK_EUNREACHABLE;
+}
+
+/* Refines the seeds on a non-closed-form model; drops those that fail.
+ * Returns the count kept. */
+static int zk__refine_all(const zk_model_t *m, const zk_tf_t *tool_w, double q0,
+                          zk_ik_sol_t *s, int n)
+{
+    int k = 0;
+    for (int i = 0; i < n; i++) {
+        zk_ik_sol_t x = s[i];
+        if (zk_ik_refine(m, tool_w, q0, x.q) != ZK_OK) continue;
+        double q7[ZK_NJ] = {q0, x.q[0], x.q[1], x.q[2], x.q[3], x.q[4], x.q[5]};
+        zk_ik_bulge_z(m, q7, &x.bulge_z);
+        for (int j = 0; j < ZK_NARM; j++) x.q[j] = zk__wrap(x.q[j]);
+        s[k++] = x;
+    }
+    return k;
+}
+
+/* Appends the 2 pi variants of q4/q6 of each base solution inside the
+ * limits. Returns the total count. */
+static int zk__variants(const zk_model_t *m, const zk_ik_sol_t *base, int nb,
+                        zk_ik_sol_t *out)
+{
+    const zk_joint_t *j4 = &m->joint[4], *j6 = &m->joint[6];
+    int n = 0;
+    for (int b = 0; b < nb; b++) {
+        for (int k4 = 0; k4 < 3; k4++) {
+            /* k order 0, -1, +1 keeps the base solution first */
+            double q4 = base[b].q[3] + ZK__2PI * (k4 == 0 ? 0 : (k4 == 1 ? -1 : 1));
+            if (q4 < j4->min || q4 > j4->max) continue;
+            for (int k6 = 0; k6 < 3; k6++) {
+                double q6 = base[b].q[5] + ZK__2PI * (k6 == 0 ? 0 : (k6 == 1 ? -1 : 1));
+                if (q6 < j6->min || q6 > j6->max) continue;
+                out[n] = base[b];
+                out[n].q[3] = q4;
+                out[n].q[5] = q6;
+                n++;
+            }
+        }
+    }
+    return n;
+}
+
+zk_status zk_ik_solve(const zk_model_t *m, const zk_tf_t *tool_w, double q0,
+                      const double *ref, zk_ik_sol_t out[ZK_IK_MAX_SOLUTIONS], int *n)
+{
+    zk_ik_sol_t base[ZK_IK_MAX_BRANCHES];
+    int nb;
+    if (!out || !n) return ZK_EINVAL;
+    *n = 0;
+    zk_status st = zk_ik_branches(m, tool_w, q0, ref, base, &nb);
+    if (st) return st;
+    if (!m->prep.closed_form) nb = zk__refine_all(m, tool_w, q0, base, nb);
+    if (nb == 0) return ZK_EUNREACHABLE;
+    *n = zk__variants(m, base, nb, out);
+    return ZK_OK;
+}
+
+unsigned zk_ik_check(const zk_model_t *m, const zk_ik_sol_t *s, zk_config cfg)
+{
+    unsigned why = 0;
+    if (s->branch & ZK_IK_BACK) why |= ZK_IK_NOT_FRONT;
+    if (s->branch & ZK_IK_ELBOW_DOWN) why |= ZK_IK_NOT_UP;
+    for (int i = 0; i < ZK_NARM; i++) {
+        const zk_joint_t *j = &m->joint[i + 1];
+        if (!(s->q[i] > j->min + ZK_IK_LIMIT_MARGIN && s->q[i] < j->max - ZK_IK_LIMIT_MARGIN))
+            why |= ZK_IK_LIMIT;
+    }
+    if (!(fabs(s->q[3] + s->q[5]) <= m->cable_limit)) why |= ZK_IK_CABLE;
+    if ((cfg == ZK_CONFIG_UP && !(s->bulge_z > 0)) ||
+        (cfg == ZK_CONFIG_DOWN && !(s->bulge_z < 0)))
+        why |= ZK_IK_BULGE;
+    return why;
+}
+
+/* Criterion 4's normalized distance of joint i (1..6) from its limits. */
+static double zk__limit_dist(const zk_model_t *m, const double *q)
+{
+    double best = INFINITY;
+    for (int i = 0; i < ZK_NARM; i++) {
+        const zk_joint_t *j = &m->joint[i + 1];
+        double d = fmin(fabs(q[i] - j->min), fabs(q[i] - j->max)) /
+                   (fabs(j->max) + fabs(j->min));
+        if (d < best) best = d;
+    }
+    return best;
+}
+
+int zk_ik_pick_nearest(const zk_model_t *m, const zk_ik_sol_t *sols, int n,
+                       const double prev[ZK_NARM], const double v[ZK_NARM])
+{
+    int best = -1;
+    double b1 = 0, b2 = 0, b3 = 0, b4 = 0;
+    for (int k = 0; k < n; k++) {
+        const double *q = sols[k].q;
+        double k1 = 0, k2 = 0;
+        for (int i = 0; i < ZK_NARM; i++) {
+            double d = q[i] - prev[i];
+            double t = fabs(d) / v[i];
+            if (t > k1) k1 = t;
+            k2 += d * d;
+        }
+        if (best >= 0) {
+            if (k1 > b1) continue;
+            if (k1 == b1) {
+                if (k2 > b2) continue;
+                if (k2 == b2) {
+                    double k3 = zk__limit_dist(m, q);
+                    if (k3 < b3) continue;
+                    double k4 = fabs(q[3]) + fabs(q[5]);
+                    if (k3 == b3 && k4 >= b4) continue;
+                    best = k; b1 = k1; b2 = k2; b3 = k3; b4 = k4;
+                    continue;
+                }
+            }
+        }
+        best = k; b1 = k1; b2 = k2;
+        b3 = zk__limit_dist(m, q);
+        b4 = fabs(q[3]) + fabs(q[5]);
+    }
+    return best;
+}
+
+zk_status zk_ik_nearest(const zk_model_t *m, const zk_tf_t *tool_w, double q0,
+                        zk_config cfg, const double *prev, const double *v,
+                        double q_out[ZK_NARM])
+{
+    static const double zero[ZK_NARM] = {0, 0, 0, 0, 0, 0};
+    zk_status st = zk__check_in(m, tool_w, q0);
+    if (st) return st;
+    if (!q_out || (unsigned)cfg > ZK_CONFIG_DOWN) return ZK_EINVAL;
+    if (prev && !zk__all_finite(prev, ZK_NARM)) return ZK_ENONFINITE;
+    double vm[ZK_NARM];
+    for (int i = 0; i < ZK_NARM; i++) {
+        vm[i] = v ? v[i] : m->joint[i + 1].vmax;
+        if (!(vm[i] > 0) || !isfinite(vm[i])) return ZK_ERANGE;
+    }
+    if (!prev) prev = zero;
+    zk__target_t t;
+    zk__target(m, tool_w, q0, &t);
+    zk_ik_sol_t base[ZK_IK_MAX_BRANCHES], all[ZK_IK_MAX_SOLUTIONS];
+    /* Only shoulder-front, elbow-up branches can be admissible. */
+    int nb = zk__branches(m, &t, prev, ZK__ONLY_FRONT | ZK__ONLY_UP, base);
+    if (nb == 0) {
+        /* Tell "out of reach" from "reachable, but not admissibly". */
+        zk_ik_sol_t tmp[ZK_IK_MAX_BRANCHES];
+        return zk__branches(m, &t, prev, 0, tmp) ? ZK_ENOADMISSIBLE : ZK_EUNREACHABLE;
+    }
+    if (!m->prep.closed_form) {
+        nb = zk__refine_all(m, tool_w, q0, base, nb);
+        if (nb == 0) return ZK_EUNREACHABLE;
+    }
+    int n = zk__variants(m, base, nb, all), k = 0;
+    for (int i = 0; i < n; i++)
+        if (zk_ik_check(m, &all[i], cfg) == 0) all[k++] = all[i];
+    int best = zk_ik_pick_nearest(m, all, k, prev, vm);
+    if (best < 0) return ZK_ENOADMISSIBLE;
+    memcpy(q_out, all[best].q, sizeof all[best].q);
+    return ZK_OK;
+}

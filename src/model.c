@@ -1,0 +1,256 @@
+/* src/model.c - the nominal GP180-120 model, model validation and the
+ * derived data (prep) every kinematics function relies on. */
+#include "zednik/model.h"
+#include "strbuf.h"
+#include "zk_math.h"
+
+#include <string.h>
+
+#define ZK__MODEL_MAGIC 0x7a6b6d31u /* "zkm1" */
+#define ZK__DEG (M_PI / 180.0)
+
+/* The supported structure: nominal theta offset and alpha per row. */
+static const double zk__pat_theta[ZK_NJ] = {0, M_PI / 2, -M_PI / 2, 0, 0, 0, 0};
+static const double zk__pat_alpha[ZK_NJ] = {M_PI / 2, -M_PI / 2, M_PI, -M_PI / 2,
+                                            M_PI / 2, -M_PI / 2, M_PI};
+/* Lengths that must be zero in the structure: bit 0 = d, bit 1 = a. */
+static const unsigned zk__pat_zero[ZK_NJ] = {0, 0, 1, 1, 2, 3, 2};
+
+#define ZK__STRUCT_ANGLE_TOL 0.1 /* rad a nominal angle may differ from the pattern */
+#define ZK__STRUCT_LEN_TOL 0.05  /* m a structurally zero length may have */
+#define ZK__ERR_ANGLE_MAX 0.1    /* rad, |error term| */
+#define ZK__ERR_LEN_MAX 0.05     /* m, |error term| */
+
+void zk_model_nominal(zk_model_t *m)
+{
+    static const double d[ZK_NJ] = {0, 1.106, 0, 0, -1.590, 0, -0.225};
+    static const double a[ZK_NJ] = {0, 0.325, 1.150, 0.300, 0, 0, 0};
+    static const double mn[ZK_NJ] = {-1.132, -180, -60, -86, -360, -130, -360};
+    static const double mx[ZK_NJ] = {1.203, 180, 76, 90, 360, 130, 360};
+    static const double v[ZK_NJ] = {0.422, 125, 115, 125, 182, 175, 265};
+    memset(m, 0, sizeof *m);
+    strcpy(m->name, "GP180-120 nominal");
+    for (int k = 0; k < ZK_NJ; k++) {
+        zk_joint_t *j = &m->joint[k];
+        double s = k == 0 ? 1.0 : ZK__DEG; /* track limits and speed in m */
+        j->type = k == 0 ? ZK_PRISMATIC : ZK_REVOLUTE;
+        /* Structural angles are the exact pattern doubles, so the nominal
+         * model takes the closed-form IK path. */
+        j->theta = zk__pat_theta[k];
+        j->alpha = zk__pat_alpha[k];
+        j->d = d[k];
+        j->a = a[k];
+        j->min = mn[k] * s;
+        j->max = mx[k] * s;
+        j->vmax = v[k] * s;
+    }
+    m->joint[4].min = -ZK__2PI; m->joint[4].max = ZK__2PI;
+    m->joint[6].min = -ZK__2PI; m->joint[6].max = ZK__2PI;
+    m->joint[1].min = -M_PI; m->joint[1].max = M_PI;
+    /* T_W^0 = [[0,0,1],[-1,0,0],[0,-1,0]]: track along +x_W. */
+    zk_tf_identity(&m->world_base);
+    memset(m->world_base.R, 0, sizeof m->world_base.R);
+    m->world_base.R[0][2] = 1;
+    m->world_base.R[1][0] = -1;
+    m->world_base.R[2][1] = -1;
+    zk_tf_identity(&m->tool);
+    m->carriage_height = 0.456;
+    m->cable_limit = 0.75 * M_PI;
+    zk_model_validate(m, NULL, 0);
+}
+
+static zk_status zk__fail(zk__sb_t *sb, zk_status st, int joint, const char *field,
+                          const char *rule)
+{
+    if (joint >= 0) {
+        zk__sb_str(sb, "joint ");
+        zk__sb_int(sb, joint);
+        zk__sb_str(sb, " ");
+    }
+    zk__sb_str(sb, field);
+    zk__sb_str(sb, ": ");
+    zk__sb_str(sb, rule);
+    return st;
+}
+
+/* cos/sin that are exact for the structural angles. */
+static void zk__cs(double ang, double *c, double *s)
+{
+    if (ang == 0.0) { *c = 1; *s = 0; }
+    else if (ang == M_PI / 2) { *c = 0; *s = 1; }
+    else if (ang == -M_PI / 2) { *c = 0; *s = -1; }
+    else if (ang == M_PI || ang == -M_PI) { *c = -1; *s = 0; }
+    else { *c = cos(ang); *s = sin(ang); }
+}
+
+static int zk__rot_ok(const double R[3][3])
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double d = R[0][i] * R[0][j] + R[1][i] * R[1][j] + R[2][i] * R[2][j];
+            if (!(fabs(d - (i == j)) <= 1e-9)) return 0;
+        }
+    double det = R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1]) -
+                 R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0]) +
+                 R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0]);
+    return det > 0;
+}
+
+static int zk__tf_finite(const zk_tf_t *t)
+{
+    return zk__all_finite(&t->R[0][0], 9) && zk__all_finite(t->p, 3);
+}
+
+zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen)
+{
+    zk__sb_t sb;
+    zk__sb_init(&sb, msg, msglen);
+    if (!m) return zk__fail(&sb, ZK_EINVAL, -1, "model", "NULL");
+    m->prep.magic = 0;
+    if (!memchr(m->name, '\0', sizeof m->name))
+        return zk__fail(&sb, ZK_ERANGE, -1, "name", "longer than 63 bytes");
+    if (!zk__tf_finite(&m->world_base))
+        return zk__fail(&sb, ZK_ENONFINITE, -1, "world_base", "non-finite number");
+    if (!zk__rot_ok(m->world_base.R))
+        return zk__fail(&sb, ZK_EMODEL, -1, "world_base", "rotation is not orthonormal");
+    if (!zk__tf_finite(&m->tool))
+        return zk__fail(&sb, ZK_ENONFINITE, -1, "tool", "non-finite number");
+    if (!zk__rot_ok(m->tool.R))
+        return zk__fail(&sb, ZK_EMODEL, -1, "tool", "rotation is not orthonormal");
+    if (!isfinite(m->carriage_height))
+        return zk__fail(&sb, ZK_ENONFINITE, -1, "carriage_height", "non-finite number");
+    if (!isfinite(m->cable_limit))
+        return zk__fail(&sb, ZK_ENONFINITE, -1, "cable_limit", "non-finite number");
+    if (!(m->cable_limit > 0))
+        return zk__fail(&sb, ZK_ERANGE, -1, "cable_limit", "must be > 0");
+
+    int exact = 1;
+    for (int k = 0; k < ZK_NJ; k++) {
+        const zk_joint_t *j = &m->joint[k];
+        const double vals[] = {j->theta, j->d, j->a, j->alpha, j->dtheta, j->dd,
+                               j->da, j->dalpha, j->beta, j->min, j->max, j->vmax};
+        static const char *names[] = {"theta", "d", "a", "alpha", "dtheta", "dd",
+                                      "da", "dalpha", "beta", "min", "max", "vmax"};
+        for (int i = 0; i < 12; i++)
+            if (!isfinite(vals[i]))
+                return zk__fail(&sb, ZK_ENONFINITE, k, names[i], "non-finite number");
+        zk_joint_type want = k == 0 ? ZK_PRISMATIC : ZK_REVOLUTE;
+        if (j->type != want)
+            return zk__fail(&sb, ZK_EMODEL, k, "type",
+                            k == 0 ? "must be prismatic" : "must be revolute");
+        if (!(j->min < j->max)) return zk__fail(&sb, ZK_ERANGE, k, "min", "must be < max");
+        if (!(j->vmax > 0)) return zk__fail(&sb, ZK_ERANGE, k, "vmax", "must be > 0");
+        if (k > 0) {
+            /* Variants are generated for R and T only (SPEC 2): the other
+             * joints may not reach past +-pi, R and T not past +-2 pi. */
+            double lim = (k == 4 || k == 6) ? ZK__2PI : M_PI;
+            if (j->min < -lim - 1e-12 || j->max > lim + 1e-12)
+                return zk__fail(&sb, ZK_ERANGE, k, "min/max",
+                                (k == 4 || k == 6) ? "must lie within [-2 pi, 2 pi]"
+                                                   : "must lie within [-pi, pi]");
+        }
+        if (fabs(j->dtheta) > ZK__ERR_ANGLE_MAX || fabs(j->dalpha) > ZK__ERR_ANGLE_MAX ||
+            fabs(j->beta) > ZK__ERR_ANGLE_MAX)
+            return zk__fail(&sb, ZK_ERANGE, k, "dtheta/dalpha/beta",
+                            "error terms must be within 0.1 rad");
+        if (fabs(j->dd) > ZK__ERR_LEN_MAX || fabs(j->da) > ZK__ERR_LEN_MAX)
+            return zk__fail(&sb, ZK_ERANGE, k, "dd/da", "error terms must be within 0.05 m");
+        if (k == 0) continue; /* row 0 enters the IK exactly, any values */
+        if (fabs(zk__wrap(j->theta - zk__pat_theta[k])) > ZK__STRUCT_ANGLE_TOL)
+            return zk__fail(&sb, ZK_EMODEL, k, "theta", "not the GP180 structure");
+        if (fabs(zk__wrap(j->alpha - zk__pat_alpha[k])) > ZK__STRUCT_ANGLE_TOL)
+            return zk__fail(&sb, ZK_EMODEL, k, "alpha", "not the GP180 structure");
+        if ((zk__pat_zero[k] & 1u) && fabs(j->d) > ZK__STRUCT_LEN_TOL)
+            return zk__fail(&sb, ZK_EMODEL, k, "d", "must be (near) 0 in the GP180 structure");
+        if ((zk__pat_zero[k] & 2u) && fabs(j->a) > ZK__STRUCT_LEN_TOL)
+            return zk__fail(&sb, ZK_EMODEL, k, "a", "must be (near) 0 in the GP180 structure");
+        if (j->theta != zk__pat_theta[k] || j->alpha != zk__pat_alpha[k] ||
+            ((zk__pat_zero[k] & 1u) && j->d != 0) || ((zk__pat_zero[k] & 2u) && j->a != 0) ||
+            j->dtheta != 0 || j->dd != 0 || j->da != 0 || j->dalpha != 0 || j->beta != 0)
+            exact = 0;
+    }
+    if (!(m->joint[2].a > 0))
+        return zk__fail(&sb, ZK_EMODEL, 2, "a", "must be > 0 (upper arm length)");
+    if (m->joint[3].a == 0 && m->joint[4].d == 0)
+        return zk__fail(&sb, ZK_EMODEL, 4, "d", "forearm length is zero");
+
+    zk_model_prep_t *p = &m->prep;
+    for (int k = 0; k < ZK_NJ; k++) {
+        const zk_joint_t *j = &m->joint[k];
+        double ca, sa, cb, sb_;
+        zk__cs(j->alpha + j->dalpha, &ca, &sa);
+        zk__cs(j->beta, &cb, &sb_);
+        /* Rx(alpha) Ry(beta) */
+        double R[3][3] = {{cb, 0, sb_}, {sa * sb_, ca, -sa * cb}, {-ca * sb_, sa, ca * cb}};
+        memcpy(p->row[k].R, R, sizeof R);
+        p->row[k].p[0] = j->a + j->da;
+        p->row[k].p[1] = 0;
+        p->row[k].p[2] = j->d + j->dd;
+        p->theta0[k] = j->theta + j->dtheta;
+    }
+    zk_tf_inv(&m->tool, &p->tool_inv);
+    p->closed_form = exact;
+    p->a1 = m->joint[1].a;
+    p->d1 = m->joint[1].d;
+    p->a2 = m->joint[2].a;
+    p->a3 = m->joint[3].a;
+    p->d4 = m->joint[4].d;
+    p->d6 = m->joint[6].d;
+    p->l3 = hypot(p->a3, p->d4);
+    p->gamma = atan2(-p->d4, p->a3);
+    p->magic = ZK__MODEL_MAGIC;
+    return ZK_OK;
+}
+
+int zk_model_ready(const zk_model_t *m)
+{
+    return m && m->prep.magic == ZK__MODEL_MAGIC;
+}
+
+static uint64_t zk__fnv(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *b = data;
+    for (size_t i = 0; i < n; i++) {
+        h ^= b[i];
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+static uint64_t zk__fnv_d(uint64_t h, double v)
+{
+    uint64_t bits;
+    if (v == 0) v = 0; /* -0 and +0 hash alike */
+    memcpy(&bits, &v, sizeof bits);
+    unsigned char b[8];
+    for (int i = 0; i < 8; i++) b[i] = (unsigned char)(bits >> (8 * i));
+    return zk__fnv(h, b, 8);
+}
+
+static uint64_t zk__fnv_tf(uint64_t h, const zk_tf_t *t)
+{
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) h = zk__fnv_d(h, t->R[i][j]);
+        h = zk__fnv_d(h, t->p[i]);
+    }
+    return h;
+}
+
+uint64_t zk_model_hash(const zk_model_t *m)
+{
+    uint64_t h = 14695981039346656037ull;
+    h = zk__fnv(h, m->name, strnlen(m->name, sizeof m->name));
+    for (int k = 0; k < ZK_NJ; k++) {
+        const zk_joint_t *j = &m->joint[k];
+        unsigned char t = (unsigned char)j->type;
+        h = zk__fnv(h, &t, 1);
+        const double v[] = {j->theta, j->d, j->a, j->alpha, j->dtheta, j->dd, j->da,
+                            j->dalpha, j->beta, j->min, j->max, j->vmax};
+        for (int i = 0; i < 12; i++) h = zk__fnv_d(h, v[i]);
+    }
+    h = zk__fnv_tf(h, &m->world_base);
+    h = zk__fnv_tf(h, &m->tool);
+    h = zk__fnv_d(h, m->carriage_height);
+    h = zk__fnv_d(h, m->cable_limit);
+    return h;
+}

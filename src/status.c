@@ -1,0 +1,22 @@
+/* src/status.c - messages of the zk_status enum. */
+#include "zednik/status.h"
+
+const char *zk_strerror(zk_status s)
+{
+    switch (s) {
+    case ZK_OK: return "ok";
+    case ZK_EINVAL: return "invalid argument";
+    case ZK_ENONFINITE: return "non-finite number";
+    case ZK_EQUAT: return "quaternion is not of unit norm";
+    case ZK_EUNREACHABLE: return "pose is out of reach";
+    case ZK_ENOADMISSIBLE: return "no admissible IK solution";
+    case ZK_ENOCONVERGE: return "IK refinement did not converge";
+    case ZK_EPARSE: return "malformed input";
+    case ZK_ERANGE: return "value out of range";
+    case ZK_ESIZE: return "size beyond maximum or inconsistent";
+    case ZK_EMODEL: return "invalid kinematic model";
+    case ZK_EEMPTY: return "empty interval";
+    case ZK_ESEED: return "joint seed does not reproduce the start pose";
+    }
+    return "unknown status";
+}

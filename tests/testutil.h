@@ -1,0 +1,34 @@
+/* tests/testutil.h - shared test helpers: a deterministic RNG, random
+ * configurations inside the limits, pose comparison. */
+#ifndef ZK_TESTUTIL_H
+#define ZK_TESTUTIL_H
+
+#include <stdint.h>
+#include "zednik/zednik.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct zk_rng_t { uint64_t s; } zk_rng_t;
+
+void zk_rng_seed(zk_rng_t *r, uint64_t seed);
+double zk_rng_uniform(zk_rng_t *r, double lo, double hi);
+
+/* q0..q6 strictly inside the model's limits (margin from each end). */
+void zk_rand_config(zk_rng_t *r, const zk_model_t *m, double margin, double q[ZK_NJ]);
+
+/* Position and rotation distance of two transforms. */
+double zk_tf_pos_err(const zk_tf_t *a, const zk_tf_t *b);
+double zk_tf_rot_err(const zk_tf_t *a, const zk_tf_t *b);
+
+/* Angle difference wrapped to (-pi, pi]. */
+double zk_angdiff(double a, double b);
+
+/* A model perturbed by realistic calibration errors (1-2 mrad, 1 mm). */
+void zk_perturbed_model(zk_rng_t *r, zk_model_t *m);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

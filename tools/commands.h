@@ -1,0 +1,10 @@
+/* tools/commands.h - the subcommands of zk, one function each. */
+#ifndef ZK_TOOLS_COMMANDS_H
+#define ZK_TOOLS_COMMANDS_H
+
+int zk_cmd_fk(int argc, char **argv);
+int zk_cmd_ik(int argc, char **argv);
+int zk_cmd_cond(int argc, char **argv);
+int zk_cmd_model(int argc, char **argv);
+
+#endif

@@ -1,0 +1,25 @@
+/* tools/fmt.c - exact, short number output and strict number input. */
+#include "fmt.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+void zk_fmt_double(char *buf, size_t cap, double v)
+{
+    if (v == 0) v = 0; /* print -0 as 0 */
+    for (int prec = 15; prec <= 17; prec++) {
+        snprintf(buf, cap, "%.*g", prec, v);
+        if (strtod(buf, NULL) == v) return;
+    }
+}
+
+int zk_parse_double(const char *s, double *out)
+{
+    char *end;
+    if (!s || !*s) return -1;
+    double v = strtod(s, &end);
+    if (*end || !isfinite(v)) return -1;
+    *out = v;
+    return 0;
+}

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# tools/install-deps.sh - installs the Debian packages zednik needs when any
+# is missing. Idempotent and silent when everything is present; runs
+# apt-get update only when it has something to install. The Makefile calls
+# it before every build, so `make test` / `make demo` set up a fresh machine.
+set -euo pipefail
+
+# What each package is for:
+#   gcc g++ make binutils pkg-config: build (g++ for the Eigen oracle test only)
+#   libcmocka-dev: unit tests; valgrind: memcheck of every test
+#   libeigen3-dev: the FK/Jacobian/cond oracle (tests only)
+PKGS=(gcc g++ make binutils pkg-config libcmocka-dev valgrind libeigen3-dev)
+
+missing=()
+for p in "${PKGS[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+        missing+=("$p")
+    fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=
+if [ "$(id -u)" -ne 0 ]; then
+    if command -v sudo >/dev/null 2>&1; then SUDO=sudo; else
+        echo "install-deps: need root (or sudo) to install: ${missing[*]}" >&2
+        exit 1
+    fi
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2

@@ -1,0 +1,41 @@
+/* tools/zk.c - the zk command: dispatch to the subcommands of SPEC 6.3. */
+#include "commands.h"
+#include "zednik/zednik.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static const char zk__usage[] =
+    "usage: zk COMMAND [ARGS] [--model FILE]\n"
+    "\n"
+    "  fk q0 q1 .. q6                    tool pose in W: x y z qw qx qy qz\n"
+    "  ik x y z qw qx qy qz t [--config U|D|-] [--all]\n"
+    "                                    admissible q1..q6, one per line, nearest to\n"
+    "                                    q = 0 first; --all: every solution with its\n"
+    "                                    branch, bulge and admissibility\n"
+    "  cond q0 q1 .. q6 [--mode rows|wrist]\n"
+    "                                    cond_t cond_r\n"
+    "  model                             print the model file (nominal or --model)\n"
+    "\n"
+    "Units: metres, radians; quaternions (w, x, y, z). Bad input: one line on\n"
+    "stderr, exit 2.\n";
+
+int main(int argc, char **argv)
+{
+    static const struct { const char *name; int (*fn)(int, char **); } cmds[] = {
+        {"fk", zk_cmd_fk}, {"ik", zk_cmd_ik}, {"cond", zk_cmd_cond}, {"model", zk_cmd_model},
+    };
+    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0 ||
+        strcmp(argv[1], "-h") == 0) {
+        fputs(zk__usage, argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("zk %s\n", ZK_VERSION);
+        return 0;
+    }
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
+        if (strcmp(argv[1], cmds[i].name) == 0) return cmds[i].fn(argc - 2, argv + 2);
+    fprintf(stderr, "zk: unknown command '%s' (see zk --help)\n", argv[1]);
+    return 2;
+}
