@@ -12,7 +12,7 @@ CPPFLAGS += -Iinclude -D_DEFAULT_SOURCE
 CFLAGS ?= $(OPT) -g
 CFLAGS += -std=c11 -Wall -Wextra -Werror -MMD -MP
 CXXFLAGS ?= $(OPT) -g
-CXXFLAGS += -std=c++14 -Wall -Wextra -Werror -MMD -MP -I/usr/include/eigen3
+CXXFLAGS += -std=c++14 -Wall -Wextra -Werror -MMD -MP -isystem /usr/include/eigen3
 LDLIBS += -lm
 
 LIB_SRC := $(wildcard src/*.c)
@@ -62,7 +62,7 @@ $(B)/bin/zk: $(ZK_OBJ) $(TOOL_COMMON) $(LIB)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) $^ $(LDLIBS) -o $@
 
-$(B)/bin/zk-bench: $(B)/obj/tools/zk-bench.o $(LIB)
+$(B)/bin/zk-bench: $(B)/obj/tools/zk-bench.o $(B)/obj/tools/bench.o $(B)/obj/tools/bench_kin.o $(LIB)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) $^ $(LDLIBS) -o $@
 

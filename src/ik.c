@@ -10,11 +10,20 @@
 #include "zednik/ik.h"
 #include "zednik/fk.h"
 #include "zk_math.h"
+#include "zk_trig.h"
+#include "zk_arm.h"
 
 #include <string.h>
 
 #define ZK__SING_EPS 1e-12 /* |sin| below which an angle is free */
 #define ZK__REACH_EPS 1e-12 /* |cos elbow| - 1 tolerated as round-off */
+/* Seeds for Newton on a calibrated model: its reach differs from the
+ * nominal one by millimetres, so a seed is made a little past the nominal
+ * boundary too; Newton then decides. */
+#define ZK__SEED_REACH_EPS 1e-2
+/* ... and keeps the two elbow seeds apart near the stretched arm, where the
+ * Jacobian is singular and both would converge to the same solution. */
+#define ZK__SEED_MIN_ELBOW 0.03
 #define ZK__ONLY_FRONT 1u   /* zk__branches filters */
 #define ZK__ONLY_UP 2u
 
@@ -29,27 +38,30 @@ typedef struct zk__target_t {
 static void zk__target(const zk_model_t *m, const zk_tf_t *tool_w, double q0,
                        zk__target_t *t)
 {
-    zk_tf_t F = m->world_base, Binv, tool0, T;
-    double c = cos(m->prep.theta0[0]), s = sin(m->prep.theta0[0]);
-    for (int i = 0; i < 3; i++) F.p[i] += q0 * F.R[i][2];
-    /* F * Rz(theta0) * row0 */
-    zk_tf_t rz;
-    zk_tf_identity(&rz);
-    rz.R[0][0] = c; rz.R[0][1] = -s; rz.R[1][0] = s; rz.R[1][1] = c;
-    zk_tf_mul(&F, &rz, &F);
-    zk_tf_mul(&F, &m->prep.row[0], &F);
-    zk_tf_inv(&F, &Binv);
-    zk_tf_mul(tool_w, &m->prep.tool_inv, &tool0);
-    zk_tf_mul(&Binv, &tool0, &T);
-    memcpy(t->R6, T.R, sizeof T.R);
-    for (int i = 0; i < 3; i++) t->P[i] = T.p[i] + m->prep.d6 * T.R[i][2];
-    for (int i = 0; i < 3; i++) t->wz[i] = F.R[2][i]; /* row 2 of R_W^B */
+    const zk_model_prep_t *g = &m->prep;
+    zk_tf_t tool0;
+    if (g->tool_identity) tool0 = *tool_w;
+    else zk_tf_mul(tool_w, &g->tool_inv, &tool0);
+    /* frame 0 at q0: R = frame0.R, p = frame0.p + q0 * track_dir */
+    const double (*F)[3] = g->frame0.R;
+    double d[3];
+    for (int i = 0; i < 3; i++) d[i] = tool0.p[i] - g->frame0.p[i] - q0 * g->track_dir[i];
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++)
+            t->R6[i][j] = F[0][i] * tool0.R[0][j] + F[1][i] * tool0.R[1][j] +
+                          F[2][i] * tool0.R[2][j];
+        double pi = F[0][i] * d[0] + F[1][i] * d[1] + F[2][i] * d[2];
+        t->P[i] = pi; /* tool0 origin for now */
+        t->wz[i] = F[2][i]; /* world z in B: row 2 of R_W^B */
+    }
+    for (int i = 0; i < 3; i++) t->P[i] += g->d6 * t->R6[i][2];
 }
 
-/* Writes the two wrist solutions for one arm configuration. */
+/* Writes the two wrist solutions for one arm configuration. (cr4, sr4):
+ * cos and sin of ref4, used only at the wrist singularity. */
 static void zk__wrist(const double x3[3], const double y3[3], const double z3[3],
-                      const zk__target_t *t, double ref4, double q1, double q2,
-                      double q3, unsigned branch, zk_ik_sol_t *out)
+                      const zk__target_t *t, double ref4, double cr4, double sr4,
+                      double q1, double q2, double q3, unsigned branch, zk_ik_sol_t *out)
 {
     /* M = (R_B^3)^T [x6, -y6, -z6] */
     const double *ax[3] = {x3, y3, z3};
@@ -60,16 +72,20 @@ static void zk__wrist(const double x3[3], const double y3[3], const double z3[3]
         M[i][1] = -(r[0] * t->R6[0][1] + r[1] * t->R6[1][1] + r[2] * t->R6[2][1]);
         M[i][2] = -(r[0] * t->R6[0][2] + r[1] * t->R6[1][2] + r[2] * t->R6[2][2]);
     }
-    double sb = hypot(M[0][2], M[1][2]);
+    double sb = sqrt(M[0][2] * M[0][2] + M[1][2] * M[1][2]);
     double b = atan2(sb, M[2][2]);
-    double a_flip, a_noflip;
+    double a_flip, a_noflip, ca, sa;
     if (sb > ZK__SING_EPS) {
         a_flip = atan2(M[1][2], M[0][2]);
         a_noflip = a_flip;
+        ca = M[0][2] / sb;
+        sa = M[1][2] / sb;
     } else {
         /* q4 free: keep it at the reference for both solutions. */
         a_flip = ref4;
         a_noflip = ref4 - M_PI;
+        ca = cr4;
+        sa = sr4;
     }
     /* q6 from the accurate combination: a + c away from b = pi, a - c near it. */
     double c_flip, c_noflip;
@@ -82,57 +98,79 @@ static void zk__wrist(const double x3[3], const double y3[3], const double z3[3]
         c_flip = a_flip - dif;
         c_noflip = a_noflip - dif;
     }
-    /* bulge z = cos q4 (wz . x3) + sin q4 (wz . y3) */
-    double bx = zk__dot(t->wz, x3), by = zk__dot(t->wz, y3);
-    double q4n = zk__wrap(a_noflip + M_PI), q4f = zk__wrap(a_flip);
+    /* bulge z = cos q4 (wz . x3) + sin q4 (wz . y3); the flip turns it over
+     * (at the singularity both keep q4 = ref4) */
+    double bz = ca * zk__dot(t->wz, x3) + sa * zk__dot(t->wz, y3);
     zk_ik_sol_t *s = &out[0];
     s->q[0] = q1; s->q[1] = q2; s->q[2] = q3;
-    s->q[3] = q4n; s->q[4] = b; s->q[5] = zk__wrap(c_noflip + M_PI);
+    s->q[3] = zk__wrap(a_noflip + M_PI); s->q[4] = b; s->q[5] = zk__wrap(c_noflip + M_PI);
     s->branch = branch;
-    s->bulge_z = cos(q4n) * bx + sin(q4n) * by;
+    s->bulge_z = sb > ZK__SING_EPS ? -bz : bz;
     s = &out[1];
     s->q[0] = q1; s->q[1] = q2; s->q[2] = q3;
-    s->q[3] = q4f; s->q[4] = -b; s->q[5] = zk__wrap(c_flip);
+    s->q[3] = zk__wrap(a_flip); s->q[4] = -b; s->q[5] = zk__wrap(c_flip);
     s->branch = branch | ZK_IK_FLIP;
-    s->bulge_z = cos(q4f) * bx + sin(q4f) * by;
+    s->bulge_z = bz;
 }
 
+/* The arm: shoulder (front/back) x elbow (up/down); each calls zk__wrist.
+ * Angles come from atan2 once each; their sines and cosines are formed
+ * algebraically from the same quantities (no further trig calls). */
 static int zk__branches(const zk_model_t *m, const zk__target_t *t, const double *ref,
                         unsigned only, zk_ik_sol_t *out)
 {
     const zk_model_prep_t *g = &m->prep;
     const double off1 = M_PI / 2; /* theta offset of row 1 in the structure */
-    double rxy = hypot(t->P[0], t->P[1]);
-    double th = rxy > ZK__SING_EPS ? atan2(t->P[1], t->P[0])
-                                   : off1 + (ref ? ref[0] : 0.0);
-    double ref4 = ref ? zk__wrap(ref[3]) : 0.0;
+    double rxy = sqrt(t->P[0] * t->P[0] + t->P[1] * t->P[1]);
+    double th, ux, uy;
+    if (rxy > ZK__SING_EPS) {
+        th = atan2(t->P[1], t->P[0]);
+        ux = t->P[0] / rxy;
+        uy = t->P[1] / rxy;
+    } else { /* P on the S axis: q1 free, keep the reference */
+        th = off1 + (ref ? ref[0] : 0.0);
+        zk__sincos(th, &uy, &ux);
+    }
+    double ref4 = ref ? zk__wrap(ref[3]) : 0.0, cr4 = 1, sr4 = 0;
+    if (ref4 != 0) zk__sincos(ref4, &sr4, &cr4);
+    double cg = g->a3 / g->l3, sg = -g->d4 / g->l3; /* gamma */
+    double tol = g->closed_form ? ZK__REACH_EPS : ZK__SEED_REACH_EPS;
     int n = 0;
     for (int back = 0; back < 2; back++) {
         if ((only & ZK__ONLY_FRONT) && back) continue;
-        double th1 = back ? th + M_PI : th;
-        double rho = back ? -rxy : rxy;
-        double ux = cos(th1), uy = sin(th1);
+        double sgn = back ? -1.0 : 1.0;
+        double bux = sgn * ux, buy = sgn * uy, rho = sgn * rxy;
         double du = rho - g->a1, dh = t->P[2] - g->d1;
         double dd = du * du + dh * dh;
         double c = (dd - g->a2 * g->a2 - g->l3 * g->l3) / (2.0 * g->a2 * g->l3);
-        if (c > 1.0 + ZK__REACH_EPS || c < -1.0 - ZK__REACH_EPS) continue;
+        if (c > 1.0 + tol || c < -1.0 - tol) continue;
         if (c > 1.0) c = 1.0;
         if (c < -1.0) c = -1.0;
-        double ac = acos(c);
-        double q1 = zk__wrap(th1 - off1);
-        double base = atan2(du, dh);
+        double sd = sqrt((1.0 - c) * (1.0 + c)), ac = atan2(sd, c); /* acos(c) */
+        if (!g->closed_form && ac < ZK__SEED_MIN_ELBOW) {
+            ac = ZK__SEED_MIN_ELBOW;
+            zk__sincos(ac, &sd, &c);
+        }
+        double q1 = zk__wrap(th + (back ? M_PI : 0.0) - off1);
+        double k1 = g->a2 + g->l3 * c;
         for (int down = 0; down < 2; down++) {
             if ((only & ZK__ONLY_UP) && down) continue;
-            double delta = down ? -ac : ac;
-            double q3 = zk__wrap(g->gamma - delta);
-            double k1 = g->a2 + g->l3 * cos(delta), k2 = g->l3 * sin(delta);
-            double q2 = zk__wrap(base - atan2(k2, k1));
-            double phi = q2 - q3, sp = sin(phi), cp = cos(phi);
-            double x3[3] = {sp * ux, sp * uy, cp};
-            double y3[3] = {-uy, ux, 0};
-            double z3[3] = {-cp * ux, -cp * uy, sp};
+            /* delta = gamma - q3 = +-ac */
+            double sdel = down ? -sd : sd;
+            double k2 = g->l3 * sdel;
+            /* q2 = atan2(du, dh) - atan2(k2, k1) in one atan2 */
+            double ys = du * k1 - dh * k2, xs = dh * k1 + du * k2;
+            double q2 = atan2(ys, xs);
+            double n2 = sqrt(ys * ys + xs * xs);
+            double s2 = ys / n2, c2 = xs / n2;
+            double q3 = zk__wrap(g->gamma - (down ? -ac : ac));
+            /* q3 = gamma - delta: cos, sin by angle difference */
+            double c3 = cg * c + sg * sdel, s3 = sg * c - cg * sdel;
+            double sp = s2 * c3 - c2 * s3, cp = c2 * c3 + s2 * s3; /* phi = q2 - q3 */
+            double x3[3], y3[3], z3[3];
+            zk__arm_frame3(bux, buy, sp, cp, x3, y3, z3);
             unsigned br = (back ? ZK_IK_BACK : 0u) | (down ? ZK_IK_ELBOW_DOWN : 0u);
-            zk__wrist(x3, y3, z3, t, ref4, q1, q2, q3, br, &out[n]);
+            zk__wrist(x3, y3, z3, t, ref4, cr4, sr4, q1, q2, q3, br, &out[n]);
             n += 2;
         }
     }

@@ -2,15 +2,47 @@
  * numbers of SPEC 3.
  *
  * cond of a 3 x n block A comes from the characteristic polynomial of its
- * Gram matrix G = A A^T, whose coefficients are computed from A itself by
- * Cauchy-Binet: tr G = sum |a_i|^2, the sum of G's principal 2x2 minors =
- * sum_{i<j} |a_i x a_j|^2, det G = sum_{i<j<k} (a_i . (a_j x a_k))^2.
- * Forming G first would square the conditioning (sigma_min^2 only to
- * eps * sigma_max^2); the minors keep sigma_min to about eps * sigma_max,
- * as an SVD of A would. The largest root comes from the trigonometric cubic
+ * Gram matrix G = A A^T. Forming G first would square the conditioning
+ * (sigma_min^2 only to eps * sigma_max^2), so the coefficients come from a
+ * factor instead: modified Gram-Schmidt on A's rows gives A = L Q with L
+ * 3x3 lower triangular and G = L L^T; then tr G, the sum of G's principal
+ * 2x2 minors and det G = (l00 l11 l22)^2 are sums of squares of L's entries
+ * and minors (Cauchy-Binet), accurate to about eps * sigma_max as an SVD
+ * of A would be. The largest root comes from the trigonometric cubic
  * formula, the two others from Vieta without cancellation. */
 #include "zednik/jacobian.h"
 #include "zk_math.h"
+#include "zk_trig.h"
+
+/* sqrt(lmax / lmin) for the eigenvalues of a 3x3 SPD matrix given its
+ * characteristic polynomial l^3 - c2 l^2 + c1 l - c0. */
+static inline __attribute__((always_inline)) double zk__cond_from_invariants(double c2, double c1, double c0)
+{
+    /* Largest root: l = c2/3 + 2 sqrt(p) cos(phi). */
+    double m3 = c2 / 3.0;
+    double p = m3 * m3 - c1 / 3.0; /* = sum (l_i - m3)^2 / 6 >= 0 */
+    double lmax;
+    if (p <= 0) {
+        lmax = m3;
+    } else {
+        double sp = sqrt(p);
+        /* q = (l1-m)(l2-m)(l3-m) / 2 = -(cubic at m3) / 2 */
+        double q = -0.5 * (m3 * m3 * m3 - c2 * m3 * m3 + c1 * m3 - c0);
+        double r = q / (p * sp);
+        if (r > 1) r = 1;
+        if (r < -1) r = -1;
+        lmax = m3 + 2.0 * sp * cos(acos(r) / 3.0);
+    }
+    /* The other two: product pr = c0 / lmax, sum s = (c1 - pr) / lmax. */
+    double pr = c0 / lmax;
+    double s = (c1 - pr) / lmax;
+    double disc = s * s - 4.0 * pr;
+    if (disc < 0) disc = 0;
+    double lmid = 0.5 * (s + sqrt(disc));
+    double lmin = lmid > 0 ? pr / lmid : 0;
+    if (!(lmin > 0)) return INFINITY;
+    return sqrt(lmax / lmin);
+}
 
 void zk_jacobian_from_fk(const zk_fk_t *fk, double J[6][6])
 {
@@ -37,51 +69,66 @@ zk_status zk_jacobian(const zk_model_t *m, const double q[ZK_NJ], double J[6][6]
     return ZK_OK;
 }
 
+/* Inlined with a constant n (3 or 6) so the row loops unroll. */
+static inline __attribute__((always_inline)) double zk__cond3_n(const double cols[][3],
+                                                               const int n)
+{
+    /* A = L Q by modified Gram-Schmidt on the rows r_k (k = 0..2) of A. */
+    double r0[6], r1[6], r2[6];
+    for (int j = 0; j < n; j++) {
+        r0[j] = cols[j][0];
+        r1[j] = cols[j][1];
+        r2[j] = cols[j][2];
+    }
+    double l00 = 0;
+    for (int j = 0; j < n; j++) l00 += r0[j] * r0[j];
+    l00 = sqrt(l00);
+    if (!(l00 > 0)) return INFINITY;
+    double l10 = 0, l20 = 0, i00 = 1.0 / l00;
+    for (int j = 0; j < n; j++) {
+        r0[j] *= i00;
+        l10 += r1[j] * r0[j];
+        l20 += r2[j] * r0[j];
+    }
+    double l11 = 0;
+    for (int j = 0; j < n; j++) {
+        r1[j] -= l10 * r0[j];
+        r2[j] -= l20 * r0[j];
+        l11 += r1[j] * r1[j];
+    }
+    l11 = sqrt(l11);
+    if (!(l11 > 0)) return INFINITY;
+    double l21 = 0, i11 = 1.0 / l11;
+    for (int j = 0; j < n; j++) {
+        r1[j] *= i11;
+        l21 += r2[j] * r1[j];
+    }
+    double l22 = 0;
+    for (int j = 0; j < n; j++) {
+        double v = r2[j] - l21 * r1[j];
+        l22 += v * v;
+    }
+    l22 = sqrt(l22);
+    /* Invariants of G = L L^T from L itself (Cauchy-Binet on a triangle). */
+    double c2 = l00 * l00 + l10 * l10 + l11 * l11 + l20 * l20 + l21 * l21 + l22 * l22;
+    double m = l10 * l21 - l11 * l20;
+    double c1 = l00 * l00 * (l11 * l11 + l21 * l21 + l22 * l22) + m * m +
+                l22 * l22 * (l10 * l10 + l11 * l11);
+    double det = l00 * l11 * l22;
+    double c0 = det * det;
+    if (!(c0 > 0)) return INFINITY;
+    return zk__cond_from_invariants(c2, c1, c0);
+}
+
 double zk_cond3(const double cols[][3], int n)
 {
-    double c2 = 0, c1 = 0, c0 = 0;
-    double x[15][3];
-    int idx[6][6];
-    int np = 0;
-    for (int i = 0; i < n; i++) c2 += zk__dot(cols[i], cols[i]);
+    if (n == 6) return zk__cond3_n(cols, 6);
+    if (n == 3) return zk__cond3_n(cols, 3);
+    if (n < 3 || n > 6) return NAN;
+    double pad[6][3] = {{0}};
     for (int j = 0; j < n; j++)
-        for (int k = j + 1; k < n; k++) {
-            zk__cross(cols[j], cols[k], x[np]);
-            c1 += zk__dot(x[np], x[np]);
-            idx[j][k] = np++;
-        }
-    for (int i = 0; i < n; i++)
-        for (int j = i + 1; j < n; j++)
-            for (int k = j + 1; k < n; k++) {
-                double t = zk__dot(cols[i], x[idx[j][k]]);
-                c0 += t * t;
-            }
-    if (!(c0 > 0) || !(c2 > 0)) return INFINITY;
-    /* Largest root of l^3 - c2 l^2 + c1 l - c0: l = c2/3 + 2 sqrt(p) cos(phi). */
-    double m3 = c2 / 3.0;
-    double p = m3 * m3 - c1 / 3.0;      /* = sum (l_i - m3)^2 / 6 >= 0 */
-    double lmax;
-    if (p <= 0) {
-        lmax = m3;
-    } else {
-        double sp = sqrt(p);
-        /* q = (l1-m)(l2-m)(l3-m) / 2 = -(cubic at m3) / 2 */
-        double q = 0.5 * (m3 * m3 * m3 - c2 * m3 * m3 + c1 * m3 - c0);
-        q = -q;
-        double r = q / (p * sp);
-        if (r > 1) r = 1;
-        if (r < -1) r = -1;
-        lmax = m3 + 2.0 * sp * cos(acos(r) / 3.0);
-    }
-    /* The other two: product pr = c0 / lmax, sum s = (c1 - pr) / lmax. */
-    double pr = c0 / lmax;
-    double s = (c1 - pr) / lmax;
-    double disc = s * s - 4.0 * pr;
-    if (disc < 0) disc = 0;
-    double lmid = 0.5 * (s + sqrt(disc));
-    double lmin = lmid > 0 ? pr / lmid : 0;
-    if (!(lmin > 0)) return INFINITY;
-    return sqrt(lmax / lmin);
+        for (int i = 0; i < 3; i++) pad[j][i] = cols[j][i];
+    return zk__cond3_n((const double(*)[3])pad, 6); /* zero columns change nothing */
 }
 
 zk_status zk_cond_from_fk(const zk_fk_t *fk, zk_cond_mode mode, double *cond_t,

@@ -129,7 +129,7 @@ zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen)
         const zk_joint_t *j = &m->joint[k];
         const double vals[] = {j->theta, j->d, j->a, j->alpha, j->dtheta, j->dd,
                                j->da, j->dalpha, j->beta, j->min, j->max, j->vmax};
-        static const char *names[] = {"theta", "d", "a", "alpha", "dtheta", "dd",
+        static const char names[][8] = {"theta", "d", "a", "alpha", "dtheta", "dd",
                                       "da", "dalpha", "beta", "min", "max", "vmax"};
         for (int i = 0; i < 12; i++)
             if (!isfinite(vals[i]))
@@ -187,8 +187,33 @@ zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen)
         p->row[k].p[1] = 0;
         p->row[k].p[2] = j->d + j->dd;
         p->theta0[k] = j->theta + j->dtheta;
+        double al = j->alpha + j->dalpha;
+        p->kind[k] = 0;
+        if (j->beta == 0) {
+            if (al == M_PI / 2) p->kind[k] = 1;
+            else if (al == -M_PI / 2) p->kind[k] = 2;
+            else if (al == M_PI || al == -M_PI) p->kind[k] = 3;
+            else if (al == 0) p->kind[k] = 4;
+        }
+    }
+    /* frame 0 = world_base * Tz(q0) * Rz(theta0) * row0; Tz(q0) commutes
+     * with Rz, so q0 only shifts it along world_base's z. */
+    {
+        double c, s;
+        zk__cs(p->theta0[0], &c, &s);
+        zk_tf_t rz;
+        zk_tf_identity(&rz);
+        rz.R[0][0] = c; rz.R[0][1] = -s; rz.R[1][0] = s; rz.R[1][1] = c;
+        zk_tf_mul(&m->world_base, &rz, &p->frame0);
+        zk_tf_mul(&p->frame0, &p->row[0], &p->frame0);
+        for (int i = 0; i < 3; i++) p->track_dir[i] = m->world_base.R[i][2];
     }
     zk_tf_inv(&m->tool, &p->tool_inv);
+    {
+        zk_tf_t id;
+        zk_tf_identity(&id);
+        p->tool_identity = memcmp(&id, &m->tool, sizeof id) == 0;
+    }
     p->closed_form = exact;
     p->a1 = m->joint[1].a;
     p->d1 = m->joint[1].d;

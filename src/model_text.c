@@ -69,18 +69,19 @@ static int zk__is(const char *s, size_t n, const char *lit)
 }
 
 /* Key tables. Bit positions double as "seen" flags. */
-static const char *const zk__top_keys[] = {"format", "name", "carriage_height",
+static const char zk__top_keys[][16] = {"format", "name", "carriage_height",
                                            "cable_limit", "world_base", "tool"};
 #define ZK__TOP_REQUIRED 0x1du /* format, carriage_height, cable_limit, world_base */
-static const char *const zk__joint_keys[] = {"type", "theta", "d", "a", "alpha",
+static const char zk__joint_keys[][8] = {"type", "theta", "d", "a", "alpha",
                                              "min", "max", "vmax", "dtheta", "dd",
                                              "da", "dalpha", "beta"};
 #define ZK__JOINT_REQUIRED 0xffu /* type .. vmax; the error terms default to 0 */
 
-static int zk__find(const char *const *tab, int n, const char *s, size_t len)
+/* tab: n names of stride bytes each */
+static int zk__find(const char *tab, size_t stride, int n, const char *s, size_t len)
 {
     for (int i = 0; i < n; i++)
-        if (zk__is(s, len, tab[i])) return i;
+        if (zk__is(s, len, tab + (size_t)i * stride)) return i;
     return -1;
 }
 
@@ -165,7 +166,7 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
         if (v == b) return zk__perr(&ps, "missing value for", a, kl);
         zk_status st;
         if (section < 0) {
-            int idx = zk__find(zk__top_keys, 6, a, kl);
+            int idx = zk__find(&zk__top_keys[0][0], sizeof zk__top_keys[0], 6, a, kl);
             if (idx < 0) return zk__perr(&ps, "unknown key", a, kl);
             if (top_seen & (1u << idx)) return zk__perr(&ps, "duplicate key", a, kl);
             top_seen |= 1u << idx;
@@ -195,7 +196,7 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
                 break;
             }
         } else {
-            int idx = zk__find(zk__joint_keys, 13, a, kl);
+            int idx = zk__find(&zk__joint_keys[0][0], sizeof zk__joint_keys[0], 13, a, kl);
             if (idx < 0) return zk__perr(&ps, "unknown key", a, kl);
             if (joint_seen[section] & (1u << idx)) return zk__perr(&ps, "duplicate key", a, kl);
             joint_seen[section] |= 1u << idx;

@@ -55,13 +55,23 @@ static inline void zk__col(const double R[3][3], int j, double out[3])
     out[0] = R[0][j]; out[1] = R[1][j]; out[2] = R[2][j];
 }
 
-/* Wrap to (-pi, pi]. */
+/* Wrap to (-pi, pi]; one add covers the usual (-3 pi, 3 pi]. */
 static inline double zk__wrap(double a)
 {
-    if (a > M_PI || a <= -M_PI) {
-        a = fmod(a, ZK__2PI);
-        if (a > M_PI) a -= ZK__2PI;
-        else if (a <= -M_PI) a += ZK__2PI;
+    if (a > M_PI) {
+        a -= ZK__2PI;
+        if (a > M_PI) {
+            a = fmod(a, ZK__2PI);
+            if (a > M_PI) a -= ZK__2PI;
+            else if (a <= -M_PI) a += ZK__2PI;
+        }
+    } else if (a <= -M_PI) {
+        a += ZK__2PI;
+        if (a <= -M_PI) {
+            a = fmod(a, ZK__2PI);
+            if (a > M_PI) a -= ZK__2PI;
+            else if (a <= -M_PI) a += ZK__2PI;
+        }
     }
     return a;
 }

@@ -130,7 +130,9 @@ static void test_product_of_exponentials(void **st)
         near(zk_tf_rot_err(&T, &f), 0, 1e-12);
         zk_fk_t all;
         zk_fk(&M, q, &all);
-        assert_memory_equal(&all.frame[6], &f, sizeof f);
+        /* the closed form (zk_fk_tool) and the row chain (zk_fk) agree */
+        near(zk_tf_pos_err(&all.frame[6], &f), 0, 1e-14);
+        near(zk_tf_rot_err(&all.frame[6], &f), 0, 1e-14);
     }
 }
 

@@ -20,7 +20,7 @@ zk_status zk_jacobian(const zk_model_t *m, const double q[ZK_NJ], double J[6][6]
 
 /* 2-norm condition number sigma_max / sigma_min of the 3 x n matrix whose
  * columns are cols[0..n-1] (3 <= n <= 6), from the invariants of its Gram
- * matrix (Cauchy-Binet, no SVD). +inf when it is singular. */
+ * matrix (no SVD). +inf when it is singular, NaN for n outside 3..6. */
 double zk_cond3(const double cols[][3], int n);
 
 zk_status zk_cond_from_fk(const zk_fk_t *fk, zk_cond_mode mode,

@@ -39,8 +39,13 @@ typedef struct zk_joint_t {
 /* Derived data, filled by zk_model_validate(); never edit by hand. */
 typedef struct zk_model_prep_t {
     zk_tf_t row[ZK_NJ];    /* Tz(d+dd) Tx(a+da) Rx(alpha+dalpha) Ry(beta) */
+    int kind[ZK_NJ];       /* row[k].R is: 0 generic, 1 Rx(+90), 2 Rx(-90),
+                              3 Rx(180), 4 identity (fast FK steps) */
     double theta0[ZK_NJ];  /* theta + dtheta */
+    zk_tf_t frame0;        /* DH frame 0 at q0 = 0 (world_base * T_0(0)) */
+    double track_dir[3];   /* frame 0 moves by q0 * track_dir */
     zk_tf_t tool_inv;      /* inverse of the model's tool transform */
+    int tool_identity;     /* 1: the tool transform is exactly identity */
     int closed_form;       /* 1: rows 1..6 are exactly the nominal structure */
     /* Arm geometry of the nominal rows, for the closed-form IK and seeds. */
     double a1, d1, a2, a3, d4, d6, l3, gamma;

@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# tests/check_cli.sh BUILD - the zk kinematics commands of SPEC 6.3: output
+# values, round trips through the command line, and bad input answered
+# with one line on stderr and exit 2.
+set -u
+B=${1:-build}
+ZK=$B/bin/zk
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+ok() { echo "PASS: $1"; }
+no() { echo "FAIL: $1"; }
+
+# close A B TOL: every number of line A within TOL of line B
+close() {
+    awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN {
+        n = split(a, x, " "); m = split(b, y, " ");
+        if (n != m || n == 0) exit 1;
+        for (i = 1; i <= n; i++) { d = x[i] - y[i]; if (d < 0) d = -d; if (d > t) exit 1 }
+    }'
+}
+
+out=$($ZK fk 0 0 0 0 0 0 0)
+close "$out" "2.14 0 2.556 0 0.7071067811865476 0 0.7071067811865476" 1e-12 \
+    && ok "fk at q = 0 is SPEC 1.1's pose" || no "fk at q = 0: $out"
+
+q="0.3 0.4 0.2 -0.3 1.0 -0.7 0.5"
+pose=$($ZK fk $q)
+first=$($ZK ik $pose 0.3 | head -1)
+close "$first" "0.4 0.2 -0.3 1.0 -0.7 0.5" 1e-9 \
+    && ok "ik of fk gives q back first" || no "ik round trip: $first"
+
+n=$($ZK ik $pose 0.3 --all | grep -c 'front up')
+[ "$n" -ge 2 ] && ok "ik --all lists branches with flags ($n front-up lines)" \
+    || no "ik --all flags"
+$ZK ik $pose 0.3 --all | grep -q 'back down' && ok "ik --all includes back/down branches" \
+    || no "ik --all back/down"
+
+# bulge settings select different solutions for a tool-down pose
+u=$($ZK ik 1.6 0.3 1.2 0 1 0 0 0 --config U | head -1)
+d=$($ZK ik 1.6 0.3 1.2 0 1 0 0 0 --config D | head -1)
+[ -n "$u" ] && [ -n "$d" ] && [ "$u" != "$d" ] && ok "ik --config U and D differ" \
+    || no "ik --config: '$u' vs '$d'"
+
+c=$($ZK cond $q)
+echo "$c" | awk '{exit !(NF == 2 && $1 >= 1 && $2 >= 1)}' && ok "cond prints two numbers >= 1" \
+    || no "cond: $c"
+w=$($ZK cond $q --mode wrist)
+[ "$w" != "$c" ] && ok "cond --mode wrist differs from rows" || no "cond wrist: $w"
+
+# the model file: print, reload, same answers
+$ZK model > "$tmp/nominal.model"
+[ "$($ZK fk $q --model "$tmp/nominal.model")" = "$($ZK fk $q)" ] \
+    && ok "model printed and reloaded gives identical fk" || no "model round trip"
+
+# bad input: exit 2, exactly one line on stderr naming the problem
+bad() { # name, expected stderr fragment, command...
+    local name=$1 frag=$2
+    shift 2
+    "$@" >"$tmp/out" 2>"$tmp/err"
+    local rc=$? lines
+    lines=$(wc -l < "$tmp/err")
+    if [ "$rc" -eq 2 ] && [ "$lines" -eq 1 ] && grep -q -- "$frag" "$tmp/err" && [ ! -s "$tmp/out" ]; then
+        ok "bad input: $name"
+    else
+        no "bad input: $name (rc $rc, stderr: $(cat "$tmp/err"))"
+    fi
+}
+bad "fk with 2 values" "want 7 joint values" $ZK fk 1 2
+bad "fk with NaN" "q3: 'nan' is not a finite number" $ZK fk 0 0 0 nan 0 0 0
+bad "fk with garbage" "q1: '1x' is not" $ZK fk 0 1x 0 0 0 0 0
+bad "ik non-unit quaternion" "quaternion" $ZK ik 1.6 0.3 1.2 0 1.2 0 0 0
+bad "ik unreachable" "out of reach" $ZK ik 9 0 1 0 1 0 0 0
+bad "ik track outside limits" "t: 2 is outside the track limits" $ZK ik 1.6 0.3 1.2 0 1 0 0 2
+bad "ik bad config" "--config: 'X'" $ZK ik 1.6 0.3 1.2 0 1 0 0 0 --config X
+# tool x pointing back at the track axis: the cable constraint forbids it
+bad "ik no admissible" "none admissible" $ZK ik 1.6 0 1.2 0 0 1 0 0
+bad "cond bad mode" "--mode: 'diag'" $ZK cond $q --mode diag
+bad "missing model file" "nope.model" $ZK fk $q --model "$tmp/nope.model"
+sed 's/^vmax = 0.422/vmax = fast/' "$tmp/nominal.model" > "$tmp/bad.model"
+line=$(grep -n '^vmax = fast' "$tmp/bad.model" | cut -d: -f1)
+bad "model with a bad value names the line" "line $line: not a number for 'vmax'" \
+    $ZK fk $q --model "$tmp/bad.model"
+bad "unknown option" "unknown option '--fast'" $ZK fk $q --fast
+bad "unknown command" "unknown command" $ZK frobnicate

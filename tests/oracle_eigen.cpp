@@ -1,0 +1,195 @@
+// tests/oracle_eigen.cpp - the Eigen oracle (tests only): 10,000 random
+// configurations inside the limits. FK against an Eigen product of the DH
+// matrices of SPEC 1.1 (typed in here from the table, not read from the
+// library), the Jacobian against an Eigen-built geometric Jacobian and
+// finite differences of FK, cond_t / cond_r against JacobiSVD. The same on
+// calibrated models with error terms and Hayati's beta.
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+extern "C" {
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include "testutil.h"
+}
+
+typedef Eigen::Matrix4d M4;
+typedef Eigen::Matrix<double, 6, 6> M6;
+
+static const double DEG = M_PI / 180.0;
+
+static M4 rz(double a) { M4 t = M4::Identity(); t(0,0) = std::cos(a); t(0,1) = -std::sin(a); t(1,0) = std::sin(a); t(1,1) = std::cos(a); return t; }
+static M4 rx(double a) { M4 t = M4::Identity(); t(1,1) = std::cos(a); t(1,2) = -std::sin(a); t(2,1) = std::sin(a); t(2,2) = std::cos(a); return t; }
+static M4 ry(double a) { M4 t = M4::Identity(); t(0,0) = std::cos(a); t(0,2) = std::sin(a); t(2,0) = -std::sin(a); t(2,2) = std::cos(a); return t; }
+static M4 tz(double d) { M4 t = M4::Identity(); t(2,3) = d; return t; }
+static M4 tx(double a) { M4 t = M4::Identity(); t(0,3) = a; return t; }
+
+struct Row { double theta, d, a, alpha, dth, dd, da, dal, beta; };
+
+// Frames after each row (index 0..6), from a row table.
+static void eigen_frames(const Row *rows, const double *q, M4 *F)
+{
+    M4 base;
+    base << 0, 0, 1, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 1;
+    M4 T = base;
+    for (int k = 0; k < 7; k++) {
+        const Row &r = rows[k];
+        double th = r.theta + r.dth + (k > 0 ? q[k] : 0);
+        double d = r.d + r.dd + (k == 0 ? q[0] : 0);
+        T = T * rz(th) * tz(d) * tx(r.a + r.da) * rx(r.alpha + r.dal) * ry(r.beta);
+        F[k] = T;
+    }
+}
+
+static M6 eigen_jacobian(const M4 *F)
+{
+    M6 J;
+    Eigen::Vector3d pe = F[6].block<3,1>(0,3);
+    for (int i = 0; i < 6; i++) {
+        Eigen::Vector3d z = F[i].block<3,1>(0,2), p = F[i].block<3,1>(0,3);
+        J.block<3,1>(0,i) = z.cross(pe - p);
+        J.block<3,1>(3,i) = z;
+    }
+    return J;
+}
+
+static double svd_cond(const Eigen::MatrixXd &A)
+{
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+    const Eigen::VectorXd &s = svd.singularValues();
+    return s(0) / s(s.size() - 1);
+}
+
+static void check_cond(double got, double want, const char *what, int it)
+{
+    if (got > 1e8 && want > 1e8) return;
+    if (!(std::fabs(got - want) <= 1e-9 * want))
+        fail_msg("%s at %d: %.17g vs SVD %.17g", what, it, got, want);
+}
+
+static void run(const zk_model_t *m, const Row *rows, int n, unsigned seed)
+{
+    zk_rng_t r;
+    zk_rng_seed(&r, seed);
+    double worst_fk = 0, worst_j = 0, worst_fd = 0, worst_c = 0;
+    for (int it = 0; it < n; it++) {
+        double q[ZK_NJ];
+        zk_rand_config(&r, m, 0, q);
+        M4 F[7];
+        eigen_frames(rows, q, F);
+        zk_fk_t fk;
+        assert_int_equal(zk_fk(m, q, &fk), ZK_OK);
+        for (int k = 0; k < 7; k++)
+            for (int i = 0; i < 3; i++) {
+                for (int j = 0; j < 3; j++) {
+                    double e = std::fabs(fk.frame[k].R[i][j] - F[k](i,j));
+                    worst_fk = std::fmax(worst_fk, e);
+                }
+                worst_fk = std::fmax(worst_fk, std::fabs(fk.frame[k].p[i] - F[k](i,3)));
+            }
+        zk_tf_t tool;
+        assert_int_equal(zk_fk_tool(m, q, &tool), ZK_OK);
+        for (int i = 0; i < 3; i++) {
+            for (int j = 0; j < 3; j++)
+                worst_fk = std::fmax(worst_fk, std::fabs(tool.R[i][j] - F[6](i,j)));
+            worst_fk = std::fmax(worst_fk, std::fabs(tool.p[i] - F[6](i,3)));
+        }
+        if (worst_fk > 1e-12) fail_msg("FK differs from Eigen by %g at %d", worst_fk, it);
+
+        double J[6][6];
+        zk_jacobian_from_fk(&fk, J);
+        M6 JE = eigen_jacobian(F);
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++) worst_j = std::fmax(worst_j, std::fabs(J[i][j] - JE(i,j)));
+        if (worst_j > 1e-12) fail_msg("Jacobian differs from Eigen by %g at %d", worst_j, it);
+
+        // finite differences of FK (Eigen), positions: central, h = 1e-6
+        for (int c = 0; c < 6; c++) {
+            double qp[ZK_NJ], qm[ZK_NJ];
+            std::memcpy(qp, q, sizeof qp);
+            std::memcpy(qm, q, sizeof qm);
+            qp[c + 1] += 1e-6;
+            qm[c + 1] -= 1e-6;
+            M4 Fp[7], Fm[7];
+            eigen_frames(rows, qp, Fp);
+            eigen_frames(rows, qm, Fm);
+            Eigen::Vector3d dp = (Fp[6].block<3,1>(0,3) - Fm[6].block<3,1>(0,3)) / 2e-6;
+            Eigen::Matrix3d dR = (Fp[6].block<3,3>(0,0) - Fm[6].block<3,3>(0,0)) / 2e-6;
+            Eigen::Matrix3d W = dR * F[6].block<3,3>(0,0).transpose();
+            Eigen::Vector3d w(0.5 * (W(2,1) - W(1,2)), 0.5 * (W(0,2) - W(2,0)), 0.5 * (W(1,0) - W(0,1)));
+            for (int k = 0; k < 3; k++) {
+                worst_fd = std::fmax(worst_fd, std::fabs(dp(k) - J[k][c]));
+                worst_fd = std::fmax(worst_fd, std::fabs(w(k) - J[3 + k][c]));
+            }
+        }
+        if (worst_fd > 1e-7) fail_msg("Jacobian vs finite differences %g at %d", worst_fd, it);
+
+        double ct, cr, wt, wr;
+        assert_int_equal(zk_cond_from_fk(&fk, ZK_COND_ROWS, &ct, &cr), ZK_OK);
+        assert_int_equal(zk_cond_from_fk(&fk, ZK_COND_WRIST, &wt, &wr), ZK_OK);
+        double et = svd_cond(JE.block<3,6>(0,0)), er = svd_cond(JE.block<3,6>(3,0));
+        check_cond(ct, et, "cond_t", it);
+        check_cond(cr, er, "cond_r", it);
+        // wrist mode: the wrist-centre Jacobian's diagonal blocks
+        Eigen::Matrix3d A, B;
+        Eigen::Vector3d pw = F[5].block<3,1>(0,3);
+        for (int i = 0; i < 3; i++) {
+            Eigen::Vector3d z = F[i].block<3,1>(0,2), p = F[i].block<3,1>(0,3);
+            A.col(i) = z.cross(pw - p);
+            B.col(i) = F[3 + i].block<3,1>(0,2);
+        }
+        double ewt = svd_cond(A), ewr = svd_cond(B);
+        check_cond(wt, ewt, "wrist cond_t", it);
+        check_cond(wr, ewr, "wrist cond_r", it);
+        if (et < 1e8) worst_c = std::fmax(worst_c, std::fabs(ct - et) / et);
+        if (er < 1e8) worst_c = std::fmax(worst_c, std::fabs(cr - er) / er);
+    }
+    std::printf("# %d configurations: FK %.2g, J %.2g, J-fd %.2g, cond rel %.2g\n", n,
+                worst_fk, worst_j, worst_fd, worst_c);
+}
+
+static void test_nominal(void **)
+{
+    // SPEC 1.1, typed from the table (degrees), row 6 d = -0.225.
+    const Row rows[7] = {
+        {0, 0, 0, 90 * DEG, 0, 0, 0, 0, 0},
+        {90 * DEG, 1.106, 0.325, -90 * DEG, 0, 0, 0, 0, 0},
+        {-90 * DEG, 0, 1.150, 180 * DEG, 0, 0, 0, 0, 0},
+        {0, 0, 0.300, -90 * DEG, 0, 0, 0, 0, 0},
+        {0, -1.590, 0, 90 * DEG, 0, 0, 0, 0, 0},
+        {0, 0, 0, -90 * DEG, 0, 0, 0, 0, 0},
+        {0, -0.225, 0, 180 * DEG, 0, 0, 0, 0, 0},
+    };
+    zk_model_t m;
+    zk_model_nominal(&m);
+    run(&m, rows, 10000, 2024);
+}
+
+static void test_calibrated(void **)
+{
+    zk_rng_t r;
+    zk_rng_seed(&r, 8);
+    for (int k = 0; k < 3; k++) {
+        zk_model_t m;
+        zk_perturbed_model(&r, &m);
+        Row rows[7];
+        for (int i = 0; i < 7; i++) {
+            const zk_joint_t &j = m.joint[i];
+            rows[i] = {j.theta, j.d, j.a, j.alpha, j.dtheta, j.dd, j.da, j.dalpha, j.beta};
+        }
+        run(&m, rows, 1000, 100 + k);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_nominal),
+        cmocka_unit_test(test_calibrated),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

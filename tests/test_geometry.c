@@ -1,0 +1,99 @@
+/* tests/test_geometry.c - quaternion checks and conversions, transform
+ * products and inverses. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <string.h>
+
+#include "testutil.h"
+
+static void test_normalize(void **st)
+{
+    (void)st;
+    zk_pose_t p = {{1, 2, 3}, {0.7071, 0.7071, 0, 0}}, o;
+    assert_int_equal(zk_pose_normalize(&p, &o), ZK_OK);
+    assert_true(fabs(o.q[0] - sqrt(0.5)) < 1e-15);
+    p.q[0] = 1.0011; p.q[1] = 0; /* norm 1.0011: beyond 1e-3 */
+    assert_int_equal(zk_pose_normalize(&p, &o), ZK_EQUAT);
+    p.q[0] = 0.9991; /* within */
+    assert_int_equal(zk_pose_normalize(&p, &o), ZK_OK);
+    assert_true(o.q[0] == 1.0);
+    p.p[0] = NAN;
+    assert_int_equal(zk_pose_normalize(&p, &o), ZK_ENONFINITE);
+    assert_int_equal(zk_pose_normalize(NULL, &o), ZK_EINVAL);
+    /* in place */
+    zk_pose_t q = {{0, 0, 0}, {0, 0, 0, 1.0005}};
+    assert_int_equal(zk_pose_normalize(&q, &q), ZK_OK);
+    assert_true(q.q[3] == 1.0);
+}
+
+static void test_conversions(void **st)
+{
+    (void)st;
+    zk_rng_t r;
+    zk_rng_seed(&r, 1);
+    for (int it = 0; it < 5000; it++) {
+        zk_pose_t p = {{zk_rng_uniform(&r, -3, 3), zk_rng_uniform(&r, -3, 3), 0},
+                       {zk_rng_uniform(&r, -1, 1), zk_rng_uniform(&r, -1, 1),
+                        zk_rng_uniform(&r, -1, 1), zk_rng_uniform(&r, -1, 1)}};
+        if (it % 4 == 1) p.q[0] = 0; /* 180 deg rotations exercise Shepperd's branches */
+        double n = sqrt(p.q[0] * p.q[0] + p.q[1] * p.q[1] + p.q[2] * p.q[2] + p.q[3] * p.q[3]);
+        for (int i = 0; i < 4; i++) p.q[i] /= n;
+        zk_tf_t t, ti, e;
+        zk_tf_from_pose(&p, &t);
+        zk_pose_t b;
+        zk_pose_from_tf(&t, &b);
+        assert_true(b.q[0] >= 0);
+        double s = (p.q[0] < 0 || (p.q[0] == 0 && b.q[1] * p.q[1] + b.q[2] * p.q[2] +
+                                                     b.q[3] * p.q[3] < 0)) ? -1 : 1;
+        for (int i = 0; i < 4; i++) assert_true(fabs(b.q[i] - s * p.q[i]) < 1e-14);
+        zk_tf_inv(&t, &ti);
+        zk_tf_mul(&t, &ti, &e);
+        zk_tf_t id;
+        zk_tf_identity(&id);
+        assert_true(zk_tf_pos_err(&e, &id) < 1e-14);
+        assert_true(zk_tf_rot_err(&e, &id) < 1e-14);
+        /* aliasing is allowed */
+        zk_tf_t a = t;
+        zk_tf_mul(&a, &a, &a);
+        zk_tf_t sq;
+        zk_tf_mul(&t, &t, &sq);
+        assert_memory_equal(&a, &sq, sizeof a);
+    }
+    /* the nominal world_base quaternion is (0.5, -0.5, 0.5, -0.5) */
+    zk_model_t m;
+    zk_model_nominal(&m);
+    zk_pose_t wb;
+    zk_pose_from_tf(&m.world_base, &wb);
+    assert_true(fabs(wb.q[0] - 0.5) < 1e-16 && fabs(wb.q[1] + 0.5) < 1e-16);
+    assert_true(fabs(wb.q[2] - 0.5) < 1e-16 && fabs(wb.q[3] + 0.5) < 1e-16);
+}
+
+static void test_distance(void **st)
+{
+    (void)st;
+    zk_tf_t a, b;
+    zk_tf_identity(&a);
+    zk_pose_t p = {{3, 4, 0}, {cos(0.05), 0, 0, sin(0.05)}};
+    zk_tf_from_pose(&p, &b);
+    double dp, dr;
+    zk_tf_distance(&a, &b, &dp, &dr);
+    assert_true(fabs(dp - 5) < 1e-15);
+    assert_true(fabs(dr - 0.1) < 1e-15);
+    zk_pose_t f = {{0, 0, 0}, {0, 1, 0, 0}};
+    zk_tf_from_pose(&f, &b);
+    zk_tf_distance(&a, &b, NULL, &dr);
+    assert_true(fabs(dr - M_PI) < 1e-15);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_normalize),
+        cmocka_unit_test(test_conversions),
+        cmocka_unit_test(test_distance),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,146 @@
+/* tests/test_jacobian.c - the geometric Jacobian against finite differences
+ * of FK, and the closed-form condition numbers on matrices with known
+ * singular values, singular configurations and bad input. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <string.h>
+
+#include "testutil.h"
+
+static zk_model_t M;
+
+static void test_jacobian_finite_differences(void **st)
+{
+    (void)st;
+    zk_rng_t r;
+    zk_rng_seed(&r, 31);
+    const double h = 1e-6;
+    for (int it = 0; it < 500; it++) {
+        double q[ZK_NJ], J[6][6];
+        zk_rand_config(&r, &M, 0, q);
+        assert_int_equal(zk_jacobian(&M, q, J), ZK_OK);
+        for (int c = 0; c < 6; c++) {
+            double qp[ZK_NJ], qm[ZK_NJ];
+            memcpy(qp, q, sizeof qp);
+            memcpy(qm, q, sizeof qm);
+            qp[c + 1] += h;
+            qm[c + 1] -= h;
+            zk_tf_t tp, tm;
+            zk_fk_tool(&M, qp, &tp);
+            zk_fk_tool(&M, qm, &tm);
+            for (int k = 0; k < 3; k++) {
+                double dp = (tp.p[k] - tm.p[k]) / (2 * h);
+                assert_true(fabs(dp - J[k][c]) < 1e-7);
+            }
+            /* angular: vee(dR R^T) */
+            double W[3][3];
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++) {
+                    double s = 0;
+                    for (int k = 0; k < 3; k++) s += (tp.R[i][k] - tm.R[i][k]) * tp.R[j][k];
+                    W[i][j] = s / (2 * h);
+                }
+            double w[3] = {0.5 * (W[2][1] - W[1][2]), 0.5 * (W[0][2] - W[2][0]),
+                           0.5 * (W[1][0] - W[0][1])};
+            for (int k = 0; k < 3; k++) assert_true(fabs(w[k] - J[3 + k][c]) < 1e-7);
+        }
+    }
+}
+
+static void rel(double got, double want, double tol)
+{
+    if (!(fabs(got - want) <= tol * fabs(want)))
+        fail_msg("cond %.17g, expected %.17g (rel %g)", got, want, tol);
+}
+
+static void test_cond_known(void **st)
+{
+    (void)st;
+    double a[6][3] = {{1, 0, 0}, {0, 2, 0}, {0, 0, 4}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    rel(zk_cond3((const double(*)[3])a, 3), 4, 1e-14);
+    rel(zk_cond3((const double(*)[3])a, 6), 4, 1e-14);
+    /* equal singular values (double roots everywhere) */
+    double b[3][3] = {{3, 0, 0}, {0, 3, 0}, {0, 0, 3}};
+    rel(zk_cond3((const double(*)[3])b, 3), 1, 1e-14);
+    /* ill-conditioned, still exact: singular values 1, 1, 1e-6 */
+    double c[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1e-6}};
+    rel(zk_cond3((const double(*)[3])c, 3), 1e6, 1e-12);
+    /* rank 2 -> infinite */
+    double d[4][3] = {{1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, -1, 0}};
+    assert_true(isinf(zk_cond3((const double(*)[3])d, 4)));
+    double z[3][3] = {{0}};
+    assert_true(isinf(zk_cond3((const double(*)[3])z, 3)));
+    /* a rotated copy has the same condition number; 3x6 with known
+     * singular values from two orthogonal column sets: A = U diag(s) V^T */
+    zk_rng_t r;
+    zk_rng_seed(&r, 3);
+    for (int it = 0; it < 200; it++) {
+        zk_pose_t p = {{0, 0, 0}, {zk_rng_uniform(&r, -1, 1), zk_rng_uniform(&r, -1, 1),
+                                   zk_rng_uniform(&r, -1, 1), zk_rng_uniform(&r, -1, 1)}};
+        double n = sqrt(p.q[0] * p.q[0] + p.q[1] * p.q[1] + p.q[2] * p.q[2] + p.q[3] * p.q[3]);
+        for (int i = 0; i < 4; i++) p.q[i] /= n;
+        zk_tf_t U;
+        zk_tf_from_pose(&p, &U);
+        double s[3] = {zk_rng_uniform(&r, 0.5, 2), zk_rng_uniform(&r, 0.5, 2),
+                       pow(10, -zk_rng_uniform(&r, 0, 5))};
+        /* V^T rows: orthonormal 3 x 6 from a 6-d Householder-free choice:
+         * columns e_k and e_{k+3} mixed with cos/sin */
+        double th[3] = {zk_rng_uniform(&r, 0, 3), zk_rng_uniform(&r, 0, 3),
+                        zk_rng_uniform(&r, 0, 3)};
+        double cols[6][3];
+        for (int j = 0; j < 6; j++)
+            for (int i = 0; i < 3; i++) {
+                double v = 0;
+                for (int k = 0; k < 3; k++) {
+                    double vt = j == k ? cos(th[k]) : (j == k + 3 ? sin(th[k]) : 0);
+                    v += U.R[i][k] * s[k] * vt;
+                }
+                cols[j][i] = v;
+            }
+        double smax = fmax(s[0], fmax(s[1], s[2])), smin = fmin(s[0], fmin(s[1], s[2]));
+        rel(zk_cond3((const double(*)[3])cols, 6), smax / smin, 1e-9);
+    }
+}
+
+static void test_cond_modes(void **st)
+{
+    (void)st;
+    double q[ZK_NJ] = {0, 0.3, 0.2, -0.4, 0.5, 0.9, 0.1}, ct, cr, wt, wr;
+    assert_int_equal(zk_cond(&M, q, ZK_COND_ROWS, &ct, &cr), ZK_OK);
+    assert_int_equal(zk_cond(&M, q, ZK_COND_WRIST, &wt, &wr), ZK_OK);
+    assert_true(isfinite(ct) && ct >= 1 && isfinite(cr) && cr >= 1);
+    assert_true(isfinite(wt) && wt >= 1 && isfinite(wr) && wr >= 1);
+    /* the wrist mode's angular block is exactly the three wrist axes:
+     * at q5 = 0, R and T align -> infinite */
+    q[5] = 0;
+    assert_int_equal(zk_cond(&M, q, ZK_COND_WRIST, &wt, &wr), ZK_OK);
+    assert_true(wr > 1e12);
+    /* rows mode stays finite there: S, L and U add angular directions */
+    assert_int_equal(zk_cond(&M, q, ZK_COND_ROWS, &ct, &cr), ZK_OK);
+    assert_true(isfinite(cr) && cr < 1e3);
+    /* stretched elbow: the wrist-centre block loses rank */
+    double s[ZK_NJ] = {0, 0.2, 0.1, M.prep.gamma, 0.3, 0.6, 0.2};
+    assert_int_equal(zk_cond(&M, s, ZK_COND_WRIST, &wt, &wr), ZK_OK);
+    assert_true(wt > 1e10);
+    /* bad input */
+    assert_int_equal(zk_cond(&M, q, (zk_cond_mode)9, &ct, &cr), ZK_EINVAL);
+    q[2] = NAN;
+    assert_int_equal(zk_cond(&M, q, ZK_COND_ROWS, &ct, &cr), ZK_ENONFINITE);
+    double J[6][6];
+    assert_int_equal(zk_jacobian(&M, q, J), ZK_ENONFINITE);
+    assert_int_equal(zk_cond_from_fk(NULL, ZK_COND_ROWS, &ct, &cr), ZK_EINVAL);
+}
+
+int main(void)
+{
+    zk_model_nominal(&M);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_jacobian_finite_differences),
+        cmocka_unit_test(test_cond_known),
+        cmocka_unit_test(test_cond_modes),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

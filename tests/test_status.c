@@ -1,0 +1,66 @@
+/* tests/test_status.c - zk_strerror for every status, and the core's
+ * private message builder (numbers in messages must read right). */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <string.h>
+
+#include "../src/strbuf.h"
+#include "zednik/status.h"
+
+static void test_strerror(void **st)
+{
+    (void)st;
+    const char *seen[16] = {0};
+    for (int s = 0; s >= ZK_ESEED; s--) {
+        const char *m = zk_strerror((zk_status)s);
+        assert_non_null(m);
+        assert_string_not_equal(m, "unknown status");
+        for (int k = 0; k < -s; k++) assert_string_not_equal(m, seen[k]);
+        seen[-s] = m;
+    }
+    assert_string_equal(zk_strerror((zk_status)-999), "unknown status");
+    assert_string_equal(zk_strerror((zk_status)5), "unknown status");
+}
+
+static void num(double v, const char *want)
+{
+    char b[32];
+    zk__sb_t sb;
+    zk__sb_init(&sb, b, sizeof b);
+    zk__sb_num(&sb, v);
+    assert_string_equal(b, want);
+}
+
+static void test_strbuf(void **st)
+{
+    (void)st;
+    num(0, "0"); num(1, "1"); num(-2.5, "-2.5"); num(0.001, "0.001");
+    num(1.203, "1.203"); num(123456, "123456"); num(1e6, "1e+06");
+    num(1e-5, "1e-05"); num(3.14159265, "3.14159"); num(NAN, "nan");
+    num(-INFINITY, "-inf"); num(9.9999999, "10"); num(2.5e-12, "2.5e-12");
+    num(256, "256"); num(0.1, "0.1");
+    char b[8];
+    zk__sb_t sb;
+    zk__sb_init(&sb, b, sizeof b);
+    zk__sb_str(&sb, "abcdefghij"); /* truncates, stays terminated */
+    assert_string_equal(b, "abcdefg");
+    zk__sb_init(&sb, b, sizeof b);
+    zk__sb_int(&sb, -42);
+    zk__sb_strn(&sb, "xyz", 2);
+    assert_string_equal(b, "-42xy");
+    zk__sb_init(&sb, NULL, 0); /* no buffer: a no-op */
+    zk__sb_str(&sb, "x");
+    assert_int_equal(sb.len, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_strerror),
+        cmocka_unit_test(test_strbuf),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

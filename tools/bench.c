@@ -1,0 +1,48 @@
+/* tools/bench.c - the timing harness (see bench.h). */
+#include "bench.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+static double zk__now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e9 + ts.tv_nsec;
+}
+
+static int zk__cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+volatile double zk_bench_sink;
+
+zk_bench_result_t zk_bench_run(double (*fn)(void *ctx, long i), void *ctx, long batch,
+                               int reps)
+{
+    double *per = malloc(sizeof *per * (size_t)reps);
+    double sink = 0;
+    for (long i = 0; i < batch; i++) sink += fn(ctx, i); /* warm-up */
+    for (int r = 0; r < reps; r++) {
+        double t0 = zk__now_ns();
+        for (long i = 0; i < batch; i++) sink += fn(ctx, i);
+        per[r] = (zk__now_ns() - t0) / (double)batch;
+    }
+    zk_bench_sink = sink;
+    qsort(per, (size_t)reps, sizeof *per, zk__cmp);
+    zk_bench_result_t res = {per[reps / 2], per[0], per[reps - 1], batch * reps};
+    free(per);
+    return res;
+}
+
+void zk_bench_print(const char *name, const zk_bench_result_t *r, double target_ns)
+{
+    char t[32] = "";
+    if (target_ns > 0) snprintf(t, sizeof t, "<= %.0f ns %s", target_ns,
+                                r->median_ns <= target_ns ? "ok" : "MISSED");
+    printf("  %-44s %9.1f ns  (%.1f .. %.1f, %ld calls)  %s\n", name, r->median_ns,
+           r->min_ns, r->max_ns, r->calls, t);
+}

@@ -1,0 +1,24 @@
+/* tools/bench.h - the timing harness of zk-bench: medians of ns per call
+ * over repeated batches, on CLOCK_MONOTONIC. */
+#ifndef ZK_TOOLS_BENCH_H
+#define ZK_TOOLS_BENCH_H
+
+#include <stddef.h>
+
+typedef struct zk_bench_result_t {
+    double median_ns, min_ns, max_ns; /* per call, over the batches */
+    long calls;                       /* total calls timed */
+} zk_bench_result_t;
+
+/* Calls fn(ctx, i) for i = 0 .. batch-1, `reps` times (after one warm-up
+ * batch); fn returns a value folded into a sink so the work stays. */
+zk_bench_result_t zk_bench_run(double (*fn)(void *ctx, long i), void *ctx, long batch,
+                               int reps);
+
+/* "name  median ns (min .. max)  target" on stdout. */
+void zk_bench_print(const char *name, const zk_bench_result_t *r, double target_ns);
+
+/* The kinematics benchmarks (issue 2). */
+void zk_bench_kinematics(long calls);
+
+#endif
