@@ -33,15 +33,16 @@ static inline __attribute__((always_inline)) double zk__cond_from_invariants(dou
         if (r < -1) r = -1;
         lmax = m3 + 2.0 * sp * cos(acos(r) / 3.0);
     }
-    /* The other two: product pr = c0 / lmax, sum s = (c1 - pr) / lmax. */
-    double pr = c0 / lmax;
-    double s = (c1 - pr) / lmax;
-    double disc = s * s - 4.0 * pr;
+    /* The other two have product c0 / lmax and sum (c1 - c0 / lmax) / lmax
+     * (Vieta); with S = c1 - c0 / lmax = lmax (lmid + lmin):
+     * lmax lmid = (S + sqrt(S^2 - 4 c0 lmax)) / 2 and
+     * lmax / lmin = lmax^2 lmid / c0, no cancellation anywhere. */
+    double S = c1 - c0 / lmax;
+    double disc = S * S - 4.0 * c0 * lmax;
     if (disc < 0) disc = 0;
-    double lmid = 0.5 * (s + sqrt(disc));
-    double lmin = lmid > 0 ? pr / lmid : 0;
-    if (!(lmin > 0)) return INFINITY;
-    return sqrt(lmax / lmin);
+    double r2 = lmax * 0.5 * (S + sqrt(disc)) / c0;
+    if (!(r2 >= 1)) return r2 >= 0 ? 1.0 : INFINITY; /* round-off at cond ~ 1 */
+    return sqrt(r2);
 }
 
 void zk_jacobian_from_fk(const zk_fk_t *fk, double J[6][6])
@@ -73,49 +74,43 @@ zk_status zk_jacobian(const zk_model_t *m, const double q[ZK_NJ], double J[6][6]
 static inline __attribute__((always_inline)) double zk__cond3_n(const double cols[][3],
                                                                const int n)
 {
-    /* A = L Q by modified Gram-Schmidt on the rows r_k (k = 0..2) of A. */
-    double r0[6], r1[6], r2[6];
+    /* A = L Q by Gram-Schmidt on A's rows r0, r1, r2, kept unnormalized
+     * (u0 = r0, u1 = r1 - a u0, u2 = r2 - b u0 - c u1) so that only squares
+     * of L's entries appear: no square roots on the critical path. */
+    double u0[6], u1[6], r2[6];
+    double n0 = 0, d10 = 0, d20 = 0;
     for (int j = 0; j < n; j++) {
-        r0[j] = cols[j][0];
-        r1[j] = cols[j][1];
+        u0[j] = cols[j][0];
+        u1[j] = cols[j][1];
         r2[j] = cols[j][2];
+        n0 += u0[j] * u0[j];
+        d10 += u1[j] * u0[j];
+        d20 += r2[j] * u0[j];
     }
-    double l00 = 0;
-    for (int j = 0; j < n; j++) l00 += r0[j] * r0[j];
-    l00 = sqrt(l00);
-    if (!(l00 > 0)) return INFINITY;
-    double l10 = 0, l20 = 0, i00 = 1.0 / l00;
+    if (!(n0 > 0)) return INFINITY;
+    double i0 = 1.0 / n0, a = d10 * i0, b = d20 * i0;
+    double n1 = 0, d21 = 0;
     for (int j = 0; j < n; j++) {
-        r0[j] *= i00;
-        l10 += r1[j] * r0[j];
-        l20 += r2[j] * r0[j];
+        u1[j] -= a * u0[j];
+        r2[j] -= b * u0[j];
+        n1 += u1[j] * u1[j];
+        d21 += r2[j] * u1[j];
     }
-    double l11 = 0;
+    if (!(n1 > 0)) return INFINITY;
+    double i1 = 1.0 / n1, c = d21 * i1, n2 = 0;
     for (int j = 0; j < n; j++) {
-        r1[j] -= l10 * r0[j];
-        r2[j] -= l20 * r0[j];
-        l11 += r1[j] * r1[j];
+        double v = r2[j] - c * u1[j];
+        n2 += v * v;
     }
-    l11 = sqrt(l11);
-    if (!(l11 > 0)) return INFINITY;
-    double l21 = 0, i11 = 1.0 / l11;
-    for (int j = 0; j < n; j++) {
-        r1[j] *= i11;
-        l21 += r2[j] * r1[j];
-    }
-    double l22 = 0;
-    for (int j = 0; j < n; j++) {
-        double v = r2[j] - l21 * r1[j];
-        l22 += v * v;
-    }
-    l22 = sqrt(l22);
-    /* Invariants of G = L L^T from L itself (Cauchy-Binet on a triangle). */
-    double c2 = l00 * l00 + l10 * l10 + l11 * l11 + l20 * l20 + l21 * l21 + l22 * l22;
-    double m = l10 * l21 - l11 * l20;
-    double c1 = l00 * l00 * (l11 * l11 + l21 * l21 + l22 * l22) + m * m +
-                l22 * l22 * (l10 * l10 + l11 * l11);
-    double det = l00 * l11 * l22;
-    double c0 = det * det;
+    /* squares of L: l00^2 = n0, l10^2 = d10^2/n0, l20^2 = d20^2/n0,
+     * l11^2 = n1, l21^2 = d21^2/n1, l22^2 = n2, and
+     * m = l10 l21 - l11 l20 with m^2 = (d10 d21 - n1 d20)^2 / (n0 n1). */
+    double s10 = d10 * d10 * i0, s20 = d20 * d20 * i0, s21 = d21 * d21 * i1;
+    double mm = d10 * d21 - n1 * d20;
+    double m2 = mm * mm * i0 * i1;
+    double c2 = n0 + s10 + n1 + s20 + s21 + n2;
+    double c1 = n0 * (n1 + s21 + n2) + m2 + n2 * (s10 + n1);
+    double c0 = n0 * n1 * n2;
     if (!(c0 > 0)) return INFINITY;
     return zk__cond_from_invariants(c2, c1, c0);
 }
