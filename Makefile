@@ -85,8 +85,8 @@ bench: $(B)/bin/zk-bench
 # The wall study demo arrives with issue 5; until then a kinematics tour.
 demo: all
 	@echo "zk fk 0 0 0 0 0 0 0    (tool0 at q = 0)"; $(B)/bin/zk fk 0 0 0 0 0 0 0
-	@echo "zk ik 2.14 0 2.556 0.5 0.5 0.5 0.5 0  (q = 0 back from its pose)"; \
-	  $(B)/bin/zk ik 2.14 0 2.556 0.5 0.5 0.5 0.5 0 | head -3
+	@echo "zk ik 2.14 0 2.556 0 0.7071 0 0.7071 0  (q = 0 back from its pose)"; \
+	  $(B)/bin/zk ik 2.14 0 2.556 0 0.7071 0 0.7071 0 | head -3
 	@echo "zk cond 0 0 0.3 0.2 0.1 0.5 0.1"; $(B)/bin/zk cond 0 0 0.3 0.2 0.1 0.5 0.1
 
 install: all
