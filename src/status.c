@@ -17,6 +17,30 @@ const char *zk_strerror(zk_status s)
     case ZK_EMODEL: return "invalid kinematic model";
     case ZK_EEMPTY: return "empty interval";
     case ZK_ESEED: return "joint seed does not reproduce the start pose";
+    case ZK_EINFEASIBLE: return "no feasible path found";
+    case ZK_ETWOPIECE: return "pose interval is two pieces";
     }
     return "unknown status";
+}
+
+const char *zk_status_name(zk_status s)
+{
+    switch (s) {
+    case ZK_OK: return "ok";
+    case ZK_EINVAL: return "invalid";
+    case ZK_ENONFINITE: return "nonfinite";
+    case ZK_EQUAT: return "quaternion";
+    case ZK_EUNREACHABLE: return "unreachable";
+    case ZK_ENOADMISSIBLE: return "no_admissible";
+    case ZK_ENOCONVERGE: return "no_convergence";
+    case ZK_EPARSE: return "parse";
+    case ZK_ERANGE: return "range";
+    case ZK_ESIZE: return "size";
+    case ZK_EMODEL: return "model";
+    case ZK_EEMPTY: return "empty_interval";
+    case ZK_ESEED: return "seed";
+    case ZK_EINFEASIBLE: return "infeasible";
+    case ZK_ETWOPIECE: return "two_piece_interval";
+    }
+    return "unknown";
 }

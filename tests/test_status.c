@@ -13,14 +13,19 @@
 static void test_strerror(void **st)
 {
     (void)st;
-    const char *seen[16] = {0};
-    for (int s = 0; s >= ZK_ESEED; s--) {
+    const char *seen[16] = {0}, *names[16] = {0};
+    for (int s = 0; s >= ZK_ETWOPIECE; s--) {
         const char *m = zk_strerror((zk_status)s);
         assert_non_null(m);
         assert_string_not_equal(m, "unknown status");
         for (int k = 0; k < -s; k++) assert_string_not_equal(m, seen[k]);
         seen[-s] = m;
+        const char *nm = zk_status_name((zk_status)s);
+        assert_string_not_equal(nm, "unknown");
+        for (int k = 0; k < -s; k++) assert_string_not_equal(nm, names[k]);
+        names[-s] = nm;
     }
+    assert_string_equal(zk_status_name((zk_status)-99), "unknown");
     assert_string_equal(zk_strerror((zk_status)-999), "unknown status");
     assert_string_equal(zk_strerror((zk_status)5), "unknown status");
 }

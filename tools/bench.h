@@ -21,4 +21,7 @@ void zk_bench_print(const char *name, const zk_bench_result_t *r, double target_
 /* The kinematics benchmarks (issue 2). */
 void zk_bench_kinematics(long calls);
 
+/* The optimizer benchmarks (issue 3); quality = 0 skips the slow part. */
+void zk_bench_optimizer(long calls, int quality);
+
 #endif

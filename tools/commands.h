@@ -6,5 +6,8 @@ int zk_cmd_fk(int argc, char **argv);
 int zk_cmd_ik(int argc, char **argv);
 int zk_cmd_cond(int argc, char **argv);
 int zk_cmd_model(int argc, char **argv);
+int zk_cmd_intervals(int argc, char **argv);
+int zk_cmd_loss(int argc, char **argv);
+int zk_cmd_optimize(int argc, char **argv);
 
 #endif

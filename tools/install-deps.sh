@@ -9,7 +9,8 @@ set -euo pipefail
 #   gcc g++ make binutils pkg-config: build (g++ for the Eigen oracle test only)
 #   libcmocka-dev: unit tests; valgrind: memcheck of every test
 #   libeigen3-dev: the FK/Jacobian/cond oracle (tests only)
-PKGS=(gcc g++ make binutils pkg-config libcmocka-dev valgrind libeigen3-dev)
+#   libjansson-dev: JSON requests and responses in the tools (not the core)
+PKGS=(gcc g++ make binutils pkg-config libcmocka-dev valgrind libeigen3-dev libjansson-dev)
 
 missing=()
 for p in "${PKGS[@]}"; do

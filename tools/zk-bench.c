@@ -28,5 +28,6 @@ int main(int argc, char **argv)
     if (calls < 15) calls = 15;
     zk__pin();
     zk_bench_kinematics(calls);
+    zk_bench_optimizer(calls, 1);
     return 0;
 }

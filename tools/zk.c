@@ -16,6 +16,10 @@ static const char zk__usage[] =
     "  cond q0 q1 .. q6 [--mode rows|wrist]\n"
     "                                    cond_t cond_r\n"
     "  model                             print the model file (nominal or --model)\n"
+    "  intervals REQUEST.json            one line per group: lo hi (SPEC 4)\n"
+    "  loss REQUEST.json t_1 .. t_G      loss, the five criteria, infeasible points\n"
+    "  optimize REQUEST.json             the JSON response (SPEC 6.2); exit 1 when no\n"
+    "                                    feasible path was found, 2 on bad input\n"
     "\n"
     "Units: metres, radians; quaternions (w, x, y, z). Bad input: one line on\n"
     "stderr, exit 2.\n";
@@ -23,7 +27,9 @@ static const char zk__usage[] =
 int main(int argc, char **argv)
 {
     static const struct { const char *name; int (*fn)(int, char **); } cmds[] = {
-        {"fk", zk_cmd_fk}, {"ik", zk_cmd_ik}, {"cond", zk_cmd_cond}, {"model", zk_cmd_model},
+        {"fk", zk_cmd_fk},       {"ik", zk_cmd_ik},     {"cond", zk_cmd_cond},
+        {"model", zk_cmd_model}, {"intervals", zk_cmd_intervals},
+        {"loss", zk_cmd_loss},   {"optimize", zk_cmd_optimize},
     };
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0 ||
         strcmp(argv[1], "-h") == 0) {

@@ -12,6 +12,17 @@
 /* Every branch times the 2 pi variants of q4 and q6 (k in -1..1 each). */
 #define ZK_IK_MAX_SOLUTIONS (ZK_IK_MAX_BRANCHES * 3 * 3)
 #define ZK_MODEL_NAME_MAX 64 /* bytes, including the terminating NUL */
-#define ZK_MSG_MAX 160       /* validation / parse message buffer, bytes */
+
+/* Requests (SPEC 5.1). */
+#define ZK_MAX_POSES 256     /* poses per request, the start pose included */
+#define ZK_MAX_GROUPS 16     /* groups = optimization variables */
+#define ZK_MAX_INTERP 32     /* interpolation_points */
+#define ZK_MAX_FEVAL 100000  /* max_feval (50 is the cell's budget) */
+#define ZK_MAX_TIME_S 3600.0 /* time_limit_s */
+/* Path points: the start, every group's entry line, every group pose. */
+#define ZK_MAX_PATH (1 + ZK_MAX_GROUPS * ZK_MAX_INTERP + (ZK_MAX_POSES - 1))
+#define ZK_NCRIT 5           /* criteria of SPEC 3 */
+#define ZK_NM_CACHE 64       /* optimizer: remembered evaluations */
+#define ZK_MSG_MAX 200       /* validation / parse message buffer, bytes */
 
 #endif

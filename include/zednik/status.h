@@ -23,8 +23,14 @@ typedef enum zk_status {
     ZK_ESIZE = -9,        /* a count exceeds a compile-time maximum or sizes disagree */
     ZK_EMODEL = -10,      /* the model is inconsistent or not of the supported structure */
     ZK_EEMPTY = -11,      /* an empty interval (a group that can stand nowhere) */
-    ZK_ESEED = -12        /* joint_state_seed does not reproduce the start pose */
+    ZK_ESEED = -12,       /* joint_state_seed does not reproduce the start pose */
+    ZK_EINFEASIBLE = -13, /* the best path found has points without admissible IK */
+    ZK_ETWOPIECE = -14    /* a pose's track interval is two pieces (too near the axis) */
 } zk_status;
+
+/* A short stable identifier ("empty_interval", "quaternion", ...) for
+ * machine-readable output (JSON, LCM logs); never NULL. */
+const char *zk_status_name(zk_status s);
 
 /* A short, static, human-readable description; never NULL. */
 const char *zk_strerror(zk_status s);

@@ -11,5 +11,11 @@
 #include "zednik/fk.h"
 #include "zednik/ik.h"
 #include "zednik/jacobian.h"
+#include "zednik/request.h"
+#include "zednik/intervals.h"
+#include "zednik/path.h"
+#include "zednik/loss.h"
+#include "zednik/nm.h"
+#include "zednik/optimize.h"
 
 #endif

@@ -1,0 +1,80 @@
+/* zednik/request.h - the optimize request and response (SPEC 5.1, 6) with
+ * their compile-time maxima (maxima.h), defaults and validation.
+ *
+ * Both structs are plain data sized at compile time (sizeof(zk_request_t)
+ * is about 17 KB, sizeof(zk_response_t) about 45 KB), filled by the caller
+ * or by a decoder (JSON in tools/, LCM in the daemon). */
+#ifndef ZEDNIK_REQUEST_H
+#define ZEDNIK_REQUEST_H
+
+#include <stddef.h>
+#include "zednik/jacobian.h"
+#include "zednik/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct zk_request_t {
+    int n_poses;                        /* poses[0] = start, poses[1..] grouped */
+    zk_pose_t poses[ZK_MAX_POSES];
+    int n_config;                       /* 0 (all "-") or n_poses */
+    char config[ZK_MAX_POSES];          /* 'U', 'D' or '-' per pose */
+    int n_groups;                       /* = count of group_sizes */
+    int group_sizes[ZK_MAX_GROUPS];
+    int n_lin;                          /* must equal n_groups */
+    int lin_interpolation[ZK_MAX_GROUPS]; /* 0/1: straight entry line */
+    double start_extaxis;               /* track value of the start pose */
+    int has_seed;
+    double seed[ZK_NARM];               /* joint_state_seed q1..q6 */
+    double weights[ZK_NCRIT];           /* criteria_coefficients (1, 1, 1, 1, 1) */
+    double speeds[ZK_NJ];               /* max_joint_speeds, track first (model's) */
+    int max_feval;                      /* 50 */
+    int interpolation_points;           /* 5 */
+    double time_limit_s;                /* 15 */
+    int has_bounds;
+    double bounds[2];                   /* extaxis_bounds (else the track limits) */
+    zk_cond_mode cond_mode;             /* ZK_COND_ROWS */
+    int exact_intervals;                /* 0: SPEC 4 approximation; 1: refine by IK */
+} zk_request_t;
+
+/* Result kinds of an optimization: >= 0 usable, < 0 a zk_status error. */
+#define ZK_RESULT_CONVERGED 0 /* simplex spread under tolerance */
+#define ZK_RESULT_BUDGET 1    /* max_feval or time limit reached; best point returned */
+
+typedef struct zk_response_t {
+    int status;                         /* ZK_RESULT_* or a negative zk_status */
+    int converged;                      /* minimization_status */
+    char message[ZK_MSG_MAX];           /* status_message: why, naming the field */
+    int n_groups;
+    double solutions[ZK_MAX_GROUPS];    /* t per group */
+    double intervals[ZK_MAX_GROUPS][2]; /* the box the optimizer searched */
+    double loss;
+    double criteria[ZK_NCRIT];
+    int infeasible;                     /* path points without admissible IK */
+    int fevals;
+    double elapsed_s;
+    int n_path;
+    double path[ZK_MAX_PATH][ZK_NJ];    /* q0..q6 per path point, start first */
+} zk_response_t;
+
+/* Empties req and sets every default (weights 1, the model's speeds,
+ * max_feval 50, 5 interpolation points, 15 s, rows mode). */
+void zk_request_defaults(zk_request_t *req, const zk_model_t *m);
+
+/* Checks every field against the model and the maxima; normalizes the
+ * quaternions in place. On failure msg names the field, the value and the
+ * rule ("poses[3]: quaternion norm 1.2 is not within 0.001 of 1"). */
+zk_status zk_request_validate(zk_request_t *req, const zk_model_t *m, char *msg,
+                              size_t msglen);
+
+/* The start joints (SPEC 5.1): the seed when given (it must reproduce
+ * poses[0] within 1 mm / 1 mrad), else the admissible solution nearest to
+ * q = 0. q7 = (start_extaxis, q1..q6). */
+zk_status zk_request_start(const zk_request_t *req, const zk_model_t *m,
+                           double q7[ZK_NJ], char *msg, size_t msglen);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

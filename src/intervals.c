@@ -1,0 +1,181 @@
+/* src/intervals.c - track intervals of poses and groups (SPEC 4).
+ *
+ * For a pose, P's height z = Pz - carriage_height is fixed; the region is a
+ * condition on P's horizontal distance r from the S axis only, an interval
+ * [r_lo, r_hi] (intersection of the circle bands and the inner boundary).
+ * r(t) = sqrt((Px - t)^2 + Py^2) in [r_lo, r_hi] solves for t in closed
+ * form: one piece, or two mirrored about Px when r_lo > |Py|. */
+#include "zednik/intervals.h"
+#include "zednik/ik.h"
+#include "request_priv.h"
+#include "strbuf.h"
+#include "zk_math.h"
+
+/* SPEC 4: the approximation of P's workspace (m, in R). */
+#define ZK__UP_Z 0.37      /* outer upper circle: centre (r, z) = (0.0035, 0.37) */
+#define ZK__UP_R 0.0035
+#define ZK__UP_RR 9.18     /* radius squared */
+#define ZK__LO_Z 0.9148    /* outer lower circle, bounds only z < 0.9148 */
+#define ZK__LO_R 1.429
+#define ZK__LO_RR 2.475
+#define ZK__IN_Z 1.0       /* inner boundary: r >= -k (z - 1)^2 + 1 */
+#define ZK__IN_R 1.0
+#define ZK__IN_K_HI 0.379  /* z >= 1 */
+#define ZK__IN_K_LO 0.173  /* z < 1 */
+
+/* P of a tool pose in W (tool0 = pose * tool^-1, P = tool0 + d6 z). */
+static void zk__wrist_of(const zk_model_t *m, const zk_pose_t *pose, double P[3])
+{
+    zk_tf_t t, t0;
+    zk_tf_from_pose(pose, &t);
+    if (m->prep.tool_identity) t0 = t;
+    else zk_tf_mul(&t, &m->prep.tool_inv, &t0);
+    for (int i = 0; i < 3; i++) P[i] = t0.p[i] + m->prep.d6 * t0.R[i][2];
+}
+
+int zk_pose_track_set(const zk_model_t *m, const zk_pose_t *pose, double lo, double hi,
+                      zk_interval_t out[2])
+{
+    double P[3];
+    zk__wrist_of(m, pose, P);
+    double z = P[2] - m->carriage_height;
+    /* r band from the circles */
+    double du = z - ZK__UP_Z, ru2 = ZK__UP_RR - du * du;
+    if (ru2 < 0) return 0;
+    double ru = sqrt(ru2);
+    double rlo = fmax(0.0, ZK__UP_R - ru), rhi = ZK__UP_R + ru;
+    if (z < ZK__LO_Z) {
+        double dl = z - ZK__LO_Z, rl2 = ZK__LO_RR - dl * dl;
+        if (rl2 < 0) return 0;
+        double rl = sqrt(rl2);
+        rlo = fmax(rlo, ZK__LO_R - rl);
+        rhi = fmin(rhi, ZK__LO_R + rl);
+    }
+    double dz = z - ZK__IN_Z;
+    double rin = ZK__IN_R - (z >= ZK__IN_Z ? ZK__IN_K_HI : ZK__IN_K_LO) * dz * dz;
+    rlo = fmax(rlo, rin);
+    if (!(rlo <= rhi)) return 0;
+    /* (Px - t)^2 in [rlo^2 - Py^2, rhi^2 - Py^2] */
+    double py2 = P[1] * P[1];
+    double A = rhi * rhi - py2;
+    if (A < 0) return 0;
+    double B = rlo * rlo - py2;
+    double outer = sqrt(A), inner = B > 0 ? sqrt(B) : 0.0;
+    zk_interval_t cand[2];
+    int nc = 0;
+    if (inner == 0) {
+        cand[nc++] = (zk_interval_t){P[0] - outer, P[0] + outer};
+    } else {
+        cand[nc++] = (zk_interval_t){P[0] - outer, P[0] - inner};
+        cand[nc++] = (zk_interval_t){P[0] + inner, P[0] + outer};
+    }
+    int n = 0;
+    for (int k = 0; k < nc; k++) {
+        double a = fmax(cand[k].lo, lo), b = fmin(cand[k].hi, hi);
+        if (a <= b) out[n++] = (zk_interval_t){a, b};
+    }
+    return n;
+}
+
+static int zk__admissible_at(const zk_model_t *m, const zk_tf_t *t, zk_config cfg, double x)
+{
+    double q[ZK_NARM];
+    return zk_ik_nearest(m, t, x, cfg, NULL, NULL, q) == ZK_OK;
+}
+
+/* Bisects the boundary between a (admissible == want) and b (not). */
+static double zk__bisect(const zk_model_t *m, const zk_tf_t *t, zk_config cfg, double a,
+                         double b)
+{
+    int ya = zk__admissible_at(m, t, cfg, a);
+    while (fabs(b - a) > 1e-9) {
+        double c = 0.5 * (a + b);
+        if (zk__admissible_at(m, t, cfg, c) == ya) a = c;
+        else b = c;
+    }
+    return a;
+}
+
+int zk_pose_track_exact(const zk_model_t *m, const zk_pose_t *pose, zk_config cfg,
+                        zk_interval_t in, zk_interval_t *out)
+{
+    zk_tf_t t;
+    zk_tf_from_pose(pose, &t);
+    const double step = 2e-3;
+    int n = (int)ceil((in.hi - in.lo) / step);
+    if (n < 1) n = 1;
+    double best_len = -1, run_lo = 0, prev_x = in.lo;
+    int in_run = 0, found = 0;
+    for (int k = 0; k <= n; k++) {
+        double x = k == n ? in.hi : in.lo + k * step;
+        int ok = zk__admissible_at(m, &t, cfg, x);
+        double run_hi = 0;
+        int close = 0;
+        if (ok && !in_run) {
+            run_lo = k > 0 ? zk__bisect(m, &t, cfg, x, prev_x) : x;
+            in_run = 1;
+        }
+        if (in_run && !ok) { run_hi = zk__bisect(m, &t, cfg, prev_x, x); close = 1; }
+        else if (in_run && k == n) { run_hi = x; close = 1; }
+        if (close) {
+            if (run_hi - run_lo > best_len) {
+                best_len = run_hi - run_lo;
+                *out = (zk_interval_t){run_lo, run_hi};
+                found = 1;
+            }
+            in_run = 0;
+        }
+        prev_x = x;
+    }
+    return found;
+}
+
+zk_status zk_intervals(const zk_model_t *m, const zk_request_t *r,
+                       zk_interval_t out[ZK_MAX_GROUPS], char *msg, size_t msglen)
+{
+    zk__sb_t sb;
+    zk__sb_init(&sb, msg, msglen);
+    double lo = r->has_bounds ? r->bounds[0] : m->joint[0].min;
+    double hi = r->has_bounds ? r->bounds[1] : m->joint[0].max;
+    int i = 1;
+    for (int g = 0; g < r->n_groups; g++) {
+        zk_interval_t acc = {lo, hi};
+        int empty_at = -1;
+        for (int k = 0; k < r->group_sizes[g]; k++, i++) {
+            zk_interval_t piece[2];
+            int np = zk_pose_track_set(m, &r->poses[i], lo, hi, piece);
+            if (np == 2) {
+                zk__sb_str(&sb, "poses[");
+                zk__sb_int(&sb, i);
+                zk__sb_str(&sb, "]: its track interval is two pieces ");
+                zk__sb_str(&sb, "(the wrist passes too near the track axis)");
+                return ZK_ETWOPIECE;
+            }
+            if (np == 1 && r->exact_intervals &&
+                !zk_pose_track_exact(m, &r->poses[i], zk__config_at(r, i), piece[0], &piece[0]))
+                np = 0;
+            if (np == 0) {
+                if (empty_at < 0) empty_at = i;
+                acc.hi = acc.lo - 1;
+                continue;
+            }
+            acc.lo = fmax(acc.lo, piece[0].lo);
+            acc.hi = fmin(acc.hi, piece[0].hi);
+            if (!(acc.lo <= acc.hi) && empty_at < 0) empty_at = i;
+        }
+        if (!(acc.lo <= acc.hi)) {
+            zk__sb_str(&sb, "group_sizes[");
+            zk__sb_int(&sb, g);
+            zk__sb_str(&sb, "]: the group can stand nowhere on the track [");
+            zk__sb_num(&sb, lo);
+            zk__sb_str(&sb, ", ");
+            zk__sb_num(&sb, hi);
+            zk__sb_str(&sb, "] (empty from poses[");
+            zk__sb_int(&sb, empty_at);
+            zk__sb_str(&sb, "] on)");
+            return ZK_EEMPTY;
+        }
+        out[g] = acc;
+    }
+    return ZK_OK;
+}

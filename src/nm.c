@@ -1,0 +1,314 @@
+/* src/nm.c - bounded, budgeted Nelder-Mead with seeds, cache and one
+ * restart (see nm.h). Works in box-normalized coordinates u in [0, 1]^d,
+ * x = lo + u (hi - lo), so steps and tolerances are scale-free. */
+#include "zednik/nm.h"
+#include "zk_math.h"
+
+#include <string.h>
+#include <time.h>
+
+typedef struct zk__nm_t {
+    const zk_nm_config_t *cfg;
+    zk_nm_fn fn;
+    void *ctx;
+    zk_nm_work_t *w;
+    zk_nm_result_t *res;
+    int d;
+    double t0, slowest;
+    int stop; /* 0 or ZK_NM_BUDGET / ZK_NM_DEADLINE */
+    double best_u[ZK_NM_MAX_DIM];
+} zk__nm_t;
+
+static double zk__now(const zk__nm_t *s)
+{
+    if (s->cfg->clock) return s->cfg->clock(s->cfg->clock_ctx);
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void zk_nm_defaults(zk_nm_config_t *cfg, int dim, int max_feval)
+{
+    memset(cfg, 0, sizeof *cfg);
+    cfg->dim = dim;
+    for (int i = 0; i < ZK_NM_MAX_DIM; i++) cfg->hi[i] = 1.0;
+    cfg->max_feval = max_feval;
+    cfg->xtol = 1e-4;
+    cfg->ftol = 1e-9;
+}
+
+int zk_nm_default_seeds(int dim, int max_feval)
+{
+    int s = 3 * dim + 2;
+    if (s > max_feval / 2) s = max_feval / 2;
+    if (s > ZK_NM_MAX_SEEDS) s = ZK_NM_MAX_SEEDS;
+    return s < 1 ? 1 : s;
+}
+
+/* Evaluates at u (projected onto the box in place). Returns 0 with *fout,
+ * or 1 when the budget or the deadline stops the run first. */
+static int zk__eval(zk__nm_t *s, double *u, double *fout)
+{
+    const zk_nm_config_t *c = s->cfg;
+    zk_nm_work_t *w = s->w;
+    int d = s->d;
+    for (int i = 0; i < d; i++) u[i] = u[i] < 0 ? 0 : (u[i] > 1 ? 1 : u[i]);
+    for (int k = 0; k < w->cache_n; k++)
+        if (memcmp(w->cache_u[k], u, (size_t)d * sizeof *u) == 0) {
+            *fout = w->cache_f[k];
+            return 0;
+        }
+    if (s->res->fevals >= c->max_feval) { s->stop = ZK_NM_BUDGET; return 1; }
+    double t1 = zk__now(s);
+    if (c->time_limit_s > 0 && (t1 - s->t0) + s->slowest > c->time_limit_s) {
+        s->stop = ZK_NM_DEADLINE;
+        return 1;
+    }
+    double x[ZK_NM_MAX_DIM];
+    for (int i = 0; i < d; i++) x[i] = c->lo[i] + u[i] * (c->hi[i] - c->lo[i]);
+    double f = s->fn(s->ctx, x);
+    double dt = zk__now(s) - t1;
+    if (dt > s->slowest) s->slowest = dt;
+    if (isnan(f)) f = INFINITY;
+    s->res->fevals++;
+    memcpy(w->cache_u[w->cache_next], u, (size_t)d * sizeof *u);
+    w->cache_f[w->cache_next] = f;
+    w->cache_next = (w->cache_next + 1) % ZK_NM_CACHE;
+    if (w->cache_n < ZK_NM_CACHE) w->cache_n++;
+    if (f < s->res->f) {
+        s->res->f = f;
+        memcpy(s->res->x, x, (size_t)d * sizeof *x);
+        memcpy(s->best_u, u, (size_t)d * sizeof *u);
+    }
+    if (c->trace) c->trace(c->trace_ctx, s->res->fevals, x, f);
+    *fout = f;
+    return 0;
+}
+
+/* Seeds: a full grid of k >= 3 points per axis (cell centres) when k^d
+ * fits in n, else the R_d sequence frac(1/2 + j alpha), alpha_i = phi^-i
+ * with phi the root of phi^(d+1) = phi + 1. */
+static int zk__seeds(zk__nm_t *s, int n)
+{
+    int d = s->d;
+    zk_nm_work_t *w = s->w;
+    int k = 1;
+    while (1) {
+        long p = 1;
+        for (int i = 0; i < d; i++) p *= (k + 1);
+        if (p > n) break;
+        k++;
+    }
+    if (k >= 3 || d == 1) {
+        long total = 1;
+        for (int i = 0; i < d; i++) total *= k;
+        n = (int)total;
+        for (int j = 0; j < n; j++) {
+            long r = j;
+            for (int i = 0; i < d; i++) {
+                w->seed_u[j][i] = ((double)(r % k) + 0.5) / (double)k;
+                r /= k;
+            }
+        }
+    } else {
+        double phi = 2.0;
+        for (int it = 0; it < 60; it++) {
+            double pw = pow(phi, d + 1);
+            phi -= (pw - phi - 1.0) / ((d + 1) * pw / phi - 1.0);
+        }
+        double alpha[ZK_NM_MAX_DIM], a = 1.0;
+        for (int i = 0; i < d; i++) { a /= phi; alpha[i] = a; }
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < d; i++) {
+                double v = 0.5 + (double)j * alpha[i];
+                w->seed_u[j][i] = v - floor(v);
+            }
+    }
+    int done = 0;
+    for (int j = 0; j < n; j++) {
+        if (zk__eval(s, w->seed_u[j], &w->seed_f[j])) break;
+        done++;
+    }
+    return done;
+}
+
+/* Sorts the simplex by value (insertion sort: stable, d + 1 <= 17). */
+static void zk__sort(zk__nm_t *s)
+{
+    zk_nm_work_t *w = s->w;
+    int d = s->d;
+    for (int i = 1; i <= d; i++) {
+        double f = w->fu[i], u[ZK_NM_MAX_DIM];
+        memcpy(u, w->u[i], (size_t)d * sizeof *u);
+        int j = i - 1;
+        while (j >= 0 && w->fu[j] > f) {
+            w->fu[j + 1] = w->fu[j];
+            memcpy(w->u[j + 1], w->u[j], (size_t)d * sizeof *u);
+            j--;
+        }
+        w->fu[j + 1] = f;
+        memcpy(w->u[j + 1], u, (size_t)d * sizeof *u);
+    }
+}
+
+/* A simplex of step h around u0 (each vertex one coordinate moved toward
+ * the box's inside). Returns 1 when stopped by the budget. */
+static int zk__simplex(zk__nm_t *s, const double *u0, double f0, double h)
+{
+    zk_nm_work_t *w = s->w;
+    int d = s->d;
+    memcpy(w->u[0], u0, (size_t)d * sizeof *u0);
+    w->fu[0] = f0;
+    for (int i = 0; i < d; i++) {
+        memcpy(w->u[i + 1], u0, (size_t)d * sizeof *u0);
+        w->u[i + 1][i] += u0[i] > 0.5 ? -h : h;
+        if (zk__eval(s, w->u[i + 1], &w->fu[i + 1])) return 1;
+    }
+    zk__sort(s);
+    return 0;
+}
+
+static int zk__converged(const zk__nm_t *s)
+{
+    const zk_nm_work_t *w = s->w;
+    int d = s->d;
+    double spread = 0;
+    for (int i = 1; i <= d; i++)
+        for (int j = 0; j < d; j++) spread = fmax(spread, fabs(w->u[i][j] - w->u[0][j]));
+    double df = w->fu[d] - w->fu[0];
+    return spread <= s->cfg->xtol && df <= s->cfg->ftol * (1.0 + fabs(w->fu[0]));
+}
+
+/* Degenerate: the edges from vertex 0 have lost a dimension (projection on
+ * the box faces can flatten the simplex). Gram-Schmidt residuals. */
+static int zk__degenerate(const zk__nm_t *s)
+{
+    const zk_nm_work_t *w = s->w;
+    int d = s->d;
+    double e[ZK_NM_MAX_DIM][ZK_NM_MAX_DIM], emax = 0;
+    for (int i = 0; i < d; i++)
+        for (int j = 0; j < d; j++) {
+            e[i][j] = w->u[i + 1][j] - w->u[0][j];
+            emax = fmax(emax, fabs(e[i][j]));
+        }
+    if (emax == 0) return 1;
+    for (int i = 0; i < d; i++) {
+        for (int k = 0; k < i; k++) {
+            double dot = 0;
+            for (int j = 0; j < d; j++) dot += e[i][j] * e[k][j];
+            for (int j = 0; j < d; j++) e[i][j] -= dot * e[k][j];
+        }
+        double n = 0;
+        for (int j = 0; j < d; j++) n += e[i][j] * e[i][j];
+        n = sqrt(n);
+        if (n < 1e-10 * emax) return 1;
+        for (int j = 0; j < d; j++) e[i][j] /= n;
+    }
+    return 0;
+}
+
+/* One Nelder-Mead run from the current simplex until it converges (1),
+ * degenerates (2) or the budget stops it (0). */
+static int zk__run(zk__nm_t *s)
+{
+    zk_nm_work_t *w = s->w;
+    int d = s->d;
+    /* Gao and Han's adaptive coefficients */
+    const double ar = 1.0, be = 1.0 + 2.0 / d, ga = 0.75 - 0.5 / d, de = 1.0 - 1.0 / d;
+    double c[ZK_NM_MAX_DIM], xr[ZK_NM_MAX_DIM], xe[ZK_NM_MAX_DIM], xc[ZK_NM_MAX_DIM];
+    double fr, fe, fc;
+    for (;;) {
+        if (zk__converged(s)) return 1;
+        if (zk__degenerate(s)) return 2;
+        for (int j = 0; j < d; j++) {
+            double sum = 0;
+            for (int i = 0; i < d; i++) sum += w->u[i][j];
+            c[j] = sum / d;
+        }
+        for (int j = 0; j < d; j++) xr[j] = c[j] + ar * (c[j] - w->u[d][j]);
+        if (zk__eval(s, xr, &fr)) return 0;
+        if (fr < w->fu[0]) {
+            for (int j = 0; j < d; j++) xe[j] = c[j] + be * (xr[j] - c[j]);
+            if (zk__eval(s, xe, &fe)) return 0;
+            if (fe < fr) { memcpy(w->u[d], xe, (size_t)d * sizeof *xe); w->fu[d] = fe; }
+            else { memcpy(w->u[d], xr, (size_t)d * sizeof *xr); w->fu[d] = fr; }
+        } else if (fr < w->fu[d - 1]) {
+            memcpy(w->u[d], xr, (size_t)d * sizeof *xr);
+            w->fu[d] = fr;
+        } else {
+            int outside = fr < w->fu[d];
+            for (int j = 0; j < d; j++)
+                xc[j] = outside ? c[j] + ga * (xr[j] - c[j]) : c[j] + ga * (w->u[d][j] - c[j]);
+            if (zk__eval(s, xc, &fc)) return 0;
+            if (outside ? fc <= fr : fc < w->fu[d]) {
+                memcpy(w->u[d], xc, (size_t)d * sizeof *xc);
+                w->fu[d] = fc;
+            } else {
+                for (int i = 1; i <= d; i++) {
+                    for (int j = 0; j < d; j++)
+                        w->u[i][j] = w->u[0][j] + de * (w->u[i][j] - w->u[0][j]);
+                    if (zk__eval(s, w->u[i], &w->fu[i])) return 0;
+                }
+            }
+        }
+        zk__sort(s);
+    }
+}
+
+zk_status zk_nm_minimize(const zk_nm_config_t *cfg, zk_nm_fn f, void *ctx,
+                         zk_nm_work_t *w, zk_nm_result_t *res)
+{
+    if (!cfg || !f || !w || !res) return ZK_EINVAL;
+    int d = cfg->dim;
+    if (d < 1 || d > ZK_NM_MAX_DIM || cfg->max_feval < 1 || cfg->n_seeds < 0 ||
+        cfg->n_seeds > ZK_NM_MAX_SEEDS || !(cfg->xtol >= 0) || !(cfg->ftol >= 0) ||
+        isnan(cfg->time_limit_s))
+        return ZK_ERANGE;
+    for (int i = 0; i < d; i++)
+        if (!isfinite(cfg->lo[i]) || !isfinite(cfg->hi[i]) || !(cfg->lo[i] <= cfg->hi[i]))
+            return ZK_ERANGE;
+    memset(res, 0, sizeof *res);
+    res->f = INFINITY;
+    w->cache_n = w->cache_next = 0;
+    zk__nm_t s = {cfg, f, ctx, w, res, d, 0, 0, 0, {0}};
+    s.t0 = zk__now(&s);
+    int got;
+    if (cfg->x0) {
+        for (int i = 0; i < d; i++) {
+            double span = cfg->hi[i] - cfg->lo[i];
+            w->seed_u[0][i] = span > 0 ? (cfg->x0[i] - cfg->lo[i]) / span : 0.0;
+        }
+        got = zk__eval(&s, w->seed_u[0], &w->seed_f[0]) ? 0 : 1;
+    } else {
+        int ns = cfg->n_seeds ? cfg->n_seeds : zk_nm_default_seeds(d, cfg->max_feval);
+        got = zk__seeds(&s, ns);
+    }
+    res->seeds = got;
+    if (got == 0) {
+        res->status = s.stop ? s.stop : ZK_NM_BUDGET;
+        return ZK_OK;
+    }
+    /* start from the best seed (the first on ties) */
+    int b = 0;
+    for (int j = 1; j < got; j++)
+        if (w->seed_f[j] < w->seed_f[b]) b = j;
+    double h = cfg->x0 ? (cfg->step > 0 ? cfg->step : 0.1) : 0.5 * pow((double)got, -1.0 / d);
+    double u0[ZK_NM_MAX_DIM];
+    memcpy(u0, w->seed_u[b], (size_t)d * sizeof *u0);
+    int converged = 0, restarted = 0;
+    if (!zk__simplex(&s, u0, w->seed_f[b], h)) {
+        for (;;) {
+            int r = zk__run(&s);
+            if (r == 0) break;
+            if (r == 1) converged = 1;
+            /* one restart while budget remains for a simplex and a step */
+            if (restarted || cfg->max_feval - res->fevals < d + 2) break;
+            restarted = 1;
+            res->restarts = 1;
+            memcpy(u0, s.best_u, (size_t)d * sizeof *u0);
+            if (zk__simplex(&s, u0, res->f, h)) break;
+        }
+    }
+    res->status = converged ? ZK_NM_CONVERGED : (s.stop ? s.stop : ZK_NM_BUDGET);
+    return ZK_OK;
+}

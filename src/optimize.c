@@ -1,0 +1,268 @@
+/* src/optimize.c - the request-to-response glue of SPEC 5 (see optimize.h):
+ * validation, path plan, intervals, the seeding, Nelder-Mead, the answer.
+ *
+ * Seeding. The loss is a sum of per-group times plus maxima over groups
+ * (criteria 2-5), and a group's points depend mostly on its own t. So the
+ * first ZK_OPT_DIAG evaluations put every group at the same fraction
+ * u_k = (k + 1/2) / K of its interval and record each group's parts; the
+ * loss of any recombination (group g at its u_{c_g}) is then estimated
+ * without evaluating it: sum of the chosen times, maxima of the chosen
+ * rest. The best estimated combination is evaluated once; Nelder-Mead
+ * starts from the best point so far with a simplex of half the seed
+ * spacing. On the wall study this halves the 50-evaluation gap to a long
+ * multi-start run against seeding Nelder-Mead with a space-filling set. */
+#include "zednik/optimize.h"
+#include "strbuf.h"
+#include "zk_math.h"
+
+#include <string.h>
+#include <time.h>
+
+static double zk__mono(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void zk__fail(zk_response_t *resp, zk_status st)
+{
+    resp->status = st;
+    resp->converged = 0;
+}
+
+zk_status zk_optimize_prepare(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws,
+                              zk_response_t *resp)
+{
+    memset(resp, 0, sizeof *resp);
+    if (!m || !req || !ws) {
+        zk__fail(resp, ZK_EINVAL);
+        return ZK_EINVAL;
+    }
+    ws->model = m;
+    ws->req = req;
+    zk_status st = zk_request_validate(req, m, resp->message, sizeof resp->message);
+    if (!st) st = zk_path_plan(m, req, &ws->plan, resp->message, sizeof resp->message);
+    if (!st) st = zk_intervals(m, req, ws->box, resp->message, sizeof resp->message);
+    if (st) {
+        zk__fail(resp, st);
+        return st;
+    }
+    resp->n_groups = req->n_groups;
+    for (int g = 0; g < req->n_groups; g++) {
+        resp->intervals[g][0] = ws->box[g].lo;
+        resp->intervals[g][1] = ws->box[g].hi;
+    }
+    return ZK_OK;
+}
+
+double zk_loss_at(zk_workspace_t *ws, const double *t, double crit[ZK_NCRIT], int *infeasible)
+{
+    const zk_path_plan_t *p = &ws->plan;
+    int G = p->n_groups;
+    int bad = zk_path_solve(ws->model, p, t, ws->q, ws->feasible);
+    zk_criteria_parts(ws->model, (const double(*)[ZK_NJ])ws->q, ws->feasible, p->group, p->n,
+                      p->speeds, ws->req->cond_mode, ws->parts, G);
+    zk_criteria_reduce(ws->parts, G, crit);
+    if (infeasible) *infeasible = bad;
+    return zk_loss_of(ws->req->weights, crit, bad);
+}
+
+void zk_response_at(zk_workspace_t *ws, const double *t, zk_response_t *resp)
+{
+    resp->loss = zk_loss_at(ws, t, resp->criteria, &resp->infeasible);
+    resp->n_groups = ws->req->n_groups;
+    for (int g = 0; g < resp->n_groups; g++) resp->solutions[g] = t[g];
+    resp->n_path = ws->plan.n;
+    memcpy(resp->path, ws->q, (size_t)ws->plan.n * sizeof ws->q[0]);
+}
+
+/* One optimization's bookkeeping across the seeding and Nelder-Mead. */
+typedef struct zk__opt_t {
+    zk_workspace_t *ws;
+    int G;
+    int fevals, max_feval;
+    double t0, limit, slowest;
+    int stopped;           /* 1 when the budget or the deadline ended the run */
+    int deadline;
+    double best_f;
+    double best_t[ZK_MAX_GROUPS];
+} zk__opt_t;
+
+/* Evaluates t if budget and time allow (0), else returns 1. */
+static int zk__eval(zk__opt_t *o, const double *t, double *f)
+{
+    if (o->fevals >= o->max_feval) { o->stopped = 1; return 1; }
+    double t1 = zk__mono();
+    if ((t1 - o->t0) + o->slowest > o->limit) { o->stopped = o->deadline = 1; return 1; }
+    double crit[ZK_NCRIT];
+    *f = zk_loss_at(o->ws, t, crit, NULL);
+    double dt = zk__mono() - t1;
+    if (dt > o->slowest) o->slowest = dt;
+    o->fevals++;
+    if (*f < o->best_f) {
+        o->best_f = *f;
+        memcpy(o->best_t, t, (size_t)o->G * sizeof *t);
+    }
+    if (o->ws->trace) o->ws->trace(o->ws->trace_ctx, o->fevals, t, *f);
+    return 0;
+}
+
+/* The loss rebuilt from seed k_g's parts for each group g. */
+static double zk__surrogate(const zk_workspace_t *ws, const int *c, int G)
+{
+    const double *w = ws->req->weights;
+    double time = 0, mx[ZK_NCRIT] = {0};
+    for (int g = 0; g < G; g++) {
+        const zk_group_parts_t *p = &ws->seed_parts[c[g]][g];
+        if (p->infeasible) return INFINITY;
+        time += p->c[ZK_CRIT_TIME];
+        for (int j = 1; j < ZK_NCRIT; j++) mx[j] = fmax(mx[j], p->c[j]);
+    }
+    mx[ZK_CRIT_TIME] = time;
+    return zk_loss_of(w, mx, 0);
+}
+
+/* The best combination: exhaustive when K^G is small, else coordinate
+ * descent from the best diagonal seed. Ties keep the first found. */
+static void zk__best_combination(const zk_workspace_t *ws, int K, int G, int start, int *best)
+{
+    long total = 1;
+    for (int g = 0; g < G && total <= ZK_OPT_ENUM_MAX; g++) total *= K;
+    double bf = INFINITY;
+    int c[ZK_MAX_GROUPS];
+    for (int g = 0; g < G; g++) best[g] = start;
+    if (total <= ZK_OPT_ENUM_MAX) {
+        for (long idx = 0; idx < total; idx++) {
+            long x = idx;
+            for (int g = 0; g < G; g++) { c[g] = (int)(x % K); x /= K; }
+            double f = zk__surrogate(ws, c, G);
+            if (f < bf) { bf = f; memcpy(best, c, (size_t)G * sizeof *c); }
+        }
+        return;
+    }
+    memcpy(c, best, (size_t)G * sizeof *c);
+    bf = zk__surrogate(ws, c, G);
+    for (int sweep = 0, changed = 1; changed && sweep < 50; sweep++) {
+        changed = 0;
+        for (int g = 0; g < G; g++) {
+            int keep = c[g];
+            for (int k = 0; k < K; k++) {
+                c[g] = k;
+                double f = zk__surrogate(ws, c, G);
+                if (f < bf) { bf = f; keep = k; changed = 1; }
+            }
+            c[g] = keep;
+        }
+    }
+    memcpy(best, c, (size_t)G * sizeof *c);
+}
+
+typedef struct zk__nmctx_t {
+    zk__opt_t *o;
+} zk__nmctx_t;
+
+static double zk__nm_fn(void *ctx, const double *t)
+{
+    zk__opt_t *o = ((zk__nmctx_t *)ctx)->o;
+    double crit[ZK_NCRIT];
+    return zk_loss_at(o->ws, t, crit, NULL);
+}
+
+static void zk__nm_trace(void *ctx, int k, const double *t, double f)
+{
+    zk__opt_t *o = ((zk__nmctx_t *)ctx)->o;
+    if (o->ws->trace) o->ws->trace(o->ws->trace_ctx, o->fevals + k, t, f);
+}
+
+zk_status zk_optimize(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws,
+                      zk_response_t *resp)
+{
+    double t0 = zk__mono();
+    zk_status st = zk_optimize_prepare(m, req, ws, resp);
+    if (st) {
+        resp->elapsed_s = zk__mono() - t0;
+        return st;
+    }
+    int G = req->n_groups;
+    zk__opt_t o = {ws, G, 0, req->max_feval, t0, req->time_limit_s, 0, 0, 0, INFINITY, {0}};
+    /* 1. the diagonal */
+    int K = req->max_feval < ZK_OPT_DIAG ? req->max_feval : ZK_OPT_DIAG;
+    int done = 0, best_k = 0;
+    double best_diag = INFINITY;
+    for (int k = 0; k < K; k++) {
+        double u = ((double)k + 0.5) / (double)K, t[ZK_MAX_GROUPS], f;
+        for (int g = 0; g < G; g++) t[g] = ws->box[g].lo + u * (ws->box[g].hi - ws->box[g].lo);
+        if (zk__eval(&o, t, &f)) break;
+        memcpy(ws->seed_parts[k], ws->parts, (size_t)G * sizeof ws->parts[0]);
+        if (f < best_diag) { best_diag = f; best_k = k; }
+        done++;
+    }
+    /* 2. the best recombination of the groups' parts */
+    if (done == K && G > 1) {
+        int c[ZK_MAX_GROUPS], diag = 1;
+        zk__best_combination(ws, K, G, best_k, c);
+        double t[ZK_MAX_GROUPS], f;
+        for (int g = 0; g < G; g++) {
+            double u = ((double)c[g] + 0.5) / (double)K;
+            t[g] = ws->box[g].lo + u * (ws->box[g].hi - ws->box[g].lo);
+            if (c[g] != c[0]) diag = 0;
+        }
+        if (!diag) zk__eval(&o, t, &f);
+    }
+    /* 3. Nelder-Mead from the best point */
+    int nm_converged = 0;
+    if (!o.stopped && o.fevals > 0 && o.max_feval - o.fevals >= 2) {
+        zk_nm_config_t cfg;
+        zk_nm_defaults(&cfg, G, o.max_feval - o.fevals);
+        for (int g = 0; g < G; g++) {
+            cfg.lo[g] = ws->box[g].lo;
+            cfg.hi[g] = ws->box[g].hi;
+        }
+        cfg.time_limit_s = req->time_limit_s - (zk__mono() - t0) - o.slowest;
+        if (cfg.time_limit_s <= 0) cfg.time_limit_s = 1e-12;
+        cfg.step = 0.5 / (double)K;
+        zk__nmctx_t ctx = {&o};
+        cfg.trace = zk__nm_trace;
+        cfg.trace_ctx = &ctx;
+        double x0[ZK_MAX_GROUPS];
+        memcpy(x0, o.best_t, sizeof x0);
+        cfg.x0 = x0;
+        zk_nm_result_t nr;
+        if (zk_nm_minimize(&cfg, zk__nm_fn, &ctx, &ws->nm, &nr) == ZK_OK) {
+            o.fevals += nr.fevals;
+            if (nr.f < o.best_f) {
+                o.best_f = nr.f;
+                memcpy(o.best_t, nr.x, (size_t)G * sizeof nr.x[0]);
+            }
+            nm_converged = nr.status == ZK_NM_CONVERGED;
+            if (nr.status == ZK_NM_DEADLINE) o.deadline = 1;
+        }
+    }
+    zk__sb_t sb;
+    zk__sb_init(&sb, resp->message, sizeof resp->message);
+    if (o.fevals == 0) {
+        zk__fail(resp, ZK_ERANGE);
+        zk__sb_str(&sb, "time_limit_s: no evaluation fitted in the time limit");
+        resp->elapsed_s = zk__mono() - t0;
+        return ZK_ERANGE;
+    }
+    /* the answer: the path at the best t (re-solved; not counted) */
+    zk_response_at(ws, o.best_t, resp);
+    resp->fevals = o.fevals;
+    if (resp->infeasible > 0) {
+        zk__fail(resp, ZK_EINFEASIBLE);
+        zk__sb_int(&sb, resp->infeasible);
+        zk__sb_str(&sb, " path points without an admissible IK solution at the best t found");
+    } else if (nm_converged) {
+        resp->status = ZK_RESULT_CONVERGED;
+        resp->converged = 1;
+        zk__sb_str(&sb, "converged");
+    } else {
+        resp->status = ZK_RESULT_BUDGET;
+        zk__sb_str(&sb, o.deadline ? "time limit reached; best point returned"
+                                   : "max_feval used up; best point returned");
+    }
+    resp->elapsed_s = zk__mono() - t0;
+    return resp->status < 0 ? (zk_status)resp->status : ZK_OK;
+}

@@ -1,0 +1,106 @@
+/* src/path.c - the path plan and its IK solution (SPEC 5.1). */
+#include "zednik/path.h"
+#include "request_priv.h"
+#include "zk_math.h"
+
+#include <string.h>
+
+void zk_slerp(const double a[4], const double b[4], double f, double out[4])
+{
+    double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+    double s = 1.0;
+    if (d < 0) { d = -d; s = -1.0; } /* the shorter arc */
+    double wa, wb;
+    if (d > 0.9999995) { /* nearly equal: linear, then normalize */
+        wa = 1.0 - f;
+        wb = f;
+    } else {
+        double th = acos(d), st = sin(th);
+        wa = sin((1.0 - f) * th) / st;
+        wb = sin(f * th) / st;
+    }
+    double n = 0;
+    for (int i = 0; i < 4; i++) {
+        out[i] = wa * a[i] + s * wb * b[i];
+        n += out[i] * out[i];
+    }
+    n = sqrt(n);
+    for (int i = 0; i < 4; i++) out[i] /= n;
+}
+
+zk_status zk_path_plan(const zk_model_t *m, const zk_request_t *r, zk_path_plan_t *p,
+                       char *msg, size_t msglen)
+{
+    zk_status st = zk_request_start(r, m, p->q_start, msg, msglen);
+    if (st) return st;
+    memcpy(p->speeds, r->speeds, sizeof p->speeds);
+    p->n_groups = r->n_groups;
+    int k = 0, i = 0;
+    zk_tf_from_pose(&r->poses[0], &p->target[0]);
+    p->cfg[0] = zk__config_at(r, 0);
+    p->group[0] = -1;
+    p->pose[0] = 0;
+    p->frac[0] = 1.0;
+    k = 1;
+    for (int g = 0; g < r->n_groups; g++) {
+        const zk_pose_t *from = &r->poses[i]; /* the last pose before the group */
+        const zk_pose_t *to = &r->poses[i + 1];
+        int n = r->lin_interpolation[g] ? r->interpolation_points : 0;
+        for (int j = 1; j <= n; j++) {
+            double f = (double)j / (double)(n + 1);
+            zk_pose_t ip;
+            for (int a = 0; a < 3; a++) ip.p[a] = from->p[a] + f * (to->p[a] - from->p[a]);
+            zk_slerp(from->q, to->q, f, ip.q);
+            zk_tf_from_pose(&ip, &p->target[k]);
+            p->cfg[k] = ZK_CONFIG_ANY;
+            p->group[k] = (short)g;
+            p->pose[k] = -1;
+            p->frac[k] = f;
+            k++;
+        }
+        for (int j = 0; j < r->group_sizes[g]; j++) {
+            i++;
+            zk_tf_from_pose(&r->poses[i], &p->target[k]);
+            p->cfg[k] = zk__config_at(r, i);
+            p->group[k] = (short)g;
+            p->pose[k] = (short)i;
+            p->frac[k] = 1.0;
+            k++;
+        }
+    }
+    p->n = k;
+    return ZK_OK;
+}
+
+double zk_path_track(const zk_path_plan_t *p, int k, const double *t)
+{
+    int g = p->group[k];
+    if (g < 0) return p->q_start[0];
+    double prev = g == 0 ? p->q_start[0] : t[g - 1];
+    if (p->frac[k] == 1.0) return t[g];
+    return prev + p->frac[k] * (t[g] - prev);
+}
+
+int zk_path_solve(const zk_model_t *m, const zk_path_plan_t *p, const double *t,
+                  double q[][ZK_NJ], unsigned char *feasible)
+{
+    memcpy(q[0], p->q_start, sizeof q[0]);
+    feasible[0] = 1;
+    const double *last = q[0] + 1; /* the last feasible joints */
+    int bad = 0;
+    for (int k = 1; k < p->n; k++) {
+        double x = zk_path_track(p, k, t);
+        q[k][0] = x;
+        zk_status st = zk_ik_nearest(m, &p->target[k], x, p->cfg[k], last, p->speeds + 1,
+                                     q[k] + 1);
+        if (st == ZK_OK) {
+            feasible[k] = 1;
+            last = q[k] + 1;
+        } else {
+            feasible[k] = 0;
+            memcpy(q[k] + 1, last, ZK_NARM * sizeof(double));
+            bad++;
+        }
+    }
+    return bad;
+}

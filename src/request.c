@@ -1,0 +1,299 @@
+/* src/request.c - request defaults, validation with messages that name the
+ * field, and the start joints (SPEC 5.1). */
+#include "zednik/request.h"
+#include "zednik/fk.h"
+#include "zednik/ik.h"
+#include "request_priv.h"
+#include "strbuf.h"
+#include "zk_math.h"
+
+#include <string.h>
+
+void zk_request_defaults(zk_request_t *req, const zk_model_t *m)
+{
+    memset(req, 0, sizeof *req);
+    for (int j = 0; j < ZK_NCRIT; j++) req->weights[j] = 1.0;
+    for (int i = 0; i < ZK_NJ; i++) req->speeds[i] = m->joint[i].vmax;
+    req->max_feval = 50;
+    req->interpolation_points = 5;
+    req->time_limit_s = 15.0;
+    req->cond_mode = ZK_COND_ROWS;
+}
+
+/* "field[idx]: " then the rule; idx < 0 leaves the index out. */
+static zk_status zk__bad(zk__sb_t *sb, zk_status st, const char *field, int idx)
+{
+    zk__sb_str(sb, field);
+    if (idx >= 0) {
+        zk__sb_str(sb, "[");
+        zk__sb_int(sb, idx);
+        zk__sb_str(sb, "]");
+    }
+    zk__sb_str(sb, ": ");
+    return st;
+}
+
+static void zk__range(zk__sb_t *sb, double lo, double hi)
+{
+    zk__sb_str(sb, "[");
+    zk__sb_num(sb, lo);
+    zk__sb_str(sb, ", ");
+    zk__sb_num(sb, hi);
+    zk__sb_str(sb, "]");
+}
+
+zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
+                              size_t msglen)
+{
+    zk__sb_t sb;
+    zk__sb_init(&sb, msg, msglen);
+    zk_status st;
+    if (!r || !zk_model_ready(m)) {
+        zk__sb_str(&sb, "request: NULL or model not validated");
+        return ZK_EINVAL;
+    }
+    /* poses */
+    if (r->n_poses < 2 || r->n_poses > ZK_MAX_POSES) {
+        st = zk__bad(&sb, ZK_ESIZE, "poses", -1);
+        zk__sb_int(&sb, r->n_poses);
+        zk__sb_str(&sb, r->n_poses < 2 ? " poses; need the start pose and at least one more"
+                                       : " poses exceed the maximum ");
+        if (r->n_poses >= 2) zk__sb_int(&sb, ZK_MAX_POSES);
+        return st;
+    }
+    for (int i = 0; i < r->n_poses; i++) {
+        zk_pose_t *p = &r->poses[i];
+        if (!zk__all_finite(p->p, 3) || !zk__all_finite(p->q, 4)) {
+            st = zk__bad(&sb, ZK_ENONFINITE, "poses", i);
+            zk__sb_str(&sb, "non-finite number");
+            return st;
+        }
+        st = zk_pose_normalize(p, p);
+        if (st) {
+            double n = sqrt(p->q[0] * p->q[0] + p->q[1] * p->q[1] + p->q[2] * p->q[2] +
+                            p->q[3] * p->q[3]);
+            zk__bad(&sb, st, "poses", i);
+            zk__sb_str(&sb, "quaternion norm ");
+            zk__sb_num(&sb, n);
+            zk__sb_str(&sb, " is not within 0.001 of 1");
+            return st;
+        }
+    }
+    /* groups */
+    if (r->n_groups < 1 || r->n_groups > ZK_MAX_GROUPS) {
+        st = zk__bad(&sb, ZK_ESIZE, "group_sizes", -1);
+        zk__sb_int(&sb, r->n_groups);
+        zk__sb_str(&sb, r->n_groups < 1 ? " groups; need at least one"
+                                        : " groups exceed the maximum ");
+        if (r->n_groups >= 1) zk__sb_int(&sb, ZK_MAX_GROUPS);
+        return st;
+    }
+    long sum = 0;
+    for (int g = 0; g < r->n_groups; g++) {
+        if (r->group_sizes[g] < 1 || r->group_sizes[g] > ZK_MAX_POSES) {
+            st = zk__bad(&sb, ZK_ESIZE, "group_sizes", g);
+            zk__sb_str(&sb, "must be >= 1 (got ");
+            zk__sb_int(&sb, r->group_sizes[g]);
+            zk__sb_str(&sb, ")");
+            return st;
+        }
+        sum += r->group_sizes[g];
+    }
+    if (sum != r->n_poses - 1) {
+        st = zk__bad(&sb, ZK_ESIZE, "group_sizes", -1);
+        zk__sb_str(&sb, "sum ");
+        zk__sb_int(&sb, sum);
+        zk__sb_str(&sb, " != len(poses) - 1 = ");
+        zk__sb_int(&sb, r->n_poses - 1);
+        return st;
+    }
+    if (r->n_lin != r->n_groups) {
+        st = zk__bad(&sb, ZK_ESIZE, "lin_interpolation", -1);
+        zk__sb_int(&sb, r->n_lin);
+        zk__sb_str(&sb, " entries for ");
+        zk__sb_int(&sb, r->n_groups);
+        zk__sb_str(&sb, " groups");
+        return st;
+    }
+    for (int g = 0; g < r->n_groups; g++)
+        if (r->lin_interpolation[g] != 0 && r->lin_interpolation[g] != 1) {
+            st = zk__bad(&sb, ZK_ERANGE, "lin_interpolation", g);
+            zk__sb_str(&sb, "must be true or false");
+            return st;
+        }
+    if (r->n_config != 0 && r->n_config != r->n_poses) {
+        st = zk__bad(&sb, ZK_ESIZE, "configuration", -1);
+        zk__sb_int(&sb, r->n_config);
+        zk__sb_str(&sb, " entries for ");
+        zk__sb_int(&sb, r->n_poses);
+        zk__sb_str(&sb, " poses");
+        return st;
+    }
+    for (int i = 0; i < r->n_config; i++) {
+        char c = r->config[i];
+        if (c != 'U' && c != 'D' && c != '-') {
+            st = zk__bad(&sb, ZK_ERANGE, "configuration", i);
+            zk__sb_str(&sb, "not U, D or -");
+            return st;
+        }
+    }
+    /* the track */
+    const zk_joint_t *tr = &m->joint[0];
+    if (!isfinite(r->start_extaxis) || r->start_extaxis < tr->min || r->start_extaxis > tr->max) {
+        st = zk__bad(&sb, isfinite(r->start_extaxis) ? ZK_ERANGE : ZK_ENONFINITE,
+                     "start_extaxis", -1);
+        zk__sb_num(&sb, r->start_extaxis);
+        zk__sb_str(&sb, " outside the track limits ");
+        zk__range(&sb, tr->min, tr->max);
+        return st;
+    }
+    if (r->has_bounds) {
+        double lo = r->bounds[0], hi = r->bounds[1];
+        if (!isfinite(lo) || !isfinite(hi)) {
+            st = zk__bad(&sb, ZK_ENONFINITE, "extaxis_bounds", -1);
+            zk__sb_str(&sb, "non-finite number");
+            return st;
+        }
+        if (!(lo < hi)) {
+            st = zk__bad(&sb, ZK_ERANGE, "extaxis_bounds", -1);
+            zk__range(&sb, lo, hi);
+            zk__sb_str(&sb, lo == hi ? " is empty" : " is inverted");
+            return st;
+        }
+        if (lo < tr->min || hi > tr->max) {
+            st = zk__bad(&sb, ZK_ERANGE, "extaxis_bounds", -1);
+            zk__range(&sb, lo, hi);
+            zk__sb_str(&sb, " outside the track limits ");
+            zk__range(&sb, tr->min, tr->max);
+            return st;
+        }
+    }
+    /* the seed */
+    if (r->has_seed) {
+        for (int i = 0; i < ZK_NARM; i++) {
+            const zk_joint_t *j = &m->joint[i + 1];
+            if (!isfinite(r->seed[i])) {
+                st = zk__bad(&sb, ZK_ENONFINITE, "joint_state_seed", i);
+                zk__sb_str(&sb, "non-finite number");
+                return st;
+            }
+            if (r->seed[i] < j->min || r->seed[i] > j->max) {
+                st = zk__bad(&sb, ZK_ERANGE, "joint_state_seed", i);
+                zk__sb_num(&sb, r->seed[i]);
+                zk__sb_str(&sb, " outside the joint limits ");
+                zk__range(&sb, j->min, j->max);
+                return st;
+            }
+        }
+    }
+    /* weights and speeds */
+    double wsum = 0;
+    for (int j = 0; j < ZK_NCRIT; j++) {
+        double w = r->weights[j];
+        if (!isfinite(w) || w < 0) {
+            st = zk__bad(&sb, isfinite(w) ? ZK_ERANGE : ZK_ENONFINITE,
+                         "criteria_coefficients", j);
+            zk__sb_str(&sb, "must be finite and >= 0 (got ");
+            zk__sb_num(&sb, w);
+            zk__sb_str(&sb, ")");
+            return st;
+        }
+        wsum += w;
+    }
+    if (!(wsum > 0)) {
+        st = zk__bad(&sb, ZK_ERANGE, "criteria_coefficients", -1);
+        zk__sb_str(&sb, "all zero");
+        return st;
+    }
+    for (int i = 0; i < ZK_NJ; i++)
+        if (!isfinite(r->speeds[i]) || !(r->speeds[i] > 0)) {
+            st = zk__bad(&sb, isfinite(r->speeds[i]) ? ZK_ERANGE : ZK_ENONFINITE,
+                         "max_joint_speeds", i);
+            zk__sb_str(&sb, "must be > 0 (got ");
+            zk__sb_num(&sb, r->speeds[i]);
+            zk__sb_str(&sb, ")");
+            return st;
+        }
+    /* budgets */
+    if (r->max_feval < 1 || r->max_feval > ZK_MAX_FEVAL) {
+        st = zk__bad(&sb, ZK_ERANGE, "max_feval", -1);
+        zk__sb_int(&sb, r->max_feval);
+        zk__sb_str(&sb, r->max_feval < 1 ? " must be >= 1" : " exceeds the maximum ");
+        if (r->max_feval >= 1) zk__sb_int(&sb, ZK_MAX_FEVAL);
+        return st;
+    }
+    if (r->interpolation_points < 0 || r->interpolation_points > ZK_MAX_INTERP) {
+        st = zk__bad(&sb, ZK_ERANGE, "interpolation_points", -1);
+        zk__sb_int(&sb, r->interpolation_points);
+        zk__sb_str(&sb, " outside [0, ");
+        zk__sb_int(&sb, ZK_MAX_INTERP);
+        zk__sb_str(&sb, "]");
+        return st;
+    }
+    if (!isfinite(r->time_limit_s) || !(r->time_limit_s > 0) || r->time_limit_s > ZK_MAX_TIME_S) {
+        st = zk__bad(&sb, isfinite(r->time_limit_s) ? ZK_ERANGE : ZK_ENONFINITE,
+                     "time_limit_s", -1);
+        zk__sb_num(&sb, r->time_limit_s);
+        zk__sb_str(&sb, " outside (0, ");
+        zk__sb_num(&sb, ZK_MAX_TIME_S);
+        zk__sb_str(&sb, "]");
+        return st;
+    }
+    if (r->cond_mode != ZK_COND_ROWS && r->cond_mode != ZK_COND_WRIST) {
+        st = zk__bad(&sb, ZK_ERANGE, "cond_mode", -1);
+        zk__sb_str(&sb, "not rows or wrist");
+        return st;
+    }
+    if (r->exact_intervals != 0 && r->exact_intervals != 1) {
+        st = zk__bad(&sb, ZK_ERANGE, "exact_intervals", -1);
+        zk__sb_str(&sb, "must be true or false");
+        return st;
+    }
+    /* the start must have joints (checks the seed's reproduction) */
+    double q7[ZK_NJ];
+    return zk_request_start(r, m, q7, msg, msglen);
+}
+
+zk_config zk__config_at(const zk_request_t *r, int i)
+{
+    if (i >= r->n_config) return ZK_CONFIG_ANY;
+    return r->config[i] == 'U' ? ZK_CONFIG_UP : r->config[i] == 'D' ? ZK_CONFIG_DOWN
+                                                                    : ZK_CONFIG_ANY;
+}
+
+zk_status zk_request_start(const zk_request_t *r, const zk_model_t *m, double q7[ZK_NJ],
+                           char *msg, size_t msglen)
+{
+    zk__sb_t sb;
+    zk__sb_init(&sb, msg, msglen);
+    zk_tf_t target;
+    zk_tf_from_pose(&r->poses[0], &target);
+    q7[0] = r->start_extaxis;
+    if (r->has_seed) {
+        for (int i = 0; i < ZK_NARM; i++) q7[i + 1] = r->seed[i];
+        zk_tf_t t;
+        zk_status st = zk_fk_tool(m, q7, &t);
+        if (st) return zk__bad(&sb, st, "joint_state_seed", -1);
+        double dp, dr;
+        zk_tf_distance(&t, &target, &dp, &dr);
+        if (!(dp <= 1e-3 && dr <= 1e-3)) {
+            zk__bad(&sb, ZK_ESEED, "joint_state_seed", -1);
+            zk__sb_str(&sb, "reaches poses[0] only to ");
+            zk__sb_num(&sb, dp);
+            zk__sb_str(&sb, " m / ");
+            zk__sb_num(&sb, dr);
+            zk__sb_str(&sb, " rad (needs 0.001 / 0.001)");
+            return ZK_ESEED;
+        }
+        return ZK_OK;
+    }
+    zk_status st = zk_ik_nearest(m, &target, r->start_extaxis, zk__config_at(r, 0), NULL,
+                                 r->speeds + 1, q7 + 1);
+    if (st) {
+        zk__bad(&sb, st, "poses", 0);
+        zk__sb_str(&sb, "start pose: ");
+        zk__sb_str(&sb, zk_strerror(st));
+        zk__sb_str(&sb, " at start_extaxis (give joint_state_seed)");
+    }
+    return st;
+}

@@ -1,0 +1,307 @@
+/* tools/json_io.c - JSON <-> zk_request_t / zk_response_t (see json_io.h). */
+#include "json_io.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static zk_status zk__err(char *msg, size_t cap, zk_status st, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+static zk_status zk__err(char *msg, size_t cap, zk_status st, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, cap, fmt, ap);
+    va_end(ap);
+    return st;
+}
+
+/* Reads a JSON array of exactly `want` numbers (want < 0: up to -want,
+ * count in *got). */
+static zk_status zk__numbers(json_t *v, const char *name, double *out, int want, int *got,
+                             char *msg, size_t cap)
+{
+    if (!json_is_array(v))
+        return zk__err(msg, cap, ZK_EPARSE, "%s: not an array", name);
+    long n = (long)json_array_size(v);
+    if (want >= 0 && n != want)
+        return zk__err(msg, cap, ZK_ESIZE, "%s: %ld values, want %d", name, n, want);
+    if (want < 0 && n > -want)
+        return zk__err(msg, cap, ZK_ESIZE, "%s: %ld values exceed the maximum %d", name, n,
+                       -want);
+    for (long i = 0; i < n; i++) {
+        json_t *e = json_array_get(v, (size_t)i);
+        if (!json_is_number(e))
+            return zk__err(msg, cap, ZK_EPARSE, "%s[%ld]: not a number", name, i);
+        out[i] = json_number_value(e);
+    }
+    if (got) *got = (int)n;
+    return ZK_OK;
+}
+
+static zk_status zk__int(json_t *v, const char *name, int *out, char *msg, size_t cap)
+{
+    if (!json_is_integer(v))
+        return zk__err(msg, cap, ZK_EPARSE, "%s: not an integer", name);
+    json_int_t x = json_integer_value(v);
+    if (x < -1000000000 || x > 1000000000)
+        return zk__err(msg, cap, ZK_ERANGE, "%s: %ld is out of range", name, (long)x);
+    *out = (int)x;
+    return ZK_OK;
+}
+
+static zk_status zk__real(json_t *v, const char *name, double *out, char *msg, size_t cap)
+{
+    if (!json_is_number(v)) return zk__err(msg, cap, ZK_EPARSE, "%s: not a number", name);
+    *out = json_number_value(v);
+    return ZK_OK;
+}
+
+zk_status zk_json_read_request(const char *text, size_t len, const zk_model_t *m,
+                               zk_request_t *req, char *msg, size_t cap)
+{
+    json_error_t je;
+    zk_request_defaults(req, m);
+    json_t *root = json_loadb(text, len, JSON_REJECT_DUPLICATES, &je);
+    if (!root) {
+        snprintf(msg, cap, "JSON line %d column %d: %s", je.line, je.column, je.text);
+        return ZK_EPARSE;
+    }
+    zk_status st = ZK_OK;
+    if (!json_is_object(root)) {
+        st = zk__err(msg, cap, ZK_EPARSE, "request: not a JSON object");
+        goto done;
+    }
+    const char *key;
+    json_t *v;
+    int have_poses = 0, have_groups = 0;
+    json_object_foreach(root, key, v)
+    {
+        if (strcmp(key, "poses") == 0) {
+            have_poses = 1;
+            if (!json_is_array(v)) { st = zk__err(msg, cap, ZK_EPARSE, "poses: not an array"); goto done; }
+            long n = (long)json_array_size(v);
+            if (n > ZK_MAX_POSES) {
+                st = zk__err(msg, cap, ZK_ESIZE, "poses: %ld poses exceed the maximum %d", n,
+                             ZK_MAX_POSES);
+                goto done;
+            }
+            for (long i = 0; i < n; i++) {
+                char name[32];
+                double x[7];
+                snprintf(name, sizeof name, "poses[%ld]", i);
+                if ((st = zk__numbers(json_array_get(v, (size_t)i), name, x, 7, NULL, msg, cap))) goto done;
+                memcpy(req->poses[i].p, x, sizeof req->poses[i].p);
+                memcpy(req->poses[i].q, x + 3, sizeof req->poses[i].q);
+            }
+            req->n_poses = (int)n;
+        } else if (strcmp(key, "group_sizes") == 0) {
+            have_groups = 1;
+            if (!json_is_array(v)) { st = zk__err(msg, cap, ZK_EPARSE, "group_sizes: not an array"); goto done; }
+            long n = (long)json_array_size(v);
+            if (n > ZK_MAX_GROUPS) {
+                snprintf(msg, cap, "group_sizes: %ld groups exceed the maximum %d", n, ZK_MAX_GROUPS);
+                st = ZK_ESIZE;
+                goto done;
+            }
+            for (long i = 0; i < n; i++) {
+                char name[32];
+                snprintf(name, sizeof name, "group_sizes[%ld]", i);
+                if ((st = zk__int(json_array_get(v, (size_t)i), name, &req->group_sizes[i], msg, cap))) goto done;
+            }
+            req->n_groups = (int)n;
+        } else if (strcmp(key, "lin_interpolation") == 0) {
+            if (!json_is_array(v)) { st = zk__err(msg, cap, ZK_EPARSE, "lin_interpolation: not an array"); goto done; }
+            long n = (long)json_array_size(v);
+            if (n > ZK_MAX_GROUPS) {
+                snprintf(msg, cap, "lin_interpolation: %ld entries exceed the maximum %d", n, ZK_MAX_GROUPS);
+                st = ZK_ESIZE;
+                goto done;
+            }
+            for (long i = 0; i < n; i++) {
+                json_t *e = json_array_get(v, (size_t)i);
+                if (!json_is_boolean(e)) {
+                    st = zk__err(msg, cap, ZK_EPARSE, "lin_interpolation[%ld]: not true or false", i);
+                    goto done;
+                }
+                req->lin_interpolation[i] = json_is_true(e);
+            }
+            req->n_lin = (int)n;
+        } else if (strcmp(key, "configuration") == 0) {
+            if (!json_is_array(v)) { st = zk__err(msg, cap, ZK_EPARSE, "configuration: not an array"); goto done; }
+            long n = (long)json_array_size(v);
+            if (n > ZK_MAX_POSES) {
+                snprintf(msg, cap, "configuration: %ld entries exceed the maximum %d", n, ZK_MAX_POSES);
+                st = ZK_ESIZE;
+                goto done;
+            }
+            for (long i = 0; i < n; i++) {
+                json_t *e = json_array_get(v, (size_t)i);
+                const char *s = json_string_value(e);
+                if (!s || strlen(s) != 1) {
+                    snprintf(msg, cap, "configuration[%ld]: not \"U\", \"D\" or \"-\"", i);
+                    st = ZK_EPARSE;
+                    goto done;
+                }
+                req->config[i] = s[0];
+            }
+            req->n_config = (int)n;
+        } else if (strcmp(key, "start_extaxis") == 0) {
+            if ((st = zk__real(v, key, &req->start_extaxis, msg, cap))) goto done;
+        } else if (strcmp(key, "joint_state_seed") == 0) {
+            if (json_is_null(v)) continue;
+            if ((st = zk__numbers(v, key, req->seed, ZK_NARM, NULL, msg, cap))) goto done;
+            req->has_seed = 1;
+        } else if (strcmp(key, "criteria_coefficients") == 0) {
+            if ((st = zk__numbers(v, key, req->weights, ZK_NCRIT, NULL, msg, cap))) goto done;
+        } else if (strcmp(key, "max_joint_speeds") == 0) {
+            if ((st = zk__numbers(v, key, req->speeds, ZK_NJ, NULL, msg, cap))) goto done;
+        } else if (strcmp(key, "max_feval") == 0) {
+            if ((st = zk__int(v, key, &req->max_feval, msg, cap))) goto done;
+        } else if (strcmp(key, "interpolation_points") == 0) {
+            if ((st = zk__int(v, key, &req->interpolation_points, msg, cap))) goto done;
+        } else if (strcmp(key, "time_limit_s") == 0) {
+            if ((st = zk__real(v, key, &req->time_limit_s, msg, cap))) goto done;
+        } else if (strcmp(key, "extaxis_bounds") == 0) {
+            if (json_is_null(v)) continue;
+            if ((st = zk__numbers(v, key, req->bounds, 2, NULL, msg, cap))) goto done;
+            req->has_bounds = 1;
+        } else if (strcmp(key, "cond_mode") == 0) {
+            const char *s = json_string_value(v);
+            if (s && strcmp(s, "rows") == 0) req->cond_mode = ZK_COND_ROWS;
+            else if (s && strcmp(s, "wrist") == 0) req->cond_mode = ZK_COND_WRIST;
+            else { st = zk__err(msg, cap, ZK_EPARSE, "cond_mode: not \"rows\" or \"wrist\""); goto done; }
+        } else if (strcmp(key, "exact_intervals") == 0) {
+            if (!json_is_boolean(v)) { st = zk__err(msg, cap, ZK_EPARSE, "exact_intervals: not true or false"); goto done; }
+            req->exact_intervals = json_is_true(v);
+        } else {
+            snprintf(msg, cap, "unknown field '%s'", key);
+            st = ZK_EPARSE;
+            goto done;
+        }
+    }
+    if (!have_poses) { st = zk__err(msg, cap, ZK_EPARSE, "poses: missing"); goto done; }
+    if (!have_groups) { st = zk__err(msg, cap, ZK_EPARSE, "group_sizes: missing"); goto done; }
+    /* lin_interpolation defaults to true for every group when absent */
+    if (req->n_lin == 0 && !json_object_get(root, "lin_interpolation")) {
+        req->n_lin = req->n_groups;
+        for (int g = 0; g < req->n_groups; g++) req->lin_interpolation[g] = 1;
+    }
+done:
+    json_decref(root);
+    return st;
+}
+
+char *zk_read_file(const char *path, size_t *len, char *msg, size_t cap)
+{
+    FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
+    if (!f) {
+        snprintf(msg, cap, "%s: %s", path, strerror(errno));
+        return NULL;
+    }
+    size_t n = 0, size = 1 << 16;
+    char *buf = malloc(size);
+    while (buf) {
+        size_t r = fread(buf + n, 1, size - n - 1, f);
+        n += r;
+        if (n < size - 1) break;
+        if (size >= (64u << 20)) { free(buf); buf = NULL; snprintf(msg, cap, "%s: larger than 64 MiB", path); break; }
+        char *nb = realloc(buf, size * 2);
+        if (!nb) { free(buf); buf = NULL; break; }
+        buf = nb;
+        size *= 2;
+    }
+    int err = ferror(f);
+    if (f != stdin) fclose(f);
+    if (!buf) {
+        if (!msg[0]) snprintf(msg, cap, "%s: out of memory", path);
+        return NULL;
+    }
+    if (err) {
+        free(buf);
+        snprintf(msg, cap, "%s: read error", path);
+        return NULL;
+    }
+    buf[n] = '\0';
+    *len = n;
+    return buf;
+}
+
+const char *zk_result_name(int status)
+{
+    if (status == ZK_RESULT_CONVERGED) return "converged";
+    if (status == ZK_RESULT_BUDGET) return "budget";
+    return zk_status_name((zk_status)status);
+}
+
+static json_t *zk__num(double v) { return isfinite(v) ? json_real(v) : json_null(); }
+
+static json_t *zk__arr(const double *v, int n)
+{
+    json_t *a = json_array();
+    for (int i = 0; i < n; i++) json_array_append_new(a, zk__num(v[i]));
+    return a;
+}
+
+char *zk_json_response(const zk_response_t *r)
+{
+    json_t *o = json_object();
+    json_object_set_new(o, "minimization_status", json_boolean(r->converged));
+    json_object_set_new(o, "status", json_string(zk_result_name(r->status)));
+    json_object_set_new(o, "status_message", json_string(r->message));
+    json_object_set_new(o, "solutions", zk__arr(r->solutions, r->status < 0 && !r->n_path ? 0 : r->n_groups));
+    json_object_set_new(o, "loss", zk__num(r->loss));
+    json_object_set_new(o, "criteria", zk__arr(r->criteria, ZK_NCRIT));
+    json_object_set_new(o, "fevals", json_integer(r->fevals));
+    json_object_set_new(o, "elapsed_s", zk__num(r->elapsed_s));
+    json_t *iv = json_array();
+    for (int g = 0; g < r->n_groups; g++) json_array_append_new(iv, zk__arr(r->intervals[g], 2));
+    json_object_set_new(o, "intervals", iv);
+    json_object_set_new(o, "infeasible", json_integer(r->infeasible));
+    json_t *jp = json_array();
+    for (int k = 0; k < r->n_path; k++) json_array_append_new(jp, zk__arr(r->path[k], ZK_NJ));
+    json_object_set_new(o, "joint_path", jp);
+    char *s = json_dumps(o, JSON_COMPACT | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
+    json_decref(o);
+    return s;
+}
+
+char *zk_json_request(const zk_request_t *r)
+{
+    json_t *o = json_object();
+    json_t *ps = json_array();
+    for (int i = 0; i < r->n_poses; i++) {
+        double x[7];
+        memcpy(x, r->poses[i].p, sizeof r->poses[i].p);
+        memcpy(x + 3, r->poses[i].q, sizeof r->poses[i].q);
+        json_array_append_new(ps, zk__arr(x, 7));
+    }
+    json_object_set_new(o, "poses", ps);
+    json_t *gs = json_array(), *li = json_array(), *cf = json_array();
+    for (int g = 0; g < r->n_groups; g++) json_array_append_new(gs, json_integer(r->group_sizes[g]));
+    for (int g = 0; g < r->n_lin; g++) json_array_append_new(li, json_boolean(r->lin_interpolation[g]));
+    for (int i = 0; i < r->n_config; i++) {
+        char s[2] = {r->config[i], 0};
+        json_array_append_new(cf, json_string(s));
+    }
+    json_object_set_new(o, "group_sizes", gs);
+    json_object_set_new(o, "lin_interpolation", li);
+    json_object_set_new(o, "start_extaxis", json_real(r->start_extaxis));
+    if (r->n_config) json_object_set_new(o, "configuration", cf);
+    else json_decref(cf);
+    if (r->has_seed) json_object_set_new(o, "joint_state_seed", zk__arr(r->seed, ZK_NARM));
+    json_object_set_new(o, "criteria_coefficients", zk__arr(r->weights, ZK_NCRIT));
+    json_object_set_new(o, "max_joint_speeds", zk__arr(r->speeds, ZK_NJ));
+    json_object_set_new(o, "max_feval", json_integer(r->max_feval));
+    json_object_set_new(o, "interpolation_points", json_integer(r->interpolation_points));
+    json_object_set_new(o, "time_limit_s", json_real(r->time_limit_s));
+    if (r->has_bounds) json_object_set_new(o, "extaxis_bounds", zk__arr(r->bounds, 2));
+    if (r->cond_mode == ZK_COND_WRIST) json_object_set_new(o, "cond_mode", json_string("wrist"));
+    if (r->exact_intervals) json_object_set_new(o, "exact_intervals", json_true());
+    char *s = json_dumps(o, JSON_INDENT(1) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
+    json_decref(o);
+    return s;
+}
