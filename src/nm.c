@@ -1,6 +1,13 @@
 /* src/nm.c - bounded, budgeted Nelder-Mead with seeds, cache and one
  * restart (see nm.h). Works in box-normalized coordinates u in [0, 1]^d,
- * x = lo + u (hi - lo), so steps and tolerances are scale-free. */
+ * x = lo + u (hi - lo), so steps and tolerances are scale-free.
+ *
+ * Bounds. Trial points are projected onto the box. When the minimum lies
+ * on a face, projection flattens the simplex onto it; then the coordinates
+ * that every vertex has on the same bound are fixed there and the search
+ * goes on in the remaining ones (a smaller simplex, rebuilt around the
+ * best point). The restart frees every coordinate again, so a bound that
+ * was only touched on the way is left. */
 #include "zednik/nm.h"
 #include "zk_math.h"
 
@@ -13,9 +20,11 @@ typedef struct zk__nm_t {
     void *ctx;
     zk_nm_work_t *w;
     zk_nm_result_t *res;
-    int d;
+    int d;                     /* dimension of the box */
+    int nf;                    /* free coordinates; the simplex has nf + 1 vertices */
+    int free_[ZK_NM_MAX_DIM];  /* their indices */
     double t0, slowest;
-    int stop; /* 0 or ZK_NM_BUDGET / ZK_NM_DEADLINE */
+    int stop;                  /* 0 or ZK_NM_BUDGET / ZK_NM_DEADLINE */
     double best_u[ZK_NM_MAX_DIM];
 } zk__nm_t;
 
@@ -93,7 +102,7 @@ static int zk__seeds(zk__nm_t *s, int n)
     int d = s->d;
     zk_nm_work_t *w = s->w;
     int k = 1;
-    while (1) {
+    for (;;) {
         long p = 1;
         for (int i = 0; i < d; i++) p *= (k + 1);
         if (p > n) break;
@@ -132,121 +141,174 @@ static int zk__seeds(zk__nm_t *s, int n)
     return done;
 }
 
-/* Sorts the simplex by value (insertion sort: stable, d + 1 <= 17). */
+/* Sorts the nf + 1 vertices by value (insertion sort: stable). */
 static void zk__sort(zk__nm_t *s)
 {
     zk_nm_work_t *w = s->w;
-    int d = s->d;
-    for (int i = 1; i <= d; i++) {
+    size_t sz = (size_t)s->d * sizeof(double);
+    for (int i = 1; i <= s->nf; i++) {
         double f = w->fu[i], u[ZK_NM_MAX_DIM];
-        memcpy(u, w->u[i], (size_t)d * sizeof *u);
+        memcpy(u, w->u[i], sz);
         int j = i - 1;
         while (j >= 0 && w->fu[j] > f) {
             w->fu[j + 1] = w->fu[j];
-            memcpy(w->u[j + 1], w->u[j], (size_t)d * sizeof *u);
+            memcpy(w->u[j + 1], w->u[j], sz);
             j--;
         }
         w->fu[j + 1] = f;
-        memcpy(w->u[j + 1], u, (size_t)d * sizeof *u);
+        memcpy(w->u[j + 1], u, sz);
     }
 }
 
-/* A simplex of step h around u0 (each vertex one coordinate moved toward
- * the box's inside). Returns 1 when stopped by the budget. */
+/* A simplex of step h around u0 over the free coordinates (each vertex one
+ * free coordinate moved toward the box's inside). 1 when stopped. */
 static int zk__simplex(zk__nm_t *s, const double *u0, double f0, double h)
 {
     zk_nm_work_t *w = s->w;
-    int d = s->d;
-    memcpy(w->u[0], u0, (size_t)d * sizeof *u0);
+    size_t sz = (size_t)s->d * sizeof(double);
+    memcpy(w->u[0], u0, sz);
     w->fu[0] = f0;
-    for (int i = 0; i < d; i++) {
-        memcpy(w->u[i + 1], u0, (size_t)d * sizeof *u0);
-        w->u[i + 1][i] += u0[i] > 0.5 ? -h : h;
+    for (int i = 0; i < s->nf; i++) {
+        int j = s->free_[i];
+        memcpy(w->u[i + 1], u0, sz);
+        w->u[i + 1][j] += u0[j] > 0.5 ? -h : h;
         if (zk__eval(s, w->u[i + 1], &w->fu[i + 1])) return 1;
     }
     zk__sort(s);
     return 0;
 }
 
+static double zk__spread(const zk__nm_t *s)
+{
+    const zk_nm_work_t *w = s->w;
+    double spread = 0;
+    for (int i = 1; i <= s->nf; i++)
+        for (int k = 0; k < s->nf; k++) {
+            int j = s->free_[k];
+            spread = fmax(spread, fabs(w->u[i][j] - w->u[0][j]));
+        }
+    return spread;
+}
+
 static int zk__converged(const zk__nm_t *s)
 {
     const zk_nm_work_t *w = s->w;
-    int d = s->d;
-    double spread = 0;
-    for (int i = 1; i <= d; i++)
-        for (int j = 0; j < d; j++) spread = fmax(spread, fabs(w->u[i][j] - w->u[0][j]));
-    double df = w->fu[d] - w->fu[0];
-    return spread <= s->cfg->xtol && df <= s->cfg->ftol * (1.0 + fabs(w->fu[0]));
+    double df = w->fu[s->nf] - w->fu[0];
+    return zk__spread(s) <= s->cfg->xtol && df <= s->cfg->ftol * (1.0 + fabs(w->fu[0]));
 }
 
-/* Degenerate: the edges from vertex 0 have lost a dimension (projection on
- * the box faces can flatten the simplex). Gram-Schmidt residuals. */
+/* Degenerate: the edges from vertex 0 have lost a dimension (Gram-Schmidt
+ * residuals over the free coordinates). */
 static int zk__degenerate(const zk__nm_t *s)
 {
     const zk_nm_work_t *w = s->w;
-    int d = s->d;
+    int nf = s->nf;
     double e[ZK_NM_MAX_DIM][ZK_NM_MAX_DIM], emax = 0;
-    for (int i = 0; i < d; i++)
-        for (int j = 0; j < d; j++) {
-            e[i][j] = w->u[i + 1][j] - w->u[0][j];
-            emax = fmax(emax, fabs(e[i][j]));
+    for (int i = 0; i < nf; i++)
+        for (int k = 0; k < nf; k++) {
+            int j = s->free_[k];
+            e[i][k] = w->u[i + 1][j] - w->u[0][j];
+            emax = fmax(emax, fabs(e[i][k]));
         }
     if (emax == 0) return 1;
-    for (int i = 0; i < d; i++) {
+    for (int i = 0; i < nf; i++) {
         for (int k = 0; k < i; k++) {
             double dot = 0;
-            for (int j = 0; j < d; j++) dot += e[i][j] * e[k][j];
-            for (int j = 0; j < d; j++) e[i][j] -= dot * e[k][j];
+            for (int j = 0; j < nf; j++) dot += e[i][j] * e[k][j];
+            for (int j = 0; j < nf; j++) e[i][j] -= dot * e[k][j];
         }
         double n = 0;
-        for (int j = 0; j < d; j++) n += e[i][j] * e[i][j];
+        for (int j = 0; j < nf; j++) n += e[i][j] * e[i][j];
         n = sqrt(n);
         if (n < 1e-10 * emax) return 1;
-        for (int j = 0; j < d; j++) e[i][j] /= n;
+        for (int j = 0; j < nf; j++) e[i][j] /= n;
     }
     return 0;
 }
 
+/* Fixes the free coordinates on which every vertex sits on the same bound
+ * (keeps at least one free). Returns how many were fixed. */
+static int zk__fix_faces(zk__nm_t *s)
+{
+    const zk_nm_work_t *w = s->w;
+    int kept = 0, fixed = 0;
+    for (int k = 0; k < s->nf; k++) {
+        int j = s->free_[k], on = 1;
+        double b = w->u[0][j];
+        if (b != 0.0 && b != 1.0) on = 0;
+        for (int i = 1; on && i <= s->nf; i++)
+            if (w->u[i][j] != b) on = 0;
+        if (on && !(kept == 0 && fixed == s->nf - 1 && k == s->nf - 1)) fixed++;
+        else s->free_[kept++] = j;
+    }
+    if (kept == 0) s->free_[kept++] = s->free_[0];
+    s->nf = kept;
+    return fixed;
+}
+
+static void zk__free_all(zk__nm_t *s)
+{
+    s->nf = s->d;
+    for (int i = 0; i < s->d; i++) s->free_[i] = i;
+}
+
 /* One Nelder-Mead run from the current simplex until it converges (1),
- * degenerates (2) or the budget stops it (0). */
+ * degenerates (2) or the budget stops it (0). Coordinates not free keep
+ * vertex 0's value (all vertices share them). */
 static int zk__run(zk__nm_t *s)
 {
     zk_nm_work_t *w = s->w;
-    int d = s->d;
-    /* Gao and Han's adaptive coefficients */
-    const double ar = 1.0, be = 1.0 + 2.0 / d, ga = 0.75 - 0.5 / d, de = 1.0 - 1.0 / d;
+    int nf = s->nf;
+    size_t sz = (size_t)s->d * sizeof(double);
+    /* Gao and Han's adaptive coefficients for the current dimension */
+    const double n = nf, ar = 1.0, be = 1.0 + 2.0 / n, ga = 0.75 - 0.5 / n, de = 1.0 - 1.0 / n;
     double c[ZK_NM_MAX_DIM], xr[ZK_NM_MAX_DIM], xe[ZK_NM_MAX_DIM], xc[ZK_NM_MAX_DIM];
     double fr, fe, fc;
     for (;;) {
         if (zk__converged(s)) return 1;
         if (zk__degenerate(s)) return 2;
-        for (int j = 0; j < d; j++) {
+        memcpy(c, w->u[0], sz);
+        for (int k = 0; k < nf; k++) {
+            int j = s->free_[k];
             double sum = 0;
-            for (int i = 0; i < d; i++) sum += w->u[i][j];
-            c[j] = sum / d;
+            for (int i = 0; i < nf; i++) sum += w->u[i][j];
+            c[j] = sum / n;
         }
-        for (int j = 0; j < d; j++) xr[j] = c[j] + ar * (c[j] - w->u[d][j]);
+        memcpy(xr, c, sz);
+        memcpy(xe, c, sz);
+        memcpy(xc, c, sz);
+        for (int k = 0; k < nf; k++) {
+            int j = s->free_[k];
+            xr[j] = c[j] + ar * (c[j] - w->u[nf][j]);
+        }
         if (zk__eval(s, xr, &fr)) return 0;
         if (fr < w->fu[0]) {
-            for (int j = 0; j < d; j++) xe[j] = c[j] + be * (xr[j] - c[j]);
+            for (int k = 0; k < nf; k++) {
+                int j = s->free_[k];
+                xe[j] = c[j] + be * (xr[j] - c[j]);
+            }
             if (zk__eval(s, xe, &fe)) return 0;
-            if (fe < fr) { memcpy(w->u[d], xe, (size_t)d * sizeof *xe); w->fu[d] = fe; }
-            else { memcpy(w->u[d], xr, (size_t)d * sizeof *xr); w->fu[d] = fr; }
-        } else if (fr < w->fu[d - 1]) {
-            memcpy(w->u[d], xr, (size_t)d * sizeof *xr);
-            w->fu[d] = fr;
+            if (fe < fr) { memcpy(w->u[nf], xe, sz); w->fu[nf] = fe; }
+            else { memcpy(w->u[nf], xr, sz); w->fu[nf] = fr; }
+        } else if (fr < w->fu[nf - 1]) {
+            memcpy(w->u[nf], xr, sz);
+            w->fu[nf] = fr;
         } else {
-            int outside = fr < w->fu[d];
-            for (int j = 0; j < d; j++)
-                xc[j] = outside ? c[j] + ga * (xr[j] - c[j]) : c[j] + ga * (w->u[d][j] - c[j]);
+            int outside = fr < w->fu[nf];
+            for (int k = 0; k < nf; k++) {
+                int j = s->free_[k];
+                xc[j] = outside ? c[j] + ga * (xr[j] - c[j]) : c[j] + ga * (w->u[nf][j] - c[j]);
+            }
             if (zk__eval(s, xc, &fc)) return 0;
-            if (outside ? fc <= fr : fc < w->fu[d]) {
-                memcpy(w->u[d], xc, (size_t)d * sizeof *xc);
-                w->fu[d] = fc;
+            if (outside ? fc <= fr : fc < w->fu[nf]) {
+                memcpy(w->u[nf], xc, sz);
+                w->fu[nf] = fc;
             } else {
-                for (int i = 1; i <= d; i++) {
-                    for (int j = 0; j < d; j++)
+                for (int i = 1; i <= nf; i++) {
+                    for (int k = 0; k < nf; k++) {
+                        int j = s->free_[k];
                         w->u[i][j] = w->u[0][j] + de * (w->u[i][j] - w->u[0][j]);
+                    }
                     if (zk__eval(s, w->u[i], &w->fu[i])) return 0;
                 }
             }
@@ -262,15 +324,19 @@ zk_status zk_nm_minimize(const zk_nm_config_t *cfg, zk_nm_fn f, void *ctx,
     int d = cfg->dim;
     if (d < 1 || d > ZK_NM_MAX_DIM || cfg->max_feval < 1 || cfg->n_seeds < 0 ||
         cfg->n_seeds > ZK_NM_MAX_SEEDS || !(cfg->xtol >= 0) || !(cfg->ftol >= 0) ||
-        isnan(cfg->time_limit_s))
+        isnan(cfg->time_limit_s) || isnan(cfg->step))
         return ZK_ERANGE;
     for (int i = 0; i < d; i++)
-        if (!isfinite(cfg->lo[i]) || !isfinite(cfg->hi[i]) || !(cfg->lo[i] <= cfg->hi[i]))
+        if (!isfinite(cfg->lo[i]) || !isfinite(cfg->hi[i]) || !(cfg->lo[i] <= cfg->hi[i]) ||
+            (cfg->x0 && !isfinite(cfg->x0[i])))
             return ZK_ERANGE;
     memset(res, 0, sizeof *res);
     res->f = INFINITY;
     w->cache_n = w->cache_next = 0;
-    zk__nm_t s = {cfg, f, ctx, w, res, d, 0, 0, 0, {0}};
+    zk__nm_t s;
+    memset(&s, 0, sizeof s);
+    s.cfg = cfg; s.fn = f; s.ctx = ctx; s.w = w; s.res = res; s.d = d;
+    zk__free_all(&s);
     s.t0 = zk__now(&s);
     int got;
     if (cfg->x0) {
@@ -295,18 +361,32 @@ zk_status zk_nm_minimize(const zk_nm_config_t *cfg, zk_nm_fn f, void *ctx,
     double h = cfg->x0 ? (cfg->step > 0 ? cfg->step : 0.1) : 0.5 * pow((double)got, -1.0 / d);
     double u0[ZK_NM_MAX_DIM];
     memcpy(u0, w->seed_u[b], (size_t)d * sizeof *u0);
-    int converged = 0, restarted = 0;
+    int converged = 0, restarted = 0, idle = 0, mark = res->fevals;
     if (!zk__simplex(&s, u0, w->seed_f[b], h)) {
         for (;;) {
             int r = zk__run(&s);
+            /* two rebuild-and-run rounds with no new evaluation: nothing
+             * more to learn (everything asked was cached) */
+            idle = res->fevals == mark ? idle + 1 : 0;
+            mark = res->fevals;
+            if (idle >= 2) break;
             if (r == 0) break;
-            if (r == 1) converged = 1;
-            /* one restart while budget remains for a simplex and a step */
-            if (restarted || cfg->max_feval - res->fevals < d + 2) break;
-            restarted = 1;
-            res->restarts = 1;
+            int left = cfg->max_feval - res->fevals;
+            double hs = h;
+            if (r == 1) {
+                converged = 1;
+                if (restarted || left < d + 2) break;
+                restarted = 1;
+                res->restarts = 1;
+                zk__free_all(&s);
+            } else {
+                /* flattened: fix the faces it lies on, rebuild at its size */
+                hs = fmin(h, fmax(2.0 * zk__spread(&s), 10.0 * cfg->xtol));
+                zk__fix_faces(&s);
+                if (left < s.nf + 1) break;
+            }
             memcpy(u0, s.best_u, (size_t)d * sizeof *u0);
-            if (zk__simplex(&s, u0, res->f, h)) break;
+            if (zk__simplex(&s, u0, res->f, hs)) break;
         }
     }
     res->status = converged ? ZK_NM_CONVERGED : (s.stop ? s.stop : ZK_NM_BUDGET);

@@ -46,7 +46,7 @@ typedef struct zk_nm_config_t {
 } zk_nm_config_t;
 
 #define ZK_NM_CONVERGED 0 /* a simplex converged */
-#define ZK_NM_BUDGET 1    /* max_feval used up */
+#define ZK_NM_BUDGET 1    /* max_feval used up (or less than a simplex left) */
 #define ZK_NM_DEADLINE 2  /* time limit */
 
 typedef struct zk_nm_result_t {
