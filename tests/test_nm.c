@@ -19,6 +19,7 @@ typedef struct counter_t {
     double now;       /* fake clock */
     double per_call;  /* fake seconds per call */
     double real_sleep;
+    int dim;          /* coordinates quad reads (0: 3) */
 } counter_t;
 
 static double quad(void *ctx, const double *x)
@@ -31,7 +32,7 @@ static double quad(void *ctx, const double *x)
         nanosleep(&ts, NULL);
     }
     double s = 0;
-    for (int i = 0; i < 3; i++) s += (i + 1) * (x[i] - k->c[i]) * (x[i] - k->c[i]);
+    for (int i = 0; i < (k->dim ? k->dim : 3); i++) s += (i + 1) * (x[i] - k->c[i]) * (x[i] - k->c[i]);
     return s;
 }
 
@@ -133,7 +134,7 @@ static void test_budget_cap(void **st)
             zk_nm_config_t cfg;
             zk_nm_defaults(&cfg, dim, budget);
             for (int i = 0; i < dim; i++) { cfg.lo[i] = -1; cfg.hi[i] = 1; }
-            counter_t k = {.c = {0.9, -0.9, 0.2}};
+            counter_t k = {.c = {0.9, -0.9, 0.2}, .dim = dim};
             zk_nm_result_t r;
             assert_int_equal(zk_nm_minimize(&cfg, quad, &k, &W, &r), ZK_OK);
             assert_true(k.calls <= budget);
@@ -173,7 +174,7 @@ static void test_deadline(void **st)
     zk_nm_defaults(&cfg, 2, 50);
     cfg.lo[0] = cfg.lo[1] = -1;
     cfg.time_limit_s = 0.1;
-    counter_t k = {.per_call = 0.03};
+    counter_t k = {.per_call = 0.03, .dim = 2};
     cfg.clock = fake_clock;
     cfg.clock_ctx = &k;
     zk_nm_result_t r;
@@ -182,7 +183,7 @@ static void test_deadline(void **st)
     assert_int_equal(r.status, ZK_NM_DEADLINE);
     assert_true(k.now <= 0.1 + 1e-12);
     /* a real slow function on CLOCK_MONOTONIC: 5 ms per call, 60 ms */
-    counter_t s = {.real_sleep = 0.005};
+    counter_t s = {.real_sleep = 0.005, .dim = 2};
     zk_nm_config_t c2;
     zk_nm_defaults(&c2, 2, 1000);
     c2.lo[0] = c2.lo[1] = -1;
@@ -239,7 +240,7 @@ static void test_bad_config(void **st)
     zk_nm_defaults(&cfg, 2, 100);
     cfg.lo[0] = cfg.hi[0] = 0.5;
     cfg.lo[1] = -1;
-    counter_t q = {.c = {0, 0.25, 0}};
+    counter_t q = {.c = {0, 0.25, 0}, .dim = 2};
     assert_int_equal(zk_nm_minimize(&cfg, quad, &q, &W, &r), ZK_OK);
     assert_true(r.x[0] == 0.5 && fabs(r.x[1] - 0.25) < 1e-3);
 }

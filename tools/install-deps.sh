@@ -10,7 +10,9 @@ set -euo pipefail
 #   libcmocka-dev: unit tests; valgrind: memcheck of every test
 #   libeigen3-dev: the FK/Jacobian/cond oracle (tests only)
 #   libjansson-dev: JSON requests and responses in the tools (not the core)
-PKGS=(gcc g++ make binutils pkg-config libcmocka-dev valgrind libeigen3-dev libjansson-dev)
+#   python3: the shell checks read JSON responses with it
+PKGS=(gcc g++ make binutils pkg-config libcmocka-dev valgrind libeigen3-dev libjansson-dev
+      python3)
 
 missing=()
 for p in "${PKGS[@]}"; do

@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# tests/check_optimize_cli.sh BUILD - zk intervals / loss / optimize on a
+# brick-cycle request (the wall's first cycle, written out here), the JSON
+# response's shape, loss consistency, and bad input (exit 2, one line
+# naming the field; exit 1 when no feasible path exists).
+set -u
+B=${1:-build}
+ZK=$B/bin/zk
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+ok() { echo "PASS: $1"; }
+no() { echo "FAIL: $1"; }
+
+s=0.7071067811865476
+cat > "$tmp/req.json" <<JSON
+{"poses": [[2.14, 0, 2.556, 0, $s, 0, $s],
+  [0.7, -1.0, 1.9, 0, $s, -$s, 0], [0.95, -1.15, 1.45, 0, $s, -$s, 0],
+  [1.3, -1.0, 1.9, 0, $s, -$s, 0],
+  [2.2, -0.4, 1.35, 0, 1, 0, 0], [2.2, 0.4, 1.35, 0, 1, 0, 0],
+  [2.2, -0.4, 1.35, 0, 1, 0, 0], [2.2, 0.4, 1.35, 0, 1, 0, 0],
+  [1.6, 1.0, 1.8, 0, $s, $s, 0],
+  [-1.4, 1.65, 0.5, 0, $s, $s, 0], [-1.75, 2.0, 0.3, 0, $s, $s, 0],
+  [-1.75, 1.65, 0.3, 0, $s, $s, 0]],
+ "group_sizes": [3, 5, 3], "lin_interpolation": [false, true, true],
+ "start_extaxis": 0.0, "joint_state_seed": [0, 0, 0, 0, 0, 0],
+ "max_feval": 50, "interpolation_points": 5, "extaxis_bounds": [-1.0, 1.0]}
+JSON
+
+iv=$($ZK intervals "$tmp/req.json")
+echo "$iv" | awk 'NF != 2 || $1 > $2 || $1 < -1 || $2 > 1 {bad = 1} END {exit bad || NR != 3}' \
+    && ok "intervals: three groups inside the bounds" || no "intervals: $iv"
+
+$ZK optimize "$tmp/req.json" > "$tmp/resp.json"
+rc=$?
+[ "$rc" -eq 0 ] && ok "optimize exits 0" || no "optimize exit $rc"
+check=$(python3 - "$tmp/resp.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+keys = ["minimization_status", "status", "status_message", "solutions", "loss",
+        "criteria", "fevals", "elapsed_s", "joint_path"]
+missing = [k for k in keys if k not in r]
+assert not missing, missing
+assert r["status"] in ("converged", "budget"), r["status"]
+assert r["minimization_status"] == (r["status"] == "converged")
+assert 1 <= r["fevals"] <= 50
+assert len(r["solutions"]) == 3 and len(r["criteria"]) == 5
+# start + 3 pick + (5 + 5) foam + (5 + 3) lay
+assert len(r["joint_path"]) == 1 + 3 + 10 + 8, len(r["joint_path"])
+assert all(len(p) == 7 for p in r["joint_path"])
+print(" ".join(repr(t) for t in r["solutions"]), repr(r["loss"]))
+PY
+)
+if [ $? -eq 0 ]; then ok "optimize: the JSON response of SPEC 6.2"; else no "optimize JSON: $check"; fi
+ts=${check% *}
+loss=${check##* }
+got=$($ZK loss "$tmp/req.json" $ts | cut -d' ' -f1)
+python3 -c "import sys; sys.exit(float('$got') != float('$loss'))" \
+    && ok "loss at the solution equals the response's loss ($loss)" || no "loss $got vs $loss"
+[ "$($ZK optimize "$tmp/req.json" | sed 's/"elapsed_s":[^,]*,//')" = "$(sed 's/"elapsed_s":[^,]*,//' "$tmp/resp.json")" ] \
+    && ok "optimize is deterministic (same JSON but elapsed_s)" || no "optimize not deterministic"
+
+bad() { # name, fragment, expected exit, command...
+    local name=$1 frag=$2 want=$3
+    shift 3
+    "$@" >"$tmp/out" 2>"$tmp/err"
+    local rc=$?
+    if [ "$rc" -eq "$want" ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q -- "$frag" "$tmp/err"; then
+        ok "bad input: $name"
+    else
+        no "bad input: $name (rc $rc, stderr: $(cat "$tmp/err"))"
+    fi
+}
+sed 's/"max_feval": 50/"max_fevals": 50/' "$tmp/req.json" > "$tmp/typo.json"
+bad "unknown field" "unknown field 'max_fevals'" 2 $ZK optimize "$tmp/typo.json"
+grep -q '"status":"parse"' "$tmp/out" && ok "an invalid request still gets a JSON answer" \
+    || no "no JSON answer for an invalid request: $(cat "$tmp/out")"
+printf '{"poses": [' > "$tmp/trunc.json"
+bad "malformed JSON" "JSON line 1" 2 $ZK optimize "$tmp/trunc.json"
+sed 's/"group_sizes": \[3, 5, 3\]/"group_sizes": [3, 5, 2]/' "$tmp/req.json" > "$tmp/sizes.json"
+bad "group sizes that do not add up" "group_sizes: sum 10" 2 $ZK optimize "$tmp/sizes.json"
+sed 's/\[-1.75, 2.0, 0.3,/[-1.75, 4.6, 0.3,/' "$tmp/req.json" > "$tmp/far.json"
+bad "a group that can stand nowhere" "group_sizes\[2\]: the group can stand nowhere" 2 $ZK intervals "$tmp/far.json"
+sed 's/"max_feval": 50/"max_feval": 1000000/' "$tmp/req.json" > "$tmp/budget.json"
+bad "an absurd budget" "max_feval: 1000000 exceeds the maximum" 2 $ZK optimize "$tmp/budget.json"
+bad "loss with too few values" "want 3 track values" 2 $ZK loss "$tmp/req.json" 0 0
+bad "loss outside the bounds" "t_2: 1.5 outside the track bounds" 2 $ZK loss "$tmp/req.json" 0 1.5 0
+bad "missing file" "nope.json" 2 $ZK optimize "$tmp/nope.json"
+# the last lay pose with tool x pointing back at the track axis: no
+# admissible IK anywhere (the cable), a valid request without a feasible path
+sed 's/\[-1.75, 1.65, 0.3, 0, [^]]*\]/[1.6, 0, 1.2, 0, 0, 1, 0]/' "$tmp/req.json" > "$tmp/cable.json"
+bad "no feasible path" "without an admissible IK solution" 1 $ZK optimize "$tmp/cable.json"

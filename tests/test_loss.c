@@ -1,0 +1,167 @@
+/* tests/test_loss.c - the five criteria of SPEC 3 against an independent
+ * recomputation on small paths (cond from a Jacobi eigen-solver of the
+ * Gram matrix of a finite-difference Jacobian), the per-group parts, the
+ * weights and the infeasible penalty. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <string.h>
+
+#include "testutil.h"
+
+static zk_model_t M;
+
+/* Eigenvalues of a symmetric 3x3 by cyclic Jacobi rotations. */
+static void jacobi3(double A[3][3], double ev[3])
+{
+    for (int sweep = 0; sweep < 50; sweep++)
+        for (int p = 0; p < 2; p++)
+            for (int q = p + 1; q < 3; q++) {
+                if (fabs(A[p][q]) < 1e-300) continue;
+                double th = 0.5 * atan2(2 * A[p][q], A[q][q] - A[p][p]);
+                double c = cos(th), s = sin(th);
+                for (int k = 0; k < 3; k++) {
+                    double a = A[k][p], b = A[k][q];
+                    A[k][p] = c * a - s * b;
+                    A[k][q] = s * a + c * b;
+                }
+                for (int k = 0; k < 3; k++) {
+                    double a = A[p][k], b = A[q][k];
+                    A[p][k] = c * a - s * b;
+                    A[q][k] = s * a + c * b;
+                }
+            }
+    for (int i = 0; i < 3; i++) ev[i] = A[i][i];
+}
+
+/* cond_t and cond_r from finite differences of FK (tool0 position and
+ * orientation), singular values via the Gram matrix's eigenvalues. */
+static void cond_fd(const double q[ZK_NJ], double *ct, double *cr)
+{
+    double J[6][6];
+    const double h = 1e-7;
+    for (int c = 0; c < 6; c++) {
+        double qp[ZK_NJ], qm[ZK_NJ];
+        memcpy(qp, q, sizeof qp);
+        memcpy(qm, q, sizeof qm);
+        qp[c + 1] += h;
+        qm[c + 1] -= h;
+        zk_tf_t a, b;
+        zk_fk_tool(&M, qp, &a);
+        zk_fk_tool(&M, qm, &b);
+        double W[3][3];
+        for (int i = 0; i < 3; i++) {
+            J[i][c] = (a.p[i] - b.p[i]) / (2 * h);
+            for (int j = 0; j < 3; j++) {
+                double s = 0;
+                for (int k = 0; k < 3; k++) s += (a.R[i][k] - b.R[i][k]) * a.R[j][k];
+                W[i][j] = s / (2 * h);
+            }
+        }
+        J[3][c] = 0.5 * (W[2][1] - W[1][2]);
+        J[4][c] = 0.5 * (W[0][2] - W[2][0]);
+        J[5][c] = 0.5 * (W[1][0] - W[0][1]);
+    }
+    for (int blk = 0; blk < 2; blk++) {
+        double G[3][3], ev[3];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double s = 0;
+                for (int k = 0; k < 6; k++) s += J[3 * blk + i][k] * J[3 * blk + j][k];
+                G[i][j] = s;
+            }
+        jacobi3(G, ev);
+        double mx = fmax(ev[0], fmax(ev[1], ev[2])), mn = fmin(ev[0], fmin(ev[1], ev[2]));
+        *(blk ? cr : ct) = sqrt(mx / mn);
+    }
+}
+
+static void test_criteria_recomputed(void **st)
+{
+    (void)st;
+    zk_rng_t r;
+    zk_rng_seed(&r, 17);
+    for (int trial = 0; trial < 20; trial++) {
+        double q[5][ZK_NJ];
+        unsigned char ok[5] = {1, 1, 1, 1, 1};
+        zk_rand_config(&r, &M, 0.05, q[0]);
+        for (int k = 1; k < 5; k++)
+            for (int i = 0; i < ZK_NJ; i++) {
+                double v = q[k - 1][i] + zk_rng_uniform(&r, -0.3, 0.3);
+                q[k][i] = fmin(fmax(v, M.joint[i].min + 0.01), M.joint[i].max - 0.01);
+            }
+        double v[ZK_NJ];
+        for (int i = 0; i < ZK_NJ; i++) v[i] = M.joint[i].vmax * (0.5 + 0.1 * i);
+        double crit[ZK_NCRIT];
+        zk_criteria(&M, (const double(*)[ZK_NJ])q, ok, 5, v, ZK_COND_ROWS, crit);
+        double time = 0, ct = 0, cr = 0, dmin = INFINITY, d0 = INFINITY;
+        for (int k = 1; k < 5; k++) {
+            double seg = 0;
+            for (int i = 0; i < ZK_NJ; i++) seg = fmax(seg, fabs(q[k][i] - q[k - 1][i]) / v[i]);
+            time += seg;
+            double a = 0, b = 0;
+            cond_fd(q[k], &a, &b);
+            ct = fmax(ct, a);
+            cr = fmax(cr, b);
+            for (int i = 1; i < ZK_NJ; i++) {
+                const zk_joint_t *j = &M.joint[i];
+                dmin = fmin(dmin, fmin(fabs(q[k][i] - j->min), fabs(q[k][i] - j->max)) /
+                                      (fabs(j->max) + fabs(j->min)));
+            }
+            const zk_joint_t *j = &M.joint[0];
+            d0 = fmin(d0, fmin(fabs(q[k][0] - j->min), fabs(q[k][0] - j->max)) /
+                              (fabs(j->max) + fabs(j->min)));
+        }
+        assert_true(fabs(crit[ZK_CRIT_TIME] - time) < 1e-12);
+        assert_true(fabs(crit[ZK_CRIT_COND_T] - ct) < 1e-5 * ct);
+        assert_true(fabs(crit[ZK_CRIT_COND_R] - cr) < 1e-5 * cr);
+        assert_true(fabs(crit[ZK_CRIT_LIMITS] - 1 / dmin) < 1e-9 / dmin);
+        assert_true(fabs(crit[ZK_CRIT_TRACK] - 1 / d0) < 1e-9 / d0);
+        double w[ZK_NCRIT] = {1, 2, 0.5, 0.25, 3};
+        double want = time + 2 * ct + 0.5 * cr + 0.25 / dmin + 3 / d0;
+        assert_true(fabs(zk_loss_of(w, crit, 0) - want) < 1e-5 * want);
+        /* per-group parts: sum of times, maxima of the rest */
+        short grp[5] = {-1, 0, 0, 1, 1};
+        zk_group_parts_t parts[2];
+        zk_criteria_parts(&M, (const double(*)[ZK_NJ])q, ok, grp, 5, v, ZK_COND_ROWS, parts, 2);
+        double red[ZK_NCRIT];
+        zk_criteria_reduce(parts, 2, red);
+        for (int j = 0; j < ZK_NCRIT; j++) assert_true(fabs(red[j] - crit[j]) <= 1e-12 * fabs(crit[j]));
+        assert_true(parts[0].c[0] > 0 && parts[1].c[0] > 0);
+    }
+}
+
+static void test_infeasible_and_weights(void **st)
+{
+    (void)st;
+    double c[ZK_NCRIT] = {3, 5, 7, 11, 13}, w[ZK_NCRIT] = {1, 1, 1, 1, 1};
+    assert_true(zk_loss_of(w, c, 0) == 39);
+    /* infeasible paths rank by their count, above every feasible one */
+    assert_true(zk_loss_of(w, c, 1) == 1e9 + 1);
+    assert_true(zk_loss_of(w, c, 2) > zk_loss_of(w, c, 1));
+    /* a zero weight leaves an infinite criterion out (no 0 * inf) */
+    double ci[ZK_NCRIT] = {3, INFINITY, 7, 11, 13}, w0[ZK_NCRIT] = {1, 0, 1, 1, 1};
+    assert_true(zk_loss_of(w0, ci, 0) == 34);
+    /* skipped infeasible points: segments join the feasible ones */
+    double q[3][ZK_NJ] = {{0}, {0.3, 0.5, 0, 0, 0, 0.4, 0}, {0.1, 0.2, 0, 0, 0, 0.4, 0}};
+    unsigned char ok[3] = {1, 0, 1};
+    double v[ZK_NJ] = {1, 1, 1, 1, 1, 1, 1}, crit[ZK_NCRIT];
+    zk_criteria(&M, (const double(*)[ZK_NJ])q, ok, 3, v, ZK_COND_ROWS, crit);
+    assert_true(fabs(crit[ZK_CRIT_TIME] - 0.4) < 1e-15); /* 0 -> 2 directly */
+    short grp[3] = {-1, 0, 0};
+    zk_group_parts_t p;
+    zk_criteria_parts(&M, (const double(*)[ZK_NJ])q, ok, grp, 3, v, ZK_COND_ROWS, &p, 1);
+    assert_int_equal(p.infeasible, 1);
+}
+
+int main(void)
+{
+    zk_model_nominal(&M);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_criteria_recomputed),
+        cmocka_unit_test(test_infeasible_and_weights),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

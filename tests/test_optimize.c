@@ -1,0 +1,161 @@
+/* tests/test_optimize.c - zk_optimize on the wall study's brick cycles:
+ * the evaluation cap, answers inside the intervals, joint paths that reach
+ * their poses, determinism bit for bit, the trace, the seeding beating the
+ * baseline, and the error answers (empty interval, infeasible, no time). */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+#include "wall_gen.h"
+
+static zk_model_t M;
+static zk_workspace_t WS;
+static zk_request_t REQ[12];
+static zk_response_t A, B;
+
+static int trace_n, trace_last;
+static void trace(void *ctx, int k, const double *t, double f)
+{
+    (void)ctx; (void)t;
+    assert_true(isfinite(f));
+    assert_int_equal(k, trace_last + 1);
+    trace_last = k;
+    trace_n++;
+}
+
+/* Cycles 1-8 (row 1, right pallet) and 41-44 (the left pallet: 4 groups). */
+static int setup(void **st)
+{
+    (void)st;
+    zk_model_nominal(&M);
+    static const int pick[12] = {1, 2, 3, 4, 5, 6, 7, 8, 41, 42, 43, 44};
+    double prev[ZK_NJ];
+    int have = 0;
+    for (int c = 1, i = 0; c <= 44; c++) {
+        zk_request_t r;
+        zk_wall_cycle_t info;
+        zk_wall_request(&M, c, have ? prev : NULL, &r, &info);
+        if (i < 12 && pick[i] == c) REQ[i++] = r;
+        /* chain on the baseline, cheap and deterministic */
+        double t[ZK_MAX_GROUPS];
+        zk_wall_baseline(&info, t);
+        assert_int_equal(zk_optimize_prepare(&M, &r, &WS, &A), ZK_OK);
+        for (int g = 0; g < r.n_groups; g++) t[g] = fmin(fmax(t[g], WS.box[g].lo), WS.box[g].hi);
+        zk_response_at(&WS, t, &A);
+        memcpy(prev, A.path[A.n_path - 1], sizeof prev);
+        have = 1;
+    }
+    return 0;
+}
+
+static void test_cycles(void **st)
+{
+    (void)st;
+    double better = 0;
+    for (int i = 0; i < 12; i++) {
+        zk_request_t r = REQ[i];
+        trace_n = trace_last = 0;
+        WS.trace = trace;
+        zk_status s = zk_optimize(&M, &r, &WS, &A);
+        WS.trace = NULL;
+        if (s) fail_msg("request %d: %s", i, A.message);
+        assert_true(A.status == ZK_RESULT_BUDGET || A.status == ZK_RESULT_CONVERGED);
+        assert_int_equal(A.converged, A.status == ZK_RESULT_CONVERGED);
+        assert_true(A.fevals <= 50 && A.fevals >= 1);
+        assert_int_equal(trace_n, A.fevals);
+        assert_int_equal(A.infeasible, 0);
+        for (int g = 0; g < A.n_groups; g++)
+            assert_true(A.solutions[g] >= A.intervals[g][0] && A.solutions[g] <= A.intervals[g][1]);
+        /* the path: start first, every point reaches its target */
+        assert_memory_equal(A.path[0] + 1, r.seed, sizeof r.seed);
+        for (int k = 1; k < A.n_path; k++) {
+            zk_tf_t f;
+            zk_fk_tool(&M, A.path[k], &f);
+            assert_true(zk_tf_pos_err(&f, &WS.plan.target[k]) < 1e-9);
+            assert_true(zk_tf_rot_err(&f, &WS.plan.target[k]) < 1e-9);
+            assert_true(A.path[k][0] == zk_path_track(&WS.plan, k, A.solutions));
+        }
+        /* the reported loss is the loss at the solution */
+        double crit[ZK_NCRIT];
+        assert_true(zk_loss_at(&WS, A.solutions, crit, NULL) == A.loss);
+        /* same request, same answer, bit for bit (elapsed aside) */
+        zk_request_t r2 = REQ[i];
+        zk_optimize(&M, &r2, &WS, &B);
+        B.elapsed_s = A.elapsed_s;
+        assert_memory_equal(&A, &B, sizeof A);
+        /* better than the baseline rule */
+        zk_wall_cycle_t info;
+        zk_wall_describe(i < 8 ? i + 1 : 33 + i, &info);
+        double t[ZK_MAX_GROUPS];
+        zk_wall_baseline(&info, t);
+        for (int g = 0; g < A.n_groups; g++) t[g] = fmin(fmax(t[g], A.intervals[g][0]), A.intervals[g][1]);
+        double base = zk_loss_at(&WS, t, crit, NULL);
+        assert_true(A.loss <= base);
+        better += (base - A.loss) / base;
+    }
+    assert_true(better / 12 > 0.05); /* on average clearly better */
+}
+
+static void test_budgets(void **st)
+{
+    (void)st;
+    static const int budgets[] = {1, 2, 3, 8, 9, 10, 11, 17, 50, 120};
+    for (size_t b = 0; b < sizeof budgets / sizeof budgets[0]; b++)
+        for (int i = 7; i < 10; i++) {
+            zk_request_t r = REQ[i];
+            r.max_feval = budgets[b];
+            trace_n = trace_last = 0;
+            WS.trace = trace;
+            assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
+            WS.trace = NULL;
+            assert_true(A.fevals <= budgets[b]);
+            assert_int_equal(trace_n, A.fevals);
+            if (!A.converged) assert_true(budgets[b] - A.fevals <= r.n_groups);
+        }
+}
+
+static void test_errors(void **st)
+{
+    (void)st;
+    /* a group that can stand nowhere */
+    zk_request_t r = REQ[0];
+    r.poses[2].p[1] = -4.5;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EEMPTY);
+    assert_int_equal(A.status, ZK_EEMPTY);
+    assert_int_equal(A.converged, 0);
+    assert_non_null(strstr(A.message, "group_sizes[0]"));
+    /* invalid input answers with the field */
+    r = REQ[0];
+    r.weights[2] = -1;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_ERANGE);
+    assert_non_null(strstr(A.message, "criteria_coefficients[2]"));
+    /* inside the interval but never admissible: the cable forbids the
+     * orientation everywhere on the track */
+    r = REQ[0];
+    zk_pose_t bad = {{1.6, 0, 1.2}, {0, 0, 1, 0}};
+    r.poses[r.n_poses - 1] = bad;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EINFEASIBLE);
+    assert_true(A.infeasible > 0 && A.loss >= 1e9);
+    assert_true(A.fevals >= 1 && A.n_path > 0);
+    /* no time for a single evaluation */
+    r = REQ[0];
+    r.time_limit_s = 1e-12;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_ERANGE);
+    assert_non_null(strstr(A.message, "time_limit_s"));
+    assert_int_equal(A.fevals, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_cycles),
+        cmocka_unit_test(test_budgets),
+        cmocka_unit_test(test_errors),
+    };
+    return cmocka_run_group_tests(tests, setup, NULL);
+}

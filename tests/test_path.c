@@ -1,0 +1,167 @@
+/* tests/test_path.c - the path of SPEC 5.1: group splitting, interpolation
+ * count and fractions, slerp endpoints and the shorter arc, track
+ * interpolation, continuity of the nearest rule along a long line, and
+ * infeasible points. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <string.h>
+
+#include "testutil.h"
+
+static zk_model_t M;
+static zk_path_plan_t P;
+
+static void base_request(zk_request_t *r)
+{
+    zk_request_defaults(r, &M);
+    double q0[ZK_NJ] = {0};
+    zk_tf_t t;
+    zk_fk_tool(&M, q0, &t);
+    zk_pose_from_tf(&t, &r->poses[0]);
+    r->has_seed = 1;
+    r->start_extaxis = 0;
+}
+
+static void add(zk_request_t *r, double x, double y, double z, double qw, double qx, double qy,
+                double qz)
+{
+    zk_pose_t *p = &r->poses[r->n_poses++];
+    p->p[0] = x; p->p[1] = y; p->p[2] = z;
+    p->q[0] = qw; p->q[1] = qx; p->q[2] = qy; p->q[3] = qz;
+}
+
+static void test_layout(void **st)
+{
+    (void)st;
+    zk_request_t r;
+    base_request(&r);
+    r.n_poses = 1;
+    const double s = 0.70710678118654752;
+    add(&r, 1.2, -1.0, 1.9, 0, s, -s, 0);
+    add(&r, 1.1, -1.2, 1.5, 0, s, -s, 0);
+    add(&r, 2.0, -0.4, 1.35, 0, 1, 0, 0);
+    add(&r, 1.2, 1.6, 0.9, 0, s, s, 0);
+    add(&r, 1.0, 1.9, 0.5, 0, s, s, 0);
+    add(&r, 1.0, 1.6, 0.5, 0, s, s, 0);
+    r.n_groups = r.n_lin = 3;
+    int sizes[3] = {2, 1, 3}, lin[3] = {0, 1, 1};
+    memcpy(r.group_sizes, sizes, sizeof sizes);
+    memcpy(r.lin_interpolation, lin, sizeof lin);
+    r.interpolation_points = 4;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_OK);
+    assert_int_equal(zk_path_plan(&M, &r, &P, msg, sizeof msg), ZK_OK);
+    /* start + 2 + (4 + 1) + (4 + 3) */
+    assert_int_equal(P.n, 15);
+    static const short grp[15] = {-1, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2};
+    static const short pose[15] = {0, 1, 2, -1, -1, -1, -1, 3, -1, -1, -1, -1, 4, 5, 6};
+    for (int k = 0; k < 15; k++) {
+        assert_int_equal(P.group[k], grp[k]);
+        assert_int_equal(P.pose[k], pose[k]);
+    }
+    /* fractions k/(n+1) and linear positions on the entry line of group 1
+     * (from pose 2 to pose 3) */
+    for (int j = 1; j <= 4; j++) {
+        double f = j / 5.0;
+        assert_true(fabs(P.frac[2 + j] - f) < 1e-15);
+        for (int a = 0; a < 3; a++)
+            assert_true(fabs(P.target[2 + j].p[a] -
+                             (r.poses[2].p[a] + f * (r.poses[3].p[a] - r.poses[2].p[a]))) < 1e-15);
+        assert_int_equal(P.cfg[2 + j], ZK_CONFIG_ANY);
+    }
+    /* track values: group poses at t_g, the entry line linear from t_{g-1} */
+    double t[3] = {-0.4, 0.6, 0.1};
+    assert_true(zk_path_track(&P, 0, t) == 0.0);
+    assert_true(zk_path_track(&P, 1, t) == -0.4);
+    assert_true(fabs(zk_path_track(&P, 3, t) - (-0.4 + 0.2 * 1.0)) < 1e-15);
+    assert_true(zk_path_track(&P, 7, t) == 0.6);
+    assert_true(fabs(zk_path_track(&P, 11, t) - (0.6 + 0.8 * (0.1 - 0.6))) < 1e-15);
+    /* the first group's entry starts from start_extaxis */
+    r.lin_interpolation[0] = 1;
+    r.start_extaxis = 0.5;
+    r.has_seed = 0;
+    zk_path_plan(&M, &r, &P, msg, sizeof msg);
+    assert_int_equal(P.n, 19);
+    assert_true(fabs(zk_path_track(&P, 1, t) - (0.5 + 0.2 * (-0.4 - 0.5))) < 1e-15);
+}
+
+static void test_slerp(void **st)
+{
+    (void)st;
+    double a[4] = {1, 0, 0, 0}, b[4] = {cos(0.6), sin(0.6), 0, 0}, o[4];
+    zk_slerp(a, b, 0, o);
+    for (int i = 0; i < 4; i++) assert_true(fabs(o[i] - a[i]) < 1e-15);
+    zk_slerp(a, b, 1, o);
+    for (int i = 0; i < 4; i++) assert_true(fabs(o[i] - b[i]) < 1e-15);
+    zk_slerp(a, b, 0.5, o);
+    assert_true(fabs(o[0] - cos(0.3)) < 1e-15 && fabs(o[1] - sin(0.3)) < 1e-15);
+    /* the shorter arc: -b is the same rotation; halfway is still 0.3 */
+    double nb[4] = {-b[0], -b[1], -b[2], -b[3]};
+    zk_slerp(a, nb, 0.5, o);
+    assert_true(fabs(fabs(o[0]) - cos(0.3)) < 1e-15 && fabs(fabs(o[1]) - sin(0.3)) < 1e-15);
+    /* nearly equal quaternions do not blow up */
+    double c[4] = {cos(1e-9), sin(1e-9), 0, 0};
+    zk_slerp(a, c, 0.5, o);
+    assert_true(isfinite(o[0]) && fabs(o[1] - sin(0.5e-9)) < 1e-15);
+}
+
+static void test_continuity_and_infeasible(void **st)
+{
+    (void)st;
+    /* a long entry line with a large rotation: the nearest rule keeps the
+     * joints continuous (no wrist flips between neighbours) */
+    zk_request_t r;
+    base_request(&r);
+    r.n_poses = 1;
+    add(&r, 1.4, 1.2, 1.0, 0, 0.70710678118654752, 0.70710678118654752, 0); /* tool x = +y */
+    add(&r, 1.6, -1.2, 1.4, 0, 0.70710678118654752, -0.70710678118654752, 0); /* x = -y */
+    r.n_groups = r.n_lin = 2;
+    r.group_sizes[0] = 1;
+    r.group_sizes[1] = 1;
+    r.lin_interpolation[0] = 0;
+    r.lin_interpolation[1] = 1;
+    r.interpolation_points = 32;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_OK);
+    assert_int_equal(zk_path_plan(&M, &r, &P, msg, sizeof msg), ZK_OK);
+    static double q[ZK_MAX_PATH][ZK_NJ];
+    static unsigned char ok[ZK_MAX_PATH];
+    double t[2] = {0.2, 0.2};
+    assert_int_equal(zk_path_solve(&M, &P, t, q, ok), 0);
+    for (int k = 2; k < P.n; k++)
+        for (int i = 1; i < ZK_NJ; i++)
+            if (fabs(q[k][i] - q[k - 1][i]) > 0.25)
+                fail_msg("joint %d jumps by %g at point %d", i, q[k][i] - q[k - 1][i], k);
+    /* each point reaches its target */
+    for (int k = 1; k < P.n; k++) {
+        zk_tf_t f;
+        zk_fk_tool(&M, q[k], &f);
+        assert_true(zk_tf_pos_err(&f, &P.target[k]) < 1e-9);
+        assert_true(zk_tf_rot_err(&f, &P.target[k]) < 1e-9);
+    }
+    /* infeasible: a first group out of reach from where it must stand */
+    r.poses[1].p[0] = -2.9;
+    r.group_sizes[0] = 1;
+    zk_path_plan(&M, &r, &P, msg, sizeof msg);
+    double tb[2] = {1.0, 0.2};
+    int bad = zk_path_solve(&M, &P, tb, q, ok);
+    assert_true(bad >= 1);
+    assert_int_equal(ok[1], 0);
+    /* an infeasible point keeps the last feasible joints */
+    assert_memory_equal(q[1] + 1, q[0] + 1, ZK_NARM * sizeof(double));
+    assert_true(q[1][0] == 1.0);
+}
+
+int main(void)
+{
+    zk_model_nominal(&M);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_layout),
+        cmocka_unit_test(test_slerp),
+        cmocka_unit_test(test_continuity_and_infeasible),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
