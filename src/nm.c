@@ -324,7 +324,7 @@ zk_status zk_nm_minimize(const zk_nm_config_t *cfg, zk_nm_fn f, void *ctx,
     int d = cfg->dim;
     if (d < 1 || d > ZK_NM_MAX_DIM || cfg->max_feval < 1 || cfg->n_seeds < 0 ||
         cfg->n_seeds > ZK_NM_MAX_SEEDS || !(cfg->xtol >= 0) || !(cfg->ftol >= 0) ||
-        isnan(cfg->time_limit_s) || isnan(cfg->step))
+        isnan(cfg->time_limit_s) || isnan(cfg->step) || (cfg->have_f0 && (!cfg->x0 || isnan(cfg->f0))))
         return ZK_ERANGE;
     for (int i = 0; i < d; i++)
         if (!isfinite(cfg->lo[i]) || !isfinite(cfg->hi[i]) || !(cfg->lo[i] <= cfg->hi[i]) ||
@@ -344,7 +344,22 @@ zk_status zk_nm_minimize(const zk_nm_config_t *cfg, zk_nm_fn f, void *ctx,
             double span = cfg->hi[i] - cfg->lo[i];
             w->seed_u[0][i] = span > 0 ? (cfg->x0[i] - cfg->lo[i]) / span : 0.0;
         }
-        got = zk__eval(&s, w->seed_u[0], &w->seed_f[0]) ? 0 : 1;
+        if (cfg->have_f0) {
+            /* known value: prime the cache and the best point instead */
+            for (int i = 0; i < d; i++)
+                w->seed_u[0][i] = w->seed_u[0][i] < 0 ? 0 : (w->seed_u[0][i] > 1 ? 1 : w->seed_u[0][i]);
+            w->seed_f[0] = cfg->f0;
+            memcpy(w->cache_u[0], w->seed_u[0], (size_t)d * sizeof(double));
+            w->cache_f[0] = cfg->f0;
+            w->cache_n = w->cache_next = 1;
+            res->f = cfg->f0;
+            memcpy(s.best_u, w->seed_u[0], (size_t)d * sizeof(double));
+            for (int i = 0; i < d; i++)
+                res->x[i] = cfg->lo[i] + s.best_u[i] * (cfg->hi[i] - cfg->lo[i]);
+            got = 1;
+        } else {
+            got = zk__eval(&s, w->seed_u[0], &w->seed_f[0]) ? 0 : 1;
+        }
     } else {
         int ns = cfg->n_seeds ? cfg->n_seeds : zk_nm_default_seeds(d, cfg->max_feval);
         got = zk__seeds(&s, ns);

@@ -228,6 +228,8 @@ zk_status zk_optimize(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws
         double x0[ZK_MAX_GROUPS];
         memcpy(x0, o.best_t, sizeof x0);
         cfg.x0 = x0;
+        cfg.have_f0 = 1; /* already evaluated: no second payment */
+        cfg.f0 = o.best_f;
         zk_nm_result_t nr;
         if (zk_nm_minimize(&cfg, zk__nm_fn, &ctx, &ws->nm, &nr) == ZK_OK) {
             o.fevals += nr.fevals;

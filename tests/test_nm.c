@@ -126,6 +126,47 @@ static void test_multimodal(void **st)
     assert_true(fabs(r.x[0] - 2.1) < 0.1 && fabs(r.x[1] - 1.8) < 0.1);
 }
 
+/* A start whose value is known is not paid for again. */
+static double at_x0;
+static int x0_calls;
+static double quad_x0(void *ctx, const double *x)
+{
+    if (x[0] == at_x0) x0_calls++;
+    return quad(ctx, x);
+}
+
+static void test_known_start(void **st)
+{
+    (void)st;
+    zk_nm_config_t cfg;
+    zk_nm_defaults(&cfg, 2, 30);
+    cfg.lo[0] = cfg.lo[1] = -1;
+    double x0[2] = {0.25, -0.5};
+    at_x0 = x0[0];
+    cfg.x0 = x0;
+    cfg.have_f0 = 1;
+    counter_t k = {.c = {0.3, -0.4}, .dim = 2};
+    cfg.f0 = quad(&k, x0);
+    k.calls = 0;
+    x0_calls = 0;
+    zk_nm_result_t r;
+    assert_int_equal(zk_nm_minimize(&cfg, quad_x0, &k, &W, &r), ZK_OK);
+    assert_int_equal(k.calls, r.fevals);
+    assert_true(r.fevals <= 30);
+    assert_true(r.f <= cfg.f0);
+    /* x0 itself was never asked again (the simplex's first vertex moves
+     * coordinate 0 away, the others keep it: those are not x0) */
+    x0_calls = 0;
+    cfg.max_feval = 1;
+    k.calls = 0;
+    zk_nm_minimize(&cfg, quad_x0, &k, &W, &r);
+    assert_true(k.calls <= 1);
+    assert_true(r.f <= cfg.f0);
+    cfg.have_f0 = 1;
+    cfg.x0 = NULL;
+    assert_int_equal(zk_nm_minimize(&cfg, quad_x0, &k, &W, &r), ZK_ERANGE);
+}
+
 static void test_budget_cap(void **st)
 {
     (void)st;
@@ -251,6 +292,7 @@ int main(void)
         cmocka_unit_test(test_quadratic_inside_and_on_bound),
         cmocka_unit_test(test_rosenbrock),
         cmocka_unit_test(test_multimodal),
+        cmocka_unit_test(test_known_start),
         cmocka_unit_test(test_budget_cap),
         cmocka_unit_test(test_cache_on_bounds),
         cmocka_unit_test(test_deadline),

@@ -35,6 +35,8 @@ typedef struct zk_nm_config_t {
     int n_seeds;                 /* 0: the default; at most ZK_NM_MAX_SEEDS */
     const double *x0;            /* optional start: no seeds, one simplex of */
     double step;                 /* ... box-relative size step (0: 0.1) at x0 */
+    int have_f0;                 /* 1: f0 is f(x0), already paid for: not */
+    double f0;                   /* ... evaluated (nor counted) again */
     double xtol;                 /* converged: simplex within xtol (box-relative) */
     double ftol;                 /* ... and values within ftol * (1 + |f_best|) */
     /* Optional: called after every evaluation (evaluation count from 1). */
