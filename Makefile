@@ -29,7 +29,7 @@ TEST_SRC := $(wildcard tests/test_*.c)
 TESTS := $(TEST_SRC:tests/%.c=$(B)/tests/%)
 ORACLE := $(B)/tests/oracle_eigen
 
-.PHONY: all lib tools tests test bench demo install clean deps
+.PHONY: all lib tools tests test bench demo install clean deps fuzz
 all: lib tools
 
 deps:
@@ -79,9 +79,21 @@ $(ORACLE): $(B)/obj/tests/oracle_eigen.o $(B)/obj/tests/testutil.o $(LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(LDFLAGS) $^ -lcmocka $(LDLIBS) -o $@
 
-# Every cmocka executable under valgrind, the shell checks, the oracle;
-# one closing line "N passed, N failed"; non-zero exit on any failure.
-test: all tests
+# The libFuzzer target: core and JSON sources rebuilt with clang's
+# sanitizers (tests/fuzz_request.c says how to run it longer).
+FUZZ := $(B)/fuzz/fuzz_request
+FUZZ_SRC := tests/fuzz_request.c tools/json_io.c $(LIB_SRC)
+fuzz: $(FUZZ)
+$(FUZZ): $(FUZZ_SRC) $(wildcard include/zednik/*.h src/*.h tools/*.h) | deps
+	@mkdir -p $(@D)
+	clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -Itools -Wall -Wextra -Werror \
+	  -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+	  $(FUZZ_SRC) -ljansson -lm -o $@
+
+# Every cmocka executable under valgrind, the shell checks (the bounded fuzz
+# run among them), the oracle; one closing line "N passed, N failed";
+# non-zero exit on any failure.
+test: all tests fuzz
 	@tests/run-tests.sh $(B)
 
 bench: $(B)/bin/zk-bench

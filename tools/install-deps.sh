@@ -11,8 +11,9 @@ set -euo pipefail
 #   libeigen3-dev: the FK/Jacobian/cond oracle (tests only)
 #   libjansson-dev: JSON requests and responses in the tools (not the core)
 #   python3: the shell checks read JSON responses with it
+#   clang, libclang-rt-14-dev: the libFuzzer target with ASan/UBSan
 PKGS=(gcc g++ make binutils pkg-config libcmocka-dev valgrind libeigen3-dev libjansson-dev
-      python3)
+      python3 clang libclang-rt-14-dev)
 
 missing=()
 for p in "${PKGS[@]}"; do
