@@ -30,6 +30,8 @@ TESTS := $(TEST_SRC:tests/%.c=$(B)/tests/%)
 ORACLE := $(B)/tests/oracle_eigen
 
 .PHONY: all lib tools tests test bench demo install clean deps fuzz
+# keep the objects the pattern rules chain through
+.SECONDARY:
 all: lib tools
 
 deps:

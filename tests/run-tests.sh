@@ -9,7 +9,7 @@ LOGS=$B/test-logs
 mkdir -p "$LOGS"
 pass=0
 fail=0
-VG=(valgrind --quiet --error-exitcode=99 --leak-check=full
+VG=(valgrind --quiet --error-exitcode=1 --leak-check=full
     --errors-for-leak-kinds=definite --suppressions=tests/valgrind.supp)
 
 count() { # $1 = pattern, $2 = log: sum of the numbers cmocka prints
@@ -27,7 +27,7 @@ for t in "$B"/tests/test_* "$B"/tests/oracle_eigen; do
     extra=""
     if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
         f=1
-        if [ "$rc" -eq 99 ]; then extra=" (valgrind errors)"; else extra=" (exit $rc)"; fi
+        extra=" (exit $rc: valgrind errors or a crash; see the log)"
     fi
     if [ "$p" -eq 0 ] && [ "$f" -eq 0 ]; then f=1; extra=" (ran no test)"; fi
     pass=$((pass + p))

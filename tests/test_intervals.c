@@ -78,12 +78,7 @@ static void test_lower_circle(void **st)
 
 static void one_group(zk_request_t *r, const zk_pose_t *p, int n)
 {
-    zk_request_defaults(r, &M);
-    double q0[ZK_NJ] = {0};
-    zk_tf_t t;
-    zk_fk_tool(&M, q0, &t);
-    zk_pose_from_tf(&t, &r->poses[0]);
-    r->has_seed = 1;
+    zk_test_start_at_zero(r, &M);
     r->n_poses = 1 + n;
     for (int i = 0; i < n; i++) r->poses[1 + i] = p[i];
     r->n_groups = r->n_lin = 1;

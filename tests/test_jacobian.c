@@ -22,31 +22,12 @@ static void test_jacobian_finite_differences(void **st)
         double q[ZK_NJ], J[6][6];
         zk_rand_config(&r, &M, 0, q);
         assert_int_equal(zk_jacobian(&M, q, J), ZK_OK);
-        for (int c = 0; c < 6; c++) {
-            double qp[ZK_NJ], qm[ZK_NJ];
-            memcpy(qp, q, sizeof qp);
-            memcpy(qm, q, sizeof qm);
-            qp[c + 1] += h;
-            qm[c + 1] -= h;
-            zk_tf_t tp, tm;
-            zk_fk_tool(&M, qp, &tp);
-            zk_fk_tool(&M, qm, &tm);
-            for (int k = 0; k < 3; k++) {
-                double dp = (tp.p[k] - tm.p[k]) / (2 * h);
-                assert_true(fabs(dp - J[k][c]) < 1e-7);
-            }
-            /* angular: vee(dR R^T) */
-            double W[3][3];
-            for (int i = 0; i < 3; i++)
-                for (int j = 0; j < 3; j++) {
-                    double s = 0;
-                    for (int k = 0; k < 3; k++) s += (tp.R[i][k] - tm.R[i][k]) * tp.R[j][k];
-                    W[i][j] = s / (2 * h);
-                }
-            double w[3] = {0.5 * (W[2][1] - W[1][2]), 0.5 * (W[0][2] - W[2][0]),
-                           0.5 * (W[1][0] - W[0][1])};
-            for (int k = 0; k < 3; k++) assert_true(fabs(w[k] - J[3 + k][c]) < 1e-7);
-        }
+        double F[6][6];
+        zk_fd_jacobian(&M, q, h, F);
+        for (int i = 0; i < 6; i++)
+            for (int c = 0; c < 6; c++)
+                if (!(fabs(F[i][c] - J[i][c]) < 1e-7))
+                    fail_msg("J[%d][%d] = %g, finite differences %g", i, c, J[i][c], F[i][c]);
     }
 }
 

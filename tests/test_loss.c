@@ -41,29 +41,7 @@ static void jacobi3(double A[3][3], double ev[3])
 static void cond_fd(const double q[ZK_NJ], double *ct, double *cr)
 {
     double J[6][6];
-    const double h = 1e-7;
-    for (int c = 0; c < 6; c++) {
-        double qp[ZK_NJ], qm[ZK_NJ];
-        memcpy(qp, q, sizeof qp);
-        memcpy(qm, q, sizeof qm);
-        qp[c + 1] += h;
-        qm[c + 1] -= h;
-        zk_tf_t a, b;
-        zk_fk_tool(&M, qp, &a);
-        zk_fk_tool(&M, qm, &b);
-        double W[3][3];
-        for (int i = 0; i < 3; i++) {
-            J[i][c] = (a.p[i] - b.p[i]) / (2 * h);
-            for (int j = 0; j < 3; j++) {
-                double s = 0;
-                for (int k = 0; k < 3; k++) s += (a.R[i][k] - b.R[i][k]) * a.R[j][k];
-                W[i][j] = s / (2 * h);
-            }
-        }
-        J[3][c] = 0.5 * (W[2][1] - W[1][2]);
-        J[4][c] = 0.5 * (W[0][2] - W[2][0]);
-        J[5][c] = 0.5 * (W[1][0] - W[0][1]);
-    }
+    zk_fd_jacobian(&M, q, 1e-7, J);
     for (int blk = 0; blk < 2; blk++) {
         double G[3][3], ev[3];
         for (int i = 0; i < 3; i++)

@@ -14,17 +14,6 @@
 static zk_model_t M;
 static zk_path_plan_t P;
 
-static void base_request(zk_request_t *r)
-{
-    zk_request_defaults(r, &M);
-    double q0[ZK_NJ] = {0};
-    zk_tf_t t;
-    zk_fk_tool(&M, q0, &t);
-    zk_pose_from_tf(&t, &r->poses[0]);
-    r->has_seed = 1;
-    r->start_extaxis = 0;
-}
-
 static void add(zk_request_t *r, double x, double y, double z, double qw, double qx, double qy,
                 double qz)
 {
@@ -37,8 +26,7 @@ static void test_layout(void **st)
 {
     (void)st;
     zk_request_t r;
-    base_request(&r);
-    r.n_poses = 1;
+    zk_test_start_at_zero(&r, &M);
     const double s = 0.70710678118654752;
     add(&r, 1.2, -1.0, 1.9, 0, s, -s, 0);
     add(&r, 1.1, -1.2, 1.5, 0, s, -s, 0);
@@ -114,8 +102,7 @@ static void test_continuity_and_infeasible(void **st)
     /* a long entry line with a large rotation: the nearest rule keeps the
      * joints continuous (no wrist flips between neighbours) */
     zk_request_t r;
-    base_request(&r);
-    r.n_poses = 1;
+    zk_test_start_at_zero(&r, &M);
     add(&r, 1.4, 1.2, 1.0, 0, 0.70710678118654752, 0.70710678118654752, 0); /* tool x = +y */
     add(&r, 1.6, -1.2, 1.4, 0, 0.70710678118654752, -0.70710678118654752, 0); /* x = -y */
     r.n_groups = r.n_lin = 2;

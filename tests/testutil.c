@@ -2,6 +2,7 @@
 #include "testutil.h"
 
 #include <math.h>
+#include <string.h>
 
 void zk_rng_seed(zk_rng_t *r, uint64_t seed) { r->s = seed ? seed : 0x9e3779b97f4a7c15ull; }
 
@@ -61,4 +62,42 @@ void zk_perturbed_model(zk_rng_t *r, zk_model_t *m)
     m->joint[2].beta = zk_rng_uniform(r, -1e-3, 1e-3); /* Hayati at L-U */
     m->joint[2].dd = 0;
     zk_model_validate(m, NULL, 0);
+}
+
+void zk_fd_jacobian(const zk_model_t *m, const double q[ZK_NJ], double h, double J[6][6])
+{
+    for (int c = 0; c < 6; c++) {
+        double qp[ZK_NJ], qm[ZK_NJ];
+        memcpy(qp, q, sizeof qp);
+        memcpy(qm, q, sizeof qm);
+        qp[c + 1] += h;
+        qm[c + 1] -= h;
+        zk_tf_t a, b;
+        zk_fk_tool(m, qp, &a);
+        zk_fk_tool(m, qm, &b);
+        double W[3][3];
+        for (int i = 0; i < 3; i++) {
+            J[i][c] = (a.p[i] - b.p[i]) / (2 * h);
+            for (int j = 0; j < 3; j++) {
+                double s = 0;
+                for (int k = 0; k < 3; k++) s += (a.R[i][k] - b.R[i][k]) * a.R[j][k];
+                W[i][j] = s / (2 * h);
+            }
+        }
+        J[3][c] = 0.5 * (W[2][1] - W[1][2]);
+        J[4][c] = 0.5 * (W[0][2] - W[2][0]);
+        J[5][c] = 0.5 * (W[1][0] - W[0][1]);
+    }
+}
+
+void zk_test_start_at_zero(zk_request_t *r, const zk_model_t *m)
+{
+    zk_request_defaults(r, m);
+    double q0[ZK_NJ] = {0};
+    zk_tf_t t;
+    zk_fk_tool(m, q0, &t);
+    zk_pose_from_tf(&t, &r->poses[0]);
+    r->n_poses = 1;
+    r->has_seed = 1;
+    r->start_extaxis = 0;
 }

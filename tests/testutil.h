@@ -25,6 +25,14 @@ double zk_tf_rot_err(const zk_tf_t *a, const zk_tf_t *b);
 /* Angle difference wrapped to (-pi, pi]. */
 double zk_angdiff(double a, double b);
 
+/* The geometric Jacobian by central differences of FK (tool frame), step
+ * h: linear rows from positions, angular rows from vee(dR R^T). */
+void zk_fd_jacobian(const zk_model_t *m, const double q[ZK_NJ], double h, double J[6][6]);
+
+/* Empties r (defaults) and puts the start at q = 0 (pose, track 0, zero
+ * seed); poses, groups and lin_interpolation are the caller's. */
+void zk_test_start_at_zero(zk_request_t *r, const zk_model_t *m);
+
 /* A model perturbed by realistic calibration errors (1-2 mrad, 1 mm). */
 void zk_perturbed_model(zk_rng_t *r, zk_model_t *m);
 

@@ -42,6 +42,17 @@ static zk_status zk__numbers(json_t *v, const char *name, double *out, int want,
     return ZK_OK;
 }
 
+/* v must be an array of at most max entries; *n gets its size. */
+static zk_status zk__array(json_t *v, const char *name, long max, const char *what, long *n,
+                           char *msg, size_t cap)
+{
+    if (!json_is_array(v)) return zk__err(msg, cap, ZK_EPARSE, "%s: not an array", name);
+    *n = (long)json_array_size(v);
+    if (*n > max)
+        return zk__err(msg, cap, ZK_ESIZE, "%s: %ld %s exceed the maximum %ld", name, *n, what, max);
+    return ZK_OK;
+}
+
 static zk_status zk__int(json_t *v, const char *name, int *out, char *msg, size_t cap)
 {
     if (!json_is_integer(v))
@@ -82,15 +93,10 @@ zk_status zk_json_read_request(const char *text, size_t len, const zk_model_t *m
     {
         if (strcmp(key, "poses") == 0) {
             have_poses = 1;
-            if (!json_is_array(v)) { st = zk__err(msg, cap, ZK_EPARSE, "poses: not an array"); goto done; }
-            long n = (long)json_array_size(v);
-            if (n > ZK_MAX_POSES) {
-                st = zk__err(msg, cap, ZK_ESIZE, "poses: %ld poses exceed the maximum %d", n,
-                             ZK_MAX_POSES);
-                goto done;
-            }
+            long n;
+            if ((st = zk__array(v, key, ZK_MAX_POSES, "poses", &n, msg, cap))) goto done;
             for (long i = 0; i < n; i++) {
-                char name[32];
+                char name[48];
                 double x[7];
                 snprintf(name, sizeof name, "poses[%ld]", i);
                 if ((st = zk__numbers(json_array_get(v, (size_t)i), name, x, 7, NULL, msg, cap))) goto done;
@@ -100,27 +106,17 @@ zk_status zk_json_read_request(const char *text, size_t len, const zk_model_t *m
             req->n_poses = (int)n;
         } else if (strcmp(key, "group_sizes") == 0) {
             have_groups = 1;
-            if (!json_is_array(v)) { st = zk__err(msg, cap, ZK_EPARSE, "group_sizes: not an array"); goto done; }
-            long n = (long)json_array_size(v);
-            if (n > ZK_MAX_GROUPS) {
-                snprintf(msg, cap, "group_sizes: %ld groups exceed the maximum %d", n, ZK_MAX_GROUPS);
-                st = ZK_ESIZE;
-                goto done;
-            }
+            long n;
+            if ((st = zk__array(v, key, ZK_MAX_GROUPS, "groups", &n, msg, cap))) goto done;
             for (long i = 0; i < n; i++) {
-                char name[32];
+                char name[48];
                 snprintf(name, sizeof name, "group_sizes[%ld]", i);
                 if ((st = zk__int(json_array_get(v, (size_t)i), name, &req->group_sizes[i], msg, cap))) goto done;
             }
             req->n_groups = (int)n;
         } else if (strcmp(key, "lin_interpolation") == 0) {
-            if (!json_is_array(v)) { st = zk__err(msg, cap, ZK_EPARSE, "lin_interpolation: not an array"); goto done; }
-            long n = (long)json_array_size(v);
-            if (n > ZK_MAX_GROUPS) {
-                snprintf(msg, cap, "lin_interpolation: %ld entries exceed the maximum %d", n, ZK_MAX_GROUPS);
-                st = ZK_ESIZE;
-                goto done;
-            }
+            long n;
+            if ((st = zk__array(v, key, ZK_MAX_GROUPS, "entries", &n, msg, cap))) goto done;
             for (long i = 0; i < n; i++) {
                 json_t *e = json_array_get(v, (size_t)i);
                 if (!json_is_boolean(e)) {
@@ -131,13 +127,8 @@ zk_status zk_json_read_request(const char *text, size_t len, const zk_model_t *m
             }
             req->n_lin = (int)n;
         } else if (strcmp(key, "configuration") == 0) {
-            if (!json_is_array(v)) { st = zk__err(msg, cap, ZK_EPARSE, "configuration: not an array"); goto done; }
-            long n = (long)json_array_size(v);
-            if (n > ZK_MAX_POSES) {
-                snprintf(msg, cap, "configuration: %ld entries exceed the maximum %d", n, ZK_MAX_POSES);
-                st = ZK_ESIZE;
-                goto done;
-            }
+            long n;
+            if ((st = zk__array(v, key, ZK_MAX_POSES, "entries", &n, msg, cap))) goto done;
             for (long i = 0; i < n; i++) {
                 json_t *e = json_array_get(v, (size_t)i);
                 const char *s = json_string_value(e);

@@ -36,14 +36,24 @@ typedef struct zk__big_t {
     zk_response_t resp;
 } zk__big_t;
 
+/* The common start of the three commands: options, REQUEST.json as the
+ * first positional (want_pos: exactly that many, -1: at least one). */
+static zk__big_t *zk__start(zk_cli_t *c, int argc, char **argv, int want_pos,
+                            const char *usage, zk_status *st)
+{
+    zk_cli_parse(c, argc, argv, NULL, NULL, NULL, NULL);
+    if (want_pos >= 0 ? c->npos != want_pos : c->npos < 1) zk_cli_die(c, "want %s", usage);
+    zk__big_t *b = malloc(sizeof *b);
+    if (!b) zk_cli_die(c, "out of memory");
+    *st = zk__prepare(c, c->pos[0], &b->req, &b->ws, &b->resp);
+    return b;
+}
+
 int zk_cmd_intervals(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "intervals"};
-    zk_cli_parse(&c, argc, argv, NULL, NULL, NULL, NULL);
-    if (c.npos != 1) zk_cli_die(&c, "want REQUEST.json");
-    zk__big_t *b = malloc(sizeof *b);
-    if (!b) zk_cli_die(&c, "out of memory");
-    zk_status st = zk__prepare(&c, c.pos[0], &b->req, &b->ws, &b->resp);
+    zk_status st;
+    zk__big_t *b = zk__start(&c, argc, argv, 1, "REQUEST.json", &st);
     if (st) zk_cli_die(&c, "%s", b->resp.message);
     for (int g = 0; g < b->req.n_groups; g++) zk_cli_print(stdout, b->resp.intervals[g], 2);
     free(b);
@@ -54,11 +64,8 @@ int zk_cmd_intervals(int argc, char **argv)
 int zk_cmd_loss(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "loss"};
-    zk_cli_parse(&c, argc, argv, NULL, NULL, NULL, NULL);
-    if (c.npos < 1) zk_cli_die(&c, "want REQUEST.json t_1 .. t_G");
-    zk__big_t *b = malloc(sizeof *b);
-    if (!b) zk_cli_die(&c, "out of memory");
-    zk_status st = zk__prepare(&c, c.pos[0], &b->req, &b->ws, &b->resp);
+    zk_status st;
+    zk__big_t *b = zk__start(&c, argc, argv, -1, "REQUEST.json t_1 .. t_G", &st);
     if (st) zk_cli_die(&c, "%s", b->resp.message);
     int G = b->req.n_groups;
     if (c.npos - 1 != G) zk_cli_die(&c, "want %d track values (one per group), got %d", G, c.npos - 1);
@@ -88,11 +95,8 @@ int zk_cmd_loss(int argc, char **argv)
 int zk_cmd_optimize(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "optimize"};
-    zk_cli_parse(&c, argc, argv, NULL, NULL, NULL, NULL);
-    if (c.npos != 1) zk_cli_die(&c, "want REQUEST.json");
-    zk__big_t *b = malloc(sizeof *b);
-    if (!b) zk_cli_die(&c, "out of memory");
-    zk_status st = zk__prepare(&c, c.pos[0], &b->req, &b->ws, &b->resp);
+    zk_status st;
+    zk__big_t *b = zk__start(&c, argc, argv, 1, "REQUEST.json", &st);
     if (!st) st = zk_optimize(&c.model, &b->req, &b->ws, &b->resp);
     char *json = zk_json_response(&b->resp);
     if (!json) zk_cli_die(&c, "cannot encode the response");
