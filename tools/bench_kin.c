@@ -17,6 +17,13 @@ typedef struct zk__bk_t {
     zk_tf_t pose[NCFG], pose_cal[NCFG];
 } zk__bk_t;
 
+/* The harness alone: an indirect call and the input lookup. */
+static double zk__empty(void *c, long i)
+{
+    zk__bk_t *b = c;
+    return b->q[i % NCFG][1];
+}
+
 static double zk__fk(void *c, long i)
 {
     zk__bk_t *b = c;
@@ -119,6 +126,8 @@ void zk_bench_kinematics(long calls)
     long batch = calls / reps;
     zk_bench_result_t r;
     printf("kinematics (median ns per call over %d batches of %ld)\n", reps, batch);
+    r = zk_bench_run(zk__empty, b, batch, reps);
+    zk_bench_print("harness overhead (in every figure below)", &r, 0);
     r = zk_bench_run(zk__fk, b, batch, reps);
     zk_bench_print("FK, tool frame (zk_fk_tool)", &r, 100);
     r = zk_bench_run(zk__fk_all, b, batch, reps);
