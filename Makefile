@@ -14,16 +14,26 @@ CFLAGS += -std=c11 -Wall -Wextra -Werror -MMD -MP
 CXXFLAGS ?= $(OPT) -g
 CXXFLAGS += -std=c++14 -Wall -Wextra -Werror -MMD -MP -isystem /usr/include/eigen3
 LDLIBS += -lm
-TOOL_LIBS := -ljansson
+TOOL_LIBS := -ljansson -llcm
+
+# LCM message types: C and Python generated at build time by Debian's
+# lcm-gen (the one matching liblcm; PyPI's lcm wheel brings a newer one).
+LCM_GEN := /usr/bin/lcm-gen
+LCM_TYPES := $(wildcard lcmtypes/*.lcm)
+LCMGEN_C := $(B)/lcmgen/c
+LCMGEN_SRC := $(LCM_TYPES:lcmtypes/%.lcm=$(LCMGEN_C)/%.c)
+LCMGEN_OBJ := $(LCM_TYPES:lcmtypes/%.lcm=$(B)/obj/lcmgen/%.o)
+CPPFLAGS += -I$(LCMGEN_C)
 
 LIB_SRC := $(wildcard src/*.c)
 LIB_OBJ := $(LIB_SRC:src/%.c=$(B)/obj/src/%.o)
 LIB := $(B)/lib/libzednik.a
 
 TOOL_COMMON := $(B)/obj/tools/cli.o $(B)/obj/tools/fmt.o $(B)/obj/tools/model_io.o \
-  $(B)/obj/tools/json_io.o
-ZK_OBJ := $(B)/obj/tools/zk.o $(B)/obj/tools/zk_kin.o $(B)/obj/tools/zk_opt.o
-BINS := $(B)/bin/zk $(B)/bin/zk-bench
+  $(B)/obj/tools/json_io.o $(B)/obj/tools/lcm_conv.o $(LCMGEN_OBJ)
+ZK_OBJ := $(B)/obj/tools/zk.o $(B)/obj/tools/zk_kin.o $(B)/obj/tools/zk_opt.o \
+  $(B)/obj/tools/zk_send.o
+BINS := $(B)/bin/zk $(B)/bin/zkd $(B)/bin/zk-bench
 
 TEST_SRC := $(wildcard tests/test_*.c)
 TESTS := $(TEST_SRC:tests/%.c=$(B)/tests/%)
@@ -45,11 +55,22 @@ $(B)/obj/src/%.o: src/%.c | deps
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 
-$(B)/obj/tools/%.o: tools/%.c | deps
+$(LCMGEN_C)/.stamp: $(LCM_TYPES) | deps
+	@mkdir -p $(LCMGEN_C) $(B)/lcmgen/python
+	@$(LCM_GEN) --version | grep -q '1\.3\.1' || { echo "need Debian's lcm-gen 1.3.1 at $(LCM_GEN)"; exit 1; }
+	$(LCM_GEN) -c --c-cpath $(LCMGEN_C) --c-hpath $(LCMGEN_C) $(LCM_TYPES)
+	$(LCM_GEN) -p --ppath $(B)/lcmgen/python $(LCM_TYPES)
+	@touch $@
+$(LCMGEN_SRC): $(LCMGEN_C)/.stamp
+$(B)/obj/lcmgen/%.o: $(LCMGEN_C)/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) -std=c11 -O2 -g -w -c $< -o $@
+
+$(B)/obj/tools/%.o: tools/%.c $(LCMGEN_C)/.stamp | deps
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 
-$(B)/obj/tests/%.o: tests/%.c | deps
+$(B)/obj/tests/%.o: tests/%.c $(LCMGEN_C)/.stamp | deps
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -Itools $(CFLAGS) -c $< -o $@
 
@@ -68,6 +89,10 @@ $(B)/bin/zk: $(ZK_OBJ) $(TOOL_COMMON) $(LIB)
 
 BENCH_OBJ := $(B)/obj/tools/zk-bench.o $(B)/obj/tools/bench.o $(B)/obj/tools/bench_kin.o \
   $(B)/obj/tools/bench_opt.o $(B)/obj/tools/wall_gen.o
+$(B)/bin/zkd: $(B)/obj/tools/zkd.o $(TOOL_COMMON) $(LIB)
+	@mkdir -p $(@D)
+	$(CC) $(LDFLAGS) $^ $(TOOL_LIBS) $(LDLIBS) -o $@
+
 $(B)/bin/zk-bench: $(BENCH_OBJ) $(LIB)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) $^ $(LDLIBS) -o $@
@@ -83,14 +108,23 @@ $(ORACLE): $(B)/obj/tests/oracle_eigen.o $(B)/obj/tests/testutil.o $(LIB)
 
 # The libFuzzer target: core and JSON sources rebuilt with clang's
 # sanitizers (tests/fuzz_request.c says how to run it longer).
-FUZZ := $(B)/fuzz/fuzz_request
-FUZZ_SRC := tests/fuzz_request.c tools/json_io.c $(LIB_SRC)
+FUZZ := $(B)/fuzz/fuzz_request $(B)/fuzz/fuzz_lcm
+FUZZ_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -Itools -I$(LCMGEN_C) \
+  -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+FUZZ_DEPS := $(LIB_SRC) $(wildcard include/zednik/*.h src/*.h tools/*.h) $(LCMGEN_C)/.stamp
 fuzz: $(FUZZ)
-$(FUZZ): $(FUZZ_SRC) $(wildcard include/zednik/*.h src/*.h tools/*.h) | deps
+$(B)/fuzz/fuzz_request: tests/fuzz_request.c tools/json_io.c $(FUZZ_DEPS) | deps
 	@mkdir -p $(@D)
-	clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -Itools -Wall -Wextra -Werror \
-	  -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-	  $(FUZZ_SRC) -ljansson -lm -o $@
+	$(FUZZ_CC) tests/fuzz_request.c tools/json_io.c $(LIB_SRC) -ljansson -lm -o $@
+# lcm-gen's C is not ours: built with the sanitizers but without -Werror
+FUZZ_LCMGEN_OBJ := $(LCM_TYPES:lcmtypes/%.lcm=$(B)/fuzz/obj/%.o)
+$(B)/fuzz/obj/%.o: $(LCMGEN_C)/%.c
+	@mkdir -p $(@D)
+	clang -std=c11 -O1 -g -I$(LCMGEN_C) -w -fsanitize=fuzzer-no-link,address,undefined -c $< -o $@
+$(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm_conv.c tools/json_io.c $(FUZZ_DEPS) $(FUZZ_LCMGEN_OBJ) | deps
+	@mkdir -p $(@D)
+	$(FUZZ_CC) tests/fuzz_lcm.c tools/lcm_conv.c tools/json_io.c $(FUZZ_LCMGEN_OBJ) $(LIB_SRC) \
+	  -ljansson -llcm -lm -o $@
 
 # Every cmocka executable under valgrind, the shell checks (the bounded fuzz
 # run among them), the oracle; one closing line "N passed, N failed";

@@ -12,8 +12,16 @@ set -euo pipefail
 #   libjansson-dev: JSON requests and responses in the tools (not the core)
 #   python3: the shell checks read JSON responses with it
 #   clang, libclang-rt-14-dev: the libFuzzer target with ASan/UBSan
+#   liblcm-dev, liblcm-bin: LCM (zkd, zk send, lcm-gen, lcm-logger/-logplayer)
+#   iproute2, procps: the private network namespaces and RSS of the LCM tests
 PKGS=(gcc g++ make binutils pkg-config libcmocka-dev valgrind libeigen3-dev libjansson-dev
-      python3 clang libclang-rt-14-dev)
+      python3 clang libclang-rt-14-dev liblcm-dev liblcm-bin iproute2 procps python3-venv)
+
+# Test side only: LCM's Python bindings from PyPI into a venv under build/
+# (Debian has no python3-lcm). Pinned; the wheel's own lcm-gen is never
+# used (the Makefile calls Debian's /usr/bin/lcm-gen).
+VENV=build/venv
+PY_LCM=lcm==1.5.3
 
 missing=()
 for p in "${PKGS[@]}"; do
@@ -21,7 +29,13 @@ for p in "${PKGS[@]}"; do
         missing+=("$p")
     fi
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
+venv() {
+    [ -x "$VENV/bin/python" ] && "$VENV/bin/python" -c 'import lcm' 2>/dev/null && return 0
+    echo "install-deps: creating $VENV with $PY_LCM" >&2
+    python3 -m venv "$VENV" >&2 && "$VENV/bin/pip" install -q --disable-pip-version-check "$PY_LCM" >&2
+}
+
+if [ ${#missing[@]} -eq 0 ]; then venv; exit $?; fi
 
 echo "install-deps: installing ${missing[*]}" >&2
 SUDO=
@@ -34,3 +48,4 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+venv

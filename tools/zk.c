@@ -20,6 +20,10 @@ static const char zk__usage[] =
     "  loss REQUEST.json t_1 .. t_G      loss, the five criteria, infeasible points\n"
     "  optimize REQUEST.json             the JSON response (SPEC 6.2); exit 1 when no\n"
     "                                    feasible path was found, 2 on bad input\n"
+    "  send REQUEST.json [--lcm-url URL] [--id N] [--timeout S] [--retries N]\n"
+    "       [--channel C] [--reply-channel C] [--repeat N]\n"
+    "                                    the same through a running zkd over LCM;\n"
+    "                                    exit 3 when no response came in time\n"
     "\n"
     "Units: metres, radians; quaternions (w, x, y, z). Bad input: one line on\n"
     "stderr, exit 2.\n";
@@ -30,6 +34,7 @@ int main(int argc, char **argv)
         {"fk", zk_cmd_fk},       {"ik", zk_cmd_ik},     {"cond", zk_cmd_cond},
         {"model", zk_cmd_model}, {"intervals", zk_cmd_intervals},
         {"loss", zk_cmd_loss},   {"optimize", zk_cmd_optimize},
+        {"send", zk_cmd_send},
     };
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0 ||
         strcmp(argv[1], "-h") == 0) {

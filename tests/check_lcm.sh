@@ -1,0 +1,173 @@
+#!/usr/bin/env bash
+# tests/check_lcm.sh BUILD - zkd and its clients over real LCM, inside a
+# private network namespace made here (its own lo with multicast, ttl=0;
+# nothing reaches the host's network) and deleted afterwards: end to end
+# against zk optimize, a Python client on LCM's own bindings, a bounded
+# load, 10,000 bad packets, kill -9 and SIGTERM mid-request, a log replay,
+# and one run under valgrind.
+set -u
+B=${1:-build}
+ZK=$(realpath "$B/bin/zk")
+ZKD=$(realpath "$B/bin/zkd")
+PY=$B/venv/bin/python
+URL="udpm://239.255.76.67:7667?ttl=0"
+NS=zk-test-$$
+tmp=$(mktemp -d)
+pids=()
+ok() { echo "PASS: $1"; }
+no() { echo "FAIL: $1"; }
+
+cleanup() {
+    for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done
+    ip netns pids "$NS" 2>/dev/null | xargs -r kill -9 2>/dev/null
+    ip netns del "$NS" 2>/dev/null
+    rm -rf "$tmp"
+}
+trap cleanup EXIT
+
+if [ "$(id -u)" -ne 0 ]; then no "the LCM tests need root for a private network namespace"; exit 1; fi
+ip netns add "$NS" || { no "ip netns add"; exit 1; }
+in_ns() { ip netns exec "$NS" "$@"; }
+in_ns ip link set lo up && in_ns ip link set lo multicast on && in_ns ip route add 224.0.0.0/4 dev lo \
+    || { no "namespace lo with a multicast route"; exit 1; }
+
+start_zkd() { # extra args...; sets ZKD_PID (ip netns exec execs: $! is the daemon)
+    ip netns exec "$NS" "$@" > /dev/null 2>>"$tmp/zkd.log" &
+    ZKD_PID=$!
+    pids+=("$ZKD_PID")
+    # ready when the first heartbeat is out
+    for _ in $(seq 50); do
+        in_ns timeout 2 "$PY" tests/lcm_tool.py status "$URL" > /dev/null 2>&1 && return 0
+        sleep 0.1
+    done
+    return 1
+}
+send() { in_ns timeout 30 "$ZK" send --lcm-url "$URL" "$@"; }
+strip() { sed 's/"elapsed_s":[^,]*,//' "$1"; }
+
+s=0.7071067811865476
+cat > "$tmp/req.json" <<JSON
+{"poses": [[2.14, 0, 2.556, 0, $s, 0, $s],
+  [0.7, -1.0, 1.9, 0, $s, -$s, 0], [0.95, -1.15, 1.45, 0, $s, -$s, 0],
+  [1.3, -1.0, 1.9, 0, $s, -$s, 0],
+  [2.2, -0.4, 1.35, 0, 1, 0, 0], [2.2, 0.4, 1.35, 0, 1, 0, 0],
+  [2.2, -0.4, 1.35, 0, 1, 0, 0], [2.2, 0.4, 1.35, 0, 1, 0, 0],
+  [1.6, 1.0, 1.8, 0, $s, $s, 0],
+  [-1.4, 1.65, 0.5, 0, $s, $s, 0], [-1.75, 2.0, 0.3, 0, $s, $s, 0],
+  [-1.75, 1.65, 0.3, 0, $s, $s, 0]],
+ "group_sizes": [3, 5, 3], "lin_interpolation": [false, true, true],
+ "start_extaxis": 0.0, "joint_state_seed": [0, 0, 0, 0, 0, 0],
+ "max_feval": 50, "interpolation_points": 5, "extaxis_bounds": [-1.0, 1.0]}
+JSON
+sed 's/"group_sizes": \[3, 5, 3\]/"group_sizes": [3, 5, 2]/' "$tmp/req.json" > "$tmp/bad.json"
+# a request that runs until its 3 s time limit: 16 groups of 15 poses, long
+# entry lines (about 0.5 ms per evaluation, far from converging)
+python3 - "$tmp/slow.json" <<'PY'
+import json, sys
+s = 0.7071067811865476
+poses = [[2.14, 0, 2.556, 0, s, 0, s]]
+for g in range(16):
+    poses += [[1.3, -1.0, 1.9, 0, s, -s, 0] if g % 2 == 0 else [1.0, 1.65, 0.8, 0, s, s, 0]] * 15
+json.dump({"poses": poses, "group_sizes": [15] * 16, "lin_interpolation": [True] * 16,
+           "joint_state_seed": [0] * 6, "max_feval": 100000, "interpolation_points": 32,
+           "time_limit_s": 3.0, "extaxis_bounds": [-1, 1]}, open(sys.argv[1], "w"))
+PY
+
+# --- a bad model file: a clear error, exit 2
+printf 'format = zednik-model-1\nbogus = 1\n' > "$tmp/bad.model"
+in_ns "$ZKD" --lcm-url "$URL" --model "$tmp/bad.model" > /dev/null 2> "$tmp/err"
+rc=$?
+[ "$rc" -eq 2 ] && grep -q "line 2: unknown key 'bogus'" "$tmp/err" && ok "zkd: a bad model file is refused (exit 2)" \
+    || no "zkd bad model: rc $rc $(cat "$tmp/err")"
+
+# --- logging the first session for the replay test
+ip netns exec "$NS" lcm-logger -q -f --lcm-url="$URL" -c 'ZK_OPTIMIZE_.*' "$tmp/session.log" > /dev/null 2>&1 &
+LOGGER=$!
+pids+=("$LOGGER")
+start_zkd "$ZKD" --lcm-url "$URL" --log-level info || no "zkd did not start"
+
+# --- end to end: the same answer as zk optimize, valid and invalid
+"$ZK" optimize "$tmp/req.json" > "$tmp/opt.json"
+send "$tmp/req.json" > "$tmp/send.json"; rc=$?
+[ "$rc" -eq 0 ] && [ "$(strip "$tmp/send.json")" = "$(strip "$tmp/opt.json")" ] \
+    && ok "zk send equals zk optimize bit for bit (elapsed_s aside)" || no "zk send vs optimize (rc $rc)"
+"$ZK" optimize "$tmp/bad.json" > "$tmp/opt_bad.json" 2>/dev/null
+send "$tmp/bad.json" > "$tmp/send_bad.json"; rc=$?
+[ "$rc" -eq 0 ] && [ "$(strip "$tmp/send_bad.json")" = "$(strip "$tmp/opt_bad.json")" ] && grep -q '"status":"size"' "$tmp/send_bad.json" \
+    && ok "an invalid request: the same error answer over LCM" || no "invalid over LCM: $(cat "$tmp/send_bad.json")"
+grep -q "group_sizes: sum 10" "$tmp/zkd.log" && ok "zkd logs the invalid request with its message" || no "zkd log"
+# a repeated id: answered from the cache, same bytes
+send "$tmp/req.json" --id 777 > "$tmp/a.json"; send "$tmp/req.json" --id 777 > "$tmp/b.json"
+[ -s "$tmp/a.json" ] && cmp -s "$tmp/a.json" "$tmp/b.json" && grep -q "id=777 repeated: cached" "$tmp/zkd.log" \
+    && ok "a repeated request_id gets the cached response" || no "idempotency"
+
+# --- a Python client on LCM's own bindings
+in_ns timeout 60 "$PY" tests/lcm_tool.py client "$URL"
+
+# --- load: 2,000 requests from 4 concurrent clients, bounded in time
+rss() { awk '/VmRSS/ {print $2}' "/proc/$ZKD_PID/status"; }
+before=$(in_ns timeout 5 "$PY" tests/lcm_tool.py status "$URL")
+rss0=$(rss)
+for c in 1 2 3 4; do
+    ip netns exec "$NS" timeout 120 "$ZK" send --lcm-url "$URL" "$tmp/req.json" --repeat 500 --id $((c * 1000000)) \
+        --timeout 10 > "$tmp/load$c.out" 2>&1 &
+    lp[$c]=$!
+done
+lok=1
+for c in 1 2 3 4; do wait "${lp[$c]}" || lok=0; grep -q "500 responses" "$tmp/load$c.out" || lok=0; done
+rss1=$(rss)
+after=$(in_ns timeout 5 "$PY" tests/lcm_tool.py status "$URL")
+req0=$(echo "$before" | sed 's/.*requests=\([0-9]*\).*/\1/'); req1=$(echo "$after" | sed 's/.*requests=\([0-9]*\).*/\1/')
+c0=$(echo "$before" | sed 's/.*cached=\([0-9]*\).*/\1/'); c1=$(echo "$after" | sed 's/.*cached=\([0-9]*\).*/\1/')
+[ "$lok" -eq 1 ] && ok "load: 4 clients x 500 requests, every one answered with its own id" || no "load clients: $(cat "$tmp"/load*.out | head -5)"
+[ $((req1 - req0)) -eq 2000 ] && [ "$c1" -eq "$c0" ] && ok "load: the daemon answered exactly 2000, none twice" \
+    || no "load: requests +$((req1 - req0)), cached +$((c1 - c0))"
+[ $((rss1 - rss0)) -lt 1024 ] && ok "load: RSS ${rss0} -> ${rss1} kB (no growth)" || no "load: RSS grew ${rss0} -> ${rss1} kB"
+
+# --- 10,000 undecodable packets with valid requests between them
+in_ns timeout 120 "$PY" tests/lcm_tool.py garbage "$URL" 10000
+kill -0 "$ZKD_PID" 2>/dev/null && ok "zkd survived the bad packets" || no "zkd died on bad packets"
+
+# --- SIGTERM during a request: the response is still published, exit 0
+ip netns exec "$NS" timeout 30 "$ZK" send --lcm-url "$URL" "$tmp/slow.json" --timeout 20 --retries 0 > "$tmp/slow.out" &
+sp=$!
+sleep 0.3
+kill -TERM "$ZKD_PID"
+wait "$ZKD_PID"; zrc=$?
+wait "$sp"; src=$?
+[ "$zrc" -eq 0 ] && [ "$src" -eq 0 ] && grep -q 'time limit reached' "$tmp/slow.out" \
+    && ok "SIGTERM mid-request: the answer went out, zkd exited 0" || no "SIGTERM: zkd rc $zrc, client rc $src"
+kill -INT "$LOGGER"; wait "$LOGGER" 2>/dev/null
+
+# --- kill -9 mid-request and a restart: the client's retry gets its answer
+start_zkd "$ZKD" --lcm-url "$URL" || no "zkd did not start"
+ip netns exec "$NS" timeout 30 "$ZK" send --lcm-url "$URL" "$tmp/slow.json" --timeout 24 --retries 3 > "$tmp/k9.out" &
+sp=$!
+sleep 0.3
+kill -9 "$ZKD_PID"
+start_zkd "$ZKD" --lcm-url "$URL" || no "zkd did not restart"
+wait "$sp"; src=$?
+[ "$src" -eq 0 ] && grep -q 'time limit reached' "$tmp/k9.out" && ok "kill -9 mid-request, restart: the retry was answered" \
+    || no "kill -9: client rc $src"
+
+# --- replay: the recorded requests into a fresh zkd give the same answers
+kill -TERM "$ZKD_PID"; wait "$ZKD_PID"
+start_zkd "$ZKD" --lcm-url "$URL" || no "zkd did not start"
+ip netns exec "$NS" lcm-logger -q -f --lcm-url="$URL" -c 'ZK_OPTIMIZE_RESPONSE' "$tmp/replay.log" > /dev/null 2>&1 &
+LOGGER=$!
+pids+=("$LOGGER")
+sleep 0.3
+in_ns timeout 120 lcm-logplayer -e 'ZK_OPTIMIZE_REQUEST' -l "$URL" "$tmp/session.log" > /dev/null 2>&1
+sleep 1
+kill -INT "$LOGGER"; wait "$LOGGER" 2>/dev/null
+"$PY" tests/lcm_tool.py compare "$tmp/session.log" "$tmp/replay.log"
+kill -TERM "$ZKD_PID"; wait "$ZKD_PID"
+
+# --- one run under valgrind (LCM/GLib suppressions only)
+start_zkd valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite \
+    --suppressions=tests/valgrind.supp --log-file="$tmp/vg.log" "$ZKD" --lcm-url "$URL" \
+    || no "zkd under valgrind did not start"
+send "$tmp/req.json" > /dev/null && send "$tmp/bad.json" > /dev/null
+in_ns timeout 60 "$PY" tests/lcm_tool.py garbage "$URL" 300 > /dev/null
+kill -TERM "$ZKD_PID"; wait "$ZKD_PID"; vrc=$?
+[ "$vrc" -eq 0 ] && ok "zkd under valgrind: no errors, no definite leaks" || { no "zkd under valgrind (rc $vrc)"; head -40 "$tmp/vg.log"; }

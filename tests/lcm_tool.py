@@ -1,0 +1,214 @@
+#!/usr/bin/env python3
+"""tests/lcm_tool.py - the LCM test side written against LCM's own Python
+bindings (PyPI lcm in build/venv) and the Python types lcm-gen made from
+lcmtypes/ (build/lcmgen/python): an implementation we did not write checks
+our wire format.
+
+  lcm_tool.py client URL              one request built here, its response checked
+  lcm_tool.py garbage URL N           N undecodable packets (random, truncated,
+                                      wrong fingerprint) with valid requests between
+                                      them; the heartbeat's counter must grow by N
+  lcm_tool.py status URL              the next heartbeat as one line of key=value
+  lcm_tool.py compare LOG_A LOG_B     responses in two LCM logs, equal but elapsed_s
+
+Every check prints PASS: or FAIL: lines; the exit status is 1 on any FAIL.
+"""
+import os
+import random
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "build", "lcmgen", "python"))
+
+import lcm  # noqa: E402
+from zednik import optimize_request_t, optimize_response_t, pose_t, status_t  # noqa: E402
+
+S = 0.7071067811865476
+WALL = [0, S, S, 0]
+PALLET = [0, S, -S, 0]
+NOZZLE = [0, 1, 0, 0]
+failed = False
+
+
+def check(ok, what):
+    global failed
+    print(("PASS: " if ok else "FAIL: ") + what)
+    failed |= not ok
+
+
+def pose(x, y, z, q):
+    p = pose_t()
+    p.position = [x, y, z]
+    p.orientation = list(q)
+    return p
+
+
+def brick_cycle(rid, reply=""):
+    """The wall's first cycle (SPEC 8), built field by field."""
+    r = optimize_request_t()
+    r.request_id = rid
+    r.reply_channel = reply
+    ps = [pose(2.14, 0, 2.556, [0, S, 0, S]),
+          pose(0.7, -1.0, 1.9, PALLET), pose(0.95, -1.15, 1.45, PALLET), pose(1.3, -1.0, 1.9, PALLET),
+          pose(2.2, -0.4, 1.35, NOZZLE), pose(2.2, 0.4, 1.35, NOZZLE),
+          pose(2.2, -0.4, 1.35, NOZZLE), pose(2.2, 0.4, 1.35, NOZZLE), pose(1.6, 1.0, 1.8, WALL),
+          pose(-1.4, 1.65, 0.5, WALL), pose(-1.75, 2.0, 0.3, WALL), pose(-1.75, 1.65, 0.3, WALL)]
+    r.n_poses = len(ps)
+    r.poses = ps
+    r.n_groups = 3
+    r.group_sizes = [3, 5, 3]
+    r.lin_interpolation = [False, True, True]
+    r.n_config = 0
+    r.configuration = []
+    r.start_extaxis = 0.0
+    r.has_seed = True
+    r.joint_state_seed = [0.0] * 6
+    r.has_weights = False
+    r.criteria_coefficients = [1.0] * 5
+    r.has_speeds = False
+    r.max_joint_speeds = [1.0] * 7
+    r.max_feval = 50
+    r.interpolation_points = 5
+    r.time_limit_s = 15.0
+    r.has_bounds = True
+    r.extaxis_bounds = [-1.0, 1.0]
+    r.cond_mode = 0
+    r.exact_intervals = False
+    return r
+
+
+class Waiter:
+    def __init__(self, lc, channel):
+        self.got = {}
+        lc.subscribe(channel, self.on)
+
+    def on(self, channel, data):
+        m = optimize_response_t.decode(data)
+        self.got[m.request_id] = m
+
+
+def wait_for(lc, cond, seconds):
+    end = time.time() + seconds
+    while not cond() and time.time() < end:
+        lc.handle_timeout(50)
+    return cond()
+
+
+def client(url):
+    lc = lcm.LCM(url)
+    w = Waiter(lc, "ZK_OPTIMIZE_RESPONSE")
+    rid = 424242
+    lc.publish("ZK_OPTIMIZE_REQUEST", brick_cycle(rid).encode())
+    ok = wait_for(lc, lambda: rid in w.got, 10)
+    check(ok, "python client: a response with our request_id")
+    if not ok:
+        return
+    m = w.got[rid]
+    check(m.status in (0, 1) and m.status_name in ("converged", "budget"), "python client: status %d %s" % (m.status, m.status_name))
+    check(1 <= m.fevals <= 50, "python client: fevals %d <= 50" % m.fevals)
+    check(m.n_groups == 3 and all(lo <= t <= hi for t, lo, hi in zip(m.solutions, m.interval_lo, m.interval_hi)),
+          "python client: solutions inside their intervals")
+    check(m.n_path == 1 + 3 + 10 + 8 and all(len(q) == 7 for q in m.joint_path), "python client: joint path of 22 points")
+    check(list(m.joint_path[0]) == [0.0] * 7, "python client: the path starts at the seed")
+    # an invalid request answers with the field on a private reply channel
+    bad = brick_cycle(rid + 1, reply="MY_REPLIES")
+    bad.group_sizes = [3, 5, 2]
+    w2 = Waiter(lc, "MY_REPLIES")
+    lc.publish("ZK_OPTIMIZE_REQUEST", bad.encode())
+    ok = wait_for(lc, lambda: rid + 1 in w2.got, 10)
+    check(ok and w2.got[rid + 1].status < 0 and "group_sizes" in w2.got[rid + 1].status_message,
+          "python client: an invalid request gets an error naming the field on reply_channel")
+
+
+def next_status(lc, seconds=3.0):
+    box = []
+    sub = lc.subscribe("ZK_STATUS", lambda c, d: box.append(status_t.decode(d)))
+    wait_for(lc, lambda: box, seconds)
+    lc.unsubscribe(sub)
+    return box[-1] if box else None
+
+
+def garbage(url, n):
+    lc = lcm.LCM(url)
+    w = Waiter(lc, "ZK_OPTIMIZE_RESPONSE")
+    before = next_status(lc)
+    check(before is not None, "garbage: a heartbeat before")
+    if before is None:
+        return
+    good = brick_cycle(7).encode()
+    rnd = random.Random(1234)
+    valid_ok, sent_valid = 0, 0
+    for i in range(n):
+        kind = i % 3
+        if kind == 0:
+            pkt = bytes(rnd.getrandbits(8) for _ in range(rnd.randint(0, 300)))
+        elif kind == 1:
+            pkt = good[:rnd.randint(0, len(good) - 1)]
+        else:
+            b = bytearray(good)
+            b[rnd.randint(0, 7)] ^= 1 << rnd.randint(0, 7)
+            pkt = bytes(b)
+        lc.publish("ZK_OPTIMIZE_REQUEST", pkt)
+        if i % 50 == 49:
+            time.sleep(0.01)  # pace: UDP has no flow control; the daemon must see every packet
+        if i % 1000 == 999:
+            rid = 9000000 + i
+            sent_valid += 1
+            lc.publish("ZK_OPTIMIZE_REQUEST", brick_cycle(rid).encode())
+            if wait_for(lc, lambda: rid in w.got, 10) and w.got[rid].status in (0, 1):
+                valid_ok += 1
+    check(valid_ok == sent_valid, "garbage: %d of %d valid requests between the packets answered" % (valid_ok, sent_valid))
+    time.sleep(0.5)
+    after = next_status(lc)
+    grew = after.undecodable - before.undecodable if after else -1
+    check(grew == n, "garbage: the undecodable counter grew by %d (sent %d)" % (grew, n))
+
+
+def status(url):
+    lc = lcm.LCM(url)
+    s = next_status(lc)
+    if s is None:
+        print("FAIL: no heartbeat")
+        sys.exit(1)
+    print("requests=%d errors=%d undecodable=%d cached=%d last_latency_s=%g p99_latency_s=%g model=%s hash=%s uptime_s=%g"
+          % (s.requests, s.errors, s.undecodable, s.cached, s.last_latency_s, s.p99_latency_s, s.model_name,
+             s.model_hash, s.uptime_s))
+
+
+def responses(path):
+    """request_id -> encoded response (elapsed_s zeroed). Runs ended by the
+    time limit depend on the wall clock, not on the request: left out."""
+    out = {}
+    for ev in lcm.EventLog(path, "r"):
+        if ev.channel == "ZK_OPTIMIZE_RESPONSE":
+            m = optimize_response_t.decode(ev.data)
+            if "time limit" in m.status_message:
+                continue
+            m.elapsed_s = 0.0
+            out[m.request_id] = m.encode()
+    return out
+
+
+def compare(a, b):
+    ra, rb = responses(a), responses(b)
+    check(len(ra) > 0, "replay: %d responses recorded" % len(ra))
+    check(set(ra) <= set(rb), "replay: every recorded request answered again (%d of %d)" % (len(set(ra) & set(rb)), len(ra)))
+    same = sum(1 for k in ra if rb.get(k) == ra[k])
+    check(same == len(ra), "replay: %d of %d responses identical but elapsed_s" % (same, len(ra)))
+
+
+if __name__ == "__main__":
+    cmd = sys.argv[1] if len(sys.argv) > 1 else ""
+    if cmd == "client":
+        client(sys.argv[2])
+    elif cmd == "garbage":
+        garbage(sys.argv[2], int(sys.argv[3]))
+    elif cmd == "status":
+        status(sys.argv[2])
+    elif cmd == "compare":
+        compare(sys.argv[2], sys.argv[3])
+    else:
+        print(__doc__)
+        sys.exit(2)
+    sys.exit(1 if failed else 0)

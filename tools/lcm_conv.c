@@ -1,0 +1,200 @@
+/* tools/lcm_conv.c - LCM <-> library structs (see lcm_conv.h). */
+#include "lcm_conv.h"
+#include "json_io.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static int32_t zk__be32(const unsigned char *p)
+{
+    return (int32_t)(((uint32_t)p[0] << 24) | ((uint32_t)p[1] << 16) | ((uint32_t)p[2] << 8) | p[3]);
+}
+
+/* Walks the whole wire layout of zednik.optimize_request_t (see
+ * lcmtypes/), so that the generated decoder, which leaks what it allocated
+ * when a packet ends early (LCM 1.3.1), only ever sees packets it decodes
+ * completely; strings must carry their terminating NUL. */
+typedef struct zk__walk_t {
+    const unsigned char *p;
+    size_t len, pos;
+} zk__walk_t;
+
+static int zk__take(zk__walk_t *w, size_t n)
+{
+    if (n > w->len - w->pos) return -1;
+    w->pos += n;
+    return 0;
+}
+
+static int zk__string(zk__walk_t *w)
+{
+    if (w->len - w->pos < 4) return -1;
+    int32_t n = zk__be32(w->p + w->pos);
+    w->pos += 4;
+    if (n < 1 || n > 4096 || (size_t)n > w->len - w->pos) return -1;
+    if (w->p[w->pos + (size_t)n - 1] != '\0' || memchr(w->p + w->pos, '\0', (size_t)n - 1)) return -1;
+    w->pos += (size_t)n;
+    return 0;
+}
+
+int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg, size_t cap)
+{
+    const unsigned char *p = buf;
+    if (len < 28) { snprintf(msg, cap, "packet of %zu bytes is too short", len); return -1; }
+    int64_t fp = 0;
+    for (int i = 0; i < 8; i++) fp = (int64_t)(((uint64_t)fp << 8) | p[i]);
+    if (fp != (int64_t)__zednik_optimize_request_t_get_hash()) {
+        snprintf(msg, cap, "wrong fingerprint (not a zednik.optimize_request_t)");
+        return -1;
+    }
+    uint64_t u = 0;
+    for (int i = 8; i < 16; i++) u = (u << 8) | p[i];
+    *id = (int64_t)u;
+    int32_t np = zk__be32(p + 16), ng = zk__be32(p + 20), nc = zk__be32(p + 24);
+    if (np < 0 || np > ZK_MAX_POSES) { snprintf(msg, cap, "n_poses %d outside [0, %d]", np, ZK_MAX_POSES); return -1; }
+    if (ng < 0 || ng > ZK_MAX_GROUPS) { snprintf(msg, cap, "n_groups %d outside [0, %d]", ng, ZK_MAX_GROUPS); return -1; }
+    if (nc < 0 || nc > ZK_MAX_POSES) { snprintf(msg, cap, "n_config %d outside [0, %d]", nc, ZK_MAX_POSES); return -1; }
+    zk__walk_t w = {p, len, 28};
+    int bad = zk__string(&w)                       /* reply_channel */
+              || zk__take(&w, (size_t)np * 56)    /* poses */
+              || zk__take(&w, (size_t)ng * 5);    /* group_sizes, lin_interpolation */
+    for (int i = 0; !bad && i < nc; i++) bad = zk__string(&w);
+    /* start_extaxis .. exact_intervals: 8+1+48+1+40+1+56+4+4+8+1+16+1+1 */
+    if (!bad) bad = zk__take(&w, 190);
+    if (bad) {
+        snprintf(msg, cap, "truncated or malformed (%zu bytes, id %lld)", len, (long long)*id);
+        return -1;
+    }
+    return 0;
+}
+
+zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_t *m,
+                            zk_request_t *out, char *msg, size_t cap)
+{
+    zk_request_defaults(out, m);
+    if (in->n_poses < 0 || in->n_poses > ZK_MAX_POSES || in->n_groups < 0 ||
+        in->n_groups > ZK_MAX_GROUPS || in->n_config < 0 || in->n_config > ZK_MAX_POSES) {
+        snprintf(msg, cap, "counts beyond the maxima (%d poses, %d groups)", ZK_MAX_POSES, ZK_MAX_GROUPS);
+        return ZK_ESIZE;
+    }
+    out->n_poses = in->n_poses;
+    for (int i = 0; i < in->n_poses; i++) {
+        memcpy(out->poses[i].p, in->poses[i].position, sizeof out->poses[i].p);
+        memcpy(out->poses[i].q, in->poses[i].orientation, sizeof out->poses[i].q);
+    }
+    out->n_groups = out->n_lin = in->n_groups;
+    for (int g = 0; g < in->n_groups; g++) {
+        out->group_sizes[g] = in->group_sizes[g];
+        out->lin_interpolation[g] = in->lin_interpolation[g] != 0;
+    }
+    out->n_config = in->n_config;
+    for (int i = 0; i < in->n_config; i++) {
+        const char *s = in->configuration[i];
+        if (!s || strlen(s) != 1) {
+            snprintf(msg, cap, "configuration[%d]: not \"U\", \"D\" or \"-\"", i);
+            return ZK_EPARSE;
+        }
+        out->config[i] = s[0];
+    }
+    out->start_extaxis = in->start_extaxis;
+    out->has_seed = in->has_seed != 0;
+    if (out->has_seed) memcpy(out->seed, in->joint_state_seed, sizeof out->seed);
+    if (in->has_weights) memcpy(out->weights, in->criteria_coefficients, sizeof out->weights);
+    if (in->has_speeds) memcpy(out->speeds, in->max_joint_speeds, sizeof out->speeds);
+    out->max_feval = in->max_feval;
+    out->interpolation_points = in->interpolation_points;
+    out->time_limit_s = in->time_limit_s;
+    out->has_bounds = in->has_bounds != 0;
+    if (out->has_bounds) memcpy(out->bounds, in->extaxis_bounds, sizeof out->bounds);
+    out->cond_mode = in->cond_mode == 1 ? ZK_COND_WRIST : (in->cond_mode == 0 ? ZK_COND_ROWS : (zk_cond_mode)in->cond_mode);
+    out->exact_intervals = in->exact_intervals != 0;
+    return ZK_OK;
+}
+
+void zk_lcm_from_request(const zk_request_t *r, int64_t id, const char *reply,
+                         zednik_optimize_request_t *o, char (*cfg)[2], char **cfgp)
+{
+    memset(o, 0, sizeof *o);
+    o->request_id = id;
+    o->reply_channel = (char *)(reply ? reply : "");
+    o->n_poses = r->n_poses;
+    o->poses = (zednik_pose_t *)r->poses; /* same layout: 3 + 4 doubles */
+    o->n_groups = r->n_groups;
+    o->group_sizes = (int32_t *)r->group_sizes;
+    static int8_t lin[ZK_MAX_GROUPS];
+    for (int g = 0; g < r->n_groups; g++) lin[g] = (int8_t)r->lin_interpolation[g];
+    o->lin_interpolation = lin;
+    o->n_config = r->n_config;
+    for (int i = 0; i < r->n_config; i++) {
+        cfg[i][0] = r->config[i];
+        cfg[i][1] = '\0';
+        cfgp[i] = cfg[i];
+    }
+    o->configuration = cfgp;
+    o->start_extaxis = r->start_extaxis;
+    o->has_seed = (int8_t)r->has_seed;
+    memcpy(o->joint_state_seed, r->seed, sizeof o->joint_state_seed);
+    o->has_weights = 1;
+    memcpy(o->criteria_coefficients, r->weights, sizeof o->criteria_coefficients);
+    o->has_speeds = 1;
+    memcpy(o->max_joint_speeds, r->speeds, sizeof o->max_joint_speeds);
+    o->max_feval = r->max_feval;
+    o->interpolation_points = r->interpolation_points;
+    o->time_limit_s = r->time_limit_s;
+    o->has_bounds = (int8_t)r->has_bounds;
+    memcpy(o->extaxis_bounds, r->bounds, sizeof o->extaxis_bounds);
+    o->cond_mode = (int8_t)r->cond_mode;
+    o->exact_intervals = (int8_t)r->exact_intervals;
+}
+
+void zk_lcm_from_response(const zk_response_t *r, int64_t id, zednik_optimize_response_t *o,
+                          double **rows)
+{
+    static double lo[ZK_MAX_GROUPS], hi[ZK_MAX_GROUPS];
+    memset(o, 0, sizeof *o);
+    o->request_id = id;
+    o->minimization_status = (int8_t)r->converged;
+    o->status = (int8_t)r->status;
+    o->status_name = (char *)zk_result_name(r->status);
+    o->status_message = (char *)r->message;
+    o->n_groups = r->n_groups;
+    o->solutions = (double *)r->solutions;
+    for (int g = 0; g < r->n_groups; g++) {
+        lo[g] = r->intervals[g][0];
+        hi[g] = r->intervals[g][1];
+    }
+    o->interval_lo = lo;
+    o->interval_hi = hi;
+    o->loss = r->loss;
+    memcpy(o->criteria, r->criteria, sizeof o->criteria);
+    o->infeasible = r->infeasible;
+    o->fevals = r->fevals;
+    o->elapsed_s = r->elapsed_s;
+    o->n_path = r->n_path;
+    for (int k = 0; k < r->n_path; k++) rows[k] = (double *)r->path[k];
+    o->joint_path = rows;
+}
+
+zk_status zk_lcm_to_response(const zednik_optimize_response_t *in, zk_response_t *out)
+{
+    memset(out, 0, sizeof *out);
+    if (in->n_groups < 0 || in->n_groups > ZK_MAX_GROUPS || in->n_path < 0 || in->n_path > ZK_MAX_PATH)
+        return ZK_ESIZE;
+    out->status = in->status;
+    out->converged = in->minimization_status != 0;
+    snprintf(out->message, sizeof out->message, "%s", in->status_message ? in->status_message : "");
+    out->n_groups = in->n_groups;
+    for (int g = 0; g < in->n_groups; g++) {
+        out->solutions[g] = in->solutions[g];
+        out->intervals[g][0] = in->interval_lo[g];
+        out->intervals[g][1] = in->interval_hi[g];
+    }
+    out->loss = in->loss;
+    memcpy(out->criteria, in->criteria, sizeof out->criteria);
+    out->infeasible = in->infeasible;
+    out->fevals = in->fevals;
+    out->elapsed_s = in->elapsed_s;
+    out->n_path = in->n_path;
+    for (int k = 0; k < in->n_path; k++) memcpy(out->path[k], in->joint_path[k], sizeof out->path[k]);
+    return ZK_OK;
+}

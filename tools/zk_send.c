@@ -1,0 +1,131 @@
+/* tools/zk_send.c - `zk send REQUEST.json`: publish a request to a running
+ * zkd over LCM, wait for the response with the same request_id (retrying
+ * with the same id, which the daemon answers from its cache if it already
+ * did the work), print it as the JSON of `zk optimize`. Exit 0 on a
+ * response, 3 on timeout, 2 on bad input. `--repeat N` sends N requests
+ * with consecutive ids (load tests). */
+#define _GNU_SOURCE
+#include "cli.h"
+#include "commands.h"
+#include "fmt.h"
+#include "json_io.h"
+#include "lcm_conv.h"
+
+#include <lcm/lcm.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+typedef struct zk__wait_t {
+    int64_t id;
+    int got;
+    zk_response_t *resp;
+    int mixed; /* responses for other ids seen (other clients) */
+} zk__wait_t;
+
+static void zk__on_response(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)ch;
+    zk__wait_t *w = user;
+    zednik_optimize_response_t m;
+    if (zednik_optimize_response_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) return;
+    if (m.request_id == w->id && !w->got) {
+        if (zk_lcm_to_response(&m, w->resp) == ZK_OK) w->got = 1;
+    } else if (m.request_id != w->id) {
+        w->mixed++;
+    }
+    zednik_optimize_response_t_decode_cleanup(&m);
+}
+
+static double zk__now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int64_t zk__fresh_id(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    /* microseconds with the pid folded into the low bits: unique enough
+     * across the cell's clients */
+    return ((int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000) * 1024 + (getpid() & 1023);
+}
+
+int zk_cmd_send(int argc, char **argv)
+{
+    zk_cli_t c = {.cmd = "send"};
+    static const char *const valued[] = {"--lcm-url", "--id", "--timeout", "--retries",
+                                         "--channel", "--reply-channel", "--repeat", NULL};
+    const char *v[7] = {NULL};
+    zk_cli_parse(&c, argc, argv, NULL, NULL, valued, v);
+    if (c.npos != 1) zk_cli_die(&c, "want REQUEST.json");
+    double timeout = 20.0, d;
+    int retries = 2, repeat = 1;
+    int64_t id = v[1] ? strtoll(v[1], NULL, 10) : zk__fresh_id();
+    if (v[2] && (zk_parse_double(v[2], &d) || !(d > 0))) zk_cli_die(&c, "--timeout: '%s' is not > 0", v[2]);
+    if (v[2]) timeout = d;
+    if (v[3]) { retries = atoi(v[3]); if (retries < 0 || retries > 100) zk_cli_die(&c, "--retries: 0 .. 100"); }
+    if (v[6]) { repeat = atoi(v[6]); if (repeat < 1 || repeat > 1000000) zk_cli_die(&c, "--repeat: 1 .. 1000000"); }
+    const char *channel = v[4] ? v[4] : ZK_CHANNEL_REQUEST;
+    const char *reply = v[5] ? v[5] : "";
+    const char *listen = v[5] ? v[5] : ZK_CHANNEL_RESPONSE;
+    zk_cli_model(&c);
+    char msg[512] = "";
+    size_t len;
+    char *text = zk_read_file(c.pos[0], &len, msg, sizeof msg);
+    if (!text) zk_cli_die(&c, "%s", msg);
+    zk_request_t *req = malloc(sizeof *req);
+    zk_response_t *resp = malloc(sizeof *resp);
+    if (!req || !resp) zk_cli_die(&c, "out of memory");
+    zk_status st = zk_json_read_request(text, len, &c.model, req, msg, sizeof msg);
+    free(text);
+    if (st) zk_cli_die(&c, "%s", msg);
+    lcm_t *lcm = lcm_create(v[0]);
+    if (!lcm) zk_cli_die(&c, "cannot open LCM at '%s'", v[0] ? v[0] : "(default)");
+    zk__wait_t w = {0, 0, resp, 0};
+    lcm_subscription_t *sub = lcm_subscribe(lcm, listen, zk__on_response, &w);
+    lcm_subscription_set_queue_capacity(sub, 10000);
+    static char cfg[ZK_MAX_POSES][2];
+    static char *cfgp[ZK_MAX_POSES];
+    int rc = 0;
+    for (int n = 0; n < repeat && rc == 0; n++) {
+        zednik_optimize_request_t m;
+        w.id = id + n;
+        w.got = 0;
+        zk_lcm_from_request(req, w.id, reply, &m, cfg, cfgp);
+        int answered = 0;
+        for (int attempt = 0; attempt <= retries && !answered; attempt++) {
+            zednik_optimize_request_t_publish(lcm, channel, &m);
+            double end = zk__now() + timeout / (retries + 1);
+            while (!w.got) {
+                double left = end - zk__now();
+                if (left <= 0) break;
+                lcm_handle_timeout(lcm, (int)(left * 1e3) + 1);
+            }
+            answered = w.got;
+        }
+        if (!answered) {
+            fprintf(stderr, "zk send: no response for request_id %lld within %g s (%d tries)\n",
+                    (long long)w.id, timeout, retries + 1);
+            rc = 3;
+            break;
+        }
+        if (repeat == 1) {
+            char *json = zk_json_response(resp);
+            puts(json);
+            free(json);
+        }
+    }
+    if (repeat > 1 && rc == 0)
+        printf("%d responses, ids %lld .. %lld, all matched\n", repeat, (long long)id,
+               (long long)(id + repeat - 1));
+    lcm_unsubscribe(lcm, sub);
+    lcm_destroy(lcm);
+    free(req);
+    free(resp);
+    free(c.pos);
+    return rc;
+}
