@@ -132,8 +132,9 @@ $(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm_conv.c tools/json_io.c $(FUZZ_DEP
 test: all tests fuzz
 	@tests/run-tests.sh $(B)
 
-bench: $(B)/bin/zk-bench
+bench: $(B)/bin/zk-bench $(B)/bin/zk $(B)/bin/zkd
 	$(B)/bin/zk-bench
+	@tools/bench-lcm.sh $(B)
 
 # The wall study demo arrives with issue 5; until then a kinematics tour.
 demo: all
@@ -147,7 +148,7 @@ install: all
 	  $(DESTDIR)$(PREFIX)/bin
 	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
 	install -m 644 include/zednik/*.h $(DESTDIR)$(PREFIX)/include/zednik/
-	install -m 755 $(B)/bin/zk $(DESTDIR)$(PREFIX)/bin/
+	install -m 755 $(B)/bin/zk $(B)/bin/zkd $(DESTDIR)$(PREFIX)/bin/
 	sed -e 's|@PREFIX@|$(PREFIX)|g' tools/zednik.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/zednik.pc
 
 clean:

@@ -45,6 +45,12 @@ static double zk__now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+static int zk__cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
 static int64_t zk__fresh_id(void)
 {
     struct timespec ts;
@@ -59,8 +65,10 @@ int zk_cmd_send(int argc, char **argv)
     zk_cli_t c = {.cmd = "send"};
     static const char *const valued[] = {"--lcm-url", "--id", "--timeout", "--retries",
                                          "--channel", "--reply-channel", "--repeat", NULL};
+    static const char *const flags[] = {"--stats", NULL};
     const char *v[7] = {NULL};
-    zk_cli_parse(&c, argc, argv, NULL, NULL, valued, v);
+    int stats = 0;
+    zk_cli_parse(&c, argc, argv, flags, &stats, valued, v);
     if (c.npos != 1) zk_cli_die(&c, "want REQUEST.json");
     double timeout = 20.0, d;
     int retries = 2, repeat = 1;
@@ -91,7 +99,10 @@ int zk_cmd_send(int argc, char **argv)
     static char cfg[ZK_MAX_POSES][2];
     static char *cfgp[ZK_MAX_POSES];
     int rc = 0;
+    double *rtt = stats ? malloc(sizeof *rtt * (size_t)repeat) : NULL;
+    double t_all = zk__now();
     for (int n = 0; n < repeat && rc == 0; n++) {
+        double t_req = zk__now();
         zednik_optimize_request_t m;
         w.id = id + n;
         w.got = 0;
@@ -113,7 +124,8 @@ int zk_cmd_send(int argc, char **argv)
             rc = 3;
             break;
         }
-        if (repeat == 1) {
+        if (rtt) rtt[n] = zk__now() - t_req;
+        if (repeat == 1 && !stats) {
             char *json = zk_json_response(resp);
             puts(json);
             free(json);
@@ -122,6 +134,14 @@ int zk_cmd_send(int argc, char **argv)
     if (repeat > 1 && rc == 0)
         printf("%d responses, ids %lld .. %lld, all matched\n", repeat, (long long)id,
                (long long)(id + repeat - 1));
+    if (rtt && rc == 0) {
+        double wall = zk__now() - t_all;
+        qsort(rtt, (size_t)repeat, sizeof *rtt, zk__cmp_d);
+        printf("rtt_p50_ms=%.3f rtt_p99_ms=%.3f rtt_max_ms=%.3f rate_per_s=%.1f n=%d\n",
+               1e3 * rtt[repeat / 2], 1e3 * rtt[(int)(0.99 * (repeat - 1))], 1e3 * rtt[repeat - 1],
+               repeat / wall, repeat);
+    }
+    free(rtt);
     lcm_unsubscribe(lcm, sub);
     lcm_destroy(lcm);
     free(req);
