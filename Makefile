@@ -30,9 +30,9 @@ LIB_OBJ := $(LIB_SRC:src/%.c=$(B)/obj/src/%.o)
 LIB := $(B)/lib/libzednik.a
 
 TOOL_COMMON := $(B)/obj/tools/cli.o $(B)/obj/tools/fmt.o $(B)/obj/tools/model_io.o \
-  $(B)/obj/tools/json_io.o $(B)/obj/tools/lcm_conv.o $(LCMGEN_OBJ)
+  $(B)/obj/tools/json_io.o $(B)/obj/tools/lcm_conv.o $(B)/obj/tools/lcm_client.o $(LCMGEN_OBJ)
 ZK_OBJ := $(B)/obj/tools/zk.o $(B)/obj/tools/zk_kin.o $(B)/obj/tools/zk_opt.o \
-  $(B)/obj/tools/zk_send.o
+  $(B)/obj/tools/zk_send.o $(B)/obj/tools/zk_wall.o $(B)/obj/tools/wall_gen.o
 BINS := $(B)/bin/zk $(B)/bin/zkd $(B)/bin/zk-bench
 
 TEST_SRC := $(wildcard tests/test_*.c)
@@ -136,12 +136,10 @@ bench: $(B)/bin/zk-bench $(B)/bin/zk $(B)/bin/zkd
 	$(B)/bin/zk-bench
 	@tools/bench-lcm.sh $(B)
 
-# The wall study demo arrives with issue 5; until then a kinematics tour.
+# The wall study end to end: zkd in a private network namespace, zk wall
+# over LCM, the summary, the plots in build/demo/.
 demo: all
-	@echo "zk fk 0 0 0 0 0 0 0    (tool0 at q = 0)"; $(B)/bin/zk fk 0 0 0 0 0 0 0
-	@echo "zk ik 2.14 0 2.556 0 0.7071 0 0.7071 0  (q = 0 back from its pose)"; \
-	  $(B)/bin/zk ik 2.14 0 2.556 0 0.7071 0 0.7071 0 | head -3
-	@echo "zk cond 0 0 0.3 0.2 0.1 0.5 0.1"; $(B)/bin/zk cond 0 0 0.3 0.2 0.1 0.5 0.1
+	@tools/demo.sh $(B)
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/zednik \

@@ -10,5 +10,6 @@ int zk_cmd_intervals(int argc, char **argv);
 int zk_cmd_loss(int argc, char **argv);
 int zk_cmd_optimize(int argc, char **argv);
 int zk_cmd_send(int argc, char **argv);
+int zk_cmd_wall(int argc, char **argv);
 
 #endif

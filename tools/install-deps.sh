@@ -14,8 +14,9 @@ set -euo pipefail
 #   clang, libclang-rt-14-dev: the libFuzzer target with ASan/UBSan
 #   liblcm-dev, liblcm-bin: LCM (zkd, zk send, lcm-gen, lcm-logger/-logplayer)
 #   iproute2, procps: the private network namespaces and RSS of the LCM tests
+#   gnuplot-nox: the wall study's plots (tools/wall-plots.sh)
 PKGS=(gcc g++ make binutils pkg-config libcmocka-dev valgrind libeigen3-dev libjansson-dev
-      python3 clang libclang-rt-14-dev liblcm-dev liblcm-bin iproute2 procps python3-venv)
+      python3 clang libclang-rt-14-dev liblcm-dev liblcm-bin iproute2 procps python3-venv gnuplot-nox)
 
 # Test side only: LCM's Python bindings from PyPI into a venv under build/
 # (Debian has no python3-lcm). Pinned; the wheel's own lcm-gen is never

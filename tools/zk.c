@@ -24,6 +24,12 @@ static const char zk__usage[] =
     "       [--channel C] [--reply-channel C] [--repeat N]\n"
     "                                    the same through a running zkd over LCM;\n"
     "                                    exit 3 when no response came in time\n"
+    "  wall [--lcm URL] [--weights w1,..,w5] [--max-feval N] [--interp N]\n"
+    "       [--bounds lo,hi] [--rows A-B] [--json FILE] [--out DIR]\n"
+    "       [--write-requests DIR] [--sweep-time-weight w,w,..]\n"
+    "       [--slice CYCLE,G1,G2 [--step S]] [--progress CYCLE]\n"
+    "                                    the wall study of SPEC 8: optimized against\n"
+    "                                    the baseline rule, per row and in total\n"
     "\n"
     "Units: metres, radians; quaternions (w, x, y, z). Bad input: one line on\n"
     "stderr, exit 2.\n";
@@ -34,7 +40,7 @@ int main(int argc, char **argv)
         {"fk", zk_cmd_fk},       {"ik", zk_cmd_ik},     {"cond", zk_cmd_cond},
         {"model", zk_cmd_model}, {"intervals", zk_cmd_intervals},
         {"loss", zk_cmd_loss},   {"optimize", zk_cmd_optimize},
-        {"send", zk_cmd_send},
+        {"send", zk_cmd_send},   {"wall", zk_cmd_wall},
     };
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0 ||
         strcmp(argv[1], "-h") == 0) {

@@ -9,34 +9,13 @@
 #include "commands.h"
 #include "fmt.h"
 #include "json_io.h"
-#include "lcm_conv.h"
+#include "lcm_client.h"
 
 #include <lcm/lcm.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
-
-typedef struct zk__wait_t {
-    int64_t id;
-    int got;
-    zk_response_t *resp;
-    int mixed; /* responses for other ids seen (other clients) */
-} zk__wait_t;
-
-static void zk__on_response(const lcm_recv_buf_t *rb, const char *ch, void *user)
-{
-    (void)ch;
-    zk__wait_t *w = user;
-    zednik_optimize_response_t m;
-    if (zednik_optimize_response_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) return;
-    if (m.request_id == w->id && !w->got) {
-        if (zk_lcm_to_response(&m, w->resp) == ZK_OK) w->got = 1;
-    } else if (m.request_id != w->id) {
-        w->mixed++;
-    }
-    zednik_optimize_response_t_decode_cleanup(&m);
-}
 
 static double zk__now(void)
 {
@@ -78,8 +57,6 @@ int zk_cmd_send(int argc, char **argv)
     if (v[3]) { retries = atoi(v[3]); if (retries < 0 || retries > 100) zk_cli_die(&c, "--retries: 0 .. 100"); }
     if (v[6]) { repeat = atoi(v[6]); if (repeat < 1 || repeat > 1000000) zk_cli_die(&c, "--repeat: 1 .. 1000000"); }
     const char *channel = v[4] ? v[4] : ZK_CHANNEL_REQUEST;
-    const char *reply = v[5] ? v[5] : "";
-    const char *listen = v[5] ? v[5] : ZK_CHANNEL_RESPONSE;
     zk_cli_model(&c);
     char msg[512] = "";
     size_t len;
@@ -91,36 +68,17 @@ int zk_cmd_send(int argc, char **argv)
     zk_status st = zk_json_read_request(text, len, &c.model, req, msg, sizeof msg);
     free(text);
     if (st) zk_cli_die(&c, "%s", msg);
-    lcm_t *lcm = lcm_create(v[0]);
-    if (!lcm) zk_cli_die(&c, "cannot open LCM at '%s'", v[0] ? v[0] : "(default)");
-    zk__wait_t w = {0, 0, resp, 0};
-    lcm_subscription_t *sub = lcm_subscribe(lcm, listen, zk__on_response, &w);
-    lcm_subscription_set_queue_capacity(sub, 10000);
-    static char cfg[ZK_MAX_POSES][2];
-    static char *cfgp[ZK_MAX_POSES];
+    zk_lcm_client_t cl;
+    if (zk_lcm_client_open(&cl, v[0], channel, v[5]) != 0)
+        zk_cli_die(&c, "cannot open LCM at '%s'", v[0] ? v[0] : "(default)");
     int rc = 0;
     double *rtt = stats ? malloc(sizeof *rtt * (size_t)repeat) : NULL;
     double t_all = zk__now();
     for (int n = 0; n < repeat && rc == 0; n++) {
         double t_req = zk__now();
-        zednik_optimize_request_t m;
-        w.id = id + n;
-        w.got = 0;
-        zk_lcm_from_request(req, w.id, reply, &m, cfg, cfgp);
-        int answered = 0;
-        for (int attempt = 0; attempt <= retries && !answered; attempt++) {
-            zednik_optimize_request_t_publish(lcm, channel, &m);
-            double end = zk__now() + timeout / (retries + 1);
-            while (!w.got) {
-                double left = end - zk__now();
-                if (left <= 0) break;
-                lcm_handle_timeout(lcm, (int)(left * 1e3) + 1);
-            }
-            answered = w.got;
-        }
-        if (!answered) {
+        if (zk_lcm_client_call(&cl, req, id + n, timeout, retries, resp) != 0) {
             fprintf(stderr, "zk send: no response for request_id %lld within %g s (%d tries)\n",
-                    (long long)w.id, timeout, retries + 1);
+                    (long long)(id + n), timeout, retries + 1);
             rc = 3;
             break;
         }
@@ -142,8 +100,7 @@ int zk_cmd_send(int argc, char **argv)
                repeat / wall, repeat);
     }
     free(rtt);
-    lcm_unsubscribe(lcm, sub);
-    lcm_destroy(lcm);
+    zk_lcm_client_close(&cl);
     free(req);
     free(resp);
     free(c.pos);

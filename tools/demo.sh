@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# tools/demo.sh BUILD - `make demo`: the wall study end to end. zkd runs in
+# a private network namespace (own lo, multicast route, ttl=0; deleted
+# afterwards), `zk wall` sends it the 80 brick cycles over LCM, prints the
+# summary against the baseline rule, and the plots land in BUILD/demo/.
+# Without root (no namespace) the study runs in-process instead.
+set -eu
+B=${1:-build}
+D=$B/demo
+ZK=$(realpath "$B/bin/zk"); ZKD=$(realpath "$B/bin/zkd")
+mkdir -p "$D"
+URL="udpm://239.255.76.67:7667?ttl=0"
+NS=zk-demo-$$
+args=(--out "$D" --json "$D/wall.json" --slice 37,0,2 --step 0.05 --progress 37)
+if [ "$(id -u)" -eq 0 ]; then
+    cleanup() { ip netns pids "$NS" 2>/dev/null | xargs -r kill -TERM 2>/dev/null; sleep 0.2; ip netns del "$NS" 2>/dev/null || true; }
+    trap cleanup EXIT
+    ip netns add "$NS"
+    ip netns exec "$NS" ip link set lo up
+    ip netns exec "$NS" ip link set lo multicast on
+    ip netns exec "$NS" ip route add 224.0.0.0/4 dev lo
+    ip netns exec "$NS" "$ZKD" --lcm-url "$URL" --log-level warn 2> "$D/zkd.log" &
+    sleep 0.3
+    echo "zk wall through zkd over LCM (private network namespace $NS)"
+    ip netns exec "$NS" "$ZK" wall --lcm "$URL" "${args[@]}"
+else
+    echo "zk wall in-process (not root: no private network namespace for zkd)"
+    "$ZK" wall "${args[@]}"
+fi
+echo
+echo "columns: time_b/o = time criterion [s] baseline/optimized, loss_b/o, worst cond_t/cond_r"
+echo "(optimized), |t-x| min and mean [m] for rows 6-10, trk_b/o = track travel [m], fevals, opt_ms"
+echo
+echo "plots:"
+tools/wall-plots.sh "$D" | sed 's/^/  /'
+echo "data: $D/cycles.csv $D/path.csv $D/wall.json"
