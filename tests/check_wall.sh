@@ -15,7 +15,7 @@ no() { echo "FAIL: $1"; }
 cleanup() { ip netns pids "$NS" 2>/dev/null | xargs -r kill -9 2>/dev/null; ip netns del "$NS" 2>/dev/null; rm -rf "$tmp"; }
 trap cleanup EXIT
 
-"$ZK" wall --json "$tmp/in.json" --out "$tmp/out" --write-requests "$tmp/req" --slice 37,0,2 --step 0.1 \
+"$ZK" wall --json "$tmp/in.json" --out "$tmp/out" --write-requests "$tmp/req" --slice 37 0 2 --step 0.1 \
     --progress 37 > "$tmp/in.txt" 2>/dev/null || no "zk wall in-process"
 grep -q '^wall ' "$tmp/in.txt" && [ "$(grep -c '^[0-9]' "$tmp/in.txt")" -eq 10 ] \
     && ok "summary: 10 rows and the wall" || no "summary: $(head -3 "$tmp/in.txt")"

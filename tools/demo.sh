@@ -11,7 +11,7 @@ ZK=$(realpath "$B/bin/zk"); ZKD=$(realpath "$B/bin/zkd")
 mkdir -p "$D"
 URL="udpm://239.255.76.67:7667?ttl=0"
 NS=zk-demo-$$
-args=(--out "$D" --json "$D/wall.json" --slice 37,0,2 --step 0.05 --progress 37)
+args=(--out "$D" --json "$D/wall.json" --slice 37 0 2 --step 0.05 --progress 37)
 if [ "$(id -u)" -eq 0 ]; then
     cleanup() { ip netns pids "$NS" 2>/dev/null | xargs -r kill -TERM 2>/dev/null; sleep 0.2; ip netns del "$NS" 2>/dev/null || true; }
     trap cleanup EXIT

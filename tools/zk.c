@@ -27,7 +27,7 @@ static const char zk__usage[] =
     "  wall [--lcm URL] [--weights w1,..,w5] [--max-feval N] [--interp N]\n"
     "       [--bounds lo,hi] [--rows A-B] [--json FILE] [--out DIR]\n"
     "       [--write-requests DIR] [--sweep-time-weight w,w,..]\n"
-    "       [--slice CYCLE,G1,G2 [--step S]] [--progress CYCLE]\n"
+    "       [--slice CYCLE G1 G2 [--step S]] [--progress CYCLE]\n"
     "                                    the wall study of SPEC 8: optimized against\n"
     "                                    the baseline rule, per row and in total\n"
     "\n"

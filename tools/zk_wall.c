@@ -389,6 +389,13 @@ int zk_cmd_wall(int argc, char **argv)
                                          "--step",       "--progress", NULL};
     const char *v[13] = {NULL};
     zk_cli_parse(&c, argc, argv, NULL, NULL, valued, v);
+    /* --slice CYCLE G1 G2 (spaces, as the issue writes it) or CYCLE,G1,G2 */
+    char slice_buf[64];
+    if (v[10] && !strchr(v[10], ',') && c.npos == 2) {
+        snprintf(slice_buf, sizeof slice_buf, "%s,%s,%s", v[10], c.pos[0], c.pos[1]);
+        v[10] = slice_buf;
+        c.npos = 0;
+    }
     if (c.npos) zk_cli_die(&c, "takes no positional arguments (see zk --help)");
     zk_cli_model(&c);
     zk__study_t *s = calloc(1, sizeof *s);
@@ -442,7 +449,7 @@ int zk_cmd_wall(int argc, char **argv)
         char tail;
         if (sscanf(v[10], "%d,%d,%d%c", &slice_c, &slice_g1, &slice_g2, &tail) != 3 || slice_c < 1 ||
             slice_c > ZK_WALL_CYCLES)
-            zk_cli_die(&c, "--slice: want CYCLE,G1,G2 (cycle 1 .. 80, groups from 0)");
+            zk_cli_die(&c, "--slice: want CYCLE G1 G2 (cycle 1 .. 80, groups from 0)");
         if (!s->out_dir) zk_cli_die(&c, "--slice needs --out DIR");
     }
     if (v[11] && (zk_parse_double(v[11], &step) || !(step >= 0.001 && step <= 1)))
