@@ -10,7 +10,8 @@ B=${1:-build}
 ZK=$(realpath "$B/bin/zk")
 ZKD=$(realpath "$B/bin/zkd")
 PY=$B/venv/bin/python
-URL="udpm://239.255.76.67:7667?ttl=0"
+. tools/netns.sh
+URL=$ZK_LCM_URL
 NS=zk-test-$$
 tmp=$(mktemp -d)
 pids=()
@@ -19,17 +20,14 @@ no() { echo "FAIL: $1"; }
 
 cleanup() {
     for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done
-    ip netns pids "$NS" 2>/dev/null | xargs -r kill -9 2>/dev/null
-    ip netns del "$NS" 2>/dev/null
+    zk_netns_down "$NS"
     rm -rf "$tmp"
 }
 trap cleanup EXIT
 
 if [ "$(id -u)" -ne 0 ]; then no "the LCM tests need root for a private network namespace"; exit 1; fi
-ip netns add "$NS" || { no "ip netns add"; exit 1; }
+zk_netns_up "$NS" || { no "a private network namespace with a multicast lo"; exit 1; }
 in_ns() { ip netns exec "$NS" "$@"; }
-in_ns ip link set lo up && in_ns ip link set lo multicast on && in_ns ip route add 224.0.0.0/4 dev lo \
-    || { no "namespace lo with a multicast route"; exit 1; }
 
 start_zkd() { # extra args...; sets ZKD_PID (ip netns exec execs: $! is the daemon)
     ip netns exec "$NS" "$@" > /dev/null 2>>"$tmp/zkd.log" &
@@ -45,20 +43,7 @@ start_zkd() { # extra args...; sets ZKD_PID (ip netns exec execs: $! is the daem
 send() { in_ns timeout 30 "$ZK" send --lcm-url "$URL" "$@"; }
 strip() { sed 's/"elapsed_s":[^,]*,//' "$1"; }
 
-s=0.7071067811865476
-cat > "$tmp/req.json" <<JSON
-{"poses": [[2.14, 0, 2.556, 0, $s, 0, $s],
-  [0.7, -1.0, 1.9, 0, $s, -$s, 0], [0.95, -1.15, 1.45, 0, $s, -$s, 0],
-  [1.3, -1.0, 1.9, 0, $s, -$s, 0],
-  [2.2, -0.4, 1.35, 0, 1, 0, 0], [2.2, 0.4, 1.35, 0, 1, 0, 0],
-  [2.2, -0.4, 1.35, 0, 1, 0, 0], [2.2, 0.4, 1.35, 0, 1, 0, 0],
-  [1.6, 1.0, 1.8, 0, $s, $s, 0],
-  [-1.4, 1.65, 0.5, 0, $s, $s, 0], [-1.75, 2.0, 0.3, 0, $s, $s, 0],
-  [-1.75, 1.65, 0.3, 0, $s, $s, 0]],
- "group_sizes": [3, 5, 3], "lin_interpolation": [false, true, true],
- "start_extaxis": 0.0, "joint_state_seed": [0, 0, 0, 0, 0, 0],
- "max_feval": 50, "interpolation_points": 5, "extaxis_bounds": [-1.0, 1.0]}
-JSON
+cp tests/data/brick_cycle.json "$tmp/req.json" # the wall's first cycle
 sed 's/"group_sizes": \[3, 5, 3\]/"group_sizes": [3, 5, 2]/' "$tmp/req.json" > "$tmp/bad.json"
 # a request that runs until its 3 s time limit: 16 groups of 15 poses, long
 # entry lines (about 0.5 ms per evaluation, far from converging)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # tests/check_optimize_cli.sh BUILD - zk intervals / loss / optimize on a
-# brick-cycle request (the wall's first cycle, written out here), the JSON
+# brick-cycle request (the wall's first cycle, tests/data/), the JSON
 # response's shape, loss consistency, and bad input (exit 2, one line
 # naming the field; exit 1 when no feasible path exists).
 set -u
@@ -11,20 +11,7 @@ trap 'rm -rf "$tmp"' EXIT
 ok() { echo "PASS: $1"; }
 no() { echo "FAIL: $1"; }
 
-s=0.7071067811865476
-cat > "$tmp/req.json" <<JSON
-{"poses": [[2.14, 0, 2.556, 0, $s, 0, $s],
-  [0.7, -1.0, 1.9, 0, $s, -$s, 0], [0.95, -1.15, 1.45, 0, $s, -$s, 0],
-  [1.3, -1.0, 1.9, 0, $s, -$s, 0],
-  [2.2, -0.4, 1.35, 0, 1, 0, 0], [2.2, 0.4, 1.35, 0, 1, 0, 0],
-  [2.2, -0.4, 1.35, 0, 1, 0, 0], [2.2, 0.4, 1.35, 0, 1, 0, 0],
-  [1.6, 1.0, 1.8, 0, $s, $s, 0],
-  [-1.4, 1.65, 0.5, 0, $s, $s, 0], [-1.75, 2.0, 0.3, 0, $s, $s, 0],
-  [-1.75, 1.65, 0.3, 0, $s, $s, 0]],
- "group_sizes": [3, 5, 3], "lin_interpolation": [false, true, true],
- "start_extaxis": 0.0, "joint_state_seed": [0, 0, 0, 0, 0, 0],
- "max_feval": 50, "interpolation_points": 5, "extaxis_bounds": [-1.0, 1.0]}
-JSON
+cp tests/data/brick_cycle.json "$tmp/req.json" # the wall's first cycle
 
 iv=$($ZK intervals "$tmp/req.json")
 echo "$iv" | awk 'NF != 2 || $1 > $2 || $1 < -1 || $2 > 1 {bad = 1} END {exit bad || NR != 3}' \

@@ -7,12 +7,13 @@
 set -u
 B=${1:-build}
 ZK=$(realpath "$B/bin/zk"); ZKD=$(realpath "$B/bin/zkd")
-URL="udpm://239.255.76.67:7667?ttl=0"
+. tools/netns.sh
+URL=$ZK_LCM_URL
 NS=zk-wall-$$
 tmp=$(mktemp -d)
 ok() { echo "PASS: $1"; }
 no() { echo "FAIL: $1"; }
-cleanup() { ip netns pids "$NS" 2>/dev/null | xargs -r kill -9 2>/dev/null; ip netns del "$NS" 2>/dev/null; rm -rf "$tmp"; }
+cleanup() { zk_netns_down "$NS"; rm -rf "$tmp"; }
 trap cleanup EXIT
 
 "$ZK" wall --json "$tmp/in.json" --out "$tmp/out" --write-requests "$tmp/req" --slice 37 0 2 --step 0.1 \
@@ -57,9 +58,7 @@ out=$("$ZK" wall --rows 5-5 --sweep-time-weight 1,5 2>/dev/null)
 [ "$(echo "$out" | grep -c '^[15] ')" -eq 2 ] && ok "--sweep-time-weight: one row per weight" || no "sweep: $out"
 
 # through zkd over LCM: the same study, number for number
-if [ "$(id -u)" -eq 0 ] && ip netns add "$NS"; then
-    ip netns exec "$NS" ip link set lo up; ip netns exec "$NS" ip link set lo multicast on
-    ip netns exec "$NS" ip route add 224.0.0.0/4 dev lo
+if [ "$(id -u)" -eq 0 ] && zk_netns_up "$NS"; then
     ip netns exec "$NS" "$ZKD" --lcm-url "$URL" --log-level warn 2>/dev/null &
     zpid=$!
     sleep 0.3

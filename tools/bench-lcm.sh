@@ -7,24 +7,15 @@
 set -u
 B=${1:-build}
 ZK=$(realpath "$B/bin/zk"); ZKD=$(realpath "$B/bin/zkd")
-URL="udpm://239.255.76.67:7667?ttl=0"
+. tools/netns.sh
+URL=$ZK_LCM_URL
 NS=zk-bench-$$
 tmp=$(mktemp -d)
 if [ "$(id -u)" -ne 0 ]; then echo "LCM round trip: skipped (needs root for ip netns)"; exit 0; fi
-cleanup() { ip netns pids "$NS" 2>/dev/null | xargs -r kill -9 2>/dev/null; ip netns del "$NS" 2>/dev/null; rm -rf "$tmp"; }
+cleanup() { zk_netns_down "$NS"; rm -rf "$tmp"; }
 trap cleanup EXIT
-ip netns add "$NS" && ip netns exec "$NS" ip link set lo up && ip netns exec "$NS" ip link set lo multicast on \
-    && ip netns exec "$NS" ip route add 224.0.0.0/4 dev lo || exit 1
-s=0.7071067811865476
-cat > "$tmp/req.json" <<JSON
-{"poses": [[2.14, 0, 2.556, 0, $s, 0, $s],
-  [0.7, -1.0, 1.9, 0, $s, -$s, 0], [0.95, -1.15, 1.45, 0, $s, -$s, 0], [1.3, -1.0, 1.9, 0, $s, -$s, 0],
-  [2.2, -0.4, 1.35, 0, 1, 0, 0], [2.2, 0.4, 1.35, 0, 1, 0, 0], [2.2, -0.4, 1.35, 0, 1, 0, 0],
-  [2.2, 0.4, 1.35, 0, 1, 0, 0], [1.6, 1.0, 1.8, 0, $s, $s, 0],
-  [-1.4, 1.65, 0.5, 0, $s, $s, 0], [-1.75, 2.0, 0.3, 0, $s, $s, 0], [-1.75, 1.65, 0.3, 0, $s, $s, 0]],
- "group_sizes": [3, 5, 3], "lin_interpolation": [false, true, true], "start_extaxis": 0.0,
- "joint_state_seed": [0, 0, 0, 0, 0, 0], "max_feval": 50, "extaxis_bounds": [-1.0, 1.0]}
-JSON
+zk_netns_up "$NS" || exit 1
+cp tests/data/brick_cycle.json "$tmp/req.json" # the wall's first cycle
 ip netns exec "$NS" "$ZKD" --lcm-url "$URL" --log-level warn 2>/dev/null &
 zpid=$!
 sleep 0.5

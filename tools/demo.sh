@@ -9,16 +9,13 @@ B=${1:-build}
 D=$B/demo
 ZK=$(realpath "$B/bin/zk"); ZKD=$(realpath "$B/bin/zkd")
 mkdir -p "$D"
-URL="udpm://239.255.76.67:7667?ttl=0"
+. tools/netns.sh
+URL=$ZK_LCM_URL
 NS=zk-demo-$$
 args=(--out "$D" --json "$D/wall.json" --slice 37 0 2 --step 0.05 --progress 37)
 if [ "$(id -u)" -eq 0 ]; then
-    cleanup() { ip netns pids "$NS" 2>/dev/null | xargs -r kill -TERM 2>/dev/null; sleep 0.2; ip netns del "$NS" 2>/dev/null || true; }
-    trap cleanup EXIT
-    ip netns add "$NS"
-    ip netns exec "$NS" ip link set lo up
-    ip netns exec "$NS" ip link set lo multicast on
-    ip netns exec "$NS" ip route add 224.0.0.0/4 dev lo
+    trap 'zk_netns_down "$NS"' EXIT
+    zk_netns_up "$NS"
     ip netns exec "$NS" "$ZKD" --lcm-url "$URL" --log-level warn 2> "$D/zkd.log" &
     sleep 0.3
     echo "zk wall through zkd over LCM (private network namespace $NS)"
