@@ -70,6 +70,10 @@ a, b = (json.load(open(p)) for p in sys.argv[1:3])
 a["total"].pop("optimizer_s"); b["total"].pop("optimizer_s")
 assert a == b
 PY
+    # a sweep through zkd: every run needs fresh request ids (zkd caches by id)
+    a=$(ip netns exec "$NS" timeout 60 "$ZK" wall --lcm "$URL" --rows 5-5 --sweep-time-weight 1,5 2>/dev/null)
+    b=$("$ZK" wall --rows 5-5 --sweep-time-weight 1,5 2>/dev/null)
+    [ -n "$a" ] && [ "$a" = "$b" ] && ok "a sweep through zkd equals the in-process sweep" || no "LCM sweep: $a"
     kill -TERM "$zpid"; wait "$zpid" 2>/dev/null
 else
     no "the LCM study needs root and a network namespace"

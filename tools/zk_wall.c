@@ -93,7 +93,12 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
     if (s->lcm_url && zk_lcm_client_open(&cl, s->lcm_url, NULL, NULL) != 0)
         zk_cli_die(c, "cannot open LCM at '%s'", s->lcm_url);
     double t0 = zk__now();
-    int64_t id0 = (int64_t)time(NULL) * 1000;
+    /* fresh ids for every run (zkd answers a repeated id from its cache,
+     * which would be wrong for a sweep's next weight): microseconds * 1024
+     * plus the pid, then one id per cycle */
+    struct timespec now;
+    clock_gettime(CLOCK_REALTIME, &now);
+    int64_t id0 = ((int64_t)now.tv_sec * 1000000 + now.tv_nsec / 1000) * 1024 + (getpid() & 1023);
     s->n = 0;
     for (int k = 1; k <= last; k++) {
         zk__cycle_t *cy = &s->cyc[k - 1];
