@@ -226,24 +226,21 @@ static int zk__degenerate(const zk__nm_t *s)
     return 0;
 }
 
-/* Fixes the free coordinates on which every vertex sits on the same bound
- * (keeps at least one free). Returns how many were fixed. */
-static int zk__fix_faces(zk__nm_t *s)
+/* Fixes the free coordinates on which every vertex sits on the same bound;
+ * when all of them do, the last one stays free. */
+static void zk__fix_faces(zk__nm_t *s)
 {
     const zk_nm_work_t *w = s->w;
-    int kept = 0, fixed = 0;
+    int kept = 0;
     for (int k = 0; k < s->nf; k++) {
         int j = s->free_[k], on = 1;
         double b = w->u[0][j];
         if (b != 0.0 && b != 1.0) on = 0;
         for (int i = 1; on && i <= s->nf; i++)
             if (w->u[i][j] != b) on = 0;
-        if (on && !(kept == 0 && fixed == s->nf - 1 && k == s->nf - 1)) fixed++;
-        else s->free_[kept++] = j;
+        if (!on || (kept == 0 && k == s->nf - 1)) s->free_[kept++] = j;
     }
-    if (kept == 0) s->free_[kept++] = s->free_[0];
     s->nf = kept;
-    return fixed;
 }
 
 static void zk__free_all(zk__nm_t *s)

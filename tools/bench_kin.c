@@ -117,32 +117,33 @@ void zk_bench_kinematics(long calls)
             b->q[k][j] = jt->min + (jt->max - jt->min) * (0.05 + 0.9 * rand() / (double)RAND_MAX);
         }
         /* keep the wrist inside the cable limit, as real path points are */
-        b->q[k][6] = fmod(b->q[k][6], 1.0) - b->q[k][4] * 0.0;
+        b->q[k][6] = fmod(b->q[k][6], 1.0);
         zk_fk_tool(&b->model, b->q[k], &b->pose[k]);
         zk_fk_tool(&b->cal, b->q[k], &b->pose_cal[k]);
         zk_fk(&b->model, b->q[k], &zk__frames[k]);
     }
     int reps = 15;
     long batch = calls / reps;
-    zk_bench_result_t r;
+    static const struct {
+        const char *name;
+        double (*fn)(void *, long);
+        double target_ns; /* 0: no target */
+        int slow;         /* 1: a tenth of the calls */
+    } runs[] = {
+        {"harness overhead (in every figure below)", zk__empty, 0, 0},
+        {"FK, tool frame (zk_fk_tool)", zk__fk, 100, 0},
+        {"FK, all frames (zk_fk)", zk__fk_all, 0, 0},
+        {"IK, 8 closed-form branches", zk__branches, 450, 0},
+        {"IK, all variants + admissibility", zk__solve_check, 1000, 0},
+        {"IK, nearest admissible (zk_ik_nearest)", zk__nearest, 0, 0},
+        {"cond pair from frames (zk_cond_from_fk)", zk__cond_only, 200, 0},
+        {"cond pair incl. FK (zk_cond)", zk__cond_pair, 0, 0},
+        {"IK nearest, calibrated model (Newton)", zk__nearest_cal, 0, 1},
+    };
     printf("kinematics (median ns per call over %d batches of %ld)\n", reps, batch);
-    r = zk_bench_run(zk__empty, b, batch, reps);
-    zk_bench_print("harness overhead (in every figure below)", &r, 0);
-    r = zk_bench_run(zk__fk, b, batch, reps);
-    zk_bench_print("FK, tool frame (zk_fk_tool)", &r, 100);
-    r = zk_bench_run(zk__fk_all, b, batch, reps);
-    zk_bench_print("FK, all frames (zk_fk)", &r, 0);
-    r = zk_bench_run(zk__branches, b, batch, reps);
-    zk_bench_print("IK, 8 closed-form branches", &r, 450);
-    r = zk_bench_run(zk__solve_check, b, batch, reps);
-    zk_bench_print("IK, all variants + admissibility", &r, 1000);
-    r = zk_bench_run(zk__nearest, b, batch, reps);
-    zk_bench_print("IK, nearest admissible (zk_ik_nearest)", &r, 0);
-    r = zk_bench_run(zk__cond_only, b, batch, reps);
-    zk_bench_print("cond pair from frames (zk_cond_from_fk)", &r, 200);
-    r = zk_bench_run(zk__cond_pair, b, batch, reps);
-    zk_bench_print("cond pair incl. FK (zk_cond)", &r, 0);
-    r = zk_bench_run(zk__nearest_cal, b, batch / 10, reps);
-    zk_bench_print("IK nearest, calibrated model (Newton)", &r, 0);
+    for (size_t i = 0; i < sizeof runs / sizeof runs[0]; i++) {
+        zk_bench_result_t r = zk_bench_run(runs[i].fn, b, runs[i].slow ? batch / 10 : batch, reps);
+        zk_bench_print(runs[i].name, &r, runs[i].target_ns);
+    }
     free(b);
 }

@@ -106,7 +106,7 @@ zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_
     out->time_limit_s = in->time_limit_s;
     out->has_bounds = in->has_bounds != 0;
     if (out->has_bounds) memcpy(out->bounds, in->extaxis_bounds, sizeof out->bounds);
-    out->cond_mode = in->cond_mode == 1 ? ZK_COND_WRIST : (in->cond_mode == 0 ? ZK_COND_ROWS : (zk_cond_mode)in->cond_mode);
+    out->cond_mode = (zk_cond_mode)in->cond_mode; /* 0 rows, 1 wrist; others fail validation */
     out->exact_intervals = in->exact_intervals != 0;
     return ZK_OK;
 }

@@ -45,7 +45,7 @@ typedef struct zk__study_t {
     zk_request_t req, req2;
     zk_workspace_t ws;
     zk_response_t resp;
-    double path_opt[ZK_WALL_CYCLES][64][ZK_NJ], path_base[ZK_WALL_CYCLES][64][ZK_NJ];
+    double path_opt[ZK_WALL_CYCLES][ZK_MAX_PATH][ZK_NJ], path_base[ZK_WALL_CYCLES][ZK_MAX_PATH][ZK_NJ];
 } zk__study_t;
 
 static double zk__now(void)
@@ -135,9 +135,9 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
         cy->travel_opt = zk__travel(&s->resp);
         cy->fevals = s->resp.fevals;
         cy->status = s->resp.status;
-        cy->n_path_opt = s->resp.n_path < 64 ? s->resp.n_path : 64;
+        cy->n_path_opt = s->resp.n_path;
         memcpy(s->path_opt[k - 1], s->resp.path, (size_t)cy->n_path_opt * sizeof s->resp.path[0]);
-        memcpy(prev_opt, s->resp.path[s->resp.n_path - 1], sizeof prev_opt);
+        memcpy(prev_opt, s->path_opt[k - 1][cy->n_path_opt - 1], sizeof prev_opt);
         /* baseline chain, the same loss */
         zk_wall_cycle_t bi;
         zk_wall_request(&c->model, k, k == 1 ? NULL : prev_base, &s->req2, &bi);
@@ -152,9 +152,9 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
         cy->loss_base = s->resp.loss;
         cy->infeasible_base = s->resp.infeasible;
         cy->travel_base = zk__travel(&s->resp);
-        cy->n_path_base = s->resp.n_path < 64 ? s->resp.n_path : 64;
+        cy->n_path_base = s->resp.n_path;
         memcpy(s->path_base[k - 1], s->resp.path, (size_t)cy->n_path_base * sizeof s->resp.path[0]);
-        memcpy(prev_base, s->resp.path[s->resp.n_path - 1], sizeof prev_base);
+        memcpy(prev_base, s->path_base[k - 1][cy->n_path_base - 1], sizeof prev_base);
         s->n = k;
         zk__progress(k, last, t0);
     }
