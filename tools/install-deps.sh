@@ -15,8 +15,11 @@ set -euo pipefail
 #   liblcm-dev, liblcm-bin: LCM (zkd, zk send, lcm-gen, lcm-logger/-logplayer)
 #   iproute2, procps: the private network namespaces and RSS of the LCM tests
 #   gnuplot-nox: the wall study's plots (tools/wall-plots.sh)
+#   libsuitesparse-dev: SPQR, the calibrator's least-squares solves
+#   libccd-dev: MPR/GJK collision checks of the calibration poses
 PKGS=(gcc g++ make binutils pkg-config libcmocka-dev valgrind libeigen3-dev libjansson-dev
-      python3 clang libclang-rt-14-dev liblcm-dev liblcm-bin iproute2 procps python3-venv gnuplot-nox)
+      python3 clang libclang-rt-14-dev liblcm-dev liblcm-bin iproute2 procps python3-venv gnuplot-nox
+      libsuitesparse-dev libccd-dev)
 
 # Test side only: LCM's Python bindings from PyPI into a venv under build/
 # (Debian has no python3-lcm). Pinned; the wheel's own lcm-gen is never

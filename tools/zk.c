@@ -30,6 +30,12 @@ static const char zk__usage[] =
     "       [--slice CYCLE G1 G2 [--step S]] [--progress CYCLE]\n"
     "                                    the wall study of SPEC 8: optimized against\n"
     "                                    the baseline rule, per row and in total\n"
+    "  simulate-measurements POSES.csv --setup SETUP.json [--out FILE] [--truth J]\n"
+    "       [--truth-model FILE] [--seed N] [--outliers F] [--deflection M]\n"
+    "       [--noise-scale S]              synthetic tracker data with a known truth\n"
+    "  calibrate MEASUREMENTS.csv --setup SETUP.json [--out MODEL] [--report J]\n"
+    "       [--quiet]                    the two-stage calibration: tables on stdout,\n"
+    "                                    progress on stderr, the model file\n"
     "\n"
     "Units: metres, radians; quaternions (w, x, y, z). Bad input: one line on\n"
     "stderr, exit 2.\n";
@@ -41,6 +47,8 @@ int main(int argc, char **argv)
         {"model", zk_cmd_model}, {"intervals", zk_cmd_intervals},
         {"loss", zk_cmd_loss},   {"optimize", zk_cmd_optimize},
         {"send", zk_cmd_send},   {"wall", zk_cmd_wall},
+        {"simulate-measurements", zk_cmd_simulate},
+        {"calibrate", zk_cmd_calibrate},
     };
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0 ||
         strcmp(argv[1], "-h") == 0) {

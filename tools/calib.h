@@ -1,0 +1,166 @@
+/* tools/calib.h - the laser-tracker calibration of SPEC 9: measurements and
+ * their CSV, the measuring rig (setup JSON), filtering, the initial
+ * tracker-world fit, the two Levenberg-Marquardt stages, the error
+ * statistics and the parameter table.
+ *
+ * This lives in tools/ (DESIGN: "calib may allocate; SuiteSparse"): lists
+ * grow with malloc, the linear algebra goes through SPQR. The kinematics are
+ * the library's (zk_fk on a model whose error terms are the arm parameters).
+ *
+ * Frames: L is the tracker's, W the cell's world (SPEC 1). The tracker-world
+ * transform maps W to L: p_L = R p_W + t. A reflector k sits at refl[k] in
+ * tool0. A measurement set shares one track offset: the track really stands
+ * at q0 + offset[set]. */
+#ifndef ZK_TOOLS_CALIB_H
+#define ZK_TOOLS_CALIB_H
+
+#include <stdio.h>
+#include "zednik/zednik.h"
+
+#define ZK_CAL_NREFL 3
+#define ZK_CAL_NAME_MAX 32        /* set names, parameter names */
+#define ZK_CAL_MAX_SETS 64
+#define ZK_CAL_ARM_PARAMS 19      /* SPEC 9 stage 2 */
+#define ZK_CAL_MAX_PARAMS (6 + 3 * ZK_CAL_NREFL + ZK_CAL_MAX_SETS + ZK_CAL_ARM_PARAMS)
+#define ZK_CAL_DEFAULT_THRESHOLD 3e-4
+#define ZK_CAL_DEFAULT_RANK_TOL 1e-7
+
+/* One robot pose as measured. */
+typedef struct zk_meas_t {
+    int set;                            /* index into the list's set names */
+    double q[ZK_NJ];                    /* commanded joints */
+    double r[ZK_CAL_NREFL][3];          /* reflector positions in L */
+    unsigned have;                      /* bit k: reflector k measured */
+    int val;                            /* 0: calibration split, 1: validation */
+    int line;                           /* CSV line (1 = header) */
+} zk_meas_t;
+
+typedef struct zk_meas_list_t {
+    zk_meas_t *m;
+    int n, cap;
+    char set_name[ZK_CAL_MAX_SETS][ZK_CAL_NAME_MAX];
+    int nsets;
+} zk_meas_list_t;
+
+/* The measuring rig. */
+typedef struct zk_cal_setup_t {
+    double refl[ZK_CAL_NREFL][3];       /* reflectors_nominal_tool0 */
+    double normal[ZK_CAL_NREFL][3];     /* reflector_normals_tool0 (unit) */
+    double threshold;                   /* filter_threshold_m */
+    int has_tracker;                    /* tracker_position_world_approx given */
+    double tracker_w[3];
+    /* track_reference_set: the set whose offset is held at 0 (it defines
+     * track zero): "" = the first set of the file; free_all = every offset
+     * free (null in the JSON; the tracker x then cannot be told apart). */
+    char ref_set[ZK_CAL_NAME_MAX];
+    int free_all_track_offsets;
+    double rank_tol;                    /* rank_tolerance */
+    int max_iter;                       /* max_iterations per stage */
+} zk_cal_setup_t;
+
+/* Parses the calibration keys of a setup JSON (other keys are genposes'). */
+int zk_cal_setup_parse(const char *text, size_t len, zk_cal_setup_t *s,
+                       char *msg, size_t msglen);
+void zk_cal_setup_default(zk_cal_setup_t *s);
+
+/* CSV of SPEC 9 (see README): strict; errors name the line. 0 or -1. */
+int zk_meas_parse(const char *text, size_t len, zk_meas_list_t *out, char *msg, size_t msglen);
+int zk_meas_write(FILE *f, const zk_meas_list_t *l);
+int zk_meas_add(zk_meas_list_t *l, const zk_meas_t *m);
+/* Index of set name (added if new); -1 when the table is full. */
+int zk_meas_set_index(zk_meas_list_t *l, const char *name);
+void zk_meas_free(zk_meas_list_t *l);
+
+/* Filtering of SPEC 9. keep[i] = 1 for kept poses. */
+typedef struct zk_cal_filter_t {
+    int kept, missing, distance;
+    double median[3];                   /* of d12, d13, d23 */
+} zk_cal_filter_t;
+void zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_filter_t *out);
+
+/* Least-squares rigid fit (Arun, SVD): R, t minimizing sum |R a_i + t - b_i|^2.
+ * 0, or -1 for fewer than 3 points or a degenerate (collinear) cloud. */
+int zk_rigid_fit(const double (*a)[3], const double (*b)[3], int n, double R[3][3], double t[3]);
+
+/* The measurement side of the estimate. */
+typedef struct zk_cal_meas_params_t {
+    double R[3][3], t[3];               /* tracker-world: p_L = R p_W + t */
+    double refl[ZK_CAL_NREFL][3];       /* in tool0 */
+    double track_offset[ZK_CAL_MAX_SETS];
+} zk_cal_meas_params_t;
+
+/* One row of the parameter table. */
+typedef struct zk_cal_param_t {
+    char name[ZK_CAL_NAME_MAX + 16];
+    double value, sigma;                /* sigma NAN when not estimated */
+    int stage;                          /* 1 or 2: the stage that estimates it */
+    int fixed;                          /* held by definition (reference set) */
+    int identifiable;                   /* 0: the rank check removed it */
+    char confounded[96];                /* for unidentifiable ones: with what */
+} zk_cal_param_t;
+
+typedef struct zk_cal_stats_t { double mean, max, s34; int n; } zk_cal_stats_t;
+
+typedef struct zk_cal_result_t {
+    zk_cal_filter_t filter;
+    zk_cal_stats_t before[2], after[2]; /* [0] calibration split, [1] validation */
+    zk_cal_param_t param[ZK_CAL_MAX_PARAMS];
+    int nparams;
+    int iterations[2];
+    double rms_residual[2];             /* per coordinate, after each stage */
+    zk_cal_meas_params_t meas;
+    zk_model_t model;                   /* the calibrated model (validated) */
+} zk_cal_result_t;
+
+/* Per LM iteration: stage, iteration, the rms residual per coordinate (m)
+ * after it, the damping, and whether the step was accepted. */
+typedef void (*zk_cal_progress_fn)(void *ctx, int stage, int iter, double rms,
+                                   double lambda, int accepted);
+
+/* Runs filtering, the initial fit and both stages on the nominal model m.
+ * 0, or -1 with msg (too few poses, no calibration split, solver failure). */
+int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_list_t *l,
+                 zk_cal_progress_fn progress, void *ctx, zk_cal_result_t *out,
+                 char *msg, size_t msglen);
+
+/* Predicted reflector positions in L of a pose (q0 + the set's offset). */
+zk_status zk_cal_predict(const zk_model_t *m, const zk_cal_meas_params_t *p,
+                         const zk_meas_t *me, double out[ZK_CAL_NREFL][3]);
+
+/* The arm parameters of stage 2: names "joint1.dtheta" ... and accessors. */
+const char *zk_cal_arm_name(int i);
+double *zk_cal_arm_field(zk_model_t *m, int i);
+
+/* Rotation vector (axis * angle) of R. */
+void zk_cal_rot_log(const double R[3][3], double w[3]);
+
+/* The measurement simulator (README "Calibration"): a ground truth drawn
+ * from the magnitudes below (1 sigma each), tracker noise, outliers and an
+ * unmodelled gravity deflection of joints 2-3. */
+typedef struct zk_cal_sim_opts_t {
+    unsigned long long seed;
+    double joint_offset, twist, length;  /* arm terms: 2e-3 rad, 1e-3 rad, 1e-3 m */
+    double track_offset;                 /* per set except the first: 1e-3 m */
+    double reflector;                    /* real reflectors off nominal: 5e-4 m */
+    double noise_const, noise_per_m;     /* per coordinate: 15e-6 m + 6e-6 m/m */
+    double outlier_fraction;             /* poses with a missing or swapped reflector */
+    double deflection;                   /* gravity sag at the tool, about (m); 0 = off */
+    double tracker_yaw;                  /* rotation of L about the vertical (rad) */
+} zk_cal_sim_opts_t;
+void zk_cal_sim_defaults(zk_cal_sim_opts_t *o);
+
+/* Fills the reflector columns of every pose of l. outlier[i]: 0 good, 1 a
+ * reflector missing, 2 two reflectors swapped. truth_model gets the true arm,
+ * truth the true measurement parameters (in the calibration's gauge: the
+ * first set's offset is 0). 0, or -1 with msg. */
+int zk_cal_simulate(const zk_model_t *nominal, const zk_cal_setup_t *s,
+                    const zk_cal_sim_opts_t *o, zk_meas_list_t *l, int *outlier,
+                    zk_model_t *truth_model, zk_cal_meas_params_t *truth, char *msg,
+                    size_t msglen);
+
+/* The report as JSON (malloc'ed text), the shape of the issue's --report. */
+char *zk_cal_report_json(const zk_cal_result_t *r);
+/* The report as text tables. */
+void zk_cal_report_print(FILE *f, const zk_cal_result_t *r);
+
+#endif

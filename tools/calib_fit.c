@@ -1,0 +1,627 @@
+/* tools/calib_fit.c - the calibration itself (SPEC 9): parameter layout,
+ * residuals and Jacobian, the rank check, Levenberg-Marquardt with column
+ * scaling, covariance, error statistics. The linear algebra is SPQR's
+ * (calib_spqr.c); the kinematics are the library's zk_fk.
+ *
+ * Parameters, in this order (also the rank check's order, so a dependent
+ * parameter is the later one of a confounded group):
+ *   tracker.tx ty tz rx ry rz    W -> L; r* are small rotations about L's axes
+ *                                applied on the left (R <- Exp(w) R)
+ *   reflectorK.x y z             in tool0
+ *   track_offset.SET             one per measurement set
+ *   the 19 arm terms             stage 2 only (zk_cal_arm_name) */
+#include "calib.h"
+#include "calib_spqr.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define ZK__NMEAS (6 + 3 * ZK_CAL_NREFL)
+#define ZK__FD_STEP 1e-5
+
+static const struct { const char *name; int joint; int field; } zk__arm[ZK_CAL_ARM_PARAMS] = {
+    {"joint1.dtheta", 1, 0}, {"joint2.dtheta", 2, 0}, {"joint3.dtheta", 3, 0},
+    {"joint4.dtheta", 4, 0}, {"joint5.dtheta", 5, 0}, {"joint0.dalpha", 0, 3},
+    {"joint1.dalpha", 1, 3}, {"joint2.dalpha", 2, 3}, {"joint3.dalpha", 3, 3},
+    {"joint4.dalpha", 4, 3}, {"joint5.dalpha", 5, 3}, {"joint2.beta", 2, 4},
+    {"joint1.da", 1, 2},     {"joint2.da", 2, 2},     {"joint3.da", 3, 2},
+    {"joint4.da", 4, 2},     {"joint5.da", 5, 2},     {"joint3.dd", 3, 1},
+    {"joint4.dd", 4, 1},
+};
+
+const char *zk_cal_arm_name(int i) { return zk__arm[i].name; }
+
+double *zk_cal_arm_field(zk_model_t *m, int i)
+{
+    zk_joint_t *j = &m->joint[zk__arm[i].joint];
+    switch (zk__arm[i].field) {
+    case 0: return &j->dtheta;
+    case 1: return &j->dd;
+    case 2: return &j->da;
+    case 3: return &j->dalpha;
+    default: return &j->beta;
+    }
+}
+
+static int zk__fail(char *msg, size_t cap, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static int zk__fail(char *msg, size_t cap, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    if (msg && cap) vsnprintf(msg, cap, fmt, ap);
+    va_end(ap);
+    return -1;
+}
+
+static void zk__rot_apply(const double R[3][3], const double v[3], double out[3])
+{
+    for (int i = 0; i < 3; i++) out[i] = R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2];
+}
+
+/* R <- Exp(w) R (Rodrigues). */
+static void zk__rot_left(double R[3][3], const double w[3])
+{
+    double th = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    double E[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    if (th > 0) {
+        double k[3] = {w[0] / th, w[1] / th, w[2] / th}, s = sin(th), c = 1 - cos(th);
+        double K[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double K2 = 0;
+                for (int l = 0; l < 3; l++) K2 += K[i][l] * K[l][j];
+                E[i][j] += s * K[i][j] + c * K2;
+            }
+    }
+    double out[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) out[i][j] = E[i][0] * R[0][j] + E[i][1] * R[1][j] + E[i][2] * R[2][j];
+    memcpy(R, out, sizeof out);
+}
+
+/* Rotation vector of R (for the report). */
+void zk_cal_rot_log(const double R[3][3], double w[3])
+{
+    double c = fmax(-1.0, fmin(1.0, 0.5 * (R[0][0] + R[1][1] + R[2][2] - 1)));
+    double th = acos(c);
+    double v[3] = {R[2][1] - R[1][2], R[0][2] - R[2][0], R[1][0] - R[0][1]};
+    double s = sin(th);
+    if (th < 1e-12) {
+        for (int i = 0; i < 3; i++) w[i] = 0.5 * v[i];
+    } else if (s > 1e-6) {
+        for (int i = 0; i < 3; i++) w[i] = th / (2 * s) * v[i];
+    } else { /* near pi: the axis from the largest diagonal entry */
+        int i = R[0][0] > R[1][1] ? (R[0][0] > R[2][2] ? 0 : 2) : (R[1][1] > R[2][2] ? 1 : 2);
+        double a[3];
+        a[i] = sqrt(fmax(0, 0.5 * (R[i][i] + 1)));
+        for (int j = 0; j < 3; j++)
+            if (j != i) a[j] = (R[i][j] + R[j][i]) / (4 * a[i]);
+        for (int j = 0; j < 3; j++) w[j] = th * a[j];
+    }
+}
+
+zk_status zk_cal_predict(const zk_model_t *m, const zk_cal_meas_params_t *p,
+                         const zk_meas_t *me, double out[ZK_CAL_NREFL][3])
+{
+    double q[ZK_NJ];
+    memcpy(q, me->q, sizeof q);
+    q[0] += p->track_offset[me->set];
+    zk_fk_t fk;
+    zk_status st = zk_fk(m, q, &fk);
+    if (st) return st;
+    const zk_tf_t *T = &fk.frame[ZK_NJ - 1];
+    for (int k = 0; k < ZK_CAL_NREFL; k++) {
+        double w[3];
+        zk__rot_apply(T->R, p->refl[k], w);
+        for (int c = 0; c < 3; c++) w[c] += T->p[c];
+        zk__rot_apply(p->R, w, out[k]);
+        for (int c = 0; c < 3; c++) out[k][c] += p->t[c];
+    }
+    return ZK_OK;
+}
+
+/* The estimation problem. */
+typedef struct zk__prob_t {
+    const zk_meas_list_t *l;
+    int *cal;               /* indices of kept calibration poses */
+    int ncal;
+    int np;                 /* parameters in the layout */
+    int active[ZK_CAL_MAX_PARAMS]; /* estimated in this stage */
+    zk_cal_meas_params_t mp;
+    zk_model_t model;
+    zk_lsq_t *lsq;
+} zk__prob_t;
+
+static int zk__off0(void) { return ZK__NMEAS; }
+static int zk__arm0(const zk__prob_t *p) { return ZK__NMEAS + p->l->nsets; }
+
+/* Residuals (prediction - measurement) of the calibration poses. */
+static int zk__residuals(const zk_model_t *m, const zk_cal_meas_params_t *mp,
+                         const zk__prob_t *p, double *r)
+{
+    for (int i = 0; i < p->ncal; i++) {
+        const zk_meas_t *me = &p->l->m[p->cal[i]];
+        double pr[ZK_CAL_NREFL][3];
+        if (zk_cal_predict(m, mp, me, pr)) return -1;
+        for (int k = 0; k < ZK_CAL_NREFL; k++)
+            for (int c = 0; c < 3; c++) r[9 * i + 3 * k + c] = pr[k][c] - me->r[k][c];
+    }
+    return 0;
+}
+
+static double zk__half_ss(const double *r, int m)
+{
+    double s = 0;
+    for (int i = 0; i < m; i++) s += r[i] * r[i];
+    return 0.5 * s;
+}
+
+/* Jacobian columns of the parameters cols[0..n) (layout indices) at the
+ * current estimate, column-major m x n. r: the residuals there. */
+static int zk__jacobian(zk__prob_t *p, const int *cols, int n, const double *r, double *J)
+{
+    const int m = 9 * p->ncal;
+    const double *track = p->model.prep.track_dir;
+    double *rp = malloc(sizeof(double) * 2 * (size_t)m);
+    if (!rp) return -1;
+    double *rm = rp + m;
+    memset(J, 0, sizeof(double) * (size_t)m * (size_t)n);
+    for (int jj = 0; jj < n; jj++) {
+        int j = cols[jj];
+        double *col = J + (size_t)jj * (size_t)m;
+        if (j < 3) {
+            for (int i = 0; i < p->ncal * ZK_CAL_NREFL; i++) col[3 * i + j] = 1;
+        } else if (j < 6) {
+            /* d/dw (Exp(w) v) = e_j x v with v = R p_W = prediction - t */
+            int a = (j - 3 + 1) % 3, b = (j - 3 + 2) % 3;
+            for (int i = 0; i < p->ncal * ZK_CAL_NREFL; i++) {
+                const zk_meas_t *me = &p->l->m[p->cal[i / ZK_CAL_NREFL]];
+                double v[3];
+                for (int c = 0; c < 3; c++)
+                    v[c] = r[3 * i + c] + me->r[i % ZK_CAL_NREFL][c] - p->mp.t[c];
+                col[3 * i + b] = v[a];
+                col[3 * i + a] = -v[b];
+            }
+        } else if (j < ZK__NMEAS) {
+            int k = (j - 6) / 3, c = (j - 6) % 3;
+            for (int i = 0; i < p->ncal; i++) {
+                double q[ZK_NJ];
+                const zk_meas_t *me = &p->l->m[p->cal[i]];
+                memcpy(q, me->q, sizeof q);
+                q[0] += p->mp.track_offset[me->set];
+                zk_fk_t fk;
+                zk_fk(&p->model, q, &fk);
+                double e[3] = {fk.frame[ZK_NJ - 1].R[0][c], fk.frame[ZK_NJ - 1].R[1][c],
+                               fk.frame[ZK_NJ - 1].R[2][c]};
+                zk__rot_apply(p->mp.R, e, col + 9 * i + 3 * k);
+            }
+        } else if (j < zk__arm0(p)) {
+            int s = j - zk__off0();
+            double d[3];
+            zk__rot_apply(p->mp.R, track, d);
+            for (int i = 0; i < p->ncal; i++)
+                if (p->l->m[p->cal[i]].set == s)
+                    for (int k = 0; k < ZK_CAL_NREFL; k++)
+                        memcpy(col + 9 * i + 3 * k, d, sizeof d);
+        } else {
+            int a = j - zk__arm0(p);
+            zk_model_t mm = p->model;
+            double *f = zk_cal_arm_field(&mm, a), f0 = *f;
+            *f = f0 + ZK__FD_STEP;
+            if (zk_model_validate(&mm, NULL, 0) || zk__residuals(&mm, &p->mp, p, rp)) goto fail;
+            *f = f0 - ZK__FD_STEP;
+            if (zk_model_validate(&mm, NULL, 0) || zk__residuals(&mm, &p->mp, p, rm)) goto fail;
+            for (int i = 0; i < m; i++) col[i] = (rp[i] - rm[i]) / (2 * ZK__FD_STEP);
+        }
+    }
+    free(rp);
+    return 0;
+fail:
+    free(rp);
+    return -1;
+}
+
+/* The estimate moved by delta over the columns cols. -1 when the model
+ * leaves its validity box (the step is then refused). */
+static int zk__apply(const zk__prob_t *p, const int *cols, int n, const double *delta,
+                     zk_cal_meas_params_t *mp, zk_model_t *m)
+{
+    *mp = p->mp;
+    *m = p->model;
+    double w[3] = {0, 0, 0};
+    for (int jj = 0; jj < n; jj++) {
+        int j = cols[jj];
+        double d = delta[jj];
+        if (j < 3) mp->t[j] += d;
+        else if (j < 6) w[j - 3] = d;
+        else if (j < ZK__NMEAS) mp->refl[(j - 6) / 3][(j - 6) % 3] += d;
+        else if (j < zk__arm0(p)) mp->track_offset[j - zk__off0()] += d;
+        else *zk_cal_arm_field(m, j - zk__arm0(p)) += d;
+    }
+    zk__rot_left(mp->R, w); /* about L's origin, as linearized */
+    return zk_model_validate(m, NULL, 0) ? -1 : 0;
+}
+
+static void zk__param_name(const zk__prob_t *p, int j, char *out, size_t cap)
+{
+    static const char *const meas[6] = {"tracker.tx", "tracker.ty", "tracker.tz",
+                                        "tracker.rx", "tracker.ry", "tracker.rz"};
+    if (j < 6) snprintf(out, cap, "%s", meas[j]);
+    else if (j < ZK__NMEAS) snprintf(out, cap, "reflector%d.%c", (j - 6) / 3 + 1, "xyz"[(j - 6) % 3]);
+    else if (j < zk__arm0(p)) snprintf(out, cap, "track_offset.%s", p->l->set_name[j - zk__off0()]);
+    else snprintf(out, cap, "%s", zk__arm[j - zk__arm0(p)].name);
+}
+
+/* Columns of the active parameters. */
+static int zk__columns(const zk__prob_t *p, int *cols)
+{
+    int n = 0;
+    for (int j = 0; j < p->np; j++)
+        if (p->active[j]) cols[n++] = j;
+    return n;
+}
+
+/* Scales the columns of J to unit norm; scale[j] = the norm (1 for a zero
+ * column). */
+static void zk__scale(double *J, int m, int n, double *scale)
+{
+    for (int j = 0; j < n; j++) {
+        double s = 0, *c = J + (size_t)j * (size_t)m;
+        for (int i = 0; i < m; i++) s += c[i] * c[i];
+        s = sqrt(s);
+        scale[j] = s > 0 ? s : 1;
+        for (int i = 0; i < m; i++) c[i] /= scale[j];
+    }
+}
+
+/* The rank check: parameters whose scaled column lies (within tol) in the
+ * span of the earlier ones are marked unidentifiable and leave the stage. */
+static int zk__rank_check(zk__prob_t *p, double tol, zk_cal_result_t *res)
+{
+    int cols[ZK_CAL_MAX_PARAMS], n = zk__columns(p, cols), m = 9 * p->ncal;
+    double *r = malloc(sizeof(double) * (size_t)m), *J = malloc(sizeof(double) * (size_t)m * (size_t)n);
+    double *R = malloc(sizeof(double) * (size_t)n * (size_t)n), scale[ZK_CAL_MAX_PARAMS];
+    int live[ZK_CAL_MAX_PARAMS], rc = -1;
+    if (!r || !J || !R || zk__residuals(&p->model, &p->mp, p, r) || zk__jacobian(p, cols, n, r, J))
+        goto out;
+    zk__scale(J, m, n, scale);
+    if (zk_lsq_qr(p->lsq, J, m, n, tol, live, R) < 0) goto out;
+    int row = 0, lcol[ZK_CAL_MAX_PARAMS];
+    for (int jj = 0; jj < n; jj++) {
+        if (live[jj]) {
+            lcol[row++] = jj;
+            continue;
+        }
+        int j = cols[jj];
+        zk_cal_param_t *pr = &res->param[j];
+        pr->identifiable = 0;
+        p->active[j] = 0;
+        /* coordinates of the dead column in the live ones before it:
+         * solve R11 c = R(0:row, jj) (upper triangular) */
+        double c[ZK_CAL_MAX_PARAMS], cmax = 0;
+        for (int i = row - 1; i >= 0; i--) {
+            double s = R[(size_t)jj * (size_t)n + (size_t)i];
+            for (int k = i + 1; k < row; k++) s -= R[(size_t)lcol[k] * (size_t)n + (size_t)i] * c[k];
+            c[i] = s / R[(size_t)lcol[i] * (size_t)n + (size_t)i];
+            cmax = fmax(cmax, fabs(c[i]));
+        }
+        pr->confounded[0] = '\0';
+        size_t len = 0;
+        int listed = 0;
+        for (int i = 0; i < row && cmax > 0; i++) {
+            if (fabs(c[i]) < 0.1 * cmax) continue;
+            char nm[ZK_CAL_NAME_MAX + 16];
+            zk__param_name(p, cols[lcol[i]], nm, sizeof nm);
+            if (len + strlen(nm) + 8 >= sizeof pr->confounded) {
+                snprintf(pr->confounded + len, sizeof pr->confounded - len, "%s...",
+                         listed ? ", " : "");
+                break;
+            }
+            len += (size_t)snprintf(pr->confounded + len, sizeof pr->confounded - len, "%s%s",
+                                    listed++ ? ", " : "", nm);
+        }
+        if (cmax == 0) snprintf(pr->confounded, sizeof pr->confounded, "no data moves it");
+    }
+    rc = 0;
+out:
+    free(r);
+    free(J);
+    free(R);
+    return rc;
+}
+
+/* LM over the active parameters; fills sigmas of the active parameters. */
+static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn progress, void *ctx,
+                  zk_cal_result_t *res, char *msg, size_t cap)
+{
+    int cols[ZK_CAL_MAX_PARAMS], n = zk__columns(p, cols), m = 9 * p->ncal, rc = -1;
+    double *r = malloc(sizeof(double) * (size_t)m), *rt = malloc(sizeof(double) * (size_t)m);
+    double *J = malloc(sizeof(double) * (size_t)m * (size_t)n), *b = malloc(sizeof(double) * (size_t)m);
+    double *R = malloc(sizeof(double) * (size_t)n * (size_t)n);
+    double D[ZK_CAL_MAX_PARAMS] = {0}, scale[ZK_CAL_MAX_PARAMS], u[ZK_CAL_MAX_PARAMS],
+           delta[ZK_CAL_MAX_PARAMS];
+    int live[ZK_CAL_MAX_PARAMS];
+    if (!r || !rt || !J || !b || !R) {
+        zk__fail(msg, cap, "out of memory");
+        goto out;
+    }
+    if (m <= n) {
+        zk__fail(msg, cap, "stage %d: %d residuals for %d parameters", stage, m, n);
+        goto out;
+    }
+    if (zk__residuals(&p->model, &p->mp, p, r)) {
+        zk__fail(msg, cap, "stage %d: forward kinematics failed", stage);
+        goto out;
+    }
+    double F = zk__half_ss(r, m), mu2 = -1, nu = 2;
+    int it = 0, fresh = 1;
+    for (; it < max_iter; it++) {
+        if (fresh) {
+            if (zk__jacobian(p, cols, n, r, J)) {
+                zk__fail(msg, cap, "stage %d: Jacobian failed", stage);
+                goto out;
+            }
+            zk__scale(J, m, n, scale);
+            /* More's scaling: the largest column norm seen so far */
+            for (int j = 0; j < n; j++) {
+                double s = fmax(D[j], scale[j]);
+                for (int i = 0; i < m; i++) J[(size_t)j * (size_t)m + (size_t)i] *= scale[j] / s;
+                D[j] = s;
+            }
+            if (mu2 < 0) mu2 = 1e-3;
+            fresh = 0;
+        }
+        for (int i = 0; i < m; i++) b[i] = -r[i];
+        if (zk_lsq_damped(p->lsq, J, m, n, b, sqrt(mu2), u)) {
+            zk__fail(msg, cap, "stage %d: SPQR solve failed", stage);
+            goto out;
+        }
+        /* predicted decrease: L(0) - L(u) = -u.J^T r - |J u|^2 / 2 */
+        double jtr_u = 0, ju2 = 0, un = 0;
+        for (int i = 0; i < m; i++) {
+            double ju = 0;
+            for (int j = 0; j < n; j++) ju += J[(size_t)j * (size_t)m + (size_t)i] * u[j];
+            jtr_u += ju * r[i];
+            ju2 += ju * ju;
+        }
+        for (int j = 0; j < n; j++) {
+            delta[j] = u[j] / D[j];
+            un += u[j] * u[j];
+        }
+        double pred = -jtr_u - 0.5 * ju2;
+        zk_cal_meas_params_t mp;
+        zk_model_t mm;
+        int ok = zk__apply(p, cols, n, delta, &mp, &mm) == 0 &&
+                 zk__residuals(&mm, &mp, p, rt) == 0;
+        double Ft = ok ? zk__half_ss(rt, m) : INFINITY;
+        double rho = pred > 0 ? (F - Ft) / pred : -1;
+        int accepted = ok && Ft < F && rho > 0;
+        if (progress) progress(ctx, stage, it + 1, sqrt(2 * (accepted ? Ft : F) / m), mu2, accepted);
+        if (accepted) {
+            double dF = F - Ft;
+            p->mp = mp;
+            p->model = mm;
+            memcpy(r, rt, sizeof(double) * (size_t)m);
+            F = Ft;
+            double x = 2 * rho - 1;
+            mu2 *= fmax(1.0 / 3, 1 - x * x * x);
+            nu = 2;
+            fresh = 1;
+            if (dF <= 1e-12 * F || sqrt(un) < 1e-12) {
+                it++;
+                break;
+            }
+        } else {
+            mu2 *= nu;
+            nu *= 2;
+            if (nu > 1e12 || pred <= 1e-18 * F) { /* nowhere left to go: converged */
+                it++;
+                break;
+            }
+        }
+    }
+    res->iterations[stage - 1] = it;
+    res->rms_residual[stage - 1] = sqrt(2 * F / m);
+    /* covariance from the QR of the scaled Jacobian at the solution */
+    if (zk__jacobian(p, cols, n, r, J)) {
+        zk__fail(msg, cap, "stage %d: Jacobian failed", stage);
+        goto out;
+    }
+    zk__scale(J, m, n, scale);
+    double s2 = 2 * F / (m - n);
+    int rank = zk_lsq_qr(p->lsq, J, m, n, 0, live, R);
+    for (int jj = 0; jj < n; jj++) res->param[cols[jj]].sigma = NAN;
+    if (rank == n) {
+        /* diag((R^T R)^-1) = row sums of squares of R^-1, column by column */
+        double *Ri = calloc((size_t)n * (size_t)n, sizeof(double));
+        if (!Ri) {
+            zk__fail(msg, cap, "out of memory");
+            goto out;
+        }
+        for (int j = n - 1; j >= 0; j--) { /* column j of R^-1 (upper triangular) */
+            Ri[(size_t)j * (size_t)n + (size_t)j] = 1 / R[(size_t)j * (size_t)n + (size_t)j];
+            for (int i = j - 1; i >= 0; i--) {
+                double s = 0;
+                for (int k = i + 1; k <= j; k++)
+                    s += R[(size_t)k * (size_t)n + (size_t)i] * Ri[(size_t)j * (size_t)n + (size_t)k];
+                Ri[(size_t)j * (size_t)n + (size_t)i] = -s / R[(size_t)i * (size_t)n + (size_t)i];
+            }
+        }
+        for (int i = 0; i < n; i++) {
+            double v = 0;
+            for (int j = i; j < n; j++) v += Ri[(size_t)j * (size_t)n + (size_t)i] * Ri[(size_t)j * (size_t)n + (size_t)i];
+            res->param[cols[i]].sigma = sqrt(s2 * v) / scale[i];
+        }
+        free(Ri);
+    }
+    rc = 0;
+out:
+    free(r);
+    free(rt);
+    free(J);
+    free(b);
+    free(R);
+    return rc;
+}
+
+/* Position-error statistics of one split at the current estimate. */
+static void zk__stats(const zk__prob_t *p, const int *keep, int val, zk_cal_stats_t *s)
+{
+    double sum = 0, ss = 0, mx = 0;
+    int n = 0;
+    for (int i = 0; i < p->l->n; i++) {
+        const zk_meas_t *me = &p->l->m[i];
+        if (!keep[i] || me->val != val) continue;
+        double pr[ZK_CAL_NREFL][3];
+        if (zk_cal_predict(&p->model, &p->mp, me, pr)) continue;
+        for (int k = 0; k < ZK_CAL_NREFL; k++) {
+            double e2 = 0;
+            for (int c = 0; c < 3; c++) e2 += (pr[k][c] - me->r[k][c]) * (pr[k][c] - me->r[k][c]);
+            sum += sqrt(e2);
+            ss += e2;
+            mx = fmax(mx, sqrt(e2));
+            n++;
+        }
+    }
+    s->n = n;
+    s->mean = n ? sum / n : NAN;
+    s->max = n ? mx : NAN;
+    s->s34 = n ? 3.4 * sqrt(ss / (3.0 * n)) : NAN;
+}
+
+/* Reports the estimate into the parameter table. */
+static void zk__table(const zk__prob_t *p, zk_cal_result_t *res)
+{
+    double w[3];
+    zk_cal_rot_log(p->mp.R, w);
+    for (int j = 0; j < p->np; j++) {
+        double v;
+        if (j < 3) v = p->mp.t[j];
+        else if (j < 6) v = w[j - 3];
+        else if (j < ZK__NMEAS) v = p->mp.refl[(j - 6) / 3][(j - 6) % 3];
+        else if (j < zk__arm0(p)) v = p->mp.track_offset[j - zk__off0()];
+        else {
+            zk_model_t mm = p->model;
+            v = *zk_cal_arm_field(&mm, j - zk__arm0(p));
+        }
+        res->param[j].value = v;
+    }
+}
+
+int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_list_t *l,
+                 zk_cal_progress_fn progress, void *ctx, zk_cal_result_t *res, char *msg,
+                 size_t cap)
+{
+    memset(res, 0, sizeof *res);
+    zk__prob_t *p = calloc(1, sizeof *p);
+    int *keep = calloc((size_t)(l->n ? l->n : 1), sizeof(int));
+    int rc = -1;
+    if (!p || !keep) {
+        zk__fail(msg, cap, "out of memory");
+        goto out;
+    }
+    p->l = l;
+    p->model = *m;
+    for (int i = 0; i < ZK_CAL_ARM_PARAMS; i++) *zk_cal_arm_field(&p->model, i) = 0;
+    if (zk_model_validate(&p->model, msg, cap)) goto out;
+    p->np = zk__arm0(p) + ZK_CAL_ARM_PARAMS;
+    res->nparams = p->np;
+    for (int j = 0; j < p->np; j++) {
+        zk_cal_param_t *pr = &res->param[j];
+        zk__param_name(p, j, pr->name, sizeof pr->name);
+        pr->stage = j < zk__arm0(p) ? 1 : 2;
+        pr->identifiable = 1;
+        pr->sigma = NAN;
+    }
+    /* the reference set holds its offset at 0: it defines track zero */
+    int ref = -1;
+    if (!s->free_all_track_offsets) {
+        ref = 0;
+        if (s->ref_set[0]) {
+            for (ref = 0; ref < l->nsets && strcmp(l->set_name[ref], s->ref_set); ref++) {}
+            if (ref == l->nsets) {
+                zk__fail(msg, cap, "track_reference_set: no set '%s' in the measurements",
+                         s->ref_set);
+                goto out;
+            }
+        }
+        if (l->nsets) res->param[zk__off0() + ref].fixed = 1;
+    }
+
+    zk_cal_filter(l, s->threshold, keep, &res->filter);
+    p->cal = malloc(sizeof(int) * (size_t)(l->n ? l->n : 1));
+    if (!p->cal) {
+        zk__fail(msg, cap, "out of memory");
+        goto out;
+    }
+    for (int i = 0; i < l->n; i++)
+        if (keep[i] && !l->m[i].val) p->cal[p->ncal++] = i;
+    if (p->ncal < 10) {
+        zk__fail(msg, cap, "%d calibration poses left after filtering (need at least 10; "
+                 "kept %d, dropped %d missing, %d distance)", p->ncal, res->filter.kept,
+                 res->filter.missing, res->filter.distance);
+        goto out;
+    }
+    p->lsq = zk_lsq_start();
+    if (!p->lsq) {
+        zk__fail(msg, cap, "SuiteSparse did not start");
+        goto out;
+    }
+
+    /* initial tracker-world: the nominal reflectors in W against L */
+    memcpy(p->mp.refl, s->refl, sizeof p->mp.refl);
+    for (int i = 0; i < 3; i++) p->mp.R[i][i] = 1;
+    {
+        int npt = p->ncal * ZK_CAL_NREFL;
+        double (*a)[3] = malloc(sizeof *a * (size_t)npt), (*bq)[3] = malloc(sizeof *bq * (size_t)npt);
+        zk_cal_meas_params_t id = p->mp; /* identity: predictions are in W */
+        int bad = !a || !bq;
+        for (int i = 0; i < p->ncal && !bad; i++) {
+            const zk_meas_t *me = &l->m[p->cal[i]];
+            bad = zk_cal_predict(&p->model, &id, me, (double (*)[3])a[3 * i]) != ZK_OK;
+            memcpy(bq[3 * i], me->r, sizeof me->r);
+        }
+        bad = bad || zk_rigid_fit((const double (*)[3])a, (const double (*)[3])bq, npt,
+                                  p->mp.R, p->mp.t);
+        free(a);
+        free(bq);
+        if (bad) {
+            zk__fail(msg, cap, "initial tracker-world fit failed (degenerate poses)");
+            goto out;
+        }
+    }
+
+    /* stage 1: the measurement parameters */
+    for (int j = 0; j < zk__arm0(p); j++) p->active[j] = !res->param[j].fixed;
+    if (zk__rank_check(p, s->rank_tol, res) ||
+        zk__lm(p, 1, s->max_iter, progress, ctx, res, msg, cap))
+        goto out;
+    zk__stats(p, keep, 0, &res->before[0]);
+    zk__stats(p, keep, 1, &res->before[1]);
+
+    /* stage 2: plus the arm */
+    for (int j = 0; j < p->np; j++) p->active[j] = !res->param[j].fixed;
+    for (int j = 0; j < p->np; j++) res->param[j].identifiable = 1;
+    if (zk__rank_check(p, s->rank_tol, res) ||
+        zk__lm(p, 2, s->max_iter, progress, ctx, res, msg, cap))
+        goto out;
+    zk__stats(p, keep, 0, &res->after[0]);
+    zk__stats(p, keep, 1, &res->after[1]);
+    zk__table(p, res);
+    res->meas = p->mp;
+    res->model = p->model;
+    snprintf(res->model.name, sizeof res->model.name, "%.40s calibrated", m->name);
+    if (zk_model_validate(&res->model, msg, cap)) goto out;
+    rc = 0;
+out:
+    if (p) {
+        zk_lsq_finish(p->lsq);
+        free(p->cal);
+    }
+    free(p);
+    free(keep);
+    return rc;
+}

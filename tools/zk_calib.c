@@ -1,0 +1,211 @@
+/* tools/zk_calib.c - `zk calibrate` and `zk simulate-measurements` (SPEC 9,
+ * README "Calibration"). */
+#include "calib.h"
+#include "cli.h"
+#include "commands.h"
+#include "fmt.h"
+#include "json_io.h"
+#include "model_io.h"
+
+#include <errno.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void zk__setup(zk_cli_t *c, const char *path, zk_cal_setup_t *s)
+{
+    if (!path) zk_cli_die(c, "--setup SETUP.json is required");
+    char msg[512];
+    size_t len;
+    char *text = zk_read_file(path, &len, msg, sizeof msg);
+    if (!text) zk_cli_die(c, "setup %s", msg);
+    if (zk_cal_setup_parse(text, len, s, msg, sizeof msg)) {
+        free(text);
+        zk_cli_die(c, "setup %s: %s", path, msg);
+    }
+    free(text);
+}
+
+static void zk__measurements(zk_cli_t *c, const char *path, zk_meas_list_t *l)
+{
+    char msg[512];
+    size_t len;
+    char *text = zk_read_file(path, &len, msg, sizeof msg);
+    if (!text) zk_cli_die(c, "%s", msg);
+    if (zk_meas_parse(text, len, l, msg, sizeof msg)) {
+        free(text);
+        zk_cli_die(c, "%s: %s", path, msg);
+    }
+    free(text);
+    if (l->n == 0) zk_cli_die(c, "%s: no poses", path);
+}
+
+static FILE *zk__open(zk_cli_t *c, const char *path)
+{
+    if (!path || strcmp(path, "-") == 0) return stdout;
+    FILE *f = fopen(path, "w");
+    if (!f) zk_cli_die(c, "%s: %s", path, strerror(errno));
+    return f;
+}
+
+static void zk__close(zk_cli_t *c, FILE *f, const char *path)
+{
+    if (f == stdout) {
+        if (fflush(f)) zk_cli_die(c, "write error on stdout");
+        return;
+    }
+    if (ferror(f) | fclose(f)) zk_cli_die(c, "%s: write error", path);
+}
+
+static void zk__progress(void *ctx, int stage, int iter, double rms, double lambda, int acc)
+{
+    if (*(int *)ctx) return;
+    fprintf(stderr, "zk calibrate: stage %d iter %3d  rms %.6f mm  lambda %.1e  %s\n", stage,
+            iter, rms * 1e3, lambda, acc ? "accepted" : "rejected");
+}
+
+int zk_cmd_calibrate(int argc, char **argv)
+{
+    zk_cli_t c = {.cmd = "calibrate"};
+    static const char *const flags[] = {"--quiet", NULL};
+    static const char *const valued[] = {"--setup", "--out", "--report", NULL};
+    int fl[1] = {0};
+    const char *v[3] = {NULL, NULL, NULL};
+    zk_cli_parse(&c, argc, argv, flags, fl, valued, v);
+    if (c.npos != 1) zk_cli_die(&c, "usage: zk calibrate MEASUREMENTS.csv --setup SETUP.json "
+                                    "[--out MODEL] [--report FILE.json] [--quiet]");
+    zk_cli_model(&c);
+    zk_cal_setup_t s;
+    zk__setup(&c, v[0], &s);
+    zk_meas_list_t l;
+    zk__measurements(&c, c.pos[0], &l);
+    zk_cal_result_t *r = malloc(sizeof *r);
+    if (!r) zk_cli_die(&c, "out of memory");
+    char msg[512];
+    int quiet = fl[0];
+    if (zk_calibrate(&c.model, &s, &l, zk__progress, &quiet, r, msg, sizeof msg)) {
+        zk_meas_free(&l);
+        free(r);
+        zk_cli_die(&c, "%s", msg);
+    }
+    const char *out = v[1] ? v[1] : "calibrated.model";
+    FILE *f = zk__open(&c, out);
+    zk_tool_model_write(f, &r->model);
+    zk__close(&c, f, out);
+    if (v[2]) {
+        char *js = zk_cal_report_json(r);
+        FILE *g = zk__open(&c, v[2]);
+        fprintf(g, "%s\n", js ? js : "null");
+        free(js);
+        zk__close(&c, g, v[2]);
+    }
+    FILE *tab = f == stdout ? stderr : stdout; /* the model may own stdout */
+    zk_cal_report_print(tab, r);
+    fprintf(tab, "model written to %s\n", out);
+    zk_meas_free(&l);
+    free(r);
+    free(c.pos);
+    return 0;
+}
+
+static double zk__opt(zk_cli_t *c, const char *v, const char *name, double lo, double hi,
+                      double def)
+{
+    if (!v) return def;
+    double x;
+    if (zk_parse_double(v, &x) || x < lo || x > hi)
+        zk_cli_die(c, "%s: '%s' is not a number in [%g, %g]", name, v, lo, hi);
+    return x;
+}
+
+static json_t *zk__truth_json(const zk_meas_list_t *l, const zk_model_t *tm,
+                              const zk_cal_meas_params_t *t, const int *outlier)
+{
+    json_t *o = json_object(), *p = json_object();
+    static const char *const tr[6] = {"tracker.tx", "tracker.ty", "tracker.tz",
+                                      "tracker.rx", "tracker.ry", "tracker.rz"};
+    double w[3];
+    zk_cal_rot_log(t->R, w);
+    for (int i = 0; i < 6; i++) json_object_set_new(p, tr[i], json_real(i < 3 ? t->t[i] : w[i - 3]));
+    json_object_set_new(o, "tracker_rotation", json_pack("[[fff][fff][fff]]", t->R[0][0],
+                        t->R[0][1], t->R[0][2], t->R[1][0], t->R[1][1], t->R[1][2], t->R[2][0],
+                        t->R[2][1], t->R[2][2]));
+    char nm[64];
+    for (int k = 0; k < ZK_CAL_NREFL; k++)
+        for (int c = 0; c < 3; c++) {
+            snprintf(nm, sizeof nm, "reflector%d.%c", k + 1, "xyz"[c]);
+            json_object_set_new(p, nm, json_real(t->refl[k][c]));
+        }
+    for (int s = 0; s < l->nsets; s++) {
+        snprintf(nm, sizeof nm, "track_offset.%s", l->set_name[s]);
+        json_object_set_new(p, nm, json_real(t->track_offset[s]));
+    }
+    zk_model_t m = *tm;
+    for (int i = 0; i < ZK_CAL_ARM_PARAMS; i++)
+        json_object_set_new(p, zk_cal_arm_name(i), json_real(*zk_cal_arm_field(&m, i)));
+    json_object_set_new(o, "parameters", p);
+    json_t *ol = json_array();
+    for (int i = 0; i < l->n; i++)
+        if (outlier[i])
+            json_array_append_new(ol, json_pack("{s:i,s:s}", "line", l->m[i].line, "kind",
+                                                outlier[i] == 1 ? "missing" : "swapped"));
+    json_object_set_new(o, "outliers", ol);
+    return o;
+}
+
+int zk_cmd_simulate(int argc, char **argv)
+{
+    zk_cli_t c = {.cmd = "simulate-measurements"};
+    static const char *const valued[] = {"--setup", "--out", "--truth", "--truth-model",
+                                         "--seed", "--outliers", "--deflection",
+                                         "--noise-scale", NULL};
+    const char *v[8] = {0};
+    zk_cli_parse(&c, argc, argv, NULL, NULL, valued, v);
+    if (c.npos != 1)
+        zk_cli_die(&c, "usage: zk simulate-measurements POSES.csv --setup SETUP.json [--out "
+                       "FILE] [--truth FILE.json] [--truth-model FILE] [--seed N] "
+                       "[--outliers FRACTION] [--deflection M] [--noise-scale S]");
+    zk_cli_model(&c);
+    zk_cal_setup_t s;
+    zk__setup(&c, v[0], &s);
+    zk_meas_list_t l;
+    zk__measurements(&c, c.pos[0], &l);
+    zk_cal_sim_opts_t o;
+    zk_cal_sim_defaults(&o);
+    o.seed = (unsigned long long)zk__opt(&c, v[4], "--seed", 0, 1e15, 1);
+    o.outlier_fraction = zk__opt(&c, v[5], "--outliers", 0, 1, 0);
+    o.deflection = zk__opt(&c, v[6], "--deflection", 0, 0.01, 0);
+    double ns = zk__opt(&c, v[7], "--noise-scale", 0, 100, 1);
+    o.noise_const *= ns;
+    o.noise_per_m *= ns;
+    int *outlier = calloc((size_t)l.n, sizeof *outlier);
+    zk_model_t tm;
+    zk_cal_meas_params_t truth;
+    char msg[512];
+    if (!outlier || zk_cal_simulate(&c.model, &s, &o, &l, outlier, &tm, &truth, msg, sizeof msg))
+        zk_cli_die(&c, "%s", outlier ? msg : "out of memory");
+    FILE *f = zk__open(&c, v[1]);
+    fprintf(f, "# simulated by zk simulate-measurements, seed %llu, outliers %g, deflection %g m\n",
+            o.seed, o.outlier_fraction, o.deflection);
+    zk_meas_write(f, &l);
+    zk__close(&c, f, v[1] ? v[1] : "-");
+    if (v[2]) {
+        json_t *j = zk__truth_json(&l, &tm, &truth, outlier);
+        FILE *g = zk__open(&c, v[2]);
+        char *text = json_dumps(j, JSON_INDENT(1) | JSON_REAL_PRECISION(17));
+        fprintf(g, "%s\n", text ? text : "null");
+        free(text);
+        json_decref(j);
+        zk__close(&c, g, v[2]);
+    }
+    if (v[3]) {
+        FILE *g = zk__open(&c, v[3]);
+        zk_tool_model_write(g, &tm);
+        zk__close(&c, g, v[3]);
+    }
+    free(outlier);
+    zk_meas_free(&l);
+    free(c.pos);
+    return 0;
+}
