@@ -14,7 +14,7 @@ CFLAGS += -std=c11 -Wall -Wextra -Werror -MMD -MP
 CXXFLAGS ?= $(OPT) -g
 CXXFLAGS += -std=c++14 -Wall -Wextra -Werror -MMD -MP -isystem /usr/include/eigen3
 LDLIBS += -lm
-TOOL_LIBS := -ljansson -llcm -lspqr -lcholmod -lsuitesparseconfig
+TOOL_LIBS := -ljansson -llcm -lspqr -lcholmod -lsuitesparseconfig -lccd
 
 # LCM message types: C and Python generated at build time by Debian's
 # lcm-gen (the one matching liblcm; PyPI's lcm wheel brings a newer one).
@@ -30,13 +30,14 @@ LIB_OBJ := $(LIB_SRC:src/%.c=$(B)/obj/src/%.o)
 LIB := $(B)/lib/libzednik.a
 
 # the calibration (SPEC 9): tools/, may allocate; SPQR and libccd
-CALIB_OBJ := $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(wildcard tools/calib_*.c))
+CALIB_OBJ := $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(wildcard tools/calib_*.c) \
+  tools/collide.c tools/poses_gen.c)
 TOOL_COMMON := $(B)/obj/tools/cli.o $(B)/obj/tools/fmt.o $(B)/obj/tools/model_io.o \
   $(B)/obj/tools/json_io.o $(B)/obj/tools/lcm_conv.o $(B)/obj/tools/lcm_client.o \
   $(B)/obj/tools/json_util.o $(CALIB_OBJ) $(LCMGEN_OBJ)
 ZK_OBJ := $(B)/obj/tools/zk.o $(B)/obj/tools/zk_kin.o $(B)/obj/tools/zk_opt.o \
   $(B)/obj/tools/zk_send.o $(B)/obj/tools/zk_wall.o $(B)/obj/tools/wall_gen.o \
-  $(B)/obj/tools/zk_calib.o
+  $(B)/obj/tools/zk_calib.o $(B)/obj/tools/zk_genposes.o
 BINS := $(B)/bin/zk $(B)/bin/zkd $(B)/bin/zk-bench
 
 TEST_SRC := $(wildcard tests/test_*.c)

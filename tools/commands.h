@@ -13,5 +13,6 @@ int zk_cmd_send(int argc, char **argv);
 int zk_cmd_wall(int argc, char **argv);
 int zk_cmd_calibrate(int argc, char **argv);
 int zk_cmd_simulate(int argc, char **argv);
+int zk_cmd_genposes(int argc, char **argv);
 
 #endif

@@ -30,6 +30,10 @@ static const char zk__usage[] =
     "       [--slice CYCLE G1 G2 [--step S]] [--progress CYCLE]\n"
     "                                    the wall study of SPEC 8: optimized against\n"
     "                                    the baseline rule, per row and in total\n"
+    "  genposes --setup SETUP.json [--out POSES.csv] [--val-every N]\n"
+    "       [--explain]                  (--explain: every drop with its culprit)\n"
+    "                                    measurable calibration poses (SPEC 9): the\n"
+    "                                    CSV, and the drop reasons on stderr\n"
     "  simulate-measurements POSES.csv --setup SETUP.json [--out FILE] [--truth J]\n"
     "       [--truth-model FILE] [--seed N] [--outliers F] [--deflection M]\n"
     "       [--noise-scale S]              synthetic tracker data with a known truth\n"
@@ -47,7 +51,7 @@ int main(int argc, char **argv)
         {"model", zk_cmd_model}, {"intervals", zk_cmd_intervals},
         {"loss", zk_cmd_loss},   {"optimize", zk_cmd_optimize},
         {"send", zk_cmd_send},   {"wall", zk_cmd_wall},
-        {"simulate-measurements", zk_cmd_simulate},
+        {"genposes", zk_cmd_genposes}, {"simulate-measurements", zk_cmd_simulate},
         {"calibrate", zk_cmd_calibrate},
     };
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0 ||
