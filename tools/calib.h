@@ -23,7 +23,7 @@
 #define ZK_CAL_ARM_PARAMS 19      /* SPEC 9 stage 2 */
 #define ZK_CAL_MAX_PARAMS (6 + 3 * ZK_CAL_NREFL + ZK_CAL_MAX_SETS + ZK_CAL_ARM_PARAMS)
 #define ZK_CAL_DEFAULT_THRESHOLD 3e-4
-#define ZK_CAL_DEFAULT_RANK_TOL 1e-7
+#define ZK_CAL_DEFAULT_RANK_TOL 1e-3 /* see README: identifiability */
 
 /* One robot pose as measured. */
 typedef struct zk_meas_t {
@@ -96,6 +96,8 @@ typedef struct zk_cal_param_t {
     int stage;                          /* 1 or 2: the stage that estimates it */
     int fixed;                          /* held by definition (reference set) */
     int identifiable;                   /* 0: the rank check removed it */
+    double independence;                /* norm of its unit column's part outside
+                                           the span of the earlier ones (QR), 0..1 */
     char confounded[96];                /* for unidentifiable ones: with what */
 } zk_cal_param_t;
 

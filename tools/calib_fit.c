@@ -290,6 +290,8 @@ static int zk__rank_check(zk__prob_t *p, double tol, zk_cal_result_t *res)
     zk__scale(J, m, n, scale);
     if (zk_lsq_qr(p->lsq, J, m, n, tol, live, R) < 0) goto out;
     int row = 0, lcol[ZK_CAL_MAX_PARAMS];
+    for (int jj = 0, rr = 0; jj < n; jj++) /* the independent part of each live column */
+        if (live[jj]) res->param[cols[jj]].independence = fabs(R[(size_t)jj * (size_t)n + (size_t)rr++]);
     for (int jj = 0; jj < n; jj++) {
         if (live[jj]) {
             lcol[row++] = jj;
@@ -298,6 +300,10 @@ static int zk__rank_check(zk__prob_t *p, double tol, zk_cal_result_t *res)
         int j = cols[jj];
         zk_cal_param_t *pr = &res->param[j];
         pr->identifiable = 0;
+        /* the unit column's part outside the live span: 1 - |its coordinates|^2 */
+        double in = 1;
+        for (int i = 0; i < row; i++) in -= R[(size_t)jj * (size_t)n + (size_t)i] * R[(size_t)jj * (size_t)n + (size_t)i];
+        pr->independence = sqrt(fmax(0, in));
         p->active[j] = 0;
         /* coordinates of the dead column in the live ones before it:
          * solve R11 c = R(0:row, jj) (upper triangular) */
@@ -536,21 +542,14 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
         pr->identifiable = 1;
         pr->sigma = NAN;
     }
-    /* the reference set holds its offset at 0: it defines track zero */
-    int ref = -1;
-    if (!s->free_all_track_offsets) {
-        ref = 0;
-        if (s->ref_set[0]) {
-            for (ref = 0; ref < l->nsets && strcmp(l->set_name[ref], s->ref_set); ref++) {}
-            if (ref == l->nsets) {
-                zk__fail(msg, cap, "track_reference_set: no set '%s' in the measurements",
-                         s->ref_set);
-                goto out;
-            }
+    if (s->ref_set[0] && !s->free_all_track_offsets) {
+        int k = 0;
+        while (k < l->nsets && strcmp(l->set_name[k], s->ref_set)) k++;
+        if (k == l->nsets) {
+            zk__fail(msg, cap, "track_reference_set: no set '%s' in the measurements", s->ref_set);
+            goto out;
         }
-        if (l->nsets) res->param[zk__off0() + ref].fixed = 1;
     }
-
     zk_cal_filter(l, s->threshold, keep, &res->filter);
     p->cal = malloc(sizeof(int) * (size_t)(l->n ? l->n : 1));
     if (!p->cal) {
@@ -564,6 +563,15 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
                  "kept %d, dropped %d missing, %d distance)", p->ncal, res->filter.kept,
                  res->filter.missing, res->filter.distance);
         goto out;
+    }
+    /* the reference set holds its offset at 0: it defines track zero. By
+     * default the first set with calibration poses (an empty one defines
+     * nothing). */
+    if (!s->free_all_track_offsets) {
+        int ref = l->m[p->cal[0]].set;
+        if (s->ref_set[0])
+            for (ref = 0; strcmp(l->set_name[ref], s->ref_set); ref++) {} /* checked above */
+        res->param[zk__off0() + ref].fixed = 1;
     }
     p->lsq = zk_lsq_start();
     if (!p->lsq) {

@@ -42,6 +42,7 @@ char *zk_cal_report_json(const zk_cal_result_t *r)
         json_object_set_new(e, "sigma", p->identifiable && !p->fixed ? zk__num(p->sigma) : json_null());
         json_object_set_new(e, "identifiable", json_boolean(p->identifiable));
         json_object_set_new(e, "stage", json_integer(p->stage));
+        if (!p->fixed) json_object_set_new(e, "independence", json_real(p->independence));
         if (p->fixed) json_object_set_new(e, "fixed", json_true());
         if (!p->identifiable) {
             json_object_set_new(e, "confounded_with", json_string(p->confounded));
@@ -84,18 +85,18 @@ void zk_cal_report_print(FILE *f, const zk_cal_result_t *r)
             zk__mm(f, s->s34);
             fputc('\n', f);
         }
-    fprintf(f, "\n%-28s %16s %12s  %s\n", "parameter", "value", "sigma", "note");
+    fprintf(f, "\n%-28s %16s %12s %7s  %s\n", "parameter", "value", "sigma", "indep", "note");
     for (int j = 0; j < r->nparams; j++) {
         const zk_cal_param_t *p = &r->param[j];
         int lin = strstr(p->name, "dtheta") == NULL && strstr(p->name, "alpha") == NULL &&
                   strstr(p->name, "beta") == NULL && strncmp(p->name, "tracker.r", 9) != 0;
         const char *unit = lin ? "mm" : "mrad";
         fprintf(f, "%-28s %13.6f %-2s", p->name, p->value * 1e3, unit);
-        if (p->fixed) fprintf(f, " %12s  reference (defines track zero)\n", "-");
+        if (p->fixed) fprintf(f, " %12s %7s  reference (defines track zero)\n", "-", "-");
         else if (!p->identifiable)
-            fprintf(f, " %12s  UNIDENTIFIABLE, not estimated: confounded with %s\n", "-",
-                    p->confounded);
-        else fprintf(f, " %12.6f\n", p->sigma * 1e3);
+            fprintf(f, " %12s %7.1e  UNIDENTIFIABLE, not estimated: confounded with %s\n", "-",
+                    p->independence, p->confounded);
+        else fprintf(f, " %12.6f %7.3f\n", p->sigma * 1e3, p->independence);
     }
     fprintf(f, "\n(values in mm or mrad; tracker.r* is the rotation vector of the tracker-world "
                "rotation; iterations %d + %d)\n", r->iterations[0], r->iterations[1]);

@@ -1,0 +1,510 @@
+/* tests/test_calib.c - the calibrator (SPEC 9): the measurement CSV (strict,
+ * errors naming the line), the Arun fit, filtering, recovery of a known
+ * truth from clean synthetic data within 3 reported sigmas, realistic data
+ * (outliers, unmodelled sag), unidentifiable setups reported, and the
+ * calibrated model in the optimizer's loop. The poses are the fixture
+ * cell's (tests/data/calib_setup.json through zk_genposes). */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "calib.h"
+#include "json_io.h"
+#include "poses_gen.h"
+#include "testutil.h"
+
+static zk_model_t M;
+static zk_cal_setup_t S;
+static zk_meas_list_t POSES; /* from genposes, reflectors empty */
+static zk_cal_result_t RES;  /* one result buffer: it is large */
+
+static int group_setup(void **st)
+{
+    (void)st;
+    zk_model_nominal(&M);
+    char msg[512];
+    size_t len;
+    char *text = zk_read_file("tests/data/calib_setup.json", &len, msg, sizeof msg);
+    if (!text) return -1;
+    zk_cell_t *cell = malloc(sizeof *cell);
+    static int drops[ZK_GEN_MAX_SETS][ZK_DROP_COUNT];
+    int rc = !cell || zk_cal_setup_parse(text, len, &S, msg, sizeof msg) ||
+             zk_cell_parse(text, len, cell, msg, sizeof msg) ||
+             zk_genposes(cell, &M, 4, NULL, &POSES, drops, msg, sizeof msg);
+    free(text);
+    free(cell);
+    return rc ? -1 : 0;
+}
+
+static int group_teardown(void **st)
+{
+    (void)st;
+    zk_meas_free(&POSES);
+    return 0;
+}
+
+static void copy_list(const zk_meas_list_t *a, zk_meas_list_t *b)
+{
+    *b = *a;
+    b->m = malloc(sizeof *b->m * (size_t)a->n);
+    assert_non_null(b->m);
+    memcpy(b->m, a->m, sizeof *b->m * (size_t)a->n);
+    b->cap = a->n;
+}
+
+/* ---- CSV ----------------------------------------------------------------- */
+
+#define HDR "set,q0,q1,q2,q3,q4,q5,q6,r1x,r1y,r1z,r2x,r2y,r2z,r3x,r3y,r3z,split\n"
+#define ROW "A,0,0.1,0.2,0.3,0.4,0.5,0.6,1,2,3,4,5,6,7,8,9,cal\n"
+
+static void test_csv_errors(void **st)
+{
+    (void)st;
+    static const struct { const char *text, *want; } cases[] = {
+        {"", "no header"},
+        {"set,q0\n", "line 1: header"},
+        {HDR ROW "A,0,0.1\n", "line 3: 3 fields"},
+        {HDR ROW ROW "B,0,x,0,0,0,0,0,,,,,,,,,,cal\n", "line 4: field 'q1': not a finite"},
+        {HDR "A,0,0,,0,0,0,0,,,,,,,,,,cal\n", "line 2: field 'q2': empty"},
+        {HDR "A,0,0,0,0,0,0,0,1,2,,,,,,,,cal\n", "line 2: reflector 1: partly measured"},
+        {HDR "A,0,0,0,0,0,0,0,1,2,3,4,5,6,7,8,9e999,val\n", "line 2: field 'r3z'"},
+        {HDR "A,0,0,0,0,0,0,0,,,,,,,,,,test\n", "line 2: field 'split'"},
+        {HDR "A b,0,0,0,0,0,0,0,,,,,,,,,,cal\n", "line 2: field 'set'"},
+        {HDR "A,0,0,0,0,0,0,0,,,,,,,,,,cal,extra\n", "line 2: more than 18"},
+        {HDR "A,nan,0,0,0,0,0,0,,,,,,,,,,cal\n", "line 2: field 'q0'"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        zk_meas_list_t l;
+        char msg[256] = "";
+        assert_int_equal(zk_meas_parse(cases[i].text, strlen(cases[i].text), &l, msg, sizeof msg), -1);
+        if (!strstr(msg, cases[i].want)) fail_msg("case %zu: '%s' lacks '%s'", i, msg, cases[i].want);
+        assert_null(l.m); /* nothing left allocated */
+    }
+}
+
+static void test_csv_round_trip(void **st)
+{
+    (void)st;
+    const char text[] = "# comment\r\n" HDR ROW "\nB,1,0,0,0,0,0,0,,,,4,5,6,7,8,9,val\n";
+    zk_meas_list_t l, l2;
+    char msg[256];
+    assert_int_equal(zk_meas_parse(text, sizeof text - 1, &l, msg, sizeof msg), 0);
+    assert_int_equal(l.n, 2);
+    assert_int_equal(l.nsets, 2);
+    assert_int_equal(l.m[0].have, 7u);
+    assert_int_equal(l.m[1].have, 6u); /* reflector 1 not measured */
+    assert_int_equal(l.m[1].val, 1);
+    assert_int_equal(l.m[1].line, 5);
+    assert_true(l.m[0].q[6] == 0.6 && l.m[0].r[2][2] == 9);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    assert_int_equal(zk_meas_write(f, &l), 0);
+    fclose(f);
+    assert_int_equal(zk_meas_parse(buf, len, &l2, msg, sizeof msg), 0);
+    assert_int_equal(l2.n, 2);
+    for (int i = 0; i < 2; i++) {
+        assert_memory_equal(l.m[i].q, l2.m[i].q, sizeof l.m[i].q);
+        assert_int_equal(l.m[i].have, l2.m[i].have);
+        for (int k = 0; k < 3; k++)
+            if (l.m[i].have & (1u << k)) assert_memory_equal(l.m[i].r[k], l2.m[i].r[k], 24);
+    }
+    free(buf);
+    zk_meas_free(&l);
+    zk_meas_free(&l2);
+}
+
+/* ---- the rigid fit --------------------------------------------------------- */
+
+static void rot(const double w[3], double R[3][3])
+{
+    double th = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    double k[3] = {w[0] / th, w[1] / th, w[2] / th}, s = sin(th), c = 1 - cos(th);
+    double K[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double K2 = 0;
+            for (int a = 0; a < 3; a++) K2 += K[i][a] * K[a][j];
+            R[i][j] = (i == j) + s * K[i][j] + c * K2;
+        }
+}
+
+static void test_rigid_fit(void **st)
+{
+    (void)st;
+    zk_rng_t r;
+    zk_rng_seed(&r, 11);
+    for (int trial = 0; trial < 50; trial++) {
+        double w[3] = {zk_rng_uniform(&r, -3, 3), zk_rng_uniform(&r, -3, 3), zk_rng_uniform(&r, -3, 3)};
+        double R[3][3], t[3] = {zk_rng_uniform(&r, -5, 5), zk_rng_uniform(&r, -5, 5), 1}, a[12][3], b[12][3];
+        rot(w, R);
+        int planar = trial % 2; /* every other cloud lies in a plane: the reflection fix */
+        for (int i = 0; i < 12; i++) {
+            for (int c = 0; c < 3; c++) a[i][c] = zk_rng_uniform(&r, -1, 1);
+            if (planar) a[i][2] = 0.3;
+            for (int c = 0; c < 3; c++)
+                b[i][c] = R[c][0] * a[i][0] + R[c][1] * a[i][1] + R[c][2] * a[i][2] + t[c];
+        }
+        double Rf[3][3], tf[3];
+        assert_int_equal(zk_rigid_fit((const double (*)[3])a, (const double (*)[3])b, 12, Rf, tf), 0);
+        for (int i = 0; i < 3; i++) {
+            assert_true(fabs(tf[i] - t[i]) < 1e-12);
+            for (int j = 0; j < 3; j++) assert_true(fabs(Rf[i][j] - R[i][j]) < 1e-12);
+        }
+    }
+    double line[4][3] = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}, R[3][3], t[3];
+    assert_int_equal(zk_rigid_fit((const double (*)[3])line, (const double (*)[3])line, 4, R, t), -1);
+    assert_int_equal(zk_rigid_fit((const double (*)[3])line, (const double (*)[3])line, 2, R, t), -1);
+}
+
+/* ---- filtering ----------------------------------------------------------- */
+
+static void test_filter(void **st)
+{
+    (void)st;
+    zk_meas_list_t l;
+    memset(&l, 0, sizeof l);
+    zk_meas_t m;
+    memset(&m, 0, sizeof m);
+    m.have = 7;
+    for (int i = 0; i < 7; i++) {
+        for (int k = 0; k < 3; k++)
+            for (int c = 0; c < 3; c++) m.r[k][c] = 3 + S.refl[k][c] + 1e-5 * ((i + k + c) % 3);
+        assert_int_equal(zk_meas_add(&l, &m), 0);
+    }
+    l.m[2].have = 5; /* reflector 2 missing */
+    double t[3];
+    memcpy(t, l.m[4].r[0], sizeof t); /* 1 and 3 swapped */
+    memcpy(l.m[4].r[0], l.m[4].r[2], sizeof t);
+    memcpy(l.m[4].r[2], t, sizeof t);
+    l.m[5].r[1][0] += 4e-4; /* a disturbed reflector, 0.4 mm */
+    int keep[7];
+    zk_cal_filter_t f;
+    zk_cal_filter(&l, 3e-4, keep, &f);
+    assert_int_equal(f.kept, 4);
+    assert_int_equal(f.missing, 1);
+    assert_int_equal(f.distance, 2);
+    assert_int_equal(keep[2] + keep[4] + keep[5], 0);
+    zk_cal_filter(&l, 5e-4, keep, &f); /* 0.4 mm passes a 0.5 mm threshold */
+    assert_int_equal(f.distance, 1);
+    zk_meas_free(&l);
+}
+
+/* ---- recovery ------------------------------------------------------------ */
+
+/* The truth's value of a parameter named as in the report. */
+static double truth_value(const char *name, const zk_meas_list_t *l, const zk_model_t *tm,
+                          const zk_cal_meas_params_t *t)
+{
+    zk_model_t m = *tm;
+    for (int i = 0; i < ZK_CAL_ARM_PARAMS; i++)
+        if (strcmp(name, zk_cal_arm_name(i)) == 0) return *zk_cal_arm_field(&m, i);
+    if (strncmp(name, "reflector", 9) == 0) return t->refl[name[9] - '1'][name[11] - 'x'];
+    if (strncmp(name, "tracker.t", 9) == 0) return t->t[name[9] - 'x'];
+    if (strncmp(name, "track_offset.", 13) == 0)
+        for (int s = 0; s < l->nsets; s++)
+            if (strcmp(name + 13, l->set_name[s]) == 0) return t->track_offset[s];
+    fail_msg("no truth for %s", name);
+    return NAN;
+}
+
+/* Every estimated parameter within k sigmas; the rotation by the rotation
+ * vector of R_true^T-free form: log(R_est R_true^T) against the sigmas of
+ * the left increments. Returns the worst |error| / sigma. */
+static double check_within(const zk_cal_result_t *r, const zk_meas_list_t *l,
+                           const zk_model_t *tm, const zk_cal_meas_params_t *t, double k)
+{
+    double worst = 0;
+    double D[3][3], w[3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            D[i][j] = r->meas.R[i][0] * t->R[j][0] + r->meas.R[i][1] * t->R[j][1] +
+                      r->meas.R[i][2] * t->R[j][2];
+    zk_cal_rot_log(D, w);
+    for (int j = 0; j < r->nparams; j++) {
+        const zk_cal_param_t *p = &r->param[j];
+        if (p->fixed || !p->identifiable) continue;
+        assert_true(isfinite(p->sigma) && p->sigma > 0);
+        double err = strncmp(p->name, "tracker.r", 9) == 0 ? w[p->name[9] - 'x']
+                                                           : p->value - truth_value(p->name, l, tm, t);
+        double z = fabs(err) / p->sigma;
+        if (z > k) fail_msg("%s: error %.3g is %.1f sigmas (sigma %.3g)", p->name, err, z, p->sigma);
+        worst = fmax(worst, z);
+    }
+    return worst;
+}
+
+static void simulate(const zk_cal_sim_opts_t *o, zk_meas_list_t *l, int **outlier, zk_model_t *tm,
+                     zk_cal_meas_params_t *t)
+{
+    copy_list(&POSES, l);
+    *outlier = calloc((size_t)l->n, sizeof **outlier);
+    char msg[256];
+    assert_int_equal(zk_cal_simulate(&M, &S, o, l, *outlier, tm, t, msg, sizeof msg), 0);
+}
+
+static void test_clean_recovery(void **st)
+{
+    (void)st;
+    assert_true(POSES.n > 400); /* the fixture's sets give about 550 */
+    zk_cal_sim_opts_t o;
+    zk_cal_sim_defaults(&o);
+    o.seed = 21;
+    zk_meas_list_t l;
+    int *outlier;
+    zk_model_t tm;
+    zk_cal_meas_params_t t;
+    simulate(&o, &l, &outlier, &tm, &t);
+    char msg[256];
+    assert_int_equal(zk_calibrate(&M, &S, &l, NULL, NULL, &RES, msg, sizeof msg), 0);
+    assert_int_equal(RES.filter.kept, l.n);
+    for (int j = 0; j < RES.nparams; j++) assert_true(RES.param[j].identifiable);
+    check_within(&RES, &l, &tm, &t, 3.0);
+    /* at the noise floor: 15 um + 6 um/m per axis at 2-8 m gives ~0.06 mm */
+    assert_true(RES.after[1].mean < 0.1e-3 && RES.after[1].mean > 0.03e-3);
+    assert_true(RES.before[1].mean > 1e-3); /* mm of arm error before stage 2 */
+    assert_true(RES.after[0].n == 3 * (l.n - l.n / 4) || RES.after[0].n > 0);
+    /* the calibrated model is close to the truth: tool positions within 0.05 mm */
+    zk_rng_t r;
+    zk_rng_seed(&r, 3);
+    for (int i = 0; i < 200; i++) {
+        double q[ZK_NJ];
+        zk_rand_config(&r, &M, 0.2, q);
+        zk_tf_t a, b;
+        zk_fk_tool(&RES.model, q, &a);
+        double qt[ZK_NJ];
+        memcpy(qt, q, sizeof qt);
+        zk_fk_tool(&tm, qt, &b);
+        assert_true(zk_tf_pos_err(&a, &b) < 0.05e-3);
+    }
+    free(outlier);
+    zk_meas_free(&l);
+}
+
+static void test_realistic(void **st)
+{
+    (void)st;
+    zk_cal_sim_opts_t o;
+    zk_cal_sim_defaults(&o);
+    o.seed = 22;
+    o.outlier_fraction = 0.10;
+    o.deflection = 3e-4;
+    zk_meas_list_t l;
+    int *outlier;
+    zk_model_t tm;
+    zk_cal_meas_params_t t;
+    simulate(&o, &l, &outlier, &tm, &t);
+    int nout = 0;
+    for (int i = 0; i < l.n; i++) nout += outlier[i] != 0;
+    assert_true(nout > l.n / 20 && nout < l.n / 5);
+    /* every outlier filtered, no good pose dropped */
+    int *keep = malloc(sizeof *keep * (size_t)l.n);
+    zk_cal_filter_t f;
+    zk_cal_filter(&l, S.threshold, keep, &f);
+    for (int i = 0; i < l.n; i++)
+        if (keep[i] != !outlier[i]) fail_msg("pose %d: outlier %d but keep %d", i, outlier[i], keep[i]);
+    free(keep);
+    char msg[256];
+    assert_int_equal(zk_calibrate(&M, &S, &l, NULL, NULL, &RES, msg, sizeof msg), 0);
+    assert_int_equal(RES.filter.kept, l.n - nout);
+    assert_int_equal(RES.filter.missing + RES.filter.distance, nout);
+    assert_true(RES.before[1].mean > 1.5e-3);  /* mm before */
+    assert_true(RES.after[1].mean < 0.2e-3);   /* under 0.2 mm after */
+    assert_true(RES.after[1].mean > RES.after[0].mean * 0.8); /* validation is honest */
+    free(outlier);
+    zk_meas_free(&l);
+}
+
+static int has_name(const zk_cal_result_t *r, const char *prefix)
+{
+    for (int j = 0; j < r->nparams; j++)
+        if (!r->param[j].identifiable && strncmp(r->param[j].name, prefix, strlen(prefix)) == 0)
+            return 1;
+    return 0;
+}
+
+static void test_unidentifiable_track_offsets(void **st)
+{
+    (void)st;
+    zk_cal_sim_opts_t o;
+    zk_cal_sim_defaults(&o);
+    o.seed = 23;
+    zk_meas_list_t l;
+    int *outlier;
+    zk_model_t tm;
+    zk_cal_meas_params_t t;
+    simulate(&o, &l, &outlier, &tm, &t);
+    zk_cal_setup_t s = S;
+    s.free_all_track_offsets = 1; /* every offset free: a common shift is the tracker's x */
+    char msg[256];
+    assert_int_equal(zk_calibrate(&M, &s, &l, NULL, NULL, &RES, msg, sizeof msg), 0);
+    int n = 0;
+    for (int j = 0; j < RES.nparams; j++)
+        if (!RES.param[j].identifiable) {
+            n++;
+            assert_true(strstr(RES.param[j].confounded, "tracker.tx") != NULL);
+            assert_true(!isfinite(RES.param[j].sigma));
+        }
+    assert_int_equal(n, 1); /* exactly the one dependency */
+    assert_true(has_name(&RES, "track_offset."));
+    assert_true(RES.after[1].mean < 0.1e-3); /* the rest is fitted as before */
+    free(outlier);
+    zk_meas_free(&l);
+}
+
+static void test_unidentifiable_one_track_position(void **st)
+{
+    (void)st;
+    zk_cal_sim_opts_t o;
+    zk_cal_sim_defaults(&o);
+    o.seed = 24;
+    zk_meas_list_t l;
+    int *outlier;
+    zk_model_t tm;
+    zk_cal_meas_params_t t;
+    simulate(&o, &l, &outlier, &tm, &t);
+    int n = 0;
+    zk_meas_list_t one; /* the poses at track 0, their sets renumbered */
+    memset(&one, 0, sizeof one);
+    for (int i = 0; i < l.n; i++)
+        if (l.m[i].q[0] == 0) {
+            zk_meas_t me = l.m[i];
+            me.set = zk_meas_set_index(&one, l.set_name[l.m[i].set]);
+            assert_int_equal(zk_meas_add(&one, &me), 0);
+            n++;
+        }
+    zk_meas_free(&l);
+    l = one;
+    assert_true(n > 100);
+    char msg[256];
+    assert_int_equal(zk_calibrate(&M, &S, &l, NULL, NULL, &RES, msg, sizeof msg), 0);
+    /* without track motion the S axis's tilt and zero are the tracker's rotation */
+    assert_true(has_name(&RES, "joint1.dtheta"));
+    assert_true(has_name(&RES, "joint0.dalpha"));
+    for (int j = 0; j < RES.nparams; j++)
+        if (!RES.param[j].identifiable) {
+            if (!strstr(RES.param[j].confounded, "tracker.r"))
+                fail_msg("%s confounded with %s", RES.param[j].name, RES.param[j].confounded);
+            assert_true(RES.param[j].value == 0); /* held, not guessed */
+        }
+    free(outlier);
+    zk_meas_free(&l);
+}
+
+static void test_calibrate_refuses(void **st)
+{
+    (void)st;
+    zk_meas_list_t l;
+    copy_list(&POSES, &l);
+    char msg[256] = "";
+    /* reflectors never measured: everything is dropped as missing */
+    assert_int_equal(zk_calibrate(&M, &S, &l, NULL, NULL, &RES, msg, sizeof msg), -1);
+    assert_non_null(strstr(msg, "calibration poses left"));
+    zk_cal_setup_t s = S;
+    strcpy(s.ref_set, "nope");
+    assert_int_equal(zk_calibrate(&M, &s, &l, NULL, NULL, &RES, msg, sizeof msg), -1);
+    assert_non_null(strstr(msg, "track_reference_set"));
+    zk_meas_free(&l);
+}
+
+static void test_setup_errors(void **st)
+{
+    (void)st;
+    static const struct { const char *text, *want; } cases[] = {
+        {"[]", "not a JSON object"},
+        {"{}", "reflectors_nominal_tool0: missing"},
+        {"{\"reflectors_nominal_tool0\": [[0,0,0],[1,0,0]]}", "want 3 rows"},
+        {"{\"reflectors_nominal_tool0\": [[0,0,0],[0,0,0.001],[1,0,0]]}", "less than 10 mm"},
+        {"{\"reflectors_nominal_tool0\": [[0,0,0],[0.1,0,0],[0,0.1,0]], \"filter_threshold_m\": -1}",
+         "filter_threshold_m"},
+        {"{\"reflectors_nominal_tool0\": [[0,0,0],[0.1,0,0],[0,0.1,0]], \"bogus\": 1}",
+         "unknown key 'bogus'"},
+        {"{\"reflectors_nominal_tool0\": [[0,0,0],[0.1,0,0],[0,0.1,0]], \"track_reference_set\": 3}",
+         "track_reference_set"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        zk_cal_setup_t s;
+        char msg[256] = "";
+        assert_int_equal(zk_cal_setup_parse(cases[i].text, strlen(cases[i].text), &s, msg, sizeof msg), -1);
+        if (!strstr(msg, cases[i].want)) fail_msg("case %zu: '%s' lacks '%s'", i, msg, cases[i].want);
+    }
+}
+
+/* ---- the model in the loop ------------------------------------------------ */
+
+static void test_optimizer_on_calibrated_model(void **st)
+{
+    (void)st;
+    zk_cal_sim_opts_t o;
+    zk_cal_sim_defaults(&o);
+    o.seed = 25;
+    zk_meas_list_t l;
+    int *outlier;
+    zk_model_t tm;
+    zk_cal_meas_params_t t;
+    simulate(&o, &l, &outlier, &tm, &t);
+    char msg[512];
+    assert_int_equal(zk_calibrate(&M, &S, &l, NULL, NULL, &RES, msg, sizeof msg), 0);
+    const zk_model_t *cm = &RES.model;
+    assert_int_equal(cm->prep.closed_form, 0); /* Newton IK from here on */
+    size_t len;
+    char *text = zk_read_file("tests/data/brick_cycle.json", &len, msg, sizeof msg);
+    assert_non_null(text);
+    zk_request_t *req = calloc(1, sizeof *req);
+    zk_response_t *resp = calloc(1, sizeof *resp);
+    zk_workspace_t *ws = calloc(1, sizeof *ws); /* no trace hook */
+    assert_int_equal(zk_json_read_request(text, len, cm, req, msg, sizeof msg), ZK_OK);
+    /* the start pose is where the real robot stands: its joints through the
+     * calibrated model (the nominal pose misses by mm: ZK_ESEED) */
+    double q0[ZK_NJ] = {req->start_extaxis};
+    memcpy(q0 + 1, req->seed, sizeof req->seed);
+    zk_tf_t start;
+    assert_int_equal(zk_fk_tool(cm, q0, &start), ZK_OK);
+    zk_pose_from_tf(&start, &req->poses[0]);
+    assert_int_equal(zk_optimize(cm, req, ws, resp), ZK_OK);
+    assert_true(resp->status == ZK_RESULT_CONVERGED || resp->status == ZK_RESULT_BUDGET);
+    assert_int_equal(resp->infeasible, 0);
+    /* every path point (group poses and entry-line points) is reached on the
+     * calibrated model to 1e-9 */
+    zk_path_plan_t *plan = malloc(sizeof *plan);
+    assert_int_equal(zk_path_plan(cm, req, plan, msg, sizeof msg), ZK_OK);
+    assert_int_equal(plan->n, resp->n_path);
+    int npts = 0;
+    for (int k = 1; k < plan->n; k++) {
+        zk_tf_t got;
+        assert_int_equal(zk_fk_tool(cm, resp->path[k], &got), ZK_OK);
+        assert_true(zk_tf_pos_err(&got, &plan->target[k]) < 1e-9);
+        assert_true(zk_tf_rot_err(&got, &plan->target[k]) < 1e-9);
+        npts += plan->pose[k] >= 0;
+    }
+    free(plan);
+    assert_true(npts >= 3);
+    free(text);
+    free(req);
+    free(resp);
+    free(ws);
+    free(outlier);
+    zk_meas_free(&l);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_csv_errors),
+        cmocka_unit_test(test_csv_round_trip),
+        cmocka_unit_test(test_rigid_fit),
+        cmocka_unit_test(test_filter),
+        cmocka_unit_test(test_setup_errors),
+        cmocka_unit_test(test_clean_recovery),
+        cmocka_unit_test(test_realistic),
+        cmocka_unit_test(test_unidentifiable_track_offsets),
+        cmocka_unit_test(test_unidentifiable_one_track_position),
+        cmocka_unit_test(test_calibrate_refuses),
+        cmocka_unit_test(test_optimizer_on_calibrated_model),
+    };
+    return cmocka_run_group_tests(tests, group_setup, group_teardown);
+}
