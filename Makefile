@@ -113,7 +113,7 @@ $(ORACLE): $(B)/obj/tests/oracle_eigen.o $(B)/obj/tests/testutil.o $(LIB)
 
 # The libFuzzer target: core and JSON sources rebuilt with clang's
 # sanitizers (tests/fuzz_request.c says how to run it longer).
-FUZZ := $(B)/fuzz/fuzz_request $(B)/fuzz/fuzz_lcm
+FUZZ := $(B)/fuzz/fuzz_request $(B)/fuzz/fuzz_lcm $(B)/fuzz/fuzz_calib
 FUZZ_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -Itools -I$(LCMGEN_C) \
   -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
 FUZZ_DEPS := $(LIB_SRC) $(wildcard include/zednik/*.h src/*.h tools/*.h) $(LCMGEN_C)/.stamp
@@ -122,6 +122,11 @@ $(B)/fuzz/fuzz_request: tests/fuzz_request.c tools/json_io.c $(FUZZ_DEPS) | deps
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_request.c tools/json_io.c $(LIB_SRC) -ljansson -lm -o $@
 # lcm-gen's C is not ours: built with the sanitizers but without -Werror
+FUZZ_CALIB_SRC := tools/calib_csv.c tools/calib_filter.c tools/calib_setup.c tools/json_util.c \
+  tools/fmt.c tools/poses_gen.c tools/collide.c
+$(B)/fuzz/fuzz_calib: tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(FUZZ_DEPS) | deps
+	@mkdir -p $(@D)
+	$(FUZZ_CC) tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(LIB_SRC) -ljansson -lccd -lm -o $@
 FUZZ_LCMGEN_OBJ := $(LCM_TYPES:lcmtypes/%.lcm=$(B)/fuzz/obj/%.o)
 $(B)/fuzz/obj/%.o: $(LCMGEN_C)/%.c
 	@mkdir -p $(@D)

@@ -1,18 +1,20 @@
 #!/usr/bin/env bash
 # tests/check_fuzz.sh BUILD - bounded libFuzzer runs (ASan + UBSan + LSan) of
-# the JSON request path and of the daemon's LCM receive path: no crash, no
+# the JSON request path, the daemon's LCM receive path and the calibration
+# inputs (measurement CSV, setup JSON): no crash, no
 # leak, no sanitizer report within ZK_FUZZ_SECONDS each (default 15).
 set -u
 B=${1:-build}
 secs=${ZK_FUZZ_SECONDS:-15}
 rc=0
-for t in request lcm; do
+for t in request lcm calib; do
     F=$B/fuzz/fuzz_$t
     if [ ! -x "$F" ]; then echo "FAIL: fuzz target not built ($F; run make fuzz)"; rc=1; continue; fi
     corpus=$B/fuzz/corpus_$t
     mkdir -p "$corpus"
     seeds=()
     [ "$t" = request ] && seeds=(tests/fuzz_corpus)
+    [ "$t" = calib ] && seeds=(tests/fuzz_corpus_calib)
     if "$F" -max_total_time="$secs" -max_len=4096 -timeout=5 -rss_limit_mb=2048 \
             -print_final_stats=1 "$corpus" "${seeds[@]}" > "$B/fuzz/run_$t.log" 2>&1; then
         runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$B/fuzz/run_$t.log")

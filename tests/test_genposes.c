@@ -294,6 +294,7 @@ static void test_cell_errors(void **st)
         {"{" RF NR TR ", \"sets\": [{\"name\": \"a,b\", \"kind\": \"plane\", \"track\": 0}]}",
          "sets[0].name"},
         {"{" RF NR TR ", \"link_radii\": {\"elbow\": 5}}", "link_radii.elbow: 5 is outside"},
+        {"{" RF NR TR ", \"link_radii\": {\"shoulder\": 0.2}}", "link_radii: unknown key 'shoulder'"},
     };
     zk_cell_t *c = malloc(sizeof *c);
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {

@@ -18,8 +18,9 @@ static const char *const zk__drop_names[ZK_DROP_COUNT] = {
 
 const char *zk_drop_name(int d) { return d >= 0 && d < ZK_DROP_COUNT ? zk__drop_names[d] : "?"; }
 
-static const char *const zk__link_names[ZK_CELL_NLINKS] = {"base", "lower_arm", "elbow",
-                                                          "forearm", "wrist"};
+/* NULL-terminated: also the known keys of link_radii */
+static const char *const zk__link_names[ZK_CELL_NLINKS + 1] = {"base", "lower_arm", "elbow",
+                                                              "forearm", "wrist", NULL};
 
 /* ---- parsing ------------------------------------------------------------ */
 
