@@ -93,14 +93,14 @@ $(B)/bin/zk: $(ZK_OBJ) $(TOOL_COMMON) $(LIB)
 	$(CC) $(LDFLAGS) $^ $(TOOL_LIBS) $(LDLIBS) -o $@
 
 BENCH_OBJ := $(B)/obj/tools/zk-bench.o $(B)/obj/tools/bench.o $(B)/obj/tools/bench_kin.o \
-  $(B)/obj/tools/bench_opt.o $(B)/obj/tools/wall_gen.o
+  $(B)/obj/tools/bench_opt.o $(B)/obj/tools/bench_calib.o $(B)/obj/tools/wall_gen.o
 $(B)/bin/zkd: $(B)/obj/tools/zkd.o $(TOOL_COMMON) $(LIB)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) $^ $(TOOL_LIBS) $(LDLIBS) -o $@
 
-$(B)/bin/zk-bench: $(BENCH_OBJ) $(LIB)
+$(B)/bin/zk-bench: $(BENCH_OBJ) $(TOOL_COMMON) $(LIB)
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) $^ $(LDLIBS) -o $@
+	$(CC) $(LDFLAGS) $^ $(TOOL_LIBS) $(LDLIBS) -o $@
 
 $(B)/tests/test_%: $(B)/obj/tests/test_%.o $(B)/obj/tests/testutil.o $(TOOL_COMMON) \
   $(B)/obj/tools/wall_gen.o $(LIB)

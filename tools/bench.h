@@ -24,4 +24,7 @@ void zk_bench_kinematics(long calls);
 /* The optimizer benchmarks (issue 3); quality = 0 skips the slow part. */
 void zk_bench_optimizer(long calls, int quality);
 
+/* The calibration benchmark (issue 6): reps runs end to end. */
+void zk_bench_calibration(int reps);
+
 #endif

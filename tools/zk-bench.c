@@ -8,6 +8,7 @@
 #include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 static void zk__pin(void)
 {
@@ -24,10 +25,16 @@ static void zk__pin(void)
 
 int main(int argc, char **argv)
 {
+    if (argc > 1 && strcmp(argv[1], "calib") == 0) { /* only the calibration */
+        zk__pin();
+        zk_bench_calibration(15);
+        return 0;
+    }
     long calls = argc > 1 ? atol(argv[1]) : 1500000;
     if (calls < 15) calls = 15;
     zk__pin();
     zk_bench_kinematics(calls);
     zk_bench_optimizer(calls, 1);
+    zk_bench_calibration(15);
     return 0;
 }

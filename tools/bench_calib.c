@@ -1,0 +1,118 @@
+/* tools/bench_calib.c - the calibration benchmark (issue 6): the fixture
+ * cell's pose sets (tests/data/calib_setup.json), realistic synthetic
+ * measurements (10 % outliers, 0.3 mm sag), then end to end in-process:
+ * CSV text -> parse -> filter -> both LM stages -> model file and JSON
+ * report. Medians over repeated runs; the error tables of one run. */
+#include "bench.h"
+#include "calib.h"
+#include "json_io.h"
+#include "model_io.h"
+#include "poses_gen.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double zk__now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int zk__cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double zk__median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, zk__cmp);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void zk_bench_calibration(int reps)
+{
+    const char *path = "tests/data/calib_setup.json";
+    char msg[512];
+    size_t len;
+    char *text = zk_read_file(path, &len, msg, sizeof msg);
+    zk_cell_t *cell = malloc(sizeof *cell);
+    zk_cal_result_t *r = malloc(sizeof *r);
+    zk_cal_setup_t s;
+    zk_model_t m;
+    zk_model_nominal(&m);
+    if (!text || !cell || !r || zk_cal_setup_parse(text, len, &s, msg, sizeof msg) ||
+        zk_cell_parse(text, len, cell, msg, sizeof msg)) {
+        printf("calibration: %s (run from the project root)\n", msg);
+        goto out;
+    }
+    static int drops[ZK_GEN_MAX_SETS][ZK_DROP_COUNT];
+    zk_meas_list_t l;
+    double t0 = zk__now();
+    if (zk_genposes(cell, &m, 4, NULL, &l, drops, msg, sizeof msg)) goto out;
+    double t_gen = zk__now() - t0;
+    int cand = 0;
+    for (int i = 0; i < cell->nsets; i++)
+        for (int d = 0; d < ZK_DROP_COUNT; d++) cand += drops[i][d];
+    zk_cal_sim_opts_t o;
+    zk_cal_sim_defaults(&o);
+    o.seed = 2026;
+    o.outlier_fraction = 0.10;
+    o.deflection = 3e-4;
+    int *outl = calloc((size_t)l.n, sizeof *outl);
+    zk_model_t tm;
+    zk_cal_meas_params_t truth;
+    if (!outl || zk_cal_simulate(&m, &s, &o, &l, outl, &tm, &truth, msg, sizeof msg)) goto out;
+    char *csv = NULL;
+    size_t csvlen = 0;
+    FILE *f = open_memstream(&csv, &csvlen);
+    zk_meas_write(f, &l);
+    fclose(f);
+    printf("\ncalibration (issue 6): fixture cell, %d candidates -> %d poses in %.0f ms "
+           "(genposes); realistic data: 10 %% outliers, 0.3 mm sag\n", cand, l.n, t_gen * 1e3);
+    double *tt = malloc(sizeof(double) * (size_t)reps), *tf = malloc(sizeof(double) * (size_t)reps);
+    for (int k = 0; k < reps; k++) {
+        double a = zk__now();
+        zk_meas_list_t lp;
+        FILE *nul = fopen("/dev/null", "w");
+        if (zk_meas_parse(csv, csvlen, &lp, msg, sizeof msg)) break;
+        double b = zk__now();
+        if (zk_calibrate(&m, &s, &lp, NULL, NULL, r, msg, sizeof msg)) {
+            printf("calibration failed: %s\n", msg);
+            break;
+        }
+        double c = zk__now();
+        char *js = zk_cal_report_json(r);
+        zk_tool_model_write(nul, &r->model);
+        fputs(js, nul);
+        free(js);
+        fclose(nul);
+        zk_meas_free(&lp);
+        tt[k] = zk__now() - a;
+        tf[k] = c - b;
+    }
+    int np = 0;
+    for (int j = 0; j < r->nparams; j++) np += r->param[j].identifiable && !r->param[j].fixed;
+    printf("  %-46s %8.1f ms   (target <= 1000 ms)\n", "end to end: CSV, filter, 2 stages, outputs",
+           zk__median(tt, reps) * 1e3);
+    printf("  %-46s %8.1f ms   (%d runs; %d poses kept, %d parameters, %d + %d iterations)\n",
+           "the fit alone (zk_calibrate)", zk__median(tf, reps) * 1e3, reps, r->filter.kept, np,
+           r->iterations[0], r->iterations[1]);
+    int nout = 0;
+    for (int i = 0; i < l.n; i++) nout += outl[i] != 0;
+    printf("  dropped: %d missing, %d distance (simulated outliers: %d)\n", r->filter.missing,
+           r->filter.distance, nout);
+    zk_cal_report_print(stdout, r);
+    free(tt);
+    free(tf);
+    free(csv);
+    free(outl);
+    zk_meas_free(&l);
+out:
+    free(text);
+    free(cell);
+    free(r);
+}
