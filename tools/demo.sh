@@ -3,7 +3,8 @@
 # a private network namespace (own lo, multicast route, ttl=0; deleted
 # afterwards), `zk wall` sends it the 80 brick cycles over LCM, prints the
 # summary against the baseline rule, and the plots land in BUILD/demo/.
-# Without root (no namespace) the study runs in-process instead.
+# Without root (no namespace) the study runs in-process instead. Then the
+# calibration: genposes, simulated tracker data, zk calibrate (BUILD/demo/).
 set -eu
 B=${1:-build}
 D=$B/demo
@@ -31,3 +32,16 @@ echo
 echo "plots:"
 tools/wall-plots.sh "$D" | sed 's/^/  /'
 echo "data: $D/cycles.csv $D/path.csv $D/wall.json"
+
+# The commissioning side (SPEC 9): measurable poses of the cell, simulated
+# laser-tracker data with outliers and an unmodelled sag, the calibration.
+S=tests/data/calib_setup.json
+echo
+echo "calibration: zk genposes -> zk simulate-measurements (10 % outliers, 0.3 mm sag) -> zk calibrate"
+"$ZK" genposes --setup "$S" --out "$D/calib_poses.csv" 2> "$D/calib_genposes.txt"
+sed 's/^/  /' "$D/calib_genposes.txt"
+"$ZK" simulate-measurements "$D/calib_poses.csv" --setup "$S" --outliers 0.1 --deflection 0.0003 \
+    --out "$D/calib_measurements.csv" --truth "$D/calib_truth.json"
+"$ZK" calibrate "$D/calib_measurements.csv" --setup "$S" --out "$D/calibrated.model" \
+    --report "$D/calib_report.json" --quiet | sed -n '1,8p' | sed 's/^/  /'
+echo "  parameter table: zk calibrate ... (stdout); model: $D/calibrated.model, report: $D/calib_report.json"
