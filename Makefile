@@ -140,12 +140,12 @@ $(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm_conv.c tools/json_io.c $(FUZZ_DEP
 # already runs them under valgrind).
 SAN_TESTS := $(TEST_SRC:tests/%.c=$(B)/san/%)
 SAN_SRC := tests/testutil.c tools/cli.c tools/fmt.c tools/model_io.c tools/json_io.c tools/wall_gen.c \
-  tools/lcm_conv.c $(LIB_SRC)
+  tools/lcm_conv.c tools/json_util.c $(CALIB_OBJ:$(B)/obj/tools/%.o=tools/%.c) $(LIB_SRC)
 $(B)/san/test_%: tests/test_%.c $(SAN_SRC) $(LCMGEN_C)/.stamp | deps
 	@mkdir -p $(@D)
 	clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -Itools -I$(LCMGEN_C) \
 	  -fsanitize=address,undefined -fno-sanitize-recover=undefined $< $(SAN_SRC) $(LCMGEN_SRC) \
-	  -lcmocka -ljansson -llcm -lm -o $@
+	  -lcmocka $(TOOL_LIBS) -lm -o $@
 sanitize: $(SAN_TESTS)
 	@fail=0; for t in $(SAN_TESTS); do $$t > $$t.log 2>&1 || { echo "FAIL: $$t (see $$t.log)"; fail=1; }; done; \
 	  [ $$fail -eq 0 ] && echo "sanitize: $(words $(SAN_TESTS)) test executables clean under ASan + UBSan"
