@@ -120,19 +120,6 @@ static void test_csv_round_trip(void **st)
 
 /* ---- the rigid fit --------------------------------------------------------- */
 
-static void rot(const double w[3], double R[3][3])
-{
-    double th = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-    double k[3] = {w[0] / th, w[1] / th, w[2] / th}, s = sin(th), c = 1 - cos(th);
-    double K[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            double K2 = 0;
-            for (int a = 0; a < 3; a++) K2 += K[i][a] * K[a][j];
-            R[i][j] = (i == j) + s * K[i][j] + c * K2;
-        }
-}
-
 static void test_rigid_fit(void **st)
 {
     (void)st;
@@ -141,7 +128,7 @@ static void test_rigid_fit(void **st)
     for (int trial = 0; trial < 50; trial++) {
         double w[3] = {zk_rng_uniform(&r, -3, 3), zk_rng_uniform(&r, -3, 3), zk_rng_uniform(&r, -3, 3)};
         double R[3][3], t[3] = {zk_rng_uniform(&r, -5, 5), zk_rng_uniform(&r, -5, 5), 1}, a[12][3], b[12][3];
-        rot(w, R);
+        zk_cal_rot_exp(w, R);
         int planar = trial % 2; /* every other cloud lies in a plane: the reflection fix */
         for (int i = 0; i < 12; i++) {
             for (int c = 0; c < 3; c++) a[i][c] = zk_rng_uniform(&r, -1, 1);
@@ -238,36 +225,51 @@ static double check_within(const zk_cal_result_t *r, const zk_meas_list_t *l,
     return worst;
 }
 
-static void simulate(const zk_cal_sim_opts_t *o, zk_meas_list_t *l, int **outlier, zk_model_t *tm,
-                     zk_cal_meas_params_t *t)
+/* Simulated measurements of the fixture's poses with their truth. */
+typedef struct sim_t {
+    zk_meas_list_t l;
+    int *outlier;
+    zk_model_t tm;
+    zk_cal_meas_params_t t;
+} sim_t;
+
+static void sim_make(sim_t *x, unsigned long long seed, double outliers, double deflection)
 {
-    copy_list(&POSES, l);
-    *outlier = calloc((size_t)l->n, sizeof **outlier);
+    zk_cal_sim_opts_t o;
+    zk_cal_sim_defaults(&o);
+    o.seed = seed;
+    o.outlier_fraction = outliers;
+    o.deflection = deflection;
+    copy_list(&POSES, &x->l);
+    x->outlier = calloc((size_t)x->l.n, sizeof *x->outlier);
     char msg[256];
-    assert_int_equal(zk_cal_simulate(&M, &S, o, l, *outlier, tm, t, msg, sizeof msg), 0);
+    assert_int_equal(zk_cal_simulate(&M, &S, &o, &x->l, x->outlier, &x->tm, &x->t, msg, sizeof msg), 0);
+}
+
+static void sim_free(sim_t *x)
+{
+    free(x->outlier);
+    zk_meas_free(&x->l);
 }
 
 static void test_clean_recovery(void **st)
 {
     (void)st;
     assert_true(POSES.n > 400); /* the fixture's sets give about 550 */
-    zk_cal_sim_opts_t o;
-    zk_cal_sim_defaults(&o);
-    o.seed = 21;
-    zk_meas_list_t l;
-    int *outlier;
-    zk_model_t tm;
-    zk_cal_meas_params_t t;
-    simulate(&o, &l, &outlier, &tm, &t);
+    sim_t x;
+    sim_make(&x, 21, 0, 0);
     char msg[256];
-    assert_int_equal(zk_calibrate(&M, &S, &l, NULL, NULL, &RES, msg, sizeof msg), 0);
-    assert_int_equal(RES.filter.kept, l.n);
+    assert_int_equal(zk_calibrate(&M, &S, &x.l, NULL, NULL, &RES, msg, sizeof msg), 0);
+    assert_int_equal(RES.filter.kept, x.l.n);
     for (int j = 0; j < RES.nparams; j++) assert_true(RES.param[j].identifiable);
-    check_within(&RES, &l, &tm, &t, 3.0);
+    check_within(&RES, &x.l, &x.tm, &x.t, 3.0);
     /* at the noise floor: 15 um + 6 um/m per axis at 2-8 m gives ~0.06 mm */
     assert_true(RES.after[1].mean < 0.1e-3 && RES.after[1].mean > 0.03e-3);
     assert_true(RES.before[1].mean > 1e-3); /* mm of arm error before stage 2 */
-    assert_true(RES.after[0].n == 3 * (l.n - l.n / 4) || RES.after[0].n > 0);
+    int nval = 0;
+    for (int i = 0; i < x.l.n; i++) nval += x.l.m[i].val;
+    assert_int_equal(RES.after[0].n, 3 * (x.l.n - nval)); /* per reflector */
+    assert_int_equal(RES.after[1].n, 3 * nval);
     /* the calibrated model is close to the truth: tool positions within 0.05 mm */
     zk_rng_t r;
     zk_rng_seed(&r, 3);
@@ -276,47 +278,35 @@ static void test_clean_recovery(void **st)
         zk_rand_config(&r, &M, 0.2, q);
         zk_tf_t a, b;
         zk_fk_tool(&RES.model, q, &a);
-        double qt[ZK_NJ];
-        memcpy(qt, q, sizeof qt);
-        zk_fk_tool(&tm, qt, &b);
+        zk_fk_tool(&x.tm, q, &b);
         assert_true(zk_tf_pos_err(&a, &b) < 0.05e-3);
     }
-    free(outlier);
-    zk_meas_free(&l);
+    sim_free(&x);
 }
 
 static void test_realistic(void **st)
 {
     (void)st;
-    zk_cal_sim_opts_t o;
-    zk_cal_sim_defaults(&o);
-    o.seed = 22;
-    o.outlier_fraction = 0.10;
-    o.deflection = 3e-4;
-    zk_meas_list_t l;
-    int *outlier;
-    zk_model_t tm;
-    zk_cal_meas_params_t t;
-    simulate(&o, &l, &outlier, &tm, &t);
+    sim_t x;
+    sim_make(&x, 22, 0.10, 3e-4);
     int nout = 0;
-    for (int i = 0; i < l.n; i++) nout += outlier[i] != 0;
-    assert_true(nout > l.n / 20 && nout < l.n / 5);
+    for (int i = 0; i < x.l.n; i++) nout += x.outlier[i] != 0;
+    assert_true(nout > x.l.n / 20 && nout < x.l.n / 5);
     /* every outlier filtered, no good pose dropped */
-    int *keep = malloc(sizeof *keep * (size_t)l.n);
+    int *keep = malloc(sizeof *keep * (size_t)x.l.n);
     zk_cal_filter_t f;
-    zk_cal_filter(&l, S.threshold, keep, &f);
-    for (int i = 0; i < l.n; i++)
-        if (keep[i] != !outlier[i]) fail_msg("pose %d: outlier %d but keep %d", i, outlier[i], keep[i]);
+    zk_cal_filter(&x.l, S.threshold, keep, &f);
+    for (int i = 0; i < x.l.n; i++)
+        if (keep[i] != !x.outlier[i]) fail_msg("pose %d: outlier %d but keep %d", i, x.outlier[i], keep[i]);
     free(keep);
     char msg[256];
-    assert_int_equal(zk_calibrate(&M, &S, &l, NULL, NULL, &RES, msg, sizeof msg), 0);
-    assert_int_equal(RES.filter.kept, l.n - nout);
+    assert_int_equal(zk_calibrate(&M, &S, &x.l, NULL, NULL, &RES, msg, sizeof msg), 0);
+    assert_int_equal(RES.filter.kept, x.l.n - nout);
     assert_int_equal(RES.filter.missing + RES.filter.distance, nout);
     assert_true(RES.before[1].mean > 1.5e-3);  /* mm before */
     assert_true(RES.after[1].mean < 0.2e-3);   /* under 0.2 mm after */
     assert_true(RES.after[1].mean > RES.after[0].mean * 0.8); /* validation is honest */
-    free(outlier);
-    zk_meas_free(&l);
+    sim_free(&x);
 }
 
 static int has_name(const zk_cal_result_t *r, const char *prefix)
@@ -330,18 +320,12 @@ static int has_name(const zk_cal_result_t *r, const char *prefix)
 static void test_unidentifiable_track_offsets(void **st)
 {
     (void)st;
-    zk_cal_sim_opts_t o;
-    zk_cal_sim_defaults(&o);
-    o.seed = 23;
-    zk_meas_list_t l;
-    int *outlier;
-    zk_model_t tm;
-    zk_cal_meas_params_t t;
-    simulate(&o, &l, &outlier, &tm, &t);
+    sim_t x;
+    sim_make(&x, 23, 0, 0);
     zk_cal_setup_t s = S;
     s.free_all_track_offsets = 1; /* every offset free: a common shift is the tracker's x */
     char msg[256];
-    assert_int_equal(zk_calibrate(&M, &s, &l, NULL, NULL, &RES, msg, sizeof msg), 0);
+    assert_int_equal(zk_calibrate(&M, &s, &x.l, NULL, NULL, &RES, msg, sizeof msg), 0);
     int n = 0;
     for (int j = 0; j < RES.nparams; j++)
         if (!RES.param[j].identifiable) {
@@ -352,36 +336,29 @@ static void test_unidentifiable_track_offsets(void **st)
     assert_int_equal(n, 1); /* exactly the one dependency */
     assert_true(has_name(&RES, "track_offset."));
     assert_true(RES.after[1].mean < 0.1e-3); /* the rest is fitted as before */
-    free(outlier);
-    zk_meas_free(&l);
+    sim_free(&x);
 }
 
 static void test_unidentifiable_one_track_position(void **st)
 {
     (void)st;
-    zk_cal_sim_opts_t o;
-    zk_cal_sim_defaults(&o);
-    o.seed = 24;
-    zk_meas_list_t l;
-    int *outlier;
-    zk_model_t tm;
-    zk_cal_meas_params_t t;
-    simulate(&o, &l, &outlier, &tm, &t);
+    sim_t x;
+    sim_make(&x, 24, 0, 0);
     int n = 0;
     zk_meas_list_t one; /* the poses at track 0, their sets renumbered */
     memset(&one, 0, sizeof one);
-    for (int i = 0; i < l.n; i++)
-        if (l.m[i].q[0] == 0) {
-            zk_meas_t me = l.m[i];
-            me.set = zk_meas_set_index(&one, l.set_name[l.m[i].set]);
+    for (int i = 0; i < x.l.n; i++)
+        if (x.l.m[i].q[0] == 0) {
+            zk_meas_t me = x.l.m[i];
+            me.set = zk_meas_set_index(&one, x.l.set_name[x.l.m[i].set]);
             assert_int_equal(zk_meas_add(&one, &me), 0);
             n++;
         }
-    zk_meas_free(&l);
-    l = one;
+    zk_meas_free(&x.l);
+    x.l = one;
     assert_true(n > 100);
     char msg[256];
-    assert_int_equal(zk_calibrate(&M, &S, &l, NULL, NULL, &RES, msg, sizeof msg), 0);
+    assert_int_equal(zk_calibrate(&M, &S, &x.l, NULL, NULL, &RES, msg, sizeof msg), 0);
     /* without track motion the S axis's tilt and zero are the tracker's rotation */
     assert_true(has_name(&RES, "joint1.dtheta"));
     assert_true(has_name(&RES, "joint0.dalpha"));
@@ -391,8 +368,7 @@ static void test_unidentifiable_one_track_position(void **st)
                 fail_msg("%s confounded with %s", RES.param[j].name, RES.param[j].confounded);
             assert_true(RES.param[j].value == 0); /* held, not guessed */
         }
-    free(outlier);
-    zk_meas_free(&l);
+    sim_free(&x);
 }
 
 static void test_calibrate_refuses(void **st)
@@ -439,16 +415,10 @@ static void test_setup_errors(void **st)
 static void test_optimizer_on_calibrated_model(void **st)
 {
     (void)st;
-    zk_cal_sim_opts_t o;
-    zk_cal_sim_defaults(&o);
-    o.seed = 25;
-    zk_meas_list_t l;
-    int *outlier;
-    zk_model_t tm;
-    zk_cal_meas_params_t t;
-    simulate(&o, &l, &outlier, &tm, &t);
+    sim_t x;
+    sim_make(&x, 25, 0, 0);
     char msg[512];
-    assert_int_equal(zk_calibrate(&M, &S, &l, NULL, NULL, &RES, msg, sizeof msg), 0);
+    assert_int_equal(zk_calibrate(&M, &S, &x.l, NULL, NULL, &RES, msg, sizeof msg), 0);
     const zk_model_t *cm = &RES.model;
     assert_int_equal(cm->prep.closed_form, 0); /* Newton IK from here on */
     size_t len;
@@ -487,8 +457,7 @@ static void test_optimizer_on_calibrated_model(void **st)
     free(req);
     free(resp);
     free(ws);
-    free(outlier);
-    zk_meas_free(&l);
+    sim_free(&x);
 }
 
 int main(void)

@@ -133,8 +133,9 @@ zk_status zk_cal_predict(const zk_model_t *m, const zk_cal_meas_params_t *p,
 const char *zk_cal_arm_name(int i);
 double *zk_cal_arm_field(zk_model_t *m, int i);
 
-/* Rotation vector (axis * angle) of R. */
+/* Rotation vector (axis * angle) of R, and back (Rodrigues). */
 void zk_cal_rot_log(const double R[3][3], double w[3]);
+void zk_cal_rot_exp(const double w[3], double R[3][3]);
 
 /* The measurement simulator (README "Calibration"): a ground truth drawn
  * from the magnitudes below (1 sigma each), tracker noise, outliers and an

@@ -3,7 +3,6 @@
 #include "calib.h"
 #include "fmt.h"
 
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -14,17 +13,6 @@ static const char zk__header[] =
 static const char *const zk__field[ZK__NFIELDS] = {
     "set", "q0", "q1", "q2", "q3", "q4", "q5", "q6", "r1x", "r1y", "r1z",
     "r2x", "r2y", "r2z", "r3x", "r3y", "r3z", "split"};
-
-static int zk__fail(char *msg, size_t cap, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static int zk__fail(char *msg, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    if (msg && cap) vsnprintf(msg, cap, fmt, ap);
-    va_end(ap);
-    return -1;
-}
 
 int zk_meas_add(zk_meas_list_t *l, const zk_meas_t *m)
 {
@@ -71,27 +59,27 @@ static int zk__line(char *s, int line, zk_meas_list_t *l, zk_meas_t *m, char *ms
     int n = 0;
     for (char *p = s;; p++) {
         if (n == ZK__NFIELDS)
-            return zk__fail(msg, cap, "line %d: more than %d fields", line, ZK__NFIELDS);
+            return zk_fail_msg(msg, cap, "line %d: more than %d fields", line, ZK__NFIELDS);
         f[n++] = p;
         p = strchr(p, ',');
         if (!p) break;
         *p = '\0';
     }
     if (n != ZK__NFIELDS)
-        return zk__fail(msg, cap, "line %d: %d fields, expected %d (%s)", line, n,
+        return zk_fail_msg(msg, cap, "line %d: %d fields, expected %d (%s)", line, n,
                         ZK__NFIELDS, zk__header);
     memset(m, 0, sizeof *m);
     m->line = line;
     if (!zk__name_ok(f[0]) || strlen(f[0]) >= ZK_CAL_NAME_MAX)
-        return zk__fail(msg, cap, "line %d: field 'set': '%s' is not a name (letters, digits,"
+        return zk_fail_msg(msg, cap, "line %d: field 'set': '%s' is not a name (letters, digits,"
                         " _ - ., at most %d characters)", line, f[0], ZK_CAL_NAME_MAX - 1);
     m->set = zk_meas_set_index(l, f[0]);
     if (m->set < 0)
-        return zk__fail(msg, cap, "line %d: field 'set': more than %d measurement sets", line,
+        return zk_fail_msg(msg, cap, "line %d: field 'set': more than %d measurement sets", line,
                         ZK_CAL_MAX_SETS);
     for (int j = 0; j < ZK_NJ; j++)
         if (zk_parse_double(f[1 + j], &m->q[j]))
-            return zk__fail(msg, cap, "line %d: field '%s': %s", line, zk__field[1 + j],
+            return zk_fail_msg(msg, cap, "line %d: field '%s': %s", line, zk__field[1 + j],
                             *f[1 + j] ? "not a finite number" : "empty (joints are required)");
     for (int k = 0; k < ZK_CAL_NREFL; k++) {
         int empty = 0;
@@ -102,18 +90,18 @@ static int zk__line(char *s, int line, zk_meas_list_t *l, zk_meas_t *m, char *ms
                 continue;
             }
             if (zk_parse_double(v, &m->r[k][c]))
-                return zk__fail(msg, cap, "line %d: field '%s': '%s' is not a finite number",
+                return zk_fail_msg(msg, cap, "line %d: field '%s': '%s' is not a finite number",
                                 line, zk__field[8 + 3 * k + c], v);
         }
         if (empty == 0) m->have |= 1u << k;
         else if (empty != 3)
-            return zk__fail(msg, cap, "line %d: reflector %d: partly measured (give all of "
+            return zk_fail_msg(msg, cap, "line %d: reflector %d: partly measured (give all of "
                             "r%dx,r%dy,r%dz or none)", line, k + 1, k + 1, k + 1, k + 1);
     }
     if (strcmp(f[17], "cal") == 0) m->val = 0;
     else if (strcmp(f[17], "val") == 0) m->val = 1;
     else
-        return zk__fail(msg, cap, "line %d: field 'split': '%s', expected cal or val", line,
+        return zk_fail_msg(msg, cap, "line %d: field 'split': '%s', expected cal or val", line,
                         f[17]);
     return 0;
 }
@@ -132,7 +120,7 @@ int zk_meas_parse(const char *text, size_t len, zk_meas_list_t *out, char *msg, 
         if (n && text[pos + n - 1] == '\r') n--;
         if (n >= sizeof buf) {
             zk_meas_free(out);
-            return zk__fail(msg, cap, "line %d: longer than %zu characters", line,
+            return zk_fail_msg(msg, cap, "line %d: longer than %zu characters", line,
                             sizeof buf - 1);
         }
         memcpy(buf, text + pos, n);
@@ -140,13 +128,13 @@ int zk_meas_parse(const char *text, size_t len, zk_meas_list_t *out, char *msg, 
         pos = e + 1;
         if (memchr(buf, '\0', n)) {
             zk_meas_free(out);
-            return zk__fail(msg, cap, "line %d: NUL byte", line);
+            return zk_fail_msg(msg, cap, "line %d: NUL byte", line);
         }
         if (n == 0 || buf[0] == '#') continue; /* blank and comment lines */
         if (!header) {
             if (strcmp(buf, zk__header) != 0) {
                 zk_meas_free(out);
-                return zk__fail(msg, cap, "line %d: header must be '%s'", line, zk__header);
+                return zk_fail_msg(msg, cap, "line %d: header must be '%s'", line, zk__header);
             }
             header = 1;
             continue;
@@ -157,7 +145,7 @@ int zk_meas_parse(const char *text, size_t len, zk_meas_list_t *out, char *msg, 
             return -1;
         }
     }
-    if (!header) return zk__fail(msg, cap, "no header line '%s'", zk__header);
+    if (!header) return zk_fail_msg(msg, cap, "no header line '%s'", zk__header);
     return 0;
 }
 

@@ -12,9 +12,9 @@
  *   the 19 arm terms             stage 2 only (zk_cal_arm_name) */
 #include "calib.h"
 #include "calib_spqr.h"
+#include "fmt.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -45,38 +45,32 @@ double *zk_cal_arm_field(zk_model_t *m, int i)
     }
 }
 
-static int zk__fail(char *msg, size_t cap, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static int zk__fail(char *msg, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    if (msg && cap) vsnprintf(msg, cap, fmt, ap);
-    va_end(ap);
-    return -1;
-}
-
 static void zk__rot_apply(const double R[3][3], const double v[3], double out[3])
 {
     for (int i = 0; i < 3; i++) out[i] = R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2];
 }
 
-/* R <- Exp(w) R (Rodrigues). */
-static void zk__rot_left(double R[3][3], const double w[3])
+void zk_cal_rot_exp(const double w[3], double E[3][3])
 {
     double th = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-    double E[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    if (th > 0) {
-        double k[3] = {w[0] / th, w[1] / th, w[2] / th}, s = sin(th), c = 1 - cos(th);
-        double K[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
-        for (int i = 0; i < 3; i++)
-            for (int j = 0; j < 3; j++) {
-                double K2 = 0;
-                for (int l = 0; l < 3; l++) K2 += K[i][l] * K[l][j];
-                E[i][j] += s * K[i][j] + c * K2;
-            }
-    }
-    double out[3][3];
+    memset(E, 0, 9 * sizeof(double));
+    for (int i = 0; i < 3; i++) E[i][i] = 1;
+    if (!(th > 0)) return;
+    double k[3] = {w[0] / th, w[1] / th, w[2] / th}, s = sin(th), c = 1 - cos(th);
+    double K[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double K2 = 0;
+            for (int l = 0; l < 3; l++) K2 += K[i][l] * K[l][j];
+            E[i][j] += s * K[i][j] + c * K2;
+        }
+}
+
+/* R <- Exp(w) R. */
+static void zk__rot_left(double R[3][3], const double w[3])
+{
+    double E[3][3], out[3][3];
+    zk_cal_rot_exp(w, E);
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) out[i][j] = E[i][0] * R[0][j] + E[i][1] * R[1][j] + E[i][2] * R[2][j];
     memcpy(R, out, sizeof out);
@@ -351,15 +345,15 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
            delta[ZK_CAL_MAX_PARAMS];
     int live[ZK_CAL_MAX_PARAMS];
     if (!r || !rt || !J || !b || !R) {
-        zk__fail(msg, cap, "out of memory");
+        zk_fail_msg(msg, cap, "out of memory");
         goto out;
     }
     if (m <= n) {
-        zk__fail(msg, cap, "stage %d: %d residuals for %d parameters", stage, m, n);
+        zk_fail_msg(msg, cap, "stage %d: %d residuals for %d parameters", stage, m, n);
         goto out;
     }
     if (zk__residuals(&p->model, &p->mp, p, r)) {
-        zk__fail(msg, cap, "stage %d: forward kinematics failed", stage);
+        zk_fail_msg(msg, cap, "stage %d: forward kinematics failed", stage);
         goto out;
     }
     double F = zk__half_ss(r, m), mu2 = -1, nu = 2;
@@ -367,7 +361,7 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
     for (; it < max_iter; it++) {
         if (fresh) {
             if (zk__jacobian(p, cols, n, r, J)) {
-                zk__fail(msg, cap, "stage %d: Jacobian failed", stage);
+                zk_fail_msg(msg, cap, "stage %d: Jacobian failed", stage);
                 goto out;
             }
             zk__scale(J, m, n, scale);
@@ -382,7 +376,7 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
         }
         for (int i = 0; i < m; i++) b[i] = -r[i];
         if (zk_lsq_damped(p->lsq, J, m, n, b, sqrt(mu2), u)) {
-            zk__fail(msg, cap, "stage %d: SPQR solve failed", stage);
+            zk_fail_msg(msg, cap, "stage %d: SPQR solve failed", stage);
             goto out;
         }
         /* predicted decrease: L(0) - L(u) = -u.J^T r - |J u|^2 / 2 */
@@ -433,7 +427,7 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
     res->rms_residual[stage - 1] = sqrt(2 * F / m);
     /* covariance from the QR of the scaled Jacobian at the solution */
     if (zk__jacobian(p, cols, n, r, J)) {
-        zk__fail(msg, cap, "stage %d: Jacobian failed", stage);
+        zk_fail_msg(msg, cap, "stage %d: Jacobian failed", stage);
         goto out;
     }
     zk__scale(J, m, n, scale);
@@ -444,7 +438,7 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
         /* diag((R^T R)^-1) = row sums of squares of R^-1, column by column */
         double *Ri = calloc((size_t)n * (size_t)n, sizeof(double));
         if (!Ri) {
-            zk__fail(msg, cap, "out of memory");
+            zk_fail_msg(msg, cap, "out of memory");
             goto out;
         }
         for (int j = n - 1; j >= 0; j--) { /* column j of R^-1 (upper triangular) */
@@ -526,7 +520,7 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
     int *keep = calloc((size_t)(l->n ? l->n : 1), sizeof(int));
     int rc = -1;
     if (!p || !keep) {
-        zk__fail(msg, cap, "out of memory");
+        zk_fail_msg(msg, cap, "out of memory");
         goto out;
     }
     p->l = l;
@@ -546,20 +540,20 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
         int k = 0;
         while (k < l->nsets && strcmp(l->set_name[k], s->ref_set)) k++;
         if (k == l->nsets) {
-            zk__fail(msg, cap, "track_reference_set: no set '%s' in the measurements", s->ref_set);
+            zk_fail_msg(msg, cap, "track_reference_set: no set '%s' in the measurements", s->ref_set);
             goto out;
         }
     }
     zk_cal_filter(l, s->threshold, keep, &res->filter);
     p->cal = malloc(sizeof(int) * (size_t)(l->n ? l->n : 1));
     if (!p->cal) {
-        zk__fail(msg, cap, "out of memory");
+        zk_fail_msg(msg, cap, "out of memory");
         goto out;
     }
     for (int i = 0; i < l->n; i++)
         if (keep[i] && !l->m[i].val) p->cal[p->ncal++] = i;
     if (p->ncal < 10) {
-        zk__fail(msg, cap, "%d calibration poses left after filtering (need at least 10; "
+        zk_fail_msg(msg, cap, "%d calibration poses left after filtering (need at least 10; "
                  "kept %d, dropped %d missing, %d distance)", p->ncal, res->filter.kept,
                  res->filter.missing, res->filter.distance);
         goto out;
@@ -575,7 +569,7 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
     }
     p->lsq = zk_lsq_start();
     if (!p->lsq) {
-        zk__fail(msg, cap, "SuiteSparse did not start");
+        zk_fail_msg(msg, cap, "SuiteSparse did not start");
         goto out;
     }
 
@@ -597,7 +591,7 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
         free(a);
         free(bq);
         if (bad) {
-            zk__fail(msg, cap, "initial tracker-world fit failed (degenerate poses)");
+            zk_fail_msg(msg, cap, "initial tracker-world fit failed (degenerate poses)");
             goto out;
         }
     }

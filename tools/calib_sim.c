@@ -86,22 +86,11 @@ int zk_cal_simulate(const zk_model_t *nominal, const zk_cal_setup_t *s,
     /* L: the tracker stands at tracker_w, turned by the yaw and tilted a little */
     double cy = cos(o->tracker_yaw), sy = sin(o->tracker_yaw);
     double Rz[3][3] = {{cy, -sy, 0}, {sy, cy, 0}, {0, 0, 1}};
-    memcpy(truth->R, Rz, sizeof Rz);
-    double tilt[3] = {2e-3 * zk__gauss(&rng), 2e-3 * zk__gauss(&rng), 0};
-    double th = sqrt(tilt[0] * tilt[0] + tilt[1] * tilt[1]);
-    if (th > 0) { /* small tilt by Rodrigues about the horizontal axis tilt/th */
-        double k[3] = {tilt[0] / th, tilt[1] / th, 0}, sn = sin(th), cs = 1 - cos(th);
-        double K[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}}, E[3][3];
-        for (int i = 0; i < 3; i++)
-            for (int j = 0; j < 3; j++) {
-                double K2 = 0;
-                for (int a = 0; a < 3; a++) K2 += K[i][a] * K[a][j];
-                E[i][j] = (i == j) + sn * K[i][j] + cs * K2;
-            }
-        for (int i = 0; i < 3; i++)
-            for (int j = 0; j < 3; j++)
-                truth->R[i][j] = E[i][0] * Rz[0][j] + E[i][1] * Rz[1][j] + E[i][2] * Rz[2][j];
-    }
+    double tilt[3] = {2e-3 * zk__gauss(&rng), 2e-3 * zk__gauss(&rng), 0}, E[3][3];
+    zk_cal_rot_exp(tilt, E); /* a small tilt about a horizontal axis, after the yaw */
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            truth->R[i][j] = E[i][0] * Rz[0][j] + E[i][1] * Rz[1][j] + E[i][2] * Rz[2][j];
     double tw[3] = {6.0, -3.0, 1.0};
     if (s->has_tracker) memcpy(tw, s->tracker_w, sizeof tw);
     for (int i = 0; i < 3; i++)

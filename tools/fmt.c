@@ -2,6 +2,7 @@
 #include "fmt.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -22,4 +23,13 @@ int zk_parse_double(const char *s, double *out)
     if (*end || !isfinite(v)) return -1;
     *out = v;
     return 0;
+}
+
+int zk_fail_msg(char *msg, size_t cap, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    if (msg && cap) vsnprintf(msg, cap, fmt, ap);
+    va_end(ap);
+    return -1;
 }

@@ -10,4 +10,9 @@ void zk_fmt_double(char *buf, size_t cap, double v);
 /* Strict: the whole string is one finite number. Returns 0 on success. */
 int zk_parse_double(const char *s, double *out);
 
+/* Formats into msg (cap bytes; msg may be NULL) and returns -1: the tools'
+ * one-line error messages. */
+int zk_fail_msg(char *msg, size_t cap, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
 #endif

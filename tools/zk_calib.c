@@ -13,31 +13,34 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The whole file, or the one-line death. */
+static char *zk__slurp(zk_cli_t *c, const char *path, size_t *len)
+{
+    char msg[512];
+    char *text = zk_read_file(path, len, msg, sizeof msg);
+    if (!text) zk_cli_die(c, "%s", msg);
+    return text;
+}
+
 static void zk__setup(zk_cli_t *c, const char *path, zk_cal_setup_t *s)
 {
     if (!path) zk_cli_die(c, "--setup SETUP.json is required");
     char msg[512];
     size_t len;
-    char *text = zk_read_file(path, &len, msg, sizeof msg);
-    if (!text) zk_cli_die(c, "setup %s", msg);
-    if (zk_cal_setup_parse(text, len, s, msg, sizeof msg)) {
-        free(text);
-        zk_cli_die(c, "setup %s: %s", path, msg);
-    }
+    char *text = zk__slurp(c, path, &len);
+    int rc = zk_cal_setup_parse(text, len, s, msg, sizeof msg);
     free(text);
+    if (rc) zk_cli_die(c, "setup %s: %s", path, msg);
 }
 
 static void zk__measurements(zk_cli_t *c, const char *path, zk_meas_list_t *l)
 {
     char msg[512];
     size_t len;
-    char *text = zk_read_file(path, &len, msg, sizeof msg);
-    if (!text) zk_cli_die(c, "%s", msg);
-    if (zk_meas_parse(text, len, l, msg, sizeof msg)) {
-        free(text);
-        zk_cli_die(c, "%s: %s", path, msg);
-    }
+    char *text = zk__slurp(c, path, &len);
+    int rc = zk_meas_parse(text, len, l, msg, sizeof msg);
     free(text);
+    if (rc) zk_cli_die(c, "%s: %s", path, msg);
     if (l->n == 0) zk_cli_die(c, "%s: no poses", path);
 }
 
