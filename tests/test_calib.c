@@ -84,6 +84,25 @@ static void test_csv_errors(void **st)
         if (!strstr(msg, cases[i].want)) fail_msg("case %zu: '%s' lacks '%s'", i, msg, cases[i].want);
         assert_null(l.m); /* nothing left allocated */
     }
+    zk_meas_list_t l;
+    char msg[256] = "";
+    static const char nul[] = HDR "A,0,0,0,0,0,0,0,,,,,,,,,,cal\0\n";
+    assert_int_equal(zk_meas_parse(nul, sizeof nul - 1, &l, msg, sizeof msg), -1);
+    assert_non_null(strstr(msg, "line 2: NUL byte"));
+    /* more poses than ZK_CAL_MAX_POSES: refused at the first one too many */
+    static const char row[] = "A,0,0,0,0,0,0,0,,,,,,,,,,cal\n";
+    size_t n = ZK_CAL_MAX_POSES + 1, len = strlen(HDR) + n * strlen(row);
+    char *big = malloc(len + 1), *p = big;
+    p += sprintf(p, "%s", HDR);
+    for (size_t i = 0; i < n; i++) p += sprintf(p, "%s", row);
+    assert_int_equal(zk_meas_parse(big, len, &l, msg, sizeof msg), -1);
+    char want[64];
+    snprintf(want, sizeof want, "line %d: more than %d poses", ZK_CAL_MAX_POSES + 2, ZK_CAL_MAX_POSES);
+    assert_non_null(strstr(msg, want));
+    assert_int_equal(zk_meas_parse(big, len - strlen(row), &l, msg, sizeof msg), 0);
+    assert_int_equal(l.n, ZK_CAL_MAX_POSES);
+    zk_meas_free(&l);
+    free(big);
 }
 
 static void test_csv_round_trip(void **st)
@@ -199,13 +218,15 @@ static double truth_value(const char *name, const zk_meas_list_t *l, const zk_mo
     return NAN;
 }
 
-/* Every estimated parameter within k sigmas; the rotation by the rotation
- * vector of R_true^T-free form: log(R_est R_true^T) against the sigmas of
- * the left increments. Returns the worst |error| / sigma. */
+/* Every estimated parameter within k sigmas (the tracker rotation as the
+ * rotation vector of R_est R_true^T against the sigmas of the left
+ * increments). Returns the mean of (error / sigma)^2: about 1 when the
+ * sigmas are right, so too large sigmas fail too. */
 static double check_within(const zk_cal_result_t *r, const zk_meas_list_t *l,
                            const zk_model_t *tm, const zk_cal_meas_params_t *t, double k)
 {
-    double worst = 0;
+    double z2 = 0;
+    int n = 0;
     double D[3][3], w[3];
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
@@ -220,9 +241,11 @@ static double check_within(const zk_cal_result_t *r, const zk_meas_list_t *l,
                                                            : p->value - truth_value(p->name, l, tm, t);
         double z = fabs(err) / p->sigma;
         if (z > k) fail_msg("%s: error %.3g is %.1f sigmas (sigma %.3g)", p->name, err, z, p->sigma);
-        worst = fmax(worst, z);
+        z2 += z * z;
+        n++;
     }
-    return worst;
+    assert_true(n > 30);
+    return z2 / n;
 }
 
 /* Simulated measurements of the fixture's poses with their truth. */
@@ -262,7 +285,10 @@ static void test_clean_recovery(void **st)
     assert_int_equal(zk_calibrate(&M, &S, &x.l, NULL, NULL, &RES, msg, sizeof msg), 0);
     assert_int_equal(RES.filter.kept, x.l.n);
     for (int j = 0; j < RES.nparams; j++) assert_true(RES.param[j].identifiable);
-    check_within(&RES, &x.l, &x.tm, &x.t, 3.0);
+    /* over 40 seeds: 36 have every parameter within 3 sigmas (0.9973^37 =
+     * 90 % expected), the mean z^2 of 1480 estimates is 1.004 */
+    double z2 = check_within(&RES, &x.l, &x.tm, &x.t, 3.0);
+    assert_true(z2 > 0.4 && z2 < 1.7); /* chi^2 / 37: 1 +- 0.23 */
     /* at the noise floor: 15 um + 6 um/m per axis at 2-8 m gives ~0.06 mm */
     assert_true(RES.after[1].mean < 0.1e-3 && RES.after[1].mean > 0.03e-3);
     assert_true(RES.before[1].mean > 1e-3); /* mm of arm error before stage 2 */

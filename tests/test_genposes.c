@@ -276,6 +276,7 @@ static void test_cell_errors(void **st)
 #define RF "\"reflectors_nominal_tool0\": [[0,0,0],[0.1,0,0],[0,0.1,0]], "
 #define NR "\"reflector_normals_tool0\": [[0,-1,0],[0,-1,0],[0,-1,0]], "
 #define TR "\"tracker_position_world_approx\": [4, -2, 1.4]"
+#define V16 "0,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15"
     static const struct { const char *text, *want; } cases[] = {
         {"{" RF NR "\"sets\": []}", "tracker_position_world_approx: missing"},
         {"{" RF TR "}", "reflector_normals_tool0: missing"},
@@ -294,6 +295,9 @@ static void test_cell_errors(void **st)
         {"{" RF NR TR ", \"sets\": [{\"name\": \"a,b\", \"kind\": \"plane\", \"track\": 0}]}",
          "sets[0].name"},
         {"{" RF NR TR ", \"link_radii\": {\"elbow\": 5}}", "link_radii.elbow: 5 is outside"},
+        {"{" RF NR TR ", \"sets\": [{\"name\": \"a\", \"kind\": \"grid\", \"track\": 0, "
+         "\"q1_deg\": [" V16 "], \"q2_deg\": [" V16 "], \"q3_deg\": [" V16 "], \"q4_deg\": [" V16 "]}]}",
+         "sets[0]: more than 50000 candidate poses"},
         {"{" RF NR TR ", \"link_radii\": {\"shoulder\": 0.2}}", "link_radii: unknown key 'shoulder'"},
     };
     zk_cell_t *c = malloc(sizeof *c);

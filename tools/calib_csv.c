@@ -140,6 +140,10 @@ int zk_meas_parse(const char *text, size_t len, zk_meas_list_t *out, char *msg, 
             continue;
         }
         zk_meas_t m;
+        if (out->n == ZK_CAL_MAX_POSES) {
+            zk_meas_free(out);
+            return zk_fail_msg(msg, cap, "line %d: more than %d poses", line, ZK_CAL_MAX_POSES);
+        }
         if (zk__line(buf, line, out, &m, msg, cap) || zk_meas_add(out, &m)) {
             zk_meas_free(out);
             return -1;

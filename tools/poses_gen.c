@@ -185,6 +185,7 @@ int zk_cell_parse(const char *text, size_t len, zk_cell_t *c, char *msg, size_t 
         }
     }
     v = json_object_get(root, "sets");
+    long cand = 0;
     if (v) {
         if (!json_is_array(v) || json_array_size(v) > ZK_GEN_MAX_SETS) {
             snprintf(msg, cap, "sets: want an array of at most %d sets", ZK_GEN_MAX_SETS);
@@ -197,6 +198,14 @@ int zk_cell_parse(const char *text, size_t len, zk_cell_t *c, char *msg, size_t 
                     snprintf(msg, cap, "sets[%zu].name: '%s' is used twice", i, c->set[i].name);
                     goto out;
                 }
+            const zk_gen_set_t *st = &c->set[i];
+            cand += st->kind == ZK_GEN_GRID ? (long)st->nq[0] * st->nq[1] * st->nq[2] * st->nq[3]
+                  : st->kind == ZK_GEN_TOOL_DOWN ? st->npts : 2L * st->ny * st->nz;
+            if (cand > ZK_GEN_MAX_CANDIDATES) {
+                snprintf(msg, cap, "sets[%zu]: more than %d candidate poses in all", i,
+                         ZK_GEN_MAX_CANDIDATES);
+                goto out;
+            }
             c->nsets++;
         }
     }

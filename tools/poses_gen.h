@@ -17,6 +17,7 @@
 #define ZK_GEN_MAX_VALUES 32    /* per joint list, per plane axis */
 #define ZK_GEN_MAX_POINTS 128   /* tool_down positions */
 #define ZK_CELL_NLINKS 5        /* base, lower arm, elbow, forearm, wrist */
+#define ZK_GEN_MAX_CANDIDATES 50000 /* over all sets: about a minute of checks */
 
 typedef enum zk_gen_kind {
     ZK_GEN_GRID = 0,      /* Cartesian product of q1..q4, q5-q6 aimed */
