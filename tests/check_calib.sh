@@ -88,9 +88,27 @@ names = [p["name"] for p in r["parameters"]]
 assert "joint2.beta" in names and "tracker.tx" in names and len(names) == len(set(names))
 for p in r["parameters"]:
     assert set(p) >= {"name", "value", "sigma", "identifiable"}
-assert r["unidentifiable"] == []
+assert r["unidentifiable"] == [] and r["converged"] == [True, True]
 PY
 then ok "the --report JSON: shape, every outlier dropped, val mean under 0.2 mm"; else no "report JSON"; fi
+
+# warnings a commissioner must see: a tracker far from where the setup says,
+# a stage cut short by max_iterations
+python3 - "$SETUP" "$tmp/far.json" "$tmp/short.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+json.dump(dict(d, tracker_position_world_approx=[1.2, -2.0, 1.4]), open(sys.argv[2], "w"))
+json.dump(dict(d, max_iterations=2), open(sys.argv[3], "w"))
+PY
+"$ZK" calibrate "$tmp/meas.csv" --setup "$tmp/far.json" --out /dev/null --quiet > /dev/null 2> "$tmp/w1"
+"$ZK" calibrate "$tmp/meas.csv" --setup "$tmp/short.json" --out /dev/null --quiet > /dev/null 2> "$tmp/w2"
+if grep -q 'warning: the fit puts the tracker at .* 3.0. m from tracker_position_world_approx' "$tmp/w1" &&
+   grep -q 'warning: stage 2 stopped at max_iterations (2)' "$tmp/w2" &&
+   ! grep -q warning "$tmp/progress"; then
+    ok "warnings: tracker far from its approximate position, a stage cut short (none otherwise)"
+else
+    no "warnings: $(cat "$tmp/w1" "$tmp/w2" | head -3)"
+fi
 
 # ---- the calibrated model in the tools ----------------------------------------
 q="0.2 0.3 0.1 -0.2 0.4 0.5 -0.3"

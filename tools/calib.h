@@ -110,6 +110,8 @@ typedef struct zk_cal_result_t {
     zk_cal_param_t param[ZK_CAL_MAX_PARAMS];
     int nparams;
     int iterations[2];
+    int converged[2];                   /* 0: a stage ran out of max_iterations */
+    double tracker_w_initial[3];        /* the tracker in W after the Arun fit */
     double rms_residual[2];             /* per coordinate, after each stage */
     zk_cal_meas_params_t meas;
     zk_model_t model;                   /* the calibrated model (validated) */

@@ -412,6 +412,7 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
             fresh = 1;
             if (dF <= 1e-12 * F || sqrt(un) < 1e-12) {
                 it++;
+                res->converged[stage - 1] = 1;
                 break;
             }
         } else {
@@ -419,6 +420,7 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
             nu *= 2;
             if (nu > 1e12 || pred <= 1e-18 * F) { /* nowhere left to go: converged */
                 it++;
+                res->converged[stage - 1] = 1;
                 break;
             }
         }
@@ -597,6 +599,9 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
     }
 
     /* stage 1: the measurement parameters */
+    for (int i = 0; i < 3; i++) /* where the fit puts the tracker in W: -R^T t */
+        res->tracker_w_initial[i] = -(p->mp.R[0][i] * p->mp.t[0] + p->mp.R[1][i] * p->mp.t[1] +
+                                      p->mp.R[2][i] * p->mp.t[2]);
     for (int j = 0; j < zk__arm0(p); j++) p->active[j] = !res->param[j].fixed;
     if (zk__rank_check(p, s->rank_tol, res) ||
         zk__lm(p, 1, s->max_iter, progress, ctx, res, msg, cap))

@@ -56,6 +56,9 @@ char *zk_cal_report_json(const zk_cal_result_t *r)
     json_array_append_new(it, json_integer(r->iterations[0]));
     json_array_append_new(it, json_integer(r->iterations[1]));
     json_object_set_new(o, "iterations", it);
+    json_object_set_new(o, "converged", json_pack("[bb]", r->converged[0], r->converged[1]));
+    json_object_set_new(o, "tracker_position_world", json_pack("[fff]", r->tracker_w_initial[0],
+                        r->tracker_w_initial[1], r->tracker_w_initial[2]));
     json_object_set_new(o, "median_distances", json_pack("[fff]", r->filter.median[0],
                                                          r->filter.median[1], r->filter.median[2]));
     char *text = json_dumps(o, JSON_INDENT(1) | JSON_REAL_PRECISION(17));

@@ -92,6 +92,20 @@ int zk_cmd_calibrate(int argc, char **argv)
         free(r);
         zk_cli_die(&c, "%s", msg);
     }
+    /* warnings a commissioner should see before trusting the model */
+    for (int st = 0; st < 2; st++)
+        if (!r->converged[st])
+            fprintf(stderr, "zk calibrate: warning: stage %d stopped at max_iterations (%d) "
+                            "before converging\n", st + 1, s.max_iter);
+    if (s.has_tracker) {
+        double d2 = 0;
+        for (int i = 0; i < 3; i++) d2 += pow(r->tracker_w_initial[i] - s.tracker_w[i], 2);
+        if (sqrt(d2) > 0.5)
+            fprintf(stderr, "zk calibrate: warning: the fit puts the tracker at (%.3f, %.3f, "
+                            "%.3f) in W, %.2f m from tracker_position_world_approx: check the "
+                            "reflector order and the joint columns\n", r->tracker_w_initial[0],
+                    r->tracker_w_initial[1], r->tracker_w_initial[2], sqrt(d2));
+    }
     const char *out = v[1] ? v[1] : "calibrated.model";
     FILE *f = zk__open(&c, out);
     zk_tool_model_write(f, &r->model);
