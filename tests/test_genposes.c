@@ -174,50 +174,51 @@ static const zk_meas_t *a_grid_pose(int skip)
     return NULL;
 }
 
+/* The fixture cell plus one cube (centre x, half size h) named name:
+ * pose q's drop reason, its culprit in what. */
+static zk_drop check_with_cube(const double q[ZK_NJ], const double x[3], double h,
+                               const char *name, char *what, size_t wl)
+{
+    zk_cell_t *c = malloc(sizeof *c);
+    memcpy(c, CELL, sizeof *c);
+    double lo[3] = {x[0] - h, x[1] - h, x[2] - h}, hi[3] = {x[0] + h, x[1] + h, x[2] + h};
+    zk_shape_box_aabb(&c->box[c->nboxes], lo, hi);
+    strcpy(c->box_name[c->nboxes++], name);
+    zk_drop d = zk_pose_check(c, &M, q, what, wl);
+    free(c);
+    return d;
+}
+
 static void test_drop_cage(void **st)
 {
     (void)st;
-    zk_cell_t *c = malloc(sizeof *c);
-    memcpy(c, CELL, sizeof *c);
     const zk_meas_t *me = a_grid_pose(0);
     zk_tf_t T;
     zk_fk_tool(&M, me->q, &T);
-    double lo[3], hi[3]; /* a box just beyond the flange, around the gripper */
-    for (int i = 0; i < 3; i++) {
-        double p = T.p[i] + 0.3 * T.R[i][2];
-        lo[i] = p - 0.05;
-        hi[i] = p + 0.05;
-    }
-    zk_shape_box_aabb(&c->box[c->nboxes], lo, hi);
-    strcpy(c->box_name[c->nboxes++], "scaffold");
+    double x[3]; /* a 10 cm cube just beyond the flange, in the gripper */
+    for (int i = 0; i < 3; i++) x[i] = T.p[i] + 0.3 * T.R[i][2];
     char what[96];
-    assert_int_equal(zk_pose_check(c, &M, me->q, what, sizeof what), ZK_DROP_CAGE);
+    assert_int_equal(check_with_cube(me->q, x, 0.05, "scaffold", what, sizeof what), ZK_DROP_CAGE);
     assert_non_null(strstr(what, "gripper and cage box 'scaffold'"));
-    free(c);
 }
 
 static void test_drop_sight(void **st)
 {
     (void)st;
-    zk_cell_t *c = malloc(sizeof *c);
-    memcpy(c, CELL, sizeof *c);
     const zk_meas_t *me = a_grid_pose(3);
     zk_tf_t T;
     zk_fk_tool(&M, me->q, &T);
-    double p[3], lo[3], hi[3];
-    for (int i = 0; i < 3; i++)
-        p[i] = T.R[i][0] * c->refl[1][0] + T.R[i][1] * c->refl[1][1] + T.R[i][2] * c->refl[1][2] + T.p[i];
-    for (int i = 0; i < 3; i++) { /* a 4 cm cube a third of the way from the tracker */
-        double x = c->tracker_w[i] + (p[i] - c->tracker_w[i]) / 3;
-        lo[i] = x - 0.02;
-        hi[i] = x + 0.02;
+    const double *r = CELL->refl[1], *tr = CELL->tracker_w;
+    double x[3]; /* a 4 cm cube a third of the way from the tracker to reflector 2 */
+    for (int i = 0; i < 3; i++) {
+        double p = T.R[i][0] * r[0] + T.R[i][1] * r[1] + T.R[i][2] * r[2] + T.p[i];
+        x[i] = tr[i] + (p - tr[i]) / 3;
     }
-    zk_shape_box_aabb(&c->box[c->nboxes], lo, hi);
-    strcpy(c->box_name[c->nboxes++], "lamp");
     char what[96];
-    assert_int_equal(zk_pose_check(c, &M, me->q, what, sizeof what), ZK_DROP_SIGHT);
-    assert_non_null(strstr(what, "behind lamp"));
-    free(c);
+    assert_int_equal(check_with_cube(me->q, x, 0.02, "lamp", what, sizeof what), ZK_DROP_SIGHT);
+    assert_non_null(strstr(what, "reflector 2 behind lamp"));
+    /* and without the lamp the pose is kept */
+    assert_int_equal(zk_pose_check(CELL, &M, me->q, what, sizeof what), ZK_DROP_NONE);
 }
 
 static void test_drop_facing(void **st)
