@@ -89,6 +89,19 @@ void zk_tf_inv(const zk_tf_t *a, zk_tf_t *out)
     *out = r;
 }
 
+void zk_rot_apply(const double R[3][3], const double v[3], double out[3])
+{
+    double r[3];
+    zk__mat_vec(R, v, r);
+    for (int i = 0; i < 3; i++) out[i] = r[i];
+}
+
+void zk_tf_apply(const zk_tf_t *T, const double p[3], double out[3])
+{
+    zk_rot_apply(T->R, p, out);
+    for (int i = 0; i < 3; i++) out[i] += T->p[i];
+}
+
 void zk_tf_identity(zk_tf_t *out)
 {
     for (int i = 0; i < 3; i++) {

@@ -152,8 +152,8 @@ static void test_rigid_fit(void **st)
         for (int i = 0; i < 12; i++) {
             for (int c = 0; c < 3; c++) a[i][c] = zk_rng_uniform(&r, -1, 1);
             if (planar) a[i][2] = 0.3;
-            for (int c = 0; c < 3; c++)
-                b[i][c] = R[c][0] * a[i][0] + R[c][1] * a[i][1] + R[c][2] * a[i][2] + t[c];
+            zk_rot_apply(R, a[i], b[i]);
+            for (int c = 0; c < 3; c++) b[i][c] += t[c];
         }
         double Rf[3][3], tf[3];
         assert_int_equal(zk_rigid_fit((const double (*)[3])a, (const double (*)[3])b, 12, Rf, tf), 0);
@@ -206,9 +206,8 @@ static void test_filter(void **st)
 static double truth_value(const char *name, const zk_meas_list_t *l, const zk_model_t *tm,
                           const zk_cal_meas_params_t *t)
 {
-    zk_model_t m = *tm;
     for (int i = 0; i < ZK_CAL_ARM_PARAMS; i++)
-        if (strcmp(name, zk_cal_arm_name(i)) == 0) return *zk_cal_arm_field(&m, i);
+        if (strcmp(name, zk_cal_arm_name(i)) == 0) return zk_cal_arm_get(tm, i);
     if (strncmp(name, "reflector", 9) == 0) return t->refl[name[9] - '1'][name[11] - 'x'];
     if (strncmp(name, "tracker.t", 9) == 0) return t->t[name[9] - 'x'];
     if (strncmp(name, "track_offset.", 13) == 0)

@@ -210,10 +210,8 @@ static void test_drop_sight(void **st)
     zk_fk_tool(&M, me->q, &T);
     const double *r = CELL->refl[1], *tr = CELL->tracker_w;
     double x[3]; /* a 4 cm cube a third of the way from the tracker to reflector 2 */
-    for (int i = 0; i < 3; i++) {
-        double p = T.R[i][0] * r[0] + T.R[i][1] * r[1] + T.R[i][2] * r[2] + T.p[i];
-        x[i] = tr[i] + (p - tr[i]) / 3;
-    }
+    zk_tf_apply(&T, r, x);
+    for (int i = 0; i < 3; i++) x[i] = tr[i] + (x[i] - tr[i]) / 3;
     char what[96];
     assert_int_equal(check_with_cube(me->q, x, 0.02, "lamp", what, sizeof what), ZK_DROP_SIGHT);
     assert_non_null(strstr(what, "reflector 2 behind lamp"));

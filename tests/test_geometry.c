@@ -88,12 +88,32 @@ static void test_distance(void **st)
     assert_true(fabs(dr - M_PI) < 1e-15);
 }
 
+/* A point through T equals the translation of T * Tr(p); aliasing works. */
+static void test_apply(void **st)
+{
+    (void)st;
+    zk_pose_t pose = {{0.3, -1.2, 2.0}, {0.5, 0.5, -0.5, 0.5}};
+    zk_tf_t T, P, TP;
+    zk_tf_from_pose(&pose, &T);
+    zk_tf_identity(&P);
+    double p[3] = {0.7, 0.1, -0.4}, out[3];
+    for (int i = 0; i < 3; i++) P.p[i] = p[i];
+    zk_tf_mul(&T, &P, &TP);
+    zk_tf_apply(&T, p, out);
+    for (int i = 0; i < 3; i++) assert_true(fabs(out[i] - TP.p[i]) < 1e-15);
+    zk_tf_apply(&T, p, p); /* in place */
+    for (int i = 0; i < 3; i++) assert_true(p[i] == out[i]);
+    zk_rot_apply(T.R, P.p, out); /* a direction: no translation */
+    for (int i = 0; i < 3; i++) assert_true(fabs(out[i] + T.p[i] - TP.p[i]) < 1e-15);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_normalize),
         cmocka_unit_test(test_conversions),
         cmocka_unit_test(test_distance),
+        cmocka_unit_test(test_apply),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -135,6 +135,7 @@ zk_status zk_cal_predict(const zk_model_t *m, const zk_cal_meas_params_t *p,
 /* The arm parameters of stage 2: names "joint1.dtheta" ... and accessors. */
 const char *zk_cal_arm_name(int i);
 double *zk_cal_arm_field(zk_model_t *m, int i);
+double zk_cal_arm_get(const zk_model_t *m, int i);
 
 /* Rotation vector (axis * angle) of R, and back (Rodrigues). */
 void zk_cal_rot_log(const double R[3][3], double w[3]);

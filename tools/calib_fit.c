@@ -33,6 +33,11 @@ static const struct { const char *name; int joint; int field; } zk__arm[ZK_CAL_A
 
 const char *zk_cal_arm_name(int i) { return zk__arm[i].name; }
 
+double zk_cal_arm_get(const zk_model_t *m, int i)
+{
+    return *zk_cal_arm_field((zk_model_t *)m, i); /* only read */
+}
+
 double *zk_cal_arm_field(zk_model_t *m, int i)
 {
     zk_joint_t *j = &m->joint[zk__arm[i].joint];
@@ -43,11 +48,6 @@ double *zk_cal_arm_field(zk_model_t *m, int i)
     case 3: return &j->dalpha;
     default: return &j->beta;
     }
-}
-
-static void zk__rot_apply(const double R[3][3], const double v[3], double out[3])
-{
-    for (int i = 0; i < 3; i++) out[i] = R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2];
 }
 
 void zk_cal_rot_exp(const double w[3], double E[3][3])
@@ -97,21 +97,29 @@ void zk_cal_rot_log(const double R[3][3], double w[3])
     }
 }
 
-zk_status zk_cal_predict(const zk_model_t *m, const zk_cal_meas_params_t *p,
-                         const zk_meas_t *me, double out[ZK_CAL_NREFL][3])
+/* tool0 in W where the pose really was: the track at q0 + its set's offset. */
+static zk_status zk__tool0(const zk_model_t *m, const zk_cal_meas_params_t *p,
+                           const zk_meas_t *me, zk_tf_t *T)
 {
     double q[ZK_NJ];
     memcpy(q, me->q, sizeof q);
     q[0] += p->track_offset[me->set];
     zk_fk_t fk;
     zk_status st = zk_fk(m, q, &fk);
+    if (!st) *T = fk.frame[ZK_NJ - 1];
+    return st;
+}
+
+zk_status zk_cal_predict(const zk_model_t *m, const zk_cal_meas_params_t *p,
+                         const zk_meas_t *me, double out[ZK_CAL_NREFL][3])
+{
+    zk_tf_t tool0, *T = &tool0;
+    zk_status st = zk__tool0(m, p, me, T);
     if (st) return st;
-    const zk_tf_t *T = &fk.frame[ZK_NJ - 1];
     for (int k = 0; k < ZK_CAL_NREFL; k++) {
         double w[3];
-        zk__rot_apply(T->R, p->refl[k], w);
-        for (int c = 0; c < 3; c++) w[c] += T->p[c];
-        zk__rot_apply(p->R, w, out[k]);
+        zk_tf_apply(T, p->refl[k], w);
+        zk_rot_apply(p->R, w, out[k]);
         for (int c = 0; c < 3; c++) out[k][c] += p->t[c];
     }
     return ZK_OK;
@@ -162,6 +170,7 @@ static int zk__jacobian(zk__prob_t *p, const int *cols, int n, const double *r, 
     double *rp = malloc(sizeof(double) * 2 * (size_t)m);
     if (!rp) return -1;
     double *rm = rp + m;
+    double (*Rt)[3][3] = NULL; /* per pose: columns of R_LW R_W^tool0 */
     memset(J, 0, sizeof(double) * (size_t)m * (size_t)n);
     for (int jj = 0; jj < n; jj++) {
         int j = cols[jj];
@@ -180,22 +189,25 @@ static int zk__jacobian(zk__prob_t *p, const int *cols, int n, const double *r, 
                 col[3 * i + a] = -v[b];
             }
         } else if (j < ZK__NMEAS) {
-            int k = (j - 6) / 3, c = (j - 6) % 3;
-            for (int i = 0; i < p->ncal; i++) {
-                double q[ZK_NJ];
-                const zk_meas_t *me = &p->l->m[p->cal[i]];
-                memcpy(q, me->q, sizeof q);
-                q[0] += p->mp.track_offset[me->set];
-                zk_fk_t fk;
-                zk_fk(&p->model, q, &fk);
-                double e[3] = {fk.frame[ZK_NJ - 1].R[0][c], fk.frame[ZK_NJ - 1].R[1][c],
-                               fk.frame[ZK_NJ - 1].R[2][c]};
-                zk__rot_apply(p->mp.R, e, col + 9 * i + 3 * k);
+            /* column c of R_LW R_W^tool0, the same for the 9 reflector columns */
+            if (!Rt) {
+                Rt = malloc(sizeof *Rt * (size_t)p->ncal);
+                if (!Rt) goto fail;
+                for (int i = 0; i < p->ncal; i++) {
+                    zk_tf_t T;
+                    if (zk__tool0(&p->model, &p->mp, &p->l->m[p->cal[i]], &T)) goto fail;
+                    for (int c = 0; c < 3; c++) {
+                        double e[3] = {T.R[0][c], T.R[1][c], T.R[2][c]};
+                        zk_rot_apply(p->mp.R, e, Rt[i][c]);
+                    }
+                }
             }
+            int k = (j - 6) / 3, c = (j - 6) % 3;
+            for (int i = 0; i < p->ncal; i++) memcpy(col + 9 * i + 3 * k, Rt[i][c], sizeof Rt[i][c]);
         } else if (j < zk__arm0(p)) {
             int s = j - zk__off0();
             double d[3];
-            zk__rot_apply(p->mp.R, track, d);
+            zk_rot_apply(p->mp.R, track, d);
             for (int i = 0; i < p->ncal; i++)
                 if (p->l->m[p->cal[i]].set == s)
                     for (int k = 0; k < ZK_CAL_NREFL; k++)
@@ -212,9 +224,11 @@ static int zk__jacobian(zk__prob_t *p, const int *cols, int n, const double *r, 
         }
     }
     free(rp);
+    free(Rt);
     return 0;
 fail:
     free(rp);
+    free(Rt);
     return -1;
 }
 
@@ -506,8 +520,7 @@ static void zk__table(const zk__prob_t *p, zk_cal_result_t *res)
         else if (j < ZK__NMEAS) v = p->mp.refl[(j - 6) / 3][(j - 6) % 3];
         else if (j < zk__arm0(p)) v = p->mp.track_offset[j - zk__off0()];
         else {
-            zk_model_t mm = p->model;
-            v = *zk_cal_arm_field(&mm, j - zk__arm0(p));
+            v = zk_cal_arm_get(&p->model, j - zk__arm0(p));
         }
         res->param[j].value = v;
     }

@@ -83,6 +83,7 @@ int zk_rigid_fit(const double (*a)[3], const double (*b)[3], int n, double R[3][
         if (zk__det3(R) > 0) break;
         for (int i = 0; i < 3; i++) V[i][lo] = -V[i][lo];
     }
-    for (int r = 0; r < 3; r++) t[r] = cb[r] - (R[r][0] * ca[0] + R[r][1] * ca[1] + R[r][2] * ca[2]);
+    zk_rot_apply(R, ca, t);
+    for (int r = 0; r < 3; r++) t[r] = cb[r] - t[r];
     return 0;
 }

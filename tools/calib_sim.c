@@ -93,8 +93,8 @@ int zk_cal_simulate(const zk_model_t *nominal, const zk_cal_setup_t *s,
             truth->R[i][j] = E[i][0] * Rz[0][j] + E[i][1] * Rz[1][j] + E[i][2] * Rz[2][j];
     double tw[3] = {6.0, -3.0, 1.0};
     if (s->has_tracker) memcpy(tw, s->tracker_w, sizeof tw);
-    for (int i = 0; i < 3; i++)
-        truth->t[i] = -(truth->R[i][0] * tw[0] + truth->R[i][1] * tw[1] + truth->R[i][2] * tw[2]);
+    zk_rot_apply(truth->R, tw, truth->t); /* t = -R tw */
+    for (int i = 0; i < 3; i++) truth->t[i] = -truth->t[i];
 
     for (int i = 0; i < l->n; i++) {
         zk_meas_t me = l->m[i];

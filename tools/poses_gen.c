@@ -217,12 +217,6 @@ out:
 
 /* ---- geometry ----------------------------------------------------------- */
 
-static void zk__tf_point(const zk_tf_t *T, const double v[3], double out[3])
-{
-    for (int i = 0; i < 3; i++)
-        out[i] = T->R[i][0] * v[0] + T->R[i][1] * v[1] + T->R[i][2] * v[2] + T->p[i];
-}
-
 /* The robot's shapes at q: links 0..4 as capsules, the gripper as a box. */
 static void zk__shapes(const zk_cell_t *c, const zk_model_t *m, const zk_fk_t *fk,
                        zk_shape_t link[ZK_CELL_NLINKS], zk_shape_t *grip)
@@ -245,7 +239,7 @@ static void zk__shapes(const zk_cell_t *c, const zk_model_t *m, const zk_fk_t *f
         mid[i] = 0.5 * (c->grip_lo[i] + c->grip_hi[i]);
         grip->h[i] = 0.5 * (c->grip_hi[i] - c->grip_lo[i]);
     }
-    zk__tf_point(&F[6], mid, grip->c);
+    zk_tf_apply(&F[6], mid, grip->c);
     memcpy(grip->R, F[6].R, sizeof grip->R);
 }
 
@@ -256,10 +250,9 @@ static double zk__facing(const zk_cell_t *c, const zk_tf_t *T, int *worst)
     double least = 2;
     for (int k = 0; k < ZK_CAL_NREFL; k++) {
         double p[3], n[3], d[3], dn = 0;
-        zk__tf_point(T, c->refl[k], p);
+        zk_tf_apply(T, c->refl[k], p);
+        zk_rot_apply(T->R, c->normal[k], n);
         for (int i = 0; i < 3; i++) {
-            n[i] = T->R[i][0] * c->normal[k][0] + T->R[i][1] * c->normal[k][1] +
-                   T->R[i][2] * c->normal[k][2];
             d[i] = c->tracker_w[i] - p[i];
             dn += d[i] * d[i];
         }
@@ -335,7 +328,7 @@ zk_drop zk_pose_check(const zk_cell_t *c, const zk_model_t *m, const double q[ZK
         }
     for (int k = 0; k < ZK_CAL_NREFL; k++) {
         double p[3], d[3], dn = 0;
-        zk__tf_point(&fk.frame[6], c->refl[k], p);
+        zk_tf_apply(&fk.frame[6], c->refl[k], p);
         for (int i = 0; i < 3; i++) {
             d[i] = c->tracker_w[i] - p[i];
             dn += d[i] * d[i];
@@ -363,11 +356,9 @@ zk_drop zk_pose_check(const zk_cell_t *c, const zk_model_t *m, const double q[ZK
 
 static double zk__aim_score(const zk_cell_t *c, const zk_model_t *m, const double q[ZK_NJ])
 {
-    zk_tf_t T;
     zk_fk_t fk;
     if (zk_fk(m, q, &fk)) return -2;
-    T = fk.frame[6];
-    return zk__facing(c, &T, NULL);
+    return zk__facing(c, &fk.frame[6], NULL);
 }
 
 double zk_aim_wrist(const zk_cell_t *c, const zk_model_t *m, double q[ZK_NJ])
@@ -526,9 +517,9 @@ static int zk__plane(zk__gen_t *g, const zk_gen_set_t *s)
             double up[3] = {0, 0, 1};
             zk_tf_t T;
             zk__frame(up, z, P, &T);
-            /* tool0 = P - R off */
-            for (int i = 0; i < 3; i++)
-                T.p[i] = P[i] - (T.R[i][0] * off[0] + T.R[i][1] * off[1] + T.R[i][2] * off[2]);
+            double Roff[3]; /* tool0 = P - R off */
+            zk_rot_apply(T.R, off, Roff);
+            for (int i = 0; i < 3; i++) T.p[i] = P[i] - Roff[i];
             /* q1..q3 from the wrist centre; then q4 and q4 + pi give the two
              * bulge configurations (the bulge turns with R); q5, q6 aimed */
             double q[ZK_NJ] = {s->track};

@@ -42,6 +42,11 @@ void zk_tf_mul(const zk_tf_t *a, const zk_tf_t *b, zk_tf_t *out);
 /* out = inverse(a); out may alias a. */
 void zk_tf_inv(const zk_tf_t *a, zk_tf_t *out);
 
+/* out = R v (a direction); out = T p (a point: R p + T.p). out may alias
+ * the input. */
+void zk_rot_apply(const double R[3][3], const double v[3], double out[3]);
+void zk_tf_apply(const zk_tf_t *T, const double p[3], double out[3]);
+
 /* Identity transform. */
 void zk_tf_identity(zk_tf_t *out);
 
