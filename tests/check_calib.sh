@@ -12,27 +12,14 @@ SETUP=tests/data/calib_setup.json
 tmp=$(mktemp -d)
 NS=zk-cal-$$
 pids=()
-fails=0
-ok() { echo "PASS: $1"; }
-no() { echo "FAIL: $1"; fails=$((fails + 1)); }
+. tests/checklib.sh
 cleanup() {
     for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done
     [ -n "${NSUP:-}" ] && zk_netns_down "$NS"
     rm -rf "$tmp"
 }
 trap cleanup EXIT
-# bad: NAME WANT CMD... -> exit 2 and one stderr line containing WANT
-bad() {
-    local name=$1 want=$2
-    shift 2
-    "$@" > /dev/null 2> "$tmp/err"
-    local rc=$?
-    if [ $rc -eq 2 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -qF -- "$want" "$tmp/err"; then
-        ok "$name"
-    else
-        no "$name (exit $rc: $(head -c 300 "$tmp/err"))"
-    fi
-}
+bad() { expect_error "$1" 2 "$2" "${@:3}"; } # name, fragment, command...
 
 # ---- genposes ---------------------------------------------------------------
 if "$ZK" genposes --setup "$SETUP" --out "$tmp/poses.csv" 2> "$tmp/summary"; then

@@ -8,8 +8,7 @@ ZK=$B/bin/zk
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-ok() { echo "PASS: $1"; }
-no() { echo "FAIL: $1"; }
+. tests/checklib.sh
 
 # close A B TOL: every number of line A within TOL of line B
 close() {
@@ -54,18 +53,7 @@ $ZK model > "$tmp/nominal.model"
     && ok "model printed and reloaded gives identical fk" || no "model round trip"
 
 # bad input: exit 2, exactly one line on stderr naming the problem
-bad() { # name, expected stderr fragment, command...
-    local name=$1 frag=$2
-    shift 2
-    "$@" >"$tmp/out" 2>"$tmp/err"
-    local rc=$? lines
-    lines=$(wc -l < "$tmp/err")
-    if [ "$rc" -eq 2 ] && [ "$lines" -eq 1 ] && grep -q -- "$frag" "$tmp/err" && [ ! -s "$tmp/out" ]; then
-        ok "bad input: $name"
-    else
-        no "bad input: $name (rc $rc, stderr: $(cat "$tmp/err"))"
-    fi
-}
+bad() { ZK_EXPECT_QUIET=1 expect_error "bad input: $1" 2 "$2" "${@:3}"; } # name, fragment, command...
 bad "fk with 2 values" "want 7 joint values" $ZK fk 1 2
 bad "fk with NaN" "q3: 'nan' is not a finite number" $ZK fk 0 0 0 nan 0 0 0
 bad "fk with garbage" "q1: '1x' is not" $ZK fk 0 1x 0 0 0 0 0

@@ -15,8 +15,7 @@ URL=$ZK_LCM_URL
 NS=zk-test-$$
 tmp=$(mktemp -d)
 pids=()
-ok() { echo "PASS: $1"; }
-no() { echo "FAIL: $1"; }
+. tests/checklib.sh
 
 cleanup() {
     for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done

@@ -8,8 +8,7 @@ B=${1:-build}
 ZK=$B/bin/zk
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-ok() { echo "PASS: $1"; }
-no() { echo "FAIL: $1"; }
+. tests/checklib.sh
 
 cp tests/data/brick_cycle.json "$tmp/req.json" # the wall's first cycle
 
@@ -46,27 +45,17 @@ python3 -c "import sys; sys.exit(float('$got') != float('$loss'))" \
 [ "$($ZK optimize "$tmp/req.json" | sed 's/"elapsed_s":[^,]*,//')" = "$(sed 's/"elapsed_s":[^,]*,//' "$tmp/resp.json")" ] \
     && ok "optimize is deterministic (same JSON but elapsed_s)" || no "optimize not deterministic"
 
-bad() { # name, fragment, expected exit, command...
-    local name=$1 frag=$2 want=$3
-    shift 3
-    "$@" >"$tmp/out" 2>"$tmp/err"
-    local rc=$?
-    if [ "$rc" -eq "$want" ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q -- "$frag" "$tmp/err"; then
-        ok "bad input: $name"
-    else
-        no "bad input: $name (rc $rc, stderr: $(cat "$tmp/err"))"
-    fi
-}
+bad() { expect_error "bad input: $1" "$3" "$2" "${@:4}"; } # name, fragment, exit, command...
 sed 's/"max_feval": 50/"max_fevals": 50/' "$tmp/req.json" > "$tmp/typo.json"
 bad "unknown field" "unknown field 'max_fevals'" 2 $ZK optimize "$tmp/typo.json"
-grep -q '"status":"parse"' "$tmp/out" && ok "an invalid request still gets a JSON answer" \
-    || no "no JSON answer for an invalid request: $(cat "$tmp/out")"
+grep -q '"status":"parse"' "$tmp/expect.out" && ok "an invalid request still gets a JSON answer" \
+    || no "no JSON answer for an invalid request: $(cat "$tmp/expect.out")"
 printf '{"poses": [' > "$tmp/trunc.json"
 bad "malformed JSON" "JSON line 1" 2 $ZK optimize "$tmp/trunc.json"
 sed 's/"group_sizes": \[3, 5, 3\]/"group_sizes": [3, 5, 2]/' "$tmp/req.json" > "$tmp/sizes.json"
 bad "group sizes that do not add up" "group_sizes: sum 10" 2 $ZK optimize "$tmp/sizes.json"
 sed 's/\[-1.75, 2.0, 0.3,/[-1.75, 4.6, 0.3,/' "$tmp/req.json" > "$tmp/far.json"
-bad "a group that can stand nowhere" "group_sizes\[2\]: the group can stand nowhere" 2 $ZK intervals "$tmp/far.json"
+bad "a group that can stand nowhere" "group_sizes[2]: the group can stand nowhere" 2 $ZK intervals "$tmp/far.json"
 sed 's/"max_feval": 50/"max_feval": 1000000/' "$tmp/req.json" > "$tmp/budget.json"
 bad "an absurd budget" "max_feval: 1000000 exceeds the maximum" 2 $ZK optimize "$tmp/budget.json"
 bad "loss with too few values" "want 3 track values" 2 $ZK loss "$tmp/req.json" 0 0

@@ -11,8 +11,7 @@ ZK=$(realpath "$B/bin/zk"); ZKD=$(realpath "$B/bin/zkd")
 URL=$ZK_LCM_URL
 NS=zk-wall-$$
 tmp=$(mktemp -d)
-ok() { echo "PASS: $1"; }
-no() { echo "FAIL: $1"; }
+. tests/checklib.sh
 cleanup() { zk_netns_down "$NS"; rm -rf "$tmp"; }
 trap cleanup EXIT
 
@@ -79,7 +78,7 @@ else
     no "the LCM study needs root and a network namespace"
 fi
 
-bad() { "$ZK" wall "$@" > /dev/null 2> "$tmp/err"; rc=$?; [ $rc -eq 2 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && ok "bad option: $*" || no "bad option $* (rc $rc)"; }
+bad() { expect_error "bad option: $*" 2 "" "$ZK" wall "$@"; }
 bad --rows 0-3
 bad --weights 1,2
 bad --slice 99,0,1 --out "$tmp/out"
