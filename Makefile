@@ -1,6 +1,6 @@
 # zednik - one Makefile: the core library, the tools, the tests, the
 # benchmarks, install. `make test` and `make demo` set a fresh machine up
-# (tools/install-deps.sh) before building.
+# (tools/scripts/install-deps.sh) before building.
 
 PREFIX ?= /usr/local
 CC ?= cc
@@ -14,7 +14,6 @@ CFLAGS += -std=c11 -Wall -Wextra -Werror -MMD -MP
 CXXFLAGS ?= $(OPT) -g
 CXXFLAGS += -std=c++14 -Wall -Wextra -Werror -MMD -MP -isystem /usr/include/eigen3
 LDLIBS += -lm
-TOOL_LIBS := -ljansson -llcm -lspqr -lcholmod -lsuitesparseconfig -lccd
 
 # LCM message types: C and Python generated at build time by Debian's
 # lcm-gen (the one matching liblcm; PyPI's lcm wheel brings a newer one).
@@ -29,15 +28,28 @@ LIB_SRC := $(wildcard src/*.c)
 LIB_OBJ := $(LIB_SRC:src/%.c=$(B)/obj/src/%.o)
 LIB := $(B)/lib/libzednik.a
 
-# the calibration (SPEC 9): tools/, may allocate; SPQR and libccd
-CALIB_OBJ := $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(wildcard tools/calib_*.c) \
-  tools/collide.c tools/poses_gen.c)
-TOOL_COMMON := $(B)/obj/tools/cli.o $(B)/obj/tools/fmt.o $(B)/obj/tools/model_io.o \
-  $(B)/obj/tools/json_io.o $(B)/obj/tools/lcm_conv.o $(B)/obj/tools/lcm_client.o \
-  $(B)/obj/tools/json_util.o $(CALIB_OBJ) $(LCMGEN_OBJ)
-ZK_OBJ := $(B)/obj/tools/zk.o $(B)/obj/tools/zk_kin.o $(B)/obj/tools/zk_opt.o \
-  $(B)/obj/tools/zk_send.o $(B)/obj/tools/zk_wall.o $(B)/obj/tools/wall_gen.o \
-  $(B)/obj/tools/zk_calib.o $(B)/obj/tools/zk_genposes.o
+# tools/ has one folder per component (each with a README). A component's
+# code is a static archive, so a program pulls in only the objects it uses;
+# files named zk_*.c are `zk` subcommands and go into the zk binary. Each
+# program names the libraries of the components it links, no more (zkd has
+# no SuiteSparse, LAPACK or libccd).
+TOOLS_INC := -iquote tools
+comp_src = $(filter-out tools/$(1)/zk_%.c,$(wildcard tools/$(1)/*.c))
+comp_lib = $(B)/lib/libzk_$(1).a
+COMPONENTS := common lcm calib wall
+$(foreach c,$(COMPONENTS),$(eval $(call comp_lib,$(c)): \
+  $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(call comp_src,$(c)))))
+COMMON_A := $(call comp_lib,common)
+LCM_A := $(call comp_lib,lcm) $(LCMGEN_OBJ)
+CALIB_A := $(call comp_lib,calib)
+WALL_A := $(call comp_lib,wall)
+JSON_LIBS := -ljansson
+LCM_LIBS := -llcm
+CALIB_LIBS := -lspqr -lcholmod -lsuitesparseconfig -lccd
+
+ZK_OBJ := $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(wildcard tools/zk/*.c tools/*/zk_*.c))
+ZKD_OBJ := $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(wildcard tools/zkd/*.c))
+BENCH_OBJ := $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(wildcard tools/bench/*.c))
 BINS := $(B)/bin/zk $(B)/bin/zkd $(B)/bin/zk-bench
 
 TEST_SRC := $(wildcard tests/test_*.c)
@@ -50,7 +62,7 @@ ORACLE := $(B)/tests/oracle_eigen
 all: lib tools
 
 deps:
-	@tools/install-deps.sh
+	@tools/scripts/install-deps.sh
 
 lib: $(LIB)
 tools: $(BINS)
@@ -73,11 +85,11 @@ $(B)/obj/lcmgen/%.o: $(LCMGEN_C)/%.c
 
 $(B)/obj/tools/%.o: tools/%.c $(LCMGEN_C)/.stamp | deps
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(TOOLS_INC) $(CFLAGS) -c $< -o $@
 
 $(B)/obj/tests/%.o: tests/%.c $(LCMGEN_C)/.stamp | deps
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) -Itools $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(TOOLS_INC) $(CFLAGS) -c $< -o $@
 
 $(B)/obj/tests/%.o: tests/%.cpp | deps
 	@mkdir -p $(@D)
@@ -88,24 +100,34 @@ $(LIB): $(LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
-$(B)/bin/zk: $(ZK_OBJ) $(TOOL_COMMON) $(LIB)
+$(B)/lib/libzk_%.a:
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) $^ $(TOOL_LIBS) $(LDLIBS) -o $@
+	rm -f $@
+	ar rcs $@ $^
 
-BENCH_OBJ := $(B)/obj/tools/zk-bench.o $(B)/obj/tools/bench.o $(B)/obj/tools/bench_kin.o \
-  $(B)/obj/tools/bench_opt.o $(B)/obj/tools/bench_calib.o $(B)/obj/tools/wall_gen.o
-$(B)/bin/zkd: $(B)/obj/tools/zkd.o $(TOOL_COMMON) $(LIB)
+ALL_A := $(WALL_A) $(CALIB_A) $(LCM_A) $(COMMON_A) $(LIB)
+ALL_LIBS := $(JSON_LIBS) $(LCM_LIBS) $(CALIB_LIBS)
+$(B)/bin/zk: $(ZK_OBJ) $(ALL_A)
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) $^ $(TOOL_LIBS) $(LDLIBS) -o $@
+	$(CC) $(LDFLAGS) $^ $(ALL_LIBS) $(LDLIBS) -o $@
 
-$(B)/bin/zk-bench: $(BENCH_OBJ) $(TOOL_COMMON) $(LIB)
+$(B)/bin/zkd: $(ZKD_OBJ) $(LCM_A) $(COMMON_A) $(LIB)
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) $^ $(TOOL_LIBS) $(LDLIBS) -o $@
+	$(CC) $(LDFLAGS) $^ $(LCM_LIBS) $(LDLIBS) -o $@
 
-$(B)/tests/test_%: $(B)/obj/tests/test_%.o $(B)/obj/tests/testutil.o $(TOOL_COMMON) \
-  $(B)/obj/tools/wall_gen.o $(LIB)
+$(B)/bin/zk-bench: $(BENCH_OBJ) $(ALL_A)
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) $^ -lcmocka $(TOOL_LIBS) $(LDLIBS) -o $@
+	$(CC) $(LDFLAGS) $^ $(ALL_LIBS) $(LDLIBS) -o $@
+
+# Library tests link the library alone; tests of tool code link the
+# components (all archives: the linker takes what each test uses).
+LIB_TESTS := fk geometry ik ik_newton intervals jacobian loss nm path status
+$(foreach t,$(LIB_TESTS),$(eval $(B)/tests/test_$(t): $(B)/obj/tests/test_$(t).o $(B)/obj/tests/testutil.o $(LIB)))
+$(foreach t,$(filter-out $(LIB_TESTS),$(TEST_SRC:tests/test_%.c=%)),$(eval \
+  $(B)/tests/test_$(t): $(B)/obj/tests/test_$(t).o $(B)/obj/tests/testutil.o $(ALL_A)))
+$(B)/tests/test_%:
+	@mkdir -p $(@D)
+	$(CC) $(LDFLAGS) $^ -lcmocka $(ALL_LIBS) $(LDLIBS) -o $@
 
 $(ORACLE): $(B)/obj/tests/oracle_eigen.o $(B)/obj/tests/testutil.o $(LIB)
 	@mkdir -p $(@D)
@@ -114,16 +136,16 @@ $(ORACLE): $(B)/obj/tests/oracle_eigen.o $(B)/obj/tests/testutil.o $(LIB)
 # The libFuzzer target: core and JSON sources rebuilt with clang's
 # sanitizers (tests/fuzz_request.c says how to run it longer).
 FUZZ := $(B)/fuzz/fuzz_request $(B)/fuzz/fuzz_lcm $(B)/fuzz/fuzz_calib
-FUZZ_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -Itools -I$(LCMGEN_C) \
+FUZZ_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
   -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-FUZZ_DEPS := $(LIB_SRC) $(wildcard include/zednik/*.h src/*.h tools/*.h) $(LCMGEN_C)/.stamp
+FUZZ_DEPS := $(LIB_SRC) $(wildcard include/zednik/*.h src/*.h tools/*/*.h) $(LCMGEN_C)/.stamp
 fuzz: $(FUZZ)
-$(B)/fuzz/fuzz_request: tests/fuzz_request.c tools/json_io.c $(FUZZ_DEPS) | deps
+$(B)/fuzz/fuzz_request: tests/fuzz_request.c tools/common/json_io.c $(FUZZ_DEPS) | deps
 	@mkdir -p $(@D)
-	$(FUZZ_CC) tests/fuzz_request.c tools/json_io.c $(LIB_SRC) -ljansson -lm -o $@
+	$(FUZZ_CC) tests/fuzz_request.c tools/common/json_io.c $(LIB_SRC) -ljansson -lm -o $@
 # lcm-gen's C is not ours: built with the sanitizers but without -Werror
-FUZZ_CALIB_SRC := tools/calib_csv.c tools/calib_filter.c tools/calib_setup.c tools/json_util.c \
-  tools/fmt.c tools/poses_gen.c tools/collide.c
+FUZZ_CALIB_SRC := tools/calib/calib_csv.c tools/calib/calib_filter.c tools/calib/calib_setup.c \
+  tools/common/json_util.c tools/common/fmt.c tools/calib/poses_gen.c tools/calib/collide.c
 $(B)/fuzz/fuzz_calib: tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(FUZZ_DEPS) | deps
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(LIB_SRC) -ljansson -lccd -lm -o $@
@@ -131,21 +153,20 @@ FUZZ_LCMGEN_OBJ := $(LCM_TYPES:lcmtypes/%.lcm=$(B)/fuzz/obj/%.o)
 $(B)/fuzz/obj/%.o: $(LCMGEN_C)/%.c
 	@mkdir -p $(@D)
 	clang -std=c11 -O1 -g -I$(LCMGEN_C) -w -fsanitize=fuzzer-no-link,address,undefined -c $< -o $@
-$(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm_conv.c tools/json_io.c $(FUZZ_DEPS) $(FUZZ_LCMGEN_OBJ) | deps
+$(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_DEPS) $(FUZZ_LCMGEN_OBJ) | deps
 	@mkdir -p $(@D)
-	$(FUZZ_CC) tests/fuzz_lcm.c tools/lcm_conv.c tools/json_io.c $(FUZZ_LCMGEN_OBJ) $(LIB_SRC) \
+	$(FUZZ_CC) tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_LCMGEN_OBJ) $(LIB_SRC) \
 	  -ljansson -llcm -lm -o $@
 
 # The unit tests again under clang's ASan and UBSan (by hand; make test
 # already runs them under valgrind).
 SAN_TESTS := $(TEST_SRC:tests/%.c=$(B)/san/%)
-SAN_SRC := tests/testutil.c tools/cli.c tools/fmt.c tools/model_io.c tools/json_io.c tools/wall_gen.c \
-  tools/lcm_conv.c tools/json_util.c $(CALIB_OBJ:$(B)/obj/tools/%.o=tools/%.c) $(LIB_SRC)
+SAN_SRC := tests/testutil.c $(foreach c,$(COMPONENTS),$(call comp_src,$(c))) $(LIB_SRC)
 $(B)/san/test_%: tests/test_%.c $(SAN_SRC) $(LCMGEN_C)/.stamp | deps
 	@mkdir -p $(@D)
-	clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -Itools -I$(LCMGEN_C) \
+	clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
 	  -fsanitize=address,undefined -fno-sanitize-recover=undefined $< $(SAN_SRC) $(LCMGEN_SRC) \
-	  -lcmocka $(TOOL_LIBS) -lm -o $@
+	  -lcmocka $(ALL_LIBS) -lm -o $@
 sanitize: $(SAN_TESTS)
 	@fail=0; for t in $(SAN_TESTS); do $$t > $$t.log 2>&1 || { echo "FAIL: $$t (see $$t.log)"; fail=1; }; done; \
 	  [ $$fail -eq 0 ] && echo "sanitize: $(words $(SAN_TESTS)) test executables clean under ASan + UBSan"
@@ -158,12 +179,12 @@ test: all tests fuzz
 
 bench: $(B)/bin/zk-bench $(B)/bin/zk $(B)/bin/zkd
 	$(B)/bin/zk-bench
-	@tools/bench-lcm.sh $(B)
+	@tools/bench/bench-lcm.sh $(B)
 
 # The wall study end to end: zkd in a private network namespace, zk wall
 # over LCM, the summary, the plots in build/demo/.
 demo: all
-	@tools/demo.sh $(B)
+	@tools/scripts/demo.sh $(B)
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/zednik \
@@ -171,7 +192,7 @@ install: all
 	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
 	install -m 644 include/zednik/*.h $(DESTDIR)$(PREFIX)/include/zednik/
 	install -m 755 $(B)/bin/zk $(B)/bin/zkd $(DESTDIR)$(PREFIX)/bin/
-	sed -e 's|@PREFIX@|$(PREFIX)|g' tools/zednik.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/zednik.pc
+	sed -e 's|@PREFIX@|$(PREFIX)|g' tools/scripts/zednik.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/zednik.pc
 
 clean:
 	rm -rf $(B)

@@ -1,5 +1,6 @@
 /* src/status.c - messages of the zk_status enum. */
 #include "zednik/status.h"
+#include "zednik/request.h"
 
 const char *zk_strerror(zk_status s)
 {
@@ -43,4 +44,11 @@ const char *zk_status_name(zk_status s)
     case ZK_ETWOPIECE: return "two_piece_interval";
     }
     return "unknown";
+}
+
+const char *zk_result_name(int status)
+{
+    if (status == ZK_RESULT_CONVERGED) return "converged";
+    if (status == ZK_RESULT_BUDGET) return "budget";
+    return zk_status_name((zk_status)status);
 }

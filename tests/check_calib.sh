@@ -141,7 +141,7 @@ then ok "zk optimize --model: the path's last point reaches the last pose to 1e-
 
 # zkd on the calibrated model answers the same path
 if [ "$(id -u)" -eq 0 ]; then
-    . tools/netns.sh
+    . tools/scripts/netns.sh
     if zk_netns_up "$NS"; then
         NSUP=1
         ip netns exec "$NS" "$ZKD" --lcm-url "$ZK_LCM_URL" --model "$tmp/cal.model" \

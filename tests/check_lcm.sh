@@ -10,7 +10,7 @@ B=${1:-build}
 ZK=$(realpath "$B/bin/zk")
 ZKD=$(realpath "$B/bin/zkd")
 PY=$B/venv/bin/python
-. tools/netns.sh
+. tools/scripts/netns.sh
 URL=$ZK_LCM_URL
 NS=zk-test-$$
 tmp=$(mktemp -d)

@@ -7,7 +7,7 @@
 set -u
 B=${1:-build}
 ZK=$(realpath "$B/bin/zk"); ZKD=$(realpath "$B/bin/zkd")
-. tools/netns.sh
+. tools/scripts/netns.sh
 URL=$ZK_LCM_URL
 NS=zk-wall-$$
 tmp=$(mktemp -d)
@@ -47,7 +47,7 @@ PY
 
 for f in cycles.csv path.csv slice.csv progress.csv; do [ -s "$tmp/out/$f" ] || no "missing $f"; done
 [ "$(wc -l < "$tmp/out/progress.csv")" -eq 51 ] && ok "--progress: 50 evaluations traced" || no "progress.csv"
-if tools/wall-plots.sh "$tmp/out" > "$tmp/plots.txt" 2>&1 && [ "$(grep -c png "$tmp/plots.txt")" -eq 5 ]; then
+if tools/wall/wall-plots.sh "$tmp/out" > "$tmp/plots.txt" 2>&1 && [ "$(grep -c png "$tmp/plots.txt")" -eq 5 ]; then
     ok "the five plots are drawn"
 else
     no "plots: $(cat "$tmp/plots.txt")"

@@ -8,8 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "calib.h"
-#include "poses_gen.h"
+#include "calib/calib.h"
+#include "calib/poses_gen.h"
 
 static zk_cell_t CELL;
 

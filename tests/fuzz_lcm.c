@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "lcm_conv.h"
+#include "lcm/lcm_conv.h"
 
 static zk_model_t M;
 static zk_request_t R;

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "json_io.h"
+#include "common/json_io.h"
 
 static zk_model_t M;
 static zk_request_t R;

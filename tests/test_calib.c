@@ -12,9 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "calib.h"
-#include "json_io.h"
-#include "poses_gen.h"
+#include "calib/calib.h"
+#include "common/json_io.h"
+#include "calib/poses_gen.h"
 #include "testutil.h"
 
 static zk_model_t M;

@@ -11,8 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "json_io.h"
-#include "poses_gen.h"
+#include "common/json_io.h"
+#include "calib/poses_gen.h"
 #include "testutil.h"
 
 static zk_model_t M;

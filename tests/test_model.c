@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model_io.h"
+#include "common/model_io.h"
 #include "testutil.h"
 
 static void test_nominal(void **st)

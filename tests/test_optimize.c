@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "testutil.h"
-#include "wall_gen.h"
+#include "wall/wall_gen.h"
 
 static zk_model_t M;
 static zk_workspace_t WS;

@@ -8,9 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "json_io.h"
+#include "common/json_io.h"
 #include "testutil.h"
-#include "wall_gen.h"
+#include "wall/wall_gen.h"
 
 static zk_model_t M;
 static zk_request_t R0;

@@ -10,7 +10,7 @@
 #include <string.h>
 
 #include "testutil.h"
-#include "wall_gen.h"
+#include "wall/wall_gen.h"
 
 static zk_model_t M;
 

@@ -42,6 +42,9 @@ typedef struct zk_request_t {
 #define ZK_RESULT_CONVERGED 0 /* simplex spread under tolerance */
 #define ZK_RESULT_BUDGET 1    /* max_feval or time limit reached; best point returned */
 
+/* "converged", "budget" or the error's zk_status_name(); never NULL. */
+const char *zk_result_name(int status);
+
 typedef struct zk_response_t {
     int status;                         /* ZK_RESULT_* or a negative zk_status */
     int converged;                      /* minimization_status */

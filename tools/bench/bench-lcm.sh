@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/bench-lcm.sh BUILD - `make bench`'s LCM part, inside a private
+# tools/bench/bench-lcm.sh BUILD - `make bench`'s LCM part, inside a private
 # network namespace (ttl=0, own lo; deleted afterwards): round-trip latency
 # of a brick-cycle request at 50 evaluations through zkd (p50, p99 over
 # 2000 sequential requests), and sustained throughput with 4 concurrent
@@ -7,7 +7,7 @@
 set -u
 B=${1:-build}
 ZK=$(realpath "$B/bin/zk"); ZKD=$(realpath "$B/bin/zkd")
-. tools/netns.sh
+. tools/scripts/netns.sh
 URL=$ZK_LCM_URL
 NS=zk-bench-$$
 tmp=$(mktemp -d)

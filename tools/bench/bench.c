@@ -1,5 +1,5 @@
 /* tools/bench.c - the timing harness (see bench.h). */
-#include "bench.h"
+#include "bench/bench.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -3,11 +3,11 @@
  * measurements (10 % outliers, 0.3 mm sag), then end to end in-process:
  * CSV text -> parse -> filter -> both LM stages -> model file and JSON
  * report. Medians over repeated runs; the error tables of one run. */
-#include "bench.h"
-#include "calib.h"
-#include "json_io.h"
-#include "model_io.h"
-#include "poses_gen.h"
+#include "bench/bench.h"
+#include "calib/calib.h"
+#include "common/json_io.h"
+#include "common/model_io.h"
+#include "calib/poses_gen.h"
 
 #include <stdio.h>
 #include <stdlib.h>

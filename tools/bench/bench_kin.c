@@ -2,7 +2,7 @@
  * IK with variants and admissibility, the nearest choice, the cond pair,
  * and IK on a calibrated model (Newton). Inputs cycle through 4096 random
  * reachable configurations so nothing is constant-folded. */
-#include "bench.h"
+#include "bench/bench.h"
 #include "zednik/zednik.h"
 
 #include <math.h>

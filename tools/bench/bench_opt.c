@@ -2,8 +2,8 @@
  * requests (SPEC 8): the loss evaluation, one optimization at 50
  * evaluations, the whole wall, and the quality of the 50-evaluation answer
  * against a long multi-start run of the same loss. */
-#include "bench.h"
-#include "wall_gen.h"
+#include "bench/bench.h"
+#include "wall/wall_gen.h"
 
 #include <math.h>
 #include <stdio.h>

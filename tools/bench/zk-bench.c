@@ -3,7 +3,7 @@
  * pins itself to one CPU: migrations between the two cores of the build
  * machine otherwise move medians by 30 %. */
 #define _GNU_SOURCE
-#include "bench.h"
+#include "bench/bench.h"
 
 #include <sched.h>
 #include <stdio.h>

@@ -1,7 +1,7 @@
 /* tools/calib_csv.c - the measurement CSV of SPEC 9: strict reading with
  * line numbers in every error, exact writing, the growing pose list. */
-#include "calib.h"
-#include "fmt.h"
+#include "calib/calib.h"
+#include "common/fmt.h"
 
 #include <stdlib.h>
 #include <string.h>

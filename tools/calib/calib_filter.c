@@ -1,7 +1,7 @@
 /* tools/calib_filter.c - SPEC 9 filtering: poses with a missing reflector,
  * and poses whose inter-reflector distances leave their medians (a swapped
  * or disturbed reflector) by more than the threshold. */
-#include "calib.h"
+#include "calib/calib.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -10,9 +10,9 @@
  *   reflectorK.x y z             in tool0
  *   track_offset.SET             one per measurement set
  *   the 19 arm terms             stage 2 only (zk_cal_arm_name) */
-#include "calib.h"
-#include "calib_spqr.h"
-#include "fmt.h"
+#include "calib/calib.h"
+#include "calib/calib_spqr.h"
+#include "common/fmt.h"
 
 #include <math.h>
 #include <stdlib.h>

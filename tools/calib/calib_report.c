@@ -1,6 +1,6 @@
 /* tools/calib_report.c - the calibration report: text tables for people,
  * JSON (jansson) for programs (the shape of `zk calibrate --report`). */
-#include "calib.h"
+#include "calib/calib.h"
 
 #include <jansson.h>
 #include <math.h>

@@ -1,7 +1,7 @@
 /* tools/calib_setup.c - the calibration keys of the setup JSON (README
  * "Calibration"); the cell and pose-set keys are read by poses_gen.c. */
-#include "calib.h"
-#include "json_util.h"
+#include "calib/calib.h"
+#include "common/json_util.h"
 
 #include <math.h>
 #include <string.h>

@@ -4,7 +4,7 @@
  * distance, outliers and an unmodelled gravity sag of joints 2-3. The
  * predictions are the calibrator's own (zk_cal_predict on the true model),
  * so a clean run differs from the model only by the noise. */
-#include "calib.h"
+#include "calib/calib.h"
 
 #include <math.h>
 #include <string.h>

@@ -1,6 +1,6 @@
 /* tools/calib_spqr.c - see calib_spqr.h. SPQR works on 64-bit indices, so
  * everything here is cholmod_l_*. */
-#include "calib_spqr.h"
+#include "calib/calib_spqr.h"
 
 #include <stdlib.h>
 #include <string.h>

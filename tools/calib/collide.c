@@ -1,6 +1,6 @@
 /* tools/collide.c - support functions of capsules and boxes for libccd's
  * MPR intersection test (see collide.h). */
-#include "collide.h"
+#include "calib/collide.h"
 
 #include <ccd/ccd.h>
 #include <math.h>

@@ -1,8 +1,8 @@
 /* tools/poses_gen.c - the calibration pose sets of SPEC 9 (see
  * poses_gen.h): the cell's keys of the setup JSON, the link shapes from
  * the library's FK, the checks, aiming the wrist, the three set kinds. */
-#include "poses_gen.h"
-#include "json_util.h"
+#include "calib/poses_gen.h"
+#include "common/json_util.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -9,8 +9,8 @@
 #ifndef ZK_TOOLS_POSES_GEN_H
 #define ZK_TOOLS_POSES_GEN_H
 
-#include "calib.h"
-#include "collide.h"
+#include "calib/calib.h"
+#include "calib/collide.h"
 
 #define ZK_CELL_MAX_BOXES 64
 #define ZK_GEN_MAX_SETS 32

@@ -1,11 +1,11 @@
 /* tools/zk_calib.c - `zk calibrate` and `zk simulate-measurements` (SPEC 9,
  * README "Calibration"). */
-#include "calib.h"
-#include "cli.h"
-#include "commands.h"
-#include "fmt.h"
-#include "json_io.h"
-#include "model_io.h"
+#include "calib/calib.h"
+#include "common/cli.h"
+#include "zk/commands.h"
+#include "common/fmt.h"
+#include "common/json_io.h"
+#include "common/model_io.h"
 
 #include <errno.h>
 #include <jansson.h>

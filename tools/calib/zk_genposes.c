@@ -2,10 +2,10 @@
  * SPEC 9 as a measurement CSV with empty reflector fields (the input of
  * zk simulate-measurements and of the measuring session), and on stderr how
  * many candidates each set dropped for which reason. */
-#include "cli.h"
-#include "commands.h"
-#include "json_io.h"
-#include "poses_gen.h"
+#include "common/cli.h"
+#include "zk/commands.h"
+#include "common/json_io.h"
+#include "calib/poses_gen.h"
 
 #include <errno.h>
 #include <stdlib.h>

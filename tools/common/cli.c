@@ -1,7 +1,7 @@
 /* tools/cli.c - shared command-line plumbing of zk (see cli.h). */
-#include "cli.h"
-#include "fmt.h"
-#include "model_io.h"
+#include "common/cli.h"
+#include "common/fmt.h"
+#include "common/model_io.h"
 
 #include <stdarg.h>
 #include <stdlib.h>

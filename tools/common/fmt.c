@@ -1,5 +1,5 @@
 /* tools/fmt.c - exact, short number output and strict number input. */
-#include "fmt.h"
+#include "common/fmt.h"
 
 #include <math.h>
 #include <stdarg.h>

@@ -1,5 +1,5 @@
 /* tools/json_io.c - JSON <-> zk_request_t / zk_response_t (see json_io.h). */
-#include "json_io.h"
+#include "common/json_io.h"
 
 #include <errno.h>
 #include <stdarg.h>
@@ -219,13 +219,6 @@ char *zk_read_file(const char *path, size_t *len, char *msg, size_t cap)
     buf[n] = '\0';
     *len = n;
     return buf;
-}
-
-const char *zk_result_name(int status)
-{
-    if (status == ZK_RESULT_CONVERGED) return "converged";
-    if (status == ZK_RESULT_BUDGET) return "budget";
-    return zk_status_name((zk_status)status);
 }
 
 static json_t *zk__num(double v) { return isfinite(v) ? json_real(v) : json_null(); }

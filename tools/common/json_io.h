@@ -24,7 +24,4 @@ char *zk_json_response(const zk_response_t *resp);
 /* The request as JSON (malloc'ed), e.g. to save generated requests. */
 char *zk_json_request(const zk_request_t *req);
 
-/* "converged", "budget" or the error's zk_status_name. */
-const char *zk_result_name(int status);
-
 #endif

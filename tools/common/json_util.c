@@ -1,6 +1,6 @@
 /* tools/json_util.c - see json_util.h. */
-#include "json_util.h"
-#include "fmt.h"
+#include "common/json_util.h"
+#include "common/fmt.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -1,6 +1,6 @@
 /* tools/model_io.c - reading and writing model files (see model_io.h). */
-#include "model_io.h"
-#include "fmt.h"
+#include "common/model_io.h"
+#include "common/fmt.h"
 
 #include <errno.h>
 #include <math.h>

@@ -1,5 +1,5 @@
 /* tools/lcm_client.c - the client side of zkd's protocol (lcm_client.h). */
-#include "lcm_client.h"
+#include "lcm/lcm_client.h"
 
 #include <string.h>
 #include <time.h>

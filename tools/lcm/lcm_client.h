@@ -6,7 +6,7 @@
 #define ZK_TOOLS_LCM_CLIENT_H
 
 #include <lcm/lcm.h>
-#include "lcm_conv.h"
+#include "lcm/lcm_conv.h"
 
 typedef struct zk_lcm_client_t {
     lcm_t *lcm;

@@ -1,6 +1,5 @@
 /* tools/lcm_conv.c - LCM <-> library structs (see lcm_conv.h). */
-#include "lcm_conv.h"
-#include "json_io.h"
+#include "lcm/lcm_conv.h"
 
 #include <stdio.h>
 #include <string.h>

@@ -5,11 +5,11 @@
  * response, 3 on timeout, 2 on bad input. `--repeat N` sends N requests
  * with consecutive ids (load tests). */
 #define _GNU_SOURCE
-#include "cli.h"
-#include "commands.h"
-#include "fmt.h"
-#include "json_io.h"
-#include "lcm_client.h"
+#include "common/cli.h"
+#include "zk/commands.h"
+#include "common/fmt.h"
+#include "common/json_io.h"
+#include "lcm/lcm_client.h"
 
 #include <lcm/lcm.h>
 #include <stdlib.h>

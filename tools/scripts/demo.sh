@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/demo.sh BUILD - `make demo`: the wall study end to end. zkd runs in
+# tools/scripts/demo.sh BUILD - `make demo`: the wall study end to end. zkd runs in
 # a private network namespace (own lo, multicast route, ttl=0; deleted
 # afterwards), `zk wall` sends it the 80 brick cycles over LCM, prints the
 # summary against the baseline rule, and the plots land in BUILD/demo/.
@@ -10,7 +10,7 @@ B=${1:-build}
 D=$B/demo
 ZK=$(realpath "$B/bin/zk"); ZKD=$(realpath "$B/bin/zkd")
 mkdir -p "$D"
-. tools/netns.sh
+. tools/scripts/netns.sh
 URL=$ZK_LCM_URL
 NS=zk-demo-$$
 args=(--out "$D" --json "$D/wall.json" --slice 37 0 2 --step 0.05 --progress 37)
@@ -30,7 +30,7 @@ echo "columns: time_b/o = time criterion [s] baseline/optimized, loss_b/o, worst
 echo "(optimized), |t-x| min and mean [m] for rows 6-10, trk_b/o = track travel [m], fevals, opt_ms"
 echo
 echo "plots:"
-tools/wall-plots.sh "$D" | sed 's/^/  /'
+tools/wall/wall-plots.sh "$D" | sed 's/^/  /'
 echo "data: $D/cycles.csv $D/path.csv $D/wall.json"
 
 # The commissioning side (SPEC 9): measurable poses of the cell, simulated

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/install-deps.sh - installs the Debian packages zednik needs when any
+# tools/scripts/install-deps.sh - installs the Debian packages zednik needs when any
 # is missing. Idempotent and silent when everything is present; runs
 # apt-get update only when it has something to install. The Makefile calls
 # it before every build, so `make test` / `make demo` set up a fresh machine.
@@ -14,7 +14,7 @@ set -euo pipefail
 #   clang, libclang-rt-14-dev: the libFuzzer target with ASan/UBSan
 #   liblcm-dev, liblcm-bin: LCM (zkd, zk send, lcm-gen, lcm-logger/-logplayer)
 #   iproute2, procps: the private network namespaces and RSS of the LCM tests
-#   gnuplot-nox: the wall study's plots (tools/wall-plots.sh)
+#   gnuplot-nox: the wall study's plots (tools/wall/wall-plots.sh)
 #   libsuitesparse-dev: SPQR, the calibrator's least-squares solves
 #   libccd-dev: MPR/GJK collision checks of the calibration poses
 PKGS=(gcc g++ make binutils pkg-config libcmocka-dev valgrind libeigen3-dev libjansson-dev

@@ -1,4 +1,4 @@
-# tools/netns.sh - sourced by the LCM tests, the LCM benchmark and the demo:
+# tools/scripts/netns.sh - sourced by the LCM tests, the LCM benchmark and the demo:
 # a private network namespace for zkd and its clients, so LCM's UDP
 # multicast never reaches the host's network (own lo with multicast on and
 # a 224.0.0.0/4 route; URLs use ttl=0).

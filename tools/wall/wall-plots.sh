@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/wall-plots.sh DIR - PNG plots of a `zk wall --out DIR` run (gnuplot):
+# tools/wall/wall-plots.sh DIR - PNG plots of a `zk wall --out DIR` run (gnuplot):
 #   track_hist.png     optimized track positions, whole wall and foam group
 #   distance_hist.png  |t - x| of the lay group for rows 6-10
 #   cycles.png         per-cycle loss and time, baseline against optimized
@@ -7,7 +7,7 @@
 #   progress.png       one cycle's optimization (zk wall --progress), if present
 set -eu
 D=${1:?usage: wall-plots.sh DIR}
-command -v gnuplot >/dev/null || { echo "wall-plots: gnuplot is missing (tools/install-deps.sh)" >&2; exit 1; }
+command -v gnuplot >/dev/null || { echo "wall-plots: gnuplot is missing (tools/scripts/install-deps.sh)" >&2; exit 1; }
 C=$D/cycles.csv
 awk -F, 'NR > 1 && $6 == "optimized" {print $7}' "$C" > "$D/.t_all"
 awk -F, 'NR > 1 && $6 == "optimized" && $5 == "foam" {print $7}' "$C" > "$D/.t_foam"

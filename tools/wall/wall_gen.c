@@ -1,5 +1,5 @@
 /* tools/wall_gen.c - the wall study's requests (SPEC 8; see wall_gen.h). */
-#include "wall_gen.h"
+#include "wall/wall_gen.h"
 
 #include <math.h>
 #include <string.h>

@@ -4,12 +4,12 @@
  * cell's baseline rule and the same loss; prints the summary per row and for
  * the wall, optionally as JSON, CSVs and request files. */
 #define _GNU_SOURCE
-#include "cli.h"
-#include "commands.h"
-#include "fmt.h"
-#include "json_io.h"
-#include "lcm_client.h"
-#include "wall_gen.h"
+#include "common/cli.h"
+#include "zk/commands.h"
+#include "common/fmt.h"
+#include "common/json_io.h"
+#include "lcm/lcm_client.h"
+#include "wall/wall_gen.h"
 
 #include <errno.h>
 #include <math.h>

@@ -1,5 +1,5 @@
 /* tools/zk.c - the zk command: dispatch to the subcommands of SPEC 6.3. */
-#include "commands.h"
+#include "zk/commands.h"
 #include "zednik/zednik.h"
 
 #include <stdio.h>

@@ -1,10 +1,10 @@
 /* tools/zk_kin.c - the kinematics subcommands of zk: fk, ik, cond, model
  * (SPEC 6.3). Output is machine-readable: numbers separated by spaces,
  * exact (shortest round-trip) decimal. */
-#include "cli.h"
-#include "commands.h"
-#include "fmt.h"
-#include "model_io.h"
+#include "common/cli.h"
+#include "zk/commands.h"
+#include "common/fmt.h"
+#include "common/model_io.h"
 
 #include <stdlib.h>
 #include <string.h>

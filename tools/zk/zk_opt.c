@@ -1,9 +1,9 @@
 /* tools/zk_opt.c - the optimizer subcommands of zk: intervals, loss,
  * optimize (SPEC 6.2, 6.3). Requests are the JSON of SPEC 6.2. */
-#include "cli.h"
-#include "commands.h"
-#include "fmt.h"
-#include "json_io.h"
+#include "common/cli.h"
+#include "zk/commands.h"
+#include "common/fmt.h"
+#include "common/json_io.h"
 
 #include <stdlib.h>
 #include <string.h>

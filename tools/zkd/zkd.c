@@ -5,9 +5,8 @@
  * and on SIGINT/SIGTERM finishes the current request before exiting 0.
  * Every buffer is allocated once at start. */
 #define _GNU_SOURCE
-#include "json_io.h"
-#include "lcm_conv.h"
-#include "model_io.h"
+#include "lcm/lcm_conv.h"
+#include "common/model_io.h"
 
 #include <errno.h>
 #include <lcm/lcm.h>
