@@ -1,4 +1,4 @@
-/* tools/bench.c - the timing harness (see bench.h). */
+/* tools/bench/bench.c - the timing harness (see bench.h). */
 #include "bench/bench.h"
 
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* tools/bench.h - the timing harness of zk-bench: medians of ns per call
+/* tools/bench/bench.h - the timing harness of zk-bench: medians of ns per call
  * over repeated batches, on CLOCK_MONOTONIC. */
 #ifndef ZK_TOOLS_BENCH_H
 #define ZK_TOOLS_BENCH_H

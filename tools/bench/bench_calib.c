@@ -1,4 +1,4 @@
-/* tools/bench_calib.c - the calibration benchmark (issue 6): the fixture
+/* tools/bench/bench_calib.c - the calibration benchmark (issue 6): the fixture
  * cell's pose sets (tests/data/calib_setup.json), realistic synthetic
  * measurements (10 % outliers, 0.3 mm sag), then end to end in-process:
  * CSV text -> parse -> filter -> both LM stages -> model file and JSON

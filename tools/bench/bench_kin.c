@@ -1,4 +1,4 @@
-/* tools/bench_kin.c - kinematics benchmarks: FK, the closed-form branches,
+/* tools/bench/bench_kin.c - kinematics benchmarks: FK, the closed-form branches,
  * IK with variants and admissibility, the nearest choice, the cond pair,
  * and IK on a calibrated model (Newton). Inputs cycle through 4096 random
  * reachable configurations so nothing is constant-folded. */

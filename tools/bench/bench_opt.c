@@ -1,4 +1,4 @@
-/* tools/bench_opt.c - optimizer benchmarks on the wall study's brick-cycle
+/* tools/bench/bench_opt.c - optimizer benchmarks on the wall study's brick-cycle
  * requests (SPEC 8): the loss evaluation, one optimization at 50
  * evaluations, the whole wall, and the quality of the 50-evaluation answer
  * against a long multi-start run of the same loss. */

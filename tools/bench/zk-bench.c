@@ -1,4 +1,4 @@
-/* tools/zk-bench.c - `make bench`: prints the performance figures of the
+/* tools/bench/zk-bench.c - `make bench`: prints the performance figures of the
  * library (medians; the targets of the issues beside them). The process
  * pins itself to one CPU: migrations between the two cores of the build
  * machine otherwise move medians by 30 %. */

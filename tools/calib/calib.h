@@ -1,4 +1,4 @@
-/* tools/calib.h - the laser-tracker calibration of SPEC 9: measurements and
+/* tools/calib/calib.h - the laser-tracker calibration of SPEC 9: measurements and
  * their CSV, the measuring rig (setup JSON), filtering, the initial
  * tracker-world fit, the two Levenberg-Marquardt stages, the error
  * statistics and the parameter table.

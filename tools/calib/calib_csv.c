@@ -1,4 +1,4 @@
-/* tools/calib_csv.c - the measurement CSV of SPEC 9: strict reading with
+/* tools/calib/calib_csv.c - the measurement CSV of SPEC 9: strict reading with
  * line numbers in every error, exact writing, the growing pose list. */
 #include "calib/calib.h"
 #include "common/fmt.h"

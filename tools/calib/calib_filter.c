@@ -1,4 +1,4 @@
-/* tools/calib_filter.c - SPEC 9 filtering: poses with a missing reflector,
+/* tools/calib/calib_filter.c - SPEC 9 filtering: poses with a missing reflector,
  * and poses whose inter-reflector distances leave their medians (a swapped
  * or disturbed reflector) by more than the threshold. */
 #include "calib/calib.h"

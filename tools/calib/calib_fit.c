@@ -1,4 +1,4 @@
-/* tools/calib_fit.c - the calibration itself (SPEC 9): parameter layout,
+/* tools/calib/calib_fit.c - the calibration itself (SPEC 9): parameter layout,
  * residuals and Jacobian, the rank check, Levenberg-Marquardt with column
  * scaling, covariance, error statistics. The linear algebra is SPQR's
  * (calib_spqr.c); the kinematics are the library's zk_fk.

@@ -1,4 +1,4 @@
-/* tools/calib_report.c - the calibration report: text tables for people,
+/* tools/calib/calib_report.c - the calibration report: text tables for people,
  * JSON (jansson) for programs (the shape of `zk calibrate --report`). */
 #include "calib/calib.h"
 

@@ -1,4 +1,4 @@
-/* tools/calib_rigid.c - the least-squares rigid fit of SPEC 9 (Arun, Huang
+/* tools/calib/calib_rigid.c - the least-squares rigid fit of SPEC 9 (Arun, Huang
  * and Blostein 1987): the SVD of the 3x3 cross-covariance by one-sided
  * Jacobi rotations, with the reflection fix for planar clouds. */
 #include "calib/calib.h"

@@ -1,4 +1,4 @@
-/* tools/calib_setup.c - the calibration keys of the setup JSON (README
+/* tools/calib/calib_setup.c - the calibration keys of the setup JSON (README
  * "Calibration"); the cell and pose-set keys are read by poses_gen.c. */
 #include "calib/calib.h"
 #include "common/json_util.h"

@@ -1,4 +1,4 @@
-/* tools/calib_sim.c - synthetic laser-tracker measurements for the tests
+/* tools/calib/calib_sim.c - synthetic laser-tracker measurements for the tests
  * and the demo: a drawn ground truth (arm error terms, track offsets,
  * reflector positions, tracker placement), tracker noise growing with
  * distance, outliers and an unmodelled gravity sag of joints 2-3. The

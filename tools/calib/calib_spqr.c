@@ -1,4 +1,4 @@
-/* tools/calib_spqr.c - see calib_spqr.h. SPQR works on 64-bit indices, so
+/* tools/calib/calib_spqr.c - see calib_spqr.h. SPQR works on 64-bit indices, so
  * everything here is cholmod_l_*. */
 #include "calib/calib_spqr.h"
 

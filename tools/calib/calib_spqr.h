@@ -1,4 +1,4 @@
-/* tools/calib_spqr.h - the calibrator's linear algebra through SuiteSparseQR:
+/* tools/calib/calib_spqr.h - the calibrator's linear algebra through SuiteSparseQR:
  * damped least-squares steps and the rank-revealing QR of the scaled
  * Jacobian. Matrices come in dense column-major (m rows, n columns) and are
  * handed to SPQR as sparse ones (track-offset and reflector columns are

@@ -1,4 +1,4 @@
-/* tools/collide.c - support functions of capsules and boxes for libccd's
+/* tools/calib/collide.c - support functions of capsules and boxes for libccd's
  * MPR intersection test (see collide.h). */
 #include "calib/collide.h"
 

@@ -1,4 +1,4 @@
-/* tools/collide.h - convex shapes of the calibration cell (capsules for the
+/* tools/calib/collide.h - convex shapes of the calibration cell (capsules for the
  * robot's links and sight lines, oriented boxes for the cage and the
  * gripper) and their intersection test by libccd's MPR, which needs only a
  * support function per shape and allocates nothing. */

@@ -1,4 +1,4 @@
-/* tools/poses_gen.c - the calibration pose sets of SPEC 9 (see
+/* tools/calib/poses_gen.c - the calibration pose sets of SPEC 9 (see
  * poses_gen.h): the cell's keys of the setup JSON, the link shapes from
  * the library's FK, the checks, aiming the wrist, the three set kinds. */
 #include "calib/poses_gen.h"

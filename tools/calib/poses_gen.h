@@ -1,4 +1,4 @@
-/* tools/poses_gen.h - measurable calibration poses (SPEC 9, `zk genposes`):
+/* tools/calib/poses_gen.h - measurable calibration poses (SPEC 9, `zk genposes`):
  * the cell (tracker, reflectors, cage boxes, link capsules, gripper box),
  * the pose-set definitions, the per-pose checks and the generator.
  *

@@ -1,4 +1,4 @@
-/* tools/zk_calib.c - `zk calibrate` and `zk simulate-measurements` (SPEC 9,
+/* tools/calib/zk_calib.c - `zk calibrate` and `zk simulate-measurements` (SPEC 9,
  * README "Calibration"). */
 #include "calib/calib.h"
 #include "common/cli.h"

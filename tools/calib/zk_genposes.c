@@ -1,4 +1,4 @@
-/* tools/zk_genposes.c - `zk genposes`: the measurable calibration poses of
+/* tools/calib/zk_genposes.c - `zk genposes`: the measurable calibration poses of
  * SPEC 9 as a measurement CSV with empty reflector fields (the input of
  * zk simulate-measurements and of the measuring session), and on stderr how
  * many candidates each set dropped for which reason. */

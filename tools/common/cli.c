@@ -1,4 +1,4 @@
-/* tools/cli.c - shared command-line plumbing of zk (see cli.h). */
+/* tools/common/cli.c - shared command-line plumbing of zk (see cli.h). */
 #include "common/cli.h"
 #include "common/fmt.h"
 #include "common/model_io.h"

@@ -1,4 +1,4 @@
-/* tools/cli.h - what every zk subcommand shares: the one-line error and
+/* tools/common/cli.h - what every zk subcommand shares: the one-line error and
  * exit 2, --model loading, positional number parsing. */
 #ifndef ZK_TOOLS_CLI_H
 #define ZK_TOOLS_CLI_H

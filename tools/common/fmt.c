@@ -1,4 +1,4 @@
-/* tools/fmt.c - exact, short number output and strict number input. */
+/* tools/common/fmt.c - exact, short number output and strict number input. */
 #include "common/fmt.h"
 
 #include <math.h>

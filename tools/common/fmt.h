@@ -1,4 +1,4 @@
-/* tools/fmt.h - number formatting and parsing shared by the tools. */
+/* tools/common/fmt.h - number formatting and parsing shared by the tools. */
 #ifndef ZK_TOOLS_FMT_H
 #define ZK_TOOLS_FMT_H
 

@@ -1,4 +1,4 @@
-/* tools/json_io.c - JSON <-> zk_request_t / zk_response_t (see json_io.h). */
+/* tools/common/json_io.c - JSON <-> zk_request_t / zk_response_t (see json_io.h). */
 #include "common/json_io.h"
 
 #include <errno.h>

@@ -1,4 +1,4 @@
-/* tools/json_io.h - the JSON request and response of SPEC 6.2 (jansson).
+/* tools/common/json_io.h - the JSON request and response of SPEC 6.2 (jansson).
  * Decoding is strict: unknown fields, wrong types, wrong array sizes and
  * arrays beyond the library's maxima are errors that name the field. */
 #ifndef ZK_TOOLS_JSON_IO_H

@@ -1,4 +1,4 @@
-/* tools/json_util.c - see json_util.h. */
+/* tools/common/json_util.c - see json_util.h. */
 #include "common/json_util.h"
 #include "common/fmt.h"
 

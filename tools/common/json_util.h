@@ -1,4 +1,4 @@
-/* tools/json_util.h - small jansson readers for the setup files: fixed-size
+/* tools/common/json_util.h - small jansson readers for the setup files: fixed-size
  * number arrays and bounded scalars, each error naming the key. */
 #ifndef ZK_TOOLS_JSON_UTIL_H
 #define ZK_TOOLS_JSON_UTIL_H

@@ -1,4 +1,4 @@
-/* tools/model_io.c - reading and writing model files (see model_io.h). */
+/* tools/common/model_io.c - reading and writing model files (see model_io.h). */
 #include "common/model_io.h"
 #include "common/fmt.h"
 

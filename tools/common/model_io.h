@@ -1,4 +1,4 @@
-/* tools/model_io.h - model files for the tools: load (read + the core's
+/* tools/common/model_io.h - model files for the tools: load (read + the core's
  * strict parser) and write (exact %.17g numbers, degree comments). */
 #ifndef ZK_TOOLS_MODEL_IO_H
 #define ZK_TOOLS_MODEL_IO_H

@@ -1,4 +1,4 @@
-/* tools/lcm_client.c - the client side of zkd's protocol (lcm_client.h). */
+/* tools/lcm/lcm_client.c - the client side of zkd's protocol (lcm_client.h). */
 #include "lcm/lcm_client.h"
 
 #include <string.h>

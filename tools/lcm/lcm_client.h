@@ -1,4 +1,4 @@
-/* tools/lcm_client.h - the client side of zkd's protocol, shared by
+/* tools/lcm/lcm_client.h - the client side of zkd's protocol, shared by
  * `zk send` and `zk wall --lcm`: publish a request, wait for the response
  * with its request_id, retry with the same id (zkd answers repeats from its
  * cache). */

@@ -1,4 +1,4 @@
-/* tools/lcm_conv.c - LCM <-> library structs (see lcm_conv.h). */
+/* tools/lcm/lcm_conv.c - LCM <-> library structs (see lcm_conv.h). */
 #include "lcm/lcm_conv.h"
 
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* tools/zk_send.c - `zk send REQUEST.json`: publish a request to a running
+/* tools/lcm/zk_send.c - `zk send REQUEST.json`: publish a request to a running
  * zkd over LCM, wait for the response with the same request_id (retrying
  * with the same id, which the daemon answers from its cache if it already
  * did the work), print it as the JSON of `zk optimize`. Exit 0 on a

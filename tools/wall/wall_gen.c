@@ -1,4 +1,4 @@
-/* tools/wall_gen.c - the wall study's requests (SPEC 8; see wall_gen.h). */
+/* tools/wall/wall_gen.c - the wall study's requests (SPEC 8; see wall_gen.h). */
 #include "wall/wall_gen.h"
 
 #include <math.h>

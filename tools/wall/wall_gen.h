@@ -1,4 +1,4 @@
-/* tools/wall_gen.h - the 80 chained brick-cycle requests of the wall study
+/* tools/wall/wall_gen.h - the 80 chained brick-cycle requests of the wall study
  * (SPEC 8) and the cell's baseline rule. Used by the benchmarks and tests
  * now and by `zk wall` (issue 5). */
 #ifndef ZK_TOOLS_WALL_GEN_H

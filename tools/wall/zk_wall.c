@@ -1,4 +1,4 @@
-/* tools/zk_wall.c - `zk wall`: the wall study of SPEC 8. Builds the 80
+/* tools/wall/zk_wall.c - `zk wall`: the wall study of SPEC 8. Builds the 80
  * chained brick-cycle requests, runs each through the optimizer (in-process,
  * or through a running zkd with --lcm URL) and, as its own chain, through the
  * cell's baseline rule and the same loss; prints the summary per row and for

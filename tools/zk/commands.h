@@ -1,4 +1,4 @@
-/* tools/commands.h - the subcommands of zk, one function each. */
+/* tools/zk/commands.h - the subcommands of zk, one function each. */
 #ifndef ZK_TOOLS_COMMANDS_H
 #define ZK_TOOLS_COMMANDS_H
 

@@ -1,4 +1,4 @@
-/* tools/zk.c - the zk command: dispatch to the subcommands of SPEC 6.3. */
+/* tools/zk/zk.c - the zk command: dispatch to the subcommands of SPEC 6.3. */
 #include "zk/commands.h"
 #include "zednik/zednik.h"
 

@@ -1,4 +1,4 @@
-/* tools/zk_kin.c - the kinematics subcommands of zk: fk, ik, cond, model
+/* tools/zk/zk_kin.c - the kinematics subcommands of zk: fk, ik, cond, model
  * (SPEC 6.3). Output is machine-readable: numbers separated by spaces,
  * exact (shortest round-trip) decimal. */
 #include "common/cli.h"

@@ -1,4 +1,4 @@
-/* tools/zk_opt.c - the optimizer subcommands of zk: intervals, loss,
+/* tools/zk/zk_opt.c - the optimizer subcommands of zk: intervals, loss,
  * optimize (SPEC 6.2, 6.3). Requests are the JSON of SPEC 6.2. */
 #include "common/cli.h"
 #include "zk/commands.h"

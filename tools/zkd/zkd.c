@@ -1,4 +1,4 @@
-/* tools/zkd.c - the zednik daemon (SPEC 7): serves optimize requests over
+/* tools/zkd/zkd.c - the zednik daemon (SPEC 7): serves optimize requests over
  * LCM one at a time in arrival order, answers every decodable request
  * exactly once (errors included), counts and logs undecodable packets,
  * answers repeated request_ids from a cache, publishes a 1 Hz heartbeat,
