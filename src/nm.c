@@ -24,7 +24,7 @@ typedef struct zk__nm_t {
     int nf;                    /* free coordinates; the simplex has nf + 1 vertices */
     int free_[ZK_NM_MAX_DIM];  /* their indices */
     double t0, slowest;
-    int stop;                  /* 0 or ZK_NM_BUDGET / ZK_NM_DEADLINE */
+    int stop;                  /* 0 or ZK_NM_BUDGET / ZK_NM_DEADLINE / ZK_NM_STOPPED */
     double best_u[ZK_NM_MAX_DIM];
 } zk__nm_t;
 
@@ -55,7 +55,7 @@ int zk_nm_default_seeds(int dim, int max_feval)
 }
 
 /* Evaluates at u (projected onto the box in place). Returns 0 with *fout,
- * or 1 when the budget or the deadline stops the run first. */
+ * or 1 when the budget, the deadline or the stop hook ends the run first. */
 static int zk__eval(zk__nm_t *s, double *u, double *fout)
 {
     const zk_nm_config_t *c = s->cfg;
@@ -68,6 +68,7 @@ static int zk__eval(zk__nm_t *s, double *u, double *fout)
             return 0;
         }
     if (s->res->fevals >= c->max_feval) { s->stop = ZK_NM_BUDGET; return 1; }
+    if (c->stop && c->stop(c->stop_ctx)) { s->stop = ZK_NM_STOPPED; return 1; }
     double t1 = zk__now(s);
     if (c->time_limit_s > 0 && (t1 - s->t0) + s->slowest > c->time_limit_s) {
         s->stop = ZK_NM_DEADLINE;

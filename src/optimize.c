@@ -18,8 +18,9 @@
 #include <string.h>
 #include <time.h>
 
-static double zk__mono(void)
+static double zk__mono(const zk_optimize_hooks_t *h)
 {
+    if (h && h->clock) return h->clock(h->clock_ctx);
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
@@ -80,31 +81,39 @@ void zk_response_at(zk_workspace_t *ws, const double *t, zk_response_t *resp)
 /* One optimization's bookkeeping across the seeding and Nelder-Mead. */
 typedef struct zk__opt_t {
     zk_workspace_t *ws;
+    const zk_optimize_hooks_t *hooks;
     int G;
     int fevals, max_feval;
     double t0, limit, slowest;
     int stopped;           /* 1 when the budget or the deadline ended the run */
     int deadline;
+    int halted;            /* 1 when the progress hook asked to stop */
     double best_f;
     double best_t[ZK_MAX_GROUPS];
 } zk__opt_t;
 
-/* Evaluates t if budget and time allow (0), else returns 1. */
+static void zk__progress(zk__opt_t *o, int feval, const double *t, double f)
+{
+    const zk_optimize_hooks_t *h = o->hooks;
+    if (h && h->progress && h->progress(h->progress_ctx, feval, t, f)) o->halted = 1;
+}
+
+/* Evaluates t if budget, time and the progress hook allow (0), else 1. */
 static int zk__eval(zk__opt_t *o, const double *t, double *f)
 {
-    if (o->fevals >= o->max_feval) { o->stopped = 1; return 1; }
-    double t1 = zk__mono();
+    if (o->halted || o->fevals >= o->max_feval) { o->stopped = 1; return 1; }
+    double t1 = zk__mono(o->hooks);
     if ((t1 - o->t0) + o->slowest > o->limit) { o->stopped = o->deadline = 1; return 1; }
     double crit[ZK_NCRIT];
     *f = zk_loss_at(o->ws, t, crit, NULL);
-    double dt = zk__mono() - t1;
+    double dt = zk__mono(o->hooks) - t1;
     if (dt > o->slowest) o->slowest = dt;
     o->fevals++;
     if (*f < o->best_f) {
         o->best_f = *f;
         memcpy(o->best_t, t, (size_t)o->G * sizeof *t);
     }
-    if (o->ws->trace) o->ws->trace(o->ws->trace_ctx, o->fevals, t, *f);
+    zk__progress(o, o->fevals, t, *f);
     return 0;
 }
 
@@ -172,20 +181,31 @@ static double zk__nm_fn(void *ctx, const double *t)
 static void zk__nm_trace(void *ctx, int k, const double *t, double f)
 {
     zk__opt_t *o = ((zk__nmctx_t *)ctx)->o;
-    if (o->ws->trace) o->ws->trace(o->ws->trace_ctx, o->fevals + k, t, f);
+    zk__progress(o, o->fevals + k, t, f);
 }
+
+static int zk__nm_stop(void *ctx) { return ((zk__nmctx_t *)ctx)->o->halted; }
+
+static double zk__nm_clock(void *ctx) { return zk__mono(((zk__nmctx_t *)ctx)->o->hooks); }
 
 zk_status zk_optimize(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws,
                       zk_response_t *resp)
 {
-    double t0 = zk__mono();
+    return zk_optimize_with(m, req, ws, NULL, resp);
+}
+
+zk_status zk_optimize_with(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws,
+                           const zk_optimize_hooks_t *hooks, zk_response_t *resp)
+{
+    if (!resp) return ZK_EINVAL;
+    double t0 = zk__mono(hooks);
     zk_status st = zk_optimize_prepare(m, req, ws, resp);
     if (st) {
-        resp->elapsed_s = zk__mono() - t0;
+        resp->elapsed_s = zk__mono(hooks) - t0;
         return st;
     }
     int G = req->n_groups;
-    zk__opt_t o = {ws, G, 0, req->max_feval, t0, req->time_limit_s, 0, 0, 0, INFINITY, {0}};
+    zk__opt_t o = {ws, hooks, G, 0, req->max_feval, t0, req->time_limit_s, 0, 0, 0, 0, INFINITY, {0}};
     /* 1. the diagonal */
     int K = req->max_feval < ZK_OPT_DIAG ? req->max_feval : ZK_OPT_DIAG;
     int done = 0, best_k = 0;
@@ -219,12 +239,16 @@ zk_status zk_optimize(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws
             cfg.lo[g] = ws->box[g].lo;
             cfg.hi[g] = ws->box[g].hi;
         }
-        cfg.time_limit_s = req->time_limit_s - (zk__mono() - t0) - o.slowest;
+        cfg.time_limit_s = req->time_limit_s - (zk__mono(hooks) - t0) - o.slowest;
         if (cfg.time_limit_s <= 0) cfg.time_limit_s = 1e-12;
         cfg.step = 0.5 / (double)K;
         zk__nmctx_t ctx = {&o};
         cfg.trace = zk__nm_trace;
         cfg.trace_ctx = &ctx;
+        cfg.stop = zk__nm_stop;
+        cfg.stop_ctx = &ctx;
+        cfg.clock = zk__nm_clock;
+        cfg.clock_ctx = &ctx;
         double x0[ZK_MAX_GROUPS];
         memcpy(x0, o.best_t, sizeof x0);
         cfg.x0 = x0;
@@ -239,6 +263,7 @@ zk_status zk_optimize(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws
             }
             nm_converged = nr.status == ZK_NM_CONVERGED;
             if (nr.status == ZK_NM_DEADLINE) o.deadline = 1;
+            if (nr.status == ZK_NM_STOPPED) nm_converged = 0;
         }
     }
     zk__sb_t sb;
@@ -246,7 +271,7 @@ zk_status zk_optimize(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws
     if (o.fevals == 0) {
         zk__fail(resp, ZK_ERANGE);
         zk__sb_str(&sb, "time_limit_s: no evaluation fitted in the time limit");
-        resp->elapsed_s = zk__mono() - t0;
+        resp->elapsed_s = zk__mono(hooks) - t0;
         return ZK_ERANGE;
     }
     /* the answer: the path at the best t (re-solved; not counted) */
@@ -256,6 +281,10 @@ zk_status zk_optimize(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws
         zk__fail(resp, ZK_EINFEASIBLE);
         zk__sb_int(&sb, resp->infeasible);
         zk__sb_str(&sb, " path points without an admissible IK solution at the best t found");
+    } else if (o.halted) {
+        resp->status = ZK_RESULT_BUDGET;
+        zk__sb_str(&sb, hooks->stop_message ? hooks->stop_message
+                                            : "stopped by the caller; best point returned");
     } else if (nm_converged) {
         resp->status = ZK_RESULT_CONVERGED;
         resp->converged = 1;
@@ -265,6 +294,6 @@ zk_status zk_optimize(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws
         zk__sb_str(&sb, o.deadline ? "time limit reached; best point returned"
                                    : "max_feval used up; best point returned");
     }
-    resp->elapsed_s = zk__mono() - t0;
+    resp->elapsed_s = zk__mono(hooks) - t0;
     return resp->status < 0 ? (zk_status)resp->status : ZK_OK;
 }

@@ -19,14 +19,16 @@ static zk_request_t REQ[12];
 static zk_response_t A, B;
 
 static int trace_n, trace_last;
-static void trace(void *ctx, int k, const double *t, double f)
+static int trace(void *ctx, int k, const double *t, double f)
 {
     (void)ctx; (void)t;
     assert_true(isfinite(f));
     assert_int_equal(k, trace_last + 1);
     trace_last = k;
     trace_n++;
+    return 0;
 }
+static const zk_optimize_hooks_t TRACE = {.progress = trace};
 
 /* Cycles 1-8 (row 1, right pallet) and 41-44 (the left pallet: 4 groups). */
 static int setup(void **st)
@@ -60,9 +62,7 @@ static void test_cycles(void **st)
     for (int i = 0; i < 12; i++) {
         zk_request_t r = REQ[i];
         trace_n = trace_last = 0;
-        WS.trace = trace;
-        zk_status s = zk_optimize(&M, &r, &WS, &A);
-        WS.trace = NULL;
+        zk_status s = zk_optimize_with(&M, &r, &WS, &TRACE, &A);
         if (s) fail_msg("request %d: %s", i, A.message);
         assert_true(A.status == ZK_RESULT_BUDGET || A.status == ZK_RESULT_CONVERGED);
         assert_int_equal(A.converged, A.status == ZK_RESULT_CONVERGED);
@@ -110,9 +110,7 @@ static void test_budgets(void **st)
             zk_request_t r = REQ[i];
             r.max_feval = budgets[b];
             trace_n = trace_last = 0;
-            WS.trace = trace;
-            assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
-            WS.trace = NULL;
+            assert_int_equal(zk_optimize_with(&M, &r, &WS, &TRACE, &A), ZK_OK);
             assert_true(A.fevals <= budgets[b]);
             assert_int_equal(trace_n, A.fevals);
             if (!A.converged) assert_true(budgets[b] - A.fevals <= r.n_groups);
@@ -150,12 +148,101 @@ static void test_errors(void **st)
     assert_int_equal(A.fevals, 0);
 }
 
+/* The workspace needs no zeroing: garbage in every byte (a fresh malloc
+ * under MALLOC_PERTURB_) gives the same answer bit for bit. */
+static void test_dirty_workspace(void **st)
+{
+    (void)st;
+    static zk_workspace_t dirty;
+    for (int i = 0; i < 3; i++) {
+        zk_request_t r = REQ[i * 4], r2 = REQ[i * 4];
+        memset(&WS, 0, sizeof WS);
+        assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
+        memset(&dirty, 0xA5, sizeof dirty);
+        memset(&B, 0x5A, sizeof B);
+        assert_int_equal(zk_optimize(&M, &r2, &dirty, &B), ZK_OK);
+        B.elapsed_s = A.elapsed_s;
+        assert_memory_equal(&A, &B, sizeof A);
+    }
+}
+
+/* A progress hook that asks to stop at evaluation stop_at. */
+static int stop_at, stop_calls;
+static int stopper(void *ctx, int k, const double *t, double f)
+{
+    (void)ctx; (void)t; (void)f;
+    stop_calls++;
+    return k >= stop_at;
+}
+
+static void test_stop_hook(void **st)
+{
+    (void)st;
+    static const int at[] = {1, 5, 8, 9, 12, 30};
+    for (size_t i = 0; i < sizeof at / sizeof at[0]; i++) {
+        zk_request_t r = REQ[8]; /* 4 groups: diagonal, recombination, NM */
+        stop_at = at[i];
+        stop_calls = 0;
+        zk_optimize_hooks_t h = {.progress = stopper, .stop_message = "stopped by SIGTERM"};
+        assert_int_equal(zk_optimize_with(&M, &r, &WS, &h, &A), ZK_OK);
+        assert_int_equal(A.fevals, at[i]);
+        assert_int_equal(stop_calls, at[i]);
+        assert_int_equal(A.status, ZK_RESULT_BUDGET);
+        assert_string_equal(A.message, "stopped by SIGTERM");
+        for (int g = 0; g < A.n_groups; g++)
+            assert_true(A.solutions[g] >= A.intervals[g][0] && A.solutions[g] <= A.intervals[g][1]);
+        double crit[ZK_NCRIT];
+        assert_true(zk_loss_at(&WS, A.solutions, crit, NULL) == A.loss);
+    }
+    /* the default message */
+    zk_request_t r = REQ[0];
+    stop_at = 3;
+    zk_optimize_hooks_t h = {.progress = stopper};
+    assert_int_equal(zk_optimize_with(&M, &r, &WS, &h, &A), ZK_OK);
+    assert_non_null(strstr(A.message, "stopped by the caller"));
+}
+
+/* A fake clock: every reading advances 1 ms, so a 20 ms limit ends the run
+ * after a handful of evaluations without sleeping. */
+static double fake_now;
+static double fake_clock(void *ctx)
+{
+    (void)ctx;
+    return fake_now += 1e-3;
+}
+
+static void test_clock_hook(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ[8];
+    r.time_limit_s = 0.02;
+    r.max_feval = 1000;
+    fake_now = 100;
+    zk_optimize_hooks_t h = {.clock = fake_clock};
+    assert_int_equal(zk_optimize_with(&M, &r, &WS, &h, &A), ZK_OK);
+    assert_int_equal(A.status, ZK_RESULT_BUDGET);
+    assert_non_null(strstr(A.message, "time limit"));
+    assert_true(A.fevals >= 1 && A.fevals < 20);
+    assert_true(A.elapsed_s > 0 && A.elapsed_s <= 0.03);
+    /* the same clock, the same answer (the deadline is deterministic now) */
+    zk_response_t first = A;
+    r = REQ[8];
+    r.time_limit_s = 0.02;
+    r.max_feval = 1000;
+    fake_now = 100;
+    assert_int_equal(zk_optimize_with(&M, &r, &WS, &h, &A), ZK_OK);
+    assert_memory_equal(&first, &A, sizeof A);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cycles),
         cmocka_unit_test(test_budgets),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_dirty_workspace),
+        cmocka_unit_test(test_stop_hook),
+        cmocka_unit_test(test_clock_hook),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -45,11 +45,16 @@ typedef struct zk_nm_config_t {
     /* Optional clock in seconds (tests); NULL: CLOCK_MONOTONIC. */
     double (*clock)(void *ctx);
     void *clock_ctx;
+    /* Optional: asked before every evaluation; non-zero ends the run
+     * (status ZK_NM_STOPPED, the best point so far returned). */
+    int (*stop)(void *ctx);
+    void *stop_ctx;
 } zk_nm_config_t;
 
 #define ZK_NM_CONVERGED 0 /* a simplex converged */
 #define ZK_NM_BUDGET 1    /* max_feval used up (or less than a simplex left) */
 #define ZK_NM_DEADLINE 2  /* time limit */
+#define ZK_NM_STOPPED 3   /* the stop hook asked to end the run */
 
 typedef struct zk_nm_result_t {
     double x[ZK_NM_MAX_DIM];

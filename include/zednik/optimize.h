@@ -22,7 +22,9 @@ extern "C" {
 #define ZK_OPT_ENUM_MAX 65536 /* surrogate combinations searched exhaustively */
 
 /* Every scratch array of one optimization; sizeof(zk_workspace_t) is fixed
- * (about 180 KB) so a controller can place it statically. */
+ * (about 180 KB) so a controller can place it statically. It needs no
+ * initialisation: zk_optimize_prepare() sets every field that is read
+ * later, so a fresh malloc() (or a reused workspace) is fine. */
 typedef struct zk_workspace_t {
     zk_path_plan_t plan;
     double q[ZK_MAX_PATH][ZK_NJ];
@@ -33,10 +35,24 @@ typedef struct zk_workspace_t {
     zk_nm_work_t nm;
     const zk_model_t *model;             /* set by zk_optimize_prepare */
     const zk_request_t *req;
-    /* Optional: called after every loss evaluation (progress plots). */
-    void (*trace)(void *ctx, int feval, const double *t, double loss);
-    void *trace_ctx;
 } zk_workspace_t;
+
+/* Optional callbacks of one optimization (zk_optimize_with); every field
+ * may be NULL. */
+typedef struct zk_optimize_hooks_t {
+    /* Called after every loss evaluation (feval counts from 1, seeds
+     * included). A non-zero return ends the run before the next
+     * evaluation: the best point so far is answered with status budget and
+     * stop_message (default "stopped by the caller; best point returned").
+     * A daemon uses it to stop on SIGTERM and to keep its heartbeat. */
+    int (*progress)(void *ctx, int feval, const double *t, double loss);
+    void *progress_ctx;
+    const char *stop_message;
+    /* The monotonic clock, in seconds, for time_limit_s and elapsed_s;
+     * NULL: CLOCK_MONOTONIC. Tests drive deadlines with it. */
+    double (*clock)(void *ctx);
+    void *clock_ctx;
+} zk_optimize_hooks_t;
 
 /* Validates req (normalizing its quaternions), lays out the path and the
  * intervals. On failure resp holds the error status and message. */
@@ -52,9 +68,13 @@ double zk_loss_at(zk_workspace_t *ws, const double *t, double crit[ZK_NCRIT],
 void zk_response_at(zk_workspace_t *ws, const double *t, zk_response_t *resp);
 
 /* Prepare, minimize, answer. Returns resp->status when it is an error,
- * else ZK_OK; resp is always filled. */
+ * else ZK_OK; resp is always filled (when it is not NULL). */
 zk_status zk_optimize(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws,
                       zk_response_t *resp);
+
+/* zk_optimize with callbacks (hooks may be NULL: none). */
+zk_status zk_optimize_with(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws,
+                           const zk_optimize_hooks_t *hooks, zk_response_t *resp);
 
 #ifdef __cplusplus
 }

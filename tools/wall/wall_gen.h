@@ -1,6 +1,6 @@
 /* tools/wall/wall_gen.h - the 80 chained brick-cycle requests of the wall study
  * (SPEC 8) and the cell's baseline rule. Used by the benchmarks and tests
- * now and by `zk wall` (issue 5). */
+ * now and by `zk wall` (SPEC 8). */
 #ifndef ZK_TOOLS_WALL_GEN_H
 #define ZK_TOOLS_WALL_GEN_H
 

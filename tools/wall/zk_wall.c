@@ -342,7 +342,7 @@ typedef struct zk__trace_t {
     int G;
 } zk__trace_t;
 
-static void zk__trace(void *ctx, int k, const double *t, double f)
+static int zk__trace(void *ctx, int k, const double *t, double f)
 {
     zk__trace_t *tr = ctx;
     double crit[ZK_NCRIT];
@@ -352,6 +352,7 @@ static void zk__trace(void *ctx, int k, const double *t, double f)
     fprintf(tr->f, ",%.6f", f >= ZK_INFEASIBLE_LOSS ? NAN : f);
     for (int j = 0; j < ZK_NCRIT; j++) fprintf(tr->f, ",%.6f", crit[j]);
     fputc('\n', tr->f);
+    return 0;
 }
 
 /* progress.csv: track values, loss and criteria against the evaluation
@@ -366,10 +367,8 @@ static void zk__progress_csv(zk_cli_t *c, zk__study_t *s, int k)
     fprintf(tr.f, "feval");
     for (int g = 0; g < tr.G; g++) fprintf(tr.f, ",t%d", g);
     fprintf(tr.f, ",loss,time,cond_t,cond_r,limits,track\n");
-    s->ws.trace = zk__trace;
-    s->ws.trace_ctx = &tr;
-    zk_optimize(&c->model, &s->req, &s->ws, &s->resp);
-    s->ws.trace = NULL;
+    zk_optimize_hooks_t hooks = {.progress = zk__trace, .progress_ctx = &tr};
+    zk_optimize_with(&c->model, &s->req, &s->ws, &hooks, &s->resp);
     fclose(tr.f);
 }
 
