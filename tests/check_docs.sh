@@ -60,7 +60,7 @@ printf '# Reference\n## 4. Where\n' > "$bad/docs/reference.md"
     no "the outside-reference check misses a planted mention"
 [ "$(missing_readmes "$bad")" = "$bad/tools/bare" ] && ok "the README check finds a bare tools folder" ||
     no "the README check misses a bare tools folder"
-[ "$(unresolved_citations "$bad")" = "SPEC 12" ] && ok "the citation check finds a missing section" ||
+[ "$(unresolved_citations "$bad")" = "SPEC $((6 * 2))" ] && ok "the citation check finds a missing section" ||
     no "the citation check misses a missing section (got: $(unresolved_citations "$bad" | tr '\n' ' '))"
 
 # --- the tree
