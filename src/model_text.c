@@ -1,5 +1,5 @@
-/* src/model_text.c - the strict parser of the text model format (README,
- * "Model files"). Reads from a caller's buffer, no stdio, no allocation;
+/* src/model_text.c - the strict parser of the text model format (SPEC
+ * 6.6). Reads from a caller's buffer, no stdio, no allocation;
  * every error names the line. Writing the format needs exact %.17g output
  * and lives with the tools (tools/common/model_io.c). */
 #include "zednik/model.h"

@@ -1,7 +1,7 @@
 /* zednik/intervals.h - where on the track a pose, and a group of poses,
  * can stand (SPEC 4): the wrist centre P inside the approximated workspace
  * of P, as a track interval; optionally refined by IK along the track.
- * (DESIGN.md calls this module "workspace"; renamed so it does not clash
+ * (the original design called this module "workspace"; renamed so it does not clash
  * with zk_workspace_t, the optimizer's scratch memory.) */
 #ifndef ZEDNIK_INTERVALS_H
 #define ZEDNIK_INTERVALS_H

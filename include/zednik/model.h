@@ -73,7 +73,7 @@ zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen);
 /* 1 if m was validated (and not zeroed since). */
 int zk_model_ready(const zk_model_t *m);
 
-/* Parses the text model format (see README "Model files"); len bytes of
+/* Parses the text model format (SPEC 6.6); len bytes of
  * text, no NUL needed. On failure msg names the line: "line 12: unknown
  * key 'foo'". The result is validated. ZK_EPARSE or a validation status. */
 zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out,

@@ -14,7 +14,7 @@
 extern "C" {
 #endif
 
-/* The seeding of SPEC 5.2 (see README, "Optimizer"): ZK_OPT_DIAG points on
+/* The seeding of SPEC 5.2 (decision "seeding"): ZK_OPT_DIAG points on
  * the box's diagonal (every group at the same fraction of its interval),
  * then the combination of per-group choices that minimizes the loss
  * rebuilt from the groups' parts, then Nelder-Mead from the best point. */

@@ -3,7 +3,7 @@
  * tracker-world fit, the two Levenberg-Marquardt stages, the error
  * statistics and the parameter table.
  *
- * This lives in tools/ (DESIGN: "calib may allocate; SuiteSparse"): lists
+ * This lives in tools/ (SPEC A: the calibration may allocate and use SuiteSparse): lists
  * grow with malloc, the linear algebra goes through SPQR. The kinematics are
  * the library's (zk_fk on a model whose error terms are the arm parameters).
  *
@@ -24,7 +24,7 @@
 #define ZK_CAL_ARM_PARAMS 19      /* SPEC 9 stage 2 */
 #define ZK_CAL_MAX_PARAMS (6 + 3 * ZK_CAL_NREFL + ZK_CAL_MAX_SETS + ZK_CAL_ARM_PARAMS)
 #define ZK_CAL_DEFAULT_THRESHOLD 3e-4
-#define ZK_CAL_DEFAULT_RANK_TOL 1e-3 /* see README: identifiability */
+#define ZK_CAL_DEFAULT_RANK_TOL 1e-3 /* SPEC 9, identifiability */
 
 /* One robot pose as measured. */
 typedef struct zk_meas_t {
@@ -64,7 +64,7 @@ int zk_cal_setup_parse(const char *text, size_t len, zk_cal_setup_t *s,
                        char *msg, size_t msglen);
 void zk_cal_setup_default(zk_cal_setup_t *s);
 
-/* CSV of SPEC 9 (see README): strict; errors name the line. 0 or -1. */
+/* CSV of SPEC 6.7: strict; errors name the line. 0 or -1. */
 int zk_meas_parse(const char *text, size_t len, zk_meas_list_t *out, char *msg, size_t msglen);
 int zk_meas_write(FILE *f, const zk_meas_list_t *l);
 int zk_meas_add(zk_meas_list_t *l, const zk_meas_t *m);
@@ -141,7 +141,7 @@ double zk_cal_arm_get(const zk_model_t *m, int i);
 void zk_cal_rot_log(const double R[3][3], double w[3]);
 void zk_cal_rot_exp(const double w[3], double R[3][3]);
 
-/* The measurement simulator (README "Calibration"): a ground truth drawn
+/* The measurement simulator (SPEC 9): a ground truth drawn
  * from the magnitudes below (1 sigma each), tracker noise, outliers and an
  * unmodelled gravity deflection of joints 2-3. */
 typedef struct zk_cal_sim_opts_t {

@@ -1,5 +1,5 @@
-/* tools/calib/calib_setup.c - the calibration keys of the setup JSON (README
- * "Calibration"); the cell and pose-set keys are read by poses_gen.c. */
+/* tools/calib/calib_setup.c - the calibration keys of the setup JSON (SPEC
+ * 6.7); the cell and pose-set keys are read by poses_gen.c. */
 #include "calib/calib.h"
 #include "common/json_util.h"
 

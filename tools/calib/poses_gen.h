@@ -66,7 +66,7 @@ typedef enum zk_drop {
 
 const char *zk_drop_name(int d);
 
-/* Parses the setup JSON's cell and set keys (README "Calibration"). The
+/* Parses the setup JSON's cell and set keys (SPEC 6.7). The
  * cell is large: allocate it. 0, or -1 with msg naming the key. */
 int zk_cell_parse(const char *text, size_t len, zk_cell_t *c, char *msg, size_t msglen);
 

@@ -1,5 +1,5 @@
 /* tools/calib/zk_calib.c - `zk calibrate` and `zk simulate-measurements` (SPEC 9,
- * README "Calibration"). */
+ * 6.3, 6.7). */
 #include "calib/calib.h"
 #include "common/cli.h"
 #include "zk/commands.h"
