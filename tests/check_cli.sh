@@ -69,5 +69,5 @@ sed 's/^vmax = 0.422/vmax = fast/' "$tmp/nominal.model" > "$tmp/bad.model"
 line=$(grep -n '^vmax = fast' "$tmp/bad.model" | cut -d: -f1)
 bad "model with a bad value names the line" "line $line: not a number for 'vmax'" \
     $ZK fk $q --model "$tmp/bad.model"
-bad "unknown option" "unknown option '--fast'" $ZK fk $q --fast
+bad "unknown option" "unknown option --fast" $ZK fk $q --fast
 bad "unknown command" "unknown command" $ZK frobnicate

@@ -46,19 +46,12 @@ static void zk__measurements(zk_cli_t *c, const char *path, zk_meas_list_t *l)
 
 static FILE *zk__open(zk_cli_t *c, const char *path)
 {
-    if (!path || strcmp(path, "-") == 0) return stdout;
-    FILE *f = fopen(path, "w");
-    if (!f) zk_cli_die(c, "%s: %s", path, strerror(errno));
-    return f;
+    return path ? zk_open_or_die(c->name, path) : stdout;
 }
 
 static void zk__close(zk_cli_t *c, FILE *f, const char *path)
 {
-    if (f == stdout) {
-        if (fflush(f)) zk_cli_die(c, "write error on stdout");
-        return;
-    }
-    if (ferror(f) | fclose(f)) zk_cli_die(c, "%s: write error", path);
+    zk_close_or_die(c->name, f, f == stdout ? "stdout" : path);
 }
 
 static void zk__progress(void *ctx, int stage, int iter, double rms, double lambda, int acc)
@@ -71,22 +64,28 @@ static void zk__progress(void *ctx, int stage, int iter, double rms, double lamb
 int zk_cmd_calibrate(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "calibrate"};
-    static const char *const flags[] = {"--quiet", NULL};
-    static const char *const valued[] = {"--setup", "--out", "--report", NULL};
-    int fl[1] = {0};
-    const char *v[3] = {NULL, NULL, NULL};
-    zk_cli_parse(&c, argc, argv, flags, fl, valued, v);
+    const char *setup = NULL, *out = "calibrated.model", *report = NULL;
+    int quiet = 0;
+    const zk_opt_t opts[] = {
+        ZK_O_STR("--setup", &setup, "SETUP.json", "the cell setup (SPEC 9; - for stdin); required"),
+        ZK_O_STR("--out", &out, "MODEL", "the calibrated model file (- for stdout); default calibrated.model"),
+        ZK_O_STR("--report", &report, "FILE.json", "the fit report as JSON (- for stdout)"),
+        ZK_O_FLAG("--quiet", &quiet, "no progress lines on stderr"),
+        ZK_O_END};
+    zk_cli_parse(&c, argc, argv, "MEASUREMENTS.csv --setup SETUP.json",
+                 "The two-stage calibration of SPEC 9 from tracker measurements (- for\n"
+                 "stdin): the tables on stdout (on stderr when the model goes to stdout),\n"
+                 "progress on stderr, the model file.\n", opts);
     if (c.npos != 1) zk_cli_die(&c, "usage: zk calibrate MEASUREMENTS.csv --setup SETUP.json "
                                     "[--out MODEL] [--report FILE.json] [--quiet]");
     zk_cli_model(&c);
     zk_cal_setup_t s;
-    zk__setup(&c, v[0], &s);
+    zk__setup(&c, setup, &s);
     zk_meas_list_t l;
     zk__measurements(&c, c.pos[0], &l);
     zk_cal_result_t *r = malloc(sizeof *r);
     if (!r) zk_cli_die(&c, "out of memory");
     char msg[512];
-    int quiet = fl[0];
     if (zk_calibrate(&c.model, &s, &l, zk__progress, &quiet, r, msg, sizeof msg)) {
         zk_meas_free(&l);
         free(r);
@@ -106,34 +105,23 @@ int zk_cmd_calibrate(int argc, char **argv)
                             "reflector order and the joint columns\n", r->tracker_w_initial[0],
                     r->tracker_w_initial[1], r->tracker_w_initial[2], sqrt(d2));
     }
-    const char *out = v[1] ? v[1] : "calibrated.model";
     FILE *f = zk__open(&c, out);
     zk_tool_model_write(f, &r->model);
     zk__close(&c, f, out);
-    if (v[2]) {
+    if (report) {
         char *js = zk_cal_report_json(r);
-        FILE *g = zk__open(&c, v[2]);
+        FILE *g = zk__open(&c, report);
         fprintf(g, "%s\n", js ? js : "null");
         free(js);
-        zk__close(&c, g, v[2]);
+        if (g != stdout) zk__close(&c, g, report);
     }
     FILE *tab = f == stdout ? stderr : stdout; /* the model may own stdout */
     zk_cal_report_print(tab, r);
     fprintf(tab, "model written to %s\n", out);
     zk_meas_free(&l);
     free(r);
-    free(c.pos);
+    zk_cli_done(&c);
     return 0;
-}
-
-static double zk__opt(zk_cli_t *c, const char *v, const char *name, double lo, double hi,
-                      double def)
-{
-    if (!v) return def;
-    double x;
-    if (zk_parse_double(v, &x) || x < lo || x > hi)
-        zk_cli_die(c, "%s: '%s' is not a number in [%g, %g]", name, v, lo, hi);
-    return x;
 }
 
 static json_t *zk__truth_json(const zk_meas_list_t *l, const zk_model_t *tm,
@@ -173,26 +161,36 @@ static json_t *zk__truth_json(const zk_meas_list_t *l, const zk_model_t *tm,
 int zk_cmd_simulate(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "simulate-measurements"};
-    static const char *const valued[] = {"--setup", "--out", "--truth", "--truth-model",
-                                         "--seed", "--outliers", "--deflection",
-                                         "--noise-scale", NULL};
-    const char *v[8] = {0};
-    zk_cli_parse(&c, argc, argv, NULL, NULL, valued, v);
+    const char *setup = NULL, *out = NULL, *truth_json = NULL, *truth_model = NULL;
+    zk_cal_sim_opts_t o;
+    zk_cal_sim_defaults(&o);
+    long long seed = 1;
+    double ns = 1;
+    o.outlier_fraction = 0;
+    o.deflection = 0;
+    const zk_opt_t opts[] = {
+        ZK_O_STR("--setup", &setup, "SETUP.json", "the cell setup (SPEC 9; - for stdin); required"),
+        ZK_O_STR("--out", &out, "FILE", "the measurement CSV; default stdout"),
+        ZK_O_STR("--truth", &truth_json, "FILE.json", "the true parameters and the outliers as JSON"),
+        ZK_O_STR("--truth-model", &truth_model, "FILE", "the true model as a model file"),
+        ZK_O_I64("--seed", &seed, "N", "the random seed; default 1", 0, 1e15),
+        ZK_O_DBL("--outliers", &o.outlier_fraction, "F", "the fraction of outlier poses; default 0", 0, 1),
+        ZK_O_DBL("--deflection", &o.deflection, "M", "the arm's deflection at full reach; default 0", 0, 0.01),
+        ZK_O_DBL("--noise-scale", &ns, "S", "the factor on the tracker noise; default 1", 0, 100),
+        ZK_O_END};
+    zk_cli_parse(&c, argc, argv, "POSES.csv --setup SETUP.json",
+                 "Synthetic tracker measurements with a known truth for the poses of\n"
+                 "POSES.csv (zk genposes; - for stdin).\n", opts);
     if (c.npos != 1)
         zk_cli_die(&c, "usage: zk simulate-measurements POSES.csv --setup SETUP.json [--out "
                        "FILE] [--truth FILE.json] [--truth-model FILE] [--seed N] "
                        "[--outliers FRACTION] [--deflection M] [--noise-scale S]");
     zk_cli_model(&c);
     zk_cal_setup_t s;
-    zk__setup(&c, v[0], &s);
+    zk__setup(&c, setup, &s);
     zk_meas_list_t l;
     zk__measurements(&c, c.pos[0], &l);
-    zk_cal_sim_opts_t o;
-    zk_cal_sim_defaults(&o);
-    o.seed = (unsigned long long)zk__opt(&c, v[4], "--seed", 0, 1e15, 1);
-    o.outlier_fraction = zk__opt(&c, v[5], "--outliers", 0, 1, 0);
-    o.deflection = zk__opt(&c, v[6], "--deflection", 0, 0.01, 0);
-    double ns = zk__opt(&c, v[7], "--noise-scale", 0, 100, 1);
+    o.seed = (unsigned long long)seed;
     o.noise_const *= ns;
     o.noise_per_m *= ns;
     int *outlier = calloc((size_t)l.n, sizeof *outlier);
@@ -201,27 +199,27 @@ int zk_cmd_simulate(int argc, char **argv)
     char msg[512];
     if (!outlier || zk_cal_simulate(&c.model, &s, &o, &l, outlier, &tm, &truth, msg, sizeof msg))
         zk_cli_die(&c, "%s", outlier ? msg : "out of memory");
-    FILE *f = zk__open(&c, v[1]);
+    FILE *f = zk__open(&c, out);
     fprintf(f, "# simulated by zk simulate-measurements, seed %llu, outliers %g, deflection %g m\n",
             o.seed, o.outlier_fraction, o.deflection);
     zk_meas_write(f, &l);
-    zk__close(&c, f, v[1] ? v[1] : "-");
-    if (v[2]) {
+    if (f != stdout) zk__close(&c, f, out);
+    if (truth_json) {
         json_t *j = zk__truth_json(&l, &tm, &truth, outlier);
-        FILE *g = zk__open(&c, v[2]);
+        FILE *g = zk__open(&c, truth_json);
         char *text = json_dumps(j, JSON_INDENT(1) | JSON_REAL_PRECISION(17));
         fprintf(g, "%s\n", text ? text : "null");
         free(text);
         json_decref(j);
-        zk__close(&c, g, v[2]);
+        if (g != stdout) zk__close(&c, g, truth_json);
     }
-    if (v[3]) {
-        FILE *g = zk__open(&c, v[3]);
+    if (truth_model) {
+        FILE *g = zk__open(&c, truth_model);
         zk_tool_model_write(g, &tm);
-        zk__close(&c, g, v[3]);
+        if (g != stdout) zk__close(&c, g, truth_model);
     }
     free(outlier);
     zk_meas_free(&l);
-    free(c.pos);
+    zk_cli_done(&c);
     return 0;
 }

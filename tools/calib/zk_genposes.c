@@ -14,41 +14,36 @@
 int zk_cmd_genposes(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "genposes"};
-    static const char *const flags[] = {"--explain", NULL};
-    static const char *const valued[] = {"--setup", "--out", "--val-every", NULL};
-    const char *v[3] = {NULL, NULL, NULL};
-    int fl[1] = {0};
-    zk_cli_parse(&c, argc, argv, flags, fl, valued, v);
-    if (c.npos != 0 || !v[0])
+    const char *setup = NULL, *out = NULL;
+    int every = 4, explain = 0;
+    const zk_opt_t opts[] = {
+        ZK_O_STR("--setup", &setup, "SETUP.json", "the cell setup (SPEC 9; - for stdin); required"),
+        ZK_O_STR("--out", &out, "POSES.csv", "the pose CSV; default stdout"),
+        ZK_O_INT("--val-every", &every, "N", "every Nth pose of a set is a validation pose (0: none); default 4", 0, 1000),
+        ZK_O_FLAG("--explain", &explain, "every dropped candidate with its culprit, on stderr"),
+        ZK_O_END};
+    zk_cli_parse(&c, argc, argv, "--setup SETUP.json",
+                 "The measurable calibration poses of SPEC 9 as a measurement CSV with\n"
+                 "empty reflector fields; on stderr the drops per set and reason.\n", opts);
+    if (c.npos != 0 || !setup)
         zk_cli_die(&c, "usage: zk genposes --setup SETUP.json [--out POSES.csv] [--val-every N] "
                        "[--explain]");
     zk_cli_model(&c);
-    int every = 4;
-    if (v[2]) {
-        char *end;
-        errno = 0;
-        long n = strtol(v[2], &end, 10);
-        if (errno || *end || end == v[2] || n < 0 || n > 1000)
-            zk_cli_die(&c, "--val-every: '%s' is not an integer in [0, 1000]", v[2]);
-        every = (int)n;
-    }
     char msg[512];
     size_t len;
-    char *text = zk_read_file(v[0], &len, msg, sizeof msg);
-    if (!text) zk_cli_die(&c, "setup %s", msg);
+    char *text = zk_read_file(setup, &len, msg, sizeof msg);
+    if (!text) zk_cli_die(&c, "setup: %s", msg);
     zk_cell_t *cell = malloc(sizeof *cell);
     if (!cell) zk_cli_die(&c, "out of memory");
-    if (zk_cell_parse(text, len, cell, msg, sizeof msg)) zk_cli_die(&c, "setup %s: %s", v[0], msg);
+    if (zk_cell_parse(text, len, cell, msg, sizeof msg)) zk_cli_die(&c, "setup %s: %s", setup, msg);
     free(text);
-    if (cell->nsets == 0) zk_cli_die(&c, "setup %s: sets: none defined", v[0]);
-    zk_meas_list_t out;
+    if (cell->nsets == 0) zk_cli_die(&c, "setup %s: sets: none defined", setup);
+    zk_meas_list_t poses;
     static int drops[ZK_GEN_MAX_SETS][ZK_DROP_COUNT];
-    if (zk_genposes(cell, &c.model, every, fl[0] ? stderr : NULL, &out, drops, msg, sizeof msg)) zk_cli_die(&c, "%s", msg);
-    FILE *f = stdout;
-    if (v[1] && strcmp(v[1], "-") != 0 && !(f = fopen(v[1], "w")))
-        zk_cli_die(&c, "%s: %s", v[1], strerror(errno));
-    zk_meas_write(f, &out);
-    if (f != stdout ? (ferror(f) | fclose(f)) : fflush(f)) zk_cli_die(&c, "write error");
+    if (zk_genposes(cell, &c.model, every, explain ? stderr : NULL, &poses, drops, msg, sizeof msg)) zk_cli_die(&c, "%s", msg);
+    FILE *f = out ? zk_open_or_die(c.name, out) : stdout;
+    zk_meas_write(f, &poses);
+    zk_close_or_die(c.name, f, f == stdout ? "stdout" : out);
     /* the summary: one line per set and the total */
     int tot[ZK_DROP_COUNT] = {0};
     fprintf(stderr, "%-16s %9s", "set", "candidates");
@@ -65,8 +60,8 @@ int zk_cmd_genposes(int argc, char **argv)
         for (int d = 0; d < ZK_DROP_COUNT; d++) fprintf(stderr, " %11d", row[d]);
         fputc('\n', stderr);
     }
-    zk_meas_free(&out);
+    zk_meas_free(&poses);
     free(cell);
-    free(c.pos);
+    zk_cli_done(&c);
     return 0;
 }

@@ -18,35 +18,21 @@ void zk_cli_die(const zk_cli_t *c, const char *fmt, ...)
     exit(ZK_EXIT_BADINPUT);
 }
 
-void zk_cli_parse(zk_cli_t *c, int argc, char **argv, const char *const *flags,
-                  int *flag_set, const char *const *valued, const char **vals)
+void zk_cli_parse(zk_cli_t *c, int argc, char **argv, const char *synopsis,
+                  const char *about, const zk_opt_t *opts)
 {
+    snprintf(c->name, sizeof c->name, "zk %s", c->cmd);
     c->model_path = NULL;
     c->npos = 0;
     c->pos = calloc((size_t)argc + 1, sizeof *c->pos);
     if (!c->pos) zk_cli_die(c, "out of memory");
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        if (strncmp(a, "--", 2) != 0 || a[2] == '\0') {
-            c->pos[c->npos++] = argv[i];
-            continue;
-        }
-        if (strcmp(a, "--model") == 0) {
-            if (i + 1 >= argc) zk_cli_die(c, "--model needs a FILE");
-            c->model_path = argv[++i];
-            continue;
-        }
-        int hit = 0;
-        for (int k = 0; flags && flags[k]; k++)
-            if (strcmp(a, flags[k]) == 0) { flag_set[k] = 1; hit = 1; }
-        for (int k = 0; !hit && valued && valued[k]; k++)
-            if (strcmp(a, valued[k]) == 0) {
-                if (i + 1 >= argc) zk_cli_die(c, "%s needs a value", a);
-                vals[k] = argv[++i];
-                hit = 1;
-            }
-        if (!hit) zk_cli_die(c, "unknown option '%s' (see zk --help)", a);
-    }
+    const zk_opt_t more[] = {
+        ZK_O_STR("--model", &c->model_path, "FILE",
+                 "the model file (SPEC 1.3; - for stdin); default: the nominal model"),
+        ZK_O_END};
+    static const zk_opt_t none[] = {ZK_O_END};
+    zk_prog_t p = {c->name, synopsis, about, opts ? opts : none, more};
+    zk_opt_parse(&p, argc, argv, c->pos, &c->npos);
 }
 
 void zk_cli_model(zk_cli_t *c)
@@ -57,7 +43,7 @@ void zk_cli_model(zk_cli_t *c)
     }
     char msg[512];
     if (zk_tool_model_load(c->model_path, &c->model, msg, sizeof msg) != ZK_OK)
-        zk_cli_die(c, "model %s", msg);
+        zk_cli_die(c, "%s", msg);
 }
 
 void zk_cli_numbers(const zk_cli_t *c, int from, int n, double *out,
@@ -76,4 +62,11 @@ void zk_cli_print(FILE *f, const double *v, int n)
         fprintf(f, i ? " %s" : "%s", b);
     }
     fputc('\n', f);
+}
+
+void zk_cli_done(zk_cli_t *c)
+{
+    zk_close_or_die(c->name, stdout, "stdout");
+    free(c->pos);
+    c->pos = NULL;
 }

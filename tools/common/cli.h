@@ -1,15 +1,17 @@
-/* tools/common/cli.h - what every zk subcommand shares: the one-line error and
- * exit 2, --model loading, positional number parsing. */
+/* tools/common/cli.h - what every zk subcommand shares: the option layer
+ * with --model added to each table, the one-line error and exit 2, --model
+ * loading, positional number parsing, checked output. */
 #ifndef ZK_TOOLS_CLI_H
 #define ZK_TOOLS_CLI_H
 
 #include <stdio.h>
 #include "zednik/zednik.h"
-
-#define ZK_EXIT_BADINPUT 2
+#include "common/io.h"
+#include "common/opt.h"
 
 typedef struct zk_cli_t {
     const char *cmd;         /* subcommand name, for messages */
+    char name[48];           /* "zk CMD" */
     const char *model_path;  /* --model FILE or NULL */
     zk_model_t model;        /* loaded model (nominal by default) */
     int npos;
@@ -20,11 +22,11 @@ typedef struct zk_cli_t {
 void zk_cli_die(const zk_cli_t *c, const char *fmt, ...)
     __attribute__((format(printf, 2, 3), noreturn));
 
-/* Splits argv into options and positionals. flags: NULL-terminated list of
- * boolean options ("--all"); valued: options taking a value ("--config").
- * Unknown options are fatal. Values land in vals[i] for valued[i]. */
-void zk_cli_parse(zk_cli_t *c, int argc, char **argv, const char *const *flags,
-                  int *flag_set, const char *const *valued, const char **vals);
+/* Parses argv against opts (terminated by {0}; NULL: none) plus --model,
+ * --help and --version. synopsis: the positionals for the usage line;
+ * about: the usage's paragraph. Positionals land in c->pos. */
+void zk_cli_parse(zk_cli_t *c, int argc, char **argv, const char *synopsis,
+                  const char *about, const zk_opt_t *opts);
 
 /* Loads --model (or the nominal model). */
 void zk_cli_model(zk_cli_t *c);
@@ -35,5 +37,8 @@ void zk_cli_numbers(const zk_cli_t *c, int from, int n, double *out,
 
 /* Prints n numbers separated by spaces and a newline, exactly. */
 void zk_cli_print(FILE *f, const double *v, int n);
+
+/* The checked end of a subcommand: stdout flushed or exit 2 naming it. */
+void zk_cli_done(zk_cli_t *c);
 
 #endif

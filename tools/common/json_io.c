@@ -186,40 +186,6 @@ done:
     return st;
 }
 
-char *zk_read_file(const char *path, size_t *len, char *msg, size_t cap)
-{
-    FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
-    if (!f) {
-        snprintf(msg, cap, "%s: %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t n = 0, size = 1 << 16;
-    char *buf = malloc(size);
-    while (buf) {
-        size_t r = fread(buf + n, 1, size - n - 1, f);
-        n += r;
-        if (n < size - 1) break;
-        if (size >= (64u << 20)) { free(buf); buf = NULL; snprintf(msg, cap, "%s: larger than 64 MiB", path); break; }
-        char *nb = realloc(buf, size * 2);
-        if (!nb) { free(buf); buf = NULL; break; }
-        buf = nb;
-        size *= 2;
-    }
-    int err = ferror(f);
-    if (f != stdin) fclose(f);
-    if (!buf) {
-        if (!msg[0]) snprintf(msg, cap, "%s: out of memory", path);
-        return NULL;
-    }
-    if (err) {
-        free(buf);
-        snprintf(msg, cap, "%s: read error", path);
-        return NULL;
-    }
-    buf[n] = '\0';
-    *len = n;
-    return buf;
-}
 
 static json_t *zk__num(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 

@@ -7,15 +7,12 @@
 #include <stddef.h>
 #include <stdio.h>
 #include "zednik/zednik.h"
+#include "common/io.h"
 
 /* Decodes text into req (defaults first, from the model). Does not run
  * zk_request_validate. ZK_EPARSE / ZK_ESIZE / ZK_ERANGE with msg. */
 zk_status zk_json_read_request(const char *text, size_t len, const zk_model_t *m,
                                zk_request_t *req, char *msg, size_t msglen);
-
-/* Reads a whole file (or "-" for stdin) into a malloc'ed NUL-terminated
- * buffer; NULL with msg on failure. */
-char *zk_read_file(const char *path, size_t *len, char *msg, size_t msglen);
 
 /* The response as one line of JSON (malloc'ed); non-finite numbers are
  * written as null. */

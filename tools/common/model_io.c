@@ -1,8 +1,8 @@
 /* tools/common/model_io.c - reading and writing model files (see model_io.h). */
 #include "common/model_io.h"
 #include "common/fmt.h"
+#include "common/io.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,29 +12,18 @@
 
 zk_status zk_tool_model_load(const char *path, zk_model_t *m, char *msg, size_t msglen)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(msg, msglen, "%s: %s", path, strerror(errno));
-        return ZK_EINVAL;
-    }
-    char *buf = malloc(ZK_MODEL_FILE_MAX);
-    if (!buf) {
-        fclose(f);
-        snprintf(msg, msglen, "%s: out of memory", path);
-        return ZK_EINVAL;
-    }
-    size_t n = fread(buf, 1, ZK_MODEL_FILE_MAX, f);
-    int err = ferror(f), big = (n == ZK_MODEL_FILE_MAX);
-    fclose(f);
-    if (err || big) {
+    size_t n;
+    char *buf = zk_read_file(path, &n, msg, msglen); /* "-": standard input */
+    if (!buf) return ZK_EINVAL;
+    if (n > ZK_MODEL_FILE_MAX) {
         free(buf);
-        snprintf(msg, msglen, "%s: %s", path, err ? "read error" : "file larger than 1 MiB");
-        return ZK_EPARSE;
+        snprintf(msg, msglen, "model %s: file larger than 1 MiB", path);
+        return ZK_ESIZE;
     }
     char inner[ZK_MSG_MAX];
     zk_status st = zk_model_parse(buf, n, m, inner, sizeof inner);
     free(buf);
-    if (st) snprintf(msg, msglen, "%s: %s", path, inner);
+    if (st) snprintf(msg, msglen, "model %s: %s", path, inner);
     return st;
 }
 

@@ -6,7 +6,10 @@
 #include <stdio.h>
 #include "zednik/model.h"
 
-/* Loads path into *m. On failure writes "PATH: line N: ..." into msg. */
+/* Loads path ("-": standard input) into *m. A file that cannot be opened or
+ * read: ZK_EINVAL with "cannot open PATH: REASON" in msg; a malformed one:
+ * the parser's status with "model PATH: line N: ..." in msg. Callers print
+ * msg as it is. */
 zk_status zk_tool_model_load(const char *path, zk_model_t *m, char *msg, size_t msglen);
 
 /* Writes m in the text format; returns 0, or -1 on a write error. */

@@ -42,21 +42,26 @@ static int64_t zk__fresh_id(void)
 int zk_cmd_send(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "send"};
-    static const char *const valued[] = {"--lcm-url", "--id", "--timeout", "--retries",
-                                         "--channel", "--reply-channel", "--repeat", NULL};
-    static const char *const flags[] = {"--stats", NULL};
-    const char *v[7] = {NULL};
-    int stats = 0;
-    zk_cli_parse(&c, argc, argv, flags, &stats, valued, v);
+    const char *url = NULL, *channel = ZK_CHANNEL_REQUEST, *reply = NULL;
+    long long id = 0;
+    double timeout = 20.0;
+    int retries = 2, repeat = 1, stats = 0, id_set = 0;
+    const zk_opt_t opts[] = {
+        ZK_O_STR("--lcm-url", &url, "URL", "the LCM URL; default: LCM's default (LCM_DEFAULT_URL)"),
+        ZK_O_I64("--id", &id, "N", "the request_id; default: a fresh one", 0, 0, .seen = &id_set),
+        ZK_O_DBL("--timeout", &timeout, "S", "seconds to wait per try; default 20", 0.001, 86400),
+        ZK_O_INT("--retries", &retries, "N", "tries after the first, same id; default 2", 0, 100),
+        ZK_O_STR("--channel", &channel, "C", "the request channel; default " ZK_CHANNEL_REQUEST),
+        ZK_O_STR("--reply-channel", &reply, "C", "the reply_channel of the request; default: the daemon's"),
+        ZK_O_INT("--repeat", &repeat, "N", "send N requests with consecutive ids (load tests)", 1, 1000000),
+        ZK_O_FLAG("--stats", &stats, "print round-trip times (p50, p99, max) and the rate, not the JSON"),
+        ZK_O_END};
+    zk_cli_parse(&c, argc, argv, "REQUEST.json",
+                 "The request (SPEC 6.2; - for stdin) through a running zkd over LCM; prints\n"
+                 "the JSON response as zk optimize does. Exit 3 when no response came in\n"
+                 "time, 2 on bad input.\n", opts);
     if (c.npos != 1) zk_cli_die(&c, "want REQUEST.json");
-    double timeout = 20.0, d;
-    int retries = 2, repeat = 1;
-    int64_t id = v[1] ? strtoll(v[1], NULL, 10) : zk__fresh_id();
-    if (v[2] && (zk_parse_double(v[2], &d) || !(d > 0))) zk_cli_die(&c, "--timeout: '%s' is not > 0", v[2]);
-    if (v[2]) timeout = d;
-    if (v[3]) { retries = atoi(v[3]); if (retries < 0 || retries > 100) zk_cli_die(&c, "--retries: 0 .. 100"); }
-    if (v[6]) { repeat = atoi(v[6]); if (repeat < 1 || repeat > 1000000) zk_cli_die(&c, "--repeat: 1 .. 1000000"); }
-    const char *channel = v[4] ? v[4] : ZK_CHANNEL_REQUEST;
+    if (!id_set) id = zk__fresh_id();
     zk_cli_model(&c);
     char msg[512] = "";
     size_t len;
@@ -69,8 +74,8 @@ int zk_cmd_send(int argc, char **argv)
     free(text);
     if (st) zk_cli_die(&c, "%s", msg);
     zk_lcm_client_t cl;
-    if (zk_lcm_client_open(&cl, v[0], channel, v[5]) != 0)
-        zk_cli_die(&c, "cannot open LCM at '%s'", v[0] ? v[0] : "(default)");
+    if (zk_lcm_client_open(&cl, url, channel, reply) != 0)
+        zk_cli_die(&c, "cannot open LCM at '%s'", url ? url : "(default)");
     int rc = 0;
     double *rtt = stats ? malloc(sizeof *rtt * (size_t)repeat) : NULL;
     double t_all = zk__now();
@@ -103,6 +108,6 @@ int zk_cmd_send(int argc, char **argv)
     zk_lcm_client_close(&cl);
     free(req);
     free(resp);
-    free(c.pos);
+    zk_cli_done(&c);
     return rc;
 }

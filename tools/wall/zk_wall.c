@@ -1,6 +1,6 @@
 /* tools/wall/zk_wall.c - `zk wall`: the wall study of SPEC 8. Builds the 80
  * chained brick-cycle requests, runs each through the optimizer (in-process,
- * or through a running zkd with --lcm URL) and, as its own chain, through the
+ * or through a running zkd with --lcm-url URL) and, as its own chain, through the
  * cell's baseline rule and the same loss; prints the summary per row and for
  * the wall, optionally as JSON, CSVs and request files. */
 #define _GNU_SOURCE
@@ -109,10 +109,10 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
             char path[1024];
             snprintf(path, sizeof path, "%s/cycle_%02d.json", s->write_dir, k);
             char *json = zk_json_request(&s->req);
-            FILE *f = fopen(path, "w");
-            if (!f || !json) zk_cli_die(c, "%s: %s", path, strerror(errno));
+            if (!json) zk_cli_die(c, "%s: cannot encode the request", path);
+            FILE *f = zk_open_or_die(c->name, path);
             fprintf(f, "%s\n", json);
-            fclose(f);
+            zk_close_or_die(c->name, f, path);
             free(json);
         }
         double t1 = zk__now();
@@ -225,8 +225,7 @@ static void zk__summary(const zk__study_t *s, zk__sum_t *tot, FILE *out)
 
 static void zk__write_json(zk_cli_t *c, const zk__study_t *s, const zk__sum_t *tot, const char *path)
 {
-    FILE *f = fopen(path, "w");
-    if (!f) zk_cli_die(c, "%s: %s", path, strerror(errno));
+    FILE *f = zk_open_or_die(c->name, path);
     fprintf(f, "{\"cycles\": [");
     for (int k = (s->row_lo - 1) * ZK_WALL_PAIRS_PER_ROW; k < s->row_hi * ZK_WALL_PAIRS_PER_ROW; k++) {
         const zk__cycle_t *cy = &s->cyc[k];
@@ -250,15 +249,14 @@ static void zk__write_json(zk_cli_t *c, const zk__study_t *s, const zk__sum_t *t
                "\"track_travel_optimized\": %.17g, \"fevals\": %d, \"optimizer_s\": %.17g}}\n",
             tot->time_b, tot->time_o, tot->loss_b, tot->loss_o, tot->ct, tot->cr, tot->dmin,
             tot->dn ? tot->dsum / tot->dn : 0, tot->travel_b, tot->travel_o, tot->fevals, tot->opt_s);
-    fclose(f);
+    zk_close_or_die(c->name, f, f == stdout ? "stdout" : path);
 }
 
 static void zk__write_csv(zk_cli_t *c, const zk__study_t *s)
 {
     char path[1024];
     snprintf(path, sizeof path, "%s/cycles.csv", s->out_dir);
-    FILE *f = fopen(path, "w");
-    if (!f) zk_cli_die(c, "%s: %s", path, strerror(errno));
+    FILE *f = zk_open_or_die(c->name, path);
     fprintf(f, "cycle,row,col,place_x,group,kind,t,time,cond_t,cond_r,limits,track,loss,fevals,opt_ms\n");
     for (int k = 0; k < s->n; k++) {
         const zk__cycle_t *cy = &s->cyc[k];
@@ -275,10 +273,9 @@ static void zk__write_csv(zk_cli_t *c, const zk__study_t *s)
             }
         }
     }
-    fclose(f);
+    zk_close_or_die(c->name, f, path);
     snprintf(path, sizeof path, "%s/path.csv", s->out_dir);
-    f = fopen(path, "w");
-    if (!f) zk_cli_die(c, "%s: %s", path, strerror(errno));
+    f = zk_open_or_die(c->name, path);
     fprintf(f, "cycle,kind,point,q0,q1,q2,q3,q4,q5,q6\n");
     for (int k = 0; k < s->n; k++)
         for (int b = 0; b < 2; b++) {
@@ -289,7 +286,7 @@ static void zk__write_csv(zk_cli_t *c, const zk__study_t *s)
                         b ? "optimized" : "baseline", p, q[0], q[1], q[2], q[3], q[4], q[5], q[6]);
             }
         }
-    fclose(f);
+    zk_close_or_die(c->name, f, path);
 }
 
 /* The request of cycle k on the optimized chain (rebuilt from the run). */
@@ -313,8 +310,7 @@ static void zk__slice(zk_cli_t *c, zk__study_t *s, int k, int g1, int g2, double
         zk_cli_die(c, "--slice: cycle %d has groups 0 .. %d; want two different ones", k, G - 1);
     char path[1024];
     snprintf(path, sizeof path, "%s/slice.csv", s->out_dir);
-    FILE *f = fopen(path, "w");
-    if (!f) zk_cli_die(c, "%s: %s", path, strerror(errno));
+    FILE *f = zk_open_or_die(c->name, path);
     fprintf(f, "t%d,t%d,loss\n", g1, g2);
     double t[ZK_MAX_GROUPS], crit[ZK_NCRIT];
     memcpy(t, s->cyc[k - 1].t_opt, sizeof t);
@@ -328,12 +324,11 @@ static void zk__slice(zk_cli_t *c, zk__study_t *s, int k, int g1, int g2, double
         }
         fputc('\n', f); /* gnuplot's grid blocks */
     }
-    fclose(f);
+    zk_close_or_die(c->name, f, path);
     snprintf(path, sizeof path, "%s/slice_best.csv", s->out_dir);
-    f = fopen(path, "w");
-    if (!f) zk_cli_die(c, "%s: %s", path, strerror(errno));
+    f = zk_open_or_die(c->name, path);
     fprintf(f, "t%d,t%d\n%.6f,%.6f\n", g1, g2, s->cyc[k - 1].t_opt[g1], s->cyc[k - 1].t_opt[g2]);
-    fclose(f);
+    zk_close_or_die(c->name, f, path);
 }
 
 typedef struct zk__trace_t {
@@ -361,8 +356,7 @@ static void zk__progress_csv(zk_cli_t *c, zk__study_t *s, int k)
     zk__cycle_request(c, s, k);
     char path[1024];
     snprintf(path, sizeof path, "%s/progress.csv", s->out_dir);
-    zk__trace_t tr = {fopen(path, "w"), &s->ws, s->req.n_groups};
-    if (!tr.f) zk_cli_die(c, "%s: %s", path, strerror(errno));
+    zk__trace_t tr = {zk_open_or_die(c->name, path), &s->ws, s->req.n_groups};
     fprintf(tr.f, "feval");
     for (int g = 0; g < tr.G; g++) fprintf(tr.f, ",t%d", g);
     fprintf(tr.f, ",loss,time,cond_t,cond_r,limits,track\n");
@@ -370,39 +364,12 @@ static void zk__progress_csv(zk_cli_t *c, zk__study_t *s, int k)
     s->ws.trace_ctx = &tr;
     zk_optimize(&c->model, &s->req, &s->ws, &s->resp);
     s->ws.trace = NULL;
-    fclose(tr.f);
-}
-
-static void zk__list(zk_cli_t *c, const char *opt, const char *v, double *out, int n)
-{
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", v);
-    int k = 0;
-    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-        if (k >= n || zk_parse_double(tok, &out[k])) zk_cli_die(c, "%s: want %d numbers separated by commas", opt, n);
-        k++;
-    }
-    if (k != n) zk_cli_die(c, "%s: want %d numbers separated by commas", opt, n);
+    zk_close_or_die(c->name, tr.f, path);
 }
 
 int zk_cmd_wall(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "wall"};
-    static const char *const valued[] = {"--lcm",        "--weights", "--max-feval", "--interp",
-                                         "--bounds",     "--rows",    "--json",      "--out",
-                                         "--write-requests", "--sweep-time-weight", "--slice",
-                                         "--step",       "--progress", NULL};
-    const char *v[13] = {NULL};
-    zk_cli_parse(&c, argc, argv, NULL, NULL, valued, v);
-    /* --slice CYCLE G1 G2 (spaces, as the issue writes it) or CYCLE,G1,G2 */
-    char slice_buf[64];
-    if (v[10] && !strchr(v[10], ',') && c.npos == 2) {
-        snprintf(slice_buf, sizeof slice_buf, "%s,%s,%s", v[10], c.pos[0], c.pos[1]);
-        v[10] = slice_buf;
-        c.npos = 0;
-    }
-    if (c.npos) zk_cli_die(&c, "takes no positional arguments (see zk --help)");
-    zk_cli_model(&c);
     zk__study_t *s = calloc(1, sizeof *s);
     if (!s) zk_cli_die(&c, "out of memory");
     for (int j = 0; j < ZK_NCRIT; j++) s->weights[j] = 1;
@@ -412,65 +379,81 @@ int zk_cmd_wall(int argc, char **argv)
     s->bounds[1] = 1;
     s->row_lo = 1;
     s->row_hi = ZK_WALL_ROWS;
-    s->lcm_url = v[0];
-    if (v[1]) zk__list(&c, "--weights", v[1], s->weights, ZK_NCRIT);
-    if (v[2]) { double x; if (zk_parse_double(v[2], &x) || x < 1 || x > ZK_MAX_FEVAL || x != floor(x)) zk_cli_die(&c, "--max-feval: an integer in 1 .. %d", ZK_MAX_FEVAL); s->max_feval = (int)x; }
-    if (v[3]) { double x; if (zk_parse_double(v[3], &x) || x < 0 || x > ZK_MAX_INTERP || x != floor(x)) zk_cli_die(&c, "--interp: an integer in 0 .. %d", ZK_MAX_INTERP); s->interp = (int)x; }
-    if (v[4]) zk__list(&c, "--bounds", v[4], s->bounds, 2);
-    if (v[5]) {
+    const char *rows = NULL, *json = NULL, *slice = NULL;
+    double sweep[16], step = 0.05;
+    int nsweep = 0, prog_c = 0;
+    const zk_opt_t opts[] = {
+        ZK_O_STR("--lcm-url", &s->lcm_url, "URL", "run the optimizer in a zkd at URL (default: in-process)",
+                 .alias = "--lcm"),
+        ZK_O_LIST("--weights", s->weights, "w1,..,w5", "the criteria coefficients (SPEC 5); default 1,1,1,1,1",
+                  0, 0, ZK_NCRIT, ZK_NCRIT),
+        ZK_O_INT("--max-feval", &s->max_feval, "N", "the optimizer's budget per cycle; default 50", 1, ZK_MAX_FEVAL),
+        ZK_O_INT("--interp", &s->interp, "N", "interpolation points per segment; default 5", 0, ZK_MAX_INTERP),
+        ZK_O_LIST("--bounds", s->bounds, "lo,hi", "the track bounds; default -1,1", 0, 0, 2, 2),
+        ZK_O_STR("--rows", &rows, "A-B", "report rows A .. B of 1-10 (the chain runs from 1); default 1-10"),
+        ZK_O_STR("--json", &json, "FILE", "the per-cycle results and the totals as JSON (- for stdout)"),
+        ZK_O_STR("--out", &s->out_dir, "DIR", "cycles.csv and path.csv (and the --slice, --progress files) in DIR"),
+        ZK_O_STR("--write-requests", &s->write_dir, "DIR", "each cycle's request as DIR/cycle_NN.json"),
+        ZK_O_LIST("--sweep-time-weight", sweep, "w,w,..", "one study per time weight (up to 16): a table of the totals",
+                  0, 1e12, 1, 16, .count = &nsweep),
+        ZK_O_STR("--slice", &slice, "CYCLE,G1,G2", "DIR/slice.csv: the loss over two groups' track values (or CYCLE G1 G2)"),
+        ZK_O_DBL("--step", &step, "S", "the --slice grid step; default 0.05", 0.001, 1),
+        ZK_O_INT("--progress", &prog_c, "CYCLE", "DIR/progress.csv: the optimizer's trace for one cycle", 1, ZK_WALL_CYCLES),
+        ZK_O_END};
+    zk_cli_parse(&c, argc, argv, NULL,
+                 "The wall study of SPEC 8: the 80 chained brick cycles, optimized against\n"
+                 "the baseline rule, per row and in total (a table on stdout).\n", opts);
+    /* --slice CYCLE G1 G2 (spaces, as the issue writes it) or CYCLE,G1,G2 */
+    char slice_buf[64];
+    if (slice && !strchr(slice, ',') && c.npos == 2) {
+        snprintf(slice_buf, sizeof slice_buf, "%s,%s,%s", slice, c.pos[0], c.pos[1]);
+        slice = slice_buf;
+        c.npos = 0;
+    }
+    if (c.npos) zk_cli_die(&c, "takes no positional arguments (see zk wall --help)");
+    zk_cli_model(&c);
+    if (rows) {
         int a, b;
         char tail;
-        if (sscanf(v[5], "%d-%d%c", &a, &b, &tail) != 2 || a < 1 || b > ZK_WALL_ROWS || a > b)
-            zk_cli_die(&c, "--rows: want A-B within 1-10");
+        if (sscanf(rows, "%d-%d%c", &a, &b, &tail) != 2 || a < 1 || b > ZK_WALL_ROWS || a > b)
+            zk_cli_die(&c, "--rows: '%s': want A-B within 1-10", rows);
         s->row_lo = a;
         s->row_hi = b;
     }
-    if (v[8]) { s->write_dir = v[8]; if (mkdir(v[8], 0777) && errno != EEXIST) zk_cli_die(&c, "%s: %s", v[8], strerror(errno)); }
-    if (v[7]) { s->out_dir = v[7]; if (mkdir(v[7], 0777) && errno != EEXIST) zk_cli_die(&c, "%s: %s", v[7], strerror(errno)); }
+    if (s->write_dir && mkdir(s->write_dir, 0777) && errno != EEXIST)
+        zk_cli_die(&c, "%s: %s", s->write_dir, strerror(errno));
+    if (s->out_dir && mkdir(s->out_dir, 0777) && errno != EEXIST)
+        zk_cli_die(&c, "%s: %s", s->out_dir, strerror(errno));
     zk__sum_t tot;
-    if (v[9]) {
-        double w[16];
-        int nw = 0;
-        char buf[256];
-        snprintf(buf, sizeof buf, "%s", v[9]);
-        for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ","))
-            if (nw >= 16 || zk_parse_double(tok, &w[nw++]) || !(w[nw - 1] >= 0))
-                zk_cli_die(&c, "--sweep-time-weight: want up to 16 weights >= 0 separated by commas");
+    if (nsweep) {
         printf("%-8s %9s %9s %8s %8s %8s %10s\n", "w_time", "time_b", "time_o", "change", "cond_t", "cond_r", "loss_o");
-        for (int i = 0; i < nw; i++) {
-            s->weights[0] = w[i];
+        for (int i = 0; i < nsweep; i++) {
+            s->weights[0] = sweep[i];
             zk__run(&c, s);
             zk__summary(s, &tot, NULL);
-            printf("%-8g %9.2f %9.2f %+7.1f%% %8.2f %8.2f %10.2f\n", w[i], tot.time_b, tot.time_o,
+            printf("%-8g %9.2f %9.2f %+7.1f%% %8.2f %8.2f %10.2f\n", sweep[i], tot.time_b, tot.time_o,
                    100 * (tot.time_o - tot.time_b) / tot.time_b, tot.ct, tot.cr, tot.loss_o);
         }
         free(s);
-        free(c.pos);
+        zk_cli_done(&c);
         return 0;
     }
-    int slice_c = 0, slice_g1 = 0, slice_g2 = 0, prog_c = 0;
-    double step = 0.05;
-    if (v[10]) {
+    int slice_c = 0, slice_g1 = 0, slice_g2 = 0;
+    if (slice) {
         char tail;
-        if (sscanf(v[10], "%d,%d,%d%c", &slice_c, &slice_g1, &slice_g2, &tail) != 3 || slice_c < 1 ||
+        if (sscanf(slice, "%d,%d,%d%c", &slice_c, &slice_g1, &slice_g2, &tail) != 3 || slice_c < 1 ||
             slice_c > ZK_WALL_CYCLES)
             zk_cli_die(&c, "--slice: want CYCLE G1 G2 (cycle 1 .. 80, groups from 0)");
         if (!s->out_dir) zk_cli_die(&c, "--slice needs --out DIR");
     }
-    if (v[11] && (zk_parse_double(v[11], &step) || !(step >= 0.001 && step <= 1)))
-        zk_cli_die(&c, "--step: a number in [0.001, 1]");
-    if (v[12]) {
-        prog_c = atoi(v[12]);
-        if (prog_c < 1 || prog_c > ZK_WALL_CYCLES) zk_cli_die(&c, "--progress: a cycle 1 .. 80");
-        if (!s->out_dir) zk_cli_die(&c, "--progress needs --out DIR");
-    }
+    if (prog_c && !s->out_dir) zk_cli_die(&c, "--progress needs --out DIR");
     zk__run(&c, s);
     zk__summary(s, &tot, stdout);
-    if (v[6]) zk__write_json(&c, s, &tot, v[6]);
+    if (json) zk__write_json(&c, s, &tot, json);
     if (s->out_dir) zk__write_csv(&c, s);
     if (slice_c) zk__slice(&c, s, slice_c, slice_g1, slice_g2, step);
     if (prog_c) zk__progress_csv(&c, s, prog_c);
     free(s);
-    free(c.pos);
+    zk_cli_done(&c);
     return 0;
 }

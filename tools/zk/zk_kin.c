@@ -15,7 +15,9 @@ static const char *const zk__posenames[8] = {"x", "y", "z", "qw", "qx", "qy", "q
 int zk_cmd_fk(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "fk"};
-    zk_cli_parse(&c, argc, argv, NULL, NULL, NULL, NULL);
+    zk_cli_parse(&c, argc, argv, "q0 q1 .. q6",
+                 "The pose of tool0 in W at the joint values (metres, radians):\n"
+                 "x y z qw qx qy qz on one line.\n", NULL);
     if (c.npos != ZK_NJ) zk_cli_die(&c, "want 7 joint values q0 .. q6, got %d", c.npos);
     double q[ZK_NJ];
     zk_cli_numbers(&c, 0, ZK_NJ, q, zk__qnames);
@@ -27,7 +29,7 @@ int zk_cmd_fk(int argc, char **argv)
     zk_pose_from_tf(&t, &p);
     double out[7] = {p.p[0], p.p[1], p.p[2], p.q[0], p.q[1], p.q[2], p.q[3]};
     zk_cli_print(stdout, out, 7);
-    free(c.pos);
+    zk_cli_done(&c);
     return 0;
 }
 
@@ -66,15 +68,19 @@ static void zk__sort_nearest(const zk_model_t *m, zk_ik_sol_t *s, int n)
 int zk_cmd_ik(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "ik"};
-    static const char *const flags[] = {"--all", NULL};
-    static const char *const valued[] = {"--config", NULL};
     int all = 0;
-    const char *vals[1] = {NULL};
-    zk_cli_parse(&c, argc, argv, flags, &all, valued, vals);
+    const char *config = NULL;
+    const zk_opt_t opts[] = {
+        ZK_O_STR("--config", &config, "U|D|-", "the bulge setting (SPEC 2); default - (any)"),
+        ZK_O_FLAG("--all", &all, "every closed-form solution with its branch, bulge and admissibility"),
+        ZK_O_END};
+    zk_cli_parse(&c, argc, argv, "x y z qw qx qy qz t",
+                 "The admissible arm joint values q1..q6 for the tool pose at track\n"
+                 "position t, one solution per line, nearest to q = 0 first.\n", opts);
     if (c.npos != 8) zk_cli_die(&c, "want x y z qw qx qy qz t, got %d values", c.npos);
     double x[8];
     zk_cli_numbers(&c, 0, 8, x, zk__posenames);
-    zk_config cfg = zk__config(&c, vals[0]);
+    zk_config cfg = zk__config(&c, config);
     zk_cli_model(&c);
     zk_pose_t pose = {{x[0], x[1], x[2]}, {x[3], x[4], x[5], x[6]}};
     zk_status st = zk_pose_normalize(&pose, &pose);
@@ -114,38 +120,42 @@ int zk_cmd_ik(int argc, char **argv)
     if (!shown)
         zk_cli_die(&c, "%s: %d solutions, none admissible (see --all)",
                    zk_strerror(ZK_ENOADMISSIBLE), n);
-    free(c.pos);
+    zk_cli_done(&c);
     return 0;
 }
 
 int zk_cmd_cond(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "cond"};
-    static const char *const valued[] = {"--mode", NULL};
-    const char *vals[1] = {NULL};
-    zk_cli_parse(&c, argc, argv, NULL, NULL, valued, vals);
+    const char *modes = NULL;
+    const zk_opt_t opts[] = {
+        ZK_O_STR("--mode", &modes, "rows|wrist", "the Jacobian rows of the condition numbers (SPEC 3); default rows"),
+        ZK_O_END};
+    zk_cli_parse(&c, argc, argv, "q0 q1 .. q6",
+                 "The condition numbers cond_t cond_r at the joint values.\n", opts);
     if (c.npos != ZK_NJ) zk_cli_die(&c, "want 7 joint values q0 .. q6, got %d", c.npos);
     zk_cond_mode mode = ZK_COND_ROWS;
-    if (vals[0] && strcmp(vals[0], "wrist") == 0) mode = ZK_COND_WRIST;
-    else if (vals[0] && strcmp(vals[0], "rows") != 0)
-        zk_cli_die(&c, "--mode: '%s' is not rows or wrist", vals[0]);
+    if (modes && strcmp(modes, "wrist") == 0) mode = ZK_COND_WRIST;
+    else if (modes && strcmp(modes, "rows") != 0)
+        zk_cli_die(&c, "--mode: '%s' is not rows or wrist", modes);
     double q[ZK_NJ], out[2];
     zk_cli_numbers(&c, 0, ZK_NJ, q, zk__qnames);
     zk_cli_model(&c);
     zk_status st = zk_cond(&c.model, q, mode, &out[0], &out[1]);
     if (st) zk_cli_die(&c, "%s", zk_strerror(st));
     zk_cli_print(stdout, out, 2);
-    free(c.pos);
+    zk_cli_done(&c);
     return 0;
 }
 
 int zk_cmd_model(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "model"};
-    zk_cli_parse(&c, argc, argv, NULL, NULL, NULL, NULL);
+    zk_cli_parse(&c, argc, argv, NULL,
+                 "Prints the model file: the nominal model, or --model FILE as read.\n", NULL);
     if (c.npos != 0) zk_cli_die(&c, "takes no positional arguments");
     zk_cli_model(&c);
-    if (zk_tool_model_write(stdout, &c.model) != 0) zk_cli_die(&c, "write error");
-    free(c.pos);
+    zk_tool_model_write(stdout, &c.model);
+    zk_cli_done(&c);
     return 0;
 }

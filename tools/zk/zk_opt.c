@@ -39,9 +39,9 @@ typedef struct zk__big_t {
 /* The common start of the three commands: options, REQUEST.json as the
  * first positional (want_pos: exactly that many, -1: at least one). */
 static zk__big_t *zk__start(zk_cli_t *c, int argc, char **argv, int want_pos,
-                            const char *usage, zk_status *st)
+                            const char *usage, const char *about, zk_status *st)
 {
-    zk_cli_parse(c, argc, argv, NULL, NULL, NULL, NULL);
+    zk_cli_parse(c, argc, argv, usage, about, NULL);
     if (want_pos >= 0 ? c->npos != want_pos : c->npos < 1) zk_cli_die(c, "want %s", usage);
     zk__big_t *b = malloc(sizeof *b);
     if (!b) zk_cli_die(c, "out of memory");
@@ -53,11 +53,13 @@ int zk_cmd_intervals(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "intervals"};
     zk_status st;
-    zk__big_t *b = zk__start(&c, argc, argv, 1, "REQUEST.json", &st);
+    zk__big_t *b = zk__start(&c, argc, argv, 1, "REQUEST.json",
+                              "One line per group: the interval lo hi where it can stand (SPEC 4).\n"
+                              "REQUEST.json is the request of SPEC 6.2 (- for stdin).\n", &st);
     if (st) zk_cli_die(&c, "%s", b->resp.message);
     for (int g = 0; g < b->req.n_groups; g++) zk_cli_print(stdout, b->resp.intervals[g], 2);
     free(b);
-    free(c.pos);
+    zk_cli_done(&c);
     return 0;
 }
 
@@ -65,7 +67,10 @@ int zk_cmd_loss(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "loss"};
     zk_status st;
-    zk__big_t *b = zk__start(&c, argc, argv, -1, "REQUEST.json t_1 .. t_G", &st);
+    zk__big_t *b = zk__start(&c, argc, argv, -1, "REQUEST.json t_1 .. t_G",
+                              "The loss, the five criteria and the count of infeasible path points\n"
+                              "at the track positions t_1 .. t_G (SPEC 5). REQUEST.json: - for stdin.\n",
+                              &st);
     if (st) zk_cli_die(&c, "%s", b->resp.message);
     int G = b->req.n_groups;
     if (c.npos - 1 != G) zk_cli_die(&c, "want %d track values (one per group), got %d", G, c.npos - 1);
@@ -88,7 +93,7 @@ int zk_cmd_loss(int argc, char **argv)
     crit[ZK_NCRIT + 1] = bad;
     zk_cli_print(stdout, crit, ZK_NCRIT + 2);
     free(b);
-    free(c.pos);
+    zk_cli_done(&c);
     return 0;
 }
 
@@ -96,7 +101,9 @@ int zk_cmd_optimize(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "optimize"};
     zk_status st;
-    zk__big_t *b = zk__start(&c, argc, argv, 1, "REQUEST.json", &st);
+    zk__big_t *b = zk__start(&c, argc, argv, 1, "REQUEST.json",
+                              "The JSON response of SPEC 6.2 for the request (- for stdin). Exit 1\n"
+                              "when no feasible path was found, 2 on bad input.\n", &st);
     if (!st) st = zk_optimize(&c.model, &b->req, &b->ws, &b->resp);
     char *json = zk_json_response(&b->resp);
     if (!json) zk_cli_die(&c, "cannot encode the response");
@@ -111,6 +118,6 @@ int zk_cmd_optimize(int argc, char **argv)
         rc = ZK_EXIT_BADINPUT;
     }
     free(b);
-    free(c.pos);
+    zk_cli_done(&c);
     return rc;
 }

@@ -7,6 +7,7 @@
 #define _GNU_SOURCE
 #include "lcm/lcm_conv.h"
 #include "common/model_io.h"
+#include "common/opt.h"
 
 #include <errno.h>
 #include <lcm/lcm.h>
@@ -213,11 +214,7 @@ static void zkd_heartbeat(zkd_t *d)
     zednik_status_t_publish(d->lcm, d->status_ch, &s);
 }
 
-static const char zkd_usage[] =
-    "usage: zkd [--lcm-url URL] [--model FILE] [--request-channel C]\n"
-    "           [--response-channel C] [--status-channel C] [--cache N]\n"
-    "           [--log-level error|warn|info|debug]\n"
-    "\n"
+static const char zkd_about[] =
     "Serves zednik optimize requests over LCM (SPEC 6.1, 7). Defaults: the\n"
     "LCM default URL (LCM_DEFAULT_URL), the nominal model, channels\n"
     "ZK_OPTIMIZE_REQUEST / ZK_OPTIMIZE_RESPONSE / ZK_STATUS, a cache of the\n"
@@ -246,34 +243,33 @@ int main(int argc, char **argv)
     d.status_ch = ZK_CHANNEL_STATUS;
     d.level = ZKD_INFO;
     d.cache_n = 16;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) { fputs(zkd_usage, stdout); return 0; }
-        if (!v) zkd_die("%s needs a value (see zkd --help)", a);
-        i++;
-        if (strcmp(a, "--lcm-url") == 0) url = v;
-        else if (strcmp(a, "--model") == 0) model_path = v;
-        else if (strcmp(a, "--request-channel") == 0) d.req_ch = v;
-        else if (strcmp(a, "--response-channel") == 0) d.resp_ch = v;
-        else if (strcmp(a, "--status-channel") == 0) d.status_ch = v;
-        else if (strcmp(a, "--cache") == 0) {
-            char *end;
-            long n = strtol(v, &end, 10);
-            if (*end || n < 0 || n > 1024) zkd_die("--cache: '%s' is not a count in 0 .. 1024", v);
-            d.cache_n = (int)n;
-        } else if (strcmp(a, "--log-level") == 0) {
-            static const char *lv[] = {"error", "warn", "info", "debug"};
-            int k = -1;
-            for (int j = 0; j < 4; j++) if (strcmp(v, lv[j]) == 0) k = j;
-            if (k < 0) zkd_die("--log-level: '%s' is not error, warn, info or debug", v);
-            d.level = k;
-        } else {
-            zkd_die("unknown option '%s' (see zkd --help)", a);
-        }
+    const char *level = NULL;
+    const zk_opt_t opts[] = {
+        ZK_O_STR("--lcm-url", &url, "URL", "the LCM URL; default: LCM's default"),
+        ZK_O_STR("--model", &model_path, "FILE", "the model file (SPEC 1.3; - for stdin); default: the nominal model"),
+        ZK_O_STR("--request-channel", &d.req_ch, "C", "default " ZK_CHANNEL_REQUEST),
+        ZK_O_STR("--response-channel", &d.resp_ch, "C", "default " ZK_CHANNEL_RESPONSE " (or the request's reply_channel)"),
+        ZK_O_STR("--status-channel", &d.status_ch, "C", "the 1 Hz heartbeat; default " ZK_CHANNEL_STATUS),
+        ZK_O_INT("--cache", &d.cache_n, "N", "responses kept for repeated request_ids; default 16", 0, 1024),
+        ZK_O_STR("--log-level", &level, "error|warn|info|debug", "default info"),
+        ZK_O_END};
+    const zk_prog_t prog = {"zkd", NULL, zkd_about, opts, NULL};
+    char **pos = calloc((size_t)argc, sizeof *pos);
+    int npos = 0;
+    if (!pos) zkd_die("%s", "out of memory");
+    zk_opt_parse(&prog, argc - 1, argv + 1, pos, &npos);
+    if (npos) zkd_die("takes no positional arguments ('%s'; see zkd --help)", pos[0]);
+    free(pos);
+    if (level) {
+        static const char *lv[] = {"error", "warn", "info", "debug"};
+        int k = -1;
+        for (int j = 0; j < 4; j++) if (strcmp(level, lv[j]) == 0) k = j;
+        if (k < 0) zkd_die("--log-level: '%s' is not error, warn, info or debug", level);
+        d.level = k;
     }
     if (model_path) {
         char msg[512];
-        if (zk_tool_model_load(model_path, &d.model, msg, sizeof msg) != ZK_OK) zkd_die("model %s", msg);
+        if (zk_tool_model_load(model_path, &d.model, msg, sizeof msg) != ZK_OK) zkd_die("%s", msg);
     } else {
         zk_model_nominal(&d.model);
     }

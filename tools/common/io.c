@@ -1,0 +1,71 @@
+/* tools/common/io.c - whole-file reads and checked output streams (see io.h). */
+#include "common/io.h"
+#include "common/opt.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+char *zk_read_file(const char *path, size_t *len, char *msg, size_t cap)
+{
+    FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
+    if (!f) {
+        snprintf(msg, cap, "cannot open %s: %s", path, strerror(errno));
+        return NULL;
+    }
+    int big = 0;
+    size_t n = 0, size = 1 << 16;
+    char *buf = malloc(size);
+    while (buf) {
+        size_t r = fread(buf + n, 1, size - n - 1, f);
+        n += r;
+        if (n < size - 1) break;
+        if (size >= (64u << 20)) { free(buf); buf = NULL; big = 1; break; }
+        char *nb = realloc(buf, size * 2);
+        if (!nb) { free(buf); buf = NULL; break; }
+        buf = nb;
+        size *= 2;
+    }
+    int err = ferror(f);
+    if (f != stdin) fclose(f);
+    if (!buf) {
+        snprintf(msg, cap, "%s: %s", path, big ? "larger than 64 MiB" : "out of memory");
+        return NULL;
+    }
+    if (err) {
+        free(buf);
+        snprintf(msg, cap, "cannot read %s: %s", path, strerror(EIO));
+        return NULL;
+    }
+    buf[n] = '\0';
+    *len = n;
+    return buf;
+}
+
+static void zk__close_fail(const char *name, const char *path)
+{
+    const char *why = errno ? strerror(errno) : "I/O error";
+    fprintf(stderr, "%s: %s: write error: %s\n", name, path, why);
+    exit(ZK_EXIT_BADINPUT);
+}
+
+void zk_close_or_die(const char *name, FILE *f, const char *path)
+{
+    errno = 0;
+    if (f == stdout || f == stderr) {
+        /* fflush first: a full device reports only when the buffer goes */
+        if (fflush(f) != 0 || ferror(f)) zk__close_fail(name, path);
+        return;
+    }
+    int err = ferror(f);
+    if (fclose(f) != 0 || err) zk__close_fail(name, path);
+}
+
+FILE *zk_open_or_die(const char *name, const char *path)
+{
+    if (strcmp(path, "-") == 0) return stdout;
+    FILE *f = fopen(path, "w");
+    if (!f) zk_opt_die(name, "cannot write %s: %s", path, strerror(errno));
+    return f;
+}
+
