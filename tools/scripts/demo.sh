@@ -20,7 +20,7 @@ if [ "$(id -u)" -eq 0 ]; then
     ip netns exec "$NS" "$ZKD" --lcm-url "$URL" --log-level warn 2> "$D/zkd.log" &
     sleep 0.3
     echo "zk wall through zkd over LCM (private network namespace $NS)"
-    ip netns exec "$NS" "$ZK" wall --lcm "$URL" "${args[@]}"
+    ip netns exec "$NS" "$ZK" wall --lcm-url "$URL" "${args[@]}"
 else
     echo "zk wall in-process (not root: no private network namespace for zkd)"
     "$ZK" wall "${args[@]}"
