@@ -42,23 +42,22 @@ char *zk_read_file(const char *path, size_t *len, char *msg, size_t cap)
     return buf;
 }
 
-static void zk__close_fail(const char *name, const char *path)
+static void zk__close_fail(const char *name, const char *path, int err)
 {
-    const char *why = errno ? strerror(errno) : "I/O error";
-    fprintf(stderr, "%s: %s: write error: %s\n", name, path, why);
+    /* err 0: an earlier write failed and its errno is gone */
+    if (err) fprintf(stderr, "%s: %s: write error: %s\n", name, path, strerror(err));
+    else fprintf(stderr, "%s: %s: write error\n", name, path);
     exit(ZK_EXIT_BADINPUT);
 }
 
 void zk_close_or_die(const char *name, FILE *f, const char *path)
 {
+    int failed = ferror(f);
     errno = 0;
-    if (f == stdout || f == stderr) {
-        /* fflush first: a full device reports only when the buffer goes */
-        if (fflush(f) != 0 || ferror(f)) zk__close_fail(name, path);
-        return;
-    }
-    int err = ferror(f);
-    if (fclose(f) != 0 || err) zk__close_fail(name, path);
+    /* the flush comes first: a full device reports only when the buffer goes */
+    if (f == stdout || f == stderr) failed |= fflush(f) != 0;
+    else failed |= fclose(f) != 0;
+    if (failed) zk__close_fail(name, path, errno);
 }
 
 FILE *zk_open_or_die(const char *name, const char *path)
@@ -68,4 +67,3 @@ FILE *zk_open_or_die(const char *name, const char *path)
     if (!f) zk_opt_die(name, "cannot write %s: %s", path, strerror(errno));
     return f;
 }
-
