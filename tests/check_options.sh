@@ -96,6 +96,10 @@ badnum "wall --weights 1,1,1,1,x" "--weights: '1,1,1,1,x'" $ZK wall --weights 1,
 badnum "wall --weights with 6 values" "--weights" $ZK wall --weights 1,1,1,1,1,1
 badnum "wall --bounds -1," "--bounds: '-1,'" $ZK wall --bounds -1,
 badnum "wall --sweep-time-weight -1" "--sweep-time-weight" $ZK wall --sweep-time-weight -1
+badnum "wall --rows 1-3x" "--rows: '1-3x'" $ZK wall --rows 1-3x
+badnum "wall --rows ' 1-3' (no blanks)" "--rows: ' 1-3'" $ZK wall --rows " 1-3"
+badnum "wall --slice 37 0 2x" "--slice: '37,0,2x'" $ZK wall --slice 37 0 2x --out "$tmp/o"
+badnum "wall --step ' 0.1' (no blanks)" "--step: ' 0.1'" $ZK wall --step " 0.1"
 badnum "send --retries abc" "--retries: 'abc'" $ZK send "$tmp/req.json" --retries abc
 badnum "send --id abc" "--id: 'abc'" $ZK send "$tmp/req.json" --id abc
 badnum "send --id 12x" "--id: '12x'" $ZK send "$tmp/req.json" --id 12x

@@ -95,7 +95,7 @@ static void test_parse_ll(void **st)
     assert_int_equal(zk_opt_parse_ll("-3", -3, 3, &v), 0);
     assert_true(v == -3);
     v = 7;
-    const char *bad[] = {"", "5x", "abc", " ", "1.5", "1e3", "101", "-4", "99999999999999999999", NULL};
+    const char *bad[] = {"", "5x", "abc", " ", " 5", "5 ", "1.5", "1e3", "101", "-4", "99999999999999999999", NULL};
     for (int i = 0; bad[i]; i++) {
         long long lo = bad[i][0] == '-' ? -3 : 0;
         assert_int_equal(zk_opt_parse_ll(bad[i], lo, 100, &v), -1);

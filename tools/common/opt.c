@@ -5,6 +5,7 @@
 #include "common/io.h"
 #include "zednik/zednik.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <limits.h>
 #include <stdarg.h>
@@ -25,7 +26,7 @@ void zk_opt_die(const char *name, const char *fmt, ...)
 int zk_opt_parse_ll(const char *s, long long lo, long long hi, long long *out)
 {
     char *end;
-    if (!s || !*s) return -1;
+    if (!s || !*s || isspace((unsigned char)*s)) return -1; /* strtoll would skip it */
     errno = 0;
     long long v = strtoll(s, &end, 10);
     if (errno || *end || end == s || v < lo || v > hi) return -1;
@@ -44,18 +45,31 @@ static const char *zk__kind_arg(const zk_opt_t *o)
     }
 }
 
+/* One option per row: the name and value at 2, the help at column 29,
+ * wrapped at words to 79 columns. */
 static void zk__usage_opts(FILE *f, const zk_opt_t *t)
 {
+    enum { COL = 29, WIDTH = 79 };
     for (; t && t->kind != ZK_OPT_END; t++) {
         char left[64];
         if (t->kind == ZK_OPT_FLAG)
             snprintf(left, sizeof left, "%s", t->name);
         else
             snprintf(left, sizeof left, "%s %s", t->name, zk__kind_arg(t));
-        if (strlen(left) < 26)
-            fprintf(f, "  %-26s %s\n", left, t->help);
-        else
-            fprintf(f, "  %s\n  %-26s %s\n", left, "", t->help);
+        int col = fprintf(f, "  %s", left);
+        if (col >= COL - 1) { fputc('\n', f); col = 0; }
+        const char *h = t->help;
+        while (*h) {
+            size_t w = strcspn(h, " ");
+            int first = col < COL;
+            if (!first && col + 1 + (int)w > WIDTH) { fputc('\n', f); col = 0; first = 1; }
+            if (first) col += fprintf(f, "%*s", COL - col, "");
+            else col += fprintf(f, " ");
+            col += fprintf(f, "%.*s", (int)w, h);
+            h += w;
+            while (*h == ' ') h++;
+        }
+        fputc('\n', f);
     }
 }
 
@@ -98,7 +112,7 @@ static void zk__number(const zk_prog_t *p, const zk_opt_t *o, const char *v)
         return;
     }
     double x;
-    if (zk_parse_double(v, &x) || (o->lo != o->hi && !(x >= o->lo && x <= o->hi))) {
+    if (isspace((unsigned char)*v) || zk_parse_double(v, &x) || (o->lo != o->hi && !(x >= o->lo && x <= o->hi))) {
         if (o->lo != o->hi)
             zk_opt_die(p->name, "%s: '%s' is not a number in [%g, %g]", o->name, v, o->lo, o->hi);
         zk_opt_die(p->name, "%s: '%s' is not a finite number", o->name, v);
@@ -123,7 +137,7 @@ static void zk__list(const zk_prog_t *p, const zk_opt_t *o, const char *v)
         if (n >= 0) {
             memcpy(tok, s, len);
             tok[len] = '\0';
-            if (zk_parse_double(tok, &x) || (o->lo != o->hi && !(x >= o->lo && x <= o->hi))) n = -1;
+            if (isspace((unsigned char)*tok) || zk_parse_double(tok, &x) || (o->lo != o->hi && !(x >= o->lo && x <= o->hi))) n = -1;
         }
         if (n < 0) break;
         out[n++] = x;

@@ -367,6 +367,24 @@ static void zk__progress_csv(zk_cli_t *c, zk__study_t *s, int k)
     zk_close_or_die(c->name, tr.f, path);
 }
 
+/* Exactly n integers in [lo, hi] separated by sep ("3-7", "37,0,2"), each
+ * strict (zk_opt_parse_ll). Returns 0 on success. */
+static int zk__ints(const char *v, char sep, int n, long long lo, long long hi, int *out)
+{
+    for (int k = 0; k < n; k++) {
+        const char *e = k + 1 < n ? strchr(v, sep) : v + strlen(v);
+        char tok[24];
+        long long x;
+        if (!e || e - v >= (long)sizeof tok) return -1;
+        memcpy(tok, v, (size_t)(e - v));
+        tok[e - v] = '\0';
+        if (zk_opt_parse_ll(tok, lo, hi, &x)) return -1;
+        out[k] = (int)x;
+        v = e + 1;
+    }
+    return 0;
+}
+
 int zk_cmd_wall(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "wall"};
@@ -413,12 +431,11 @@ int zk_cmd_wall(int argc, char **argv)
     if (c.npos) zk_cli_die(&c, "takes no positional arguments (see zk wall --help)");
     zk_cli_model(&c);
     if (rows) {
-        int a, b;
-        char tail;
-        if (sscanf(rows, "%d-%d%c", &a, &b, &tail) != 2 || a < 1 || b > ZK_WALL_ROWS || a > b)
+        int ab[2];
+        if (zk__ints(rows, '-', 2, 1, ZK_WALL_ROWS, ab) || ab[0] > ab[1])
             zk_cli_die(&c, "--rows: '%s': want A-B within 1-10", rows);
-        s->row_lo = a;
-        s->row_hi = b;
+        s->row_lo = ab[0];
+        s->row_hi = ab[1];
     }
     if (s->write_dir && mkdir(s->write_dir, 0777) && errno != EEXIST)
         zk_cli_die(&c, "%s: %s", s->write_dir, strerror(errno));
@@ -438,12 +455,10 @@ int zk_cmd_wall(int argc, char **argv)
         zk_cli_done(&c);
         return 0;
     }
-    int slice_c = 0, slice_g1 = 0, slice_g2 = 0;
+    int sl[3] = {0, 0, 0};
     if (slice) {
-        char tail;
-        if (sscanf(slice, "%d,%d,%d%c", &slice_c, &slice_g1, &slice_g2, &tail) != 3 || slice_c < 1 ||
-            slice_c > ZK_WALL_CYCLES)
-            zk_cli_die(&c, "--slice: want CYCLE G1 G2 (cycle 1 .. 80, groups from 0)");
+        if (zk__ints(slice, ',', 3, 0, 1000, sl) || sl[0] < 1 || sl[0] > ZK_WALL_CYCLES)
+            zk_cli_die(&c, "--slice: '%s': want CYCLE G1 G2 (cycle 1 .. 80, groups from 0)", slice);
         if (!s->out_dir) zk_cli_die(&c, "--slice needs --out DIR");
     }
     if (prog_c && !s->out_dir) zk_cli_die(&c, "--progress needs --out DIR");
@@ -451,7 +466,7 @@ int zk_cmd_wall(int argc, char **argv)
     zk__summary(s, &tot, stdout);
     if (json) zk__write_json(&c, s, &tot, json);
     if (s->out_dir) zk__write_csv(&c, s);
-    if (slice_c) zk__slice(&c, s, slice_c, slice_g1, slice_g2, step);
+    if (sl[0]) zk__slice(&c, s, sl[0], sl[1], sl[2], step);
     if (prog_c) zk__progress_csv(&c, s, prog_c);
     free(s);
     zk_cli_done(&c);
