@@ -7,7 +7,6 @@
 #include "common/json_io.h"
 #include "common/model_io.h"
 
-#include <errno.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>

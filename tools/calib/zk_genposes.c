@@ -7,7 +7,6 @@
 #include "common/json_io.h"
 #include "calib/poses_gen.h"
 
-#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 

@@ -5,7 +5,6 @@
 
 #include <stdarg.h>
 #include <stdlib.h>
-#include <string.h>
 
 void zk_cli_die(const zk_cli_t *c, const char *fmt, ...)
 {
