@@ -173,9 +173,9 @@ int zk_cmd_simulate(int argc, char **argv)
         ZK_O_STR("--truth", &truth_json, "FILE.json", "the true parameters and the outliers as JSON"),
         ZK_O_STR("--truth-model", &truth_model, "FILE", "the true model as a model file"),
         ZK_O_I64("--seed", &seed, "N", "the random seed; default 1", 0, 1e15),
-        ZK_O_DBL("--outliers", &o.outlier_fraction, "F", "the fraction of outlier poses; default 0", 0, 1),
-        ZK_O_DBL("--deflection", &o.deflection, "M", "the arm's deflection at full reach; default 0", 0, 0.01),
-        ZK_O_DBL("--noise-scale", &ns, "S", "the factor on the tracker noise; default 1", 0, 100),
+        ZK_O_DBL("--outliers", &o.outlier_fraction, "F", "the fraction of poses with a reflector missing or two swapped; default 0", 0, 1),
+        ZK_O_DBL("--deflection", &o.deflection, "M", "joints 2, 3 sag under a wrist load: M metres at a 2.5 m lever; default 0", 0, 0.01),
+        ZK_O_DBL("--noise-scale", &ns, "S", "the factor on the tracker noise (15 um + 6 um/m); default 1", 0, 100),
         ZK_O_END};
     zk_cli_parse(&c, argc, argv, "POSES.csv --setup SETUP.json",
                  "Synthetic tracker measurements with a known truth for the poses of\n"

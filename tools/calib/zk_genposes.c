@@ -18,7 +18,7 @@ int zk_cmd_genposes(int argc, char **argv)
     const zk_opt_t opts[] = {
         ZK_O_STR("--setup", &setup, "SETUP.json", "the cell setup (SPEC 9; - for stdin); required"),
         ZK_O_STR("--out", &out, "POSES.csv", "the pose CSV; default stdout"),
-        ZK_O_INT("--val-every", &every, "N", "every Nth pose of a set is a validation pose (0: none); default 4", 0, 1000),
+        ZK_O_INT("--val-every", &every, "N", "every Nth kept pose of a set is in the validation split (0: none); default 4", 0, 1000),
         ZK_O_FLAG("--explain", &explain, "every dropped candidate with its culprit, on stderr"),
         ZK_O_END};
     zk_cli_parse(&c, argc, argv, "--setup SETUP.json",

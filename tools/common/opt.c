@@ -58,7 +58,15 @@ static void zk__usage_opts(FILE *f, const zk_opt_t *t)
             snprintf(left, sizeof left, "%s %s", t->name, zk__kind_arg(t));
         int col = fprintf(f, "  %s", left);
         if (col >= COL - 1) { fputc('\n', f); col = 0; }
-        const char *h = t->help;
+        /* the range comes from the table too, so the text cannot disagree */
+        char help[512];
+        if ((t->kind == ZK_OPT_INT || t->kind == ZK_OPT_I64 || t->kind == ZK_OPT_DOUBLE) && t->lo != t->hi)
+            snprintf(help, sizeof help, "%s (%.15g..%.15g)", t->help, t->lo, t->hi);
+        else if (t->kind == ZK_OPT_LIST && t->lo != t->hi)
+            snprintf(help, sizeof help, "%s (each %.15g..%.15g)", t->help, t->lo, t->hi);
+        else
+            snprintf(help, sizeof help, "%s", t->help);
+        const char *h = help;
         while (*h) {
             size_t w = strcspn(h, " ");
             int first = col < COL;

@@ -420,7 +420,8 @@ int zk_cmd_wall(int argc, char **argv)
         ZK_O_END};
     zk_cli_parse(&c, argc, argv, NULL,
                  "The wall study of SPEC 8: the 80 chained brick cycles, optimized against\n"
-                 "the baseline rule, per row and in total (a table on stdout).\n", opts);
+                 "the baseline rule, per row and in total (a table on stdout). --lcm is\n"
+                 "the old name of --lcm-url.\n", opts);
     /* --slice CYCLE G1 G2 (spaces, as the issue writes it) or CYCLE,G1,G2 */
     char slice_buf[64];
     if (slice && !strchr(slice, ',') && c.npos == 2) {
