@@ -72,7 +72,7 @@ $ZK --help | grep -q '^  send ' && $ZK --help | grep -q '^  simulate-measurement
     && ok "zk --help lists the commands" || no "zk --help command list"
 # the usage lists every option of the table: --stats was missing from zk's help
 $ZK send --help | grep -q -- '--stats' && ok "zk send --help lists --stats" || no "zk send --help lacks --stats"
-$ZK wall --help | grep -q -- '--lcm-url URL' && ! $ZK wall --help | grep -q -- '--lcm ' \
+$ZK wall --help | grep -q -- '--lcm-url URL' && ! $ZK wall --help | grep -q -- '^  --lcm ' \
     && ok "zk wall --help shows --lcm-url (the alias --lcm is not advertised)" || no "zk wall --help lcm"
 
 # ---- unknown options ---------------------------------------------------------
