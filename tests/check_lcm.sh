@@ -84,6 +84,12 @@ grep -q "group_sizes: sum 10" "$tmp/zkd.log" && ok "zkd logs the invalid request
 send "$tmp/req.json" --id 777 > "$tmp/a.json"; send "$tmp/req.json" --id 777 > "$tmp/b.json"
 [ -s "$tmp/a.json" ] && cmp -s "$tmp/a.json" "$tmp/b.json" && grep -q "id=777 repeated: cached" "$tmp/zkd.log" \
     && ok "a repeated request_id gets the cached response" || no "idempotency"
+# --opt=value through zkd, and the response's write checked (stdout full: exit 2)
+send "$tmp/req.json" --id=777 --timeout=10 > "$tmp/c.json" && cmp -s "$tmp/a.json" "$tmp/c.json" \
+    && ok "zk send --id=777 --timeout=10: the same cached answer" || no "zk send --id=777"
+send "$tmp/req.json" --id 777 > /dev/full 2> "$tmp/full.err"; rc=$?
+[ "$rc" -eq 2 ] && grep -q "zk send: stdout: write error" "$tmp/full.err" \
+    && ok "zk send > /dev/full: exit 2 naming stdout" || no "zk send > /dev/full (exit $rc)"
 
 # --- a Python client on LCM's own bindings
 in_ns timeout 60 "$PY" tests/lcm_tool.py client "$URL"

@@ -111,6 +111,7 @@ badnum "simulate --outliers nan" "--outliers: 'nan'" $ZK simulate-measurements x
 badnum "zkd --cache 5x" "--cache: '5x'" $ZKD --cache 5x
 badnum "zkd --cache=-1" "--cache: '-1'" $ZKD --cache=-1
 badnum "zk-bench --calls 5x" "--calls: '5x'" $BENCH --calls 5x
+badnum "zk-bench --calls=abc" "--calls: 'abc'" $BENCH --calls=abc
 badnum "zk-bench CALLS 5x" "CALLS: '5x'" $BENCH 5x
 
 # ---- other malformed options -------------------------------------------------
