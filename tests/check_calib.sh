@@ -180,6 +180,28 @@ python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); del d["sets"]; json
 bad "genposes without sets" "sets: none defined" "$ZK" genposes --setup "$tmp/nosets.json"
 bad "simulate: a bad option" "--outliers" \
     "$ZK" simulate-measurements "$tmp/poses.csv" --setup "$SETUP" --outliers 2
+# joints far beyond the limits (were NaN estimates "converged" and a
+# nominal model written as calibrated): refused naming the line and field
+awk -F, 'BEGIN { OFS = "," } !/^#/ && ++n == 3 { $2 = "1e308" } { print }' "$tmp/meas.csv" > "$tmp/j308.csv"
+line=$(awk '!/^#/ && ++n == 3 { print NR }' "$tmp/meas.csv")
+bad "joints 1e308 refused" "line $line: field 'q0': 1e+308 is beyond the joint limits" \
+    "$ZK" calibrate "$tmp/j308.csv" --setup "$SETUP" --out "$tmp/x.model"
+awk -F, 'BEGIN { OFS = "," } !/^#/ && ++n == 3 { $5 = "1e10" } { print }' "$tmp/meas.csv" > "$tmp/j10.csv"
+bad "joints 1e10 refused" "line $line: field 'q3': 1e+10 is beyond the joint limits" \
+    "$ZK" calibrate "$tmp/j10.csv" --setup "$SETUP" --out "$tmp/x.model"
+bad "simulate: joints 1e308 refused" "line $line: field 'q0'" \
+    "$ZK" simulate-measurements "$tmp/j308.csv" --setup "$SETUP" --out "$tmp/x.csv"
+# out of memory while reading (was: an unset message buffer read and
+# printed): under valgrind with the address space capped, a 40 MB file
+if command -v valgrind > /dev/null; then
+    head -c 40000000 /dev/zero | tr '\0' '#' > "$tmp/big.csv"
+    bad "out of memory reading a file: a defined message" "big.csv: out of memory" \
+        bash -c 'ulimit -v 180000; exec valgrind -q --error-exitcode=9 "$@"' _ \
+        "$ZK" calibrate "$tmp/big.csv" --setup "$SETUP" --out "$tmp/x.model"
+    rm -f "$tmp/big.csv"
+else
+    no "valgrind for the out-of-memory check"
+fi
 bad "too few poses" "calibration poses left" \
     "$ZK" calibrate "$tmp/poses.csv" --setup "$SETUP" --out "$tmp/x.model"
 [ ! -e "$tmp/x.model" ] && ok "no model file written on failure" || no "a model file after a failure"

@@ -1,7 +1,7 @@
 /* tests/fuzz_calib.c - libFuzzer target: the calibration inputs. The first
- * byte picks the parser: even = the measurement CSV (then the filter on
- * what parsed), odd = the setup JSON (calibration keys and the cell with
- * its pose sets). Built with ASan and UBSan (make fuzz); run longer by hand:
+ * byte picks the parser: even = the measurement CSV (then the joint range
+ * check and the filter on what parsed), odd = the setup JSON (calibration
+ * keys and the cell with its pose sets). Built with ASan and UBSan (make fuzz); run longer by hand:
  *   make fuzz && build/fuzz/fuzz_calib -max_total_time=3600 -max_len=8192 \
  *       build/fuzz/corpus_calib tests/fuzz_corpus_calib */
 #include <stdint.h>
@@ -27,6 +27,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             if (!msg[0] || !memchr(msg, '\0', sizeof msg) || l.m) abort(); /* says why, frees */
             return 0;
         }
+        /* the joint range check names the line of what it refuses */
+        static zk_model_t nominal;
+        if (!zk_model_ready(&nominal)) zk_model_nominal(&nominal);
+        msg[0] = '\0';
+        if (zk_meas_check_joints(&nominal, &l, msg, sizeof msg) && !strstr(msg, "line "))
+            abort();
         int *keep = malloc(sizeof(int) * (size_t)(l.n + 1));
         zk_cal_filter_t f;
         zk_cal_filter(&l, 3e-4, keep, &f);

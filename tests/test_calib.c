@@ -412,6 +412,65 @@ static void test_calibrate_refuses(void **st)
     zk_meas_free(&l);
 }
 
+/* Regression (issue "Defects found under stress"): a row of joints 1e308
+ * or 1e10 gave NaN estimates reported as converged and a "calibrated"
+ * nominal model. Joints are checked against the limits plus the margin. */
+static void test_calibrate_refuses_joints_beyond_limits(void **st)
+{
+    (void)st;
+    sim_t x;
+    sim_make(&x, 25, 0, 0);
+    static const struct { int pose, joint; double q; const char *field; } cases[] = {
+        {1, 0, 1e308, "q0"}, {7, 3, 1e10, "q3"}, {2, 6, -1e308, "q6"}, {3, 1, NAN, "q1"}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        zk_meas_t *me = &x.l.m[cases[c].pose];
+        double keep = me->q[cases[c].joint];
+        me->q[cases[c].joint] = cases[c].q;
+        char msg[256] = "", want[64];
+        assert_int_equal(zk_calibrate(&M, &S, &x.l, NULL, NULL, &RES, msg, sizeof msg), -1);
+        snprintf(want, sizeof want, "line %d: field '%s': ", me->line, cases[c].field);
+        if (!strstr(msg, want)) fail_msg("case %zu: '%s' lacks '%s'", c, msg, want);
+        assert_non_null(strstr(msg, "beyond the joint limits"));
+        me->q[cases[c].joint] = keep;
+    }
+    /* the margin: 0.04 beyond a limit passes, 0.06 does not */
+    char msg[256] = "";
+    zk_meas_t *me = &x.l.m[4];
+    double keep = me->q[2];
+    me->q[2] = M.joint[2].max + 0.04;
+    assert_int_equal(zk_meas_check_joints(&M, &x.l, msg, sizeof msg), 0);
+    me->q[2] = M.joint[2].min - 0.06;
+    assert_int_equal(zk_meas_check_joints(&M, &x.l, msg, sizeof msg), -1);
+    me->q[0] = M.joint[0].max + 0.06;
+    me->q[2] = keep;
+    assert_int_equal(zk_meas_check_joints(&M, &x.l, msg, sizeof msg), -1);
+    assert_non_null(strstr(msg, "by more than 0.05 m"));
+    sim_free(&x);
+}
+
+/* Regression: a stage whose residual is not finite is an error, never
+ * "converged" (here poses measured 1e154 m away: the squares overflow; the
+ * filter is opened wide so that they reach the fit). */
+static void test_calibrate_non_finite_is_an_error(void **st)
+{
+    (void)st;
+    sim_t x;
+    sim_make(&x, 26, 0, 0);
+    zk_cal_setup_t s = S;
+    s.threshold = INFINITY;
+    /* three poses, one axis each: the Arun fit still sees a 3-D cloud */
+    for (int i = 0, c = 0; c < 3; i++)
+        if (!x.l.m[i].val) {
+            for (int k = 0; k < ZK_CAL_NREFL; k++) x.l.m[i].r[k][c] += 1e154;
+            c++;
+        }
+    char msg[256] = "";
+    assert_int_equal(zk_calibrate(&M, &s, &x.l, NULL, NULL, &RES, msg, sizeof msg), -1);
+    if (!strstr(msg, "non-finite")) fail_msg("'%s'", msg);
+    assert_int_equal(RES.converged[0] + RES.converged[1], 0);
+    sim_free(&x);
+}
+
 static void test_setup_errors(void **st)
 {
     (void)st;
@@ -498,6 +557,8 @@ int main(void)
         cmocka_unit_test(test_unidentifiable_track_offsets),
         cmocka_unit_test(test_unidentifiable_one_track_position),
         cmocka_unit_test(test_calibrate_refuses),
+        cmocka_unit_test(test_calibrate_refuses_joints_beyond_limits),
+        cmocka_unit_test(test_calibrate_non_finite_is_an_error),
         cmocka_unit_test(test_optimizer_on_calibrated_model),
     };
     return cmocka_run_group_tests(tests, group_setup, group_teardown);

@@ -25,6 +25,10 @@
 #define ZK_CAL_MAX_PARAMS (6 + 3 * ZK_CAL_NREFL + ZK_CAL_MAX_SETS + ZK_CAL_ARM_PARAMS)
 #define ZK_CAL_DEFAULT_THRESHOLD 3e-4
 #define ZK_CAL_DEFAULT_RANK_TOL 1e-3 /* see README: identifiability */
+/* How far (rad or m) a measured pose's joints may lie beyond the model's
+ * limits: commanded joints are inside them, a little rounding is not an
+ * error, a wrong column or unit is. */
+#define ZK_CAL_JOINT_MARGIN 0.05
 
 /* One robot pose as measured. */
 typedef struct zk_meas_t {
@@ -68,6 +72,9 @@ void zk_cal_setup_default(zk_cal_setup_t *s);
 int zk_meas_parse(const char *text, size_t len, zk_meas_list_t *out, char *msg, size_t msglen);
 int zk_meas_write(FILE *f, const zk_meas_list_t *l);
 int zk_meas_add(zk_meas_list_t *l, const zk_meas_t *m);
+/* Every pose's joints within the limits of m plus ZK_CAL_JOINT_MARGIN; else
+ * -1 with msg naming the CSV line and field. */
+int zk_meas_check_joints(const zk_model_t *m, const zk_meas_list_t *l, char *msg, size_t msglen);
 /* Index of set name (added if new); -1 when the table is full. */
 int zk_meas_set_index(zk_meas_list_t *l, const char *name);
 void zk_meas_free(zk_meas_list_t *l);
@@ -123,7 +130,9 @@ typedef void (*zk_cal_progress_fn)(void *ctx, int stage, int iter, double rms,
                                    double lambda, int accepted);
 
 /* Runs filtering, the initial fit and both stages on the nominal model m.
- * 0, or -1 with msg (too few poses, no calibration split, solver failure). */
+ * 0, or -1 with msg (joints beyond the limits, too few poses, no
+ * calibration split, solver failure, a non-finite residual or estimate):
+ * on 0 every estimate, residual and statistic is finite. */
 int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_list_t *l,
                  zk_cal_progress_fn progress, void *ctx, zk_cal_result_t *out,
                  char *msg, size_t msglen);

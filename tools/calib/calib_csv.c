@@ -27,6 +27,22 @@ int zk_meas_add(zk_meas_list_t *l, const zk_meas_t *m)
     return 0;
 }
 
+int zk_meas_check_joints(const zk_model_t *m, const zk_meas_list_t *l, char *msg, size_t cap)
+{
+    for (int i = 0; i < l->n; i++)
+        for (int j = 0; j < ZK_NJ; j++) {
+            const zk_joint_t *jt = &m->joint[j];
+            double q = l->m[i].q[j];
+            /* written so that a NaN fails too */
+            if (!(q >= jt->min - ZK_CAL_JOINT_MARGIN && q <= jt->max + ZK_CAL_JOINT_MARGIN))
+                return zk_fail_msg(msg, cap, "line %d: field '%s': %g is beyond the joint "
+                                   "limits [%g, %g] by more than %g %s", l->m[i].line,
+                                   zk__field[1 + j], q, jt->min, jt->max, ZK_CAL_JOINT_MARGIN,
+                                   jt->type == ZK_PRISMATIC ? "m" : "rad");
+        }
+    return 0;
+}
+
 int zk_meas_set_index(zk_meas_list_t *l, const char *name)
 {
     for (int i = 0; i < l->nsets; i++)
@@ -144,9 +160,13 @@ int zk_meas_parse(const char *text, size_t len, zk_meas_list_t *out, char *msg, 
             zk_meas_free(out);
             return zk_fail_msg(msg, cap, "line %d: more than %d poses", line, ZK_CAL_MAX_POSES);
         }
-        if (zk__line(buf, line, out, &m, msg, cap) || zk_meas_add(out, &m)) {
+        if (zk__line(buf, line, out, &m, msg, cap)) {
             zk_meas_free(out);
             return -1;
+        }
+        if (zk_meas_add(out, &m)) {
+            zk_meas_free(out);
+            return zk_fail_msg(msg, cap, "line %d: out of memory", line);
         }
     }
     if (!header) return zk_fail_msg(msg, cap, "no header line '%s'", zk__header);

@@ -287,16 +287,33 @@ static void zk__scale(double *J, int m, int n, double *scale)
 
 /* The rank check: parameters whose scaled column lies (within tol) in the
  * span of the earlier ones are marked unidentifiable and leave the stage. */
-static int zk__rank_check(zk__prob_t *p, double tol, zk_cal_result_t *res)
+static int zk__rank_check(zk__prob_t *p, int stage, double tol, zk_cal_result_t *res,
+                          char *msg, size_t cap)
 {
     int cols[ZK_CAL_MAX_PARAMS], n = zk__columns(p, cols), m = 9 * p->ncal;
     double *r = malloc(sizeof(double) * (size_t)m), *J = malloc(sizeof(double) * (size_t)m * (size_t)n);
     double *R = malloc(sizeof(double) * (size_t)n * (size_t)n), scale[ZK_CAL_MAX_PARAMS];
     int live[ZK_CAL_MAX_PARAMS], rc = -1;
-    if (!r || !J || !R || zk__residuals(&p->model, &p->mp, p, r) || zk__jacobian(p, cols, n, r, J))
+    if (!r || !J || !R) {
+        zk_fail_msg(msg, cap, "out of memory");
         goto out;
+    }
+    if (zk__residuals(&p->model, &p->mp, p, r) || zk__jacobian(p, cols, n, r, J)) {
+        zk_fail_msg(msg, cap, "stage %d: rank check: forward kinematics failed", stage);
+        goto out;
+    }
+    /* a non-finite column would pass SPQR's tolerance test unnoticed */
+    for (size_t i = 0; i < (size_t)m * (size_t)n; i++)
+        if (!isfinite(J[i])) {
+            zk_fail_msg(msg, cap, "stage %d: non-finite Jacobian (a measurement out of reach?)",
+                        stage);
+            goto out;
+        }
     zk__scale(J, m, n, scale);
-    if (zk_lsq_qr(p->lsq, J, m, n, tol, live, R) < 0) goto out;
+    if (zk_lsq_qr(p->lsq, J, m, n, tol, live, R) < 0) {
+        zk_fail_msg(msg, cap, "stage %d: rank check: SPQR factorization failed", stage);
+        goto out;
+    }
     int row = 0, lcol[ZK_CAL_MAX_PARAMS];
     for (int jj = 0, rr = 0; jj < n; jj++) /* the independent part of each live column */
         if (live[jj]) res->param[cols[jj]].independence = fabs(R[(size_t)jj * (size_t)n + (size_t)rr++]);
@@ -347,6 +364,22 @@ out:
     return rc;
 }
 
+/* 1 when every estimated quantity is a finite number. */
+static int zk__finite_estimate(const zk__prob_t *p)
+{
+    const zk_cal_meas_params_t *mp = &p->mp;
+    int ok = 1;
+    for (int i = 0; i < 3; i++) {
+        ok &= isfinite(mp->t[i]);
+        for (int j = 0; j < 3; j++) ok &= isfinite(mp->R[i][j]);
+    }
+    for (int k = 0; k < ZK_CAL_NREFL; k++)
+        for (int c = 0; c < 3; c++) ok &= isfinite(mp->refl[k][c]);
+    for (int s = 0; s < p->l->nsets; s++) ok &= isfinite(mp->track_offset[s]);
+    for (int a = 0; a < ZK_CAL_ARM_PARAMS; a++) ok &= isfinite(zk_cal_arm_get(&p->model, a));
+    return ok;
+}
+
 /* LM over the active parameters; fills sigmas of the active parameters. */
 static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn progress, void *ctx,
                   zk_cal_result_t *res, char *msg, size_t cap)
@@ -371,6 +404,10 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
         goto out;
     }
     double F = zk__half_ss(r, m), mu2 = -1, nu = 2;
+    if (!isfinite(F)) { /* no step can be compared with it: never "converged" */
+        zk_fail_msg(msg, cap, "stage %d: non-finite residual at the start", stage);
+        goto out;
+    }
     int it = 0, fresh = 1;
     for (; it < max_iter; it++) {
         if (fresh) {
@@ -441,6 +478,12 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
     }
     res->iterations[stage - 1] = it;
     res->rms_residual[stage - 1] = sqrt(2 * F / m);
+    if (!isfinite(F) || !zk__finite_estimate(p)) {
+        res->converged[stage - 1] = 0;
+        zk_fail_msg(msg, cap, "stage %d: non-finite parameter or residual after %d iterations",
+                    stage, it);
+        goto out;
+    }
     /* covariance from the QR of the scaled Jacobian at the solution */
     if (zk__jacobian(p, cols, n, r, J)) {
         zk_fail_msg(msg, cap, "stage %d: Jacobian failed", stage);
@@ -541,7 +584,8 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
     p->l = l;
     p->model = *m;
     for (int i = 0; i < ZK_CAL_ARM_PARAMS; i++) *zk_cal_arm_field(&p->model, i) = 0;
-    if (zk_model_validate(&p->model, msg, cap)) goto out;
+    if (zk_model_validate(&p->model, msg, cap) || zk_meas_check_joints(&p->model, l, msg, cap))
+        goto out;
     p->np = zk__arm0(p) + ZK_CAL_ARM_PARAMS;
     res->nparams = p->np;
     for (int j = 0; j < p->np; j++) {
@@ -616,7 +660,7 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
         res->tracker_w_initial[i] = -(p->mp.R[0][i] * p->mp.t[0] + p->mp.R[1][i] * p->mp.t[1] +
                                       p->mp.R[2][i] * p->mp.t[2]);
     for (int j = 0; j < zk__arm0(p); j++) p->active[j] = !res->param[j].fixed;
-    if (zk__rank_check(p, s->rank_tol, res) ||
+    if (zk__rank_check(p, 1, s->rank_tol, res, msg, cap) ||
         zk__lm(p, 1, s->max_iter, progress, ctx, res, msg, cap))
         goto out;
     zk__stats(p, keep, 0, &res->before[0]);
@@ -625,12 +669,22 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
     /* stage 2: plus the arm */
     for (int j = 0; j < p->np; j++) p->active[j] = !res->param[j].fixed;
     for (int j = 0; j < p->np; j++) res->param[j].identifiable = 1;
-    if (zk__rank_check(p, s->rank_tol, res) ||
+    if (zk__rank_check(p, 2, s->rank_tol, res, msg, cap) ||
         zk__lm(p, 2, s->max_iter, progress, ctx, res, msg, cap))
         goto out;
     zk__stats(p, keep, 0, &res->after[0]);
     zk__stats(p, keep, 1, &res->after[1]);
     zk__table(p, res);
+    /* the model file is written only from a finite fit */
+    for (int j = 0; j < p->np; j++)
+        if (!isfinite(res->param[j].value)) {
+            zk_fail_msg(msg, cap, "%s: non-finite estimate", res->param[j].name);
+            goto out;
+        }
+    if (!(isfinite(res->after[0].mean) && isfinite(res->after[0].max))) {
+        zk_fail_msg(msg, cap, "non-finite position errors after stage 2");
+        goto out;
+    }
     res->meas = p->mp;
     res->model = p->model;
     snprintf(res->model.name, sizeof res->model.name, "%.40s calibrated", m->name);

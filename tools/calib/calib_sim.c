@@ -67,6 +67,7 @@ int zk_cal_simulate(const zk_model_t *nominal, const zk_cal_setup_t *s,
                     zk_model_t *truth_model, zk_cal_meas_params_t *truth, char *msg,
                     size_t cap)
 {
+    if (zk_meas_check_joints(nominal, l, msg, cap)) return -1; /* FK of 1e308 is NaN */
     zk__rng_t rng = {o->seed * 0x2545f4914f6cdd1dull + 1};
     *truth_model = *nominal;
     for (int i = 0; i < ZK_CAL_ARM_PARAMS; i++) {

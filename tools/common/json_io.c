@@ -195,11 +195,12 @@ char *zk_read_file(const char *path, size_t *len, char *msg, size_t cap)
     }
     size_t n = 0, size = 1 << 16;
     char *buf = malloc(size);
+    int too_large = 0; /* else a NULL buf is out of memory (msg is the caller's, unset) */
     while (buf) {
         size_t r = fread(buf + n, 1, size - n - 1, f);
         n += r;
         if (n < size - 1) break;
-        if (size >= (64u << 20)) { free(buf); buf = NULL; snprintf(msg, cap, "%s: larger than 64 MiB", path); break; }
+        if (size >= (64u << 20)) { free(buf); buf = NULL; too_large = 1; break; }
         char *nb = realloc(buf, size * 2);
         if (!nb) { free(buf); buf = NULL; break; }
         buf = nb;
@@ -208,7 +209,7 @@ char *zk_read_file(const char *path, size_t *len, char *msg, size_t cap)
     int err = ferror(f);
     if (f != stdin) fclose(f);
     if (!buf) {
-        if (!msg[0]) snprintf(msg, cap, "%s: out of memory", path);
+        snprintf(msg, cap, "%s: %s", path, too_large ? "larger than 64 MiB" : "out of memory");
         return NULL;
     }
     if (err) {
