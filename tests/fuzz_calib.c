@@ -35,7 +35,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             abort();
         int *keep = malloc(sizeof(int) * (size_t)(l.n + 1));
         zk_cal_filter_t f;
-        zk_cal_filter(&l, 3e-4, keep, &f);
+        if (!keep || zk_cal_filter(&l, 3e-4, keep, &f)) abort(); /* out of memory */
         if (f.kept + f.missing + f.distance != l.n) abort();
         free(keep);
         zk_meas_free(&l);

@@ -3,6 +3,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <sys/resource.h>
 #include <time.h>
 
 static double zk__now_ns(void)
@@ -20,10 +21,25 @@ static int zk__cmp(const void *a, const void *b)
 
 volatile double zk_bench_sink;
 
+void zk_bench_fail(const char *what)
+{
+    fflush(stdout);
+    fprintf(stderr, "zk-bench: %s\n", what);
+    exit(1);
+}
+
+double zk_bench_peak_rss_mb(void)
+{
+    struct rusage u;
+    if (getrusage(RUSAGE_SELF, &u)) return -1;
+    return (double)u.ru_maxrss / 1024.0; /* kB on Linux */
+}
+
 zk_bench_result_t zk_bench_run(double (*fn)(void *ctx, long i), void *ctx, long batch,
                                int reps)
 {
     double *per = malloc(sizeof *per * (size_t)reps);
+    if (!per) zk_bench_fail("out of memory");
     double sink = 0;
     for (long i = 0; i < batch; i++) sink += fn(ctx, i); /* warm-up */
     for (int r = 0; r < reps; r++) {

@@ -15,6 +15,13 @@ typedef struct zk_bench_result_t {
 zk_bench_result_t zk_bench_run(double (*fn)(void *ctx, long i), void *ctx, long batch,
                                int reps);
 
+/* "zk-bench: WHAT" on stderr and exit status 1 (out of memory, a missing
+ * fixture): a benchmark that cannot run prints no figures. */
+_Noreturn void zk_bench_fail(const char *what);
+
+/* Peak resident set size of this process so far, MB (getrusage). */
+double zk_bench_peak_rss_mb(void);
+
 /* "name  median ns (min .. max)  target" on stdout. */
 void zk_bench_print(const char *name, const zk_bench_result_t *r, double target_ns);
 

@@ -100,6 +100,7 @@ static double zk__cond_only(void *c, long i)
 void zk_bench_kinematics(long calls)
 {
     zk__bk_t *b = malloc(sizeof *b);
+    if (!b) zk_bench_fail("kinematics: out of memory");
     zk_model_nominal(&b->model);
     b->cal = b->model;
     static const double err[ZK_NJ] = {0, 1.5e-3, -1.2e-3, 0.8e-3, 1.9e-3, -1.1e-3, 0.6e-3};

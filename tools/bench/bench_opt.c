@@ -102,6 +102,7 @@ static int zk__cmp(const void *a, const void *c)
 void zk_bench_optimizer(long calls, int quality)
 {
     zk__bo_t *b = calloc(1, sizeof *b);
+    if (!b) zk_bench_fail("optimizer: out of memory");
     zk_model_nominal(&b->m);
     /* the 80 chained requests, and the whole wall timed in-process */
     double prev[ZK_NJ];

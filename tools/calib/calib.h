@@ -20,7 +20,7 @@
 #define ZK_CAL_NREFL 3
 #define ZK_CAL_NAME_MAX 32        /* set names, parameter names */
 #define ZK_CAL_MAX_SETS 64
-#define ZK_CAL_MAX_POSES 20000    /* the dense Jacobian stays under ~100 MB */
+#define ZK_CAL_MAX_POSES 20000    /* peak RSS about 210 MB (zk-bench calib) */
 #define ZK_CAL_ARM_PARAMS 19      /* SPEC 9 stage 2 */
 #define ZK_CAL_MAX_PARAMS (6 + 3 * ZK_CAL_NREFL + ZK_CAL_MAX_SETS + ZK_CAL_ARM_PARAMS)
 #define ZK_CAL_DEFAULT_THRESHOLD 3e-4
@@ -79,12 +79,13 @@ int zk_meas_check_joints(const zk_model_t *m, const zk_meas_list_t *l, char *msg
 int zk_meas_set_index(zk_meas_list_t *l, const char *name);
 void zk_meas_free(zk_meas_list_t *l);
 
-/* Filtering of SPEC 9. keep[i] = 1 for kept poses. */
+/* Filtering of SPEC 9. keep[i] = 1 for kept poses. 0, or -1 when out of
+ * memory (the medians need a copy of the distances). */
 typedef struct zk_cal_filter_t {
     int kept, missing, distance;
     double median[3];                   /* of d12, d13, d23 */
 } zk_cal_filter_t;
-void zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_filter_t *out);
+int zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_filter_t *out);
 
 /* Least-squares rigid fit (Arun, SVD): R, t minimizing sum |R a_i + t - b_i|^2.
  * 0, or -1 for fewer than 3 points or a degenerate (collinear) cloud. */

@@ -21,11 +21,12 @@ static int zk__cmp(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-void zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_filter_t *out)
+int zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_filter_t *out)
 {
     memset(out, 0, sizeof *out);
     const unsigned all = (1u << ZK_CAL_NREFL) - 1;
     double *d = malloc(sizeof(double) * (size_t)(l->n ? l->n : 1));
+    if (!d) return -1;
     for (int p = 0; p < 3; p++) {
         int n = 0;
         for (int i = 0; i < l->n; i++)
@@ -54,4 +55,5 @@ void zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_
             out->kept++;
         }
     }
+    return 0;
 }

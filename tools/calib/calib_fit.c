@@ -603,7 +603,10 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
             goto out;
         }
     }
-    zk_cal_filter(l, s->threshold, keep, &res->filter);
+    if (zk_cal_filter(l, s->threshold, keep, &res->filter)) {
+        zk_fail_msg(msg, cap, "out of memory");
+        goto out;
+    }
     p->cal = malloc(sizeof(int) * (size_t)(l->n ? l->n : 1));
     if (!p->cal) {
         zk_fail_msg(msg, cap, "out of memory");
@@ -639,7 +642,13 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
         int npt = p->ncal * ZK_CAL_NREFL;
         double (*a)[3] = malloc(sizeof *a * (size_t)npt), (*bq)[3] = malloc(sizeof *bq * (size_t)npt);
         zk_cal_meas_params_t id = p->mp; /* identity: predictions are in W */
-        int bad = !a || !bq;
+        if (!a || !bq) {
+            free(a);
+            free(bq);
+            zk_fail_msg(msg, cap, "out of memory");
+            goto out;
+        }
+        int bad = 0;
         for (int i = 0; i < p->ncal && !bad; i++) {
             const zk_meas_t *me = &l->m[p->cal[i]];
             bad = zk_cal_predict(&p->model, &id, me, (double (*)[3])a[3 * i]) != ZK_OK;
