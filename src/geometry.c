@@ -1,4 +1,5 @@
-/* src/geometry.c - poses, quaternions and rigid transforms (public API). */
+/* src/geometry.c - poses, quaternions, rigid transforms and rotation vectors
+ * (public API; the inline vector helpers are in the header). */
 #include "zednik/geometry.h"
 #include "zk_math.h"
 
@@ -84,16 +85,17 @@ void zk_tf_inv(const zk_tf_t *a, zk_tf_t *out)
     zk_tf_t r;
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) r.R[i][j] = a->R[j][i];
-    zk__mat_vec(r.R, a->p, r.p);
+    zk_rot_tapply(a->R, a->p, r.p);
     for (int i = 0; i < 3; i++) r.p[i] = -r.p[i];
     *out = r;
 }
 
 void zk_rot_apply(const double R[3][3], const double v[3], double out[3])
 {
-    double r[3];
-    zk__mat_vec(R, v, r);
-    for (int i = 0; i < 3; i++) out[i] = r[i];
+    double x = R[0][0] * v[0] + R[0][1] * v[1] + R[0][2] * v[2];
+    double y = R[1][0] * v[0] + R[1][1] * v[1] + R[1][2] * v[2];
+    double z = R[2][0] * v[0] + R[2][1] * v[1] + R[2][2] * v[2];
+    out[0] = x; out[1] = y; out[2] = z;
 }
 
 void zk_tf_apply(const zk_tf_t *T, const double p[3], double out[3])
@@ -112,8 +114,42 @@ void zk_tf_identity(zk_tf_t *out)
 
 void zk_tf_distance(const zk_tf_t *a, const zk_tf_t *b, double *dpos, double *drot)
 {
-    double d[3];
-    zk__sub(a->p, b->p, d);
-    if (dpos) *dpos = zk__norm(d);
+    if (dpos) *dpos = zk_vec3_dist(a->p, b->p);
     if (drot) *drot = zk__rot_angle_between(a->R, b->R);
+}
+
+void zk_rot_exp(const double w[3], double E[3][3])
+{
+    double th = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) E[i][j] = i == j ? 1 : 0;
+    if (!(th > 0)) return;
+    double k[3] = {w[0] / th, w[1] / th, w[2] / th}, s = sin(th), c = 1 - cos(th);
+    double K[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double K2 = 0;
+            for (int l = 0; l < 3; l++) K2 += K[i][l] * K[l][j];
+            E[i][j] += s * K[i][j] + c * K2;
+        }
+}
+
+void zk_rot_log(const double R[3][3], double w[3])
+{
+    double c = fmax(-1.0, fmin(1.0, 0.5 * (R[0][0] + R[1][1] + R[2][2] - 1)));
+    double th = acos(c);
+    double v[3] = {R[2][1] - R[1][2], R[0][2] - R[2][0], R[1][0] - R[0][1]};
+    double s = sin(th);
+    if (th < 1e-12) {
+        for (int i = 0; i < 3; i++) w[i] = 0.5 * v[i];
+    } else if (s > 1e-6) {
+        for (int i = 0; i < 3; i++) w[i] = th / (2 * s) * v[i];
+    } else { /* near pi: the axis from the largest diagonal entry */
+        int i = R[0][0] > R[1][1] ? (R[0][0] > R[2][2] ? 0 : 2) : (R[1][1] > R[2][2] ? 1 : 2);
+        double a[3];
+        a[i] = sqrt(fmax(0, 0.5 * (R[i][i] + 1)));
+        for (int j = 0; j < 3; j++)
+            if (j != i) a[j] = (R[i][j] + R[j][i]) / (4 * a[i]);
+        for (int j = 0; j < 3; j++) w[j] = th * a[j];
+    }
 }

@@ -40,12 +40,13 @@ static void zk__target(const zk_model_t *m, const zk_tf_t *tool_w, double q0,
 {
     const zk_model_prep_t *g = &m->prep;
     zk_tf_t tool0;
-    if (g->tool_identity) tool0 = *tool_w;
-    else zk_tf_mul(tool_w, &g->tool_inv, &tool0);
+    zk__tool0_of(m, tool_w, &tool0);
     /* frame 0 at q0: R = frame0.R, p = frame0.p + q0 * track_dir */
     const double (*F)[3] = g->frame0.R;
     double d[3];
     for (int i = 0; i < 3; i++) d[i] = tool0.p[i] - g->frame0.p[i] - q0 * g->track_dir[i];
+    /* F^T [tool0.R | d] in one pass (zk_rot_tmul and zk_rot_tapply would
+     * add an alias-safe copy on the IK path) */
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++)
             t->R6[i][j] = F[0][i] * tool0.R[0][j] + F[1][i] * tool0.R[1][j] +
@@ -100,7 +101,7 @@ static void zk__wrist(const double x3[3], const double y3[3], const double z3[3]
     }
     /* bulge z = cos q4 (wz . x3) + sin q4 (wz . y3); the flip turns it over
      * (at the singularity both keep q4 = ref4) */
-    double bz = ca * zk__dot(t->wz, x3) + sa * zk__dot(t->wz, y3);
+    double bz = ca * zk_vec3_dot(t->wz, x3) + sa * zk_vec3_dot(t->wz, y3);
     zk_ik_sol_t *s = &out[0];
     s->q[0] = q1; s->q[1] = q2; s->q[2] = q3;
     s->q[3] = zk__wrap(a_noflip + M_PI); s->q[4] = b; s->q[5] = zk__wrap(c_noflip + M_PI);
@@ -273,14 +274,12 @@ unsigned zk_ik_check(const zk_model_t *m, const zk_ik_sol_t *s, zk_config cfg)
     return why;
 }
 
-/* Criterion 4's normalized distance of joint i (1..6) from its limits. */
-static double zk__limit_dist(const zk_model_t *m, const double *q)
+/* Criterion 4's normalized distance of the arm (joints 1..6) from its limits. */
+static double zk__arm_limit_dist(const zk_model_t *m, const double *q)
 {
     double best = INFINITY;
     for (int i = 0; i < ZK_NARM; i++) {
-        const zk_joint_t *j = &m->joint[i + 1];
-        double d = fmin(fabs(q[i] - j->min), fabs(q[i] - j->max)) /
-                   (fabs(j->max) + fabs(j->min));
+        double d = zk__limit_dist(&m->joint[i + 1], q[i]);
         if (d < best) best = d;
     }
     return best;
@@ -305,7 +304,7 @@ int zk_ik_pick_nearest(const zk_model_t *m, const zk_ik_sol_t *sols, int n,
             if (k1 == b1) {
                 if (k2 > b2) continue;
                 if (k2 == b2) {
-                    double k3 = zk__limit_dist(m, q);
+                    double k3 = zk__arm_limit_dist(m, q);
                     if (k3 < b3) continue;
                     double k4 = fabs(q[3]) + fabs(q[5]);
                     if (k3 == b3 && k4 >= b4) continue;
@@ -315,7 +314,7 @@ int zk_ik_pick_nearest(const zk_model_t *m, const zk_ik_sol_t *sols, int n,
             }
         }
         best = k; b1 = k1; b2 = k2;
-        b3 = zk__limit_dist(m, q);
+        b3 = zk__arm_limit_dist(m, q);
         b4 = fabs(q[3]) + fabs(q[5]);
     }
     return best;

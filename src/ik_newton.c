@@ -66,14 +66,14 @@ static int zk__dls6(const double J[6][6], const double e[6], double dq[6])
 /* e = (p_t - p, log(R_t R^T)) */
 static void zk__pose_error(const zk_tf_t *target, const zk_tf_t *cur, double e[6])
 {
-    zk__sub(target->p, cur->p, e);
+    zk_vec3_sub(target->p, cur->p, e);
     double M[3][3];
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
             M[i][j] = target->R[i][0] * cur->R[j][0] + target->R[i][1] * cur->R[j][1] +
                       target->R[i][2] * cur->R[j][2];
     double v[3] = {M[2][1] - M[1][2], M[0][2] - M[2][0], M[1][0] - M[0][1]};
-    double s = 0.5 * zk__norm(v);
+    double s = 0.5 * zk_vec3_norm(v);
     double c = 0.5 * (M[0][0] + M[1][1] + M[2][2] - 1.0);
     double ang = atan2(s, c);
     /* ang / (2 sin ang) -> 1/2 for small angles */
@@ -94,8 +94,7 @@ zk_status zk_ik_refine(const zk_model_t *m, const zk_tf_t *tool_w, double q0,
         double e[6], J[6][6], A[6][6], b[6], dq[6];
         zk_fk(m, x, &fk);
         zk__pose_error(&target, &fk.frame[6], e);
-        double ep = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-        double eo = sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
+        double ep = zk_vec3_norm(e), eo = zk_vec3_norm(e + 3);
         if (ep < ZK_IK_NEWTON_TOL && eo < ZK_IK_NEWTON_TOL) {
             memcpy(q, x + 1, ZK_NARM * sizeof *q);
             return ZK_OK;

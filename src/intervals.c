@@ -10,6 +10,7 @@
 #include "request_priv.h"
 #include "strbuf.h"
 #include "zk_math.h"
+#include "zk_arm.h"
 
 /* SPEC 4: the approximation of P's workspace (m, in R). */
 #define ZK__UP_Z 0.37      /* outer upper circle: centre (r, z) = (0.0035, 0.37) */
@@ -28,8 +29,7 @@ static void zk__wrist_of(const zk_model_t *m, const zk_pose_t *pose, double P[3]
 {
     zk_tf_t t, t0;
     zk_tf_from_pose(pose, &t);
-    if (m->prep.tool_identity) t0 = t;
-    else zk_tf_mul(&t, &m->prep.tool_inv, &t0);
+    zk__tool0_of(m, &t, &t0);
     for (int i = 0; i < 3; i++) P[i] = t0.p[i] + m->prep.d6 * t0.R[i][2];
 }
 

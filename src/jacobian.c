@@ -45,14 +45,24 @@ static inline __attribute__((always_inline)) double zk__cond_from_invariants(dou
     return sqrt(r2);
 }
 
+/* Joint i's column of the geometric Jacobian at the point pe: the linear
+ * part z_i x (pe - p_i) and the angular part z_i. */
+static inline __attribute__((always_inline)) void zk__column(const zk_fk_t *fk, int i,
+                                                            const double pe[3], double lin[3],
+                                                            double ang[3])
+{
+    double r[3];
+    zk_rot_col(fk->frame[i].R, 2, ang);
+    zk_vec3_sub(pe, fk->frame[i].p, r);
+    zk_vec3_cross(ang, r, lin);
+}
+
 void zk_jacobian_from_fk(const zk_fk_t *fk, double J[6][6])
 {
     const double *pe = fk->frame[6].p;
     for (int i = 0; i < 6; i++) {
-        double z[3], r[3], v[3];
-        zk__col(fk->frame[i].R, 2, z);
-        zk__sub(pe, fk->frame[i].p, r);
-        zk__cross(z, r, v);
+        double z[3], v[3];
+        zk__column(fk, i, pe, v, z);
         for (int k = 0; k < 3; k++) {
             J[k][i] = v[k];
             J[3 + k][i] = z[k];
@@ -133,12 +143,7 @@ zk_status zk_cond_from_fk(const zk_fk_t *fk, zk_cond_mode mode, double *cond_t,
     double lin[6][3], ang[6][3];
     if (mode == ZK_COND_ROWS) {
         const double *pe = fk->frame[6].p;
-        for (int i = 0; i < 6; i++) {
-            double r[3];
-            zk__col(fk->frame[i].R, 2, ang[i]);
-            zk__sub(pe, fk->frame[i].p, r);
-            zk__cross(ang[i], r, lin[i]);
-        }
+        for (int i = 0; i < 6; i++) zk__column(fk, i, pe, lin[i], ang[i]);
         *cond_t = zk_cond3((const double(*)[3])lin, 6);
         *cond_r = zk_cond3((const double(*)[3])ang, 6);
         return ZK_OK;
@@ -146,11 +151,9 @@ zk_status zk_cond_from_fk(const zk_fk_t *fk, zk_cond_mode mode, double *cond_t,
     if (mode == ZK_COND_WRIST) {
         const double *pw = fk->frame[5].p;
         for (int i = 0; i < 3; i++) {
-            double z[3], r[3];
-            zk__col(fk->frame[i].R, 2, z);
-            zk__sub(pw, fk->frame[i].p, r);
-            zk__cross(z, r, lin[i]);
-            zk__col(fk->frame[3 + i].R, 2, ang[i]);
+            double z[3];
+            zk__column(fk, i, pw, lin[i], z);
+            zk_rot_col(fk->frame[3 + i].R, 2, ang[i]);
         }
         *cond_t = zk_cond3((const double(*)[3])lin, 3);
         *cond_r = zk_cond3((const double(*)[3])ang, 3);

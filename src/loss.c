@@ -3,13 +3,10 @@
 #include "zednik/loss.h"
 #include "zednik/fk.h"
 #include "zk_math.h"
+#include "zk_arm.h"
 
 /* 1 / d of SPEC 3 criterion 4 for one joint (+inf on a limit). */
-static double zk__inv_limit_d(const zk_joint_t *j, double q)
-{
-    double d = fmin(fabs(q - j->min), fabs(q - j->max)) / (fabs(j->max) + fabs(j->min));
-    return 1.0 / d;
-}
+static double zk__inv_limit_d(const zk_joint_t *j, double q) { return 1.0 / zk__limit_dist(j, q); }
 
 void zk_criteria_parts(const zk_model_t *m, const double q[][ZK_NJ],
                        const unsigned char *feasible, const short *group, int n,

@@ -1,5 +1,7 @@
-/* src/zk_arm.h - private geometry of the GP180 structure shared by the
- * closed-form FK and IK: the arm plane and frame 3 in DH frame 0 (B).
+/* src/zk_arm.h - private model geometry shared by the core: the tool0 of a
+ * tool frame (IK, intervals), criterion 4's limit distance (IK, loss), and
+ * the GP180 structure of the closed-form FK and IK: the arm plane and
+ * frame 3 in DH frame 0 (B).
  *
  * In B (z along the S axis) the arm moves in the plane spanned by z and
  * u = x1 = (cos th1, sin th1, 0), th1 = pi/2 + q1. With phi = q2 - q3:
@@ -10,6 +12,23 @@
  * and R_3^6 Rx(pi) = Rz(q4) Ry(-q5) Rz(q6). */
 #ifndef ZK_ARM_H
 #define ZK_ARM_H
+
+#include <math.h>
+#include "zednik/model.h"
+
+/* tool0 = tool * tool^-1 of the model (a copy for the identity tool). */
+static inline void zk__tool0_of(const zk_model_t *m, const zk_tf_t *tool, zk_tf_t *tool0)
+{
+    if (m->prep.tool_identity) *tool0 = *tool;
+    else zk_tf_mul(tool, &m->prep.tool_inv, tool0);
+}
+
+/* SPEC 3 criterion 4: the distance of q from the nearer limit of joint j,
+ * over the sum of the limits' magnitudes (0 on a limit). */
+static inline double zk__limit_dist(const zk_joint_t *j, double q)
+{
+    return fmin(fabs(q - j->min), fabs(q - j->max)) / (fabs(j->max) + fabs(j->min));
+}
 
 static inline void zk__arm_frame3(double ux, double uy, double sp, double cp, double x3[3],
                                   double y3[3], double z3[3])

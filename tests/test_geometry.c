@@ -107,6 +107,77 @@ static void test_apply(void **st)
     for (int i = 0; i < 3; i++) assert_true(fabs(out[i] + T.p[i] - TP.p[i]) < 1e-15);
 }
 
+/* The vector helpers against their definitions; in-place outputs. */
+static void test_vec3(void **st)
+{
+    (void)st;
+    double a[3] = {1, 2, 3}, b[3] = {-2, 0.5, 4}, c[3];
+    assert_true(zk_vec3_dot(a, b) == 11);
+    zk_vec3_sub(a, b, c);
+    assert_true(c[0] == 3 && c[1] == 1.5 && c[2] == -1);
+    assert_true(zk_vec3_dist(a, b) == sqrt(9 + 2.25 + 1));
+    assert_true(zk_vec3_norm(a) == sqrt(14.0));
+    zk_vec3_cross(a, b, c);
+    assert_true(c[0] == 6.5 && c[1] == -10 && c[2] == 4.5);
+    assert_true(zk_vec3_dot(c, a) == 0 && zk_vec3_dot(c, b) == 0);
+    zk_vec3_cross(a, b, a); /* in place */
+    assert_memory_equal(a, c, sizeof c);
+}
+
+/* Rotation products and R^T v against the transforms; exp and log invert
+ * each other (also near pi, where log takes the axis from the diagonal). */
+static void test_rotations(void **st)
+{
+    (void)st;
+    zk_rng_t r;
+    zk_rng_seed(&r, 5);
+    for (int trial = 0; trial < 200; trial++) {
+        double w[3], v[3], u[3], back[3], A[3][3], B[3][3], AB[3][3], AtB[3][3], col[3];
+        double ang = trial < 20 ? M_PI - 1e-9 * trial : zk_rng_uniform(&r, 0, M_PI - 1e-3);
+        for (int i = 0; i < 3; i++) v[i] = zk_rng_uniform(&r, -1, 1);
+        double n = zk_vec3_norm(v);
+        for (int i = 0; i < 3; i++) w[i] = v[i] / n * ang;
+        zk_rot_exp(w, A);
+        zk_rot_log(A, back);
+        /* within 2e-8 of pi, w and -w are the same rotation to 4e-8 */
+        double e = 0, e_neg = 0;
+        for (int i = 0; i < 3; i++) {
+            e = fmax(e, fabs(back[i] - w[i]));
+            e_neg = fmax(e_neg, fabs(back[i] + w[i]));
+        }
+        if (!(e < 1e-7 || (trial < 20 && e_neg < 1e-7)))
+            fail_msg("trial %d: angle %.17g, log error %g (%g the other way)", trial, ang, e, e_neg);
+        double w2[3] = {zk_rng_uniform(&r, -2, 2), zk_rng_uniform(&r, -2, 2), 0.3};
+        zk_rot_exp(w2, B);
+        zk_tf_t TA = {.p = {0, 0, 0}}, TB = TA, TAB;
+        memcpy(TA.R, A, sizeof A);
+        memcpy(TB.R, B, sizeof B);
+        zk_tf_mul(&TA, &TB, &TAB);
+        zk_rot_mul(A, B, AB);
+        assert_memory_equal(AB, TAB.R, sizeof AB);
+        zk_tf_inv(&TA, &TA);
+        zk_tf_mul(&TA, &TB, &TAB);
+        zk_rot_tmul(A, B, AtB);
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) assert_true(fabs(AtB[i][j] - TAB.R[i][j]) < 1e-15);
+        zk_rot_tapply(A, v, u);
+        zk_rot_apply(TA.R, v, back);
+        assert_memory_equal(u, back, sizeof u);
+        zk_rot_apply(A, u, u); /* back again, in place */
+        for (int i = 0; i < 3; i++) assert_true(fabs(u[i] - v[i]) < 1e-15);
+        zk_rot_col(A, 1, col);
+        assert_true(col[0] == A[0][1] && col[1] == A[1][1] && col[2] == A[2][1]);
+        zk_rot_mul(A, B, A); /* in place */
+        assert_memory_equal(A, AB, sizeof AB);
+    }
+    double zero[3] = {0, 0, 0}, I[3][3], w[3];
+    zk_rot_exp(zero, I);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) assert_true(I[i][j] == (i == j));
+    zk_rot_log(I, w);
+    assert_true(w[0] == 0 && w[1] == 0 && w[2] == 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -114,6 +185,8 @@ int main(void)
         cmocka_unit_test(test_conversions),
         cmocka_unit_test(test_distance),
         cmocka_unit_test(test_apply),
+        cmocka_unit_test(test_vec3),
+        cmocka_unit_test(test_rotations),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
