@@ -147,7 +147,7 @@ static void test_rigid_fit(void **st)
     for (int trial = 0; trial < 50; trial++) {
         double w[3] = {zk_rng_uniform(&r, -3, 3), zk_rng_uniform(&r, -3, 3), zk_rng_uniform(&r, -3, 3)};
         double R[3][3], t[3] = {zk_rng_uniform(&r, -5, 5), zk_rng_uniform(&r, -5, 5), 1}, a[12][3], b[12][3];
-        zk_cal_rot_exp(w, R);
+        zk_rot_exp(w, R);
         int planar = trial % 2; /* every other cloud lies in a plane: the reflection fix */
         for (int i = 0; i < 12; i++) {
             for (int c = 0; c < 3; c++) a[i][c] = zk_rng_uniform(&r, -1, 1);
@@ -231,7 +231,7 @@ static double check_within(const zk_cal_result_t *r, const zk_meas_list_t *l,
         for (int j = 0; j < 3; j++)
             D[i][j] = r->meas.R[i][0] * t->R[j][0] + r->meas.R[i][1] * t->R[j][1] +
                       r->meas.R[i][2] * t->R[j][2];
-    zk_cal_rot_log(D, w);
+    zk_rot_log(D, w);
     for (int j = 0; j < r->nparams; j++) {
         const zk_cal_param_t *p = &r->param[j];
         if (p->fixed || !p->identifiable) continue;

@@ -147,10 +147,6 @@ const char *zk_cal_arm_name(int i);
 double *zk_cal_arm_field(zk_model_t *m, int i);
 double zk_cal_arm_get(const zk_model_t *m, int i);
 
-/* Rotation vector (axis * angle) of R, and back (Rodrigues). */
-void zk_cal_rot_log(const double R[3][3], double w[3]);
-void zk_cal_rot_exp(const double w[3], double R[3][3]);
-
 /* The measurement simulator (README "Calibration"): a ground truth drawn
  * from the magnitudes below (1 sigma each), tracker noise, outliers and an
  * unmodelled gravity deflection of joints 2-3. */

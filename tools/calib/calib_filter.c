@@ -9,12 +9,6 @@
 
 static const int zk__pair[3][2] = {{0, 1}, {0, 2}, {1, 2}};
 
-static double zk__dist(const double a[3], const double b[3])
-{
-    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                (a[2] - b[2]) * (a[2] - b[2]));
-}
-
 static int zk__cmp(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -31,7 +25,7 @@ int zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_f
         int n = 0;
         for (int i = 0; i < l->n; i++)
             if (l->m[i].have == all)
-                d[n++] = zk__dist(l->m[i].r[zk__pair[p][0]], l->m[i].r[zk__pair[p][1]]);
+                d[n++] = zk_vec3_dist(l->m[i].r[zk__pair[p][0]], l->m[i].r[zk__pair[p][1]]);
         if (!n) continue;
         qsort(d, (size_t)n, sizeof *d, zk__cmp);
         out->median[p] = n % 2 ? d[n / 2] : 0.5 * (d[n / 2 - 1] + d[n / 2]);
@@ -46,7 +40,7 @@ int zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_f
         }
         int bad = 0;
         for (int p = 0; p < 3; p++)
-            if (fabs(zk__dist(m->r[zk__pair[p][0]], m->r[zk__pair[p][1]]) - out->median[p]) >
+            if (fabs(zk_vec3_dist(m->r[zk__pair[p][0]], m->r[zk__pair[p][1]]) - out->median[p]) >
                 threshold)
                 bad = 1;
         if (bad) out->distance++;

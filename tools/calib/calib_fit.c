@@ -50,51 +50,12 @@ double *zk_cal_arm_field(zk_model_t *m, int i)
     }
 }
 
-void zk_cal_rot_exp(const double w[3], double E[3][3])
-{
-    double th = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-    memset(E, 0, 9 * sizeof(double));
-    for (int i = 0; i < 3; i++) E[i][i] = 1;
-    if (!(th > 0)) return;
-    double k[3] = {w[0] / th, w[1] / th, w[2] / th}, s = sin(th), c = 1 - cos(th);
-    double K[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            double K2 = 0;
-            for (int l = 0; l < 3; l++) K2 += K[i][l] * K[l][j];
-            E[i][j] += s * K[i][j] + c * K2;
-        }
-}
-
 /* R <- Exp(w) R. */
 static void zk__rot_left(double R[3][3], const double w[3])
 {
-    double E[3][3], out[3][3];
-    zk_cal_rot_exp(w, E);
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) out[i][j] = E[i][0] * R[0][j] + E[i][1] * R[1][j] + E[i][2] * R[2][j];
-    memcpy(R, out, sizeof out);
-}
-
-/* Rotation vector of R (for the report). */
-void zk_cal_rot_log(const double R[3][3], double w[3])
-{
-    double c = fmax(-1.0, fmin(1.0, 0.5 * (R[0][0] + R[1][1] + R[2][2] - 1)));
-    double th = acos(c);
-    double v[3] = {R[2][1] - R[1][2], R[0][2] - R[2][0], R[1][0] - R[0][1]};
-    double s = sin(th);
-    if (th < 1e-12) {
-        for (int i = 0; i < 3; i++) w[i] = 0.5 * v[i];
-    } else if (s > 1e-6) {
-        for (int i = 0; i < 3; i++) w[i] = th / (2 * s) * v[i];
-    } else { /* near pi: the axis from the largest diagonal entry */
-        int i = R[0][0] > R[1][1] ? (R[0][0] > R[2][2] ? 0 : 2) : (R[1][1] > R[2][2] ? 1 : 2);
-        double a[3];
-        a[i] = sqrt(fmax(0, 0.5 * (R[i][i] + 1)));
-        for (int j = 0; j < 3; j++)
-            if (j != i) a[j] = (R[i][j] + R[j][i]) / (4 * a[i]);
-        for (int j = 0; j < 3; j++) w[j] = th * a[j];
-    }
+    double E[3][3];
+    zk_rot_exp(w, E);
+    zk_rot_mul(E, R, R);
 }
 
 /* tool0 in W where the pose really was: the track at q0 + its set's offset. */
@@ -197,7 +158,8 @@ static int zk__jacobian(zk__prob_t *p, const int *cols, int n, const double *r, 
                     zk_tf_t T;
                     if (zk__tool0(&p->model, &p->mp, &p->l->m[p->cal[i]], &T)) goto fail;
                     for (int c = 0; c < 3; c++) {
-                        double e[3] = {T.R[0][c], T.R[1][c], T.R[2][c]};
+                        double e[3];
+                        zk_rot_col(T.R, c, e);
                         zk_rot_apply(p->mp.R, e, Rt[i][c]);
                     }
                 }
@@ -537,8 +499,9 @@ static void zk__stats(const zk__prob_t *p, const int *keep, int val, zk_cal_stat
         double pr[ZK_CAL_NREFL][3];
         if (zk_cal_predict(&p->model, &p->mp, me, pr)) continue;
         for (int k = 0; k < ZK_CAL_NREFL; k++) {
-            double e2 = 0;
-            for (int c = 0; c < 3; c++) e2 += (pr[k][c] - me->r[k][c]) * (pr[k][c] - me->r[k][c]);
+            double d[3];
+            zk_vec3_sub(pr[k], me->r[k], d);
+            double e2 = zk_vec3_dot(d, d);
             sum += sqrt(e2);
             ss += e2;
             mx = fmax(mx, sqrt(e2));
@@ -555,7 +518,7 @@ static void zk__stats(const zk__prob_t *p, const int *keep, int val, zk_cal_stat
 static void zk__table(const zk__prob_t *p, zk_cal_result_t *res)
 {
     double w[3];
-    zk_cal_rot_log(p->mp.R, w);
+    zk_rot_log(p->mp.R, w);
     for (int j = 0; j < p->np; j++) {
         double v;
         if (j < 3) v = p->mp.t[j];
@@ -665,9 +628,8 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
     }
 
     /* stage 1: the measurement parameters */
-    for (int i = 0; i < 3; i++) /* where the fit puts the tracker in W: -R^T t */
-        res->tracker_w_initial[i] = -(p->mp.R[0][i] * p->mp.t[0] + p->mp.R[1][i] * p->mp.t[1] +
-                                      p->mp.R[2][i] * p->mp.t[2]);
+    zk_rot_tapply(p->mp.R, p->mp.t, res->tracker_w_initial); /* the tracker in W: -R^T t */
+    for (int i = 0; i < 3; i++) res->tracker_w_initial[i] = -res->tracker_w_initial[i];
     for (int j = 0; j < zk__arm0(p); j++) p->active[j] = !res->param[j].fixed;
     if (zk__rank_check(p, 1, s->rank_tol, res, msg, cap) ||
         zk__lm(p, 1, s->max_iter, progress, ctx, res, msg, cap))

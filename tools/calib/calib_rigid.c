@@ -62,7 +62,9 @@ int zk_rigid_fit(const double (*a)[3], const double (*b)[3], int n, double R[3][
     zk__svd3(H, V); /* H now holds U * S */
     int lo = 0;
     for (int j = 0; j < 3; j++) {
-        S[j] = sqrt(H[0][j] * H[0][j] + H[1][j] * H[1][j] + H[2][j] * H[2][j]);
+        double h[3];
+        zk_rot_col(H, j, h);
+        S[j] = zk_vec3_norm(h);
         if (S[j] < S[lo]) lo = j;
     }
     double smax = fmax(S[0], fmax(S[1], S[2]));
@@ -71,9 +73,11 @@ int zk_rigid_fit(const double (*a)[3], const double (*b)[3], int n, double R[3][
     for (int j = 0; j < 3; j++)
         for (int i = 0; i < 3; i++) U[i][j] = H[i][j] / S[j];
     if (S[lo] < 1e-9 * smax) { /* planar: complete U by the cross product */
-        U[0][lo] = U[1][p] * U[2][q] - U[2][p] * U[1][q];
-        U[1][lo] = U[2][p] * U[0][q] - U[0][p] * U[2][q];
-        U[2][lo] = U[0][p] * U[1][q] - U[1][p] * U[0][q];
+        double up[3], uq[3], ul[3];
+        zk_rot_col(U, p, up);
+        zk_rot_col(U, q, uq);
+        zk_vec3_cross(up, uq, ul);
+        for (int i = 0; i < 3; i++) U[i][lo] = ul[i];
     }
     /* R = V U^T; the reflection fix flips the weakest direction */
     for (int pass = 0; pass < 2; pass++) {

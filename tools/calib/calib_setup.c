@@ -43,9 +43,9 @@ int zk_cal_setup_parse(const char *text, size_t len, zk_cal_setup_t *s, char *ms
             }
     for (int a = 0; a < ZK_CAL_NREFL; a++)
         for (int b = a + 1; b < ZK_CAL_NREFL; b++) {
-            double d2 = 0;
-            for (int c = 0; c < 3; c++) d2 += pow(s->refl[a][c] - s->refl[b][c], 2);
-            if (d2 < 1e-4) {
+            double d[3];
+            zk_vec3_sub(s->refl[a], s->refl[b], d);
+            if (zk_vec3_dot(d, d) < 1e-4) {
                 snprintf(msg, cap, "reflectors_nominal_tool0: reflectors %d and %d are less "
                          "than 10 mm apart", a + 1, b + 1);
                 goto out;
@@ -55,8 +55,7 @@ int zk_cal_setup_parse(const char *text, size_t len, zk_cal_setup_t *s, char *ms
         if (zk_jrows(v, "reflector_normals_tool0", &s->normal[0][0], ZK_CAL_NREFL, 3, msg, cap))
             goto out;
         for (int k = 0; k < ZK_CAL_NREFL; k++) {
-            double n = sqrt(s->normal[k][0] * s->normal[k][0] + s->normal[k][1] * s->normal[k][1] +
-                            s->normal[k][2] * s->normal[k][2]);
+            double n = zk_vec3_norm(s->normal[k]);
             if (n < 1e-6) {
                 snprintf(msg, cap, "reflector_normals_tool0[%d]: zero vector", k);
                 goto out;

@@ -52,11 +52,12 @@ static void zk__sag(const zk_model_t *m, double deflection, double q[ZK_NJ])
     double d[2];
     for (int j = 0; j < 2; j++) { /* joint 2 turns about frame[1] z, joint 3 about frame[2] z */
         const zk_tf_t *F = &fk.frame[1 + j];
-        double v[3] = {fk.frame[5].p[0] - F->p[0], fk.frame[5].p[1] - F->p[1],
-                       fk.frame[5].p[2] - F->p[2]};
+        double v[3], axis[3];
+        zk_vec3_sub(fk.frame[5].p, F->p, v);
+        zk_rot_col(F->R, 2, axis);
         /* moment of a unit downward force at P about the joint axis */
         double mom[3] = {-v[1], v[0], 0}; /* v x (0, 0, -1) */
-        d[j] = kappa * (mom[0] * F->R[0][2] + mom[1] * F->R[1][2] + mom[2] * F->R[2][2]);
+        d[j] = kappa * zk_vec3_dot(mom, axis);
     }
     q[2] += d[0];
     q[3] += d[1];
@@ -88,10 +89,8 @@ int zk_cal_simulate(const zk_model_t *nominal, const zk_cal_setup_t *s,
     double cy = cos(o->tracker_yaw), sy = sin(o->tracker_yaw);
     double Rz[3][3] = {{cy, -sy, 0}, {sy, cy, 0}, {0, 0, 1}};
     double tilt[3] = {2e-3 * zk__gauss(&rng), 2e-3 * zk__gauss(&rng), 0}, E[3][3];
-    zk_cal_rot_exp(tilt, E); /* a small tilt about a horizontal axis, after the yaw */
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            truth->R[i][j] = E[i][0] * Rz[0][j] + E[i][1] * Rz[1][j] + E[i][2] * Rz[2][j];
+    zk_rot_exp(tilt, E); /* a small tilt about a horizontal axis, after the yaw */
+    zk_rot_mul(E, Rz, truth->R);
     double tw[3] = {6.0, -3.0, 1.0};
     if (s->has_tracker) memcpy(tw, s->tracker_w, sizeof tw);
     zk_rot_apply(truth->R, tw, truth->t); /* t = -R tw */
@@ -108,7 +107,7 @@ int zk_cal_simulate(const zk_model_t *nominal, const zk_cal_setup_t *s,
         }
         zk_meas_t *out = &l->m[i];
         for (int k = 0; k < ZK_CAL_NREFL; k++) {
-            double d = sqrt(pr[k][0] * pr[k][0] + pr[k][1] * pr[k][1] + pr[k][2] * pr[k][2]);
+            double d = zk_vec3_norm(pr[k]);
             double sd = o->noise_const + o->noise_per_m * d;
             for (int c = 0; c < 3; c++) out->r[k][c] = pr[k][c] + sd * zk__gauss(&rng);
         }

@@ -1,6 +1,7 @@
 /* tools/calib/collide.c - support functions of capsules and boxes for libccd's
  * MPR intersection test (see collide.h). */
 #include "calib/collide.h"
+#include "zednik/geometry.h"
 
 #include <ccd/ccd.h>
 #include <math.h>
@@ -32,18 +33,18 @@ static void zk__support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out)
     const zk_shape_t *s = obj;
     const double *d = dir->v;
     if (s->kind == ZK_SHAPE_CAPSULE) {
-        double da = d[0] * s->a[0] + d[1] * s->a[1] + d[2] * s->a[2];
-        double db = d[0] * s->b[0] + d[1] * s->b[1] + d[2] * s->b[2];
+        double da = zk_vec3_dot(d, s->a), db = zk_vec3_dot(d, s->b);
         const double *e = da >= db ? s->a : s->b;
-        double n = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        double n = zk_vec3_norm(d);
         double k = n > 0 ? s->r / n : 0;
         for (int i = 0; i < 3; i++) out->v[i] = e[i] + k * d[i];
         return;
     }
+    double proj[3]; /* dir in the box's axes */
+    zk_rot_tapply(s->R, d, proj);
     for (int i = 0; i < 3; i++) out->v[i] = s->c[i];
     for (int j = 0; j < 3; j++) {
-        double proj = d[0] * s->R[0][j] + d[1] * s->R[1][j] + d[2] * s->R[2][j];
-        double sg = proj >= 0 ? s->h[j] : -s->h[j];
+        double sg = proj[j] >= 0 ? s->h[j] : -s->h[j];
         for (int i = 0; i < 3; i++) out->v[i] += sg * s->R[i][j];
     }
 }

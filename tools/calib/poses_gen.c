@@ -222,7 +222,8 @@ static void zk__shapes(const zk_cell_t *c, const zk_model_t *m, const zk_fk_t *f
                        zk_shape_t link[ZK_CELL_NLINKS], zk_shape_t *grip)
 {
     const zk_tf_t *F = fk->frame;
-    double up[3] = {F[0].R[0][2], F[0].R[1][2], F[0].R[2][2]}, a[3], b[3];
+    double up[3], a[3], b[3];
+    zk_rot_col(F[0].R, 2, up);
     for (int i = 0; i < 3; i++) {
         a[i] = F[0].p[i] + up[i] * (m->carriage_height + c->link_radius[0]);
         b[i] = F[0].p[i] + up[i] * m->joint[1].d;
@@ -249,15 +250,12 @@ static double zk__facing(const zk_cell_t *c, const zk_tf_t *T, int *worst)
 {
     double least = 2;
     for (int k = 0; k < ZK_CAL_NREFL; k++) {
-        double p[3], n[3], d[3], dn = 0;
+        double p[3], n[3], d[3];
         zk_tf_apply(T, c->refl[k], p);
         zk_rot_apply(T->R, c->normal[k], n);
-        for (int i = 0; i < 3; i++) {
-            d[i] = c->tracker_w[i] - p[i];
-            dn += d[i] * d[i];
-        }
-        dn = sqrt(dn);
-        double cs = dn > 0 ? (n[0] * d[0] + n[1] * d[1] + n[2] * d[2]) / dn : -1;
+        zk_vec3_sub(c->tracker_w, p, d);
+        double dn = zk_vec3_norm(d);
+        double cs = dn > 0 ? zk_vec3_dot(n, d) / dn : -1;
         if (cs < least) {
             least = cs;
             if (worst) *worst = k;
@@ -327,13 +325,10 @@ zk_drop zk_pose_check(const zk_cell_t *c, const zk_model_t *m, const double q[ZK
             }
         }
     for (int k = 0; k < ZK_CAL_NREFL; k++) {
-        double p[3], d[3], dn = 0;
+        double p[3], d[3];
         zk_tf_apply(&fk.frame[6], c->refl[k], p);
-        for (int i = 0; i < 3; i++) {
-            d[i] = c->tracker_w[i] - p[i];
-            dn += d[i] * d[i];
-        }
-        dn = sqrt(dn);
+        zk_vec3_sub(c->tracker_w, p, d);
+        double dn = zk_vec3_norm(d);
         if (dn <= c->sight_stop) continue;
         for (int i = 0; i < 3; i++) p[i] += d[i] / dn * c->sight_stop;
         zk_shape_t ray;
@@ -442,7 +437,8 @@ static int zk__emit(zk__gen_t *g, const double q[ZK_NJ], zk_drop pre)
 
 static void zk__frame(const double x[3], const double z[3], const double p[3], zk_tf_t *T)
 {
-    double y[3] = {z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0]};
+    double y[3];
+    zk_vec3_cross(z, x, y);
     for (int i = 0; i < 3; i++) {
         T->R[i][0] = x[i];
         T->R[i][1] = y[i];
@@ -499,9 +495,8 @@ static int zk__plane(zk__gen_t *g, const zk_gen_set_t *s)
     if (zk_fk(g->m, q0, &fk)) return -1;
     /* where P sits in tool0: the same for every pose */
     double d[3], off[3];
-    for (int i = 0; i < 3; i++) d[i] = fk.frame[4].p[i] - fk.frame[6].p[i];
-    for (int i = 0; i < 3; i++)
-        off[i] = fk.frame[6].R[0][i] * d[0] + fk.frame[6].R[1][i] * d[1] + fk.frame[6].R[2][i] * d[2];
+    zk_vec3_sub(fk.frame[4].p, fk.frame[6].p, d);
+    zk_rot_tapply(fk.frame[6].R, d, off);
     for (int a = 0; a < s->ny; a++)
         for (int b = 0; b < s->nz; b++) {
             double P[3] = {x, s->y[a], s->z[b]};

@@ -98,13 +98,12 @@ int zk_cmd_calibrate(int argc, char **argv)
             fprintf(stderr, "zk calibrate: warning: stage %d stopped at max_iterations (%d) "
                             "before converging\n", st + 1, s.max_iter);
     if (s.has_tracker) {
-        double d2 = 0;
-        for (int i = 0; i < 3; i++) d2 += pow(r->tracker_w_initial[i] - s.tracker_w[i], 2);
-        if (sqrt(d2) > 0.5)
+        double d = zk_vec3_dist(r->tracker_w_initial, s.tracker_w);
+        if (d > 0.5)
             fprintf(stderr, "zk calibrate: warning: the fit puts the tracker at (%.3f, %.3f, "
                             "%.3f) in W, %.2f m from tracker_position_world_approx: check the "
                             "reflector order and the joint columns\n", r->tracker_w_initial[0],
-                    r->tracker_w_initial[1], r->tracker_w_initial[2], sqrt(d2));
+                    r->tracker_w_initial[1], r->tracker_w_initial[2], d);
     }
     const char *out = v[1] ? v[1] : "calibrated.model";
     FILE *f = zk__open(&c, out);
@@ -143,7 +142,7 @@ static json_t *zk__truth_json(const zk_meas_list_t *l, const zk_model_t *tm,
     static const char *const tr[6] = {"tracker.tx", "tracker.ty", "tracker.tz",
                                       "tracker.rx", "tracker.ry", "tracker.rz"};
     double w[3];
-    zk_cal_rot_log(t->R, w);
+    zk_rot_log(t->R, w);
     for (int i = 0; i < 6; i++) json_object_set_new(p, tr[i], json_real(i < 3 ? t->t[i] : w[i - 3]));
     json_object_set_new(o, "tracker_rotation", json_pack("[[fff][fff][fff]]", t->R[0][0],
                         t->R[0][1], t->R[0][2], t->R[1][0], t->R[1][1], t->R[1][2], t->R[2][0],
