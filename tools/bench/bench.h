@@ -19,7 +19,7 @@ zk_bench_result_t zk_bench_run(double (*fn)(void *ctx, long i), void *ctx, long 
  * fixture): a benchmark that cannot run prints no figures. */
 _Noreturn void zk_bench_fail(const char *what);
 
-/* Peak resident set size of this process so far, MB (getrusage). */
+/* Peak resident set size of this process so far, MiB (getrusage). */
 double zk_bench_peak_rss_mb(void);
 
 /* "name  median ns (min .. max)  target" on stdout. */

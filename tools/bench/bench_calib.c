@@ -56,7 +56,7 @@ static void zk__peak(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas
         zk_bench_fail(msg);
     double before = zk_bench_peak_rss_mb(), t0 = zk__now();
     if (zk_calibrate(m, s, &big, NULL, NULL, r, msg, sizeof msg)) zk_bench_fail(msg);
-    printf("  %-46s %8.1f ms   peak RSS %.0f MB (%.0f MB before it; %d poses kept)\n",
+    printf("  %-46s %8.1f ms   peak RSS %.0f MiB (%.0f MiB before it; %d poses kept)\n",
            "one calibration of 20000 poses (the maximum)", (zk__now() - t0) * 1e3,
            zk_bench_peak_rss_mb(), before, r->filter.kept);
     free(outl);

@@ -20,7 +20,7 @@
 #define ZK_CAL_NREFL 3
 #define ZK_CAL_NAME_MAX 32        /* set names, parameter names */
 #define ZK_CAL_MAX_SETS 64
-#define ZK_CAL_MAX_POSES 20000    /* peak RSS about 210 MB (zk-bench calib) */
+#define ZK_CAL_MAX_POSES 20000    /* peak RSS about 200 MiB (zk-bench calib) */
 #define ZK_CAL_ARM_PARAMS 19      /* SPEC 9 stage 2 */
 #define ZK_CAL_MAX_PARAMS (6 + 3 * ZK_CAL_NREFL + ZK_CAL_MAX_SETS + ZK_CAL_ARM_PARAMS)
 #define ZK_CAL_DEFAULT_THRESHOLD 3e-4
