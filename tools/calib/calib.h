@@ -20,11 +20,15 @@
 #define ZK_CAL_NREFL 3
 #define ZK_CAL_NAME_MAX 32        /* set names, parameter names */
 #define ZK_CAL_MAX_SETS 64
-#define ZK_CAL_MAX_POSES 20000    /* the dense Jacobian stays under ~100 MB */
+#define ZK_CAL_MAX_POSES 20000    /* peak RSS about 200 MiB (zk-bench calib) */
 #define ZK_CAL_ARM_PARAMS 19      /* SPEC 9 stage 2 */
 #define ZK_CAL_MAX_PARAMS (6 + 3 * ZK_CAL_NREFL + ZK_CAL_MAX_SETS + ZK_CAL_ARM_PARAMS)
 #define ZK_CAL_DEFAULT_THRESHOLD 3e-4
 #define ZK_CAL_DEFAULT_RANK_TOL 1e-3 /* SPEC 9, identifiability */
+/* How far (rad or m) a measured pose's joints may lie beyond the model's
+ * limits: commanded joints are inside them, a little rounding is not an
+ * error, a wrong column or unit is. */
+#define ZK_CAL_JOINT_MARGIN 0.05
 
 /* One robot pose as measured. */
 typedef struct zk_meas_t {
@@ -68,16 +72,20 @@ void zk_cal_setup_default(zk_cal_setup_t *s);
 int zk_meas_parse(const char *text, size_t len, zk_meas_list_t *out, char *msg, size_t msglen);
 int zk_meas_write(FILE *f, const zk_meas_list_t *l);
 int zk_meas_add(zk_meas_list_t *l, const zk_meas_t *m);
+/* Every pose's joints within the limits of m plus ZK_CAL_JOINT_MARGIN; else
+ * -1 with msg naming the CSV line and field. */
+int zk_meas_check_joints(const zk_model_t *m, const zk_meas_list_t *l, char *msg, size_t msglen);
 /* Index of set name (added if new); -1 when the table is full. */
 int zk_meas_set_index(zk_meas_list_t *l, const char *name);
 void zk_meas_free(zk_meas_list_t *l);
 
-/* Filtering of SPEC 9. keep[i] = 1 for kept poses. */
+/* Filtering of SPEC 9. keep[i] = 1 for kept poses. 0, or -1 when out of
+ * memory (the medians need a copy of the distances). */
 typedef struct zk_cal_filter_t {
     int kept, missing, distance;
     double median[3];                   /* of d12, d13, d23 */
 } zk_cal_filter_t;
-void zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_filter_t *out);
+int zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_filter_t *out);
 
 /* Least-squares rigid fit (Arun, SVD): R, t minimizing sum |R a_i + t - b_i|^2.
  * 0, or -1 for fewer than 3 points or a degenerate (collinear) cloud. */
@@ -123,7 +131,9 @@ typedef void (*zk_cal_progress_fn)(void *ctx, int stage, int iter, double rms,
                                    double lambda, int accepted);
 
 /* Runs filtering, the initial fit and both stages on the nominal model m.
- * 0, or -1 with msg (too few poses, no calibration split, solver failure). */
+ * 0, or -1 with msg (joints beyond the limits, too few poses, no
+ * calibration split, solver failure, a non-finite residual or estimate):
+ * on 0 every estimate, residual and statistic is finite. */
 int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_list_t *l,
                  zk_cal_progress_fn progress, void *ctx, zk_cal_result_t *out,
                  char *msg, size_t msglen);
@@ -136,10 +146,6 @@ zk_status zk_cal_predict(const zk_model_t *m, const zk_cal_meas_params_t *p,
 const char *zk_cal_arm_name(int i);
 double *zk_cal_arm_field(zk_model_t *m, int i);
 double zk_cal_arm_get(const zk_model_t *m, int i);
-
-/* Rotation vector (axis * angle) of R, and back (Rodrigues). */
-void zk_cal_rot_log(const double R[3][3], double w[3]);
-void zk_cal_rot_exp(const double w[3], double R[3][3]);
 
 /* The measurement simulator (SPEC 9): a ground truth drawn
  * from the magnitudes below (1 sigma each), tracker noise, outliers and an

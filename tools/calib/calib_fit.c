@@ -50,51 +50,12 @@ double *zk_cal_arm_field(zk_model_t *m, int i)
     }
 }
 
-void zk_cal_rot_exp(const double w[3], double E[3][3])
-{
-    double th = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-    memset(E, 0, 9 * sizeof(double));
-    for (int i = 0; i < 3; i++) E[i][i] = 1;
-    if (!(th > 0)) return;
-    double k[3] = {w[0] / th, w[1] / th, w[2] / th}, s = sin(th), c = 1 - cos(th);
-    double K[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) {
-            double K2 = 0;
-            for (int l = 0; l < 3; l++) K2 += K[i][l] * K[l][j];
-            E[i][j] += s * K[i][j] + c * K2;
-        }
-}
-
 /* R <- Exp(w) R. */
 static void zk__rot_left(double R[3][3], const double w[3])
 {
-    double E[3][3], out[3][3];
-    zk_cal_rot_exp(w, E);
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) out[i][j] = E[i][0] * R[0][j] + E[i][1] * R[1][j] + E[i][2] * R[2][j];
-    memcpy(R, out, sizeof out);
-}
-
-/* Rotation vector of R (for the report). */
-void zk_cal_rot_log(const double R[3][3], double w[3])
-{
-    double c = fmax(-1.0, fmin(1.0, 0.5 * (R[0][0] + R[1][1] + R[2][2] - 1)));
-    double th = acos(c);
-    double v[3] = {R[2][1] - R[1][2], R[0][2] - R[2][0], R[1][0] - R[0][1]};
-    double s = sin(th);
-    if (th < 1e-12) {
-        for (int i = 0; i < 3; i++) w[i] = 0.5 * v[i];
-    } else if (s > 1e-6) {
-        for (int i = 0; i < 3; i++) w[i] = th / (2 * s) * v[i];
-    } else { /* near pi: the axis from the largest diagonal entry */
-        int i = R[0][0] > R[1][1] ? (R[0][0] > R[2][2] ? 0 : 2) : (R[1][1] > R[2][2] ? 1 : 2);
-        double a[3];
-        a[i] = sqrt(fmax(0, 0.5 * (R[i][i] + 1)));
-        for (int j = 0; j < 3; j++)
-            if (j != i) a[j] = (R[i][j] + R[j][i]) / (4 * a[i]);
-        for (int j = 0; j < 3; j++) w[j] = th * a[j];
-    }
+    double E[3][3];
+    zk_rot_exp(w, E);
+    zk_rot_mul(E, R, R);
 }
 
 /* tool0 in W where the pose really was: the track at q0 + its set's offset. */
@@ -197,7 +158,8 @@ static int zk__jacobian(zk__prob_t *p, const int *cols, int n, const double *r, 
                     zk_tf_t T;
                     if (zk__tool0(&p->model, &p->mp, &p->l->m[p->cal[i]], &T)) goto fail;
                     for (int c = 0; c < 3; c++) {
-                        double e[3] = {T.R[0][c], T.R[1][c], T.R[2][c]};
+                        double e[3];
+                        zk_rot_col(T.R, c, e);
                         zk_rot_apply(p->mp.R, e, Rt[i][c]);
                     }
                 }
@@ -287,16 +249,33 @@ static void zk__scale(double *J, int m, int n, double *scale)
 
 /* The rank check: parameters whose scaled column lies (within tol) in the
  * span of the earlier ones are marked unidentifiable and leave the stage. */
-static int zk__rank_check(zk__prob_t *p, double tol, zk_cal_result_t *res)
+static int zk__rank_check(zk__prob_t *p, int stage, double tol, zk_cal_result_t *res,
+                          char *msg, size_t cap)
 {
     int cols[ZK_CAL_MAX_PARAMS], n = zk__columns(p, cols), m = 9 * p->ncal;
     double *r = malloc(sizeof(double) * (size_t)m), *J = malloc(sizeof(double) * (size_t)m * (size_t)n);
     double *R = malloc(sizeof(double) * (size_t)n * (size_t)n), scale[ZK_CAL_MAX_PARAMS];
     int live[ZK_CAL_MAX_PARAMS], rc = -1;
-    if (!r || !J || !R || zk__residuals(&p->model, &p->mp, p, r) || zk__jacobian(p, cols, n, r, J))
+    if (!r || !J || !R) {
+        zk_fail_msg(msg, cap, "out of memory");
         goto out;
+    }
+    if (zk__residuals(&p->model, &p->mp, p, r) || zk__jacobian(p, cols, n, r, J)) {
+        zk_fail_msg(msg, cap, "stage %d: rank check: forward kinematics failed", stage);
+        goto out;
+    }
+    /* a non-finite column would pass SPQR's tolerance test unnoticed */
+    for (size_t i = 0; i < (size_t)m * (size_t)n; i++)
+        if (!isfinite(J[i])) {
+            zk_fail_msg(msg, cap, "stage %d: non-finite Jacobian (a measurement out of reach?)",
+                        stage);
+            goto out;
+        }
     zk__scale(J, m, n, scale);
-    if (zk_lsq_qr(p->lsq, J, m, n, tol, live, R) < 0) goto out;
+    if (zk_lsq_qr(p->lsq, J, m, n, tol, live, R) < 0) {
+        zk_fail_msg(msg, cap, "stage %d: rank check: SPQR factorization failed", stage);
+        goto out;
+    }
     int row = 0, lcol[ZK_CAL_MAX_PARAMS];
     for (int jj = 0, rr = 0; jj < n; jj++) /* the independent part of each live column */
         if (live[jj]) res->param[cols[jj]].independence = fabs(R[(size_t)jj * (size_t)n + (size_t)rr++]);
@@ -347,6 +326,22 @@ out:
     return rc;
 }
 
+/* 1 when every estimated quantity is a finite number. */
+static int zk__finite_estimate(const zk__prob_t *p)
+{
+    const zk_cal_meas_params_t *mp = &p->mp;
+    int ok = 1;
+    for (int i = 0; i < 3; i++) {
+        ok &= isfinite(mp->t[i]);
+        for (int j = 0; j < 3; j++) ok &= isfinite(mp->R[i][j]);
+    }
+    for (int k = 0; k < ZK_CAL_NREFL; k++)
+        for (int c = 0; c < 3; c++) ok &= isfinite(mp->refl[k][c]);
+    for (int s = 0; s < p->l->nsets; s++) ok &= isfinite(mp->track_offset[s]);
+    for (int a = 0; a < ZK_CAL_ARM_PARAMS; a++) ok &= isfinite(zk_cal_arm_get(&p->model, a));
+    return ok;
+}
+
 /* LM over the active parameters; fills sigmas of the active parameters. */
 static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn progress, void *ctx,
                   zk_cal_result_t *res, char *msg, size_t cap)
@@ -371,6 +366,10 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
         goto out;
     }
     double F = zk__half_ss(r, m), mu2 = -1, nu = 2;
+    if (!isfinite(F)) { /* no step can be compared with it: never "converged" */
+        zk_fail_msg(msg, cap, "stage %d: non-finite residual at the start", stage);
+        goto out;
+    }
     int it = 0, fresh = 1;
     for (; it < max_iter; it++) {
         if (fresh) {
@@ -441,6 +440,12 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
     }
     res->iterations[stage - 1] = it;
     res->rms_residual[stage - 1] = sqrt(2 * F / m);
+    if (!isfinite(F) || !zk__finite_estimate(p)) {
+        res->converged[stage - 1] = 0;
+        zk_fail_msg(msg, cap, "stage %d: non-finite parameter or residual after %d iterations",
+                    stage, it);
+        goto out;
+    }
     /* covariance from the QR of the scaled Jacobian at the solution */
     if (zk__jacobian(p, cols, n, r, J)) {
         zk_fail_msg(msg, cap, "stage %d: Jacobian failed", stage);
@@ -494,8 +499,9 @@ static void zk__stats(const zk__prob_t *p, const int *keep, int val, zk_cal_stat
         double pr[ZK_CAL_NREFL][3];
         if (zk_cal_predict(&p->model, &p->mp, me, pr)) continue;
         for (int k = 0; k < ZK_CAL_NREFL; k++) {
-            double e2 = 0;
-            for (int c = 0; c < 3; c++) e2 += (pr[k][c] - me->r[k][c]) * (pr[k][c] - me->r[k][c]);
+            double d[3];
+            zk_vec3_sub(pr[k], me->r[k], d);
+            double e2 = zk_vec3_dot(d, d);
             sum += sqrt(e2);
             ss += e2;
             mx = fmax(mx, sqrt(e2));
@@ -512,7 +518,7 @@ static void zk__stats(const zk__prob_t *p, const int *keep, int val, zk_cal_stat
 static void zk__table(const zk__prob_t *p, zk_cal_result_t *res)
 {
     double w[3];
-    zk_cal_rot_log(p->mp.R, w);
+    zk_rot_log(p->mp.R, w);
     for (int j = 0; j < p->np; j++) {
         double v;
         if (j < 3) v = p->mp.t[j];
@@ -541,7 +547,8 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
     p->l = l;
     p->model = *m;
     for (int i = 0; i < ZK_CAL_ARM_PARAMS; i++) *zk_cal_arm_field(&p->model, i) = 0;
-    if (zk_model_validate(&p->model, msg, cap)) goto out;
+    if (zk_model_validate(&p->model, msg, cap) || zk_meas_check_joints(&p->model, l, msg, cap))
+        goto out;
     p->np = zk__arm0(p) + ZK_CAL_ARM_PARAMS;
     res->nparams = p->np;
     for (int j = 0; j < p->np; j++) {
@@ -559,7 +566,10 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
             goto out;
         }
     }
-    zk_cal_filter(l, s->threshold, keep, &res->filter);
+    if (zk_cal_filter(l, s->threshold, keep, &res->filter)) {
+        zk_fail_msg(msg, cap, "out of memory");
+        goto out;
+    }
     p->cal = malloc(sizeof(int) * (size_t)(l->n ? l->n : 1));
     if (!p->cal) {
         zk_fail_msg(msg, cap, "out of memory");
@@ -595,7 +605,13 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
         int npt = p->ncal * ZK_CAL_NREFL;
         double (*a)[3] = malloc(sizeof *a * (size_t)npt), (*bq)[3] = malloc(sizeof *bq * (size_t)npt);
         zk_cal_meas_params_t id = p->mp; /* identity: predictions are in W */
-        int bad = !a || !bq;
+        if (!a || !bq) {
+            free(a);
+            free(bq);
+            zk_fail_msg(msg, cap, "out of memory");
+            goto out;
+        }
+        int bad = 0;
         for (int i = 0; i < p->ncal && !bad; i++) {
             const zk_meas_t *me = &l->m[p->cal[i]];
             bad = zk_cal_predict(&p->model, &id, me, (double (*)[3])a[3 * i]) != ZK_OK;
@@ -612,11 +628,10 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
     }
 
     /* stage 1: the measurement parameters */
-    for (int i = 0; i < 3; i++) /* where the fit puts the tracker in W: -R^T t */
-        res->tracker_w_initial[i] = -(p->mp.R[0][i] * p->mp.t[0] + p->mp.R[1][i] * p->mp.t[1] +
-                                      p->mp.R[2][i] * p->mp.t[2]);
+    zk_rot_tapply(p->mp.R, p->mp.t, res->tracker_w_initial); /* the tracker in W: -R^T t */
+    for (int i = 0; i < 3; i++) res->tracker_w_initial[i] = -res->tracker_w_initial[i];
     for (int j = 0; j < zk__arm0(p); j++) p->active[j] = !res->param[j].fixed;
-    if (zk__rank_check(p, s->rank_tol, res) ||
+    if (zk__rank_check(p, 1, s->rank_tol, res, msg, cap) ||
         zk__lm(p, 1, s->max_iter, progress, ctx, res, msg, cap))
         goto out;
     zk__stats(p, keep, 0, &res->before[0]);
@@ -625,12 +640,22 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
     /* stage 2: plus the arm */
     for (int j = 0; j < p->np; j++) p->active[j] = !res->param[j].fixed;
     for (int j = 0; j < p->np; j++) res->param[j].identifiable = 1;
-    if (zk__rank_check(p, s->rank_tol, res) ||
+    if (zk__rank_check(p, 2, s->rank_tol, res, msg, cap) ||
         zk__lm(p, 2, s->max_iter, progress, ctx, res, msg, cap))
         goto out;
     zk__stats(p, keep, 0, &res->after[0]);
     zk__stats(p, keep, 1, &res->after[1]);
     zk__table(p, res);
+    /* the model file is written only from a finite fit */
+    for (int j = 0; j < p->np; j++)
+        if (!isfinite(res->param[j].value)) {
+            zk_fail_msg(msg, cap, "%s: non-finite estimate", res->param[j].name);
+            goto out;
+        }
+    if (!(isfinite(res->after[0].mean) && isfinite(res->after[0].max))) {
+        zk_fail_msg(msg, cap, "non-finite position errors after stage 2");
+        goto out;
+    }
     res->meas = p->mp;
     res->model = p->model;
     snprintf(res->model.name, sizeof res->model.name, "%.40s calibrated", m->name);
