@@ -47,7 +47,8 @@ void zk__sb_num(zk__sb_t *sb, double v)
     if (v < 0) { zk__sb_ch(sb, '-'); v = -v; }
     if (v == 0) { zk__sb_ch(sb, '0'); return; }
     int e = (int)floor(log10(v));
-    double m = v / pow(10.0, e);           /* 1 <= m < 10 */
+    /* 1 <= m < 10; 10^e underflows for subnormal v: scale first */
+    double m = e < -300 ? (v * 1e300) / pow(10.0, e + 300) : v / pow(10.0, e);
     long digits = lround(m * 1e5);         /* 6 significant digits */
     if (digits >= 1000000) { digits /= 10; e++; }
     char d[6];

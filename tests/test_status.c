@@ -4,6 +4,7 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -47,6 +48,9 @@ static void test_strbuf(void **st)
     num(1e-5, "1e-05"); num(3.14159265, "3.14159"); num(NAN, "nan");
     num(-INFINITY, "-inf"); num(9.9999999, "10"); num(2.5e-12, "2.5e-12");
     num(256, "256"); num(0.1, "0.1");
+    /* subnormals printed "4.94066e-324", not ").)+(0(e-324" */
+    num(DBL_TRUE_MIN, "4.94066e-324"); num(-DBL_TRUE_MIN, "-4.94066e-324");
+    num(DBL_MIN, "2.22507e-308"); num(1e-310, "1e-310"); num(DBL_MAX, "1.79769e+308");
     char b[8];
     zk__sb_t sb;
     zk__sb_init(&sb, b, sizeof b);
