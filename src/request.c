@@ -11,9 +11,11 @@
 
 void zk_request_defaults(zk_request_t *req, const zk_model_t *m)
 {
+    if (!req) return;
     memset(req, 0, sizeof *req);
     for (int j = 0; j < ZK_NCRIT; j++) req->weights[j] = 1.0;
-    for (int i = 0; i < ZK_NJ; i++) req->speeds[i] = m->joint[i].vmax;
+    /* without a model the speeds stay 0, which validation refuses */
+    for (int i = 0; i < ZK_NJ && m; i++) req->speeds[i] = m->joint[i].vmax;
     req->max_feval = 50;
     req->interpolation_points = 5;
     req->time_limit_s = 15.0;
@@ -90,11 +92,13 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
     }
     long sum = 0;
     for (int g = 0; g < r->n_groups; g++) {
-        if (r->group_sizes[g] < 1 || r->group_sizes[g] > ZK_MAX_POSES) {
+        /* at most every pose but the start in one group */
+        if (r->group_sizes[g] < 1 || r->group_sizes[g] > ZK_MAX_POSES - 1) {
             st = zk__bad(&sb, ZK_ESIZE, "group_sizes", g);
-            zk__sb_str(&sb, "must be >= 1 (got ");
             zk__sb_int(&sb, r->group_sizes[g]);
-            zk__sb_str(&sb, ")");
+            zk__sb_str(&sb, " outside [1, ");
+            zk__sb_int(&sb, ZK_MAX_POSES - 1);
+            zk__sb_str(&sb, "]");
             return st;
         }
         sum += r->group_sizes[g];
@@ -118,7 +122,8 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
     for (int g = 0; g < r->n_groups; g++)
         if (r->lin_interpolation[g] != 0 && r->lin_interpolation[g] != 1) {
             st = zk__bad(&sb, ZK_ERANGE, "lin_interpolation", g);
-            zk__sb_str(&sb, "must be true or false");
+            zk__sb_int(&sb, r->lin_interpolation[g]);
+            zk__sb_str(&sb, " is not true (1) or false (0)");
             return st;
         }
     if (r->n_config != 0 && r->n_config != r->n_poses) {
@@ -133,15 +138,21 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         char c = r->config[i];
         if (c != 'U' && c != 'D' && c != '-') {
             st = zk__bad(&sb, ZK_ERANGE, "configuration", i);
-            zk__sb_str(&sb, "not U, D or -");
+            zk__sb_str(&sb, "character code ");
+            zk__sb_int(&sb, (unsigned char)c);
+            zk__sb_str(&sb, " is not U, D or -");
             return st;
         }
     }
     /* the track */
     const zk_joint_t *tr = &m->joint[0];
-    if (!isfinite(r->start_extaxis) || r->start_extaxis < tr->min || r->start_extaxis > tr->max) {
-        st = zk__bad(&sb, isfinite(r->start_extaxis) ? ZK_ERANGE : ZK_ENONFINITE,
-                     "start_extaxis", -1);
+    if (!isfinite(r->start_extaxis)) {
+        st = zk__bad(&sb, ZK_ENONFINITE, "start_extaxis", -1);
+        zk__sb_str(&sb, "non-finite number");
+        return st;
+    }
+    if (r->start_extaxis < tr->min || r->start_extaxis > tr->max) {
+        st = zk__bad(&sb, ZK_ERANGE, "start_extaxis", -1);
         zk__sb_num(&sb, r->start_extaxis);
         zk__sb_str(&sb, " outside the track limits ");
         zk__range(&sb, tr->min, tr->max);
@@ -190,12 +201,16 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
     double wsum = 0;
     for (int j = 0; j < ZK_NCRIT; j++) {
         double w = r->weights[j];
-        if (!isfinite(w) || w < 0) {
-            st = zk__bad(&sb, isfinite(w) ? ZK_ERANGE : ZK_ENONFINITE,
-                         "criteria_coefficients", j);
-            zk__sb_str(&sb, "must be finite and >= 0 (got ");
+        if (!isfinite(w)) {
+            st = zk__bad(&sb, ZK_ENONFINITE, "criteria_coefficients", j);
+            zk__sb_str(&sb, "non-finite number");
+            return st;
+        }
+        if (!(w >= 0 && w <= ZK_MAX_WEIGHT)) {
+            st = zk__bad(&sb, ZK_ERANGE, "criteria_coefficients", j);
             zk__sb_num(&sb, w);
-            zk__sb_str(&sb, ")");
+            zk__sb_str(&sb, " outside ");
+            zk__range(&sb, 0, ZK_MAX_WEIGHT);
             return st;
         }
         wsum += w;
@@ -205,15 +220,20 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         zk__sb_str(&sb, "all zero");
         return st;
     }
-    for (int i = 0; i < ZK_NJ; i++)
-        if (!isfinite(r->speeds[i]) || !(r->speeds[i] > 0)) {
-            st = zk__bad(&sb, isfinite(r->speeds[i]) ? ZK_ERANGE : ZK_ENONFINITE,
-                         "max_joint_speeds", i);
-            zk__sb_str(&sb, "must be > 0 (got ");
-            zk__sb_num(&sb, r->speeds[i]);
-            zk__sb_str(&sb, ")");
+    for (int i = 0; i < ZK_NJ; i++) {
+        if (!isfinite(r->speeds[i])) {
+            st = zk__bad(&sb, ZK_ENONFINITE, "max_joint_speeds", i);
+            zk__sb_str(&sb, "non-finite number");
             return st;
         }
+        if (!(r->speeds[i] >= ZK_MIN_SPEED)) {
+            st = zk__bad(&sb, ZK_ERANGE, "max_joint_speeds", i);
+            zk__sb_num(&sb, r->speeds[i]);
+            zk__sb_str(&sb, " is below the minimum ");
+            zk__sb_num(&sb, ZK_MIN_SPEED);
+            return st;
+        }
+    }
     /* budgets */
     if (r->max_feval < 1 || r->max_feval > ZK_MAX_FEVAL) {
         st = zk__bad(&sb, ZK_ERANGE, "max_feval", -1);
@@ -230,9 +250,13 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         zk__sb_str(&sb, "]");
         return st;
     }
-    if (!isfinite(r->time_limit_s) || !(r->time_limit_s > 0) || r->time_limit_s > ZK_MAX_TIME_S) {
-        st = zk__bad(&sb, isfinite(r->time_limit_s) ? ZK_ERANGE : ZK_ENONFINITE,
-                     "time_limit_s", -1);
+    if (!isfinite(r->time_limit_s)) {
+        st = zk__bad(&sb, ZK_ENONFINITE, "time_limit_s", -1);
+        zk__sb_str(&sb, "non-finite number");
+        return st;
+    }
+    if (!(r->time_limit_s > 0) || r->time_limit_s > ZK_MAX_TIME_S) {
+        st = zk__bad(&sb, ZK_ERANGE, "time_limit_s", -1);
         zk__sb_num(&sb, r->time_limit_s);
         zk__sb_str(&sb, " outside (0, ");
         zk__sb_num(&sb, ZK_MAX_TIME_S);
@@ -241,12 +265,14 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
     }
     if (r->cond_mode != ZK_COND_ROWS && r->cond_mode != ZK_COND_WRIST) {
         st = zk__bad(&sb, ZK_ERANGE, "cond_mode", -1);
-        zk__sb_str(&sb, "not rows or wrist");
+        zk__sb_int(&sb, (int)r->cond_mode);
+        zk__sb_str(&sb, " is not rows (0) or wrist (1)");
         return st;
     }
     if (r->exact_intervals != 0 && r->exact_intervals != 1) {
         st = zk__bad(&sb, ZK_ERANGE, "exact_intervals", -1);
-        zk__sb_str(&sb, "must be true or false");
+        zk__sb_int(&sb, r->exact_intervals);
+        zk__sb_str(&sb, " is not true (1) or false (0)");
         return st;
     }
     /* the start must have joints (checks the seed's reproduction) */
@@ -266,6 +292,10 @@ zk_status zk_request_start(const zk_request_t *r, const zk_model_t *m, double q7
 {
     zk__sb_t sb;
     zk__sb_init(&sb, msg, msglen);
+    if (!r || !q7 || !zk_model_ready(m)) {
+        zk__sb_str(&sb, "request: NULL or model not validated");
+        return ZK_EINVAL;
+    }
     zk_tf_t target;
     zk_tf_from_pose(&r->poses[0], &target);
     q7[0] = r->start_extaxis;

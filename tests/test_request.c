@@ -4,7 +4,9 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -167,6 +169,106 @@ static void test_json(void **st)
     free(big);
 }
 
+/* Every range message names the field, the value and the limit: a group
+ * of 300 poses was reported as "must be >= 1 (got 300)". Weights and
+ * speeds that would overflow the loss are refused; the limits themselves
+ * are accepted. */
+static void expect_msg(zk_request_t *r, zk_status want, const char *frag)
+{
+    char msg[ZK_MSG_MAX];
+    zk_status s = zk_request_validate(r, &M, msg, sizeof msg);
+    if (s != want || !strstr(msg, frag))
+        fail_msg("status %d (want %d), message '%s' (want '%s')", s, want, msg, frag);
+}
+
+static void test_range_messages(void **st)
+{
+    (void)st;
+    zk_request_t r = R0;
+    r.group_sizes[1] = 300;
+    expect_msg(&r, ZK_ESIZE, "group_sizes[1]: 300 outside [1, 255]");
+    r = R0;
+    r.group_sizes[0] = 0;
+    expect_msg(&r, ZK_ESIZE, "group_sizes[0]: 0 outside [1, 255]");
+    r = R0;
+    r.group_sizes[2] = -3;
+    expect_msg(&r, ZK_ESIZE, "group_sizes[2]: -3 outside [1, 255]");
+    r = R0;
+    r.weights[0] = DBL_MAX;
+    expect_msg(&r, ZK_ERANGE, "criteria_coefficients[0]: 1.79769e+308 outside [0, 1e+06]");
+    r = R0;
+    r.weights[4] = -0.5;
+    expect_msg(&r, ZK_ERANGE, "criteria_coefficients[4]: -0.5 outside [0, 1e+06]");
+    r = R0;
+    r.weights[1] = INFINITY;
+    expect_msg(&r, ZK_ENONFINITE, "criteria_coefficients[1]: non-finite number");
+    for (int i = 0; i < ZK_NJ; i++) {
+        r = R0;
+        r.speeds[i] = DBL_TRUE_MIN; /* 5e-324 */
+        char want[64];
+        snprintf(want, sizeof want, "max_joint_speeds[%d]: 4.94066e-324 is below the minimum 1e-06", i);
+        expect_msg(&r, ZK_ERANGE, want);
+    }
+    r = R0;
+    r.speeds[2] = -1;
+    expect_msg(&r, ZK_ERANGE, "max_joint_speeds[2]: -1 is below the minimum 1e-06");
+    r = R0;
+    r.start_extaxis = NAN;
+    expect_msg(&r, ZK_ENONFINITE, "start_extaxis: non-finite number");
+    r = R0;
+    r.time_limit_s = INFINITY;
+    expect_msg(&r, ZK_ENONFINITE, "time_limit_s: non-finite number");
+    r = R0;
+    r.time_limit_s = 4000;
+    expect_msg(&r, ZK_ERANGE, "time_limit_s: 4000 outside (0, 3600]");
+    r = R0;
+    r.cond_mode = (zk_cond_mode)7;
+    expect_msg(&r, ZK_ERANGE, "cond_mode: 7 is not rows (0) or wrist (1)");
+    r = R0;
+    r.exact_intervals = 2;
+    expect_msg(&r, ZK_ERANGE, "exact_intervals: 2 is not true (1) or false (0)");
+    r = R0;
+    r.lin_interpolation[1] = -1;
+    expect_msg(&r, ZK_ERANGE, "lin_interpolation[1]: -1 is not true (1) or false (0)");
+    r = R0;
+    r.n_config = r.n_poses;
+    memset(r.config, '-', (size_t)r.n_poses);
+    r.config[2] = 'u';
+    expect_msg(&r, ZK_ERANGE, "configuration[2]: character code 117 is not U, D or -");
+    r = R0;
+    r.max_feval = -5;
+    expect_msg(&r, ZK_ERANGE, "max_feval: -5 must be >= 1");
+    r = R0;
+    r.interpolation_points = 33;
+    expect_msg(&r, ZK_ERANGE, "interpolation_points: 33 outside [0, 32]");
+    /* the limits are inside */
+    char msg[ZK_MSG_MAX];
+    r = R0;
+    for (int j = 0; j < ZK_NCRIT; j++) r.weights[j] = ZK_MAX_WEIGHT;
+    for (int i = 0; i < ZK_NJ; i++) r.speeds[i] = ZK_MIN_SPEED;
+    assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_OK);
+}
+
+/* NULL arguments are ZK_EINVAL with a message, never a crash. */
+static void test_null_arguments(void **st)
+{
+    (void)st;
+    char msg[ZK_MSG_MAX];
+    zk_request_t r = R0;
+    double q7[ZK_NJ];
+    assert_int_equal(zk_request_validate(NULL, &M, msg, sizeof msg), ZK_EINVAL);
+    assert_non_null(strstr(msg, "NULL"));
+    assert_int_equal(zk_request_validate(&r, NULL, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_request_validate(&r, &M, NULL, 0), ZK_OK);
+    assert_int_equal(zk_request_start(NULL, &M, q7, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_request_start(&r, NULL, q7, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_request_start(&r, &M, NULL, msg, sizeof msg), ZK_EINVAL);
+    assert_non_null(strstr(msg, "NULL"));
+    zk_request_defaults(NULL, &M); /* no-op */
+    zk_request_defaults(&r, NULL);  /* no model: speeds stay 0, refused */
+    assert_true(r.speeds[0] == 0 && r.weights[0] == 1);
+}
+
 int main(void)
 {
     zk_model_nominal(&M);
@@ -175,6 +277,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_validation_fields),
         cmocka_unit_test(test_json),
+        cmocka_unit_test(test_range_messages),
+        cmocka_unit_test(test_null_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -21,6 +21,11 @@
 #define ZK_MAX_TIME_S 3600.0 /* time_limit_s */
 /* Path points: the start, every group's entry line, every group pose. */
 #define ZK_MAX_PATH (1 + ZK_MAX_GROUPS * ZK_MAX_INTERP + (ZK_MAX_POSES - 1))
+/* Weights and speeds of a request: bounds that keep the weighted time
+ * finite (at most 769 segments of 4 pi at 1e-6 rad/s, times 1e6, is about
+ * 1e16); other criteria may still be +inf (a singular configuration). */
+#define ZK_MAX_WEIGHT 1e6    /* criteria_coefficients within [0, 1e6] */
+#define ZK_MIN_SPEED 1e-6    /* max_joint_speeds >= 1e-6 m/s or rad/s */
 #define ZK_NCRIT 5           /* criteria of SPEC 3 */
 #define ZK_NM_CACHE 64       /* optimizer: remembered evaluations */
 #define ZK_MSG_MAX 200       /* validation / parse message buffer, bytes */
