@@ -20,6 +20,7 @@ const char *zk_strerror(zk_status s)
     case ZK_ESEED: return "joint seed does not reproduce the start pose";
     case ZK_EINFEASIBLE: return "no feasible path found";
     case ZK_ETWOPIECE: return "pose interval is two pieces";
+    case ZK_ENOFINITE: return "no finite loss found";
     }
     return "unknown status";
 }
@@ -42,6 +43,7 @@ const char *zk_status_name(zk_status s)
     case ZK_ESEED: return "seed";
     case ZK_EINFEASIBLE: return "infeasible";
     case ZK_ETWOPIECE: return "two_piece_interval";
+    case ZK_ENOFINITE: return "no_finite_loss";
     }
     return "unknown";
 }

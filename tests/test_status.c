@@ -9,26 +9,43 @@
 #include <string.h>
 
 #include "../src/strbuf.h"
+#include "zednik/request.h"
 #include "zednik/status.h"
 
 static void test_strerror(void **st)
 {
     (void)st;
-    const char *seen[16] = {0}, *names[16] = {0};
-    for (int s = 0; s >= ZK_ETWOPIECE; s--) {
+    /* every value from ZK_OK down to ZK_STATUS_MIN: a message and a name,
+     * both non-empty and unique (names are machine-readable: [a-z_]) */
+    enum { N = 1 - ZK_STATUS_MIN };
+    const char *seen[N] = {0}, *names[N] = {0};
+    for (int s = 0; s >= ZK_STATUS_MIN; s--) {
         const char *m = zk_strerror((zk_status)s);
         assert_non_null(m);
+        assert_true(m[0] != '\0');
         assert_string_not_equal(m, "unknown status");
         for (int k = 0; k < -s; k++) assert_string_not_equal(m, seen[k]);
         seen[-s] = m;
         const char *nm = zk_status_name((zk_status)s);
+        assert_non_null(nm);
+        assert_true(nm[0] != '\0');
+        assert_true(strspn(nm, "abcdefghijklmnopqrstuvwxyz_") == strlen(nm));
         assert_string_not_equal(nm, "unknown");
         for (int k = 0; k < -s; k++) assert_string_not_equal(nm, names[k]);
         names[-s] = nm;
     }
+    assert_int_equal(ZK_STATUS_MIN, ZK_ENOFINITE);
+    /* nothing below ZK_STATUS_MIN has a name: a status appended without
+     * moving ZK_STATUS_MIN fails here */
+    assert_string_equal(zk_status_name((zk_status)(ZK_STATUS_MIN - 1)), "unknown");
+    assert_string_equal(zk_strerror((zk_status)(ZK_STATUS_MIN - 1)), "unknown status");
     assert_string_equal(zk_status_name((zk_status)-99), "unknown");
     assert_string_equal(zk_strerror((zk_status)-999), "unknown status");
     assert_string_equal(zk_strerror((zk_status)5), "unknown status");
+    /* the result names of a response: the two usable kinds, then statuses */
+    assert_string_equal(zk_result_name(ZK_RESULT_CONVERGED), "converged");
+    assert_string_equal(zk_result_name(ZK_RESULT_BUDGET), "budget");
+    assert_string_equal(zk_result_name(ZK_ENOFINITE), "no_finite_loss");
 }
 
 static void num(double v, const char *want)

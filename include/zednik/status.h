@@ -25,8 +25,14 @@ typedef enum zk_status {
     ZK_EEMPTY = -11,      /* an empty interval (a group that can stand nowhere) */
     ZK_ESEED = -12,       /* joint_state_seed does not reproduce the start pose */
     ZK_EINFEASIBLE = -13, /* the best path found has points without admissible IK */
-    ZK_ETWOPIECE = -14    /* a pose's track interval is two pieces (too near the axis) */
+    ZK_ETWOPIECE = -14,   /* a pose's track interval is two pieces (too near the axis) */
+    ZK_ENOFINITE = -15    /* every evaluated loss was +inf (a singular point on every path) */
 } zk_status;
+
+/* The last (most negative) value: every status lies in [ZK_STATUS_MIN, 0].
+ * Move it when appending; tests/test_status.c checks the value below it has
+ * no name, and -Wswitch makes status.c name every value. */
+#define ZK_STATUS_MIN ZK_ENOFINITE
 
 /* A short stable identifier ("empty_interval", "quaternion", ...) for
  * machine-readable output (JSON, LCM logs); never NULL. */
