@@ -135,6 +135,10 @@ zk_status zk_intervals(const zk_model_t *m, const zk_request_t *r,
 {
     zk__sb_t sb;
     zk__sb_init(&sb, msg, msglen);
+    if (!r || !out || !zk_model_ready(m)) {
+        zk__sb_str(&sb, "intervals: NULL or model not validated");
+        return ZK_EINVAL;
+    }
     double lo = r->has_bounds ? r->bounds[0] : m->joint[0].min;
     double hi = r->has_bounds ? r->bounds[1] : m->joint[0].max;
     int i = 1;

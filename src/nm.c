@@ -75,17 +75,21 @@ static int zk__eval(zk__nm_t *s, double *u, double *fout)
         return 1;
     }
     double x[ZK_NM_MAX_DIM];
-    for (int i = 0; i < d; i++) x[i] = c->lo[i] + u[i] * (c->hi[i] - c->lo[i]);
+    /* lo + u (hi - lo) can round past hi at u = 1: keep x in the box */
+    for (int i = 0; i < d; i++) x[i] = fmin(c->lo[i] + u[i] * (c->hi[i] - c->lo[i]), c->hi[i]);
     double f = s->fn(s->ctx, x);
     double dt = zk__now(s) - t1;
     if (dt > s->slowest) s->slowest = dt;
     if (isnan(f)) f = INFINITY;
+    int first = s->res->fevals == 0 && !s->cfg->have_f0;
     s->res->fevals++;
     memcpy(w->cache_u[w->cache_next], u, (size_t)d * sizeof *u);
     w->cache_f[w->cache_next] = f;
     w->cache_next = (w->cache_next + 1) % ZK_NM_CACHE;
     if (w->cache_n < ZK_NM_CACHE) w->cache_n++;
-    if (f < s->res->f) {
+    /* the first point is the best so far even at +inf: the result is
+     * always an evaluated point inside the box */
+    if (first || f < s->res->f) {
         s->res->f = f;
         memcpy(s->res->x, x, (size_t)d * sizeof *x);
         memcpy(s->best_u, u, (size_t)d * sizeof *u);
@@ -353,7 +357,7 @@ zk_status zk_nm_minimize(const zk_nm_config_t *cfg, zk_nm_fn f, void *ctx,
             res->f = cfg->f0;
             memcpy(s.best_u, w->seed_u[0], (size_t)d * sizeof(double));
             for (int i = 0; i < d; i++)
-                res->x[i] = cfg->lo[i] + s.best_u[i] * (cfg->hi[i] - cfg->lo[i]);
+                res->x[i] = fmin(cfg->lo[i] + s.best_u[i] * (cfg->hi[i] - cfg->lo[i]), cfg->hi[i]);
             got = 1;
         } else {
             got = zk__eval(&s, w->seed_u[0], &w->seed_f[0]) ? 0 : 1;

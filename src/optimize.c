@@ -35,9 +35,14 @@ static void zk__fail(zk_response_t *resp, zk_status st)
 zk_status zk_optimize_prepare(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws,
                               zk_response_t *resp)
 {
+    /* arguments first: nothing is touched through a NULL */
+    if (!resp) return ZK_EINVAL;
     memset(resp, 0, sizeof *resp);
     if (!m || !req || !ws) {
         zk__fail(resp, ZK_EINVAL);
+        zk__sb_t sb;
+        zk__sb_init(&sb, resp->message, sizeof resp->message);
+        zk__sb_str(&sb, !m ? "model: NULL" : !req ? "request: NULL" : "workspace: NULL");
         return ZK_EINVAL;
     }
     ws->model = m;
@@ -59,6 +64,7 @@ zk_status zk_optimize_prepare(const zk_model_t *m, zk_request_t *req, zk_workspa
 
 double zk_loss_at(zk_workspace_t *ws, const double *t, double crit[ZK_NCRIT], int *infeasible)
 {
+    if (!ws || !t || !crit) return NAN;
     const zk_path_plan_t *p = &ws->plan;
     int G = p->n_groups;
     int bad = zk_path_solve(ws->model, p, t, ws->q, ws->feasible);
@@ -71,6 +77,7 @@ double zk_loss_at(zk_workspace_t *ws, const double *t, double crit[ZK_NCRIT], in
 
 void zk_response_at(zk_workspace_t *ws, const double *t, zk_response_t *resp)
 {
+    if (!ws || !t || !resp) return;
     resp->loss = zk_loss_at(ws, t, resp->criteria, &resp->infeasible);
     resp->n_groups = ws->req->n_groups;
     for (int g = 0; g < resp->n_groups; g++) resp->solutions[g] = t[g];
@@ -109,7 +116,9 @@ static int zk__eval(zk__opt_t *o, const double *t, double *f)
     double dt = zk__mono(o->hooks) - t1;
     if (dt > o->slowest) o->slowest = dt;
     o->fevals++;
-    if (*f < o->best_f) {
+    /* the first evaluation is the best so far even at +inf, so the answer
+     * is always an evaluated point inside the box */
+    if (o->fevals == 1 || *f < o->best_f) {
         o->best_f = *f;
         memcpy(o->best_t, t, (size_t)o->G * sizeof *t);
     }
@@ -281,6 +290,23 @@ zk_status zk_optimize_with(const zk_model_t *m, zk_request_t *req, zk_workspace_
         zk__fail(resp, ZK_EINFEASIBLE);
         zk__sb_int(&sb, resp->infeasible);
         zk__sb_str(&sb, " path points without an admissible IK solution at the best t found");
+    } else if (!isfinite(resp->loss)) {
+        /* validation keeps weights and speeds finite, so an infinite
+         * criterion is why: a singular point or a joint on its limit */
+        static const char *const crit[ZK_NCRIT] = {"time", "cond_t", "cond_r", "limits", "track"};
+        zk__fail(resp, ZK_ENOFINITE);
+        zk__sb_str(&sb, "no finite loss in ");
+        zk__sb_int(&sb, o.fevals);
+        zk__sb_str(&sb, " evaluations; at the best t");
+        int named = 0;
+        for (int j = 0; j < ZK_NCRIT; j++)
+            if (req->weights[j] != 0 && !isfinite(resp->criteria[j])) {
+                zk__sb_str(&sb, named ? ", " : " ");
+                zk__sb_str(&sb, crit[j]);
+                named++;
+            }
+        zk__sb_str(&sb, named ? " is +inf (a singular configuration or a joint on its limit)"
+                              : " the weighted criteria overflow");
     } else if (o.halted) {
         resp->status = ZK_RESULT_BUDGET;
         zk__sb_str(&sb, hooks->stop_message ? hooks->stop_message

@@ -31,6 +31,7 @@ void zk_slerp(const double a[4], const double b[4], double f, double out[4])
 zk_status zk_path_plan(const zk_model_t *m, const zk_request_t *r, zk_path_plan_t *p,
                        char *msg, size_t msglen)
 {
+    if (!p) return ZK_EINVAL;
     zk_status st = zk_request_start(r, m, p->q_start, msg, msglen);
     if (st) return st;
     memcpy(p->speeds, r->speeds, sizeof p->speeds);

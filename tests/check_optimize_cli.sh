@@ -65,3 +65,29 @@ bad "missing file" "nope.json" 2 $ZK optimize "$tmp/nope.json"
 # admissible IK anywhere (the cable), a valid request without a feasible path
 sed 's/\[-1.75, 1.65, 0.3, 0, [^]]*\]/[1.6, 0, 1.2, 0, 0, 1, 0]/' "$tmp/req.json" > "$tmp/cable.json"
 bad "no feasible path" "without an admissible IK solution" 1 $ZK optimize "$tmp/cable.json"
+# weights or speeds that overflow the loss: every loss was +inf and the
+# answer was t = 0 (never evaluated, outside the box) with exit 0; now
+# refused before any evaluation, naming the field, the value and the rule
+speeds() { sed "s/\"max_feval\": 50/\"max_feval\": 50, \"max_joint_speeds\": [$1]/" "$tmp/req.json"; }
+speeds '5e-324, 5e-324, 5e-324, 5e-324, 5e-324, 5e-324, 5e-324' > "$tmp/slow.json"
+bad "speeds of 5e-324" "max_joint_speeds[0]: 4.94066e-324 is below the minimum 1e-06" 2 $ZK optimize "$tmp/slow.json"
+grep -q '"status":"range"' "$tmp/expect.out" && grep -q '"solutions":\[\]' "$tmp/expect.out" \
+    && ok "speeds of 5e-324: a range answer without solutions" || no "speeds: $(cat "$tmp/expect.out")"
+speeds '0.422, 2.18, 2.01, 2.18, 3.18, 3.05, 1e-7' > "$tmp/slow6.json"
+bad "a speed below 1e-6" "max_joint_speeds[6]: 1e-07 is below the minimum 1e-06" 2 $ZK optimize "$tmp/slow6.json"
+weights() { sed "s/\"max_feval\": 50/\"max_feval\": 50, \"criteria_coefficients\": [$1]/" "$tmp/req.json"; }
+weights '1.7e308, 1, 1, 1, 1' > "$tmp/heavy.json"
+bad "a weight of 1.7e308" "criteria_coefficients[0]: 1.7e+308 outside [0, 1e+06]" 2 $ZK optimize "$tmp/heavy.json"
+weights '1, 1, 1, 1, 1.8e308' > "$tmp/inf.json"
+bad "a weight of 1.8e308 (beyond a double: the JSON decoder)" "real number overflow near '1.8e308'" 2 $ZK optimize "$tmp/inf.json"
+# at the limits: a large, finite loss and solutions inside the intervals
+weights '1e6, 1e6, 1e6, 1e6, 1e6' | sed 's/"max_feval": 50/"max_feval": 50, "max_joint_speeds": [1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6]/' > "$tmp/edge.json"
+$ZK optimize "$tmp/edge.json" > "$tmp/edge.out" 2>/dev/null
+rc=$?
+python3 - "$tmp/edge.out" <<'PY' && [ "$rc" -eq 0 ] && ok "weights 1e6 and speeds 1e-6: exit 0, finite loss, solutions in the intervals" || no "edge: exit $rc $(head -c 300 "$tmp/edge.out")"
+import json, math, sys
+r = json.load(open(sys.argv[1]))
+assert r["status"] in ("converged", "budget"), r["status"]
+assert isinstance(r["loss"], float) and math.isfinite(r["loss"]) and r["loss"] > 1e6
+assert all(lo <= t <= hi for t, (lo, hi) in zip(r["solutions"], r["intervals"]))
+PY

@@ -286,6 +286,62 @@ static void test_bad_config(void **st)
     assert_true(r.x[0] == 0.5 && fabs(r.x[1] - 0.25) < 1e-3);
 }
 
+/* f is +inf (or NaN) everywhere: the result is still an evaluated point
+ * inside the box (it was x = 0, outside [-1, -0.5], never evaluated). */
+typedef struct inf_ctx_t { double value; int calls; double first[ZK_NM_MAX_DIM]; int dim; } inf_ctx_t;
+static double always(void *ctx, const double *x)
+{
+    inf_ctx_t *c = ctx;
+    if (c->calls++ == 0) memcpy(c->first, x, (size_t)c->dim * sizeof *x);
+    return c->value;
+}
+
+static void test_nowhere_finite(void **st)
+{
+    (void)st;
+    const double values[] = {INFINITY, NAN};
+    for (int v = 0; v < 2; v++)
+        for (int dim = 1; dim <= 3; dim++)
+            for (int budget = 1; budget <= 20; budget += 3) {
+                zk_nm_config_t cfg;
+                zk_nm_defaults(&cfg, dim, budget);
+                for (int i = 0; i < dim; i++) { cfg.lo[i] = -1; cfg.hi[i] = -0.5; }
+                inf_ctx_t c = {.value = values[v], .dim = dim};
+                zk_nm_result_t r;
+                assert_int_equal(zk_nm_minimize(&cfg, always, &c, &W, &r), ZK_OK);
+                assert_true(r.fevals >= 1 && r.fevals == c.calls);
+                assert_true(isinf(r.f) && r.f > 0); /* NaN counts as +inf */
+                for (int i = 0; i < dim; i++) {
+                    assert_true(r.x[i] >= -1 && r.x[i] <= -0.5);
+                    assert_true(r.x[i] == c.first[i]); /* the first point evaluated */
+                }
+            }
+}
+
+/* Every point asked for lies in the box: -0.1 + 1 * (0.3 - -0.1) rounds
+ * to 0.30000000000000004, past hi, and was evaluated and returned. */
+typedef struct edge_ctx_t { double lo, hi; int outside; } edge_ctx_t;
+static double rising(void *ctx, const double *x)
+{
+    edge_ctx_t *c = ctx;
+    if (!(x[0] >= c->lo && x[0] <= c->hi)) c->outside++;
+    return -x[0]; /* minimum on the upper bound */
+}
+
+static void test_box_rounding(void **st)
+{
+    (void)st;
+    zk_nm_config_t cfg;
+    zk_nm_defaults(&cfg, 1, 40);
+    cfg.lo[0] = -0.1;
+    cfg.hi[0] = 0.3;
+    edge_ctx_t c = {-0.1, 0.3, 0};
+    zk_nm_result_t r;
+    assert_int_equal(zk_nm_minimize(&cfg, rising, &c, &W, &r), ZK_OK);
+    assert_int_equal(c.outside, 0);
+    assert_true(r.x[0] == 0.3);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -298,6 +354,8 @@ int main(void)
         cmocka_unit_test(test_deadline),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_bad_config),
+        cmocka_unit_test(test_nowhere_finite),
+        cmocka_unit_test(test_box_rounding),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -234,6 +235,115 @@ static void test_clock_hook(void **st)
     assert_memory_equal(&first, &A, sizeof A);
 }
 
+/* Weights or speeds that overflow the loss are refused before any
+ * evaluation: every loss was +inf and the answer was t = 0, never
+ * evaluated, outside the box, with status budget. */
+static void test_overflow_refused(void **st)
+{
+    (void)st;
+    for (int i = 0; i < 2 * ZK_NJ + ZK_NCRIT; i++) {
+        zk_request_t r = REQ[0];
+        if (i < ZK_NJ) r.speeds[i] = DBL_TRUE_MIN; /* 5e-324 */
+        else if (i < 2 * ZK_NJ) r.speeds[i - ZK_NJ] = 1e-7;
+        else r.weights[i - 2 * ZK_NJ] = DBL_MAX;
+        zk_status s = zk_optimize(&M, &r, &WS, &A);
+        if (s != ZK_ERANGE) fail_msg("case %d: status %d, message '%s'", i, s, A.message);
+        assert_int_equal(A.status, ZK_ERANGE);
+        assert_int_equal(A.fevals, 0);
+        assert_non_null(strstr(A.message, i < 2 * ZK_NJ ? "max_joint_speeds[" : "criteria_coefficients["));
+    }
+    /* at the limits the loss is large but finite */
+    zk_request_t r = REQ[0];
+    for (int i = 0; i < ZK_NJ; i++) r.speeds[i] = ZK_MIN_SPEED;
+    for (int j = 0; j < ZK_NCRIT; j++) r.weights[j] = ZK_MAX_WEIGHT;
+    r.max_feval = 12;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
+    assert_true(isfinite(A.loss) && A.loss > 1e6);
+    for (int g = 0; g < A.n_groups; g++)
+        assert_true(A.solutions[g] >= A.intervals[g][0] && A.solutions[g] <= A.intervals[g][1]);
+}
+
+/* Over many requests (budgets, bounds, weights, speeds, interpolation,
+ * modes): every answer that has solutions has them inside the searched
+ * box, and its loss and criteria are those of an evaluation there. */
+static void test_answers_inside_box(void **st)
+{
+    (void)st;
+    zk_rng_t g;
+    zk_rng_seed(&g, 2026);
+    int answered = 0;
+    for (int it = 0; it < 150; it++) {
+        zk_request_t r = REQ[it % 12];
+        r.max_feval = 1 + (int)zk_rng_uniform(&g, 0, 40);
+        if (it % 3 == 0) {
+            double a = zk_rng_uniform(&g, -1, 1), b = zk_rng_uniform(&g, -1, 1);
+            r.has_bounds = 1;
+            r.bounds[0] = fmin(a, b);
+            r.bounds[1] = fmax(a, b) + 1e-3;
+        }
+        for (int j = 0; j < ZK_NCRIT; j++)
+            r.weights[j] = zk_rng_uniform(&g, 0, 1) < 0.3 ? 0 : zk_rng_uniform(&g, 0, 20);
+        r.weights[it % ZK_NCRIT] = 1; /* never all zero */
+        if (it % 4 == 1)
+            for (int i = 0; i < ZK_NJ; i++) r.speeds[i] *= zk_rng_uniform(&g, 0.01, 10);
+        r.interpolation_points = (int)zk_rng_uniform(&g, 0, 7);
+        r.cond_mode = it % 5 == 2 ? ZK_COND_WRIST : ZK_COND_ROWS;
+        zk_status s = zk_optimize(&M, &r, &WS, &A);
+        if (A.fevals == 0) { /* an error before any evaluation */
+            assert_true(s < 0);
+            continue;
+        }
+        answered++;
+        assert_true(A.fevals <= r.max_feval);
+        assert_int_equal(A.n_groups, r.n_groups);
+        for (int k = 0; k < A.n_groups; k++)
+            if (!(A.solutions[k] >= A.intervals[k][0] && A.solutions[k] <= A.intervals[k][1]))
+                fail_msg("request %d: t_%d = %g outside [%g, %g]", it, k, A.solutions[k],
+                         A.intervals[k][0], A.intervals[k][1]);
+        double crit[ZK_NCRIT];
+        int bad;
+        double f = zk_loss_at(&WS, A.solutions, crit, &bad);
+        assert_memory_equal(&f, &A.loss, sizeof f);
+        assert_memory_equal(crit, A.criteria, sizeof crit);
+        assert_int_equal(bad, A.infeasible);
+        assert_true(isfinite(A.loss));
+    }
+    assert_true(answered > 100);
+}
+
+/* NULL arguments: ZK_EINVAL, resp untouched when it is the NULL one. */
+static void test_null_arguments(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ[0];
+    assert_int_equal(zk_optimize(&M, &r, &WS, NULL), ZK_EINVAL);
+    assert_int_equal(zk_optimize_prepare(&M, &r, &WS, NULL), ZK_EINVAL);
+    assert_int_equal(zk_optimize_with(&M, &r, &WS, NULL, NULL), ZK_EINVAL);
+    assert_int_equal(zk_optimize(NULL, &r, &WS, &A), ZK_EINVAL);
+    assert_int_equal(A.status, ZK_EINVAL);
+    assert_non_null(strstr(A.message, "model: NULL"));
+    assert_int_equal(zk_optimize(&M, NULL, &WS, &A), ZK_EINVAL);
+    assert_non_null(strstr(A.message, "request: NULL"));
+    assert_int_equal(zk_optimize(&M, &r, NULL, &A), ZK_EINVAL);
+    assert_non_null(strstr(A.message, "workspace: NULL"));
+    /* an unvalidated model */
+    zk_model_t raw;
+    memset(&raw, 0, sizeof raw);
+    assert_int_equal(zk_optimize(&raw, &r, &WS, &A), ZK_EINVAL);
+    char msg[ZK_MSG_MAX];
+    zk_interval_t box[ZK_MAX_GROUPS];
+    assert_int_equal(zk_intervals(&M, NULL, box, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_intervals(&M, &r, NULL, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_intervals(NULL, &r, box, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_path_plan(&M, &r, NULL, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_path_plan(&M, NULL, &WS.plan, msg, sizeof msg), ZK_EINVAL);
+    double crit[ZK_NCRIT], t[ZK_MAX_GROUPS] = {0};
+    assert_true(isnan(zk_loss_at(NULL, t, crit, NULL)));
+    assert_true(isnan(zk_loss_at(&WS, NULL, crit, NULL)));
+    zk_response_at(NULL, t, &A); /* no-ops */
+    zk_response_at(&WS, t, NULL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -243,6 +353,9 @@ int main(void)
         cmocka_unit_test(test_dirty_workspace),
         cmocka_unit_test(test_stop_hook),
         cmocka_unit_test(test_clock_hook),
+        cmocka_unit_test(test_overflow_refused),
+        cmocka_unit_test(test_answers_inside_box),
+        cmocka_unit_test(test_null_arguments),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -103,7 +103,7 @@ int zk_cmd_optimize(int argc, char **argv)
     puts(json);
     free(json);
     int rc = 0;
-    if (st == ZK_EINFEASIBLE) {
+    if (st == ZK_EINFEASIBLE || st == ZK_ENOFINITE) { /* a valid request, no usable path */
         fprintf(stderr, "zk optimize: %s\n", b->resp.message);
         rc = 1;
     } else if (st) {
