@@ -1,6 +1,7 @@
 /* src/model.c - the nominal GP180-120 model, model validation and the
  * derived data (prep) every kinematics function relies on. */
 #include "zednik/model.h"
+#include "model_priv.h"
 #include "strbuf.h"
 #include "zk_math.h"
 
@@ -20,6 +21,88 @@ static const unsigned zk__pat_zero[ZK_NJ] = {0, 0, 1, 1, 2, 3, 2};
 #define ZK__STRUCT_LEN_TOL 0.05  /* m a structurally zero length may have */
 #define ZK__ERR_ANGLE_MAX 0.1    /* rad, |error term| */
 #define ZK__ERR_LEN_MAX 0.05     /* m, |error term| */
+/* Plausibility beyond the structure: a cell fits in +-10 m, the robot's
+ * base stands at most 5 m up, no axis is faster than 100 rad/s or m/s. */
+#define ZK__LEN_MAX 10.0
+#define ZK__HEIGHT_MAX 5.0
+#define ZK__VMAX_MAX 100.0
+
+/* How a range is written: "[lo, hi]" or "(lo, hi]" with names for pi. */
+typedef struct zk__range_t {
+    double lo, hi;
+    int open_lo;
+    const char *text;
+    const char *unit;
+} zk__range_t;
+
+static int zk__is_key(const char *a, const char *b)
+{
+    while (*a && *a == *b) { a++; b++; }
+    return *a == *b;
+}
+
+/* The range of a field; 0 when the field has none. */
+static int zk__field_range(int joint, const char *f, zk__range_t *r)
+{
+    static const zk__range_t len = {-ZK__LEN_MAX, ZK__LEN_MAX, 0, "[-10, 10]", " m"};
+    static const zk__range_t ang = {-ZK__2PI, ZK__2PI, 0, "[-2 pi, 2 pi]", " rad"};
+    static const zk__range_t err_a = {-ZK__ERR_ANGLE_MAX, ZK__ERR_ANGLE_MAX, 0, "[-0.1, 0.1]",
+                                      " rad (error term)"};
+    static const zk__range_t err_l = {-ZK__ERR_LEN_MAX, ZK__ERR_LEN_MAX, 0, "[-0.05, 0.05]",
+                                      " m (error term)"};
+    if (joint < 0) {
+        if (zk__is_key(f, "carriage_height")) {
+            static const zk__range_t h = {0, ZK__HEIGHT_MAX, 0, "[0, 5]", " m"};
+            *r = h;
+        } else if (zk__is_key(f, "cable_limit")) {
+            static const zk__range_t c = {0, 2 * ZK__2PI, 1, "(0, 4 pi]", " rad"};
+            *r = c;
+        } else if (zk__is_key(f, "world_base") || zk__is_key(f, "tool")) {
+            *r = len;
+        } else {
+            return 0;
+        }
+        return 1;
+    }
+    if (zk__is_key(f, "theta") || zk__is_key(f, "alpha")) *r = ang;
+    else if (zk__is_key(f, "d") || zk__is_key(f, "a")) *r = len;
+    else if (zk__is_key(f, "dtheta") || zk__is_key(f, "dalpha") || zk__is_key(f, "beta")) *r = err_a;
+    else if (zk__is_key(f, "dd") || zk__is_key(f, "da")) *r = err_l;
+    else if (zk__is_key(f, "vmax")) {
+        static const zk__range_t v = {0, ZK__VMAX_MAX, 1, "(0, 100]", ""};
+        *r = v;
+        r->unit = joint == 0 ? " m/s" : " rad/s";
+    } else if (zk__is_key(f, "min") || zk__is_key(f, "max") || zk__is_key(f, "min/max")) {
+        /* Variants are generated for R and T only (SPEC 2): the other
+         * joints may not reach past +-pi, R and T not past +-2 pi. */
+        static const zk__range_t pi = {-M_PI - 1e-12, M_PI + 1e-12, 0, "[-pi, pi]", " rad"};
+        static const zk__range_t pi2 = {-ZK__2PI - 1e-12, ZK__2PI + 1e-12, 0, "[-2 pi, 2 pi]",
+                                        " rad"};
+        *r = joint == 0 ? len : (joint == 4 || joint == 6) ? pi2 : pi;
+    } else {
+        return 0;
+    }
+    return 1;
+}
+
+int zk__model_check(zk__sb_t *sb, int joint, const char *field, double v)
+{
+    zk__range_t r;
+    if (!zk__field_range(joint, field, &r)) return 0;
+    if ((r.open_lo ? v > r.lo : v >= r.lo) && v <= r.hi) return 0;
+    if (joint >= 0) {
+        zk__sb_str(sb, "joint ");
+        zk__sb_int(sb, joint);
+        zk__sb_str(sb, " ");
+    }
+    zk__sb_str(sb, field);
+    zk__sb_str(sb, ": ");
+    zk__sb_num(sb, v);
+    zk__sb_str(sb, " outside ");
+    zk__sb_str(sb, r.text);
+    zk__sb_str(sb, r.unit);
+    return 1;
+}
 
 void zk_model_nominal(zk_model_t *m)
 {
@@ -28,6 +111,7 @@ void zk_model_nominal(zk_model_t *m)
     static const double mn[ZK_NJ] = {-1.132, -180, -60, -86, -360, -130, -360};
     static const double mx[ZK_NJ] = {1.203, 180, 76, 90, 360, 130, 360};
     static const double v[ZK_NJ] = {0.422, 125, 115, 125, 182, 175, 265};
+    if (!m) return;
     memset(m, 0, sizeof *m);
     strcpy(m->name, "GP180-120 nominal");
     for (int k = 0; k < ZK_NJ; k++) {
@@ -123,6 +207,13 @@ zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen)
         return zk__fail(&sb, ZK_ENONFINITE, -1, "cable_limit", "non-finite number");
     if (!(m->cable_limit > 0))
         return zk__fail(&sb, ZK_ERANGE, -1, "cable_limit", "must be > 0");
+    if (zk__model_check(&sb, -1, "carriage_height", m->carriage_height) ||
+        zk__model_check(&sb, -1, "cable_limit", m->cable_limit))
+        return ZK_ERANGE;
+    for (int i = 0; i < 3; i++)
+        if (zk__model_check(&sb, -1, "world_base", m->world_base.p[i]) ||
+            zk__model_check(&sb, -1, "tool", m->tool.p[i]))
+            return ZK_ERANGE;
 
     int exact = 1;
     for (int k = 0; k < ZK_NJ; k++) {
@@ -140,21 +231,11 @@ zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen)
                             k == 0 ? "must be prismatic" : "must be revolute");
         if (!(j->min < j->max)) return zk__fail(&sb, ZK_ERANGE, k, "min", "must be < max");
         if (!(j->vmax > 0)) return zk__fail(&sb, ZK_ERANGE, k, "vmax", "must be > 0");
-        if (k > 0) {
-            /* Variants are generated for R and T only (SPEC 2): the other
-             * joints may not reach past +-pi, R and T not past +-2 pi. */
-            double lim = (k == 4 || k == 6) ? ZK__2PI : M_PI;
-            if (j->min < -lim - 1e-12 || j->max > lim + 1e-12)
-                return zk__fail(&sb, ZK_ERANGE, k, "min/max",
-                                (k == 4 || k == 6) ? "must lie within [-2 pi, 2 pi]"
-                                                   : "must lie within [-pi, pi]");
+        /* the plausibility box, in the order of the file's keys */
+        for (int i = 0; i < 12; i++) {
+            const char *f = (i == 9 || i == 10) ? "min/max" : names[i];
+            if (zk__model_check(&sb, k, f, vals[i])) return ZK_ERANGE;
         }
-        if (fabs(j->dtheta) > ZK__ERR_ANGLE_MAX || fabs(j->dalpha) > ZK__ERR_ANGLE_MAX ||
-            fabs(j->beta) > ZK__ERR_ANGLE_MAX)
-            return zk__fail(&sb, ZK_ERANGE, k, "dtheta/dalpha/beta",
-                            "error terms must be within 0.1 rad");
-        if (fabs(j->dd) > ZK__ERR_LEN_MAX || fabs(j->da) > ZK__ERR_LEN_MAX)
-            return zk__fail(&sb, ZK_ERANGE, k, "dd/da", "error terms must be within 0.05 m");
         if (k == 0) continue; /* row 0 enters the IK exactly, any values */
         if (fabs(zk__wrap(j->theta - zk__pat_theta[k])) > ZK__STRUCT_ANGLE_TOL)
             return zk__fail(&sb, ZK_EMODEL, k, "theta", "not the GP180 structure");
@@ -264,6 +345,7 @@ static uint64_t zk__fnv_tf(uint64_t h, const zk_tf_t *t)
 uint64_t zk_model_hash(const zk_model_t *m)
 {
     uint64_t h = 14695981039346656037ull;
+    if (!m) return h; /* the empty hash */
     h = zk__fnv(h, m->name, strnlen(m->name, sizeof m->name));
     for (int k = 0; k < ZK_NJ; k++) {
         const zk_joint_t *j = &m->joint[k];

@@ -3,6 +3,7 @@
  * every error names the line. Writing the format needs exact %.17g output
  * and lives with the tools (tools/common/model_io.c). */
 #include "zednik/model.h"
+#include "model_priv.h"
 #include "strbuf.h"
 #include "zk_math.h"
 
@@ -29,6 +30,20 @@ static zk_status zk__perr(zk__parser_t *ps, const char *what, const char *key,
         zk__sb_str(&ps->sb, "'");
     }
     return ZK_EPARSE;
+}
+
+/* "line N: " and the plausibility rule of the value (model.c) when it is
+ * outside its range: ZK_ERANGE, else ZK_OK. */
+static zk_status zk__plausible(zk__parser_t *ps, int joint, const char *field, double v)
+{
+    zk__sb_t probe;
+    zk__sb_init(&probe, NULL, 0);
+    if (!zk__model_check(&probe, joint, field, v)) return ZK_OK;
+    zk__sb_str(&ps->sb, "line ");
+    zk__sb_int(&ps->sb, ps->line);
+    zk__sb_str(&ps->sb, ": ");
+    zk__model_check(&ps->sb, joint, field, v);
+    return ZK_ERANGE;
 }
 
 static int zk__isspace(char c) { return c == ' ' || c == '\t' || c == '\r'; }
@@ -86,12 +101,15 @@ static int zk__find(const char *tab, size_t stride, int n, const char *s, size_t
 }
 
 static zk_status zk__pose_value(zk__parser_t *ps, const char *v, const char *e,
-                                zk_tf_t *out, const char *key, size_t keylen)
+                                zk_tf_t *out, const char *field, const char *key,
+                                size_t keylen)
 {
     zk_pose_t pose, norm;
     double x[7];
     zk_status st = zk__numbers(ps, v, e, x, 7, key, keylen);
     if (st) return st;
+    for (int i = 0; i < 3; i++)
+        if ((st = zk__plausible(ps, -1, field, x[i]))) return st;
     memcpy(pose.p, x, sizeof pose.p);
     memcpy(pose.q, x + 3, sizeof pose.q);
     if (zk_pose_normalize(&pose, &norm) != ZK_OK)
@@ -100,8 +118,8 @@ static zk_status zk__pose_value(zk__parser_t *ps, const char *v, const char *e,
     return ZK_OK;
 }
 
-static zk_status zk__joint_value(zk__parser_t *ps, zk_joint_t *j, int idx, const char *v,
-                                 const char *e, const char *key, size_t keylen)
+static zk_status zk__joint_value(zk__parser_t *ps, zk_joint_t *j, int joint, int idx,
+                                 const char *v, const char *e, const char *key, size_t keylen)
 {
     if (idx == 0) {
         const char *t = e;
@@ -114,7 +132,9 @@ static zk_status zk__joint_value(zk__parser_t *ps, zk_joint_t *j, int idx, const
     }
     double *dst[] = {NULL, &j->theta, &j->d, &j->a, &j->alpha, &j->min, &j->max,
                      &j->vmax, &j->dtheta, &j->dd, &j->da, &j->dalpha, &j->beta};
-    return zk__numbers(ps, v, e, dst[idx], 1, key, keylen);
+    zk_status st = zk__numbers(ps, v, e, dst[idx], 1, key, keylen);
+    if (st) return st;
+    return zk__plausible(ps, joint, zk__joint_keys[idx], *dst[idx]);
 }
 
 zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *msg,
@@ -123,7 +143,10 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
     zk__parser_t ps;
     zk__sb_init(&ps.sb, msg, msglen);
     ps.line = 0;
-    if (!text || !out) return ZK_EINVAL;
+    if (!text || !out) {
+        zk__sb_str(&ps.sb, !out ? "model: NULL" : "text: NULL");
+        return ZK_EINVAL;
+    }
     zk_model_t m;
     memset(&m, 0, sizeof m);
     zk_tf_identity(&m.tool);
@@ -142,6 +165,13 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
         while (a < b && zk__isspace(*a)) a++;
         while (b > a && zk__isspace(b[-1])) b--;
         if (a == b) continue;
+        /* the format names how to read the rest: it comes first (README) */
+        if (!(top_seen & 1u)) {
+            const char *eq0 = memchr(a, '=', (size_t)(b - a)), *k1 = eq0 ? eq0 : b;
+            while (k1 > a && zk__isspace(k1[-1])) k1--;
+            if (*a == '[' || !zk__is(a, (size_t)(k1 - a), "format"))
+                return zk__perr(&ps, "the first key must be format = zednik-model-1", NULL, 0);
+        }
         if (*a == '[') {
             if (b[-1] != ']') return zk__perr(&ps, "unterminated section header", NULL, 0);
             const char *n = a + 1;
@@ -183,16 +213,21 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
                 m.name[b - v] = '\0';
                 break;
             case 2:
-                if ((st = zk__numbers(&ps, v, b, &m.carriage_height, 1, a, kl))) return st;
+                if ((st = zk__numbers(&ps, v, b, &m.carriage_height, 1, a, kl)) ||
+                    (st = zk__plausible(&ps, -1, "carriage_height", m.carriage_height)))
+                    return st;
                 break;
             case 3:
-                if ((st = zk__numbers(&ps, v, b, &m.cable_limit, 1, a, kl))) return st;
+                if ((st = zk__numbers(&ps, v, b, &m.cable_limit, 1, a, kl)) ||
+                    (st = zk__plausible(&ps, -1, "cable_limit", m.cable_limit)))
+                    return st;
                 break;
             case 4:
-                if ((st = zk__pose_value(&ps, v, b, &m.world_base, a, kl))) return st;
+                if ((st = zk__pose_value(&ps, v, b, &m.world_base, "world_base", a, kl)))
+                    return st;
                 break;
             default:
-                if ((st = zk__pose_value(&ps, v, b, &m.tool, a, kl))) return st;
+                if ((st = zk__pose_value(&ps, v, b, &m.tool, "tool", a, kl))) return st;
                 break;
             }
         } else {
@@ -200,7 +235,7 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
             if (idx < 0) return zk__perr(&ps, "unknown key", a, kl);
             if (joint_seen[section] & (1u << idx)) return zk__perr(&ps, "duplicate key", a, kl);
             joint_seen[section] |= 1u << idx;
-            if ((st = zk__joint_value(&ps, &m.joint[section], idx, v, b, a, kl))) return st;
+            if ((st = zk__joint_value(&ps, &m.joint[section], section, idx, v, b, a, kl))) return st;
         }
     }
     /* Missing keys are reported after the last line. */

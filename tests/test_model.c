@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -259,6 +260,121 @@ static void test_parse_errors(void **st)
     assert_int_equal(zk_model_parse("", 0, &m, msg, sizeof msg), ZK_EPARSE);
 }
 
+/* The plausibility box (README "Model files"): 1e300..DBL_MAX was accepted
+ * for carriage_height, limits, cable_limit, every translation and vmax.
+ * Validation names the field; the parser names the line too. */
+typedef struct { zk_mutator f; const char *field; } plaus_case_t;
+MUT(pl_height, m->carriage_height = 1e300)
+MUT(pl_height_neg, m->carriage_height = -0.1)
+MUT(pl_height_hi, m->carriage_height = 5.01)
+MUT(pl_cable, m->cable_limit = DBL_MAX)
+MUT(pl_base, m->world_base.p[0] = 1e300)
+MUT(pl_tool, m->tool.p[2] = -10.5)
+MUT(pl_d, m->joint[1].d = 1e300)
+MUT(pl_a, m->joint[2].a = DBL_MAX)
+MUT(pl_a0, m->joint[0].a = 11)
+MUT(pl_theta0, m->joint[0].theta = 1e300)
+MUT(pl_alpha0, m->joint[0].alpha = -7)
+MUT(pl_min0, m->joint[0].min = -1e300)
+MUT(pl_max0, m->joint[0].max = 1e300)
+MUT(pl_vmax, m->joint[3].vmax = 1e300)
+MUT(pl_vmax0, m->joint[0].vmax = 100.5)
+MUT(pl_err, m->joint[5].beta = -0.11)
+
+static void test_plausibility(void **st)
+{
+    (void)st;
+    const plaus_case_t cases[] = {
+        {pl_height, "carriage_height: 1e+300 outside [0, 5] m"},
+        {pl_height_neg, "carriage_height: -0.1 outside [0, 5] m"},
+        {pl_height_hi, "carriage_height: 5.01 outside [0, 5] m"},
+        {pl_cable, "cable_limit: 1.79769e+308 outside (0, 4 pi] rad"},
+        {pl_base, "world_base: 1e+300 outside [-10, 10] m"},
+        {pl_tool, "tool: -10.5 outside [-10, 10] m"},
+        {pl_d, "joint 1 d: 1e+300 outside [-10, 10] m"},
+        {pl_a, "joint 2 a: 1.79769e+308 outside [-10, 10] m"},
+        {pl_a0, "joint 0 a: 11 outside [-10, 10] m"},
+        {pl_theta0, "joint 0 theta: 1e+300 outside [-2 pi, 2 pi] rad"},
+        {pl_alpha0, "joint 0 alpha: -7 outside [-2 pi, 2 pi] rad"},
+        {pl_min0, "joint 0 min/max: -1e+300 outside [-10, 10] m"},
+        {pl_max0, "joint 0 min/max: 1e+300 outside [-10, 10] m"},
+        {pl_vmax, "joint 3 vmax: 1e+300 outside (0, 100] rad/s"},
+        {pl_vmax0, "joint 0 vmax: 100.5 outside (0, 100] m/s"},
+        {pl_err, "joint 5 beta: -0.11 outside [-0.1, 0.1] rad (error term)"},
+    };
+    char msg[ZK_MSG_MAX];
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        zk_model_t m;
+        zk_model_nominal(&m);
+        cases[i].f(&m);
+        zk_status s = zk_model_validate(&m, msg, sizeof msg);
+        if (s != ZK_ERANGE || !strstr(msg, cases[i].field))
+            fail_msg("case %zu: status %d msg '%s' (want '%s')", i, s, msg, cases[i].field);
+    }
+    /* the edges are inside */
+    zk_model_t m;
+    zk_model_nominal(&m);
+    m.carriage_height = 5;
+    m.joint[0].vmax = 100;
+    m.joint[0].min = -10;
+    m.joint[0].max = 10;
+    m.world_base.p[1] = -10;
+    m.cable_limit = 4 * M_PI;
+    assert_int_equal(zk_model_validate(&m, msg, sizeof msg), ZK_OK);
+    m.carriage_height = 0;
+    assert_int_equal(zk_model_validate(&m, msg, sizeof msg), ZK_OK);
+    /* the parser refuses at the line, with the same rule */
+    struct { const char *find, *repl, *expect; } lines[] = {
+        {"carriage_height = ", "carriage_height = 1e300", "carriage_height: 1e+300 outside [0, 5] m"},
+        {"cable_limit = ", "cable_limit = 1.7e308", "cable_limit: 1.7e+308 outside (0, 4 pi]"},
+        {"world_base = ", "world_base = 0 1e300 0 0.5 -0.5 0.5 -0.5", "world_base: 1e+300 outside"},
+        {"vmax = ", "vmax = 1e300", "joint 0 vmax: 1e+300 outside (0, 100] m/s"},
+        {"min = ", "min = -1e300", "joint 0 min: -1e+300 outside [-10, 10] m"},
+        {"d = ", "d = 1e300", "joint 0 d: 1e+300 outside [-10, 10] m"},
+        {"dd = ", "dd = 0.06", "joint 0 dd: 0.06 outside [-0.05, 0.05] m (error term)"},
+        {"tool = ", "tool = 0 0 20 1 0 0 0", "tool: 20 outside [-10, 10] m"},
+    };
+    char want[64];
+    for (size_t i = 0; i < sizeof lines / sizeof lines[0]; i++) {
+        zk_status s = parse_variant(lines[i].find, lines[i].repl, msg, sizeof msg);
+        snprintf(want, sizeof want, "line %d: ", line_of(lines[i].find));
+        if (s != ZK_ERANGE || !strstr(msg, lines[i].expect) || strncmp(msg, want, strlen(want)))
+            fail_msg("line case %zu: status %d msg '%s' (want '%s%s')", i, s, msg, want,
+                     lines[i].expect);
+    }
+    assert_int_equal(parse_variant(NULL, "", msg, sizeof msg), ZK_OK); /* the file itself */
+}
+
+/* format is the first key (README): a key or a section before it is an
+ * error naming that line; comments and blank lines may come first. */
+static void test_format_first(void **st)
+{
+    (void)st;
+    char msg[ZK_MSG_MAX], want[64];
+    int fl = line_of("format = ");
+    assert_int_equal(parse_variant("format = ", "name = early\nformat = zednik-model-1", msg,
+                                   sizeof msg), ZK_EPARSE);
+    snprintf(want, sizeof want, "line %d: the first key must be format", fl);
+    if (!strstr(msg, want)) fail_msg("msg '%s' (want '%s')", msg, want);
+    assert_int_equal(parse_variant("format = ", "[joint0]\nformat = zednik-model-1", msg,
+                                   sizeof msg), ZK_EPARSE);
+    if (!strstr(msg, want)) fail_msg("msg '%s' (want '%s')", msg, want);
+    /* a missing format is reported at the first key */
+    assert_int_equal(parse_variant("format = ", "# no format", msg, sizeof msg), ZK_EPARSE);
+    snprintf(want, sizeof want, "line %d: the first key must be format", fl + 1);
+    if (!strstr(msg, want)) fail_msg("msg '%s' (want '%s')", msg, want);
+    /* comments and blank lines before it are fine */
+    assert_int_equal(parse_variant("format = ", "\n  # x\n\nformat = zednik-model-1", msg,
+                                   sizeof msg), ZK_OK);
+    zk_model_t m;
+    assert_int_equal(zk_model_parse(NULL, 0, &m, msg, sizeof msg), ZK_EINVAL);
+    assert_non_null(strstr(msg, "NULL"));
+    assert_int_equal(zk_model_parse("x", 1, NULL, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_model_validate(NULL, msg, sizeof msg), ZK_EINVAL);
+    zk_model_nominal(NULL); /* no-op */
+    assert_false(zk_model_ready(NULL));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -266,6 +382,8 @@ int main(void)
         cmocka_unit_test(test_validate_rules),
         cmocka_unit_test(test_round_trip),
         cmocka_unit_test(test_parse_errors),
+        cmocka_unit_test(test_plausibility),
+        cmocka_unit_test(test_format_first),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -17,14 +17,14 @@ zk_status zk_tool_model_load(const char *path, zk_model_t *m, char *msg, size_t 
         snprintf(msg, msglen, "%s: %s", path, strerror(errno));
         return ZK_EINVAL;
     }
-    char *buf = malloc(ZK_MODEL_FILE_MAX);
+    char *buf = malloc(ZK_MODEL_FILE_MAX + 1); /* one byte more tells "larger" apart */
     if (!buf) {
         fclose(f);
         snprintf(msg, msglen, "%s: out of memory", path);
         return ZK_EINVAL;
     }
-    size_t n = fread(buf, 1, ZK_MODEL_FILE_MAX, f);
-    int err = ferror(f), big = (n == ZK_MODEL_FILE_MAX);
+    size_t n = fread(buf, 1, ZK_MODEL_FILE_MAX + 1, f);
+    int err = ferror(f), big = (n > ZK_MODEL_FILE_MAX);
     fclose(f);
     if (err || big) {
         free(buf);
