@@ -14,6 +14,9 @@
 #include <string.h>
 #include <time.h>
 
+/* The size nm.h documents. */
+_Static_assert(sizeof(zk_nm_work_t) <= 24 * 1024, "zk_nm_work_t beyond 24 KiB: update nm.h");
+
 typedef struct zk__nm_t {
     const zk_nm_config_t *cfg;
     zk_nm_fn fn;

@@ -18,6 +18,9 @@
 #include <string.h>
 #include <time.h>
 
+/* The size optimize.h documents. */
+_Static_assert(sizeof(zk_workspace_t) <= 192 * 1024, "zk_workspace_t beyond 192 KiB: update optimize.h");
+
 static double zk__mono(const zk_optimize_hooks_t *h)
 {
     if (h && h->clock) return h->clock(h->clock_ctx);

@@ -65,7 +65,8 @@ typedef struct zk_nm_result_t {
     int seeds;                   /* seed points evaluated */
 } zk_nm_result_t;
 
-/* Scratch of zk_nm_minimize (about 18 KB). */
+/* Scratch of zk_nm_minimize; src/nm.c asserts at most 24 KiB (19728
+ * bytes on x86-64). */
 typedef struct zk_nm_work_t {
     double seed_u[ZK_NM_MAX_SEEDS][ZK_NM_MAX_DIM];
     double seed_f[ZK_NM_MAX_SEEDS];

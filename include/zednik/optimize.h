@@ -22,7 +22,8 @@ extern "C" {
 #define ZK_OPT_ENUM_MAX 65536 /* surrogate combinations searched exhaustively */
 
 /* Every scratch array of one optimization; sizeof(zk_workspace_t) is fixed
- * (about 180 KB) so a controller can place it statically. It needs no
+ * so a controller can place it statically: src/optimize.c asserts at most
+ * 192 KiB (156824 bytes on x86-64). It needs no
  * initialisation: zk_optimize_prepare() sets every field that is read
  * later, so a fresh malloc() (or a reused workspace) is fine. */
 typedef struct zk_workspace_t {

@@ -1,9 +1,10 @@
 /* zednik/request.h - the optimize request and response (SPEC 5.1, 6) with
  * their compile-time maxima (maxima.h), defaults and validation.
  *
- * Both structs are plain data sized at compile time (sizeof(zk_request_t)
- * is about 17 KB, sizeof(zk_response_t) about 45 KB), filled by the caller
- * or by a decoder (JSON in tools/, LCM in the daemon). */
+ * Both structs are plain data sized at compile time, filled by the caller
+ * or by a decoder (JSON in tools/, LCM in the daemon). src/request.c
+ * asserts sizeof(zk_request_t) <= 16 KiB and sizeof(zk_response_t) <=
+ * 48 KiB (14952 and 43680 bytes on x86-64). */
 #ifndef ZEDNIK_REQUEST_H
 #define ZEDNIK_REQUEST_H
 
