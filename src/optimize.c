@@ -296,7 +296,7 @@ zk_status zk_optimize_with(const zk_model_t *m, zk_request_t *req, zk_workspace_
     } else if (!isfinite(resp->loss)) {
         /* validation keeps weights and speeds finite, so an infinite
          * criterion is why: a singular point or a joint on its limit */
-        static const char *const crit[ZK_NCRIT] = {"time", "cond_t", "cond_r", "limits", "track"};
+        static const char crit[ZK_NCRIT][8] = {"time", "cond_t", "cond_r", "limits", "track"};
         zk__fail(resp, ZK_ENOFINITE);
         zk__sb_str(&sb, "no finite loss in ");
         zk__sb_int(&sb, o.fevals);
