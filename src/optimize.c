@@ -300,16 +300,20 @@ zk_status zk_optimize_with(const zk_model_t *m, zk_request_t *req, zk_workspace_
         zk__fail(resp, ZK_ENOFINITE);
         zk__sb_str(&sb, "no finite loss in ");
         zk__sb_int(&sb, o.fevals);
-        zk__sb_str(&sb, " evaluations; at the best t");
-        int named = 0;
+        zk__sb_str(&sb, " evaluations; at the best t:");
+        int named = 0, singular = 0, limit = 0;
         for (int j = 0; j < ZK_NCRIT; j++)
             if (req->weights[j] != 0 && !isfinite(resp->criteria[j])) {
                 zk__sb_str(&sb, named ? ", " : " ");
                 zk__sb_str(&sb, crit[j]);
                 named++;
+                if (j == ZK_CRIT_COND_T || j == ZK_CRIT_COND_R) singular = 1;
+                else limit = 1;
             }
-        zk__sb_str(&sb, named ? " is +inf (a singular configuration or a joint on its limit)"
-                              : " the weighted criteria overflow");
+        if (!named) zk__sb_str(&sb, " the weighted criteria overflow");
+        else zk__sb_str(&sb, singular && limit ? " = +inf (a singular configuration, a joint on its limit)"
+                             : singular     ? " = +inf (a singular configuration)"
+                                            : " = +inf (a joint on its limit)");
     } else if (o.halted) {
         resp->status = ZK_RESULT_BUDGET;
         zk__sb_str(&sb, hooks->stop_message ? hooks->stop_message

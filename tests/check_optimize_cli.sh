@@ -91,3 +91,26 @@ assert r["status"] in ("converged", "budget"), r["status"]
 assert isinstance(r["loss"], float) and math.isfinite(r["loss"]) and r["loss"] > 1e6
 assert all(lo <= t <= hi for t, (lo, hi) in zip(r["solutions"], r["intervals"]))
 PY
+# a valid request where every loss is +inf: the lay group can only stand at
+# the end of its interval, made the track's lower limit (criterion 5 = 1/0);
+# it answered t = 0 (outside the box and the limits) with exit 0
+$ZK model | sed '0,/^min = .*/s//min = 0.1454740894716009/' > "$tmp/short.model"
+python3 - "$tmp/req.json" > "$tmp/edge_only.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+for k in ("extaxis_bounds", "joint_state_seed"):
+    r.pop(k, None)
+r.update(start_extaxis=0.5, interpolation_points=0)
+print(json.dumps(r))
+PY
+expect_error "every loss +inf: exit 1, one line naming the criterion" 1 "no finite loss in 50 evaluations; at the best t: track = +inf (a joint on its limit)" \
+    $ZK optimize "$tmp/edge_only.json" --model "$tmp/short.model"
+python3 - "$tmp/expect.out" <<'PY' && ok "every loss +inf: no_finite_loss, null loss, evaluated solutions inside the box" || no "every loss +inf: $(head -c 400 "$tmp/expect.out")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["status"] == "no_finite_loss" and r["minimization_status"] is False, r["status"]
+assert r["loss"] is None and r["criteria"][4] is None and r["fevals"] == 50
+assert all(lo <= t <= hi for t, (lo, hi) in zip(r["solutions"], r["intervals"]))
+assert all(t >= 0.1454740894716009 for t in r["solutions"])
+assert r["joint_path"]
+PY

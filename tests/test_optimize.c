@@ -344,6 +344,48 @@ static void test_null_arguments(void **st)
     zk_response_at(&WS, t, NULL);
 }
 
+/* Every loss +inf in a valid request: the lay group of cycle 1 can only
+ * stand at its interval's end, made the track's lower limit (criterion 5
+ * is 1/0 there). The answer was t = 0, never evaluated, outside the box
+ * and the track limits, status budget; now no_finite_loss naming the
+ * criterion, with the evaluated point for diagnosis. */
+static void test_no_finite_loss(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ[0];
+    assert_int_equal(zk_optimize_prepare(&M, &r, &WS, &A), ZK_OK);
+    zk_model_t m2 = M;
+    m2.joint[0].min = WS.box[2].hi; /* 0.1454740894716009 */
+    assert_int_equal(zk_model_validate(&m2, NULL, 0), ZK_OK);
+    r = REQ[0];
+    r.has_bounds = 0;
+    r.has_seed = 0;
+    r.start_extaxis = 0.5;
+    r.interpolation_points = 0;
+    zk_status s = zk_optimize(&m2, &r, &WS, &A);
+    if (s != ZK_ENOFINITE) fail_msg("status %d: %s", s, A.message);
+    assert_int_equal(A.status, ZK_ENOFINITE);
+    assert_int_equal(A.converged, 0);
+    assert_non_null(strstr(A.message, "no finite loss in 50 evaluations"));
+    assert_non_null(strstr(A.message, "track = +inf (a joint on its limit)"));
+    assert_int_equal(A.fevals, 50);
+    assert_true(isinf(A.loss) && isinf(A.criteria[ZK_CRIT_TRACK]));
+    assert_int_equal(A.infeasible, 0);
+    assert_true(A.intervals[2][0] == A.intervals[2][1]);
+    for (int g = 0; g < A.n_groups; g++) {
+        assert_true(A.solutions[g] >= A.intervals[g][0] && A.solutions[g] <= A.intervals[g][1]);
+        assert_true(A.solutions[g] >= m2.joint[0].min && A.solutions[g] <= m2.joint[0].max);
+    }
+    double crit[ZK_NCRIT];
+    assert_true(isinf(zk_loss_at(&WS, A.solutions, crit, NULL)));
+    assert_memory_equal(crit, A.criteria, sizeof crit);
+    assert_true(A.n_path > 0);
+    /* weight 0 on the track: the same request is an ordinary answer */
+    r.weights[ZK_CRIT_TRACK] = 0;
+    assert_int_equal(zk_optimize(&m2, &r, &WS, &A), ZK_OK);
+    assert_true(isfinite(A.loss));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -356,6 +398,7 @@ int main(void)
         cmocka_unit_test(test_overflow_refused),
         cmocka_unit_test(test_answers_inside_box),
         cmocka_unit_test(test_null_arguments),
+        cmocka_unit_test(test_no_finite_loss),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
