@@ -40,14 +40,13 @@ zk_status zk_optimize_prepare(const zk_model_t *m, zk_request_t *req, zk_workspa
 {
     /* arguments first: nothing is touched through a NULL */
     if (!resp) return ZK_EINVAL;
-    memset(resp, 0, sizeof *resp);
     if (!m || !req || !ws) {
-        zk__fail(resp, ZK_EINVAL);
-        zk__sb_t sb;
-        zk__sb_init(&sb, resp->message, sizeof resp->message);
-        zk__sb_str(&sb, !m ? "model: NULL" : !req ? "request: NULL" : "workspace: NULL");
+        zk_response_error(resp, ZK_EINVAL, !m ? "model: NULL" : !req ? "request: NULL"
+                                                                 : "workspace: NULL");
         return ZK_EINVAL;
     }
+    /* an answer that never gets evaluated carries NaN, not zeros */
+    zk_response_error(resp, ZK_OK, NULL);
     ws->model = m;
     ws->req = req;
     zk_status st = zk_request_validate(req, m, resp->message, sizeof resp->message);

@@ -27,6 +27,18 @@ void zk_request_defaults(zk_request_t *req, const zk_model_t *m)
     req->cond_mode = ZK_COND_ROWS;
 }
 
+void zk_response_error(zk_response_t *resp, zk_status st, const char *msg)
+{
+    if (!resp) return;
+    memset(resp, 0, sizeof *resp);
+    resp->status = st;
+    resp->loss = NAN;
+    for (int j = 0; j < ZK_NCRIT; j++) resp->criteria[j] = NAN;
+    zk__sb_t sb;
+    zk__sb_init(&sb, resp->message, sizeof resp->message);
+    zk__sb_str(&sb, msg);
+}
+
 /* "field[idx]: " then the rule; idx < 0 leaves the index out. */
 static zk_status zk__bad(zk__sb_t *sb, zk_status st, const char *field, int idx)
 {

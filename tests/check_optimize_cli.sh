@@ -114,3 +114,7 @@ assert all(lo <= t <= hi for t, (lo, hi) in zip(r["solutions"], r["intervals"]))
 assert all(t >= 0.1454740894716009 for t in r["solutions"])
 assert r["joint_path"]
 PY
+# error answers without an evaluation: null loss and criteria, not zeros
+$ZK optimize "$tmp/typo.json" 2>/dev/null | grep -qF '"loss":null,"criteria":[null,null,null,null,null],"fevals":0' \
+    && $ZK optimize "$tmp/sizes.json" 2>/dev/null | grep -qF '"loss":null,"criteria":[null,null,null,null,null],"fevals":0' \
+    && ok "error answers (parse, validation): null loss and criteria" || no "error answers: $($ZK optimize "$tmp/sizes.json" 2>/dev/null | head -c 300)"

@@ -386,6 +386,45 @@ static void test_no_finite_loss(void **st)
     assert_true(isfinite(A.loss));
 }
 
+/* Answers without an evaluation carry NaN loss and criteria (null in
+ * JSON), not zeros that read as a perfect path; an infeasible answer keeps
+ * its numbers for diagnosis. */
+static void test_error_answers_nan(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ[0];
+    r.group_sizes[0] = 300; /* validation */
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_ESIZE);
+    r = REQ[0];
+    r.time_limit_s = 1e-12; /* no evaluation fits */
+    assert_int_equal(zk_optimize(&M, &r, &WS, &B), ZK_ERANGE);
+    const zk_response_t *errs[] = {&A, &B};
+    for (int i = 0; i < 2; i++) {
+        assert_true(isnan(errs[i]->loss));
+        for (int j = 0; j < ZK_NCRIT; j++) assert_true(isnan(errs[i]->criteria[j]));
+        assert_int_equal(errs[i]->fevals, 0);
+        assert_int_equal(errs[i]->n_path, 0);
+    }
+    assert_int_equal(zk_optimize(NULL, &r, &WS, &A), ZK_EINVAL);
+    assert_true(isnan(A.loss) && isnan(A.criteria[0]));
+    r = REQ[0];
+    zk_pose_t bad = {{1.6, 0, 1.2}, {0, 0, 1, 0}};
+    r.poses[r.n_poses - 1] = bad;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EINFEASIBLE);
+    assert_true(A.loss >= 1e9 && isfinite(A.criteria[0]));
+    /* the helper the tools use for their own error answers */
+    memset(&A, 0x5a, sizeof A);
+    zk_response_error(&A, ZK_EPARSE, "JSON line 1: x");
+    assert_int_equal(A.status, ZK_EPARSE);
+    assert_string_equal(A.message, "JSON line 1: x");
+    assert_true(isnan(A.loss) && isnan(A.criteria[4]));
+    assert_int_equal(A.n_groups, 0);
+    assert_int_equal(A.n_path, 0);
+    zk_response_error(&A, ZK_EPARSE, NULL);
+    assert_string_equal(A.message, "");
+    zk_response_error(NULL, ZK_EPARSE, "x"); /* no-op */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -399,6 +438,7 @@ int main(void)
         cmocka_unit_test(test_answers_inside_box),
         cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_no_finite_loss),
+        cmocka_unit_test(test_error_answers_nan),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -62,6 +62,11 @@ typedef struct zk_response_t {
     double path[ZK_MAX_PATH][ZK_NJ];    /* q0..q6 per path point, start first */
 } zk_response_t;
 
+/* Empties resp into an error answer: status st (a negative zk_status),
+ * message msg (NULL: none), and loss and criteria NaN, since nothing was
+ * evaluated (JSON writes them as null). No-op when resp is NULL. */
+void zk_response_error(zk_response_t *resp, zk_status st, const char *msg);
+
 /* Empties req and sets every default (weights 1, the model's speeds,
  * max_feval 50, 5 interpolation points, 15 s, rows mode). */
 void zk_request_defaults(zk_request_t *req, const zk_model_t *m);

@@ -22,9 +22,7 @@ static zk_status zk__prepare(zk_cli_t *c, const char *path, zk_request_t *req,
     zk_status st = zk_json_read_request(text, len, &c->model, req, msg, sizeof msg);
     free(text);
     if (st) {
-        memset(resp, 0, sizeof *resp);
-        resp->status = st;
-        snprintf(resp->message, sizeof resp->message, "%s", msg);
+        zk_response_error(resp, st, msg);
         return st;
     }
     return zk_optimize_prepare(&c->model, req, ws, resp);
