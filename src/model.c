@@ -27,12 +27,13 @@ static const unsigned zk__pat_zero[ZK_NJ] = {0, 0, 1, 1, 2, 3, 2};
 #define ZK__HEIGHT_MAX 5.0
 #define ZK__VMAX_MAX 100.0
 
-/* How a range is written: "[lo, hi]" or "(lo, hi]" with names for pi. */
+/* How a range is written: "[lo, hi]" or "(lo, hi]" with names for pi.
+ * Text in arrays, not pointers: a relocated pointer is writable data. */
 typedef struct zk__range_t {
     double lo, hi;
     int open_lo;
-    const char *text;
-    const char *unit;
+    char text[16];
+    char unit[20];
 } zk__range_t;
 
 static int zk__is_key(const char *a, const char *b)
@@ -69,9 +70,9 @@ static int zk__field_range(int joint, const char *f, zk__range_t *r)
     else if (zk__is_key(f, "dtheta") || zk__is_key(f, "dalpha") || zk__is_key(f, "beta")) *r = err_a;
     else if (zk__is_key(f, "dd") || zk__is_key(f, "da")) *r = err_l;
     else if (zk__is_key(f, "vmax")) {
-        static const zk__range_t v = {0, ZK__VMAX_MAX, 1, "(0, 100]", ""};
-        *r = v;
-        r->unit = joint == 0 ? " m/s" : " rad/s";
+        static const zk__range_t v = {0, ZK__VMAX_MAX, 1, "(0, 100]", " rad/s"};
+        static const zk__range_t v0 = {0, ZK__VMAX_MAX, 1, "(0, 100]", " m/s"};
+        *r = joint == 0 ? v0 : v;
     } else if (zk__is_key(f, "min") || zk__is_key(f, "max") || zk__is_key(f, "min/max")) {
         /* Variants are generated for R and T only (SPEC 2): the other
          * joints may not reach past +-pi, R and T not past +-2 pi. */

@@ -66,16 +66,19 @@ typedef struct zk_model_t {
 void zk_model_nominal(zk_model_t *out);
 
 /* Checks every field and fills m->prep. On failure msg (may be NULL) names
- * the field and the rule, e.g. "joint 3 min: must be < max".
- * ZK_ENONFINITE, ZK_ERANGE or ZK_EMODEL. */
+ * the field and the rule, e.g. "joint 3 min: must be < max" or "joint 3
+ * vmax: 1e+300 outside (0, 100] rad/s" (the plausibility box of README
+ * "Model files"). ZK_EINVAL (NULL), ZK_ENONFINITE, ZK_ERANGE or ZK_EMODEL. */
 zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen);
 
 /* 1 if m was validated (and not zeroed since). */
 int zk_model_ready(const zk_model_t *m);
 
 /* Parses the text model format (see README "Model files"); len bytes of
- * text, no NUL needed. On failure msg names the line: "line 12: unknown
- * key 'foo'". The result is validated. ZK_EPARSE or a validation status. */
+ * text, no NUL needed; `format` must be the first key. On failure msg
+ * names the line: "line 12: unknown key 'foo'", "line 8: carriage_height:
+ * 1e+300 outside [0, 5] m" (ZK_ERANGE). The result is validated.
+ * ZK_EINVAL (NULL), ZK_EPARSE or a validation status. */
 zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out,
                          char *msg, size_t msglen);
 
