@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -234,6 +235,196 @@ static void test_clock_hook(void **st)
     assert_memory_equal(&first, &A, sizeof A);
 }
 
+/* Weights or speeds that overflow the loss are refused before any
+ * evaluation: every loss was +inf and the answer was t = 0, never
+ * evaluated, outside the box, with status budget. */
+static void test_overflow_refused(void **st)
+{
+    (void)st;
+    for (int i = 0; i < 2 * ZK_NJ + ZK_NCRIT; i++) {
+        zk_request_t r = REQ[0];
+        if (i < ZK_NJ) r.speeds[i] = DBL_TRUE_MIN; /* 5e-324 */
+        else if (i < 2 * ZK_NJ) r.speeds[i - ZK_NJ] = 1e-7;
+        else r.weights[i - 2 * ZK_NJ] = DBL_MAX;
+        zk_status s = zk_optimize(&M, &r, &WS, &A);
+        if (s != ZK_ERANGE) fail_msg("case %d: status %d, message '%s'", i, s, A.message);
+        assert_int_equal(A.status, ZK_ERANGE);
+        assert_int_equal(A.fevals, 0);
+        assert_non_null(strstr(A.message, i < 2 * ZK_NJ ? "max_joint_speeds[" : "criteria_coefficients["));
+    }
+    /* at the limits the loss is large but finite */
+    zk_request_t r = REQ[0];
+    for (int i = 0; i < ZK_NJ; i++) r.speeds[i] = ZK_MIN_SPEED;
+    for (int j = 0; j < ZK_NCRIT; j++) r.weights[j] = ZK_MAX_WEIGHT;
+    r.max_feval = 12;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
+    assert_true(isfinite(A.loss) && A.loss > 1e6);
+    for (int g = 0; g < A.n_groups; g++)
+        assert_true(A.solutions[g] >= A.intervals[g][0] && A.solutions[g] <= A.intervals[g][1]);
+}
+
+/* Over many requests (budgets, bounds, weights, speeds, interpolation,
+ * modes): every answer that has solutions has them inside the searched
+ * box, and its loss and criteria are those of an evaluation there. */
+static void test_answers_inside_box(void **st)
+{
+    (void)st;
+    zk_rng_t g;
+    zk_rng_seed(&g, 2026);
+    int answered = 0;
+    for (int it = 0; it < 150; it++) {
+        zk_request_t r = REQ[it % 12];
+        r.max_feval = 1 + (int)zk_rng_uniform(&g, 0, 40);
+        if (it % 3 == 0) {
+            double a = zk_rng_uniform(&g, -1, 1), b = zk_rng_uniform(&g, -1, 1);
+            r.has_bounds = 1;
+            r.bounds[0] = fmin(a, b);
+            r.bounds[1] = fmax(a, b) + 1e-3;
+        }
+        for (int j = 0; j < ZK_NCRIT; j++)
+            r.weights[j] = zk_rng_uniform(&g, 0, 1) < 0.3 ? 0 : zk_rng_uniform(&g, 0, 20);
+        r.weights[it % ZK_NCRIT] = 1; /* never all zero */
+        if (it % 4 == 1)
+            for (int i = 0; i < ZK_NJ; i++) r.speeds[i] *= zk_rng_uniform(&g, 0.01, 10);
+        r.interpolation_points = (int)zk_rng_uniform(&g, 0, 7);
+        r.cond_mode = it % 5 == 2 ? ZK_COND_WRIST : ZK_COND_ROWS;
+        zk_status s = zk_optimize(&M, &r, &WS, &A);
+        if (A.fevals == 0) { /* an error before any evaluation */
+            assert_true(s < 0);
+            continue;
+        }
+        answered++;
+        assert_true(A.fevals <= r.max_feval);
+        assert_int_equal(A.n_groups, r.n_groups);
+        for (int k = 0; k < A.n_groups; k++)
+            if (!(A.solutions[k] >= A.intervals[k][0] && A.solutions[k] <= A.intervals[k][1]))
+                fail_msg("request %d: t_%d = %g outside [%g, %g]", it, k, A.solutions[k],
+                         A.intervals[k][0], A.intervals[k][1]);
+        double crit[ZK_NCRIT];
+        int bad;
+        double f = zk_loss_at(&WS, A.solutions, crit, &bad);
+        assert_memory_equal(&f, &A.loss, sizeof f);
+        assert_memory_equal(crit, A.criteria, sizeof crit);
+        assert_int_equal(bad, A.infeasible);
+        assert_true(isfinite(A.loss));
+    }
+    assert_true(answered > 100);
+}
+
+/* NULL arguments: ZK_EINVAL, resp untouched when it is the NULL one. */
+static void test_null_arguments(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ[0];
+    assert_int_equal(zk_optimize(&M, &r, &WS, NULL), ZK_EINVAL);
+    assert_int_equal(zk_optimize_prepare(&M, &r, &WS, NULL), ZK_EINVAL);
+    assert_int_equal(zk_optimize_with(&M, &r, &WS, NULL, NULL), ZK_EINVAL);
+    assert_int_equal(zk_optimize(NULL, &r, &WS, &A), ZK_EINVAL);
+    assert_int_equal(A.status, ZK_EINVAL);
+    assert_non_null(strstr(A.message, "model: NULL"));
+    assert_int_equal(zk_optimize(&M, NULL, &WS, &A), ZK_EINVAL);
+    assert_non_null(strstr(A.message, "request: NULL"));
+    assert_int_equal(zk_optimize(&M, &r, NULL, &A), ZK_EINVAL);
+    assert_non_null(strstr(A.message, "workspace: NULL"));
+    /* an unvalidated model */
+    zk_model_t raw;
+    memset(&raw, 0, sizeof raw);
+    assert_int_equal(zk_optimize(&raw, &r, &WS, &A), ZK_EINVAL);
+    char msg[ZK_MSG_MAX];
+    zk_interval_t box[ZK_MAX_GROUPS];
+    assert_int_equal(zk_intervals(&M, NULL, box, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_intervals(&M, &r, NULL, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_intervals(NULL, &r, box, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_path_plan(&M, &r, NULL, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_path_plan(&M, NULL, &WS.plan, msg, sizeof msg), ZK_EINVAL);
+    double crit[ZK_NCRIT], t[ZK_MAX_GROUPS] = {0};
+    assert_true(isnan(zk_loss_at(NULL, t, crit, NULL)));
+    assert_true(isnan(zk_loss_at(&WS, NULL, crit, NULL)));
+    zk_response_at(NULL, t, &A); /* no-ops */
+    zk_response_at(&WS, t, NULL);
+}
+
+/* Every loss +inf in a valid request: the lay group of cycle 1 can only
+ * stand at its interval's end, made the track's lower limit (criterion 5
+ * is 1/0 there). The answer was t = 0, never evaluated, outside the box
+ * and the track limits, status budget; now no_finite_loss naming the
+ * criterion, with the evaluated point for diagnosis. */
+static void test_no_finite_loss(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ[0];
+    assert_int_equal(zk_optimize_prepare(&M, &r, &WS, &A), ZK_OK);
+    zk_model_t m2 = M;
+    m2.joint[0].min = WS.box[2].hi; /* 0.1454740894716009 */
+    assert_int_equal(zk_model_validate(&m2, NULL, 0), ZK_OK);
+    r = REQ[0];
+    r.has_bounds = 0;
+    r.has_seed = 0;
+    r.start_extaxis = 0.5;
+    r.interpolation_points = 0;
+    zk_status s = zk_optimize(&m2, &r, &WS, &A);
+    if (s != ZK_ENOFINITE) fail_msg("status %d: %s", s, A.message);
+    assert_int_equal(A.status, ZK_ENOFINITE);
+    assert_int_equal(A.converged, 0);
+    assert_non_null(strstr(A.message, "no finite loss in 50 evaluations"));
+    assert_non_null(strstr(A.message, "track = +inf (a joint on its limit)"));
+    assert_int_equal(A.fevals, 50);
+    assert_true(isinf(A.loss) && isinf(A.criteria[ZK_CRIT_TRACK]));
+    assert_int_equal(A.infeasible, 0);
+    assert_true(A.intervals[2][0] == A.intervals[2][1]);
+    for (int g = 0; g < A.n_groups; g++) {
+        assert_true(A.solutions[g] >= A.intervals[g][0] && A.solutions[g] <= A.intervals[g][1]);
+        assert_true(A.solutions[g] >= m2.joint[0].min && A.solutions[g] <= m2.joint[0].max);
+    }
+    double crit[ZK_NCRIT];
+    assert_true(isinf(zk_loss_at(&WS, A.solutions, crit, NULL)));
+    assert_memory_equal(crit, A.criteria, sizeof crit);
+    assert_true(A.n_path > 0);
+    /* weight 0 on the track: the same request is an ordinary answer */
+    r.weights[ZK_CRIT_TRACK] = 0;
+    assert_int_equal(zk_optimize(&m2, &r, &WS, &A), ZK_OK);
+    assert_true(isfinite(A.loss));
+}
+
+/* Answers without an evaluation carry NaN loss and criteria (null in
+ * JSON), not zeros that read as a perfect path; an infeasible answer keeps
+ * its numbers for diagnosis. */
+static void test_error_answers_nan(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ[0];
+    r.group_sizes[0] = 300; /* validation */
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_ESIZE);
+    r = REQ[0];
+    r.time_limit_s = 1e-12; /* no evaluation fits */
+    assert_int_equal(zk_optimize(&M, &r, &WS, &B), ZK_ERANGE);
+    const zk_response_t *errs[] = {&A, &B};
+    for (int i = 0; i < 2; i++) {
+        assert_true(isnan(errs[i]->loss));
+        for (int j = 0; j < ZK_NCRIT; j++) assert_true(isnan(errs[i]->criteria[j]));
+        assert_int_equal(errs[i]->fevals, 0);
+        assert_int_equal(errs[i]->n_path, 0);
+    }
+    assert_int_equal(zk_optimize(NULL, &r, &WS, &A), ZK_EINVAL);
+    assert_true(isnan(A.loss) && isnan(A.criteria[0]));
+    r = REQ[0];
+    zk_pose_t bad = {{1.6, 0, 1.2}, {0, 0, 1, 0}};
+    r.poses[r.n_poses - 1] = bad;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EINFEASIBLE);
+    assert_true(A.loss >= 1e9 && isfinite(A.criteria[0]));
+    /* the helper the tools use for their own error answers */
+    memset(&A, 0x5a, sizeof A);
+    zk_response_error(&A, ZK_EPARSE, "JSON line 1: x");
+    assert_int_equal(A.status, ZK_EPARSE);
+    assert_string_equal(A.message, "JSON line 1: x");
+    assert_true(isnan(A.loss) && isnan(A.criteria[4]));
+    assert_int_equal(A.n_groups, 0);
+    assert_int_equal(A.n_path, 0);
+    zk_response_error(&A, ZK_EPARSE, NULL);
+    assert_string_equal(A.message, "");
+    zk_response_error(NULL, ZK_EPARSE, "x"); /* no-op */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -243,6 +434,11 @@ int main(void)
         cmocka_unit_test(test_dirty_workspace),
         cmocka_unit_test(test_stop_hook),
         cmocka_unit_test(test_clock_hook),
+        cmocka_unit_test(test_overflow_refused),
+        cmocka_unit_test(test_answers_inside_box),
+        cmocka_unit_test(test_null_arguments),
+        cmocka_unit_test(test_no_finite_loss),
+        cmocka_unit_test(test_error_answers_nan),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -1,9 +1,10 @@
 /* zednik/request.h - the optimize request and response (SPEC 5.1, 6) with
  * their compile-time maxima (maxima.h), defaults and validation.
  *
- * Both structs are plain data sized at compile time (sizeof(zk_request_t)
- * is about 17 KB, sizeof(zk_response_t) about 45 KB), filled by the caller
- * or by a decoder (JSON in tools/, LCM in the daemon). */
+ * Both structs are plain data sized at compile time, filled by the caller
+ * or by a decoder (JSON in tools/, LCM in the daemon). src/request.c
+ * asserts sizeof(zk_request_t) <= 16 KiB and sizeof(zk_response_t) <=
+ * 48 KiB (14952 and 43680 bytes on x86-64). */
 #ifndef ZEDNIK_REQUEST_H
 #define ZEDNIK_REQUEST_H
 
@@ -60,6 +61,11 @@ typedef struct zk_response_t {
     int n_path;
     double path[ZK_MAX_PATH][ZK_NJ];    /* q0..q6 per path point, start first */
 } zk_response_t;
+
+/* Empties resp into an error answer: status st (a negative zk_status),
+ * message msg (NULL: none), and loss and criteria NaN, since nothing was
+ * evaluated (JSON writes them as null). No-op when resp is NULL. */
+void zk_response_error(zk_response_t *resp, zk_status st, const char *msg);
 
 /* Empties req and sets every default (weights 1, the model's speeds,
  * max_feval 50, 5 interpolation points, 15 s, rows mode). */
