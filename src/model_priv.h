@@ -5,7 +5,8 @@
 
 #include "strbuf.h"
 
-/* Checks one value of the model against its plausibility range (SPEC 6.6). joint is -1 for the top-level fields ("carriage_height",
+/* Checks one value of the model against its plausibility range (SPEC
+ * 6.6). joint is -1 for the top-level fields ("carriage_height",
  * "cable_limit", "world_base", "tool": a translation component) and 0..6
  * for a row's key ("theta" .. "beta", "min", "max" or "min/max", "vmax").
  * Returns 0 when v is inside; else 1 with "joint 3 vmax: 1e+300 outside
