@@ -13,10 +13,6 @@
 
 static zk_model_t M;
 
-static void near(double a, double b, double tol)
-{
-    if (!(fabs(a - b) <= tol)) fail_msg("%.17g != %.17g (tol %g)", a, b, tol);
-}
 
 static void test_zero(void **st)
 {
@@ -25,21 +21,29 @@ static void test_zero(void **st)
     zk_fk_t fk;
     assert_int_equal(zk_fk(&M, q, &fk), ZK_OK);
     const zk_tf_t *t = &fk.frame[6];
-    near(t->p[0], 2.140, 1e-12); near(t->p[1], 0, 1e-12); near(t->p[2], 2.556, 1e-12);
+    zk_assert_near(t->p[0], 2.140, 1e-12, "q = 0: tool0 x");
+    zk_assert_near(t->p[1], 0, 1e-12, "q = 0: tool0 y");
+    zk_assert_near(t->p[2], 2.556, 1e-12, "q = 0: tool0 z");
     /* tool0 z = +x_W, x = +z_W */
-    near(t->R[0][2], 1, 1e-12); near(t->R[2][0], 1, 1e-12);
+    zk_assert_near(t->R[0][2], 1, 1e-12, "q = 0: tool0 z axis");
+    zk_assert_near(t->R[2][0], 1, 1e-12, "q = 0: tool0 x axis");
     /* P */
-    near(fk.frame[5].p[0], 1.915, 1e-12); near(fk.frame[5].p[2], 2.556, 1e-12);
+    zk_assert_near(fk.frame[5].p[0], 1.915, 1e-12, "q = 0: P x");
+    zk_assert_near(fk.frame[5].p[2], 2.556, 1e-12, "q = 0: P z");
     double p[3];
     assert_int_equal(zk_fk_wrist(&M, q, p), ZK_OK);
-    near(p[0], 1.915, 1e-12); near(p[1], 0, 1e-12); near(p[2], 2.556, 1e-12);
+    zk_assert_near(p[0], 1.915, 1e-12, "q = 0: zk_fk_wrist x");
+    zk_assert_near(p[1], 0, 1e-12, "q = 0: zk_fk_wrist y");
+    zk_assert_near(p[2], 2.556, 1e-12, "q = 0: zk_fk_wrist z");
     /* axes S +z, L +y, U -y, R -x, B -y, T -x */
     static const double ax[6][3] = {{0, 0, 1}, {0, 1, 0}, {0, -1, 0},
                                     {-1, 0, 0}, {0, -1, 0}, {-1, 0, 0}};
     for (int i = 0; i < 6; i++)
-        for (int k = 0; k < 3; k++) near(fk.frame[i].R[k][2], ax[i][k], 1e-12);
+        for (int k = 0; k < 3; k++)
+            zk_assert_near(fk.frame[i].R[k][2], ax[i][k], 1e-12, "q = 0: axis of joint %d [%d]",
+                           i + 1, k);
     /* the track runs along +x_W */
-    near(fk.base.R[0][2], 1, 0);
+    zk_assert_near(fk.base.R[0][2], 1, 0, "track direction");
     /* the tool frame equals tool0 with the identity tool */
     assert_memory_equal(&fk.tool, &fk.frame[6], sizeof fk.tool);
 }
@@ -73,16 +77,19 @@ static void test_single_joints(void **st)
         zk_tf_t t;
         assert_int_equal(zk_fk_tool(&M, q, &t), ZK_OK);
         for (int k = 0; k < 3; k++) {
-            near(t.p[k], cases[c].p[k], 1e-12);
-            near(t.R[k][2], cases[c].z[k], 1e-12);
-            near(t.R[k][0], cases[c].x[k], 1e-12);
+            zk_assert_near(t.p[k], cases[c].p[k], 1e-12, "joint %d at %+g deg: p[%d]", cases[c].j,
+                           cases[c].ang, k);
+            zk_assert_near(t.R[k][2], cases[c].z[k], 1e-12, "joint %d at %+g deg: z[%d]",
+                           cases[c].j, cases[c].ang, k);
+            zk_assert_near(t.R[k][0], cases[c].x[k], 1e-12, "joint %d at %+g deg: x[%d]",
+                           cases[c].j, cases[c].ang, k);
         }
     }
     /* the track moves everything along +x */
     double q[ZK_NJ] = {0.7, 0, 0, 0, 0, 0, 0};
     zk_tf_t t;
     zk_fk_tool(&M, q, &t);
-    near(t.p[0], 2.840, 1e-12);
+    zk_assert_near(t.p[0], 2.840, 1e-12, "track at 0.7");
 }
 
 /* Rodrigues rotation about unit axis w by angle th through point c. */
@@ -126,13 +133,13 @@ static void test_product_of_exponentials(void **st)
         zk_tf_mul(&T, &home, &T);
         zk_tf_t f;
         assert_int_equal(zk_fk_tool(&M, q, &f), ZK_OK);
-        near(zk_tf_pos_err(&T, &f), 0, 1e-12);
-        near(zk_tf_rot_err(&T, &f), 0, 1e-12);
+        zk_assert_near(zk_tf_pos_err(&T, &f), 0, 1e-12, "sample %d: position", n);
+        zk_assert_near(zk_tf_rot_err(&T, &f), 0, 1e-12, "sample %d: rotation", n);
         zk_fk_t all;
         zk_fk(&M, q, &all);
         /* the closed form (zk_fk_tool) and the row chain (zk_fk) agree */
-        near(zk_tf_pos_err(&all.frame[6], &f), 0, 1e-14);
-        near(zk_tf_rot_err(&all.frame[6], &f), 0, 1e-14);
+        zk_assert_near(zk_tf_pos_err(&all.frame[6], &f), 0, 1e-14, "sample %d: zk_fk position", n);
+        zk_assert_near(zk_tf_rot_err(&all.frame[6], &f), 0, 1e-14, "sample %d: zk_fk rotation", n);
     }
 }
 

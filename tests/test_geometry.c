@@ -14,19 +14,19 @@ static void test_normalize(void **st)
     (void)st;
     zk_pose_t p = {{1, 2, 3}, {0.7071, 0.7071, 0, 0}}, o;
     assert_int_equal(zk_pose_normalize(&p, &o), ZK_OK);
-    assert_true(fabs(o.q[0] - sqrt(0.5)) < 1e-15);
+    zk_assert_near(o.q[0], sqrt(0.5), 1e-15, "normalized q[0]");
     p.q[0] = 1.0011; p.q[1] = 0; /* norm 1.0011: beyond 1e-3 */
     assert_int_equal(zk_pose_normalize(&p, &o), ZK_EQUAT);
     p.q[0] = 0.9991; /* within */
     assert_int_equal(zk_pose_normalize(&p, &o), ZK_OK);
-    assert_true(o.q[0] == 1.0);
+    zk_assert_near(o.q[0], 1.0, 0, "norm 0.9991 normalized");
     p.p[0] = NAN;
     assert_int_equal(zk_pose_normalize(&p, &o), ZK_ENONFINITE);
     assert_int_equal(zk_pose_normalize(NULL, &o), ZK_EINVAL);
     /* in place */
     zk_pose_t q = {{0, 0, 0}, {0, 0, 0, 1.0005}};
     assert_int_equal(zk_pose_normalize(&q, &q), ZK_OK);
-    assert_true(q.q[3] == 1.0);
+    zk_assert_near(q.q[3], 1.0, 0, "normalized in place");
 }
 
 static void test_conversions(void **st)
@@ -48,13 +48,14 @@ static void test_conversions(void **st)
         assert_true(b.q[0] >= 0);
         double s = (p.q[0] < 0 || (p.q[0] == 0 && b.q[1] * p.q[1] + b.q[2] * p.q[2] +
                                                      b.q[3] * p.q[3] < 0)) ? -1 : 1;
-        for (int i = 0; i < 4; i++) assert_true(fabs(b.q[i] - s * p.q[i]) < 1e-14);
+        for (int i = 0; i < 4; i++)
+            zk_assert_near(b.q[i], s * p.q[i], 1e-14, "sample %d: quaternion round trip q[%d]", it, i);
         zk_tf_inv(&t, &ti);
         zk_tf_mul(&t, &ti, &e);
         zk_tf_t id;
         zk_tf_identity(&id);
-        assert_true(zk_tf_pos_err(&e, &id) < 1e-14);
-        assert_true(zk_tf_rot_err(&e, &id) < 1e-14);
+        zk_assert_near(zk_tf_pos_err(&e, &id), 0, 1e-14, "sample %d: T T^-1 position", it);
+        zk_assert_near(zk_tf_rot_err(&e, &id), 0, 1e-14, "sample %d: T T^-1 rotation", it);
         /* aliasing is allowed */
         zk_tf_t a = t;
         zk_tf_mul(&a, &a, &a);
@@ -67,8 +68,8 @@ static void test_conversions(void **st)
     zk_model_nominal(&m);
     zk_pose_t wb;
     zk_pose_from_tf(&m.world_base, &wb);
-    assert_true(fabs(wb.q[0] - 0.5) < 1e-16 && fabs(wb.q[1] + 0.5) < 1e-16);
-    assert_true(fabs(wb.q[2] - 0.5) < 1e-16 && fabs(wb.q[3] + 0.5) < 1e-16);
+    static const double wbq[4] = {0.5, -0.5, 0.5, -0.5};
+    for (int i = 0; i < 4; i++) zk_assert_near(wb.q[i], wbq[i], 1e-16, "world_base q[%d]", i);
 }
 
 static void test_distance(void **st)
@@ -80,12 +81,12 @@ static void test_distance(void **st)
     zk_tf_from_pose(&p, &b);
     double dp, dr;
     zk_tf_distance(&a, &b, &dp, &dr);
-    assert_true(fabs(dp - 5) < 1e-15);
-    assert_true(fabs(dr - 0.1) < 1e-15);
+    zk_assert_near(dp, 5, 1e-15, "position distance");
+    zk_assert_near(dr, 0.1, 1e-15, "rotation distance");
     zk_pose_t f = {{0, 0, 0}, {0, 1, 0, 0}};
     zk_tf_from_pose(&f, &b);
     zk_tf_distance(&a, &b, NULL, &dr);
-    assert_true(fabs(dr - M_PI) < 1e-15);
+    zk_assert_near(dr, M_PI, 1e-15, "rotation distance of a half turn");
 }
 
 /* A point through T equals the translation of T * Tr(p); aliasing works. */
@@ -100,11 +101,12 @@ static void test_apply(void **st)
     for (int i = 0; i < 3; i++) P.p[i] = p[i];
     zk_tf_mul(&T, &P, &TP);
     zk_tf_apply(&T, p, out);
-    for (int i = 0; i < 3; i++) assert_true(fabs(out[i] - TP.p[i]) < 1e-15);
+    for (int i = 0; i < 3; i++) zk_assert_near(out[i], TP.p[i], 1e-15, "point p[%d]", i);
     zk_tf_apply(&T, p, p); /* in place */
     for (int i = 0; i < 3; i++) assert_true(p[i] == out[i]);
     zk_rot_apply(T.R, P.p, out); /* a direction: no translation */
-    for (int i = 0; i < 3; i++) assert_true(fabs(out[i] + T.p[i] - TP.p[i]) < 1e-15);
+    for (int i = 0; i < 3; i++)
+        zk_assert_near(out[i] + T.p[i], TP.p[i], 1e-15, "direction d[%d] plus T.p", i);
 }
 
 int main(void)

@@ -96,7 +96,7 @@ static void test_nearest_returns_self(void **st)
             assert_int_equal(s, ZK_OK);
             double d = 0;
             for (int i = 0; i < ZK_NARM; i++) d = fmax(d, fabs(out[i] - q[i + 1]));
-            assert_true(d < 1e-7);
+            zk_assert_near(d, 0, 1e-7, "sample %d: nearest solution vs its own configuration", it);
             self++;
         }
         if (s == ZK_OK) {
@@ -128,12 +128,12 @@ static void test_wrist_singularity(void **st)
         /* no reference: q4 = 0 (or a 2 pi variant), q6 carries the sum */
         assert_true(fabs(zk_angdiff(sol[i].q[3], 0)) < 1e-12 ||
                     fabs(zk_angdiff(sol[i].q[3], M_PI)) < 1e-12);
-        assert_true(fabs(zk_angdiff(sol[i].q[3] + sol[i].q[5], 0.3)) < 1e-9);
+        zk_assert_near(zk_angdiff(sol[i].q[3] + sol[i].q[5], 0.3), 0, 1e-9, "solution %d: q4 + q6", i);
     }
     /* with a reference the split keeps q4 where it was */
     double ref[ZK_NARM] = {0.3, 0.2, -0.1, 0.7, 0.0, -0.4}, out[ZK_NARM];
     assert_int_equal(zk_ik_nearest(&M, &target, q[0], ZK_CONFIG_ANY, ref, NULL, out), ZK_OK);
-    for (int i = 0; i < ZK_NARM; i++) assert_true(fabs(out[i] - ref[i]) < 1e-9);
+    for (int i = 0; i < ZK_NARM; i++) zk_assert_near(out[i], ref[i], 1e-9, "with a reference: q%d", i + 1);
     /* q = 0 itself: no NaN anywhere */
     double z[ZK_NJ] = {0};
     pose_of(z, &target);
@@ -164,17 +164,17 @@ static void test_on_s_axis(void **st)
         memcpy(x + 1, sol[k].q, sizeof sol[k].q);
         zk_tf_t t;
         pose_of(x, &t);
-        assert_true(zk_tf_pos_err(&t, &target) < 1e-9);
-        assert_true(zk_tf_rot_err(&t, &target) < 1e-9);
+        zk_assert_near(zk_tf_pos_err(&t, &target), 0, 1e-9, "solution %d: position", k);
+        zk_assert_near(zk_tf_rot_err(&t, &target), 0, 1e-9, "solution %d: rotation", k);
     }
     /* q1 is free there; without a reference the front branch has q1 = 0 */
-    assert_true(fabs(sol[0].q[0]) < 1e-12);
+    zk_assert_near(sol[0].q[0], 0, 1e-12, "free q1 without a reference");
     /* with a reference the free q1 follows it */
     double ref[ZK_NARM] = {0.4, 0, 0, 0, 0, 0};
     zk_ik_sol_t br[ZK_IK_MAX_BRANCHES];
     int nb;
     assert_int_equal(zk_ik_branches(&M, &target, 0.5, ref, br, &nb), ZK_OK);
-    assert_true(fabs(br[0].q[0] - 0.4) < 1e-12);
+    zk_assert_near(br[0].q[0], 0.4, 1e-12, "free q1 with a reference");
     (void)q;
 }
 
@@ -238,10 +238,10 @@ static void test_bad_input(void **st)
     /* quaternions: near-unit accepted and normalized, others refused */
     zk_pose_t p = {{2.14, 0, 2.556}, {0, 0.7071, 0, 0.7071}}, pn;
     assert_int_equal(zk_pose_normalize(&p, &pn), ZK_OK);
-    assert_true(fabs(hypot(pn.q[1], pn.q[3]) - 1) < 1e-15);
+    zk_assert_near(hypot(pn.q[1], pn.q[3]), 1, 1e-15, "quaternion norm");
     zk_tf_from_pose(&pn, &target);
     assert_int_equal(zk_ik_nearest(&M, &target, 0, ZK_CONFIG_ANY, NULL, NULL, out), ZK_OK);
-    for (int i = 0; i < ZK_NARM; i++) assert_true(fabs(out[i]) < 1e-9);
+    for (int i = 0; i < ZK_NARM; i++) zk_assert_near(out[i], 0, 1e-9, "q%d", i + 1);
     p.q[1] = 0.8;
     assert_int_equal(zk_pose_normalize(&p, &pn), ZK_EQUAT);
     zk_pose_t zero = {{0, 0, 0}, {0, 0, 0, 0}};

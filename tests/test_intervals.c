@@ -21,7 +21,8 @@ static zk_pose_t pose_with_wrist(double px, double py, double pz)
     return p;
 }
 
-static void near(double a, double b) { if (!(fabs(a - b) < 1e-12)) fail_msg("%.15g != %.15g", a, b); }
+/* the caller's line and expression in the failure message */
+#define near(a, b) zk_assert_near(a, b, 1e-12, "interval end")
 
 static void test_upper_circle_and_inner(void **st)
 {
@@ -136,7 +137,7 @@ static void test_exact_mode(void **st)
     assert_true(ok);
     assert_true(ex.lo >= approx[0].lo && ex.hi <= approx[0].hi);
     assert_true(ex.hi - ex.lo < approx[0].hi - approx[0].lo); /* it did refine */
-    assert_true(fabs(ex.lo + 0.3) < 0.05);
+    zk_assert_near(ex.lo, -0.3, 0.05, "exact interval's lower end");
     double q[ZK_NARM];
     zk_tf_t t;
     zk_tf_from_pose(&p, &t);

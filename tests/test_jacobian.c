@@ -26,16 +26,14 @@ static void test_jacobian_finite_differences(void **st)
         zk_fd_jacobian(&M, q, h, F);
         for (int i = 0; i < 6; i++)
             for (int c = 0; c < 6; c++)
-                if (!(fabs(F[i][c] - J[i][c]) < 1e-7))
-                    fail_msg("J[%d][%d] = %g, finite differences %g", i, c, J[i][c], F[i][c]);
+                zk_assert_near(J[i][c], F[i][c], 1e-7, "sample %d: J[%d][%d] against finite differences",
+                               it, i, c);
     }
 }
 
-static void rel(double got, double want, double tol)
-{
-    if (!(fabs(got - want) <= tol * fabs(want)))
-        fail_msg("cond %.17g, expected %.17g (rel %g)", got, want, tol);
-}
+/* cond within a relative tolerance; the caller's line in the message */
+#define rel(got, want, tol) \
+    zk_assert_near(got, want, (tol) * fabs((double)(want)), "cond, relative tolerance %g", tol)
 
 static void test_cond_known(void **st)
 {

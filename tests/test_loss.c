@@ -92,22 +92,26 @@ static void test_criteria_recomputed(void **st)
             d0 = fmin(d0, fmin(fabs(q[k][0] - j->min), fabs(q[k][0] - j->max)) /
                               (fabs(j->max) + fabs(j->min)));
         }
-        assert_true(fabs(crit[ZK_CRIT_TIME] - time) < 1e-12);
-        assert_true(fabs(crit[ZK_CRIT_COND_T] - ct) < 1e-5 * ct);
-        assert_true(fabs(crit[ZK_CRIT_COND_R] - cr) < 1e-5 * cr);
-        assert_true(fabs(crit[ZK_CRIT_LIMITS] - 1 / dmin) < 1e-9 / dmin);
-        assert_true(fabs(crit[ZK_CRIT_TRACK] - 1 / d0) < 1e-9 / d0);
+        zk_assert_near(crit[ZK_CRIT_TIME], time, 1e-12, "trial %d: time", trial);
+        zk_assert_near(crit[ZK_CRIT_COND_T], ct, 1e-5 * ct, "trial %d: cond_t", trial);
+        zk_assert_near(crit[ZK_CRIT_COND_R], cr, 1e-5 * cr, "trial %d: cond_r", trial);
+        zk_assert_near(crit[ZK_CRIT_LIMITS], 1 / dmin, 1e-9 / dmin, "trial %d: limits", trial);
+        zk_assert_near(crit[ZK_CRIT_TRACK], 1 / d0, 1e-9 / d0, "trial %d: track", trial);
         double w[ZK_NCRIT] = {1, 2, 0.5, 0.25, 3};
         double want = time + 2 * ct + 0.5 * cr + 0.25 / dmin + 3 / d0;
-        assert_true(fabs(zk_loss_of(w, crit, 0) - want) < 1e-5 * want);
+        zk_assert_near(zk_loss_of(w, crit, 0), want, 1e-5 * want, "trial %d: weighted loss", trial);
         /* per-group parts: sum of times, maxima of the rest */
         short grp[5] = {-1, 0, 0, 1, 1};
         zk_group_parts_t parts[2];
         zk_criteria_parts(&M, (const double(*)[ZK_NJ])q, ok, grp, 5, v, ZK_COND_ROWS, parts, 2);
         double red[ZK_NCRIT];
         zk_criteria_reduce(parts, 2, red);
-        for (int j = 0; j < ZK_NCRIT; j++) assert_true(fabs(red[j] - crit[j]) <= 1e-12 * fabs(crit[j]));
-        assert_true(parts[0].c[0] > 0 && parts[1].c[0] > 0);
+        for (int j = 0; j < ZK_NCRIT; j++)
+            zk_assert_near(red[j], crit[j], 1e-12 * fabs(crit[j]),
+                           "trial %d: criterion %d reduced from the group parts", trial, j);
+        if (!(parts[0].c[0] > 0 && parts[1].c[0] > 0))
+            fail_msg("trial %d: group times %g and %g, want both > 0", trial, parts[0].c[0],
+                     parts[1].c[0]);
     }
 }
 
@@ -115,19 +119,19 @@ static void test_infeasible_and_weights(void **st)
 {
     (void)st;
     double c[ZK_NCRIT] = {3, 5, 7, 11, 13}, w[ZK_NCRIT] = {1, 1, 1, 1, 1};
-    assert_true(zk_loss_of(w, c, 0) == 39);
+    zk_assert_near(zk_loss_of(w, c, 0), 39, 0, "unit weights");
     /* infeasible paths rank by their count, above every feasible one */
-    assert_true(zk_loss_of(w, c, 1) == 1e9 + 1);
+    zk_assert_near(zk_loss_of(w, c, 1), 1e9 + 1, 0, "one infeasible point");
     assert_true(zk_loss_of(w, c, 2) > zk_loss_of(w, c, 1));
     /* a zero weight leaves an infinite criterion out (no 0 * inf) */
     double ci[ZK_NCRIT] = {3, INFINITY, 7, 11, 13}, w0[ZK_NCRIT] = {1, 0, 1, 1, 1};
-    assert_true(zk_loss_of(w0, ci, 0) == 34);
+    zk_assert_near(zk_loss_of(w0, ci, 0), 34, 0, "zero weight on an infinite criterion");
     /* skipped infeasible points: segments join the feasible ones */
     double q[3][ZK_NJ] = {{0}, {0.3, 0.5, 0, 0, 0, 0.4, 0}, {0.1, 0.2, 0, 0, 0, 0.4, 0}};
     unsigned char ok[3] = {1, 0, 1};
     double v[ZK_NJ] = {1, 1, 1, 1, 1, 1, 1}, crit[ZK_NCRIT];
     zk_criteria(&M, (const double(*)[ZK_NJ])q, ok, 3, v, ZK_COND_ROWS, crit);
-    assert_true(fabs(crit[ZK_CRIT_TIME] - 0.4) < 1e-15); /* 0 -> 2 directly */
+    zk_assert_near(crit[ZK_CRIT_TIME], 0.4, 1e-15, "time across a skipped point"); /* 0 -> 2 */
     short grp[3] = {-1, 0, 0};
     zk_group_parts_t p;
     zk_criteria_parts(&M, (const double(*)[ZK_NJ])q, ok, grp, 3, v, ZK_COND_ROWS, &p, 1);

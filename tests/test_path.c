@@ -54,26 +54,28 @@ static void test_layout(void **st)
      * (from pose 2 to pose 3) */
     for (int j = 1; j <= 4; j++) {
         double f = j / 5.0;
-        assert_true(fabs(P.frac[2 + j] - f) < 1e-15);
+        zk_assert_near(P.frac[2 + j], f, 1e-15, "entry point %d: fraction", j);
         for (int a = 0; a < 3; a++)
-            assert_true(fabs(P.target[2 + j].p[a] -
-                             (r.poses[2].p[a] + f * (r.poses[3].p[a] - r.poses[2].p[a]))) < 1e-15);
+            zk_assert_near(P.target[2 + j].p[a],
+                           r.poses[2].p[a] + f * (r.poses[3].p[a] - r.poses[2].p[a]), 1e-15,
+                           "entry point %d: p[%d]", j, a);
         assert_int_equal(P.cfg[2 + j], ZK_CONFIG_ANY);
     }
     /* track values: group poses at t_g, the entry line linear from t_{g-1} */
     double t[3] = {-0.4, 0.6, 0.1};
-    assert_true(zk_path_track(&P, 0, t) == 0.0);
-    assert_true(zk_path_track(&P, 1, t) == -0.4);
-    assert_true(fabs(zk_path_track(&P, 3, t) - (-0.4 + 0.2 * 1.0)) < 1e-15);
-    assert_true(zk_path_track(&P, 7, t) == 0.6);
-    assert_true(fabs(zk_path_track(&P, 11, t) - (0.6 + 0.8 * (0.1 - 0.6))) < 1e-15);
+    zk_assert_near(zk_path_track(&P, 0, t), 0.0, 0, "track at the start");
+    zk_assert_near(zk_path_track(&P, 1, t), -0.4, 0, "track at group 0");
+    zk_assert_near(zk_path_track(&P, 3, t), -0.4 + 0.2 * 1.0, 1e-15, "track on entry line 1");
+    zk_assert_near(zk_path_track(&P, 7, t), 0.6, 0, "track at group 1");
+    zk_assert_near(zk_path_track(&P, 11, t), 0.6 + 0.8 * (0.1 - 0.6), 1e-15, "track on entry line 2");
     /* the first group's entry starts from start_extaxis */
     r.lin_interpolation[0] = 1;
     r.start_extaxis = 0.5;
     r.has_seed = 0;
     zk_path_plan(&M, &r, &P, msg, sizeof msg);
     assert_int_equal(P.n, 19);
-    assert_true(fabs(zk_path_track(&P, 1, t) - (0.5 + 0.2 * (-0.4 - 0.5))) < 1e-15);
+    zk_assert_near(zk_path_track(&P, 1, t), 0.5 + 0.2 * (-0.4 - 0.5), 1e-15,
+                   "track on the first entry line from start_extaxis");
 }
 
 static void test_slerp(void **st)
@@ -81,19 +83,22 @@ static void test_slerp(void **st)
     (void)st;
     double a[4] = {1, 0, 0, 0}, b[4] = {cos(0.6), sin(0.6), 0, 0}, o[4];
     zk_slerp(a, b, 0, o);
-    for (int i = 0; i < 4; i++) assert_true(fabs(o[i] - a[i]) < 1e-15);
+    for (int i = 0; i < 4; i++) zk_assert_near(o[i], a[i], 1e-15, "slerp at 0: q[%d]", i);
     zk_slerp(a, b, 1, o);
-    for (int i = 0; i < 4; i++) assert_true(fabs(o[i] - b[i]) < 1e-15);
+    for (int i = 0; i < 4; i++) zk_assert_near(o[i], b[i], 1e-15, "slerp at 1: q[%d]", i);
     zk_slerp(a, b, 0.5, o);
-    assert_true(fabs(o[0] - cos(0.3)) < 1e-15 && fabs(o[1] - sin(0.3)) < 1e-15);
+    zk_assert_near(o[0], cos(0.3), 1e-15, "slerp halfway: q[0]");
+    zk_assert_near(o[1], sin(0.3), 1e-15, "slerp halfway: q[1]");
     /* the shorter arc: -b is the same rotation; halfway is still 0.3 */
     double nb[4] = {-b[0], -b[1], -b[2], -b[3]};
     zk_slerp(a, nb, 0.5, o);
-    assert_true(fabs(fabs(o[0]) - cos(0.3)) < 1e-15 && fabs(fabs(o[1]) - sin(0.3)) < 1e-15);
+    zk_assert_near(fabs(o[0]), cos(0.3), 1e-15, "slerp halfway to -b: |q[0]|");
+    zk_assert_near(fabs(o[1]), sin(0.3), 1e-15, "slerp halfway to -b: |q[1]|");
     /* nearly equal quaternions do not blow up */
     double c[4] = {cos(1e-9), sin(1e-9), 0, 0};
     zk_slerp(a, c, 0.5, o);
-    assert_true(isfinite(o[0]) && fabs(o[1] - sin(0.5e-9)) < 1e-15);
+    assert_true(isfinite(o[0]));
+    zk_assert_near(o[1], sin(0.5e-9), 1e-15, "slerp between nearly equal quaternions: q[1]");
 }
 
 static void test_continuity_and_infeasible(void **st)
@@ -126,8 +131,8 @@ static void test_continuity_and_infeasible(void **st)
     for (int k = 1; k < P.n; k++) {
         zk_tf_t f;
         zk_fk_tool(&M, q[k], &f);
-        assert_true(zk_tf_pos_err(&f, &P.target[k]) < 1e-9);
-        assert_true(zk_tf_rot_err(&f, &P.target[k]) < 1e-9);
+        zk_assert_near(zk_tf_pos_err(&f, &P.target[k]), 0, 1e-9, "point %d: position", k);
+        zk_assert_near(zk_tf_rot_err(&f, &P.target[k]), 0, 1e-9, "point %d: rotation", k);
     }
     /* infeasible: a first group out of reach from where it must stand */
     r.poses[1].p[0] = -2.9;
@@ -139,7 +144,7 @@ static void test_continuity_and_infeasible(void **st)
     assert_int_equal(ok[1], 0);
     /* an infeasible point keeps the last feasible joints */
     assert_memory_equal(q[1] + 1, q[0] + 1, ZK_NARM * sizeof(double));
-    assert_true(q[1][0] == 1.0);
+    zk_assert_near(q[1][0], 1.0, 0, "track of the infeasible point");
 }
 
 int main(void)

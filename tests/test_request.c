@@ -54,24 +54,26 @@ MUT(m_exact, r->exact_intervals = 3)
 static void test_validation_fields(void **st)
 {
     (void)st;
-    struct { mut_fn f; zk_status want; const char *field; } cases[] = {
-        {m_nposes, ZK_ESIZE, "poses:"}, {m_nposes_big, ZK_ESIZE, "exceed the maximum 256"},
-        {m_nan, ZK_ENONFINITE, "poses[3]"}, {m_quat, ZK_EQUAT, "poses[2]: quaternion norm"},
-        {m_quat0, ZK_EQUAT, "poses[4]"}, {m_ngroups, ZK_ESIZE, "group_sizes"},
-        {m_ngroups_big, ZK_ESIZE, "maximum 16"}, {m_gsize, ZK_ESIZE, "group_sizes[1]"},
-        {m_gsum, ZK_ESIZE, "group_sizes: sum"}, {m_nlin, ZK_ESIZE, "lin_interpolation"},
-        {m_lin, ZK_ERANGE, "lin_interpolation[0]"}, {m_ncfg, ZK_ESIZE, "configuration: 3 entries"},
-        {m_cfg, ZK_ERANGE, "configuration[5]"}, {m_start, ZK_ERANGE, "start_extaxis"},
-        {m_start_nan, ZK_ENONFINITE, "start_extaxis"}, {m_bounds_inv, ZK_ERANGE, "extaxis_bounds"},
-        {m_bounds_out, ZK_ERANGE, "outside the track limits"},
-        {m_bounds_nan, ZK_ENONFINITE, "extaxis_bounds"}, {m_seed_nan, ZK_ENONFINITE, "joint_state_seed[2]"},
-        {m_seed_lim, ZK_ERANGE, "joint_state_seed[1]"}, {m_seed_far, ZK_ESEED, "joint_state_seed: reaches"},
-        {m_w_neg, ZK_ERANGE, "criteria_coefficients[3]"}, {m_w_zero, ZK_ERANGE, "all zero"},
-        {m_v_zero, ZK_ERANGE, "max_joint_speeds[4]"}, {m_v_nan, ZK_ENONFINITE, "max_joint_speeds[0]"},
-        {m_feval0, ZK_ERANGE, "max_feval"}, {m_feval_big, ZK_ERANGE, "max_feval: 100001 exceeds"},
-        {m_interp, ZK_ERANGE, "interpolation_points"}, {m_interp_neg, ZK_ERANGE, "interpolation_points"},
-        {m_time0, ZK_ERANGE, "time_limit_s"}, {m_time_nan, ZK_ENONFINITE, "time_limit_s"},
-        {m_cond, ZK_ERANGE, "cond_mode"}, {m_exact, ZK_ERANGE, "exact_intervals"},
+    /* C(f) gives the mutator and its name, printed when the case fails */
+#define C(f) f, #f
+    struct { mut_fn f; const char *name; zk_status want; const char *field; } cases[] = {
+        {C(m_nposes), ZK_ESIZE, "poses:"}, {C(m_nposes_big), ZK_ESIZE, "exceed the maximum 256"},
+        {C(m_nan), ZK_ENONFINITE, "poses[3]"}, {C(m_quat), ZK_EQUAT, "poses[2]: quaternion norm"},
+        {C(m_quat0), ZK_EQUAT, "poses[4]"}, {C(m_ngroups), ZK_ESIZE, "group_sizes"},
+        {C(m_ngroups_big), ZK_ESIZE, "maximum 16"}, {C(m_gsize), ZK_ESIZE, "group_sizes[1]"},
+        {C(m_gsum), ZK_ESIZE, "group_sizes: sum"}, {C(m_nlin), ZK_ESIZE, "lin_interpolation"},
+        {C(m_lin), ZK_ERANGE, "lin_interpolation[0]"}, {C(m_ncfg), ZK_ESIZE, "configuration: 3 entries"},
+        {C(m_cfg), ZK_ERANGE, "configuration[5]"}, {C(m_start), ZK_ERANGE, "start_extaxis"},
+        {C(m_start_nan), ZK_ENONFINITE, "start_extaxis"}, {C(m_bounds_inv), ZK_ERANGE, "extaxis_bounds"},
+        {C(m_bounds_out), ZK_ERANGE, "outside the track limits"},
+        {C(m_bounds_nan), ZK_ENONFINITE, "extaxis_bounds"}, {C(m_seed_nan), ZK_ENONFINITE, "joint_state_seed[2]"},
+        {C(m_seed_lim), ZK_ERANGE, "joint_state_seed[1]"}, {C(m_seed_far), ZK_ESEED, "joint_state_seed: reaches"},
+        {C(m_w_neg), ZK_ERANGE, "criteria_coefficients[3]"}, {C(m_w_zero), ZK_ERANGE, "all zero"},
+        {C(m_v_zero), ZK_ERANGE, "max_joint_speeds[4]"}, {C(m_v_nan), ZK_ENONFINITE, "max_joint_speeds[0]"},
+        {C(m_feval0), ZK_ERANGE, "max_feval"}, {C(m_feval_big), ZK_ERANGE, "max_feval: 100001 exceeds"},
+        {C(m_interp), ZK_ERANGE, "interpolation_points"}, {C(m_interp_neg), ZK_ERANGE, "interpolation_points"},
+        {C(m_time0), ZK_ERANGE, "time_limit_s"}, {C(m_time_nan), ZK_ENONFINITE, "time_limit_s"},
+        {C(m_cond), ZK_ERANGE, "cond_mode"}, {C(m_exact), ZK_ERANGE, "exact_intervals"},
     };
     char msg[ZK_MSG_MAX];
     zk_request_t r = R0;
@@ -81,7 +83,8 @@ static void test_validation_fields(void **st)
         cases[i].f(&r);
         zk_status s = zk_request_validate(&r, &M, msg, sizeof msg);
         if (s != cases[i].want || !strstr(msg, cases[i].field))
-            fail_msg("case %zu: status %d (want %d), message '%s'", i, s, cases[i].want, msg);
+            fail_msg("case %s: status %d (want %d), message '%s' (want it to contain '%s')",
+                     cases[i].name, s, cases[i].want, msg, cases[i].field);
     }
     /* a near-unit quaternion is normalized in place */
     r = R0;
@@ -89,13 +92,13 @@ static void test_validation_fields(void **st)
     assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_OK);
     double n = 0;
     for (int i = 0; i < 4; i++) n += r.poses[2].q[i] * r.poses[2].q[i];
-    assert_true(fabs(n - 1) < 1e-15);
+    zk_assert_near(n, 1, 1e-15, "squared norm of the normalized poses[2] quaternion");
     /* without a seed the start is the admissible solution nearest q = 0 */
     r = R0;
     r.has_seed = 0;
     double q7[ZK_NJ];
     assert_int_equal(zk_request_start(&r, &M, q7, msg, sizeof msg), ZK_OK);
-    for (int i = 1; i < ZK_NJ; i++) assert_true(fabs(q7[i]) < 1e-9);
+    for (int i = 1; i < ZK_NJ; i++) zk_assert_near(q7[i], 0, 1e-9, "unseeded start: q%d", i);
     /* a start pose with no admissible solution says so */
     r.poses[0].p[0] = 9;
     assert_int_equal(zk_request_start(&r, &M, q7, msg, sizeof msg), ZK_EUNREACHABLE);
@@ -128,7 +131,7 @@ static void test_json(void **st)
     assert_int_equal(decode(min, &r, msg, sizeof msg), ZK_OK);
     assert_int_equal(r.max_feval, 50);
     assert_int_equal(r.interpolation_points, 5);
-    assert_true(r.time_limit_s == 15.0);
+    zk_assert_near(r.time_limit_s, 15.0, 0, "default time_limit_s");
     assert_int_equal(r.n_lin, 1);
     assert_int_equal(r.lin_interpolation[0], 1);
     assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_OK);
@@ -154,7 +157,8 @@ static void test_json(void **st)
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         zk_status s = decode(bad[i].json, &r, msg, sizeof msg);
         if (s == ZK_OK || !strstr(msg, bad[i].expect))
-            fail_msg("case %zu: status %d message '%s' (want '%s')", i, s, msg, bad[i].expect);
+            fail_msg("case %zu (%s): status %d message '%s' (want '%s')", i, bad[i].json, s, msg,
+                     bad[i].expect);
     }
     /* arrays beyond the maxima are refused while decoding */
     size_t cap = 64 + (ZK_MAX_POSES + 2) * 20;

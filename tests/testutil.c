@@ -2,7 +2,27 @@
 #include "testutil.h"
 
 #include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdio.h>
 #include <string.h>
+#include <cmocka.h>
+
+void zk__assert_near(double got, double want, double tol, const char *expr, const char *file,
+                     int line, const char *fmt, ...)
+{
+    double d = got - want;
+    if (fabs(d) <= tol) return;
+    char what[256];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    print_error("%s:%d: %s: %s = %.17g, want %.17g (difference %.3g, tolerance %.3g)\n", file,
+                line, what, expr, got, want, d, tol);
+    _fail(file, line);
+}
 
 void zk_rng_seed(zk_rng_t *r, uint64_t seed) { r->s = seed ? seed : 0x9e3779b97f4a7c15ull; }
 

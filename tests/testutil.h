@@ -1,5 +1,6 @@
 /* tests/testutil.h - shared test helpers: a deterministic RNG, random
- * configurations inside the limits, pose comparison. */
+ * configurations inside the limits, pose comparison, a near-equality
+ * assertion that explains its failures. */
 #ifndef ZK_TESTUTIL_H
 #define ZK_TESTUTIL_H
 
@@ -9,6 +10,19 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* Fails the cmocka test unless |got - want| <= tol (NaN fails). The
+ * message names the expression, got, want, the difference, the tolerance,
+ * the case (printf-style, required) and the caller's file:line: cmocka's
+ * assert_float_equal casts to float and says neither value nor case. */
+#define zk_assert_near(got, want, tol, ...) \
+    zk__assert_near((got), (want), (tol), #got, __FILE__, __LINE__, __VA_ARGS__)
+void zk__assert_near(double got, double want, double tol, const char *expr, const char *file,
+                     int line, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 7, 8)))
+#endif
+    ;
 
 typedef struct zk_rng_t { uint64_t s; } zk_rng_t;
 
