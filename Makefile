@@ -119,15 +119,18 @@ $(B)/bin/zk-bench: $(BENCH_OBJ) $(ALL_A)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) $^ $(ALL_LIBS) $(LDLIBS) -o $@
 
-# Library tests link the library alone; tests of tool code link the
-# components (all archives: the linker takes what each test uses).
-LIB_TESTS := fk geometry ik ik_newton intervals jacobian loss nm path status
+# Library tests link the library alone (and cmocka); tests of tool code
+# link the components (all archives: the linker takes what each test uses)
+# and their system libraries.
+LIB_TESTS := fk geometry ik ik_newton intervals jacobian loss model nm path status
+TEST_LIBS := $(ALL_LIBS)
 $(foreach t,$(LIB_TESTS),$(eval $(B)/tests/test_$(t): $(B)/obj/tests/test_$(t).o $(B)/obj/tests/testutil.o $(LIB)))
+$(foreach t,$(LIB_TESTS),$(eval $(B)/tests/test_$(t): TEST_LIBS :=))
 $(foreach t,$(filter-out $(LIB_TESTS),$(TEST_SRC:tests/test_%.c=%)),$(eval \
   $(B)/tests/test_$(t): $(B)/obj/tests/test_$(t).o $(B)/obj/tests/testutil.o $(ALL_A)))
 $(B)/tests/test_%:
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) $^ -lcmocka $(ALL_LIBS) $(LDLIBS) -o $@
+	$(CC) $(LDFLAGS) $^ -lcmocka $(TEST_LIBS) $(LDLIBS) -o $@
 
 $(ORACLE): $(B)/obj/tests/oracle_eigen.o $(B)/obj/tests/testutil.o $(LIB)
 	@mkdir -p $(@D)
