@@ -68,11 +68,11 @@ lib: $(LIB)
 tools: $(BINS)
 tests: $(TESTS) $(ORACLE)
 
-$(B)/obj/src/%.o: src/%.c | deps
+$(B)/obj/src/%.o: src/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 
-$(LCMGEN_C)/.stamp: $(LCM_TYPES) | deps
+$(LCMGEN_C)/.stamp: $(LCM_TYPES)
 	@mkdir -p $(LCMGEN_C) $(B)/lcmgen/python
 	@$(LCM_GEN) --version | grep -q '1\.3\.1' || { echo "need Debian's lcm-gen 1.3.1 at $(LCM_GEN)"; exit 1; }
 	$(LCM_GEN) -c --c-cpath $(LCMGEN_C) --c-hpath $(LCMGEN_C) $(LCM_TYPES)
@@ -83,15 +83,15 @@ $(B)/obj/lcmgen/%.o: $(LCMGEN_C)/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -std=c11 -O2 -g -w -c $< -o $@
 
-$(B)/obj/tools/%.o: tools/%.c $(LCMGEN_C)/.stamp | deps
+$(B)/obj/tools/%.o: tools/%.c $(LCMGEN_C)/.stamp
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(TOOLS_INC) $(CFLAGS) -c $< -o $@
 
-$(B)/obj/tests/%.o: tests/%.c $(LCMGEN_C)/.stamp | deps
+$(B)/obj/tests/%.o: tests/%.c $(LCMGEN_C)/.stamp
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(TOOLS_INC) $(CFLAGS) -c $< -o $@
 
-$(B)/obj/tests/%.o: tests/%.cpp | deps
+$(B)/obj/tests/%.o: tests/%.cpp
 	@mkdir -p $(@D)
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
 
@@ -143,20 +143,20 @@ FUZZ_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LC
   -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
 FUZZ_DEPS := $(LIB_SRC) $(wildcard include/zednik/*.h src/*.h tools/*/*.h) $(LCMGEN_C)/.stamp
 fuzz: $(FUZZ)
-$(B)/fuzz/fuzz_request: tests/fuzz_request.c tools/common/json_io.c $(FUZZ_DEPS) | deps
+$(B)/fuzz/fuzz_request: tests/fuzz_request.c tools/common/json_io.c $(FUZZ_DEPS)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_request.c tools/common/json_io.c $(LIB_SRC) -ljansson -lm -o $@
 # lcm-gen's C is not ours: built with the sanitizers but without -Werror
 FUZZ_CALIB_SRC := tools/calib/calib_csv.c tools/calib/calib_filter.c tools/calib/calib_setup.c \
   tools/common/json_util.c tools/common/fmt.c tools/calib/poses_gen.c tools/calib/collide.c
-$(B)/fuzz/fuzz_calib: tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(FUZZ_DEPS) | deps
+$(B)/fuzz/fuzz_calib: tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(FUZZ_DEPS)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(LIB_SRC) -ljansson -lccd -lm -o $@
 FUZZ_LCMGEN_OBJ := $(LCM_TYPES:lcmtypes/%.lcm=$(B)/fuzz/obj/%.o)
 $(B)/fuzz/obj/%.o: $(LCMGEN_C)/%.c
 	@mkdir -p $(@D)
 	clang -std=c11 -O1 -g -I$(LCMGEN_C) -w -fsanitize=fuzzer-no-link,address,undefined -c $< -o $@
-$(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_DEPS) $(FUZZ_LCMGEN_OBJ) | deps
+$(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_DEPS) $(FUZZ_LCMGEN_OBJ)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_LCMGEN_OBJ) $(LIB_SRC) \
 	  -ljansson -llcm -lm -o $@
@@ -165,7 +165,7 @@ $(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c
 # already runs them under valgrind).
 SAN_TESTS := $(TEST_SRC:tests/%.c=$(B)/san/%)
 SAN_SRC := tests/testutil.c $(foreach c,$(COMPONENTS),$(call comp_src,$(c))) $(LIB_SRC)
-$(B)/san/test_%: tests/test_%.c $(SAN_SRC) $(LCMGEN_C)/.stamp | deps
+$(B)/san/test_%: tests/test_%.c $(SAN_SRC) $(LCMGEN_C)/.stamp
 	@mkdir -p $(@D)
 	clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
 	  -fsanitize=address,undefined -fno-sanitize-recover=undefined $< $(SAN_SRC) $(LCMGEN_SRC) \
@@ -177,7 +177,11 @@ sanitize: $(SAN_TESTS)
 # Every cmocka executable under valgrind, the shell checks (the bounded fuzz
 # run among them), the oracle; one closing line "N passed, N failed";
 # non-zero exit on any failure.
-test: all tests fuzz
+# The set-up step runs for test, demo and deps only, before a recursive make
+# builds (a fresh machine has no compiler or libraries yet); plain builds
+# (all, lib, bench, ...) never call apt or pip.
+test: deps
+	@$(MAKE) --no-print-directory all tests fuzz
 	@tests/run-tests.sh $(B)
 
 bench: $(B)/bin/zk-bench $(B)/bin/zk $(B)/bin/zkd
@@ -186,7 +190,8 @@ bench: $(B)/bin/zk-bench $(B)/bin/zk $(B)/bin/zkd
 
 # The wall study end to end: zkd in a private network namespace, zk wall
 # over LCM, the summary, the plots in build/demo/.
-demo: all
+demo: deps
+	@$(MAKE) --no-print-directory all
 	@tools/scripts/demo.sh $(B)
 
 install: all

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # tools/scripts/install-deps.sh - installs the Debian packages zednik needs when any
 # is missing. Idempotent and silent when everything is present; runs
-# apt-get update only when it has something to install. The Makefile calls
-# it before every build, so `make test` / `make demo` set up a fresh machine.
+# apt-get update only when it has something to install. `make test`,
+# `make demo` and `make deps` call it before building, so they set up a
+# fresh machine; other targets never do.
 set -euo pipefail
 
 # What each package is for:
