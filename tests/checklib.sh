@@ -1,6 +1,7 @@
-# tests/checklib.sh - sourced by the shell checks: the PASS:/FAIL: lines that
-# tests/run-tests.sh counts, and the bad-input rule of SPEC 6.3 (an exit
-# status and one line on stderr naming the problem).
+# tests/checklib.sh - sourced by the shell checks (after they set ZK): the
+# PASS:/FAIL: lines that tests/run-tests.sh counts, the bad-input rule of
+# SPEC 6.3 (an exit status and one line on stderr naming the problem), and
+# zk under valgrind when ZK_VALGRIND is set.
 fails=0
 ok() { echo "PASS: $1"; }
 no() { echo "FAIL: $1"; fails=$((fails + 1)); }
@@ -22,3 +23,18 @@ expect_error() {
         no "$name (exit $rc, stderr: $(head -c 300 "$tmp/expect.err"))"
     fi
 }
+
+# With ZK_VALGRIND=DIR set, $ZK (the zk the sourcing check set) runs under
+# valgrind memcheck, errors and definite leaks fatal (exit 99, a status zk
+# never uses), one report per process in DIR/zk.PID.log; tests/run-tests.sh
+# counts every non-empty report as a failure of the check. The wrapper is a
+# script, so "$ZK", ip netns exec and timeout all run it unchanged.
+if [ -n "${ZK_VALGRIND:-}" ] && [ -n "${ZK:-}" ]; then
+    mkdir -p "$ZK_VALGRIND"
+    zk__vg=$(realpath "$ZK_VALGRIND")
+    zk__wrap=$zk__vg/zk-$$
+    printf '#!/bin/sh\nexec valgrind --quiet --error-exitcode=99 --leak-check=full \\\n  --errors-for-leak-kinds=definite --suppressions=%s \\\n  --log-file=%s/zk.%%p.log %s "$@"\n' \
+        "$(realpath tests/valgrind.supp)" "$zk__vg" "$(realpath "$ZK")" > "$zk__wrap"
+    chmod +x "$zk__wrap"
+    ZK=$zk__wrap
+fi
