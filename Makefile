@@ -161,18 +161,34 @@ $(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c
 	$(FUZZ_CC) tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_LCMGEN_OBJ) $(LIB_SRC) \
 	  -ljansson -llcm -lm -o $@
 
-# The unit tests again under clang's ASan and UBSan (by hand; make test
-# already runs them under valgrind).
+# The unit tests again under clang's ASan and UBSan (CI runs it after make
+# test): every source compiled once with clang (-Werror, so clang's
+# warnings count too), one archive, a link per test. Its closing line is
+# "sanitize: ...", not the "N passed, N failed" of make test.
+SAN_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
+  -fsanitize=address,undefined -fno-sanitize-recover=undefined
 SAN_TESTS := $(TEST_SRC:tests/%.c=$(B)/san/%)
 SAN_SRC := tests/testutil.c $(foreach c,$(COMPONENTS),$(call comp_src,$(c))) $(LIB_SRC)
-$(B)/san/test_%: tests/test_%.c $(SAN_SRC) $(LCMGEN_C)/.stamp
+SAN_A := $(B)/san/libzk_san.a
+$(B)/san/obj/%.o: %.c $(LCMGEN_C)/.stamp
 	@mkdir -p $(@D)
-	clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
-	  -fsanitize=address,undefined -fno-sanitize-recover=undefined $< $(SAN_SRC) $(LCMGEN_SRC) \
-	  -lcmocka $(ALL_LIBS) -lm -o $@
+	$(SAN_CC) -Wall -Wextra -Werror -MMD -MP -c $< -o $@
+# lcm-gen's C is not ours: no -Werror
+$(B)/san/obj/lcmgen/%.o: $(LCMGEN_C)/%.c
+	@mkdir -p $(@D)
+	$(SAN_CC) -w -c $< -o $@
+$(SAN_A): $(SAN_SRC:%.c=$(B)/san/obj/%.o) $(LCM_TYPES:lcmtypes/%.lcm=$(B)/san/obj/lcmgen/%.o)
+	rm -f $@
+	ar rcs $@ $^
+$(B)/san/test_%: $(B)/san/obj/tests/test_%.o $(SAN_A)
+	$(SAN_CC) $^ -lcmocka $(ALL_LIBS) -lm -o $@
 sanitize: $(SAN_TESTS)
-	@fail=0; for t in $(SAN_TESTS); do $$t > $$t.log 2>&1 || { echo "FAIL: $$t (see $$t.log)"; fail=1; }; done; \
-	  [ $$fail -eq 0 ] && echo "sanitize: $(words $(SAN_TESTS)) test executables clean under ASan + UBSan"
+	@fail=0; for t in $(SAN_TESTS); do \
+	  if $$t > $$t.log 2>&1; then :; else \
+	    echo "FAIL: $$t (exit $$?; $$t.log):"; tail -30 $$t.log | sed 's/^/    /'; fail=$$((fail + 1)); fi; \
+	  done; \
+	  echo "sanitize: $(words $(SAN_TESTS)) test executables under clang ASan + UBSan, $$fail failed"; \
+	  [ $$fail -eq 0 ]
 
 # Every cmocka executable under valgrind, the shell checks (the bounded fuzz
 # run among them), the oracle; one closing line "N passed, N failed";
@@ -205,4 +221,4 @@ install: all
 clean:
 	rm -rf $(B)
 
--include $(shell find $(B)/obj -name '*.d' 2>/dev/null)
+-include $(shell find $(B)/obj $(B)/san -name '*.d' 2>/dev/null)
