@@ -59,7 +59,8 @@ static void test_round_trip_random(void **st)
         if (n < worst_n) worst_n = n;
         int k = check_solutions(q, sol, n, 1e-7);
         if (k < 0) fail_msg("iteration %d: sampled q not among %d solutions", it, n);
-        /* the branch count: at most 8 distinct branches */
+        /* the branch count: at most 8 distinct branches (the 8 below) */
+        _Static_assert(ZK_IK_MAX_BRANCHES == 8, "shoulder x elbow x wrist");
         zk_ik_sol_t br[ZK_IK_MAX_BRANCHES];
         int nb;
         assert_int_equal(zk_ik_branches(&M, &target, q[0], NULL, br, &nb), ZK_OK);

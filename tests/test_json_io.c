@@ -13,6 +13,9 @@
 #include "testutil.h"
 #include "wall/wall_gen.h"
 
+/* the expected message of the oversized request spells the maximum */
+_Static_assert(ZK_MAX_POSES == 256, "update '257 poses exceed the maximum 256' in test_json");
+
 static zk_model_t M;
 static zk_request_t R0;
 
@@ -72,10 +75,15 @@ static void test_json(void **st)
                      bad[i].expect);
     }
     /* arrays beyond the maxima are refused while decoding */
+#define HEAD "{\"group_sizes\": [1], \"poses\": ["
+#define POSE ",[0,0,0,1,0,0,0]"
+    _Static_assert(sizeof HEAD + sizeof "]}" <= 64 && sizeof POSE <= 20,
+                   "cap below holds the head, ZK_MAX_POSES + 1 poses and the tail");
     size_t cap = 64 + (ZK_MAX_POSES + 2) * 20;
     char *big = malloc(cap);
-    strcpy(big, "{\"group_sizes\": [1], \"poses\": [");
-    for (int i = 0; i < ZK_MAX_POSES + 1; i++) strcat(big, i ? ",[0,0,0,1,0,0,0]" : "[0,0,0,1,0,0,0]");
+    assert_non_null(big);
+    strcpy(big, HEAD);
+    for (int i = 0; i < ZK_MAX_POSES + 1; i++) strcat(big, &POSE[i == 0]); /* no comma before the first */
     strcat(big, "]}");
     assert_int_equal(decode(big, &r, msg, sizeof msg), ZK_ESIZE);
     assert_non_null(strstr(msg, "poses: 257 poses exceed the maximum 256"));

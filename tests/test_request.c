@@ -11,6 +11,10 @@
 #include "testutil.h"
 #include "wall/wall_gen.h"
 
+/* the expected messages below spell these maxima */
+_Static_assert(ZK_MAX_POSES == 256 && ZK_MAX_GROUPS == 16 && ZK_MAX_FEVAL == 100000,
+               "update the expected messages of test_validation_fields");
+
 static zk_model_t M;
 static zk_request_t R0;
 

@@ -9,6 +9,8 @@
 #define ZK_WALL_CYCLES 80
 #define ZK_WALL_ROWS 10
 #define ZK_WALL_PAIRS_PER_ROW 8
+_Static_assert(ZK_WALL_CYCLES == ZK_WALL_ROWS * ZK_WALL_PAIRS_PER_ROW,
+               "one cycle per brick pair: the cycle, row and col ranges below");
 
 typedef struct zk_wall_cycle_t {
     int cycle;       /* 1 .. 80 */
