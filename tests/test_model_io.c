@@ -46,10 +46,12 @@ static void test_round_trip(void **st)
         assert_string_equal(back.name, m.name);
         assert_int_equal(back.prep.closed_form, m.prep.closed_form);
         /* world_base and tool go through a quaternion: equal to 1e-15 */
-        assert_true(zk_tf_pos_err(&back.world_base, &m.world_base) < 1e-15);
-        assert_true(zk_tf_rot_err(&back.world_base, &m.world_base) < 1e-15);
-        assert_true(zk_tf_rot_err(&back.tool, &m.tool) < 1e-15);
-        assert_true(zk_tf_pos_err(&back.tool, &m.tool) < 1e-15);
+        zk_assert_near(zk_tf_pos_err(&back.world_base, &m.world_base), 0, 1e-15,
+                       "model %d: world_base position", it);
+        zk_assert_near(zk_tf_rot_err(&back.world_base, &m.world_base), 0, 1e-15,
+                       "model %d: world_base rotation", it);
+        zk_assert_near(zk_tf_rot_err(&back.tool, &m.tool), 0, 1e-15, "model %d: tool rotation", it);
+        zk_assert_near(zk_tf_pos_err(&back.tool, &m.tool), 0, 1e-15, "model %d: tool position", it);
     }
 }
 
