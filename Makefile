@@ -68,11 +68,11 @@ lib: $(LIB)
 tools: $(BINS)
 tests: $(TESTS) $(ORACLE)
 
-$(B)/obj/src/%.o: src/%.c | deps
+$(B)/obj/src/%.o: src/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 
-$(LCMGEN_C)/.stamp: $(LCM_TYPES) | deps
+$(LCMGEN_C)/.stamp: $(LCM_TYPES)
 	@mkdir -p $(LCMGEN_C) $(B)/lcmgen/python
 	@$(LCM_GEN) --version | grep -q '1\.3\.1' || { echo "need Debian's lcm-gen 1.3.1 at $(LCM_GEN)"; exit 1; }
 	$(LCM_GEN) -c --c-cpath $(LCMGEN_C) --c-hpath $(LCMGEN_C) $(LCM_TYPES)
@@ -83,15 +83,15 @@ $(B)/obj/lcmgen/%.o: $(LCMGEN_C)/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -std=c11 -O2 -g -w -c $< -o $@
 
-$(B)/obj/tools/%.o: tools/%.c $(LCMGEN_C)/.stamp | deps
+$(B)/obj/tools/%.o: tools/%.c $(LCMGEN_C)/.stamp
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(TOOLS_INC) $(CFLAGS) -c $< -o $@
 
-$(B)/obj/tests/%.o: tests/%.c $(LCMGEN_C)/.stamp | deps
+$(B)/obj/tests/%.o: tests/%.c $(LCMGEN_C)/.stamp
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(TOOLS_INC) $(CFLAGS) -c $< -o $@
 
-$(B)/obj/tests/%.o: tests/%.cpp | deps
+$(B)/obj/tests/%.o: tests/%.cpp
 	@mkdir -p $(@D)
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
 
@@ -119,15 +119,18 @@ $(B)/bin/zk-bench: $(BENCH_OBJ) $(ALL_A)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) $^ $(ALL_LIBS) $(LDLIBS) -o $@
 
-# Library tests link the library alone; tests of tool code link the
-# components (all archives: the linker takes what each test uses).
-LIB_TESTS := fk geometry ik ik_newton intervals jacobian loss nm path status
+# Library tests link the library alone (and cmocka); tests of tool code
+# link the components (all archives: the linker takes what each test uses)
+# and their system libraries.
+LIB_TESTS := fk geometry ik ik_newton intervals jacobian loss model nm nullargs path status
+TEST_LIBS := $(ALL_LIBS)
 $(foreach t,$(LIB_TESTS),$(eval $(B)/tests/test_$(t): $(B)/obj/tests/test_$(t).o $(B)/obj/tests/testutil.o $(LIB)))
+$(foreach t,$(LIB_TESTS),$(eval $(B)/tests/test_$(t): TEST_LIBS :=))
 $(foreach t,$(filter-out $(LIB_TESTS),$(TEST_SRC:tests/test_%.c=%)),$(eval \
   $(B)/tests/test_$(t): $(B)/obj/tests/test_$(t).o $(B)/obj/tests/testutil.o $(ALL_A)))
 $(B)/tests/test_%:
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) $^ -lcmocka $(ALL_LIBS) $(LDLIBS) -o $@
+	$(CC) $(LDFLAGS) $^ -lcmocka $(TEST_LIBS) $(LDLIBS) -o $@
 
 $(ORACLE): $(B)/obj/tests/oracle_eigen.o $(B)/obj/tests/testutil.o $(LIB)
 	@mkdir -p $(@D)
@@ -140,41 +143,61 @@ FUZZ_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LC
   -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
 FUZZ_DEPS := $(LIB_SRC) $(wildcard include/zednik/*.h src/*.h tools/*/*.h) $(LCMGEN_C)/.stamp
 fuzz: $(FUZZ)
-$(B)/fuzz/fuzz_request: tests/fuzz_request.c tools/common/json_io.c $(FUZZ_DEPS) | deps
+$(B)/fuzz/fuzz_request: tests/fuzz_request.c tools/common/json_io.c $(FUZZ_DEPS)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_request.c tools/common/json_io.c $(LIB_SRC) -ljansson -lm -o $@
 # lcm-gen's C is not ours: built with the sanitizers but without -Werror
 FUZZ_CALIB_SRC := tools/calib/calib_csv.c tools/calib/calib_filter.c tools/calib/calib_setup.c \
   tools/common/json_util.c tools/common/fmt.c tools/calib/poses_gen.c tools/calib/collide.c
-$(B)/fuzz/fuzz_calib: tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(FUZZ_DEPS) | deps
+$(B)/fuzz/fuzz_calib: tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(FUZZ_DEPS)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(LIB_SRC) -ljansson -lccd -lm -o $@
 FUZZ_LCMGEN_OBJ := $(LCM_TYPES:lcmtypes/%.lcm=$(B)/fuzz/obj/%.o)
 $(B)/fuzz/obj/%.o: $(LCMGEN_C)/%.c
 	@mkdir -p $(@D)
 	clang -std=c11 -O1 -g -I$(LCMGEN_C) -w -fsanitize=fuzzer-no-link,address,undefined -c $< -o $@
-$(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_DEPS) $(FUZZ_LCMGEN_OBJ) | deps
+$(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_DEPS) $(FUZZ_LCMGEN_OBJ)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_LCMGEN_OBJ) $(LIB_SRC) \
 	  -ljansson -llcm -lm -o $@
 
-# The unit tests again under clang's ASan and UBSan (by hand; make test
-# already runs them under valgrind).
+# The unit tests again under clang's ASan and UBSan (CI runs it after make
+# test): every source compiled once with clang (-Werror, so clang's
+# warnings count too), one archive, a link per test. Its closing line is
+# "sanitize: ...", not the "N passed, N failed" of make test.
+SAN_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
+  -fsanitize=address,undefined -fno-sanitize-recover=undefined
 SAN_TESTS := $(TEST_SRC:tests/%.c=$(B)/san/%)
 SAN_SRC := tests/testutil.c $(foreach c,$(COMPONENTS),$(call comp_src,$(c))) $(LIB_SRC)
-$(B)/san/test_%: tests/test_%.c $(SAN_SRC) $(LCMGEN_C)/.stamp | deps
+SAN_A := $(B)/san/libzk_san.a
+$(B)/san/obj/%.o: %.c $(LCMGEN_C)/.stamp
 	@mkdir -p $(@D)
-	clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
-	  -fsanitize=address,undefined -fno-sanitize-recover=undefined $< $(SAN_SRC) $(LCMGEN_SRC) \
-	  -lcmocka $(ALL_LIBS) -lm -o $@
+	$(SAN_CC) -Wall -Wextra -Werror -MMD -MP -c $< -o $@
+# lcm-gen's C is not ours: no -Werror
+$(B)/san/obj/lcmgen/%.o: $(LCMGEN_C)/%.c
+	@mkdir -p $(@D)
+	$(SAN_CC) -w -c $< -o $@
+$(SAN_A): $(SAN_SRC:%.c=$(B)/san/obj/%.o) $(LCM_TYPES:lcmtypes/%.lcm=$(B)/san/obj/lcmgen/%.o)
+	rm -f $@
+	ar rcs $@ $^
+$(B)/san/test_%: $(B)/san/obj/tests/test_%.o $(SAN_A)
+	$(SAN_CC) $^ -lcmocka $(ALL_LIBS) -lm -o $@
 sanitize: $(SAN_TESTS)
-	@fail=0; for t in $(SAN_TESTS); do $$t > $$t.log 2>&1 || { echo "FAIL: $$t (see $$t.log)"; fail=1; }; done; \
-	  [ $$fail -eq 0 ] && echo "sanitize: $(words $(SAN_TESTS)) test executables clean under ASan + UBSan"
+	@fail=0; for t in $(SAN_TESTS); do \
+	  if $$t > $$t.log 2>&1; then :; else \
+	    echo "FAIL: $$t (exit $$?; $$t.log):"; tail -30 $$t.log | sed 's/^/    /'; fail=$$((fail + 1)); fi; \
+	  done; \
+	  echo "sanitize: $(words $(SAN_TESTS)) test executables under clang ASan + UBSan, $$fail failed"; \
+	  [ $$fail -eq 0 ]
 
 # Every cmocka executable under valgrind, the shell checks (the bounded fuzz
 # run among them), the oracle; one closing line "N passed, N failed";
 # non-zero exit on any failure.
-test: all tests fuzz
+# The set-up step runs for test, demo and deps only, before a recursive make
+# builds (a fresh machine has no compiler or libraries yet); plain builds
+# (all, lib, bench, ...) never call apt or pip.
+test: deps
+	@$(MAKE) --no-print-directory all tests fuzz
 	@tests/run-tests.sh $(B)
 
 bench: $(B)/bin/zk-bench $(B)/bin/zk $(B)/bin/zkd
@@ -183,7 +206,8 @@ bench: $(B)/bin/zk-bench $(B)/bin/zk $(B)/bin/zkd
 
 # The wall study end to end: zkd in a private network namespace, zk wall
 # over LCM, the summary, the plots in build/demo/.
-demo: all
+demo: deps
+	@$(MAKE) --no-print-directory all
 	@tools/scripts/demo.sh $(B)
 
 install: all
@@ -197,4 +221,4 @@ install: all
 clean:
 	rm -rf $(B)
 
--include $(shell find $(B)/obj -name '*.d' 2>/dev/null)
+-include $(shell find $(B)/obj $(B)/san -name '*.d' 2>/dev/null)

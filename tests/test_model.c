@@ -1,6 +1,6 @@
 /* tests/test_model.c - the nominal model, validation rules with their
- * messages, the text format: exact round trip and strict parsing errors
- * that name the line. */
+ * messages, the core's parser on a minimal text (a library test: the
+ * writer's round trip and the parse errors are in test_model_io.c). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -11,7 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "common/model_io.h"
 #include "testutil.h"
 
 static void test_nominal(void **st)
@@ -22,14 +21,15 @@ static void test_nominal(void **st)
     assert_true(zk_model_ready(&m));
     assert_int_equal(m.prep.closed_form, 1);
     assert_true(m.joint[6].d == -0.225);
-    assert_true(m.joint[1].d == 1.106);
+    zk_assert_near(m.joint[1].d, 1.106, 0, "nominal joint 1 d");
     assert_int_equal(m.joint[0].type, ZK_PRISMATIC);
-    assert_true(m.joint[0].min == -1.132 && m.joint[0].max == 1.203);
-    assert_true(fabs(m.joint[2].max - 76 * M_PI / 180) < 1e-15);
-    assert_true(fabs(m.joint[6].vmax - 265 * M_PI / 180) < 1e-15);
-    assert_true(m.joint[4].max == 2 * M_PI);
-    assert_true(fabs(m.cable_limit - 0.75 * M_PI) < 1e-15);
-    assert_true(m.carriage_height == 0.456);
+    zk_assert_near(m.joint[0].min, -1.132, 0, "nominal track min");
+    zk_assert_near(m.joint[0].max, 1.203, 0, "nominal track max");
+    zk_assert_near(m.joint[2].max, 76 * M_PI / 180, 1e-15, "nominal joint 2 max");
+    zk_assert_near(m.joint[6].vmax, 265 * M_PI / 180, 1e-15, "nominal joint 6 vmax");
+    zk_assert_near(m.joint[4].max, 2 * M_PI, 0, "nominal joint 4 max");
+    zk_assert_near(m.cable_limit, 0.75 * M_PI, 1e-15, "nominal cable_limit");
+    zk_assert_near(m.carriage_height, 0.456, 0, "nominal carriage_height");
     char msg[ZK_MSG_MAX];
     assert_int_equal(zk_model_validate(&m, msg, sizeof msg), ZK_OK);
     zk_model_t m2;
@@ -103,130 +103,12 @@ static void test_validate_rules(void **st)
     assert_int_equal(m.prep.closed_form, 1);
 }
 
-static char *model_text(const zk_model_t *m, size_t *len)
-{
-    char *buf = NULL;
-    FILE *f = open_memstream(&buf, len);
-    assert_non_null(f);
-    assert_int_equal(zk_tool_model_write(f, m), 0);
-    fclose(f);
-    return buf;
-}
-
-static void test_round_trip(void **st)
+/* The parser alone: a minimal hand-written text (optional keys default: no
+ * error terms, no tool) and buffers that are not text. */
+static void test_parse_minimal(void **st)
 {
     (void)st;
-    zk_rng_t r;
-    zk_rng_seed(&r, 11);
-    for (int it = 0; it < 20; it++) {
-        zk_model_t m, back;
-        if (it == 0) zk_model_nominal(&m);
-        else zk_perturbed_model(&r, &m);
-        if (it == 3) {
-            zk_pose_t tp = {{0.01, 0.02, 0.35}, {0.5, 0.5, 0.5, 0.5}};
-            zk_tf_from_pose(&tp, &m.tool);
-            zk_model_validate(&m, NULL, 0);
-        }
-        size_t len;
-        char *text = model_text(&m, &len);
-        char msg[ZK_MSG_MAX];
-        zk_status s = zk_model_parse(text, len, &back, msg, sizeof msg);
-        if (s) fail_msg("parse: %s", msg);
-        free(text);
-        assert_memory_equal(back.joint, m.joint, sizeof m.joint);
-        assert_string_equal(back.name, m.name);
-        assert_int_equal(back.prep.closed_form, m.prep.closed_form);
-        /* world_base and tool go through a quaternion: equal to 1e-15 */
-        assert_true(zk_tf_pos_err(&back.world_base, &m.world_base) < 1e-15);
-        assert_true(zk_tf_rot_err(&back.world_base, &m.world_base) < 1e-15);
-        assert_true(zk_tf_rot_err(&back.tool, &m.tool) < 1e-15);
-        assert_true(zk_tf_pos_err(&back.tool, &m.tool) < 1e-15);
-    }
-}
-
-/* The nominal text with one line replaced or appended. */
-static zk_status parse_variant(const char *find, const char *repl, char *msg, size_t cap)
-{
-    zk_model_t m;
-    zk_model_nominal(&m);
-    size_t len;
-    char *text = model_text(&m, &len);
-    char *out = malloc(len + 512);
-    assert_non_null(out);
-    if (find) {
-        char *at = strstr(text, find);
-        assert_non_null(at);
-        char *eol = strchr(at, '\n');
-        size_t pre = (size_t)(at - text);
-        memcpy(out, text, pre);
-        strcpy(out + pre, repl);
-        strcat(out, eol);
-    } else {
-        strcpy(out, text);
-        strcat(out, repl);
-    }
-    zk_model_t back;
-    zk_status s = zk_model_parse(out, strlen(out), &back, msg, cap);
-    free(out);
-    free(text);
-    return s;
-}
-
-/* Line number of the first line starting with `find` in the nominal text. */
-static int line_of(const char *find)
-{
-    zk_model_t m;
-    zk_model_nominal(&m);
-    size_t len;
-    char *text = model_text(&m, &len);
-    char *at = strstr(text, find);
-    int line = 1;
-    for (char *p = text; p < at; p++) line += *p == '\n';
-    free(text);
-    return line;
-}
-
-static void test_parse_errors(void **st)
-{
-    (void)st;
-    char msg[ZK_MSG_MAX], want[64];
-    struct { const char *find, *repl, *expect; } cases[] = {
-        {"carriage_height = ", "carriage_hight = 0.456", "unknown key 'carriage_hight'"},
-        {"carriage_height = ", "carriage_height =", "missing value for 'carriage_height'"},
-        {"carriage_height = ", "carriage_height = nan", "non-finite number for 'carriage_height'"},
-        {"carriage_height = ", "carriage_height = 1e999", "non-finite number"},
-        {"carriage_height = ", "carriage_height = 0.4x", "not a number for 'carriage_height'"},
-        {"carriage_height = ", "carriage_height = 0.4 0.5", "too many numbers"},
-        {"world_base = ", "world_base = 0 0 0 0.5 -0.5 0.5", "too few numbers"},
-        {"world_base = ", "world_base = 0 0 0 0.9 -0.5 0.5 -0.5", "quaternion"},
-        {"format = ", "format = zednik-model-9", "unsupported format"},
-        {"type = revolute", "type = rotary", "type must be revolute or prismatic"},
-        {"[joint3]", "[joint9]", "unknown section 'joint9'"},
-        {"[joint3]", "[joint3", "unterminated section"},
-        {"vmax = ", "vmax 0.4", "expected key = value"},
-        {"dalpha = ", "dalpha = inf", "non-finite number for 'dalpha'"},
-    };
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        zk_status s = parse_variant(cases[i].find, cases[i].repl, msg, sizeof msg);
-        snprintf(want, sizeof want, "line %d: ", line_of(cases[i].find));
-        if (s != ZK_EPARSE || !strstr(msg, cases[i].expect) || strncmp(msg, want, strlen(want)))
-            fail_msg("case %zu: status %d msg '%s' (want '%s%s')", i, s, msg, want,
-                     cases[i].expect);
-    }
-    /* duplicates and missing parts */
-    assert_int_equal(parse_variant(NULL, "[joint2]\n", msg, sizeof msg), ZK_EPARSE);
-    assert_non_null(strstr(msg, "duplicate section"));
-    assert_int_equal(parse_variant("cable_limit = ", "carriage_height = 0.5", msg, sizeof msg),
-                     ZK_EPARSE);
-    assert_non_null(strstr(msg, "duplicate key 'carriage_height'"));
-    assert_int_equal(parse_variant("cable_limit = ", "# gone", msg, sizeof msg), ZK_EPARSE);
-    assert_non_null(strstr(msg, "missing key 'cable_limit'"));
-    assert_int_equal(parse_variant("vmax = ", "", msg, sizeof msg), ZK_EPARSE);
-    assert_non_null(strstr(msg, "missing key 'vmax' in [joint0]"));
-    /* parsed but invalid: validation names the field */
-    assert_int_equal(parse_variant("min = ", "min = 5", msg, sizeof msg), ZK_ERANGE);
-    assert_non_null(strstr(msg, "joint 0 min"));
-    /* optional keys default: no error terms, no tool */
+    char msg[ZK_MSG_MAX];
     zk_model_t m;
     const char *minimal =
         "format = zednik-model-1\ncarriage_height = 0.456\ncable_limit = 2.356\n"
@@ -260,7 +142,7 @@ static void test_parse_errors(void **st)
     assert_int_equal(zk_model_parse("", 0, &m, msg, sizeof msg), ZK_EPARSE);
 }
 
-/* The plausibility box (README "Model files"): 1e300..DBL_MAX was accepted
+/* The plausibility box (SPEC 6.6): 1e300..DBL_MAX was accepted
  * for carriage_height, limits, cable_limit, every translation and vmax.
  * Validation names the field; the parser names the line too. */
 typedef struct { zk_mutator f; const char *field; } plaus_case_t;
@@ -323,49 +205,13 @@ static void test_plausibility(void **st)
     assert_int_equal(zk_model_validate(&m, msg, sizeof msg), ZK_OK);
     m.carriage_height = 0;
     assert_int_equal(zk_model_validate(&m, msg, sizeof msg), ZK_OK);
-    /* the parser refuses at the line, with the same rule */
-    struct { const char *find, *repl, *expect; } lines[] = {
-        {"carriage_height = ", "carriage_height = 1e300", "carriage_height: 1e+300 outside [0, 5] m"},
-        {"cable_limit = ", "cable_limit = 1.7e308", "cable_limit: 1.7e+308 outside (0, 4 pi]"},
-        {"world_base = ", "world_base = 0 1e300 0 0.5 -0.5 0.5 -0.5", "world_base: 1e+300 outside"},
-        {"vmax = ", "vmax = 1e300", "joint 0 vmax: 1e+300 outside (0, 100] m/s"},
-        {"min = ", "min = -1e300", "joint 0 min: -1e+300 outside [-10, 10] m"},
-        {"d = ", "d = 1e300", "joint 0 d: 1e+300 outside [-10, 10] m"},
-        {"dd = ", "dd = 0.06", "joint 0 dd: 0.06 outside [-0.05, 0.05] m (error term)"},
-        {"tool = ", "tool = 0 0 20 1 0 0 0", "tool: 20 outside [-10, 10] m"},
-    };
-    char want[64];
-    for (size_t i = 0; i < sizeof lines / sizeof lines[0]; i++) {
-        zk_status s = parse_variant(lines[i].find, lines[i].repl, msg, sizeof msg);
-        snprintf(want, sizeof want, "line %d: ", line_of(lines[i].find));
-        if (s != ZK_ERANGE || !strstr(msg, lines[i].expect) || strncmp(msg, want, strlen(want)))
-            fail_msg("line case %zu: status %d msg '%s' (want '%s%s')", i, s, msg, want,
-                     lines[i].expect);
-    }
-    assert_int_equal(parse_variant(NULL, "", msg, sizeof msg), ZK_OK); /* the file itself */
 }
 
-/* format is the first key (README): a key or a section before it is an
- * error naming that line; comments and blank lines may come first. */
-static void test_format_first(void **st)
+/* The model functions with NULL arguments. */
+static void test_model_null(void **st)
 {
     (void)st;
-    char msg[ZK_MSG_MAX], want[64];
-    int fl = line_of("format = ");
-    assert_int_equal(parse_variant("format = ", "name = early\nformat = zednik-model-1", msg,
-                                   sizeof msg), ZK_EPARSE);
-    snprintf(want, sizeof want, "line %d: the first key must be format", fl);
-    if (!strstr(msg, want)) fail_msg("msg '%s' (want '%s')", msg, want);
-    assert_int_equal(parse_variant("format = ", "[joint0]\nformat = zednik-model-1", msg,
-                                   sizeof msg), ZK_EPARSE);
-    if (!strstr(msg, want)) fail_msg("msg '%s' (want '%s')", msg, want);
-    /* a missing format is reported at the first key */
-    assert_int_equal(parse_variant("format = ", "# no format", msg, sizeof msg), ZK_EPARSE);
-    snprintf(want, sizeof want, "line %d: the first key must be format", fl + 1);
-    if (!strstr(msg, want)) fail_msg("msg '%s' (want '%s')", msg, want);
-    /* comments and blank lines before it are fine */
-    assert_int_equal(parse_variant("format = ", "\n  # x\n\nformat = zednik-model-1", msg,
-                                   sizeof msg), ZK_OK);
+    char msg[ZK_MSG_MAX];
     zk_model_t m;
     assert_int_equal(zk_model_parse(NULL, 0, &m, msg, sizeof msg), ZK_EINVAL);
     assert_non_null(strstr(msg, "NULL"));
@@ -380,10 +226,9 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_nominal),
         cmocka_unit_test(test_validate_rules),
-        cmocka_unit_test(test_round_trip),
-        cmocka_unit_test(test_parse_errors),
+        cmocka_unit_test(test_parse_minimal),
         cmocka_unit_test(test_plausibility),
-        cmocka_unit_test(test_format_first),
+        cmocka_unit_test(test_model_null),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
