@@ -197,7 +197,7 @@ if command -v valgrind > /dev/null; then
     head -c 40000000 /dev/zero | tr '\0' '#' > "$tmp/big.csv"
     bad "out of memory reading a file: a defined message" "big.csv: out of memory" \
         bash -c 'ulimit -v 180000; exec valgrind -q --error-exitcode=9 "$@"' _ \
-        "$ZK" calibrate "$tmp/big.csv" --setup "$SETUP" --out "$tmp/x.model"
+        "$ZK_BIN" calibrate "$tmp/big.csv" --setup "$SETUP" --out "$tmp/x.model"
     rm -f "$tmp/big.csv"
 else
     no "valgrind for the out-of-memory check"

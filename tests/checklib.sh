@@ -29,6 +29,8 @@ expect_error() {
 # never uses), one report per process in DIR/zk.PID.log; tests/run-tests.sh
 # counts every non-empty report as a failure of the check. The wrapper is a
 # script, so "$ZK", ip netns exec and timeout all run it unchanged.
+# ZK_BIN stays the binary itself, for a check that runs its own valgrind.
+ZK_BIN=${ZK:-}
 if [ -n "${ZK_VALGRIND:-}" ] && [ -n "${ZK:-}" ]; then
     mkdir -p "$ZK_VALGRIND"
     zk__vg=$(realpath "$ZK_VALGRIND")
