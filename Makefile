@@ -145,7 +145,7 @@ $(B)/fuzz/fuzz_request: tests/fuzz_request.c tools/common/json_io.c $(FUZZ_DEPS)
 	$(FUZZ_CC) tests/fuzz_request.c tools/common/json_io.c $(LIB_SRC) -ljansson -lm -o $@
 # lcm-gen's C is not ours: built with the sanitizers but without -Werror
 FUZZ_CALIB_SRC := tools/calib/calib_csv.c tools/calib/calib_filter.c tools/calib/calib_setup.c \
-  tools/common/json_util.c tools/common/fmt.c tools/calib/poses_gen.c tools/calib/collide.c
+  tools/common/json_util.c tools/common/fmt.c tools/common/stats.c tools/calib/poses_gen.c tools/calib/collide.c
 $(B)/fuzz/fuzz_calib: tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(FUZZ_DEPS) | deps
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(LIB_SRC) -ljansson -lccd -lm -o $@

@@ -1,22 +1,10 @@
 /* tools/bench/bench.c - the timing harness (see bench.h). */
 #include "bench/bench.h"
+#include "common/clock.h"
+#include "common/stats.h"
 
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
-
-static double zk__now_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e9 + ts.tv_nsec;
-}
-
-static int zk__cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 volatile double zk_bench_sink;
 
@@ -27,13 +15,14 @@ zk_bench_result_t zk_bench_run(double (*fn)(void *ctx, long i), void *ctx, long 
     double sink = 0;
     for (long i = 0; i < batch; i++) sink += fn(ctx, i); /* warm-up */
     for (int r = 0; r < reps; r++) {
-        double t0 = zk__now_ns();
+        double t0 = zk_clock_now();
         for (long i = 0; i < batch; i++) sink += fn(ctx, i);
-        per[r] = (zk__now_ns() - t0) / (double)batch;
+        per[r] = (zk_clock_now() - t0) * 1e9 / (double)batch;
     }
     zk_bench_sink = sink;
-    qsort(per, (size_t)reps, sizeof *per, zk__cmp);
-    zk_bench_result_t res = {per[reps / 2], per[0], per[reps - 1], batch * reps};
+    zk_stats_sort(per, (size_t)reps);
+    zk_bench_result_t res = {zk_percentile_sorted(per, (size_t)reps, 50), per[0], per[reps - 1],
+                             batch * reps};
     free(per);
     return res;
 }

@@ -4,6 +4,8 @@
  * CSV text -> parse -> filter -> both LM stages -> model file and JSON
  * report. Medians over repeated runs; the error tables of one run. */
 #include "bench/bench.h"
+#include "common/clock.h"
+#include "common/stats.h"
 #include "calib/calib.h"
 #include "common/json_io.h"
 #include "common/model_io.h"
@@ -12,25 +14,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-
-static double zk__now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int zk__cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 static double zk__median(double *v, int n)
 {
-    qsort(v, (size_t)n, sizeof *v, zk__cmp);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    return zk_percentile(v, (size_t)n, 50);
 }
 
 void zk_bench_calibration(int reps)
@@ -51,9 +38,9 @@ void zk_bench_calibration(int reps)
     }
     static int drops[ZK_GEN_MAX_SETS][ZK_DROP_COUNT];
     zk_meas_list_t l;
-    double t0 = zk__now();
+    double t0 = zk_clock_now();
     if (zk_genposes(cell, &m, 4, NULL, &l, drops, msg, sizeof msg)) goto out;
-    double t_gen = zk__now() - t0;
+    double t_gen = zk_clock_now() - t0;
     int cand = 0;
     for (int i = 0; i < cell->nsets; i++)
         for (int d = 0; d < ZK_DROP_COUNT; d++) cand += drops[i][d];
@@ -75,23 +62,23 @@ void zk_bench_calibration(int reps)
            "(genposes); realistic data: 10 %% outliers, 0.3 mm sag\n", cand, l.n, t_gen * 1e3);
     double *tt = malloc(sizeof(double) * (size_t)reps), *tf = malloc(sizeof(double) * (size_t)reps);
     for (int k = 0; k < reps; k++) {
-        double a = zk__now();
+        double a = zk_clock_now();
         zk_meas_list_t lp;
         FILE *nul = fopen("/dev/null", "w");
         if (zk_meas_parse(csv, csvlen, &lp, msg, sizeof msg)) break;
-        double b = zk__now();
+        double b = zk_clock_now();
         if (zk_calibrate(&m, &s, &lp, NULL, NULL, r, msg, sizeof msg)) {
             printf("calibration failed: %s\n", msg);
             break;
         }
-        double c = zk__now();
+        double c = zk_clock_now();
         char *js = zk_cal_report_json(r);
         zk_tool_model_write(nul, &r->model);
         fputs(js, nul);
         free(js);
         fclose(nul);
         zk_meas_free(&lp);
-        tt[k] = zk__now() - a;
+        tt[k] = zk_clock_now() - a;
         tf[k] = c - b;
     }
     int np = 0;

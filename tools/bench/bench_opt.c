@@ -3,13 +3,14 @@
  * evaluations, the whole wall, and the quality of the 50-evaluation answer
  * against a long multi-start run of the same loss. */
 #include "bench/bench.h"
+#include "common/clock.h"
+#include "common/stats.h"
 #include "wall/wall_gen.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 typedef struct zk__bo_t {
     zk_model_t m;
@@ -20,13 +21,6 @@ typedef struct zk__bo_t {
     double t_mid[ZK_WALL_CYCLES][ZK_MAX_GROUPS];
     int cyc;
 } zk__bo_t;
-
-static double zk__now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static double zk__loss_call(void *c, long i)
 {
@@ -93,19 +87,13 @@ static double zk__reference(zk__bo_t *b, const double *t50, double f50, long *ev
     return r.f < best ? r.f : best;
 }
 
-static int zk__cmp(const void *a, const void *c)
-{
-    double x = *(const double *)a, y = *(const double *)c;
-    return (x > y) - (x < y);
-}
-
 void zk_bench_optimizer(long calls, int quality)
 {
     zk__bo_t *b = calloc(1, sizeof *b);
     zk_model_nominal(&b->m);
     /* the 80 chained requests, and the whole wall timed in-process */
     double prev[ZK_NJ];
-    double t0 = zk__now();
+    double t0 = zk_clock_now();
     long fevals = 0;
     for (int c = 1; c <= ZK_WALL_CYCLES; c++) {
         zk_wall_cycle_t info;
@@ -117,7 +105,7 @@ void zk_bench_optimizer(long calls, int quality)
         for (int g = 0; g < b->resp.n_groups; g++)
             b->t_mid[c - 1][g] = 0.5 * (b->resp.intervals[g][0] + b->resp.intervals[g][1]);
     }
-    double wall_s = zk__now() - t0;
+    double wall_s = zk_clock_now() - t0;
     printf("optimizer (the wall study's 80 brick-cycle requests)\n");
     /* the loss of a typical cycle: row 5, a right-pallet pick (3 groups) */
     b->cyc = 36;
@@ -146,7 +134,7 @@ void zk_bench_optimizer(long calls, int quality)
     /* quality against a long multi-start run */
     double gap[ZK_WALL_CYCLES];
     long ref_evals = 0;
-    double qt0 = zk__now();
+    double qt0 = zk_clock_now();
     for (int c = 0; c < ZK_WALL_CYCLES; c++) {
         b->scratch = b->req[c];
         zk_optimize(&b->m, &b->scratch, &b->ws, &b->resp);
@@ -157,15 +145,15 @@ void zk_bench_optimizer(long calls, int quality)
     }
     double sorted[ZK_WALL_CYCLES];
     memcpy(sorted, gap, sizeof sorted);
-    qsort(sorted, ZK_WALL_CYCLES, sizeof *sorted, zk__cmp);
+    zk_stats_sort(sorted, ZK_WALL_CYCLES);
     int worst = 0;
     for (int c = 1; c < ZK_WALL_CYCLES; c++)
         if (gap[c] > gap[worst]) worst = c;
     printf("  quality at 50 evaluations vs a multi-start reference (%ld evaluations per "
-           "request, %.1f s):\n", ref_evals / ZK_WALL_CYCLES, zk__now() - qt0);
+           "request, %.1f s):\n", ref_evals / ZK_WALL_CYCLES, zk_clock_now() - qt0);
     double mean = 0;
     for (int c = 0; c < ZK_WALL_CYCLES; c++) mean += gap[c] / ZK_WALL_CYCLES;
     printf("    median gap %.2f %% (target <= 0.5 %%), worst %.2f %% at cycle %d (target <= 3 %%)"
-           ", mean %.2f %%\n", sorted[ZK_WALL_CYCLES / 2], gap[worst], worst + 1, mean);
+           ", mean %.2f %%\n", zk_percentile_sorted(sorted, ZK_WALL_CYCLES, 50), gap[worst], worst + 1, mean);
     free(b);
 }

@@ -2,6 +2,7 @@
  * and poses whose inter-reflector distances leave their medians (a swapped
  * or disturbed reflector) by more than the threshold. */
 #include "calib/calib.h"
+#include "common/stats.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -15,12 +16,6 @@ static double zk__dist(const double a[3], const double b[3])
                 (a[2] - b[2]) * (a[2] - b[2]));
 }
 
-static int zk__cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 void zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_filter_t *out)
 {
     memset(out, 0, sizeof *out);
@@ -32,8 +27,7 @@ void zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_
             if (l->m[i].have == all)
                 d[n++] = zk__dist(l->m[i].r[zk__pair[p][0]], l->m[i].r[zk__pair[p][1]]);
         if (!n) continue;
-        qsort(d, (size_t)n, sizeof *d, zk__cmp);
-        out->median[p] = n % 2 ? d[n / 2] : 0.5 * (d[n / 2 - 1] + d[n / 2]);
+        out->median[p] = zk_percentile(d, (size_t)n, 50);
     }
     free(d);
     for (int i = 0; i < l->n; i++) {

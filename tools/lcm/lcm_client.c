@@ -1,5 +1,6 @@
 /* tools/lcm/lcm_client.c - the client side of zkd's protocol (lcm_client.h). */
 #include "lcm/lcm_client.h"
+#include "common/clock.h"
 
 #include <string.h>
 #include <time.h>
@@ -13,13 +14,6 @@ static void zk__on_response(const lcm_recv_buf_t *rb, const char *ch, void *user
     if (m.request_id == c->want && !c->got && c->resp && zk_lcm_to_response(&m, c->resp) == ZK_OK)
         c->got = 1;
     zednik_optimize_response_t_decode_cleanup(&m);
-}
-
-static double zk__now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
 int zk_lcm_client_open(zk_lcm_client_t *c, const char *url, const char *channel,
@@ -47,9 +41,9 @@ int zk_lcm_client_call(zk_lcm_client_t *c, const zk_request_t *req, int64_t id, 
     c->resp = resp;
     for (int attempt = 0; attempt <= retries; attempt++) {
         zednik_optimize_request_t_publish(c->lcm, c->channel, &m);
-        double end = zk__now() + timeout / (retries + 1);
+        double end = zk_clock_now() + timeout / (retries + 1);
         while (!c->got) {
-            double left = end - zk__now();
+            double left = end - zk_clock_now();
             if (left <= 0) break;
             lcm_handle_timeout(c->lcm, (int)(left * 1e3) + 1);
         }

@@ -5,10 +5,12 @@
  * response, 3 on timeout, 2 on bad input. `--repeat N` sends N requests
  * with consecutive ids (load tests). */
 #define _GNU_SOURCE
+#include "common/clock.h"
 #include "common/cli.h"
 #include "zk/commands.h"
 #include "common/fmt.h"
 #include "common/json_io.h"
+#include "common/stats.h"
 #include "lcm/lcm_client.h"
 
 #include <lcm/lcm.h>
@@ -16,19 +18,6 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
-
-static double zk__now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int zk__cmp_d(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 static int64_t zk__fresh_id(void)
 {
@@ -73,16 +62,16 @@ int zk_cmd_send(int argc, char **argv)
         zk_cli_die(&c, "cannot open LCM at '%s'", v[0] ? v[0] : "(default)");
     int rc = 0;
     double *rtt = stats ? malloc(sizeof *rtt * (size_t)repeat) : NULL;
-    double t_all = zk__now();
+    double t_all = zk_clock_now();
     for (int n = 0; n < repeat && rc == 0; n++) {
-        double t_req = zk__now();
+        double t_req = zk_clock_now();
         if (zk_lcm_client_call(&cl, req, id + n, timeout, retries, resp) != 0) {
             fprintf(stderr, "zk send: no response for request_id %lld within %g s (%d tries)\n",
                     (long long)(id + n), timeout, retries + 1);
             rc = 3;
             break;
         }
-        if (rtt) rtt[n] = zk__now() - t_req;
+        if (rtt) rtt[n] = zk_clock_now() - t_req;
         if (repeat == 1 && !stats) {
             char *json = zk_json_response(resp);
             puts(json);
@@ -93,11 +82,12 @@ int zk_cmd_send(int argc, char **argv)
         printf("%d responses, ids %lld .. %lld, all matched\n", repeat, (long long)id,
                (long long)(id + repeat - 1));
     if (rtt && rc == 0) {
-        double wall = zk__now() - t_all;
-        qsort(rtt, (size_t)repeat, sizeof *rtt, zk__cmp_d);
+        double wall = zk_clock_now() - t_all;
+        size_t n = (size_t)repeat;
+        zk_stats_sort(rtt, n);
         printf("rtt_p50_ms=%.3f rtt_p99_ms=%.3f rtt_max_ms=%.3f rate_per_s=%.1f n=%d\n",
-               1e3 * rtt[repeat / 2], 1e3 * rtt[(int)(0.99 * (repeat - 1))], 1e3 * rtt[repeat - 1],
-               repeat / wall, repeat);
+               1e3 * zk_percentile_sorted(rtt, n, 50), 1e3 * zk_percentile_sorted(rtt, n, 99),
+               1e3 * rtt[n - 1], repeat / wall, repeat);
     }
     free(rtt);
     zk_lcm_client_close(&cl);

@@ -4,6 +4,7 @@
  * cell's baseline rule and the same loss; prints the summary per row and for
  * the wall, optionally as JSON, CSVs and request files. */
 #define _GNU_SOURCE
+#include "common/clock.h"
 #include "common/cli.h"
 #include "zk/commands.h"
 #include "common/fmt.h"
@@ -48,13 +49,6 @@ typedef struct zk__study_t {
     double path_opt[ZK_WALL_CYCLES][ZK_MAX_PATH][ZK_NJ], path_base[ZK_WALL_CYCLES][ZK_MAX_PATH][ZK_NJ];
 } zk__study_t;
 
-static double zk__now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 static double zk__travel(const zk_response_t *r)
 {
     double s = 0;
@@ -76,10 +70,10 @@ static void zk__progress(int done, int total, double t0)
     if (isatty(2)) {
         int w = 40, k = done * w / total;
         fprintf(stderr, "\r  [%.*s%*s] %d/%d cycles %.1f s", k, "########################################", w - k, "",
-                done, total, zk__now() - t0);
+                done, total, zk_clock_now() - t0);
         if (done == total) fputc('\n', stderr);
     } else if (done % 10 == 0 || done == total) {
-        fprintf(stderr, "zk wall: %d/%d cycles, %.1f s\n", done, total, zk__now() - t0);
+        fprintf(stderr, "zk wall: %d/%d cycles, %.1f s\n", done, total, zk_clock_now() - t0);
     }
 }
 
@@ -92,7 +86,7 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
     zk_lcm_client_t cl;
     if (s->lcm_url && zk_lcm_client_open(&cl, s->lcm_url, NULL, NULL) != 0)
         zk_cli_die(c, "cannot open LCM at '%s'", s->lcm_url);
-    double t0 = zk__now();
+    double t0 = zk_clock_now();
     /* fresh ids for every run (zkd answers a repeated id from its cache,
      * which would be wrong for a sweep's next weight): microseconds * 1024
      * plus the pid, then one id per cycle */
@@ -115,7 +109,7 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
             fclose(f);
             free(json);
         }
-        double t1 = zk__now();
+        double t1 = zk_clock_now();
         zk_status st;
         if (s->lcm_url) {
             if (zk_lcm_client_call(&cl, &s->req, id0 + k, 30.0, 2, &s->resp) != 0)
@@ -124,7 +118,7 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
         } else {
             st = zk_optimize(&c->model, &s->req, &s->ws, &s->resp);
         }
-        cy->opt_s = zk__now() - t1;
+        cy->opt_s = zk_clock_now() - t1;
         if (st && st != ZK_EINFEASIBLE) zk_cli_die(c, "cycle %d: %s", k, s->resp.message);
         cy->n_groups = s->resp.n_groups;
         memcpy(cy->t_opt, s->resp.solutions, sizeof cy->t_opt);

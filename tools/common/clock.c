@@ -1,0 +1,11 @@
+/* tools/common/clock.c - the tools' monotonic clock (clock.h). */
+#include "common/clock.h"
+
+#include <time.h>
+
+double zk_clock_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
