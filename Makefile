@@ -137,22 +137,25 @@ $(ORACLE): $(B)/obj/tests/oracle_eigen.o $(B)/obj/tests/testutil.o $(LIB)
 # sanitizers (tests/fuzz_request.c says how to run it longer).
 FUZZ := $(B)/fuzz/fuzz_request $(B)/fuzz/fuzz_lcm $(B)/fuzz/fuzz_calib
 FUZZ_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
-  -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+  -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 FUZZ_DEPS := $(LIB_SRC) $(wildcard include/zednik/*.h src/*.h tools/*/*.h) $(LCMGEN_C)/.stamp
 fuzz: $(FUZZ)
 $(B)/fuzz/fuzz_request: tests/fuzz_request.c tools/common/json_io.c $(FUZZ_DEPS) | deps
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_request.c tools/common/json_io.c $(LIB_SRC) -ljansson -lm -o $@
-# lcm-gen's C is not ours: built with the sanitizers but without -Werror
 FUZZ_CALIB_SRC := tools/calib/calib_csv.c tools/calib/calib_filter.c tools/calib/calib_setup.c \
   tools/common/json_util.c tools/common/fmt.c tools/common/stats.c tools/calib/poses_gen.c tools/calib/collide.c
 $(B)/fuzz/fuzz_calib: tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(FUZZ_DEPS) | deps
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(LIB_SRC) -ljansson -lccd -lm -o $@
+# lcm-gen's C is not ours: built with the sanitizers but without -Werror;
+# no sanitizer report is recoverable (check_fuzz.sh also halts on the
+# first), so a report in the generated decoder fails the run
 FUZZ_LCMGEN_OBJ := $(LCM_TYPES:lcmtypes/%.lcm=$(B)/fuzz/obj/%.o)
 $(B)/fuzz/obj/%.o: $(LCMGEN_C)/%.c
 	@mkdir -p $(@D)
-	clang -std=c11 -O1 -g -I$(LCMGEN_C) -w -fsanitize=fuzzer-no-link,address,undefined -c $< -o $@
+	clang -std=c11 -O1 -g -I$(LCMGEN_C) -w -fsanitize=fuzzer-no-link,address,undefined \
+	  -fno-sanitize-recover=all -c $< -o $@
 $(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_DEPS) $(FUZZ_LCMGEN_OBJ) | deps
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_LCMGEN_OBJ) $(LIB_SRC) \

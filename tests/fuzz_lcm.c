@@ -1,7 +1,10 @@
 /* tests/fuzz_lcm.c - libFuzzer target for the daemon's receive path: the
  * layout check, the generated LCM decoder, the conversion to a request and
  * its validation and preparation. LeakSanitizer catches a decoder that
- * allocates and fails (the layout check must prevent that). Run longer:
+ * allocates and fails (the layout check must prevent that); UBSan the
+ * generated decoder's memcpy(NULL, buf, 0) on empty arrays (the layout
+ * check answers n_groups = 0 before decoding). Seeds: tests/fuzz_corpus_lcm.
+ * Run longer:
  *   make fuzz && build/fuzz/fuzz_lcm -max_total_time=3600 build/fuzz/corpus_lcm */
 #include <stdint.h>
 #include <stdlib.h>
@@ -43,7 +46,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         data = enc;
         size = (size_t)n - (data[size % (size_t)n] & 1);
     }
-    if (zk_lcm_request_precheck(data, size, &id, msg, sizeof msg) != 0) return 0;
+    int pre = zk_lcm_request_precheck(data, size, &id, msg, sizeof msg);
+    if (pre > 0) { /* answered without decoding: the reply channel is in the packet */
+        if (strnlen(zk_lcm_request_reply_channel(data), size) >= size) abort();
+        return 0;
+    }
+    if (pre < 0) return 0;
     zednik_optimize_request_t m;
     if (zednik_optimize_request_t_decode(data, 0, (int)size, &m) < 0) abort(); /* precheck lied */
     if (m.request_id != id) abort();

@@ -64,7 +64,19 @@ int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg,
         snprintf(msg, cap, "truncated or malformed (%zu bytes, id %lld)", len, (long long)*id);
         return -1;
     }
+    /* LCM 1.3.1 decodes an empty boolean array with memcpy(NULL, buf, 0)
+     * (undefined behaviour); no request has zero groups, so it is answered
+     * with the library's error before the decoder sees it */
+    if (ng == 0) {
+        snprintf(msg, cap, "group_sizes: 0 groups; need at least one");
+        return 1;
+    }
     return 0;
+}
+
+const char *zk_lcm_request_reply_channel(const void *buf)
+{
+    return (const char *)buf + 32; /* after the fingerprint, id, counts, length */
 }
 
 zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_t *m,

@@ -25,9 +25,16 @@
 /* Checks an encoded request before it is decoded: the fingerprint, the
  * counts against the maxima (the generated decoder would allocate what
  * they say), and the whole layout (the generated decoder leaks on a packet
- * that ends early; every string must end in its NUL). Returns 0, or -1
- * with msg. On success *id is the request_id and decoding cannot fail. */
+ * that ends early; every string must end in its NUL). Returns 0 (*id is
+ * the request_id and decoding cannot fail), -1 with msg (undecodable), or
+ * 1: well formed but not to be decoded (n_groups = 0, on which the
+ * generated decoder has undefined behaviour); *id is set and msg is the
+ * error answer (status ZK_ESIZE), naming the field. */
 int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg, size_t cap);
+
+/* The reply_channel inside an encoded request that passed the precheck
+ * (return value 0 or 1): a NUL-terminated string in buf. */
+const char *zk_lcm_request_reply_channel(const void *buf);
 
 /* Decoded LCM request -> zk_request_t (not validated). */
 zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_t *m,
