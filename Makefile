@@ -42,13 +42,18 @@ $(foreach c,$(COMPONENTS),$(eval $(call comp_lib,$(c)): \
 COMMON_A := $(call comp_lib,common)
 LCM_A := $(call comp_lib,lcm) $(LCMGEN_OBJ)
 CALIB_A := $(call comp_lib,calib)
+# zkd's request handling (all of tools/zkd/ but main) is an archive too, so
+# tests/test_zkd.c drives it in-process
+ZKD_LIB_SRC := $(filter-out tools/zkd/zkd.c,$(wildcard tools/zkd/*.c))
+ZKD_A := $(call comp_lib,zkd)
+$(ZKD_A): $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(ZKD_LIB_SRC))
 WALL_A := $(call comp_lib,wall)
 JSON_LIBS := -ljansson
 LCM_LIBS := -llcm
 CALIB_LIBS := -lspqr -lcholmod -lsuitesparseconfig -lccd
 
 ZK_OBJ := $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(wildcard tools/zk/*.c tools/*/zk_*.c))
-ZKD_OBJ := $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(wildcard tools/zkd/*.c))
+ZKD_OBJ := $(B)/obj/tools/zkd/zkd.o
 BENCH_OBJ := $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(wildcard tools/bench/*.c))
 BINS := $(B)/bin/zk $(B)/bin/zkd $(B)/bin/zk-bench
 
@@ -105,13 +110,13 @@ $(B)/lib/libzk_%.a:
 	rm -f $@
 	ar rcs $@ $^
 
-ALL_A := $(WALL_A) $(CALIB_A) $(LCM_A) $(COMMON_A) $(LIB)
+ALL_A := $(ZKD_A) $(WALL_A) $(CALIB_A) $(LCM_A) $(COMMON_A) $(LIB)
 ALL_LIBS := $(JSON_LIBS) $(LCM_LIBS) $(CALIB_LIBS)
 $(B)/bin/zk: $(ZK_OBJ) $(ALL_A)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) $^ $(ALL_LIBS) $(LDLIBS) -o $@
 
-$(B)/bin/zkd: $(ZKD_OBJ) $(LCM_A) $(COMMON_A) $(LIB)
+$(B)/bin/zkd: $(ZKD_OBJ) $(ZKD_A) $(LCM_A) $(COMMON_A) $(LIB)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) $^ $(LCM_LIBS) $(LDLIBS) -o $@
 
@@ -164,7 +169,7 @@ $(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c
 # The unit tests again under clang's ASan and UBSan (by hand; make test
 # already runs them under valgrind).
 SAN_TESTS := $(TEST_SRC:tests/%.c=$(B)/san/%)
-SAN_SRC := tests/testutil.c $(foreach c,$(COMPONENTS),$(call comp_src,$(c))) $(LIB_SRC)
+SAN_SRC := tests/testutil.c $(foreach c,$(COMPONENTS),$(call comp_src,$(c))) $(ZKD_LIB_SRC) $(LIB_SRC)
 $(B)/san/test_%: tests/test_%.c $(SAN_SRC) $(LCMGEN_C)/.stamp | deps
 	@mkdir -p $(@D)
 	clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \

@@ -1,0 +1,345 @@
+/* tests/test_zkd.c - zkd's request handling (tools/zkd/serve.c) in-process
+ * over LCM's memq:// (no network, no root): a valid request gets the same
+ * answer as zk_optimize, an invalid one an error naming the field on its
+ * reply_channel, malformed packets are counted and dropped, n_groups = 0
+ * is answered without the generated decoder, a repeated id gets the cached
+ * bytes, the heartbeat's counters, the stop signal (best point, status
+ * budget, "stopped by SIGTERM"), and heartbeats during a long request. The
+ * namespace tests over UDP multicast are tests/check_lcm.sh. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "common/json_io.h"
+#include "zkd/serve.h"
+
+typedef struct got_t {
+    int n;                      /* responses seen */
+    zednik_optimize_response_t last;
+    int have_last;
+    unsigned char raw[1 << 16]; /* the last response's bytes */
+    int raw_len;
+    int n_status;
+    zednik_status_t status;
+    int have_status;
+} got_t;
+
+static lcm_t *L;
+static zk_serve_t *S;
+static got_t G, GR; /* ZK_OPTIMIZE_RESPONSE, MY_REPLIES */
+static volatile sig_atomic_t STOP;
+static zk_request_t REQ;
+static char CFG[ZK_MAX_POSES][2];
+static char *CFGP[ZK_MAX_POSES];
+
+static void on_resp(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)ch;
+    got_t *g = user;
+    if (g->have_last) zednik_optimize_response_t_decode_cleanup(&g->last);
+    g->have_last = zednik_optimize_response_t_decode(rb->data, 0, (int)rb->data_size, &g->last) >= 0;
+    assert_true(g->have_last);
+    assert_true(rb->data_size <= sizeof g->raw);
+    memcpy(g->raw, rb->data, rb->data_size);
+    g->raw_len = (int)rb->data_size;
+    g->n++;
+}
+
+static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)ch;
+    got_t *g = user;
+    if (g->have_status) zednik_status_t_decode_cleanup(&g->status);
+    g->have_status = zednik_status_t_decode(rb->data, 0, (int)rb->data_size, &g->status) >= 0;
+    g->n_status++;
+}
+
+/* Dispatches everything queued (requests, then the answers they publish). */
+static void pump(void)
+{
+    while (lcm_handle_timeout(L, 20) > 0) {}
+}
+
+static void send_raw(const void *buf, int len)
+{
+    assert_int_equal(lcm_publish(L, ZK_CHANNEL_REQUEST, buf, (unsigned)len), 0);
+    pump();
+}
+
+static int encode(const zk_request_t *r, int64_t id, const char *reply, unsigned char *buf, int cap)
+{
+    zednik_optimize_request_t m;
+    zk_lcm_from_request(r, id, reply, &m, CFG, CFGP);
+    int n = zednik_optimize_request_t_encode(buf, 0, cap, &m);
+    assert_true(n > 0);
+    return n;
+}
+
+static void send_req(const zk_request_t *r, int64_t id, const char *reply)
+{
+    static unsigned char buf[1 << 16];
+    send_raw(buf, encode(r, id, reply, buf, sizeof buf));
+}
+
+static int setup(void **st)
+{
+    (void)st;
+    zk_model_t m;
+    zk_model_nominal(&m);
+    char msg[256];
+    size_t len;
+    char *text = zk_read_file("tests/data/brick_cycle.json", &len, msg, sizeof msg);
+    assert_non_null(text);
+    assert_int_equal(zk_json_read_request(text, len, &m, &REQ, msg, sizeof msg), ZK_OK);
+    free(text);
+    memset(&G, 0, sizeof G);
+    memset(&GR, 0, sizeof GR);
+    L = lcm_create("memq://");
+    assert_non_null(L);
+    S = malloc(sizeof *S);
+    assert_non_null(S);
+    zk_serve_defaults(S);
+    S->log = tmpfile();
+    assert_non_null(S->log);
+    S->level = ZK_LOG_DEBUG;
+    STOP = 0;
+    S->stop = &STOP;
+    assert_int_equal(zk_serve_start(S, L), 0);
+    lcm_subscribe(L, ZK_CHANNEL_RESPONSE, on_resp, &G);
+    lcm_subscribe(L, "MY_REPLIES", on_resp, &GR);
+    lcm_subscribe(L, ZK_CHANNEL_STATUS, on_status, &G);
+    pump();
+    return 0;
+}
+
+static int teardown(void **st)
+{
+    (void)st;
+    zk_serve_end(S);
+    fclose(S->log);
+    free(S);
+    lcm_destroy(L);
+    if (G.have_last) zednik_optimize_response_t_decode_cleanup(&G.last);
+    if (GR.have_last) zednik_optimize_response_t_decode_cleanup(&GR.last);
+    if (G.have_status) zednik_status_t_decode_cleanup(&G.status);
+    return 0;
+}
+
+/* The whole log so far, for the lines a request must leave. */
+static const char *log_text(void)
+{
+    static char buf[1 << 16];
+    fflush(S->log);
+    long end = ftell(S->log);
+    rewind(S->log);
+    size_t n = fread(buf, 1, sizeof buf - 1, S->log);
+    buf[n] = '\0';
+    fseek(S->log, end, SEEK_SET);
+    return buf;
+}
+
+static void test_valid_request(void **st)
+{
+    (void)st;
+    send_req(&REQ, 11, "");
+    assert_int_equal(G.n, 1);
+    assert_true(G.last.request_id == 11);
+    /* the same answer as the library in-process */
+    zk_model_t m;
+    zk_model_nominal(&m);
+    zk_request_t r = REQ;
+    static zk_workspace_t ws;
+    static zk_response_t want;
+    zk_optimize(&m, &r, &ws, &want);
+    assert_true(want.status >= 0);
+    assert_int_equal(G.last.status, want.status);
+    assert_int_equal(G.last.fevals, want.fevals);
+    assert_int_equal(G.last.n_groups, want.n_groups);
+    for (int g = 0; g < want.n_groups; g++) assert_true(G.last.solutions[g] == want.solutions[g]);
+    assert_true(G.last.loss == want.loss);
+    assert_int_equal(G.last.n_path, want.n_path);
+    assert_int_equal(S->requests, 1);
+    assert_int_equal(S->errors, 0);
+    assert_non_null(strstr(log_text(), "request id=11 groups=3"));
+}
+
+static void test_invalid_request(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ;
+    r.group_sizes[2] = 2; /* sizes no longer add up to the poses */
+    send_req(&r, 12, "MY_REPLIES");
+    assert_int_equal(G.n, 0);
+    assert_int_equal(GR.n, 1);
+    assert_true(GR.last.request_id == 12);
+    assert_int_equal(GR.last.status, ZK_ESIZE);
+    assert_string_equal(GR.last.status_name, "size");
+    assert_non_null(strstr(GR.last.status_message, "group_sizes"));
+    assert_int_equal(S->errors, 1);
+    assert_non_null(strstr(log_text(), "request id=12"));
+}
+
+static void test_malformed_dropped(void **st)
+{
+    (void)st;
+    static unsigned char buf[1 << 16];
+    int n = encode(&REQ, 13, "", buf, sizeof buf);
+    send_raw(buf, n - 1);           /* truncated */
+    send_raw("not a request", 13);  /* garbage */
+    buf[0] ^= 1;                    /* wrong fingerprint */
+    send_raw(buf, n);
+    assert_int_equal(G.n, 0);
+    assert_int_equal(S->undecodable, 3);
+    assert_int_equal(S->requests, 0);
+    assert_non_null(strstr(log_text(), "undecodable packet (13 bytes)"));
+    /* still serving */
+    send_req(&REQ, 14, "");
+    assert_int_equal(G.n, 1);
+    assert_true(G.last.request_id == 14);
+}
+
+static void test_zero_groups(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ;
+    r.n_groups = r.n_lin = 0; /* LCM 1.3.1's decoder: memcpy(NULL, buf, 0) */
+    send_req(&r, 15, "MY_REPLIES");
+    assert_int_equal(GR.n, 1);
+    assert_true(GR.last.request_id == 15);
+    assert_int_equal(GR.last.status, ZK_ESIZE);
+    assert_string_equal(GR.last.status_message, "group_sizes: 0 groups; need at least one");
+    assert_int_equal(S->errors, 1);
+}
+
+static void test_repeated_id_cached(void **st)
+{
+    (void)st;
+    send_req(&REQ, 16, "");
+    assert_int_equal(G.n, 1);
+    unsigned char first[sizeof G.raw];
+    int first_len = G.raw_len;
+    memcpy(first, G.raw, (size_t)first_len);
+    send_req(&REQ, 16, "");
+    assert_int_equal(G.n, 2);
+    assert_int_equal(G.raw_len, first_len);
+    assert_memory_equal(G.raw, first, (size_t)first_len); /* elapsed_s too: the same bytes */
+    assert_int_equal(S->cached, 1);
+    assert_int_equal(S->requests, 2);
+    assert_non_null(strstr(log_text(), "request id=16 repeated: cached response"));
+}
+
+static void test_heartbeat_counters(void **st)
+{
+    (void)st;
+    static unsigned char buf[1 << 16];
+    zk_request_t bad = REQ;
+    bad.group_sizes[2] = 2;
+    send_req(&REQ, 21, "");
+    send_req(&REQ, 21, "");
+    send_req(&bad, 22, "");
+    send_raw(buf, encode(&REQ, 23, "", buf, sizeof buf) - 3);
+    S->next_beat = 0; /* due now */
+    int before = G.n_status;
+    zk_serve_tick(S);
+    pump();
+    assert_int_equal(G.n_status, before + 1);
+    assert_true(G.have_status);
+    assert_int_equal(G.status.requests, 3);
+    assert_int_equal(G.status.errors, 1);
+    assert_int_equal(G.status.undecodable, 1);
+    assert_int_equal(G.status.cached, 1);
+    assert_true(G.status.p99_latency_s > 0 && G.status.last_latency_s > 0);
+    assert_true(G.status.uptime_s >= 0);
+    assert_string_equal(G.status.model_name, S->model.name);
+    assert_int_equal(strlen(G.status.model_hash), 16);
+    /* not due again: no second heartbeat within the second */
+    int ms = zk_serve_tick(S);
+    pump();
+    assert_int_equal(G.n_status, before + 1);
+    assert_true(ms > 0 && ms <= 1001);
+}
+
+static void test_stop_signal(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ;
+    r.max_feval = 100000;
+    r.time_limit_s = 3600;
+    STOP = SIGTERM; /* as if it came during the request */
+    send_req(&r, 31, "");
+    assert_int_equal(G.n, 1);
+    assert_int_equal(G.last.status, ZK_RESULT_BUDGET);
+    assert_string_equal(G.last.status_message, "stopped by SIGTERM");
+    assert_int_equal(G.last.fevals, 1); /* stopped at the first evaluation */
+    assert_int_equal(G.last.n_groups, 3);
+    assert_true(G.last.n_path > 0);
+    STOP = SIGINT;
+    send_req(&r, 32, "");
+    assert_string_equal(G.last.status_message, "stopped by SIGINT");
+    assert_non_null(strstr(log_text(), "message=stopped by SIGINT"));
+}
+
+/* A request far from converging that runs to its time limit: 16 groups of
+ * 15 poses on long entry lines (as tests/check_lcm.sh's slow request). */
+static void slow_request(zk_request_t *r, double time_limit)
+{
+    const double s = 0.7071067811865476;
+    zk_model_t m;
+    zk_model_nominal(&m);
+    zk_request_defaults(r, &m);
+    const double start[7] = {2.14, 0, 2.556, 0, s, 0, s};
+    const double a[7] = {1.3, -1.0, 1.9, 0, s, -s, 0}, b[7] = {1.0, 1.65, 0.8, 0, s, s, 0};
+    r->n_poses = 1 + 16 * 15;
+    for (int i = 0; i < r->n_poses; i++) {
+        const double *p = i == 0 ? start : ((i - 1) / 15) % 2 == 0 ? a : b;
+        memcpy(r->poses[i].p, p, sizeof r->poses[i].p);
+        memcpy(r->poses[i].q, p + 3, sizeof r->poses[i].q);
+    }
+    r->n_groups = r->n_lin = 16;
+    for (int g = 0; g < 16; g++) {
+        r->group_sizes[g] = 15;
+        r->lin_interpolation[g] = 1;
+    }
+    r->has_seed = 1;
+    memset(r->seed, 0, sizeof r->seed);
+    r->max_feval = 100000;
+    r->interpolation_points = 32;
+    r->time_limit_s = time_limit;
+    r->has_bounds = 1;
+    r->bounds[0] = -1;
+    r->bounds[1] = 1;
+}
+
+static void test_heartbeat_during_long_request(void **st)
+{
+    (void)st;
+    static zk_request_t r;
+    slow_request(&r, 2.2); /* ends by the time limit, past two heartbeats */
+    int64_t beats = S->beats;
+    int seen = G.n_status;
+    send_req(&r, 41, "");
+    assert_int_equal(G.n, 1);
+    assert_string_equal(G.last.status_message, "time limit reached; best point returned");
+    /* the heartbeats went out from within the optimization at 1 Hz */
+    assert_true(S->beats - beats >= 2);
+    assert_true(G.n_status - seen >= 2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_valid_request, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_invalid_request, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_malformed_dropped, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_zero_groups, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_repeated_id_cached, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_heartbeat_counters, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_stop_signal, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_heartbeat_during_long_request, setup, teardown),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

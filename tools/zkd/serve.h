@@ -1,0 +1,83 @@
+/* tools/zkd/serve.h - zkd's request handling without its main(): one
+ * packet in (layout check, decode, convert, optimize), one response out
+ * (encode, publish, remember for repeated request_ids), the counters and the
+ * 1 Hz heartbeat (SPEC 6.1, 7). Tests drive it in-process over memq://.
+ * Buffers are allocated at zk_serve_start; LCM's generated decoder still
+ * allocates per request (and frees at the end of it). Single-threaded. */
+#ifndef ZK_TOOLS_ZKD_SERVE_H
+#define ZK_TOOLS_ZKD_SERVE_H
+
+#include <lcm/lcm.h>
+#include <signal.h>
+#include <stdio.h>
+#include "lcm/lcm_conv.h"
+
+#define ZK_SERVE_LAT_WINDOW 1024 /* requests behind the heartbeat's p99 */
+
+enum { ZK_LOG_ERROR, ZK_LOG_WARN, ZK_LOG_INFO, ZK_LOG_DEBUG };
+
+typedef struct zk_serve_slot_t {
+    int64_t id;
+    int used;
+    int len;
+    unsigned char *buf;
+} zk_serve_slot_t;
+
+typedef struct zk_serve_t {
+    /* set by the caller before zk_serve_start (zk_serve_defaults first) */
+    zk_model_t model;
+    const char *req_ch, *resp_ch, *status_ch;
+    int level;                    /* ZK_LOG_*: lines up to it are written */
+    FILE *log;                    /* NULL: stderr */
+    int cache_n;                  /* responses kept for repeated ids, 0 .. 1024 */
+    volatile sig_atomic_t *stop;  /* a signal number: stop the optimization now */
+    /* the counters of the heartbeat */
+    int64_t requests, errors, undecodable, cached;
+    int64_t beats;                /* heartbeats published */
+    double last_lat;
+    /* internal */
+    lcm_t *lcm;
+    lcm_subscription_t *sub;
+    char hash[17];
+    char stop_msg[48];
+    zk_request_t req;
+    zk_workspace_t ws;
+    zk_response_t resp;
+    double *rows[ZK_MAX_PATH];
+    unsigned char *enc;
+    int cache_next;
+    zk_serve_slot_t *cache;
+    double lat[ZK_SERVE_LAT_WINDOW], lat_tmp[ZK_SERVE_LAT_WINDOW];
+    long lat_n;
+    double t_start, next_beat;
+} zk_serve_t;
+
+/* The defaults: the nominal model, channels ZK_OPTIMIZE_REQUEST /
+ * ZK_OPTIMIZE_RESPONSE / ZK_STATUS, level info, 16 cached responses. */
+void zk_serve_defaults(zk_serve_t *s);
+
+/* Allocates the buffers, subscribes to req_ch on lcm and publishes the
+ * first heartbeat. 0, or -1 (out of memory, or the subscription failed). */
+int zk_serve_start(zk_serve_t *s, lcm_t *lcm);
+
+/* One packet from the request channel (the subscription calls it; public
+ * for tests): answered exactly once when it decodes, else counted and
+ * logged. */
+void zk_serve_packet(zk_serve_t *s, const void *data, size_t len);
+
+/* Publishes the heartbeat when one is due (also called between a long
+ * request's evaluations); returns the milliseconds until the next one. */
+int zk_serve_tick(zk_serve_t *s);
+
+/* The heartbeat as it would be published now; the strings point into s. */
+void zk_serve_status(zk_serve_t *s, zednik_status_t *out);
+
+/* One log line "<UTC time> zkd <level>: ..." when level <= s->level. A
+ * failing write (a closed log pipe) is ignored: service goes on. */
+void zk_serve_log(const zk_serve_t *s, int level, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* Unsubscribes and frees what zk_serve_start allocated (not the lcm). */
+void zk_serve_end(zk_serve_t *s);
+
+#endif
