@@ -3,8 +3,11 @@
 # private network namespace made here (its own lo with multicast, ttl=0;
 # nothing reaches the host's network) and deleted afterwards: end to end
 # against zk optimize, a Python client on LCM's own bindings, a bounded
-# load, 10,000 bad packets, kill -9 and SIGTERM mid-request, a log replay,
-# and one run under valgrind.
+# load, 10,000 bad packets, SIGHUP, a log pipe whose reader goes away
+# (SIGPIPE), kill -9 mid-request, SIGTERM during a long request (heartbeats
+# go on, the best point is answered at once), a log replay, and one run
+# under valgrind. Every wait is bounded (zk_wait_bounded): a hung step
+# fails with its name.
 set -u
 B=${1:-build}
 ZK=$(realpath "$B/bin/zk")
@@ -25,6 +28,7 @@ cleanup() {
 trap cleanup EXIT
 
 if [ "$(id -u)" -ne 0 ]; then no "the LCM tests need root for a private network namespace"; exit 1; fi
+msg=$(zk_lcm_tools_check) || { no "$msg"; exit 1; }
 zk_netns_up "$NS" || { no "a private network namespace with a multicast lo"; exit 1; }
 in_ns() { ip netns exec "$NS" "$@"; }
 
@@ -65,7 +69,7 @@ rc=$?
     || no "zkd bad model: rc $rc $(cat "$tmp/err")"
 
 # --- logging the first session for the replay test
-ip netns exec "$NS" lcm-logger -q -f --lcm-url="$URL" -c 'ZK_OPTIMIZE_.*' "$tmp/session.log" > /dev/null 2>&1 &
+ip netns exec "$NS" "$ZK_LCM_LOGGER" -q -f --lcm-url="$URL" -c 'ZK_OPTIMIZE_.*' "$tmp/session.log" > /dev/null 2>&1 &
 LOGGER=$!
 pids+=("$LOGGER")
 start_zkd "$ZKD" --lcm-url "$URL" --log-level info || no "zkd did not start"
@@ -84,6 +88,18 @@ grep -q "group_sizes: sum 10" "$tmp/zkd.log" && ok "zkd logs the invalid request
 send "$tmp/req.json" --id 777 > "$tmp/a.json"; send "$tmp/req.json" --id 777 > "$tmp/b.json"
 [ -s "$tmp/a.json" ] && cmp -s "$tmp/a.json" "$tmp/b.json" && grep -q "id=777 repeated: cached" "$tmp/zkd.log" \
     && ok "a repeated request_id gets the cached response" || no "idempotency"
+# zk send --stats: one percentile rule (two samples: p99 was the smaller one)
+st=$(send "$tmp/req.json" --repeat 2 --stats --id 5000000 | tail -1)
+echo "$st" | awk '{ for (i = 1; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] } }
+    END { exit !(v["rtt_p50_ms"] > 0 && v["rtt_p99_ms"] >= v["rtt_p50_ms"] && v["rtt_max_ms"] >= v["rtt_p99_ms"]) }' \
+    && ok "zk send --stats: p50 <= p99 <= max ($st)" || no "zk send --stats: $st"
+
+# --- SIGHUP: logged and ignored (no reload yet); zkd keeps serving
+kill -HUP "$ZKD_PID"
+sleep 0.3
+send "$tmp/req.json" --id 778 --timeout 10 > "$tmp/hup.json"; rc=$?
+[ "$rc" -eq 0 ] && kill -0 "$ZKD_PID" 2>/dev/null && grep -q "SIGHUP: ignored" "$tmp/zkd.log" \
+    && ok "SIGHUP: logged, ignored, zkd keeps serving" || no "SIGHUP: send rc $rc, zkd $(kill -0 "$ZKD_PID" 2>&1 && echo alive || echo dead)"
 
 # --- a Python client on LCM's own bindings
 in_ns timeout 60 "$PY" tests/lcm_tool.py client "$URL"
@@ -98,7 +114,7 @@ for c in 1 2 3 4; do
     lp[$c]=$!
 done
 lok=1
-for c in 1 2 3 4; do wait "${lp[$c]}" || lok=0; grep -q "500 responses" "$tmp/load$c.out" || lok=0; done
+for c in 1 2 3 4; do zk_wait_bounded "${lp[$c]}" 150 "load client $c" || lok=0; grep -q "500 responses" "$tmp/load$c.out" || lok=0; done
 rss1=$(rss)
 after=$(in_ns timeout 5 "$PY" tests/lcm_tool.py status "$URL")
 req0=$(echo "$before" | sed 's/.*requests=\([0-9]*\).*/\1/'); req1=$(echo "$after" | sed 's/.*requests=\([0-9]*\).*/\1/')
@@ -112,16 +128,37 @@ c0=$(echo "$before" | sed 's/.*cached=\([0-9]*\).*/\1/'); c1=$(echo "$after" | s
 in_ns timeout 120 "$PY" tests/lcm_tool.py garbage "$URL" 10000
 kill -0 "$ZKD_PID" 2>/dev/null && ok "zkd survived the bad packets" || no "zkd died on bad packets"
 
-# --- SIGTERM during a request: the response is still published, exit 0
-ip netns exec "$NS" timeout 30 "$ZK" send --lcm-url "$URL" "$tmp/slow.json" --timeout 20 --retries 0 > "$tmp/slow.out" &
-sp=$!
-sleep 0.3
-kill -TERM "$ZKD_PID"
-wait "$ZKD_PID"; zrc=$?
-wait "$sp"; src=$?
-[ "$zrc" -eq 0 ] && [ "$src" -eq 0 ] && grep -q 'time limit reached' "$tmp/slow.out" \
-    && ok "SIGTERM mid-request: the answer went out, zkd exited 0" || no "SIGTERM: zkd rc $zrc, client rc $src"
-kill -INT "$LOGGER"; wait "$LOGGER" 2>/dev/null
+kill -INT "$LOGGER"; zk_wait_bounded "$LOGGER" 10 "lcm-logger (session) on SIGINT"
+
+# --- zkd's stderr into a pipe whose reader goes away: no SIGPIPE death,
+# every request still answered
+mkfifo "$tmp/logpipe"
+head -n 1 "$tmp/logpipe" > "$tmp/pipe_head.txt" & # the "serving" line, then gone
+HEAD=$!
+pids+=("$HEAD")
+ip netns exec "$NS" "$ZKD" --lcm-url "$URL" --request-channel ZK_PIPE_REQ --status-channel ZK_PIPE_STATUS \
+    > /dev/null 2> "$tmp/logpipe" &
+PIPE_PID=$!
+pids+=("$PIPE_PID")
+zk_wait_bounded "$HEAD" 10 "the log pipe's reader"
+pok=1
+for i in 1 2 3; do
+    send "$tmp/req.json" --channel ZK_PIPE_REQ --id $((880 + i)) --timeout 5 --retries 0 > "$tmp/pipe$i.json" || pok=0
+done
+grep -q "serving ZK_PIPE_REQ" "$tmp/pipe_head.txt" && [ "$pok" -eq 1 ] && kill -0 "$PIPE_PID" 2>/dev/null \
+    && ok "log pipe closed by its reader: zkd ignores SIGPIPE, 3 of 3 requests answered" \
+    || no "log pipe closed: requests answered $pok, zkd $(kill -0 "$PIPE_PID" 2>/dev/null && echo alive || echo dead)"
+kill -TERM "$PIPE_PID"; zk_wait_bounded "$PIPE_PID" 10 "zkd (log pipe) on SIGTERM"; zrc=$?
+[ "$zrc" -eq 0 ] && ok "zkd with a dead log pipe: SIGTERM, exit 0" || no "zkd with a dead log pipe: exit $zrc"
+
+# --- SIGTERM during a long request (100000 evaluations, 600 s limit): the
+# heartbeat keeps 1 Hz, the answer (best point so far, status budget,
+# "stopped by SIGTERM") comes at once, zkd exits 0
+in_ns timeout 60 "$PY" tests/lcm_tool.py longstop "$URL" "$ZKD_PID" 3
+zk_wait_bounded "$ZKD_PID" 10 "zkd on SIGTERM mid-request"; zrc=$?
+[ "$zrc" -eq 0 ] && ok "SIGTERM mid-request: zkd exited 0" || no "SIGTERM mid-request: zkd exit $zrc"
+grep -q "message=stopped by SIGTERM" "$tmp/zkd.log" && grep -q "stopping (SIGTERM)" "$tmp/zkd.log" \
+    && ok "SIGTERM mid-request: logged" || no "SIGTERM mid-request: log"
 
 # --- kill -9 mid-request and a restart: the client's retry gets its answer
 start_zkd "$ZKD" --lcm-url "$URL" || no "zkd did not start"
@@ -130,22 +167,22 @@ sp=$!
 sleep 0.3
 kill -9 "$ZKD_PID"
 start_zkd "$ZKD" --lcm-url "$URL" || no "zkd did not restart"
-wait "$sp"; src=$?
+zk_wait_bounded "$sp" 40 "zk send (kill -9 test)"; src=$?
 [ "$src" -eq 0 ] && grep -q 'time limit reached' "$tmp/k9.out" && ok "kill -9 mid-request, restart: the retry was answered" \
     || no "kill -9: client rc $src"
 
 # --- replay: the recorded requests into a fresh zkd give the same answers
-kill -TERM "$ZKD_PID"; wait "$ZKD_PID"
+kill -TERM "$ZKD_PID"; zk_wait_bounded "$ZKD_PID" 10 "zkd (restarted) on SIGTERM"
 start_zkd "$ZKD" --lcm-url "$URL" || no "zkd did not start"
-ip netns exec "$NS" lcm-logger -q -f --lcm-url="$URL" -c 'ZK_OPTIMIZE_RESPONSE' "$tmp/replay.log" > /dev/null 2>&1 &
+ip netns exec "$NS" "$ZK_LCM_LOGGER" -q -f --lcm-url="$URL" -c 'ZK_OPTIMIZE_RESPONSE' "$tmp/replay.log" > /dev/null 2>&1 &
 LOGGER=$!
 pids+=("$LOGGER")
 sleep 0.3
-in_ns timeout 120 lcm-logplayer -e 'ZK_OPTIMIZE_REQUEST' -l "$URL" "$tmp/session.log" > /dev/null 2>&1
+in_ns timeout 120 "$ZK_LCM_LOGPLAYER" -e 'ZK_OPTIMIZE_REQUEST' -l "$URL" "$tmp/session.log" > /dev/null 2>&1
 sleep 1
-kill -INT "$LOGGER"; wait "$LOGGER" 2>/dev/null
-"$PY" tests/lcm_tool.py compare "$tmp/session.log" "$tmp/replay.log"
-kill -TERM "$ZKD_PID"; wait "$ZKD_PID"
+kill -INT "$LOGGER"; zk_wait_bounded "$LOGGER" 10 "lcm-logger (replay) on SIGINT"
+timeout 60 "$PY" tests/lcm_tool.py compare "$tmp/session.log" "$tmp/replay.log"
+kill -TERM "$ZKD_PID"; zk_wait_bounded "$ZKD_PID" 10 "zkd (replay) on SIGTERM"
 
 # --- one run under valgrind (LCM/GLib suppressions only)
 start_zkd valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite \
@@ -153,5 +190,5 @@ start_zkd valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kin
     || no "zkd under valgrind did not start"
 send "$tmp/req.json" > /dev/null && send "$tmp/bad.json" > /dev/null
 in_ns timeout 60 "$PY" tests/lcm_tool.py garbage "$URL" 300 > /dev/null
-kill -TERM "$ZKD_PID"; wait "$ZKD_PID"; vrc=$?
+kill -TERM "$ZKD_PID"; zk_wait_bounded "$ZKD_PID" 60 "zkd under valgrind on SIGTERM"; vrc=$?
 [ "$vrc" -eq 0 ] && ok "zkd under valgrind: no errors, no definite leaks" || { no "zkd under valgrind (rc $vrc)"; head -40 "$tmp/vg.log"; }

@@ -9,12 +9,17 @@ our wire format.
                                       wrong fingerprint) with valid requests between
                                       them; the heartbeat's counter must grow by N
   lcm_tool.py status URL              the next heartbeat as one line of key=value
+  lcm_tool.py longstop URL PID SECS   a long request (100000 evaluations, 600 s limit):
+                                      heartbeats counted over SECS s while it runs,
+                                      then SIGTERM to PID (zkd): the answer's latency,
+                                      status budget, "stopped by SIGTERM"
   lcm_tool.py compare LOG_A LOG_B     responses in two LCM logs, equal but elapsed_s
 
 Every check prints PASS: or FAIL: lines; the exit status is 1 on any FAIL.
 """
 import os
 import random
+import signal
 import sys
 import time
 
@@ -121,6 +126,53 @@ def client(url):
           "python client: an invalid request gets an error naming the field on reply_channel")
 
 
+def long_request(rid):
+    """16 groups of 15 poses on long entry lines: far from converging,
+    about 0.5 ms per evaluation, so 100000 evaluations run for a minute."""
+    r = brick_cycle(rid)
+    ps = [pose(2.14, 0, 2.556, [0, S, 0, S])]
+    for g in range(16):
+        ps += [pose(1.3, -1.0, 1.9, PALLET) if g % 2 == 0 else pose(1.0, 1.65, 0.8, WALL) for _ in range(15)]
+    r.n_poses = len(ps)
+    r.poses = ps
+    r.n_groups = 16
+    r.group_sizes = [15] * 16
+    r.lin_interpolation = [True] * 16
+    r.max_feval = 100000
+    r.interpolation_points = 32
+    r.time_limit_s = 600.0
+    return r
+
+
+def longstop(url, pid, secs):
+    lc = lcm.LCM(url)
+    w = Waiter(lc, "ZK_OPTIMIZE_RESPONSE")
+    beats = []
+    lc.subscribe("ZK_STATUS", lambda c, d: beats.append(time.time()))
+    rid = 5550001
+    lc.publish("ZK_OPTIMIZE_REQUEST", long_request(rid).encode())
+    wait_for(lc, lambda: False, 0.5)  # the request is under way
+    del beats[:]
+    wait_for(lc, lambda: rid in w.got, secs)
+    n = len(beats)
+    check(rid not in w.got, "long request: still running after %.1f s" % (secs + 0.5))
+    # 1 Hz: secs +- 1 heartbeats in the window (none before the fix)
+    check(secs - 1 <= n <= secs + 1,
+          "long request: %d heartbeats in %.1f s while it runs (%.2f Hz)" % (n, secs, n / secs))
+    t0 = time.time()
+    os.kill(pid, signal.SIGTERM)
+    got = wait_for(lc, lambda: rid in w.got, 10)
+    dt = time.time() - t0
+    check(got and dt < 5, "SIGTERM mid-request: the answer in %.0f ms (bound 5 s)" % (dt * 1e3))
+    if got:
+        m = w.got[rid]
+        check(m.status == 1 and m.status_name == "budget" and m.status_message == "stopped by SIGTERM",
+              "SIGTERM mid-request: status %s, message '%s'" % (m.status_name, m.status_message))
+        check(m.n_groups == 16 and m.fevals >= 1 and m.n_path > 0 and
+              all(lo <= t <= hi for t, lo, hi in zip(m.solutions, m.interval_lo, m.interval_hi)),
+              "SIGTERM mid-request: the best point so far (%d evaluations), its path" % m.fevals)
+
+
 def next_status(lc, seconds=3.0):
     box = []
     sub = lc.subscribe("ZK_STATUS", lambda c, d: box.append(status_t.decode(d)))
@@ -178,12 +230,12 @@ def status(url):
 
 def responses(path):
     """request_id -> encoded response (elapsed_s zeroed). Runs ended by the
-    time limit depend on the wall clock, not on the request: left out."""
+    time limit or a signal depend on the wall clock, not on the request: left out."""
     out = {}
     for ev in lcm.EventLog(path, "r"):
         if ev.channel == "ZK_OPTIMIZE_RESPONSE":
             m = optimize_response_t.decode(ev.data)
-            if "time limit" in m.status_message:
+            if "time limit" in m.status_message or "stopped by" in m.status_message:
                 continue
             m.elapsed_s = 0.0
             out[m.request_id] = m.encode()
@@ -206,6 +258,8 @@ if __name__ == "__main__":
         garbage(sys.argv[2], int(sys.argv[3]))
     elif cmd == "status":
         status(sys.argv[2])
+    elif cmd == "longstop":
+        longstop(sys.argv[2], int(sys.argv[3]), float(sys.argv[4]))
     elif cmd == "compare":
         compare(sys.argv[2], sys.argv[3])
     else:
