@@ -3,7 +3,9 @@
 # network namespace (ttl=0, own lo; deleted afterwards): round-trip latency
 # of a brick-cycle request at 50 evaluations through zkd (p50, p99 over
 # 2000 sequential requests), and sustained throughput with 4 concurrent
-# clients x 1000 requests, every one answered. Needs root (ip netns).
+# clients x 1000 requests, every one answered; zkd's memory after the load
+# (VmRSS and its peak VmHWM from /proc). Needs root (ip netns). Every step
+# is bounded in time (timeout, zk_wait_bounded).
 set -u
 B=${1:-build}
 ZK=$(realpath "$B/bin/zk"); ZKD=$(realpath "$B/bin/zkd")
@@ -26,8 +28,11 @@ echo "  sequential, 2000 requests: $lat   (targets p50 <= 2 ms, p99 <= 10 ms)"
 t0=$(date +%s.%N)
 cl=()
 for c in 1 2 3 4; do zsend --repeat 1000 --id $((c * 1000000)) > "$tmp/c$c" 2>&1 & cl+=($!); done
-wait "${cl[@]}"
+for c in 1 2 3 4; do zk_wait_bounded "${cl[$((c - 1))]}" 150 "load client $c"; done
 t1=$(date +%s.%N)
 n=0; for c in 1 2 3 4; do grep -q "1000 responses" "$tmp/c$c" && n=$((n + 1000)); done
 awk -v n="$n" -v a="$t0" -v b="$t1" 'BEGIN { printf "  4 concurrent clients: %d of 4000 answered in %.2f s: %.0f requests/s with zero loss (target >= 500)\n", n, b - a, n / (b - a) }'
-kill -TERM "$zpid"; wait "$zpid" 2>/dev/null
+# what the README's memory figure is: resident now, and the peak
+awk '/^VmRSS|^VmHWM/ { v[$1] = $2 } END { printf "  zkd memory after the load: VmRSS %.1f MB, VmHWM (peak) %.1f MB\n", v["VmRSS:"] / 1024, v["VmHWM:"] / 1024 }' \
+    "/proc/$zpid/status"
+kill -TERM "$zpid"; zk_wait_bounded "$zpid" 10 "zkd on SIGTERM"
