@@ -146,8 +146,8 @@ if [ "$(id -u)" -eq 0 ]; then
         NSUP=1
         ip netns exec "$NS" "$ZKD" --lcm-url "$ZK_LCM_URL" --model "$tmp/cal.model" \
             > /dev/null 2> "$tmp/zkd.log" &
-        pids+=($!)
-        disown
+        zpid=$!
+        pids+=("$zpid")
         sleep 0.5
         ip netns exec "$NS" timeout 30 "$ZK" send "$tmp/req.json" --lcm-url "$ZK_LCM_URL" \
             --model "$tmp/cal.model" --timeout 2 --retries 5 > "$tmp/lcm.json"
@@ -157,6 +157,7 @@ a = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))
 assert a["joint_path"] == b["joint_path"] and a["solutions"] == b["solutions"], "differ"
 PY
         then ok "zkd --model: the same joint path over LCM"; else no "zkd on the calibrated model"; fi
+        kill -TERM "$zpid"; zk_wait_bounded "$zpid" 10 "zkd --model on SIGTERM" || no "zkd --model did not stop cleanly"
     else
         no "a private network namespace"
     fi

@@ -29,6 +29,19 @@ trap cleanup EXIT
 
 if [ "$(id -u)" -ne 0 ]; then no "the LCM tests need root for a private network namespace"; exit 1; fi
 msg=$(zk_lcm_tools_check) || { no "$msg"; exit 1; }
+# an LCM installed from PyPI puts lcm-logger/lcm-logplayer wrappers first
+# on PATH that do not pass SIGINT on (a wait on them never ended): fakes
+# like them stand first on PATH here, and must never run
+mkdir -p "$tmp/fakebin"
+for t in lcm-logger lcm-logplayer; do
+    printf '#!/bin/sh\necho "$0" >> "%s/fake_ran"\ntrap "" INT\nsleep 600\n' "$tmp" > "$tmp/fakebin/$t"
+    chmod +x "$tmp/fakebin/$t"
+done
+export PATH="$tmp/fakebin:$PATH"
+# the bounded wait itself: a step that hangs fails by name, in bounded time
+out=$(sleep 60 & zk_wait_bounded $! 1 "a hung step"); rc=$?
+[ "$rc" -eq 124 ] && [ "$out" = "FAIL: a hung step: did not end within 1 s (killed)" ] \
+    && ok "zk_wait_bounded: a hung step is killed and named" || no "zk_wait_bounded: rc $rc, '$out'"
 zk_netns_up "$NS" || { no "a private network namespace with a multicast lo"; exit 1; }
 in_ns() { ip netns exec "$NS" "$@"; }
 
@@ -179,10 +192,20 @@ LOGGER=$!
 pids+=("$LOGGER")
 sleep 0.3
 in_ns timeout 120 "$ZK_LCM_LOGPLAYER" -e 'ZK_OPTIMIZE_REQUEST' -l "$URL" "$tmp/session.log" > /dev/null 2>&1
-sleep 1
+# the player keeps the recorded pace, which a loaded machine's zkd may
+# trail: wait (bounded) until its request counter stops moving
+last=-1
+for _ in $(seq 30); do
+    n=$(in_ns timeout 5 "$PY" tests/lcm_tool.py status "$URL" | sed -n 's/.*requests=\([0-9]*\).*/\1/p')
+    [ -n "$n" ] && [ "$n" = "$last" ] && break
+    last=${n:--1}
+done
 kill -INT "$LOGGER"; zk_wait_bounded "$LOGGER" 10 "lcm-logger (replay) on SIGINT"
 timeout 60 "$PY" tests/lcm_tool.py compare "$tmp/session.log" "$tmp/replay.log"
 kill -TERM "$ZKD_PID"; zk_wait_bounded "$ZKD_PID" 10 "zkd (replay) on SIGTERM"
+
+[ ! -e "$tmp/fake_ran" ] && ok "Debian's LCM tools by full path: the fakes first on PATH never ran" \
+    || no "a PATH lcm tool ran: $(cat "$tmp/fake_ran")"
 
 # --- one run under valgrind (LCM/GLib suppressions only)
 start_zkd valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite \

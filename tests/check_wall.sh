@@ -73,7 +73,7 @@ PY
     a=$(ip netns exec "$NS" timeout 60 "$ZK" wall --lcm "$URL" --rows 5-5 --sweep-time-weight 1,5 2>/dev/null)
     b=$("$ZK" wall --rows 5-5 --sweep-time-weight 1,5 2>/dev/null)
     [ -n "$a" ] && [ "$a" = "$b" ] && ok "a sweep through zkd equals the in-process sweep" || no "LCM sweep: $a"
-    kill -TERM "$zpid"; wait "$zpid" 2>/dev/null
+    kill -TERM "$zpid"; zk_wait_bounded "$zpid" 10 "zkd on SIGTERM" || no "zkd did not stop cleanly"
 else
     no "the LCM study needs root and a network namespace"
 fi

@@ -18,9 +18,13 @@ if [ "$(id -u)" -eq 0 ]; then
     trap 'zk_netns_down "$NS"' EXIT
     zk_netns_up "$NS"
     ip netns exec "$NS" "$ZKD" --lcm-url "$URL" --log-level warn 2> "$D/zkd.log" &
+    zpid=$!
     sleep 0.3
     echo "zk wall through zkd over LCM (private network namespace $NS)"
-    ip netns exec "$NS" "$ZK" wall --lcm "$URL" "${args[@]}"
+    # bounded: a hung step fails with its name instead of hanging
+    ip netns exec "$NS" timeout 600 "$ZK" wall --lcm "$URL" "${args[@]}"
+    kill -TERM "$zpid"
+    zk_wait_bounded "$zpid" 10 "zkd on SIGTERM"
 else
     echo "zk wall in-process (not root: no private network namespace for zkd)"
     "$ZK" wall "${args[@]}"
