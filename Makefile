@@ -143,7 +143,17 @@ $(ORACLE): $(B)/obj/tests/oracle_eigen.o $(B)/obj/tests/testutil.o $(LIB)
 FUZZ := $(B)/fuzz/fuzz_request $(B)/fuzz/fuzz_lcm $(B)/fuzz/fuzz_calib
 FUZZ_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
   -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
-FUZZ_DEPS := $(LIB_SRC) $(wildcard include/zednik/*.h src/*.h tools/*/*.h) $(LCMGEN_C)/.stamp
+FUZZ_OBJ_CC = clang -std=c11 -O1 -g -I$(LCMGEN_C) -w -fsanitize=fuzzer-no-link,address,undefined \
+  -fno-sanitize-recover=all
+# the fuzz builds' flags in a file that changes only with them: a flag
+# change (the sanitizers' recovery, say) rebuilds every fuzz object
+FUZZ_FLAGS := $(B)/fuzz/.flags
+$(FUZZ_FLAGS): FORCE
+	@mkdir -p $(@D)
+	@echo '$(FUZZ_CC) | $(FUZZ_OBJ_CC)' | cmp -s - $@ || echo '$(FUZZ_CC) | $(FUZZ_OBJ_CC)' > $@
+.PHONY: FORCE
+FORCE:
+FUZZ_DEPS := $(LIB_SRC) $(wildcard include/zednik/*.h src/*.h tools/*/*.h) $(LCMGEN_C)/.stamp $(FUZZ_FLAGS)
 fuzz: $(FUZZ)
 $(B)/fuzz/fuzz_request: tests/fuzz_request.c tools/common/json_io.c $(FUZZ_DEPS) | deps
 	@mkdir -p $(@D)
@@ -157,10 +167,9 @@ $(B)/fuzz/fuzz_calib: tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(FUZZ_DEPS) | deps
 # no sanitizer report is recoverable (check_fuzz.sh also halts on the
 # first), so a report in the generated decoder fails the run
 FUZZ_LCMGEN_OBJ := $(LCM_TYPES:lcmtypes/%.lcm=$(B)/fuzz/obj/%.o)
-$(B)/fuzz/obj/%.o: $(LCMGEN_C)/%.c
+$(B)/fuzz/obj/%.o: $(LCMGEN_C)/%.c $(FUZZ_FLAGS)
 	@mkdir -p $(@D)
-	clang -std=c11 -O1 -g -I$(LCMGEN_C) -w -fsanitize=fuzzer-no-link,address,undefined \
-	  -fno-sanitize-recover=all -c $< -o $@
+	$(FUZZ_OBJ_CC) -c $< -o $@
 $(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_DEPS) $(FUZZ_LCMGEN_OBJ) | deps
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_LCMGEN_OBJ) $(LIB_SRC) \
