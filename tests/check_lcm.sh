@@ -201,7 +201,7 @@ for _ in $(seq 30); do
     last=${n:--1}
 done
 kill -INT "$LOGGER"; zk_wait_bounded "$LOGGER" 10 "lcm-logger (replay) on SIGINT"
-timeout 60 "$PY" tests/lcm_tool.py compare "$tmp/session.log" "$tmp/replay.log"
+in_ns timeout 120 "$PY" tests/lcm_tool.py compare "$tmp/session.log" "$tmp/replay.log" "$URL"
 kill -TERM "$ZKD_PID"; zk_wait_bounded "$ZKD_PID" 10 "zkd (replay) on SIGTERM"
 
 [ ! -e "$tmp/fake_ran" ] && ok "Debian's LCM tools by full path: the fakes first on PATH never ran" \

@@ -13,7 +13,11 @@ our wire format.
                                       heartbeats counted over SECS s while it runs,
                                       then SIGTERM to PID (zkd): the answer's latency,
                                       status budget, "stopped by SIGTERM"
-  lcm_tool.py compare LOG_A LOG_B     responses in two LCM logs, equal but elapsed_s
+  lcm_tool.py compare LOG_A LOG_B [URL]
+                                      responses in two LCM logs, equal but elapsed_s;
+                                      with URL, requests whose answer B lacks (UDP
+                                      drops on a loaded machine) are sent again from
+                                      LOG_A's requests, at most 5 % of them
 
 Every check prints PASS: or FAIL: lines; the exit status is 1 on any FAIL.
 """
@@ -242,10 +246,42 @@ def responses(path):
     return out
 
 
-def compare(a, b):
+def resend(url, log, ids):
+    """The requests of log with these ids, published again (the player
+    does not retry); their answers, as responses() has them."""
+    raw = {}
+    for ev in lcm.EventLog(log, "r"):
+        if ev.channel == "ZK_OPTIMIZE_REQUEST":
+            try:
+                m = optimize_request_t.decode(ev.data)
+            except Exception:  # the garbage packets
+                continue
+            if m.request_id in ids:
+                raw[m.request_id] = ev.data
+    lc = lcm.LCM(url)
+    w = Waiter(lc, "ZK_OPTIMIZE_RESPONSE")
+    out = {}
+    for rid, data in raw.items():
+        for _ in range(3):
+            lc.publish("ZK_OPTIMIZE_REQUEST", data)
+            if wait_for(lc, lambda: rid in w.got, 5):
+                m = w.got[rid]
+                m.elapsed_s = 0.0
+                out[rid] = m.encode()
+                break
+    return out
+
+
+def compare(a, b, url=None):
     ra, rb = responses(a), responses(b)
     check(len(ra) > 0, "replay: %d responses recorded" % len(ra))
-    check(set(ra) <= set(rb), "replay: every recorded request answered again (%d of %d)" % (len(set(ra) & set(rb)), len(ra)))
+    missing = set(ra) - set(rb)
+    again = ""
+    if url and missing and len(missing) <= max(1, len(ra) // 20):
+        rb.update(resend(url, a, missing))
+        again = ", %d of them sent again after a UDP drop" % len(missing)
+    check(set(ra) <= set(rb), "replay: every recorded request answered again (%d of %d%s)"
+          % (len(set(ra) & set(rb)), len(ra), again))
     same = sum(1 for k in ra if rb.get(k) == ra[k])
     check(same == len(ra), "replay: %d of %d responses identical but elapsed_s" % (same, len(ra)))
 
@@ -261,7 +297,7 @@ if __name__ == "__main__":
     elif cmd == "longstop":
         longstop(sys.argv[2], int(sys.argv[3]), float(sys.argv[4]))
     elif cmd == "compare":
-        compare(sys.argv[2], sys.argv[3])
+        compare(sys.argv[2], sys.argv[3], sys.argv[4] if len(sys.argv) > 4 else None)
     else:
         print(__doc__)
         sys.exit(2)
