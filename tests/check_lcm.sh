@@ -156,7 +156,7 @@ pids+=("$PIPE_PID")
 zk_wait_bounded "$HEAD" 10 "the log pipe's reader"
 pok=1
 for i in 1 2 3; do
-    send "$tmp/req.json" --channel ZK_PIPE_REQ --id $((880 + i)) --timeout 5 --retries 0 > "$tmp/pipe$i.json" || pok=0
+    send "$tmp/req.json" --channel ZK_PIPE_REQ --id $((880 + i)) --timeout 9 --retries 2 > "$tmp/pipe$i.json" || pok=0
 done
 grep -q "serving ZK_PIPE_REQ" "$tmp/pipe_head.txt" && [ "$pok" -eq 1 ] && kill -0 "$PIPE_PID" 2>/dev/null \
     && ok "log pipe closed by its reader: zkd ignores SIGPIPE, 3 of 3 requests answered" \

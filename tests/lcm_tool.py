@@ -154,8 +154,11 @@ def longstop(url, pid, secs):
     beats = []
     lc.subscribe("ZK_STATUS", lambda c, d: beats.append(time.time()))
     rid = 5550001
-    lc.publish("ZK_OPTIMIZE_REQUEST", long_request(rid).encode())
-    wait_for(lc, lambda: False, 0.5)  # the request is under way
+    # twice (UDP may drop one): a second copy waits in zkd's queue, which
+    # it leaves unanswered when it stops
+    for _ in range(2):
+        lc.publish("ZK_OPTIMIZE_REQUEST", long_request(rid).encode())
+        wait_for(lc, lambda: False, 0.25)  # the request is under way
     del beats[:]
     wait_for(lc, lambda: rid in w.got, secs)
     n = len(beats)
