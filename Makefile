@@ -42,13 +42,18 @@ $(foreach c,$(COMPONENTS),$(eval $(call comp_lib,$(c)): \
 COMMON_A := $(call comp_lib,common)
 LCM_A := $(call comp_lib,lcm) $(LCMGEN_OBJ)
 CALIB_A := $(call comp_lib,calib)
+# zkd's request handling (all of tools/zkd/ but main) is an archive too, so
+# tests/test_zkd.c drives it in-process
+ZKD_LIB_SRC := $(filter-out tools/zkd/zkd.c,$(wildcard tools/zkd/*.c))
+ZKD_A := $(call comp_lib,zkd)
+$(ZKD_A): $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(ZKD_LIB_SRC))
 WALL_A := $(call comp_lib,wall)
 JSON_LIBS := -ljansson
 LCM_LIBS := -llcm
 CALIB_LIBS := -lspqr -lcholmod -lsuitesparseconfig -lccd
 
 ZK_OBJ := $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(wildcard tools/zk/*.c tools/*/zk_*.c))
-ZKD_OBJ := $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(wildcard tools/zkd/*.c))
+ZKD_OBJ := $(B)/obj/tools/zkd/zkd.o
 BENCH_OBJ := $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(wildcard tools/bench/*.c))
 BINS := $(B)/bin/zk $(B)/bin/zkd $(B)/bin/zk-bench
 
@@ -105,13 +110,13 @@ $(B)/lib/libzk_%.a:
 	rm -f $@
 	ar rcs $@ $^
 
-ALL_A := $(WALL_A) $(CALIB_A) $(LCM_A) $(COMMON_A) $(LIB)
+ALL_A := $(ZKD_A) $(WALL_A) $(CALIB_A) $(LCM_A) $(COMMON_A) $(LIB)
 ALL_LIBS := $(JSON_LIBS) $(LCM_LIBS) $(CALIB_LIBS)
 $(B)/bin/zk: $(ZK_OBJ) $(ALL_A)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) $^ $(ALL_LIBS) $(LDLIBS) -o $@
 
-$(B)/bin/zkd: $(ZKD_OBJ) $(LCM_A) $(COMMON_A) $(LIB)
+$(B)/bin/zkd: $(ZKD_OBJ) $(ZKD_A) $(LCM_A) $(COMMON_A) $(LIB)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) $^ $(LCM_LIBS) $(LDLIBS) -o $@
 
@@ -140,22 +145,34 @@ $(ORACLE): $(B)/obj/tests/oracle_eigen.o $(B)/obj/tests/testutil.o $(LIB)
 # sanitizers (tests/fuzz_request.c says how to run it longer).
 FUZZ := $(B)/fuzz/fuzz_request $(B)/fuzz/fuzz_lcm $(B)/fuzz/fuzz_calib
 FUZZ_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
-  -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-FUZZ_DEPS := $(LIB_SRC) $(wildcard include/zednik/*.h src/*.h tools/*/*.h) $(LCMGEN_C)/.stamp
+  -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+FUZZ_OBJ_CC = clang -std=c11 -O1 -g -I$(LCMGEN_C) -w -fsanitize=fuzzer-no-link,address,undefined \
+  -fno-sanitize-recover=all
+# the fuzz builds' flags in a file that changes only with them: a flag
+# change (the sanitizers' recovery, say) rebuilds every fuzz object
+FUZZ_FLAGS := $(B)/fuzz/.flags
+$(FUZZ_FLAGS): FORCE
+	@mkdir -p $(@D)
+	@echo '$(FUZZ_CC) | $(FUZZ_OBJ_CC)' | cmp -s - $@ || echo '$(FUZZ_CC) | $(FUZZ_OBJ_CC)' > $@
+.PHONY: FORCE
+FORCE:
+FUZZ_DEPS := $(LIB_SRC) $(wildcard include/zednik/*.h src/*.h tools/*/*.h) $(LCMGEN_C)/.stamp $(FUZZ_FLAGS)
 fuzz: $(FUZZ)
 $(B)/fuzz/fuzz_request: tests/fuzz_request.c tools/common/json_io.c $(FUZZ_DEPS)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_request.c tools/common/json_io.c $(LIB_SRC) -ljansson -lm -o $@
-# lcm-gen's C is not ours: built with the sanitizers but without -Werror
 FUZZ_CALIB_SRC := tools/calib/calib_csv.c tools/calib/calib_filter.c tools/calib/calib_setup.c \
-  tools/common/json_util.c tools/common/fmt.c tools/calib/poses_gen.c tools/calib/collide.c
+  tools/common/json_util.c tools/common/fmt.c tools/common/stats.c tools/calib/poses_gen.c tools/calib/collide.c
 $(B)/fuzz/fuzz_calib: tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(FUZZ_DEPS)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(LIB_SRC) -ljansson -lccd -lm -o $@
+# lcm-gen's C is not ours: built with the sanitizers but without -Werror;
+# no sanitizer report is recoverable (check_fuzz.sh also halts on the
+# first), so a report in the generated decoder fails the run
 FUZZ_LCMGEN_OBJ := $(LCM_TYPES:lcmtypes/%.lcm=$(B)/fuzz/obj/%.o)
-$(B)/fuzz/obj/%.o: $(LCMGEN_C)/%.c
+$(B)/fuzz/obj/%.o: $(LCMGEN_C)/%.c $(FUZZ_FLAGS)
 	@mkdir -p $(@D)
-	clang -std=c11 -O1 -g -I$(LCMGEN_C) -w -fsanitize=fuzzer-no-link,address,undefined -c $< -o $@
+	$(FUZZ_OBJ_CC) -c $< -o $@
 $(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_DEPS) $(FUZZ_LCMGEN_OBJ)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_LCMGEN_OBJ) $(LIB_SRC) \
@@ -168,7 +185,7 @@ $(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c
 SAN_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
   -fsanitize=address,undefined -fno-sanitize-recover=undefined
 SAN_TESTS := $(TEST_SRC:tests/%.c=$(B)/san/%)
-SAN_SRC := tests/testutil.c $(foreach c,$(COMPONENTS),$(call comp_src,$(c))) $(LIB_SRC)
+SAN_SRC := tests/testutil.c $(foreach c,$(COMPONENTS),$(call comp_src,$(c))) $(ZKD_LIB_SRC) $(LIB_SRC)
 SAN_A := $(B)/san/libzk_san.a
 $(B)/san/obj/%.o: %.c $(LCMGEN_C)/.stamp
 	@mkdir -p $(@D)

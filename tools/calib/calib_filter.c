@@ -2,18 +2,13 @@
  * and poses whose inter-reflector distances leave their medians (a swapped
  * or disturbed reflector) by more than the threshold. */
 #include "calib/calib.h"
+#include "common/stats.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 static const int zk__pair[3][2] = {{0, 1}, {0, 2}, {1, 2}};
-
-static int zk__cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 int zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_filter_t *out)
 {
@@ -27,8 +22,7 @@ int zk_cal_filter(const zk_meas_list_t *l, double threshold, int *keep, zk_cal_f
             if (l->m[i].have == all)
                 d[n++] = zk_vec3_dist(l->m[i].r[zk__pair[p][0]], l->m[i].r[zk__pair[p][1]]);
         if (!n) continue;
-        qsort(d, (size_t)n, sizeof *d, zk__cmp);
-        out->median[p] = n % 2 ? d[n / 2] : 0.5 * (d[n / 2 - 1] + d[n / 2]);
+        out->median[p] = zk_percentile(d, (size_t)n, 50);
     }
     free(d);
     for (int i = 0; i < l->n; i++) {
