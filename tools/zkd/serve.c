@@ -147,11 +147,11 @@ static void zk__publish(zk_serve_t *s, int64_t id, const char *reply, int n_grou
                  bad || s->stop_msg[0] ? " message=" : "", bad || s->stop_msg[0] ? s->resp.message : "");
 }
 
+/* An error answer without an evaluation: null loss and criteria, as the
+ * library's own error answers. */
 static void zk__fail(zk_serve_t *s, zk_status st, const char *msg)
 {
-    memset(&s->resp, 0, sizeof s->resp);
-    s->resp.status = st;
-    snprintf(s->resp.message, sizeof s->resp.message, "%s", msg);
+    zk_response_error(&s->resp, st, msg);
 }
 
 static const char *zk__reply(const zk_serve_t *s, const char *reply)
