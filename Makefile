@@ -158,14 +158,16 @@ $(FUZZ_FLAGS): FORCE
 FORCE:
 FUZZ_DEPS := $(LIB_SRC) $(wildcard include/zednik/*.h src/*.h tools/*/*.h) $(LCMGEN_C)/.stamp $(FUZZ_FLAGS)
 fuzz: $(FUZZ)
-$(B)/fuzz/fuzz_request: tests/fuzz_request.c tools/common/json_io.c $(FUZZ_DEPS)
+# the fuzz targets build the components they exercise from source with the
+# sanitizers (the same object groups as the programs)
+FUZZ_COMMON_SRC := $(call comp_src,common) $(LIB_SRC)
+$(B)/fuzz/fuzz_request: tests/fuzz_request.c $(FUZZ_COMMON_SRC) $(FUZZ_DEPS)
 	@mkdir -p $(@D)
-	$(FUZZ_CC) tests/fuzz_request.c tools/common/json_io.c $(LIB_SRC) -ljansson -lm -o $@
-FUZZ_CALIB_SRC := tools/calib/calib_csv.c tools/calib/calib_filter.c tools/calib/calib_setup.c \
-  tools/common/json_util.c tools/common/fmt.c tools/common/stats.c tools/calib/poses_gen.c tools/calib/collide.c
+	$(FUZZ_CC) tests/fuzz_request.c $(FUZZ_COMMON_SRC) $(JSON_LIBS) -lm -o $@
+FUZZ_CALIB_SRC := $(call comp_src,calib) $(FUZZ_COMMON_SRC)
 $(B)/fuzz/fuzz_calib: tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(FUZZ_DEPS)
 	@mkdir -p $(@D)
-	$(FUZZ_CC) tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(LIB_SRC) -ljansson -lccd -lm -o $@
+	$(FUZZ_CC) tests/fuzz_calib.c $(FUZZ_CALIB_SRC) $(JSON_LIBS) $(CALIB_LIBS) -lm -o $@
 # lcm-gen's C is not ours: built with the sanitizers but without -Werror;
 # no sanitizer report is recoverable (check_fuzz.sh also halts on the
 # first), so a report in the generated decoder fails the run
@@ -173,10 +175,10 @@ FUZZ_LCMGEN_OBJ := $(LCM_TYPES:lcmtypes/%.lcm=$(B)/fuzz/obj/%.o)
 $(B)/fuzz/obj/%.o: $(LCMGEN_C)/%.c $(FUZZ_FLAGS)
 	@mkdir -p $(@D)
 	$(FUZZ_OBJ_CC) -c $< -o $@
-$(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_DEPS) $(FUZZ_LCMGEN_OBJ)
+FUZZ_LCM_SRC := $(call comp_src,lcm) $(FUZZ_COMMON_SRC)
+$(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c $(FUZZ_LCM_SRC) $(FUZZ_DEPS) $(FUZZ_LCMGEN_OBJ)
 	@mkdir -p $(@D)
-	$(FUZZ_CC) tests/fuzz_lcm.c tools/lcm/lcm_conv.c tools/common/json_io.c $(FUZZ_LCMGEN_OBJ) $(LIB_SRC) \
-	  -ljansson -llcm -lm -o $@
+	$(FUZZ_CC) tests/fuzz_lcm.c $(FUZZ_LCM_SRC) $(FUZZ_LCMGEN_OBJ) $(JSON_LIBS) $(LCM_LIBS) -lm -o $@
 
 # The unit tests again under clang's ASan and UBSan (CI runs it after make
 # test): every source compiled once with clang (-Werror, so clang's
