@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
-# tests/check_write_errors.sh BUILD - every write is checked (defect 4 of
-# "Defects found under stress"): each command with stdout on /dev/full, and
-# each file option pointing at /dev/full, exits 2 with one line on stderr
+# tests/check_write_errors.sh BUILD - every write is checked: each command
+# with stdout on /dev/full, and each file option pointing at /dev/full, exits 2 with one line on stderr
 # naming the stream or the file. Before, they exited 0 and lost the output.
 set -u
 B=${1:-build}

@@ -412,7 +412,7 @@ static void test_calibrate_refuses(void **st)
     zk_meas_free(&l);
 }
 
-/* Regression (issue "Defects found under stress"): a row of joints 1e308
+/* Regression: a row of joints 1e308
  * or 1e10 gave NaN estimates reported as converged and a "calibrated"
  * nominal model. Joints are checked against the limits plus the margin. */
 static void test_calibrate_refuses_joints_beyond_limits(void **st)

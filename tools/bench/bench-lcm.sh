@@ -33,6 +33,6 @@ t1=$(date +%s.%N)
 n=0; for c in 1 2 3 4; do grep -q "1000 responses" "$tmp/c$c" && n=$((n + 1000)); done
 awk -v n="$n" -v a="$t0" -v b="$t1" 'BEGIN { printf "  4 concurrent clients: %d of 4000 answered in %.2f s: %.0f requests/s with zero loss (target >= 500)\n", n, b - a, n / (b - a) }'
 # what the README's memory figure is: resident now, and the peak
-awk '/^VmRSS|^VmHWM/ { v[$1] = $2 } END { printf "  zkd memory after the load: VmRSS %.1f MB, VmHWM (peak) %.1f MB\n", v["VmRSS:"] / 1024, v["VmHWM:"] / 1024 }' \
+awk '/^VmRSS|^VmHWM/ { v[$1] = $2 } END { printf "  zkd memory after the load: VmRSS %.1f MiB, VmHWM (peak) %.1f MiB\n", v["VmRSS:"] / 1024, v["VmHWM:"] / 1024 }' \
     "/proc/$zpid/status"
 kill -TERM "$zpid"; zk_wait_bounded "$zpid" 10 "zkd on SIGTERM"

@@ -25,13 +25,13 @@ double zk_bench_peak_rss_mb(void);
 /* "name  median ns (min .. max)  target" on stdout. */
 void zk_bench_print(const char *name, const zk_bench_result_t *r, double target_ns);
 
-/* The kinematics benchmarks (issue 2). */
+/* The kinematics benchmarks (SPEC 1-3). */
 void zk_bench_kinematics(long calls);
 
-/* The optimizer benchmarks (issue 3); quality = 0 skips the slow part. */
+/* The optimizer benchmarks (SPEC 4-5); quality = 0 skips the slow part. */
 void zk_bench_optimizer(long calls, int quality);
 
-/* The calibration benchmark (issue 6): reps runs end to end. */
+/* The calibration benchmark (SPEC 9): reps runs end to end. */
 void zk_bench_calibration(int reps);
 
 #endif

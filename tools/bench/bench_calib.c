@@ -1,4 +1,4 @@
-/* tools/bench/bench_calib.c - the calibration benchmark (issue 6): the fixture
+/* tools/bench/bench_calib.c - the calibration benchmark (SPEC 9): the fixture
  * cell's pose sets (tests/data/calib_setup.json), realistic synthetic
  * measurements (10 % outliers, 0.3 mm sag), then end to end in-process:
  * CSV text -> parse -> filter -> both LM stages -> model file and JSON
@@ -94,7 +94,7 @@ void zk_bench_calibration(int reps)
     size_t csvlen = 0;
     FILE *f = open_memstream(&csv, &csvlen);
     if (!f || zk_meas_write(f, &l) | fclose(f)) zk_bench_fail("calibration: out of memory");
-    printf("\ncalibration (issue 6): fixture cell, %d candidates -> %d poses in %.0f ms "
+    printf("\ncalibration (SPEC 9): fixture cell, %d candidates -> %d poses in %.0f ms "
            "(genposes); realistic data: 10 %% outliers, 0.3 mm sag\n", cand, l.n, t_gen * 1e3);
     double *tt = malloc(sizeof(double) * (size_t)reps), *tf = malloc(sizeof(double) * (size_t)reps);
     FILE *nul = fopen("/dev/null", "w");

@@ -1,5 +1,5 @@
 /* tools/bench/zk-bench.c - `make bench`: prints the performance figures of the
- * library (medians; the targets of the issues beside them). The process
+ * library (medians; their targets beside them). The process
  * pins itself to one CPU: migrations between the two cores of the build
  * machine otherwise move medians by 30 %. */
 #define _GNU_SOURCE
@@ -35,8 +35,8 @@ int main(int argc, char **argv)
         ZK_O_FLAG("--calib", &calib_only, "only the calibration benchmark"),
         ZK_O_END};
     const zk_prog_t prog = {"zk-bench", "[calib | CALLS]",
-                            "The performance figures of the library: medians per call with the\n"
-                            "issues' targets beside them, on stdout. `calib` is --calib, CALLS is\n"
+                            "The performance figures of the library: medians per call with their\n"
+                            "targets beside them, on stdout. `calib` is --calib, CALLS is\n"
                             "--calls CALLS.\n",
                             opts, NULL};
     char **pos = calloc((size_t)argc, sizeof *pos);

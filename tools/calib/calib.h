@@ -171,7 +171,7 @@ int zk_cal_simulate(const zk_model_t *nominal, const zk_cal_setup_t *s,
                     zk_model_t *truth_model, zk_cal_meas_params_t *truth, char *msg,
                     size_t msglen);
 
-/* The report as JSON (malloc'ed text), the shape of the issue's --report. */
+/* The report as JSON (malloc'ed text), the shape of SPEC 6.7's report. */
 char *zk_cal_report_json(const zk_cal_result_t *r);
 /* The report as text tables. */
 void zk_cal_report_print(FILE *f, const zk_cal_result_t *r);

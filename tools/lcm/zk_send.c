@@ -38,7 +38,7 @@ int zk_cmd_send(int argc, char **argv)
     const zk_opt_t opts[] = {
         ZK_O_STR("--lcm-url", &url, "URL", "the LCM URL; default: LCM's default (LCM_DEFAULT_URL)"),
         ZK_O_I64("--id", &id, "N", "the request_id; default: a fresh one", 0, 0, .seen = &id_set),
-        ZK_O_DBL("--timeout", &timeout, "S", "seconds to wait per try; default 20", 0.001, 86400),
+        ZK_O_DBL("--timeout", &timeout, "S", "seconds to wait in all, split over the tries; default 20", 0.001, 86400),
         ZK_O_INT("--retries", &retries, "N", "tries after the first, same id; default 2", 0, 100),
         ZK_O_STR("--channel", &channel, "C", "the request channel; default " ZK_CHANNEL_REQUEST),
         ZK_O_STR("--reply-channel", &reply, "C", "the reply_channel of the request; default: the daemon's"),

@@ -415,7 +415,7 @@ int zk_cmd_wall(int argc, char **argv)
                  "The wall study of SPEC 8: the 80 chained brick cycles, optimized against\n"
                  "the baseline rule, per row and in total (a table on stdout). --lcm is\n"
                  "the old name of --lcm-url.\n", opts);
-    /* --slice CYCLE G1 G2 (spaces, as the issue writes it) or CYCLE,G1,G2 */
+    /* --slice CYCLE G1 G2 (spaces, as the study was first asked for) or CYCLE,G1,G2 */
     char slice_buf[64];
     if (slice && !strchr(slice, ',') && c.npos == 2) {
         snprintf(slice_buf, sizeof slice_buf, "%s,%s,%s", slice, c.pos[0], c.pos[1]);

@@ -101,7 +101,8 @@ int zk_cmd_optimize(int argc, char **argv)
     zk_status st;
     zk__big_t *b = zk__start(&c, argc, argv, 1, "REQUEST.json",
                               "The JSON response of SPEC 6.2 for the request (- for stdin). Exit 1\n"
-                              "when no feasible path was found, 2 on bad input.\n", &st);
+                              "when no usable path was found (infeasible, no_finite_loss), 2 on\n"
+                              "bad input.\n", &st);
     if (!st) st = zk_optimize(&c.model, &b->req, &b->ws, &b->resp);
     char *json = zk_json_response(&b->resp);
     if (!json) zk_cli_die(&c, "cannot encode the response");

@@ -51,7 +51,7 @@ static void zkd_die(const char *fmt, ...)
 
 int main(int argc, char **argv)
 {
-    static zk_serve_t d; /* about 400 KB: the workspace, request, response */
+    static zk_serve_t d; /* about 240 KB: the workspace, request, response */
     const char *url = NULL, *model_path = NULL;
     zk_serve_defaults(&d);
     const char *level = NULL;
