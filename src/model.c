@@ -86,11 +86,9 @@ static int zk__field_range(int joint, const char *f, zk__range_t *r)
     return 1;
 }
 
-int zk__model_check(zk__sb_t *sb, int joint, const char *field, double v)
+/* "joint J field: " (or "field: " for a top-level field). */
+static void zk__field_prefix(zk__sb_t *sb, int joint, const char *field)
 {
-    zk__range_t r;
-    if (!zk__field_range(joint, field, &r)) return 0;
-    if ((r.open_lo ? v > r.lo : v >= r.lo) && v <= r.hi) return 0;
     if (joint >= 0) {
         zk__sb_str(sb, "joint ");
         zk__sb_int(sb, joint);
@@ -98,6 +96,14 @@ int zk__model_check(zk__sb_t *sb, int joint, const char *field, double v)
     }
     zk__sb_str(sb, field);
     zk__sb_str(sb, ": ");
+}
+
+int zk__model_check(zk__sb_t *sb, int joint, const char *field, double v)
+{
+    zk__range_t r;
+    if (!zk__field_range(joint, field, &r)) return 0;
+    if ((r.open_lo ? v > r.lo : v >= r.lo) && v <= r.hi) return 0;
+    zk__field_prefix(sb, joint, field);
     zk__sb_num(sb, v);
     zk__sb_str(sb, " outside ");
     zk__sb_str(sb, r.text);
@@ -147,13 +153,7 @@ void zk_model_nominal(zk_model_t *m)
 static zk_status zk__fail(zk__sb_t *sb, zk_status st, int joint, const char *field,
                           const char *rule)
 {
-    if (joint >= 0) {
-        zk__sb_str(sb, "joint ");
-        zk__sb_int(sb, joint);
-        zk__sb_str(sb, " ");
-    }
-    zk__sb_str(sb, field);
-    zk__sb_str(sb, ": ");
+    zk__field_prefix(sb, joint, field);
     zk__sb_str(sb, rule);
     return st;
 }
