@@ -130,6 +130,43 @@ int zk_pose_track_exact(const zk_model_t *m, const zk_pose_t *pose, zk_config cf
     return found;
 }
 
+/* "poses[i]: WHAT[lo, hi]" */
+static void zk__pose_msg(zk__sb_t *sb, int i, const char *what, double lo, double hi)
+{
+    zk__sb_str(sb, "poses[");
+    zk__sb_int(sb, i);
+    zk__sb_str(sb, "]: ");
+    zk__sb_str(sb, what);
+    zk__sb_str(sb, "[");
+    zk__sb_num(sb, lo);
+    zk__sb_str(sb, ", ");
+    zk__sb_num(sb, hi);
+    zk__sb_str(sb, "]");
+}
+
+/* Pose i's wrist is outside the SPEC 4 region at every t in [lo, hi]: out
+ * of reach from the whole track, or only from the request's bounds (then
+ * the message says where on the track it is reachable). */
+static zk_status zk__unreachable(const zk_model_t *m, const zk_request_t *r, int i, double lo,
+                                 double hi, zk__sb_t *sb)
+{
+    const zk_joint_t *tr = &m->joint[0];
+    zk_interval_t all[2];
+    int n = r->has_bounds ? zk_pose_track_set(m, &r->poses[i], tr->min, tr->max, all) : 0;
+    if (n == 0) {
+        zk__pose_msg(sb, i, "out of reach from every track position ", tr->min, tr->max);
+        zk__sb_str(sb, " (SPEC 4)");
+        return ZK_EUNREACHABLE;
+    }
+    zk__pose_msg(sb, i, "out of reach from every track position in extaxis_bounds ", lo, hi);
+    zk__sb_str(sb, "; reachable from [");
+    zk__sb_num(sb, all[0].lo);
+    zk__sb_str(sb, ", ");
+    zk__sb_num(sb, all[n - 1].hi);
+    zk__sb_str(sb, "]");
+    return ZK_EUNREACHABLE;
+}
+
 zk_status zk_intervals(const zk_model_t *m, const zk_request_t *r,
                        zk_interval_t out[ZK_MAX_GROUPS], char *msg, size_t msglen)
 {
@@ -155,13 +192,14 @@ zk_status zk_intervals(const zk_model_t *m, const zk_request_t *r,
                 zk__sb_str(&sb, "(the wrist passes too near the track axis)");
                 return ZK_ETWOPIECE;
             }
-            if (np == 1 && r->exact_intervals &&
-                !zk_pose_track_exact(m, &r->poses[i], zk__config_at(r, i), piece[0], &piece[0]))
-                np = 0;
-            if (np == 0) {
-                if (empty_at < 0) empty_at = i;
-                acc.hi = acc.lo - 1;
-                continue;
+            /* a pose no track position serves is the pose's fault, not its
+             * group's: named as unreachable (SPEC 4) */
+            if (np == 0) return zk__unreachable(m, r, i, lo, hi, &sb);
+            if (r->exact_intervals &&
+                !zk_pose_track_exact(m, &r->poses[i], zk__config_at(r, i), piece[0], &piece[0])) {
+                zk__pose_msg(&sb, i, "no admissible IK solution at any track position in ", lo, hi);
+                zk__sb_str(&sb, " (exact_intervals)");
+                return ZK_ENOADMISSIBLE;
             }
             acc.lo = fmax(acc.lo, piece[0].lo);
             acc.hi = fmin(acc.hi, piece[0].hi);

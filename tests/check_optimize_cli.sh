@@ -55,7 +55,14 @@ bad "malformed JSON" "JSON line 1" 2 $ZK optimize "$tmp/trunc.json"
 sed 's/"group_sizes": \[3, 5, 3\]/"group_sizes": [3, 5, 2]/' "$tmp/req.json" > "$tmp/sizes.json"
 bad "group sizes that do not add up" "group_sizes: sum 10" 2 $ZK optimize "$tmp/sizes.json"
 sed 's/\[-1.75, 2.0, 0.3,/[-1.75, 4.6, 0.3,/' "$tmp/req.json" > "$tmp/far.json"
-bad "a group that can stand nowhere" "group_sizes[2]: the group can stand nowhere" 2 $ZK intervals "$tmp/far.json"
+bad "a pose no track position reaches: unreachable, naming the pose" "poses[10]: out of reach from every track position [-1.132, 1.203] (SPEC 4)" 2 $ZK intervals "$tmp/far.json"
+$ZK optimize "$tmp/far.json" 2>/dev/null | grep -q '"status":"unreachable"' \
+    && ok "an unreachable pose: status unreachable (not empty_interval)" || no "unreachable: $($ZK optimize "$tmp/far.json" 2>&1 | head -c 300)"
+# each pick pose reachable, never together: the group's empty interval
+sed 's/\[0.7, -1.0, 1.9,/[3.5, -1.0, 1.9,/; s/\[1.3, -1.0, 1.9,/[-2.3, -1.0, 1.9,/' "$tmp/req.json" > "$tmp/apart.json"
+bad "a group that can stand nowhere" "group_sizes[0]: the group can stand nowhere on the track [-1, 1] (empty from poses[3] on)" 2 $ZK intervals "$tmp/apart.json"
+$ZK optimize "$tmp/apart.json" 2>/dev/null | grep -q '"status":"empty_interval"' \
+    && ok "poses apart: status empty_interval" || no "empty_interval: $($ZK optimize "$tmp/apart.json" 2>&1 | head -c 300)"
 sed 's/"max_feval": 50/"max_feval": 1000000/' "$tmp/req.json" > "$tmp/budget.json"
 bad "an absurd budget" "max_feval: 1000000 exceeds the maximum" 2 $ZK optimize "$tmp/budget.json"
 bad "loss with too few values" "want 3 track values" 2 $ZK loss "$tmp/req.json" 0 0

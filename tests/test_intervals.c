@@ -1,12 +1,13 @@
 /* tests/test_intervals.c - SPEC 4 track intervals: hand-computed cases for
  * each curve (upper circle, lower circle, inner boundary), an empty
  * intersection, a two-piece pose, bounds narrower than the limits, the
- * exact (IK) refinement. */
+ * exact (IK) refinement, an unreachable pose named as such. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "testutil.h"
@@ -157,13 +158,52 @@ static void test_exact_mode(void **st)
     int nb = zk_pose_track_set(&M, &back, -1.0, 1.0, approx);
     assert_true(nb == 1);
     assert_int_equal(zk_pose_track_exact(&M, &back, ZK_CONFIG_ANY, approx[0], &ex), 0);
-    /* in a request the exact mode turns that into an empty group */
+    /* in a request the exact mode names that pose: reachable, never
+     * admissible (it was an empty interval of its group) */
     zk_request_t r;
     char msg[ZK_MSG_MAX];
     zk_interval_t out[ZK_MAX_GROUPS];
     one_group(&r, &back, 1);
     r.exact_intervals = 1;
+    assert_int_equal(zk_intervals(&M, &r, out, msg, sizeof msg), ZK_ENOADMISSIBLE);
+    assert_string_equal(msg, "poses[1]: no admissible IK solution at any track position in "
+                             "[-1.132, 1.203] (exact_intervals)");
+}
+
+static void test_unreachable_pose(void **st)
+{
+    (void)st;
+    zk_request_t r;
+    char msg[ZK_MSG_MAX];
+    zk_interval_t out[ZK_MAX_GROUPS];
+    /* the second pose of the group is beyond reach from the whole track:
+     * named as unreachable, not as an empty interval of group 0 */
+    zk_pose_t ps[2] = {pose_with_wrist(0.2, 1.4, 1.5), pose_with_wrist(0.2, 4.5, 1.5)};
+    one_group(&r, ps, 2);
+    assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_OK);
+    assert_int_equal(zk_intervals(&M, &r, out, msg, sizeof msg), ZK_EUNREACHABLE);
+    assert_string_equal(msg, "poses[2]: out of reach from every track position [-1.132, 1.203] (SPEC 4)");
+    /* reachable from the track, but not from inside the request's bounds:
+     * the message says where */
+    zk_pose_t near_end = pose_with_wrist(4.0, 0.5, 1.5);
+    one_group(&r, &near_end, 1);
+    zk_interval_t all[2];
+    assert_int_equal(zk_pose_track_set(&M, &near_end, -1.132, 1.203, all), 1);
+    assert_true(all[0].lo > 0.5);
+    r.has_bounds = 1;
+    r.bounds[0] = -1.0;
+    r.bounds[1] = 0.5;
+    assert_int_equal(zk_intervals(&M, &r, out, msg, sizeof msg), ZK_EUNREACHABLE);
+    char want[ZK_MSG_MAX];
+    snprintf(want, sizeof want, "poses[1]: out of reach from every track position in extaxis_bounds "
+             "[-1, 0.5]; reachable from [%.6g, 1.203]", all[0].lo);
+    assert_string_equal(msg, want);
+    /* each pose reachable, never together: still the group's empty interval */
+    zk_pose_t far[2] = {pose_with_wrist(-3.3, 1.2, 1.6), pose_with_wrist(3.4, 1.2, 1.6)};
+    one_group(&r, far, 2);
+    for (int i = 0; i < 2; i++) assert_int_equal(zk_pose_track_set(&M, &far[i], -1.132, 1.203, all), 1);
     assert_int_equal(zk_intervals(&M, &r, out, msg, sizeof msg), ZK_EEMPTY);
+    assert_non_null(strstr(msg, "group_sizes[0]: the group can stand nowhere"));
 }
 
 int main(void)
@@ -173,6 +213,7 @@ int main(void)
         cmocka_unit_test(test_upper_circle_and_inner),
         cmocka_unit_test(test_lower_circle),
         cmocka_unit_test(test_groups_and_errors),
+        cmocka_unit_test(test_unreachable_pose),
         cmocka_unit_test(test_exact_mode),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

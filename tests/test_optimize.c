@@ -1,7 +1,8 @@
 /* tests/test_optimize.c - zk_optimize on the wall study's brick cycles:
  * the evaluation cap, answers inside the intervals, joint paths that reach
  * their poses, determinism bit for bit, the trace, the seeding beating the
- * baseline, and the error answers (empty interval, infeasible, no time). */
+ * baseline, and the error answers (unreachable pose, empty interval,
+ * infeasible, no time). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -121,13 +122,23 @@ static void test_budgets(void **st)
 static void test_errors(void **st)
 {
     (void)st;
-    /* a group that can stand nowhere */
+    /* a pose no track position reaches: named, not its group */
     zk_request_t r = REQ[0];
     r.poses[2].p[1] = -4.5;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EUNREACHABLE);
+    assert_int_equal(A.status, ZK_EUNREACHABLE);
+    assert_int_equal(A.converged, 0);
+    assert_non_null(strstr(A.message, "poses[2]: out of reach from every track position"));
+    assert_int_equal(A.n_path, 0);
+    /* poses each reachable, never together: the group's empty interval
+     * (the pick's first pose moved past the track's +x end, its last
+     * past the -x end) */
+    r = REQ[0];
+    r.poses[1].p[0] = 3.5;
+    r.poses[3].p[0] = -2.3;
     assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EEMPTY);
     assert_int_equal(A.status, ZK_EEMPTY);
-    assert_int_equal(A.converged, 0);
-    assert_non_null(strstr(A.message, "group_sizes[0]"));
+    assert_non_null(strstr(A.message, "group_sizes[0]: the group can stand nowhere"));
     /* invalid input answers with the field */
     r = REQ[0];
     r.weights[2] = -1;

@@ -29,8 +29,11 @@ int zk_pose_track_exact(const zk_model_t *m, const zk_pose_t *pose, zk_config cf
                         zk_interval_t in, zk_interval_t *out);
 
 /* One interval per group: the intersection over its poses, within the
- * request's bounds (or the track limits). ZK_EEMPTY names the group,
- * ZK_ETWOPIECE the pose. The request must be validated. */
+ * request's bounds (or the track limits). Errors naming the pose:
+ * ZK_EUNREACHABLE (no track position inside the bounds reaches it),
+ * ZK_ENOADMISSIBLE (exact mode: reachable, never admissible),
+ * ZK_ETWOPIECE; ZK_EEMPTY names the group whose poses are each reachable
+ * but never together. The request must be validated. */
 zk_status zk_intervals(const zk_model_t *m, const zk_request_t *r,
                        zk_interval_t out[ZK_MAX_GROUPS], char *msg, size_t msglen);
 
