@@ -80,7 +80,14 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         if (r->n_poses >= 2) zk__sb_int(&sb, ZK_MAX_POSES);
         return st;
     }
-    for (int i = 0; i < r->n_poses; i++) {
+    if (r->start_from_joints != 0 && r->start_from_joints != 1) {
+        st = zk__bad(&sb, ZK_ERANGE, "start_from_joints", -1);
+        zk__sb_int(&sb, r->start_from_joints);
+        zk__sb_str(&sb, " is not true (1) or false (0)");
+        return st;
+    }
+    /* a start given as joints has no pose yet: set below from the seed */
+    for (int i = r->start_from_joints; i < r->n_poses; i++) {
         zk_pose_t *p = &r->poses[i];
         if (!zk__all_finite(p->p, 3) || !zk__all_finite(p->q, 4)) {
             st = zk__bad(&sb, ZK_ENONFINITE, "poses", i);
@@ -197,6 +204,11 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         }
     }
     /* the seed */
+    if (r->start_from_joints && !r->has_seed) {
+        st = zk__bad(&sb, ZK_ESEED, "joint_state_seed", -1);
+        zk__sb_str(&sb, "missing; the start given as joints (poses[0] null, start_from_joints) needs it");
+        return st;
+    }
     if (r->has_seed) {
         for (int i = 0; i < ZK_NARM; i++) {
             const zk_joint_t *j = &m->joint[i + 1];
@@ -212,6 +224,16 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
                 zk__range(&sb, j->min, j->max);
                 return st;
             }
+        }
+        if (r->start_from_joints) {
+            /* the controller reports joints: the start pose is this model's
+             * FK of them, so a calibrated model never misses its own start */
+            double q7[ZK_NJ] = {r->start_extaxis};
+            memcpy(q7 + 1, r->seed, sizeof r->seed);
+            zk_tf_t t;
+            st = zk_fk_tool(m, q7, &t);
+            if (st) return zk__bad(&sb, st, "joint_state_seed", -1);
+            zk_pose_from_tf(&t, &r->poses[0]);
         }
     }
     /* weights and speeds */
@@ -297,6 +319,10 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
     return zk_request_start(r, m, q7, msg, msglen);
 }
 
+/* What to do when a start pose does not fit the model (a pose computed
+ * with another model, typically the nominal one for a calibrated arm). */
+#define ZK__START_HINT "; give the start as joints (poses[0] null, joint_state_seed, start_extaxis)"
+
 zk_config zk__config_at(const zk_request_t *r, int i)
 {
     if (i >= r->n_config) return ZK_CONFIG_ANY;
@@ -316,6 +342,15 @@ zk_status zk_request_start(const zk_request_t *r, const zk_model_t *m, double q7
     zk_tf_t target;
     zk_tf_from_pose(&r->poses[0], &target);
     q7[0] = r->start_extaxis;
+    if (r->start_from_joints) {
+        if (!r->has_seed) {
+            zk__bad(&sb, ZK_ESEED, "joint_state_seed", -1);
+            zk__sb_str(&sb, "missing; the start given as joints needs it");
+            return ZK_ESEED;
+        }
+        for (int i = 0; i < ZK_NARM; i++) q7[i + 1] = r->seed[i];
+        return ZK_OK; /* poses[0] is their FK (zk_request_validate) */
+    }
     if (r->has_seed) {
         for (int i = 0; i < ZK_NARM; i++) q7[i + 1] = r->seed[i];
         zk_tf_t t;
@@ -330,6 +365,7 @@ zk_status zk_request_start(const zk_request_t *r, const zk_model_t *m, double q7
             zk__sb_str(&sb, " m / ");
             zk__sb_num(&sb, dr);
             zk__sb_str(&sb, " rad (needs 0.001 / 0.001)");
+            zk__sb_str(&sb, ZK__START_HINT " or recompute poses[0] with `zk fk --model`");
             return ZK_ESEED;
         }
         return ZK_OK;
@@ -340,7 +376,7 @@ zk_status zk_request_start(const zk_request_t *r, const zk_model_t *m, double q7
         zk__bad(&sb, st, "poses", 0);
         zk__sb_str(&sb, "start pose: ");
         zk__sb_str(&sb, zk_strerror(st));
-        zk__sb_str(&sb, " at start_extaxis (give joint_state_seed)");
+        zk__sb_str(&sb, " at start_extaxis (give joint_state_seed)" ZK__START_HINT);
     }
     return st;
 }

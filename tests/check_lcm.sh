@@ -2,7 +2,8 @@
 # tests/check_lcm.sh BUILD - zkd and its clients over real LCM, inside a
 # private network namespace made here (its own lo with multicast, ttl=0;
 # nothing reaches the host's network) and deleted afterwards: end to end
-# against zk optimize, a Python client on LCM's own bindings, a bounded
+# against zk optimize, a Python client on LCM's own bindings (the start
+# given as joints among its requests), a bounded
 # load, 10,000 bad packets, SIGHUP, a log pipe whose reader goes away
 # (SIGPIPE), kill -9 mid-request, SIGTERM during a long request (heartbeats
 # go on, the best point is answered at once), a log replay, and one run
@@ -122,6 +123,20 @@ send "$tmp/req.json" --id 778 --timeout 10 > "$tmp/hup.json"; rc=$?
 
 # --- a Python client on LCM's own bindings
 in_ns timeout 60 "$PY" tests/lcm_tool.py client "$URL"
+
+# --- the start given as joints (start_from_joints; JSON poses[0] null):
+# from Python and through zk send, the same answer as zk optimize
+python3 - "$tmp/req.json" > "$tmp/joints.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+r["poses"][0] = None
+print(json.dumps(r))
+PY
+"$ZK" optimize "$tmp/joints.json" > "$tmp/opt_joints.json"
+in_ns timeout 60 "$PY" tests/lcm_tool.py joints "$URL" "$tmp/opt_joints.json"
+send "$tmp/joints.json" > "$tmp/send_joints.json"; rc=$?
+[ "$rc" -eq 0 ] && [ "$(strip "$tmp/send_joints.json")" = "$(strip "$tmp/opt_joints.json")" ] \
+    && ok "zk send with poses[0] null (start_from_joints) equals zk optimize" || no "zk send start as joints (rc $rc)"
 
 # --- load: 2,000 requests from 4 concurrent clients, bounded in time
 rss() { awk '/VmRSS/ {print $2}' "/proc/$ZKD_PID/status"; }

@@ -125,3 +125,37 @@ PY
 $ZK optimize "$tmp/typo.json" 2>/dev/null | grep -qF '"loss":null,"criteria":[null,null,null,null,null],"fevals":0' \
     && $ZK optimize "$tmp/sizes.json" 2>/dev/null | grep -qF '"loss":null,"criteria":[null,null,null,null,null],"fevals":0' \
     && ok "error answers (parse, validation): null loss and criteria" || no "error answers: $($ZK optimize "$tmp/sizes.json" 2>/dev/null | head -c 300)"
+# the start given as joints (poses[0] null): on a calibrated model (joint
+# 2's dtheta = 0.003) the nominal start pose misses the seed's FK by
+# millimetres and is refused with what to do; as joints it is the model's
+# FK of the seed, and the path starts at the seed
+$ZK model | awk '/^\[joint2\]/ { j = 1 } /^\[joint3\]/ { j = 0 } j && /^dtheta =/ { $0 = "dtheta = 0.003" } { print }' > "$tmp/cal.model"
+expect_error "a calibrated model refuses the nominal start pose, saying what to do" 2 \
+    "rad (needs 0.001 / 0.001); give the start as joints (poses[0] null, joint_state_seed, start_extaxis) or recompute poses[0] with \`zk fk --model\`" \
+    $ZK optimize "$tmp/req.json" --model "$tmp/cal.model"
+python3 - "$tmp/req.json" > "$tmp/joints.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+r["poses"][0] = None
+print(json.dumps(r))
+PY
+$ZK optimize "$tmp/joints.json" --model "$tmp/cal.model" > "$tmp/joints.out"; rc=$?
+python3 - "$tmp/joints.out" <<'PY' && [ "$rc" -eq 0 ] && ok "the start as joints on a calibrated model: exit 0, the path starts at the seed" || no "start as joints: exit $rc $(head -c 300 "$tmp/joints.out")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["status"] in ("converged", "budget") and r["infeasible"] == 0, r["status"]
+assert r["joint_path"][0] == [0.0] * 7, r["joint_path"][0]
+PY
+# on the nominal model the start as joints answers as the start pose does
+[ "$($ZK optimize "$tmp/joints.json" | sed 's/"elapsed_s":[^,]*,//')" = "$(sed 's/"elapsed_s":[^,]*,//' "$tmp/resp.json")" ] \
+    && ok "nominal model: the start as joints gives the same answer as the start pose" || no "start as joints differs on the nominal model"
+python3 - "$tmp/req.json" > "$tmp/joints_noseed.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+r["poses"][0] = None
+r["joint_state_seed"] = None
+print(json.dumps(r))
+PY
+expect_error "the start as joints without joint_state_seed: named" 2 \
+    "joint_state_seed: missing; the start given as joints (poses[0] null, start_from_joints) needs it" \
+    $ZK optimize "$tmp/joints_noseed.json"

@@ -5,6 +5,8 @@ lcmtypes/ (build/lcmgen/python): an implementation we did not write checks
 our wire format.
 
   lcm_tool.py client URL              one request built here, its response checked
+  lcm_tool.py joints URL OPT.json     the first cycle with start_from_joints (poses[0]
+                                      zeros): the answer equals OPT.json (zk optimize)
   lcm_tool.py garbage URL N           N undecodable packets (random, truncated,
                                       wrong fingerprint) with valid requests between
                                       them; the heartbeat's counter must grow by N
@@ -84,6 +86,7 @@ def brick_cycle(rid, reply=""):
     r.extaxis_bounds = [-1.0, 1.0]
     r.cond_mode = 0
     r.exact_intervals = False
+    r.start_from_joints = False
     return r
 
 
@@ -128,6 +131,35 @@ def client(url):
     ok = wait_for(lc, lambda: rid + 1 in w2.got, 10)
     check(ok and w2.got[rid + 1].status < 0 and "group_sizes" in w2.got[rid + 1].status_message,
           "python client: an invalid request gets an error naming the field on reply_channel")
+
+
+def joints(url, opt_json):
+    """The wall's first cycle with its start given as joints
+    (start_from_joints; poses[0] zeros, which validation would refuse as a
+    pose): the answer must equal zk optimize's of the same request in JSON
+    (poses[0] null), number for number."""
+    import json
+    want = json.load(open(opt_json))
+    lc = lcm.LCM(url)
+    w = Waiter(lc, "ZK_OPTIMIZE_RESPONSE")
+    rid = 434343
+    r = brick_cycle(rid)
+    r.poses[0] = pose(0, 0, 0, [0, 0, 0, 0])
+    r.start_from_joints = True
+    for _ in range(3):  # UDP may drop one
+        lc.publish("ZK_OPTIMIZE_REQUEST", r.encode())
+        if wait_for(lc, lambda: rid in w.got, 10):
+            break
+    check(rid in w.got, "start_from_joints: a response with our request_id")
+    if rid not in w.got:
+        return
+    m = w.got[rid]
+    same = (m.status_name == want["status"] and m.status_message == want["status_message"] and
+            list(m.solutions) == want["solutions"] and m.loss == want["loss"] and
+            list(m.criteria) == want["criteria"] and m.fevals == want["fevals"] and
+            [list(q) for q in m.joint_path] == want["joint_path"])
+    check(same, "start_from_joints: the answer equals zk optimize's (%s, loss %r)" % (m.status_name, m.loss))
+    check(list(m.joint_path[0]) == [0.0] * 7, "start_from_joints: the path starts at the seed")
 
 
 def long_request(rid):
@@ -293,6 +325,8 @@ if __name__ == "__main__":
     cmd = sys.argv[1] if len(sys.argv) > 1 else ""
     if cmd == "client":
         client(sys.argv[2])
+    elif cmd == "joints":
+        joints(sys.argv[2], sys.argv[3])
     elif cmd == "garbage":
         garbage(sys.argv[2], int(sys.argv[3]))
     elif cmd == "status":

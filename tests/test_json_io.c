@@ -1,7 +1,8 @@
 /* tests/test_json_io.c - the strict JSON decoding and the encoding of
  * requests (SPEC 6.2, tools/common/json_io): a generated request round-trips,
  * absent fields take their defaults, every error names its field, arrays
- * beyond the maxima are refused while decoding. */
+ * beyond the maxima are refused while decoding, poses[0] null is the start
+ * given as joints. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -90,6 +91,44 @@ static void test_json(void **st)
     free(big);
 }
 
+/* poses[0] null: the start given as joints (start_from_joints); only the
+ * start may be null, and the encoder writes it back as null. */
+static void test_start_as_joints(void **st)
+{
+    (void)st;
+    zk_request_t r;
+    char msg[256];
+    const char *j = "{\"poses\": [null, [1.6, 0.3, 1.2, 0, 1, 0, 0]], \"group_sizes\": [1],"
+                    " \"start_extaxis\": 0.25, \"joint_state_seed\": [0, 0.1, 0, 0, 0.2, 0]}";
+    assert_int_equal(decode(j, &r, msg, sizeof msg), ZK_OK);
+    assert_int_equal(r.start_from_joints, 1);
+    assert_int_equal(r.has_seed, 1);
+    assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_OK);
+    /* poses[0] is the FK of (start_extaxis, seed) */
+    double q7[ZK_NJ] = {0.25, 0, 0.1, 0, 0, 0.2, 0};
+    zk_tf_t want, got;
+    assert_int_equal(zk_fk_tool(&M, q7, &want), ZK_OK);
+    zk_tf_from_pose(&r.poses[0], &got);
+    assert_true(zk_tf_pos_err(&got, &want) < 1e-12 && zk_tf_rot_err(&got, &want) < 1e-12);
+    /* written back with the start as null */
+    char *text = zk_json_request(&r);
+    assert_non_null(text);
+    assert_non_null(strstr(text, "\"poses\": [\n  null,"));
+    zk_request_t r2;
+    assert_int_equal(decode(text, &r2, msg, sizeof msg), ZK_OK);
+    free(text);
+    assert_int_equal(r2.start_from_joints, 1);
+    /* no seed: validation names it */
+    const char *noseed = "{\"poses\": [null, [1.6, 0.3, 1.2, 0, 1, 0, 0]], \"group_sizes\": [1]}";
+    assert_int_equal(decode(noseed, &r, msg, sizeof msg), ZK_OK);
+    assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_ESEED);
+    assert_non_null(strstr(msg, "joint_state_seed: missing"));
+    /* only the start may be null */
+    const char *later = "{\"poses\": [[2.14,0,2.556,0,0.7071,0,0.7071], null], \"group_sizes\": [1]}";
+    assert_int_equal(decode(later, &r, msg, sizeof msg), ZK_EPARSE);
+    assert_string_equal(msg, "poses[1]: null (only poses[0], the start, may be null)");
+}
+
 int main(void)
 {
     zk_model_nominal(&M);
@@ -97,6 +136,7 @@ int main(void)
     zk_wall_request(&M, 1, NULL, &R0, &info); /* the wall's first cycle */
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_json),
+        cmocka_unit_test(test_start_as_joints),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

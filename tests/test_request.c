@@ -1,6 +1,7 @@
 /* tests/test_request.c - request validation (one case per rejected field,
  * the message names it) and the start configuration, on the wall's first
- * cycle (the strict JSON decoding of SPEC 6.2 is in test_json_io.c). */
+ * cycle, and the start given as joints on a calibrated model (the strict
+ * JSON decoding of SPEC 6.2 is in test_json_io.c). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -56,6 +57,8 @@ MUT(m_time0, r->time_limit_s = 0)
 MUT(m_time_nan, r->time_limit_s = NAN)
 MUT(m_cond, r->cond_mode = (zk_cond_mode)5)
 MUT(m_exact, r->exact_intervals = 3)
+MUT(m_sfj, r->start_from_joints = 2)
+MUT(m_sfj_noseed, { r->start_from_joints = 1; r->has_seed = 0; })
 
 static void test_validation_fields(void **st)
 {
@@ -80,6 +83,8 @@ static void test_validation_fields(void **st)
         {C(m_interp), ZK_ERANGE, "interpolation_points"}, {C(m_interp_neg), ZK_ERANGE, "interpolation_points"},
         {C(m_time0), ZK_ERANGE, "time_limit_s"}, {C(m_time_nan), ZK_ENONFINITE, "time_limit_s"},
         {C(m_cond), ZK_ERANGE, "cond_mode"}, {C(m_exact), ZK_ERANGE, "exact_intervals"},
+        {C(m_sfj), ZK_ERANGE, "start_from_joints: 2 is not true (1) or false (0)"},
+        {C(m_sfj_noseed), ZK_ESEED, "joint_state_seed: missing; the start given as joints"},
     };
     char msg[ZK_MSG_MAX];
     zk_request_t r = R0;
@@ -211,6 +216,75 @@ static void test_null_arguments(void **st)
     assert_true(r.speeds[0] == 0 && r.weights[0] == 1);
 }
 
+/* The start as joints (SPEC 5.1): on a calibrated model (the nominal one
+ * with joint 2's dtheta = 0.003) the nominal start pose misses the seed's
+ * FK by millimetres and is refused with what to do; the same start given
+ * as joints (poses[0] ignored) is the model's FK of the seed, and the
+ * path starts at the seed. */
+static void test_start_from_joints(void **st)
+{
+    (void)st;
+    static zk_model_t cm;
+    static zk_workspace_t ws;
+    static zk_response_t resp;
+    char msg[ZK_MSG_MAX];
+    cm = M;
+    cm.joint[2].dtheta = 0.003;
+    assert_int_equal(zk_model_validate(&cm, msg, sizeof msg), ZK_OK);
+    zk_request_t r = R0;
+    assert_true(r.has_seed && !r.start_from_joints);
+    assert_int_equal(zk_optimize(&cm, &r, &ws, &resp), ZK_ESEED);
+    assert_non_null(strstr(resp.message, "joint_state_seed: reaches poses[0] only to 0.00"));
+    assert_non_null(strstr(resp.message, " rad (needs 0.001 / 0.001); give the start as joints "
+                                         "(poses[0] null, joint_state_seed, start_extaxis) or "
+                                         "recompute poses[0] with `zk fk --model`"));
+    /* the same start as joints: poses[0] is ignored (garbage here) */
+    r = R0;
+    r.start_from_joints = 1;
+    memset(&r.poses[0], 0, sizeof r.poses[0]);
+    r.poses[0].p[1] = NAN;
+    assert_int_equal(zk_optimize(&cm, &r, &ws, &resp), ZK_OK);
+    assert_true(resp.status == ZK_RESULT_CONVERGED || resp.status == ZK_RESULT_BUDGET);
+    assert_int_equal(resp.infeasible, 0);
+    assert_true(resp.path[0][0] == r.start_extaxis);
+    assert_memory_equal(resp.path[0] + 1, R0.seed, sizeof R0.seed);
+    /* validation made poses[0] the calibrated FK of the seed (tool frame) */
+    double q7[ZK_NJ] = {R0.start_extaxis};
+    memcpy(q7 + 1, R0.seed, sizeof R0.seed);
+    zk_tf_t want, got;
+    assert_int_equal(zk_fk_tool(&cm, q7, &want), ZK_OK);
+    zk_tf_from_pose(&r.poses[0], &got);
+    assert_true(zk_tf_pos_err(&got, &want) < 1e-12 && zk_tf_rot_err(&got, &want) < 1e-12);
+    /* 1 cm off the nominal pose: the nominal start misses it */
+    zk_tf_t nominal;
+    zk_tf_from_pose(&R0.poses[0], &nominal);
+    assert_true(zk_tf_pos_err(&nominal, &want) > 1e-3);
+    /* on the nominal model the two starts give the same answer bit for bit */
+    static zk_response_t a, b;
+    zk_request_t ra = R0, rb = R0;
+    rb.start_from_joints = 1;
+    assert_int_equal(zk_optimize(&M, &ra, &ws, &a), ZK_OK);
+    assert_int_equal(zk_optimize(&M, &rb, &ws, &b), ZK_OK);
+    assert_int_equal(a.fevals, b.fevals);
+    assert_true(a.loss == b.loss);
+    assert_memory_equal(a.solutions, b.solutions, sizeof a.solutions);
+    /* no seed: named */
+    r = R0;
+    r.start_from_joints = 1;
+    r.has_seed = 0;
+    assert_int_equal(zk_optimize(&cm, &r, &ws, &resp), ZK_ESEED);
+    assert_string_equal(resp.message, "joint_state_seed: missing; the start given as joints "
+                                      "(poses[0] null, start_from_joints) needs it");
+    assert_true(isnan(resp.loss));
+    /* a start pose out of reach without a seed says what to do */
+    r = R0;
+    r.has_seed = 0;
+    r.poses[0].p[0] = 9;
+    assert_int_equal(zk_request_start(&r, &M, q7, msg, sizeof msg), ZK_EUNREACHABLE);
+    assert_non_null(strstr(msg, "(give joint_state_seed); give the start as joints (poses[0] null, "
+                                "joint_state_seed, start_extaxis)"));
+}
+
 int main(void)
 {
     zk_model_nominal(&M);
@@ -220,6 +294,7 @@ int main(void)
         cmocka_unit_test(test_validation_fields),
         cmocka_unit_test(test_range_messages),
         cmocka_unit_test(test_null_arguments),
+        cmocka_unit_test(test_start_from_joints),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

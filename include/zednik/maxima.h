@@ -28,6 +28,6 @@
 #define ZK_MIN_SPEED 1e-6    /* max_joint_speeds >= 1e-6 m/s or rad/s */
 #define ZK_NCRIT 5           /* criteria of SPEC 3 */
 #define ZK_NM_CACHE 64       /* optimizer: remembered evaluations */
-#define ZK_MSG_MAX 200       /* validation / parse message buffer, bytes */
+#define ZK_MSG_MAX 320       /* validation / parse message buffer, bytes */
 
 #endif

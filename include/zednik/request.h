@@ -4,7 +4,7 @@
  * Both structs are plain data sized at compile time, filled by the caller
  * or by a decoder (JSON in tools/, LCM in the daemon). src/request.c
  * asserts sizeof(zk_request_t) <= 16 KiB and sizeof(zk_response_t) <=
- * 48 KiB (14952 and 43680 bytes on x86-64). */
+ * 48 KiB (14960 and 43800 bytes on x86-64). */
 #ifndef ZEDNIK_REQUEST_H
 #define ZEDNIK_REQUEST_H
 
@@ -28,6 +28,8 @@ typedef struct zk_request_t {
     double start_extaxis;               /* track value of the start pose */
     int has_seed;
     double seed[ZK_NARM];               /* joint_state_seed q1..q6 */
+    int start_from_joints;              /* 1: the start is (start_extaxis, seed); validation
+                                         * sets poses[0] to their FK (JSON poses[0] null) */
     double weights[ZK_NCRIT];           /* criteria_coefficients (1, 1, 1, 1, 1) */
     double speeds[ZK_NJ];               /* max_joint_speeds, track first (model's) */
     int max_feval;                      /* 50 */
@@ -72,12 +74,15 @@ void zk_response_error(zk_response_t *resp, zk_status st, const char *msg);
 void zk_request_defaults(zk_request_t *req, const zk_model_t *m);
 
 /* Checks every field against the model and the maxima; normalizes the
- * quaternions in place. On failure msg names the field, the value and the
- * rule ("poses[3]: quaternion norm 1.2 is not within 0.001 of 1"). */
+ * quaternions in place and, when start_from_joints, sets poses[0] to the
+ * model's FK of (start_extaxis, seed) (tool frame; the seed is then
+ * required). On failure msg names the field, the value and the rule
+ * ("poses[3]: quaternion norm 1.2 is not within 0.001 of 1"). */
 zk_status zk_request_validate(zk_request_t *req, const zk_model_t *m, char *msg,
                               size_t msglen);
 
-/* The start joints (SPEC 5.1): the seed when given (it must reproduce
+/* The start joints (SPEC 5.1): the seed when the start is given as
+ * joints (start_from_joints), else the seed when given (it must reproduce
  * poses[0] within 1 mm / 1 mrad), else the admissible solution nearest to
  * q = 0. q7 = (start_extaxis, q1..q6). */
 zk_status zk_request_start(const zk_request_t *req, const zk_model_t *m,

@@ -99,7 +99,19 @@ zk_status zk_json_read_request(const char *text, size_t len, const zk_model_t *m
                 char name[48];
                 double x[7];
                 snprintf(name, sizeof name, "poses[%ld]", i);
-                if ((st = zk__numbers(json_array_get(v, (size_t)i), name, x, 7, NULL, msg, cap))) goto done;
+                json_t *e = json_array_get(v, (size_t)i);
+                if (json_is_null(e)) {
+                    /* the start as joints: its pose is the model's FK of
+                     * start_extaxis and joint_state_seed (validation) */
+                    if (i > 0) {
+                        st = zk__err(msg, cap, ZK_EPARSE, "%s: null (only poses[0], the start, may be null)", name);
+                        goto done;
+                    }
+                    memset(&req->poses[0], 0, sizeof req->poses[0]);
+                    req->start_from_joints = 1;
+                    continue;
+                }
+                if ((st = zk__numbers(e, name, x, 7, NULL, msg, cap))) goto done;
                 memcpy(req->poses[i].p, x, sizeof req->poses[i].p);
                 memcpy(req->poses[i].q, x + 3, sizeof req->poses[i].q);
             }
@@ -224,6 +236,10 @@ char *zk_json_request(const zk_request_t *r)
     json_t *o = json_object();
     json_t *ps = json_array();
     for (int i = 0; i < r->n_poses; i++) {
+        if (i == 0 && r->start_from_joints) { /* the start as joints */
+            json_array_append_new(ps, json_null());
+            continue;
+        }
         double x[7];
         memcpy(x, r->poses[i].p, sizeof r->poses[i].p);
         memcpy(x + 3, r->poses[i].q, sizeof r->poses[i].q);

@@ -58,8 +58,8 @@ int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg,
               || zk__take(&w, (size_t)np * 56)    /* poses */
               || zk__take(&w, (size_t)ng * 5);    /* group_sizes, lin_interpolation */
     for (int i = 0; !bad && i < nc; i++) bad = zk__string(&w);
-    /* start_extaxis .. exact_intervals: 8+1+48+1+40+1+56+4+4+8+1+16+1+1 */
-    if (!bad) bad = zk__take(&w, 190);
+    /* start_extaxis .. start_from_joints: 8+1+48+1+40+1+56+4+4+8+1+16+1+1+1 */
+    if (!bad) bad = zk__take(&w, 191);
     if (bad) {
         snprintf(msg, cap, "truncated or malformed (%zu bytes, id %lld)", len, (long long)*id);
         return -1;
@@ -119,6 +119,8 @@ zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_
     if (out->has_bounds) memcpy(out->bounds, in->extaxis_bounds, sizeof out->bounds);
     out->cond_mode = (zk_cond_mode)in->cond_mode; /* 0 rows, 1 wrist; others fail validation */
     out->exact_intervals = in->exact_intervals != 0;
+    /* poses[0] is ignored: validation replaces it by the seed's FK */
+    out->start_from_joints = in->start_from_joints != 0;
     return ZK_OK;
 }
 
@@ -156,6 +158,7 @@ void zk_lcm_from_request(const zk_request_t *r, int64_t id, const char *reply,
     memcpy(o->extaxis_bounds, r->bounds, sizeof o->extaxis_bounds);
     o->cond_mode = (int8_t)r->cond_mode;
     o->exact_intervals = (int8_t)r->exact_intervals;
+    o->start_from_joints = (int8_t)r->start_from_joints;
 }
 
 void zk_lcm_from_response(const zk_response_t *r, int64_t id, zednik_optimize_response_t *o,
