@@ -221,3 +221,24 @@ zk_status zk_intervals(const zk_model_t *m, const zk_request_t *r,
     }
     return ZK_OK;
 }
+
+int zk__group_exact(const zk_model_t *m, const zk_request_t *r, int g, double *lo, double *hi)
+{
+    double blo = r->has_bounds ? r->bounds[0] : m->joint[0].min;
+    double bhi = r->has_bounds ? r->bounds[1] : m->joint[0].max;
+    int i = 1;
+    for (int h = 0; h < g; h++) i += r->group_sizes[h];
+    zk_interval_t acc = {blo, bhi};
+    for (int k = 0; k < r->group_sizes[g]; k++, i++) {
+        zk_interval_t piece[2];
+        if (zk_pose_track_set(m, &r->poses[i], blo, bhi, piece) != 1 ||
+            !zk_pose_track_exact(m, &r->poses[i], zk__config_at(r, i), piece[0], &piece[0]))
+            return 0;
+        acc.lo = fmax(acc.lo, piece[0].lo);
+        acc.hi = fmin(acc.hi, piece[0].hi);
+        if (!(acc.lo <= acc.hi)) return 0;
+    }
+    *lo = acc.lo;
+    *hi = acc.hi;
+    return 1;
+}

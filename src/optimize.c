@@ -12,6 +12,7 @@
  * spacing. On the wall study this halves the 50-evaluation gap to a long
  * multi-start run against seeding Nelder-Mead with a space-filling set. */
 #include "zednik/optimize.h"
+#include "request_priv.h"
 #include "strbuf.h"
 #include "zk_math.h"
 
@@ -199,6 +200,71 @@ static int zk__nm_stop(void *ctx) { return ((zk__nmctx_t *)ctx)->o->halted; }
 
 static double zk__nm_clock(void *ctx) { return zk__mono(((zk__nmctx_t *)ctx)->o->hooks); }
 
+/* Points named in an infeasible answer's message; the rest are counted. */
+#define ZK__NAME_MAX 3
+
+/* The infeasible points of the last evaluation (the best t): "path[k] =
+ * poses[i] of group g" or "path[k] = entry point j of group g", at most
+ * ZK__NAME_MAX, then "and N more". With the approximate intervals, a group
+ * with such a point whose exact interval (SPEC 4) is narrower than the
+ * searched one gets the hint to search the exact one. */
+static void zk__name_infeasible(zk__sb_t *sb, const zk_workspace_t *ws)
+{
+    const zk_path_plan_t *p = &ws->plan;
+    int named = 0, more = 0, hint_g = -1;
+    double hlo = 0, hhi = 0;
+    unsigned char tried[ZK_MAX_GROUPS] = {0};
+    for (int k = 1; k < p->n; k++) {
+        if (ws->feasible[k]) continue;
+        int g = p->group[k];
+        if (named < ZK__NAME_MAX) {
+            zk__sb_str(sb, named ? ", path[" : ": path[");
+            zk__sb_int(sb, k);
+            zk__sb_str(sb, "] = ");
+            if (p->pose[k] >= 0) {
+                zk__sb_str(sb, "poses[");
+                zk__sb_int(sb, p->pose[k]);
+                zk__sb_str(sb, "] of group ");
+            } else {
+                zk__sb_str(sb, "entry point ");
+                zk__sb_int(sb, -p->pose[k]);
+                zk__sb_str(sb, " of group ");
+            }
+            zk__sb_int(sb, g);
+            named++;
+        } else {
+            more++;
+        }
+        /* the exact intervals cost IK along the track: only for the
+         * groups that have an infeasible point, once each */
+        if (!ws->req->exact_intervals && hint_g < 0 && !tried[g]) {
+            tried[g] = 1;
+            double lo, hi;
+            const double tol = 1e-9; /* the exact ends are bisected to 1e-9 m */
+            if (zk__group_exact(ws->model, ws->req, g, &lo, &hi) &&
+                (lo > ws->box[g].lo + tol || hi < ws->box[g].hi - tol)) {
+                hint_g = g;
+                hlo = lo;
+                hhi = hi;
+            }
+        }
+    }
+    if (more) {
+        zk__sb_str(sb, ", and ");
+        zk__sb_int(sb, more);
+        zk__sb_str(sb, " more");
+    }
+    if (hint_g >= 0) {
+        zk__sb_str(sb, "; the approximate intervals of SPEC 4 are wider than where IK is admissible (group ");
+        zk__sb_int(sb, hint_g);
+        zk__sb_str(sb, ": [");
+        zk__sb_num(sb, hlo);
+        zk__sb_str(sb, ", ");
+        zk__sb_num(sb, hhi);
+        zk__sb_str(sb, "]): try exact_intervals true");
+    }
+}
+
 zk_status zk_optimize(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws,
                       zk_response_t *resp)
 {
@@ -291,7 +357,9 @@ zk_status zk_optimize_with(const zk_model_t *m, zk_request_t *req, zk_workspace_
     if (resp->infeasible > 0) {
         zk__fail(resp, ZK_EINFEASIBLE);
         zk__sb_int(&sb, resp->infeasible);
-        zk__sb_str(&sb, " path points without an admissible IK solution at the best t found");
+        zk__sb_str(&sb, resp->infeasible == 1 ? " path point" : " path points");
+        zk__sb_str(&sb, " without an admissible IK solution at the best t found");
+        zk__name_infeasible(&sb, ws);
     } else if (!isfinite(resp->loss)) {
         /* validation keeps weights and speeds finite, so an infinite
          * criterion is why: a singular point or a joint on its limit */

@@ -55,7 +55,7 @@ zk_status zk_path_plan(const zk_model_t *m, const zk_request_t *r, zk_path_plan_
             zk_tf_from_pose(&ip, &p->target[k]);
             p->cfg[k] = ZK_CONFIG_ANY;
             p->group[k] = (short)g;
-            p->pose[k] = -1;
+            p->pose[k] = (short)-j; /* entry point j of group g */
             p->frac[k] = f;
             k++;
         }

@@ -159,3 +159,21 @@ PY
 expect_error "the start as joints without joint_state_seed: named" 2 \
     "joint_state_seed: missing; the start given as joints (poses[0] null, start_from_joints) needs it" \
     $ZK optimize "$tmp/joints_noseed.json"
+# an infeasible answer names its points; a tool-up pose the approximate
+# intervals (SPEC 4) cannot place is found by the exact ones, and the
+# message says to try them
+printf '%s\n' '{"poses": [[2.14, 0, 2.556, 0, 0.7071067811865476, 0, 0.7071067811865476], [0.5, -1.8, 1.5, 1, 0, 0, 0]],' \
+    ' "group_sizes": [1], "joint_state_seed": [0, 0, 0, 0, 0, 0]}' > "$tmp/up.json"
+expect_error "infeasible: the point named, exact_intervals suggested" 1 \
+    "1 path point without an admissible IK solution at the best t found: path[6] = poses[1] of group 0; the approximate intervals of SPEC 4 are wider than where IK is admissible (group 0: [-1.132, -1.03735]): try exact_intervals true" \
+    $ZK optimize "$tmp/up.json"
+sed 's/}$/, "exact_intervals": true}/' "$tmp/up.json" > "$tmp/up_exact.json"
+$ZK optimize "$tmp/up_exact.json" > "$tmp/up_exact.out"; rc=$?
+python3 - "$tmp/up_exact.out" <<'PY' && [ "$rc" -eq 0 ] && ok "the same pose with exact_intervals true: converged at t = -1.108" || no "exact: exit $rc $(head -c 300 "$tmp/up_exact.out")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["status"] == "converged" and r["infeasible"] == 0, r["status"]
+assert abs(r["solutions"][0] + 1.108) < 1e-3, r["solutions"]
+PY
+$ZK optimize "$tmp/cable.json" 2>/dev/null | grep -qF '"status_message":"1 path point without an admissible IK solution at the best t found: path[21] = poses[11] of group 2"' \
+    && ok "infeasible where no track value is admissible: the point named, no exact_intervals hint" || no "cable message: $($ZK optimize "$tmp/cable.json" 2>&1 | tail -1)"

@@ -160,6 +160,52 @@ static void test_errors(void **st)
     assert_int_equal(A.fevals, 0);
 }
 
+/* An infeasible answer names its points (path index, pose or entry point,
+ * group; at most 3, then "and N more"); when the approximate intervals
+ * (SPEC 4) are wider than where IK is admissible it says to try the exact
+ * ones: a tool-up pose at (0.5, -1.8, 1.5) is infeasible in the
+ * approximate box and converges in the exact one. */
+static void test_infeasible_named(void **st)
+{
+    (void)st;
+    const double s = 0.7071067811865476;
+    zk_request_t r;
+    zk_request_defaults(&r, &M);
+    r.n_poses = 2;
+    r.poses[0] = (zk_pose_t){{2.14, 0, 2.556}, {0, s, 0, s}};
+    r.poses[1] = (zk_pose_t){{0.5, -1.8, 1.5}, {1, 0, 0, 0}}; /* tool z up */
+    r.n_groups = r.n_lin = 1;
+    r.group_sizes[0] = 1;
+    r.lin_interpolation[0] = 1;
+    r.has_seed = 1;
+    memset(r.seed, 0, sizeof r.seed);
+    zk_request_t ex = r;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EINFEASIBLE);
+    assert_int_equal(A.infeasible, 1);
+    assert_string_equal(A.message, "1 path point without an admissible IK solution at the best t found: "
+                                   "path[6] = poses[1] of group 0; the approximate intervals of SPEC 4 are "
+                                   "wider than where IK is admissible (group 0: [-1.132, -1.03735]): "
+                                   "try exact_intervals true");
+    ex.exact_intervals = 1;
+    assert_int_equal(zk_optimize(&M, &ex, &WS, &B), ZK_OK);
+    assert_int_equal(B.status, ZK_RESULT_CONVERGED);
+    assert_int_equal(B.infeasible, 0);
+    zk_assert_near(B.solutions[0], -1.108, 1e-3, "the exact box's optimum");
+    /* four points (an entry point among them): three named, one counted;
+     * no hint where no track value is admissible (the cable) */
+    r = REQ[0];
+    for (int i = 9; i <= 11; i++) r.poses[i] = (zk_pose_t){{1.6, 0, 1.2}, {0, 0, 1, 0}};
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EINFEASIBLE);
+    assert_int_equal(A.infeasible, 4);
+    assert_string_equal(A.message, "4 path points without an admissible IK solution at the best t found: "
+                                   "path[18] = entry point 5 of group 2, path[19] = poses[9] of group 2, "
+                                   "path[20] = poses[10] of group 2, and 1 more");
+    /* the named points are the infeasible ones of the answer's path */
+    assert_int_equal(WS.plan.pose[18], -5);
+    assert_int_equal(WS.plan.group[18], 2);
+    assert_int_equal(WS.feasible[18] + WS.feasible[19] + WS.feasible[20] + WS.feasible[21], 0);
+}
+
 /* The workspace needs no zeroing: garbage in every byte (a fresh malloc
  * under MALLOC_PERTURB_) gives the same answer bit for bit. */
 static void test_dirty_workspace(void **st)
@@ -442,6 +488,7 @@ int main(void)
         cmocka_unit_test(test_cycles),
         cmocka_unit_test(test_budgets),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_infeasible_named),
         cmocka_unit_test(test_dirty_workspace),
         cmocka_unit_test(test_stop_hook),
         cmocka_unit_test(test_clock_hook),

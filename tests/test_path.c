@@ -45,7 +45,8 @@ static void test_layout(void **st)
     /* start + 2 + (4 + 1) + (4 + 3) */
     assert_int_equal(P.n, 15);
     static const short grp[15] = {-1, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2};
-    static const short pose[15] = {0, 1, 2, -1, -1, -1, -1, 3, -1, -1, -1, -1, 4, 5, 6};
+    /* entry point j of a group is -j */
+    static const short pose[15] = {0, 1, 2, -1, -2, -3, -4, 3, -1, -2, -3, -4, 4, 5, 6};
     for (int k = 0; k < 15; k++) {
         assert_int_equal(P.group[k], grp[k]);
         assert_int_equal(P.pose[k], pose[k]);

@@ -22,7 +22,7 @@ typedef struct zk_path_plan_t {
     zk_tf_t target[ZK_MAX_PATH];     /* tool frame in W */
     zk_config cfg[ZK_MAX_PATH];
     short group[ZK_MAX_PATH];        /* -1 for the start */
-    short pose[ZK_MAX_PATH];         /* request pose index, -1 if interpolated */
+    short pose[ZK_MAX_PATH];         /* request pose index; -j for entry point j (1..n) */
     double frac[ZK_MAX_PATH];        /* along the entry line; 1 at group poses */
     double q_start[ZK_NJ];           /* the start joints, start_extaxis first */
     double speeds[ZK_NJ];
