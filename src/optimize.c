@@ -86,6 +86,8 @@ void zk_response_at(zk_workspace_t *ws, const double *t, zk_response_t *resp)
     for (int g = 0; g < resp->n_groups; g++) resp->solutions[g] = t[g];
     resp->n_path = ws->plan.n;
     memcpy(resp->path, ws->q, (size_t)ws->plan.n * sizeof ws->q[0]);
+    memcpy(resp->path_group, ws->plan.group, (size_t)ws->plan.n * sizeof ws->plan.group[0]);
+    memcpy(resp->path_pose, ws->plan.pose, (size_t)ws->plan.n * sizeof ws->plan.pose[0]);
 }
 
 /* One optimization's bookkeeping across the seeding and Nelder-Mead. */

@@ -23,7 +23,7 @@ check=$(python3 - "$tmp/resp.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
 keys = ["minimization_status", "status", "status_message", "solutions", "loss",
-        "criteria", "fevals", "elapsed_s", "joint_path"]
+        "criteria", "fevals", "elapsed_s", "joint_path", "path_labels"]
 missing = [k for k in keys if k not in r]
 assert not missing, missing
 assert r["status"] in ("converged", "budget"), r["status"]
@@ -33,6 +33,14 @@ assert len(r["solutions"]) == 3 and len(r["criteria"]) == 5
 # start + 3 pick + (5 + 5) foam + (5 + 3) lay
 assert len(r["joint_path"]) == 1 + 3 + 10 + 8, len(r["joint_path"])
 assert all(len(p) == 7 for p in r["joint_path"])
+# the labels: the layout without recomputing it (group 0 a joint move)
+lab = r["path_labels"]
+assert len(lab) == len(r["joint_path"])
+want = [["start", -1, 0]] + [["pose", 0, i] for i in (1, 2, 3)] \
+    + [["entry", 1, j] for j in range(1, 6)] + [["pose", 1, i] for i in range(4, 9)] \
+    + [["entry", 2, j] for j in range(1, 6)] + [["pose", 2, i] for i in (9, 10, 11)]
+assert lab == want, lab
+assert list(r)[-1] == "path_labels", list(r)
 print(" ".join(repr(t) for t in r["solutions"]), repr(r["loss"]))
 PY
 )

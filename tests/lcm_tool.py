@@ -123,6 +123,12 @@ def client(url):
           "python client: solutions inside their intervals")
     check(m.n_path == 1 + 3 + 10 + 8 and all(len(q) == 7 for q in m.joint_path), "python client: joint path of 22 points")
     check(list(m.joint_path[0]) == [0.0] * 7, "python client: the path starts at the seed")
+    # the labels: start, group 0's 3 poses (a joint move), 5 entry points and
+    # 5 poses of group 1, 5 entry points and 3 poses of group 2
+    want_g = [-1] + [0] * 3 + [1] * 10 + [2] * 8
+    want_p = [0, 1, 2, 3, -1, -2, -3, -4, -5, 4, 5, 6, 7, 8, -1, -2, -3, -4, -5, 9, 10, 11]
+    check(list(m.path_group) == want_g and list(m.path_pose) == want_p,
+          "python client: the path's labels (group, pose or -entry point)")
     # an invalid request answers with the field on a private reply channel
     bad = brick_cycle(rid + 1, reply="MY_REPLIES")
     bad.group_sizes = [3, 5, 2]

@@ -206,6 +206,42 @@ static void test_infeasible_named(void **st)
     assert_int_equal(WS.feasible[18] + WS.feasible[19] + WS.feasible[20] + WS.feasible[21], 0);
 }
 
+/* The answer labels its path (SPEC 5.1): the wall's first cycle has a
+ * joint move into group 0 (3 poses, no entry points) and straight entry
+ * lines of 5 points into groups 1 (5 poses) and 2 (3 poses). */
+static void test_path_labels(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ[0];
+    assert_true(!r.lin_interpolation[0] && r.lin_interpolation[1] && r.lin_interpolation[2]);
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
+    static const short grp[22] = {-1, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2};
+    static const short pose[22] = {0, 1, 2, 3, -1, -2, -3, -4, -5, 4, 5, 6, 7, 8,
+                                   -1, -2, -3, -4, -5, 9, 10, 11};
+    assert_int_equal(A.n_path, 22);
+    assert_memory_equal(A.path_group, grp, sizeof grp);
+    assert_memory_equal(A.path_pose, pose, sizeof pose);
+    /* every pose point's joints reach that request pose */
+    for (int k = 0; k < A.n_path; k++) {
+        if (A.path_pose[k] < 0 || k == 0) continue;
+        zk_tf_t f, want;
+        zk_fk_tool(&M, A.path[k], &f);
+        zk_tf_from_pose(&r.poses[A.path_pose[k]], &want);
+        assert_true(zk_tf_pos_err(&f, &want) < 1e-9);
+    }
+    /* no interpolation points: only the start and the poses */
+    r = REQ[0];
+    r.interpolation_points = 0;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
+    assert_int_equal(A.n_path, r.n_poses);
+    for (int k = 0; k < A.n_path; k++) assert_int_equal(A.path_pose[k], k);
+    /* an error answer has no path and no labels */
+    r = REQ[0];
+    r.max_feval = 0;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_ERANGE);
+    assert_int_equal(A.n_path, 0);
+}
+
 /* The workspace needs no zeroing: garbage in every byte (a fresh malloc
  * under MALLOC_PERTURB_) gives the same answer bit for bit. */
 static void test_dirty_workspace(void **st)
@@ -489,6 +525,7 @@ int main(void)
         cmocka_unit_test(test_budgets),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_infeasible_named),
+        cmocka_unit_test(test_path_labels),
         cmocka_unit_test(test_dirty_workspace),
         cmocka_unit_test(test_stop_hook),
         cmocka_unit_test(test_clock_hook),

@@ -162,6 +162,18 @@ static void test_valid_request(void **st)
     for (int g = 0; g < want.n_groups; g++) assert_true(G.last.solutions[g] == want.solutions[g]);
     assert_true(G.last.loss == want.loss);
     assert_int_equal(G.last.n_path, want.n_path);
+    /* the path's labels travel with it */
+    for (int k = 0; k < want.n_path; k++) {
+        assert_int_equal(G.last.path_group[k], want.path_group[k]);
+        assert_int_equal(G.last.path_pose[k], want.path_pose[k]);
+    }
+    assert_int_equal(G.last.path_group[0], -1);
+    assert_int_equal(G.last.path_pose[4], -1); /* group 1's first entry point */
+    /* and back into the library's response */
+    static zk_response_t back;
+    assert_int_equal(zk_lcm_to_response(&G.last, &back), ZK_OK);
+    assert_memory_equal(back.path_group, want.path_group, (size_t)want.n_path * sizeof want.path_group[0]);
+    assert_memory_equal(back.path_pose, want.path_pose, (size_t)want.n_path * sizeof want.path_pose[0]);
     assert_int_equal(S->requests, 1);
     assert_int_equal(S->errors, 0);
     assert_non_null(strstr(log_text(), "request id=11 groups=3"));

@@ -4,7 +4,7 @@
  * Both structs are plain data sized at compile time, filled by the caller
  * or by a decoder (JSON in tools/, LCM in the daemon). src/request.c
  * asserts sizeof(zk_request_t) <= 16 KiB and sizeof(zk_response_t) <=
- * 48 KiB (14960 and 43800 bytes on x86-64). */
+ * 48 KiB (14960 and 46872 bytes on x86-64). */
 #ifndef ZEDNIK_REQUEST_H
 #define ZEDNIK_REQUEST_H
 
@@ -62,6 +62,12 @@ typedef struct zk_response_t {
     double elapsed_s;
     int n_path;
     double path[ZK_MAX_PATH][ZK_NJ];    /* q0..q6 per path point, start first */
+    /* What each path point is (SPEC 5.1), so a planner need not rebuild the
+     * layout: path_group -1 for the start, else the group; path_pose the
+     * request's pose index (0 for the start), or -j for entry point j
+     * (1..interpolation_points) of the group's straight entry line. */
+    short path_group[ZK_MAX_PATH];
+    short path_pose[ZK_MAX_PATH];
 } zk_response_t;
 
 /* Empties resp into an error answer: status st (a negative zk_status),

@@ -226,6 +226,15 @@ char *zk_json_response(const zk_response_t *r)
     json_t *jp = json_array();
     for (int k = 0; k < r->n_path; k++) json_array_append_new(jp, zk__arr(r->path[k], ZK_NJ));
     json_object_set_new(o, "joint_path", jp);
+    /* one [kind, group, index] per path point: ["start", -1, 0],
+     * ["entry", g, j] (entry point j = 1..n of group g), ["pose", g, i] */
+    json_t *pl = json_array();
+    for (int k = 0; k < r->n_path; k++) {
+        int g = r->path_group[k], i = r->path_pose[k];
+        const char *kind = g < 0 ? "start" : i < 0 ? "entry" : "pose";
+        json_array_append_new(pl, json_pack("[sii]", kind, g, i < 0 ? -i : i));
+    }
+    json_object_set_new(o, "path_labels", pl);
     char *s = json_dumps(o, JSON_COMPACT | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
     json_decref(o);
     return s;

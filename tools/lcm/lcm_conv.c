@@ -4,6 +4,9 @@
 #include <stdio.h>
 #include <string.h>
 
+/* the response's path labels go on the wire as they are */
+_Static_assert(sizeof(short) == sizeof(int16_t), "path labels: short is not 16 bits");
+
 static int32_t zk__be32(const unsigned char *p)
 {
     return (int32_t)(((uint32_t)p[0] << 24) | ((uint32_t)p[1] << 16) | ((uint32_t)p[2] << 8) | p[3]);
@@ -187,6 +190,8 @@ void zk_lcm_from_response(const zk_response_t *r, int64_t id, zednik_optimize_re
     o->n_path = r->n_path;
     for (int k = 0; k < r->n_path; k++) rows[k] = (double *)r->path[k];
     o->joint_path = rows;
+    o->path_group = (int16_t *)r->path_group; /* short is 16 bits (lcm_conv.c asserts) */
+    o->path_pose = (int16_t *)r->path_pose;
 }
 
 zk_status zk_lcm_to_response(const zednik_optimize_response_t *in, zk_response_t *out)
@@ -209,6 +214,10 @@ zk_status zk_lcm_to_response(const zednik_optimize_response_t *in, zk_response_t
     out->fevals = in->fevals;
     out->elapsed_s = in->elapsed_s;
     out->n_path = in->n_path;
-    for (int k = 0; k < in->n_path; k++) memcpy(out->path[k], in->joint_path[k], sizeof out->path[k]);
+    for (int k = 0; k < in->n_path; k++) {
+        memcpy(out->path[k], in->joint_path[k], sizeof out->path[k]);
+        out->path_group[k] = in->path_group[k];
+        out->path_pose[k] = in->path_pose[k];
+    }
     return ZK_OK;
 }

@@ -21,7 +21,7 @@
 /* Largest encoded response (every array at its maximum, messages full). */
 #define ZK_LCM_RESPONSE_MAX (8 + 8 + 1 + 1 + 2 * (4 + ZK_MSG_MAX + 16) + 4 + \
                              3 * 8 * ZK_MAX_GROUPS + 8 + 5 * 8 + 4 + 4 + 8 + 4 + \
-                             ZK_MAX_PATH * ZK_NJ * 8)
+                             ZK_MAX_PATH * ZK_NJ * 8 + 2 * 2 * ZK_MAX_PATH)
 
 /* Checks an encoded request before it is decoded: the fingerprint, the
  * counts against the maxima (the generated decoder would allocate what
