@@ -4,12 +4,14 @@
  * reply_channel, malformed packets are counted and dropped, n_groups = 0
  * is answered without the generated decoder, a repeated id gets the cached
  * bytes, the heartbeat's counters, the stop signal (best point, status
- * budget, "stopped by SIGTERM"), and heartbeats during a long request. The
+ * budget, "stopped by SIGTERM"), heartbeats during a long request, and
+ * error answers with NaN numbers (null in zk send's JSON). The
  * namespace tests over UDP multicast are tests/check_lcm.sh. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <math.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -195,6 +197,51 @@ static void test_invalid_request(void **st)
     assert_non_null(strstr(log_text(), "request id=12"));
 }
 
+/* Error answers carry no numbers: loss and criteria NaN on the wire, null
+ * in the JSON zk send prints (SPEC 6.2), for a validation error, an error
+ * of the conversion and n_groups = 0 (answered before decoding). */
+static void expect_null_numbers(void)
+{
+    assert_true(GR.have_last && GR.last.status < 0);
+    assert_true(isnan(GR.last.loss));
+    for (int j = 0; j < 5; j++) assert_true(isnan(GR.last.criteria[j]));
+    assert_int_equal(GR.last.fevals, 0);
+    assert_int_equal(GR.last.n_path, 0);
+    static zk_response_t back;
+    assert_int_equal(zk_lcm_to_response(&GR.last, &back), ZK_OK);
+    char *json = zk_json_response(&back);
+    assert_non_null(json);
+    assert_non_null(strstr(json, "\"loss\":null,\"criteria\":[null,null,null,null,null],\"fevals\":0,"));
+    assert_non_null(strstr(json, "\"joint_path\":[],\"path_labels\":[]}"));
+    free(json);
+}
+
+static void test_error_answers_null(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ;
+    r.max_feval = 0; /* validation */
+    send_req(&r, 51, "MY_REPLIES");
+    assert_int_equal(GR.n, 1);
+    assert_int_equal(GR.last.status, ZK_ERANGE);
+    expect_null_numbers();
+    r = REQ;
+    r.n_config = r.n_poses; /* a configuration string the conversion refuses */
+    memset(r.config, '-', (size_t)r.n_poses);
+    r.config[3] = '\0';
+    send_req(&r, 52, "MY_REPLIES");
+    assert_int_equal(GR.n, 2);
+    assert_int_equal(GR.last.status, ZK_EPARSE);
+    assert_non_null(strstr(GR.last.status_message, "configuration[3]"));
+    expect_null_numbers();
+    r = REQ;
+    r.n_groups = r.n_lin = 0; /* refused by the layout check */
+    send_req(&r, 53, "MY_REPLIES");
+    assert_int_equal(GR.n, 3);
+    assert_int_equal(GR.last.status, ZK_ESIZE);
+    expect_null_numbers();
+}
+
 static void test_malformed_dropped(void **st)
 {
     (void)st;
@@ -346,6 +393,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_valid_request, setup, teardown),
         cmocka_unit_test_setup_teardown(test_invalid_request, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_error_answers_null, setup, teardown),
         cmocka_unit_test_setup_teardown(test_malformed_dropped, setup, teardown),
         cmocka_unit_test_setup_teardown(test_zero_groups, setup, teardown),
         cmocka_unit_test_setup_teardown(test_repeated_id_cached, setup, teardown),
