@@ -3,7 +3,8 @@
  * its validation and preparation. LeakSanitizer catches a decoder that
  * allocates and fails (the layout check must prevent that); UBSan the
  * generated decoder's memcpy(NULL, buf, 0) on empty arrays (the layout
- * check answers n_groups = 0 before decoding). Seeds: tests/fuzz_corpus_lcm.
+ * check answers n_groups = 0 before decoding). Seeds: tests/fuzz_corpus_lcm
+ * (re-encoded whenever zednik.optimize_request_t changes its fingerprint).
  * Run longer:
  *   make fuzz && build/fuzz/fuzz_lcm -max_total_time=3600 build/fuzz/corpus_lcm */
 #include <stdint.h>
@@ -35,6 +36,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             R.poses[i].q[0] = 1;
         }
         for (int g = 0; g < R.n_groups; g++) R.group_sizes[g] = 1;
+        /* half of them give the start as joints (poses[0] then ignored) */
+        R.has_seed = R.start_from_joints = data[1] >> 7;
         static char cfg[ZK_MAX_POSES][2];
         static char *cfgp[ZK_MAX_POSES];
         zednik_optimize_request_t m;
