@@ -339,8 +339,6 @@ zk_status zk_request_start(const zk_request_t *r, const zk_model_t *m, double q7
         zk__sb_str(&sb, "request: NULL or model not validated");
         return ZK_EINVAL;
     }
-    zk_tf_t target;
-    zk_tf_from_pose(&r->poses[0], &target);
     q7[0] = r->start_extaxis;
     if (r->start_from_joints) {
         if (!r->has_seed) {
@@ -351,6 +349,8 @@ zk_status zk_request_start(const zk_request_t *r, const zk_model_t *m, double q7
         for (int i = 0; i < ZK_NARM; i++) q7[i + 1] = r->seed[i];
         return ZK_OK; /* poses[0] is their FK (zk_request_validate) */
     }
+    zk_tf_t target;
+    zk_tf_from_pose(&r->poses[0], &target);
     if (r->has_seed) {
         for (int i = 0; i < ZK_NARM; i++) q7[i + 1] = r->seed[i];
         zk_tf_t t;

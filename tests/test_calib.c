@@ -512,6 +512,20 @@ static void test_optimizer_on_calibrated_model(void **st)
     zk_response_t *resp = calloc(1, sizeof *resp);
     zk_workspace_t *ws = calloc(1, sizeof *ws); /* no trace hook */
     assert_int_equal(zk_json_read_request(text, len, cm, req, msg, sizeof msg), ZK_OK);
+    /* the nominal start pose misses the seed's calibrated FK by mm: refused,
+     * saying what to do; given as joints it is that FK (SPEC 5.1) */
+    zk_request_t *joints = malloc(sizeof *joints);
+    *joints = *req;
+    assert_int_equal(zk_optimize(cm, req, ws, resp), ZK_ESEED);
+    assert_non_null(strstr(resp->message, "give the start as joints (poses[0] null, joint_state_seed, "
+                                          "start_extaxis) or recompute poses[0] with `zk fk --model`"));
+    *req = *joints;
+    joints->start_from_joints = 1;
+    memset(&joints->poses[0], 0, sizeof joints->poses[0]);
+    zk_response_t *jresp = malloc(sizeof *jresp);
+    assert_int_equal(zk_optimize(cm, joints, ws, jresp), ZK_OK);
+    assert_true(jresp->path[0][0] == req->start_extaxis);
+    assert_memory_equal(jresp->path[0] + 1, req->seed, sizeof req->seed);
     /* the start pose is where the real robot stands: its joints through the
      * calibrated model (the nominal pose misses by mm: ZK_ESEED) */
     double q0[ZK_NJ] = {req->start_extaxis};
@@ -522,6 +536,12 @@ static void test_optimizer_on_calibrated_model(void **st)
     assert_int_equal(zk_optimize(cm, req, ws, resp), ZK_OK);
     assert_true(resp->status == ZK_RESULT_CONVERGED || resp->status == ZK_RESULT_BUDGET);
     assert_int_equal(resp->infeasible, 0);
+    /* the start as joints answers as that recomputed pose does */
+    assert_int_equal(jresp->fevals, resp->fevals);
+    assert_true(jresp->loss == resp->loss);
+    assert_memory_equal(jresp->solutions, resp->solutions, sizeof resp->solutions);
+    free(jresp);
+    free(joints);
     /* every path point (group poses and entry-line points) is reached on the
      * calibrated model to 1e-9 */
     zk_path_plan_t *plan = malloc(sizeof *plan);
