@@ -23,7 +23,7 @@ check=$(python3 - "$tmp/resp.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
 keys = ["minimization_status", "status", "status_message", "solutions", "loss",
-        "criteria", "fevals", "elapsed_s", "joint_path"]
+        "criteria", "fevals", "elapsed_s", "joint_path", "path_labels"]
 missing = [k for k in keys if k not in r]
 assert not missing, missing
 assert r["status"] in ("converged", "budget"), r["status"]
@@ -33,6 +33,14 @@ assert len(r["solutions"]) == 3 and len(r["criteria"]) == 5
 # start + 3 pick + (5 + 5) foam + (5 + 3) lay
 assert len(r["joint_path"]) == 1 + 3 + 10 + 8, len(r["joint_path"])
 assert all(len(p) == 7 for p in r["joint_path"])
+# the labels: the layout without recomputing it (group 0 a joint move)
+lab = r["path_labels"]
+assert len(lab) == len(r["joint_path"])
+want = [["start", -1, 0]] + [["pose", 0, i] for i in (1, 2, 3)] \
+    + [["entry", 1, j] for j in range(1, 6)] + [["pose", 1, i] for i in range(4, 9)] \
+    + [["entry", 2, j] for j in range(1, 6)] + [["pose", 2, i] for i in (9, 10, 11)]
+assert lab == want, lab
+assert list(r)[-1] == "path_labels", list(r)
 print(" ".join(repr(t) for t in r["solutions"]), repr(r["loss"]))
 PY
 )
@@ -55,7 +63,14 @@ bad "malformed JSON" "JSON line 1" 2 $ZK optimize "$tmp/trunc.json"
 sed 's/"group_sizes": \[3, 5, 3\]/"group_sizes": [3, 5, 2]/' "$tmp/req.json" > "$tmp/sizes.json"
 bad "group sizes that do not add up" "group_sizes: sum 10" 2 $ZK optimize "$tmp/sizes.json"
 sed 's/\[-1.75, 2.0, 0.3,/[-1.75, 4.6, 0.3,/' "$tmp/req.json" > "$tmp/far.json"
-bad "a group that can stand nowhere" "group_sizes[2]: the group can stand nowhere" 2 $ZK intervals "$tmp/far.json"
+bad "a pose no track position reaches: unreachable, naming the pose" "poses[10]: out of reach from every track position [-1.132, 1.203] (SPEC 4)" 2 $ZK intervals "$tmp/far.json"
+$ZK optimize "$tmp/far.json" 2>/dev/null | grep -q '"status":"unreachable"' \
+    && ok "an unreachable pose: status unreachable (not empty_interval)" || no "unreachable: $($ZK optimize "$tmp/far.json" 2>&1 | head -c 300)"
+# each pick pose reachable, never together: the group's empty interval
+sed 's/\[0.7, -1.0, 1.9,/[3.5, -1.0, 1.9,/; s/\[1.3, -1.0, 1.9,/[-2.3, -1.0, 1.9,/' "$tmp/req.json" > "$tmp/apart.json"
+bad "a group that can stand nowhere" "group_sizes[0]: the group can stand nowhere on the track [-1, 1] (empty from poses[3] on)" 2 $ZK intervals "$tmp/apart.json"
+$ZK optimize "$tmp/apart.json" 2>/dev/null | grep -q '"status":"empty_interval"' \
+    && ok "poses apart: status empty_interval" || no "empty_interval: $($ZK optimize "$tmp/apart.json" 2>&1 | head -c 300)"
 sed 's/"max_feval": 50/"max_feval": 1000000/' "$tmp/req.json" > "$tmp/budget.json"
 bad "an absurd budget" "max_feval: 1000000 exceeds the maximum" 2 $ZK optimize "$tmp/budget.json"
 bad "loss with too few values" "want 3 track values" 2 $ZK loss "$tmp/req.json" 0 0
@@ -118,3 +133,55 @@ PY
 $ZK optimize "$tmp/typo.json" 2>/dev/null | grep -qF '"loss":null,"criteria":[null,null,null,null,null],"fevals":0' \
     && $ZK optimize "$tmp/sizes.json" 2>/dev/null | grep -qF '"loss":null,"criteria":[null,null,null,null,null],"fevals":0' \
     && ok "error answers (parse, validation): null loss and criteria" || no "error answers: $($ZK optimize "$tmp/sizes.json" 2>/dev/null | head -c 300)"
+# the start given as joints (poses[0] null): on a calibrated model (joint
+# 2's dtheta = 0.003) the nominal start pose misses the seed's FK by
+# millimetres and is refused with what to do; as joints it is the model's
+# FK of the seed, and the path starts at the seed
+$ZK model | awk '/^\[joint2\]/ { j = 1 } /^\[joint3\]/ { j = 0 } j && /^dtheta =/ { $0 = "dtheta = 0.003" } { print }' > "$tmp/cal.model"
+expect_error "a calibrated model refuses the nominal start pose, saying what to do" 2 \
+    "rad (needs 0.001 / 0.001); give the start as joints (poses[0] null, joint_state_seed, start_extaxis) or recompute poses[0] with \`zk fk --model\`" \
+    $ZK optimize "$tmp/req.json" --model "$tmp/cal.model"
+python3 - "$tmp/req.json" > "$tmp/joints.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+r["poses"][0] = None
+print(json.dumps(r))
+PY
+$ZK optimize "$tmp/joints.json" --model "$tmp/cal.model" > "$tmp/joints.out"; rc=$?
+python3 - "$tmp/joints.out" <<'PY' && [ "$rc" -eq 0 ] && ok "the start as joints on a calibrated model: exit 0, the path starts at the seed" || no "start as joints: exit $rc $(head -c 300 "$tmp/joints.out")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["status"] in ("converged", "budget") and r["infeasible"] == 0, r["status"]
+assert r["joint_path"][0] == [0.0] * 7, r["joint_path"][0]
+PY
+# on the nominal model the start as joints answers as the start pose does
+[ "$($ZK optimize "$tmp/joints.json" | sed 's/"elapsed_s":[^,]*,//')" = "$(sed 's/"elapsed_s":[^,]*,//' "$tmp/resp.json")" ] \
+    && ok "nominal model: the start as joints gives the same answer as the start pose" || no "start as joints differs on the nominal model"
+python3 - "$tmp/req.json" > "$tmp/joints_noseed.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+r["poses"][0] = None
+r["joint_state_seed"] = None
+print(json.dumps(r))
+PY
+expect_error "the start as joints without joint_state_seed: named" 2 \
+    "joint_state_seed: missing; the start given as joints (poses[0] null, start_from_joints) needs it" \
+    $ZK optimize "$tmp/joints_noseed.json"
+# an infeasible answer names its points; a tool-up pose the approximate
+# intervals (SPEC 4) cannot place is found by the exact ones, and the
+# message says to try them
+printf '%s\n' '{"poses": [[2.14, 0, 2.556, 0, 0.7071067811865476, 0, 0.7071067811865476], [0.5, -1.8, 1.5, 1, 0, 0, 0]],' \
+    ' "group_sizes": [1], "joint_state_seed": [0, 0, 0, 0, 0, 0]}' > "$tmp/up.json"
+expect_error "infeasible: the point named, exact_intervals suggested" 1 \
+    "1 path point without an admissible IK solution at the best t found: path[6] = poses[1] of group 0; the approximate intervals of SPEC 4 are wider than where IK is admissible (group 0: [-1.132, -1.03735]): try exact_intervals true" \
+    $ZK optimize "$tmp/up.json"
+sed 's/}$/, "exact_intervals": true}/' "$tmp/up.json" > "$tmp/up_exact.json"
+$ZK optimize "$tmp/up_exact.json" > "$tmp/up_exact.out"; rc=$?
+python3 - "$tmp/up_exact.out" <<'PY' && [ "$rc" -eq 0 ] && ok "the same pose with exact_intervals true: converged at t = -1.108" || no "exact: exit $rc $(head -c 300 "$tmp/up_exact.out")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["status"] == "converged" and r["infeasible"] == 0, r["status"]
+assert abs(r["solutions"][0] + 1.108) < 1e-3, r["solutions"]
+PY
+$ZK optimize "$tmp/cable.json" 2>/dev/null | grep -qF '"status_message":"1 path point without an admissible IK solution at the best t found: path[21] = poses[11] of group 2"' \
+    && ok "infeasible where no track value is admissible: the point named, no exact_intervals hint" || no "cable message: $($ZK optimize "$tmp/cable.json" 2>&1 | tail -1)"

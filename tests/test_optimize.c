@@ -1,7 +1,8 @@
 /* tests/test_optimize.c - zk_optimize on the wall study's brick cycles:
  * the evaluation cap, answers inside the intervals, joint paths that reach
  * their poses, determinism bit for bit, the trace, the seeding beating the
- * baseline, and the error answers (empty interval, infeasible, no time). */
+ * baseline, and the error answers (unreachable pose, empty interval,
+ * infeasible, no time). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -121,13 +122,23 @@ static void test_budgets(void **st)
 static void test_errors(void **st)
 {
     (void)st;
-    /* a group that can stand nowhere */
+    /* a pose no track position reaches: named, not its group */
     zk_request_t r = REQ[0];
     r.poses[2].p[1] = -4.5;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EUNREACHABLE);
+    assert_int_equal(A.status, ZK_EUNREACHABLE);
+    assert_int_equal(A.converged, 0);
+    assert_non_null(strstr(A.message, "poses[2]: out of reach from every track position"));
+    assert_int_equal(A.n_path, 0);
+    /* poses each reachable, never together: the group's empty interval
+     * (the pick's first pose moved past the track's +x end, its last
+     * past the -x end) */
+    r = REQ[0];
+    r.poses[1].p[0] = 3.5;
+    r.poses[3].p[0] = -2.3;
     assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EEMPTY);
     assert_int_equal(A.status, ZK_EEMPTY);
-    assert_int_equal(A.converged, 0);
-    assert_non_null(strstr(A.message, "group_sizes[0]"));
+    assert_non_null(strstr(A.message, "group_sizes[0]: the group can stand nowhere"));
     /* invalid input answers with the field */
     r = REQ[0];
     r.weights[2] = -1;
@@ -147,6 +158,88 @@ static void test_errors(void **st)
     assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_ERANGE);
     assert_non_null(strstr(A.message, "time_limit_s"));
     assert_int_equal(A.fevals, 0);
+}
+
+/* An infeasible answer names its points (path index, pose or entry point,
+ * group; at most 3, then "and N more"); when the approximate intervals
+ * (SPEC 4) are wider than where IK is admissible it says to try the exact
+ * ones: a tool-up pose at (0.5, -1.8, 1.5) is infeasible in the
+ * approximate box and converges in the exact one. */
+static void test_infeasible_named(void **st)
+{
+    (void)st;
+    const double s = 0.7071067811865476;
+    zk_request_t r;
+    zk_request_defaults(&r, &M);
+    r.n_poses = 2;
+    r.poses[0] = (zk_pose_t){{2.14, 0, 2.556}, {0, s, 0, s}};
+    r.poses[1] = (zk_pose_t){{0.5, -1.8, 1.5}, {1, 0, 0, 0}}; /* tool z up */
+    r.n_groups = r.n_lin = 1;
+    r.group_sizes[0] = 1;
+    r.lin_interpolation[0] = 1;
+    r.has_seed = 1;
+    memset(r.seed, 0, sizeof r.seed);
+    zk_request_t ex = r;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EINFEASIBLE);
+    assert_int_equal(A.infeasible, 1);
+    assert_string_equal(A.message, "1 path point without an admissible IK solution at the best t found: "
+                                   "path[6] = poses[1] of group 0; the approximate intervals of SPEC 4 are "
+                                   "wider than where IK is admissible (group 0: [-1.132, -1.03735]): "
+                                   "try exact_intervals true");
+    ex.exact_intervals = 1;
+    assert_int_equal(zk_optimize(&M, &ex, &WS, &B), ZK_OK);
+    assert_int_equal(B.status, ZK_RESULT_CONVERGED);
+    assert_int_equal(B.infeasible, 0);
+    zk_assert_near(B.solutions[0], -1.108, 1e-3, "the exact box's optimum");
+    /* four points (an entry point among them): three named, one counted;
+     * no hint where no track value is admissible (the cable) */
+    r = REQ[0];
+    for (int i = 9; i <= 11; i++) r.poses[i] = (zk_pose_t){{1.6, 0, 1.2}, {0, 0, 1, 0}};
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EINFEASIBLE);
+    assert_int_equal(A.infeasible, 4);
+    assert_string_equal(A.message, "4 path points without an admissible IK solution at the best t found: "
+                                   "path[18] = entry point 5 of group 2, path[19] = poses[9] of group 2, "
+                                   "path[20] = poses[10] of group 2, and 1 more");
+    /* the named points are the infeasible ones of the answer's path */
+    assert_int_equal(WS.plan.pose[18], -5);
+    assert_int_equal(WS.plan.group[18], 2);
+    assert_int_equal(WS.feasible[18] + WS.feasible[19] + WS.feasible[20] + WS.feasible[21], 0);
+}
+
+/* The answer labels its path (SPEC 5.1): the wall's first cycle has a
+ * joint move into group 0 (3 poses, no entry points) and straight entry
+ * lines of 5 points into groups 1 (5 poses) and 2 (3 poses). */
+static void test_path_labels(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ[0];
+    assert_true(!r.lin_interpolation[0] && r.lin_interpolation[1] && r.lin_interpolation[2]);
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
+    static const short grp[22] = {-1, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2};
+    static const short pose[22] = {0, 1, 2, 3, -1, -2, -3, -4, -5, 4, 5, 6, 7, 8,
+                                   -1, -2, -3, -4, -5, 9, 10, 11};
+    assert_int_equal(A.n_path, 22);
+    assert_memory_equal(A.path_group, grp, sizeof grp);
+    assert_memory_equal(A.path_pose, pose, sizeof pose);
+    /* every pose point's joints reach that request pose */
+    for (int k = 0; k < A.n_path; k++) {
+        if (A.path_pose[k] < 0 || k == 0) continue;
+        zk_tf_t f, want;
+        zk_fk_tool(&M, A.path[k], &f);
+        zk_tf_from_pose(&r.poses[A.path_pose[k]], &want);
+        assert_true(zk_tf_pos_err(&f, &want) < 1e-9);
+    }
+    /* no interpolation points: only the start and the poses */
+    r = REQ[0];
+    r.interpolation_points = 0;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
+    assert_int_equal(A.n_path, r.n_poses);
+    for (int k = 0; k < A.n_path; k++) assert_int_equal(A.path_pose[k], k);
+    /* an error answer has no path and no labels */
+    r = REQ[0];
+    r.max_feval = 0;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_ERANGE);
+    assert_int_equal(A.n_path, 0);
 }
 
 /* The workspace needs no zeroing: garbage in every byte (a fresh malloc
@@ -431,6 +524,8 @@ int main(void)
         cmocka_unit_test(test_cycles),
         cmocka_unit_test(test_budgets),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_infeasible_named),
+        cmocka_unit_test(test_path_labels),
         cmocka_unit_test(test_dirty_workspace),
         cmocka_unit_test(test_stop_hook),
         cmocka_unit_test(test_clock_hook),

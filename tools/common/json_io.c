@@ -99,7 +99,19 @@ zk_status zk_json_read_request(const char *text, size_t len, const zk_model_t *m
                 char name[48];
                 double x[7];
                 snprintf(name, sizeof name, "poses[%ld]", i);
-                if ((st = zk__numbers(json_array_get(v, (size_t)i), name, x, 7, NULL, msg, cap))) goto done;
+                json_t *e = json_array_get(v, (size_t)i);
+                if (json_is_null(e)) {
+                    /* the start as joints: its pose is the model's FK of
+                     * start_extaxis and joint_state_seed (validation) */
+                    if (i > 0) {
+                        st = zk__err(msg, cap, ZK_EPARSE, "%s: null (only poses[0], the start, may be null)", name);
+                        goto done;
+                    }
+                    memset(&req->poses[0], 0, sizeof req->poses[0]);
+                    req->start_from_joints = 1;
+                    continue;
+                }
+                if ((st = zk__numbers(e, name, x, 7, NULL, msg, cap))) goto done;
                 memcpy(req->poses[i].p, x, sizeof req->poses[i].p);
                 memcpy(req->poses[i].q, x + 3, sizeof req->poses[i].q);
             }
@@ -214,6 +226,15 @@ char *zk_json_response(const zk_response_t *r)
     json_t *jp = json_array();
     for (int k = 0; k < r->n_path; k++) json_array_append_new(jp, zk__arr(r->path[k], ZK_NJ));
     json_object_set_new(o, "joint_path", jp);
+    /* one [kind, group, index] per path point: ["start", -1, 0],
+     * ["entry", g, j] (entry point j = 1..n of group g), ["pose", g, i] */
+    json_t *pl = json_array();
+    for (int k = 0; k < r->n_path; k++) {
+        int g = r->path_group[k], i = r->path_pose[k];
+        const char *kind = g < 0 ? "start" : i < 0 ? "entry" : "pose";
+        json_array_append_new(pl, json_pack("[sii]", kind, g, i < 0 ? -i : i));
+    }
+    json_object_set_new(o, "path_labels", pl);
     char *s = json_dumps(o, JSON_COMPACT | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
     json_decref(o);
     return s;
@@ -224,6 +245,10 @@ char *zk_json_request(const zk_request_t *r)
     json_t *o = json_object();
     json_t *ps = json_array();
     for (int i = 0; i < r->n_poses; i++) {
+        if (i == 0 && r->start_from_joints) { /* the start as joints */
+            json_array_append_new(ps, json_null());
+            continue;
+        }
         double x[7];
         memcpy(x, r->poses[i].p, sizeof r->poses[i].p);
         memcpy(x + 3, r->poses[i].q, sizeof r->poses[i].q);

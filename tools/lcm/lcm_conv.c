@@ -4,6 +4,9 @@
 #include <stdio.h>
 #include <string.h>
 
+/* the response's path labels go on the wire as they are */
+_Static_assert(sizeof(short) == sizeof(int16_t), "path labels: short is not 16 bits");
+
 static int32_t zk__be32(const unsigned char *p)
 {
     return (int32_t)(((uint32_t)p[0] << 24) | ((uint32_t)p[1] << 16) | ((uint32_t)p[2] << 8) | p[3]);
@@ -58,8 +61,8 @@ int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg,
               || zk__take(&w, (size_t)np * 56)    /* poses */
               || zk__take(&w, (size_t)ng * 5);    /* group_sizes, lin_interpolation */
     for (int i = 0; !bad && i < nc; i++) bad = zk__string(&w);
-    /* start_extaxis .. exact_intervals: 8+1+48+1+40+1+56+4+4+8+1+16+1+1 */
-    if (!bad) bad = zk__take(&w, 190);
+    /* start_extaxis .. start_from_joints: 8+1+48+1+40+1+56+4+4+8+1+16+1+1+1 */
+    if (!bad) bad = zk__take(&w, 191);
     if (bad) {
         snprintf(msg, cap, "truncated or malformed (%zu bytes, id %lld)", len, (long long)*id);
         return -1;
@@ -119,6 +122,8 @@ zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_
     if (out->has_bounds) memcpy(out->bounds, in->extaxis_bounds, sizeof out->bounds);
     out->cond_mode = (zk_cond_mode)in->cond_mode; /* 0 rows, 1 wrist; others fail validation */
     out->exact_intervals = in->exact_intervals != 0;
+    /* poses[0] is ignored: validation replaces it by the seed's FK */
+    out->start_from_joints = in->start_from_joints != 0;
     return ZK_OK;
 }
 
@@ -156,6 +161,7 @@ void zk_lcm_from_request(const zk_request_t *r, int64_t id, const char *reply,
     memcpy(o->extaxis_bounds, r->bounds, sizeof o->extaxis_bounds);
     o->cond_mode = (int8_t)r->cond_mode;
     o->exact_intervals = (int8_t)r->exact_intervals;
+    o->start_from_joints = (int8_t)r->start_from_joints;
 }
 
 void zk_lcm_from_response(const zk_response_t *r, int64_t id, zednik_optimize_response_t *o,
@@ -184,6 +190,8 @@ void zk_lcm_from_response(const zk_response_t *r, int64_t id, zednik_optimize_re
     o->n_path = r->n_path;
     for (int k = 0; k < r->n_path; k++) rows[k] = (double *)r->path[k];
     o->joint_path = rows;
+    o->path_group = (int16_t *)r->path_group; /* short is 16 bits (lcm_conv.c asserts) */
+    o->path_pose = (int16_t *)r->path_pose;
 }
 
 zk_status zk_lcm_to_response(const zednik_optimize_response_t *in, zk_response_t *out)
@@ -206,6 +214,10 @@ zk_status zk_lcm_to_response(const zednik_optimize_response_t *in, zk_response_t
     out->fevals = in->fevals;
     out->elapsed_s = in->elapsed_s;
     out->n_path = in->n_path;
-    for (int k = 0; k < in->n_path; k++) memcpy(out->path[k], in->joint_path[k], sizeof out->path[k]);
+    for (int k = 0; k < in->n_path; k++) {
+        memcpy(out->path[k], in->joint_path[k], sizeof out->path[k]);
+        out->path_group[k] = in->path_group[k];
+        out->path_pose[k] = in->path_pose[k];
+    }
     return ZK_OK;
 }
