@@ -93,8 +93,8 @@ send "$tmp/req.json" > "$tmp/send.json"; rc=$?
 [ "$rc" -eq 0 ] && [ "$(strip "$tmp/send.json")" = "$(strip "$tmp/opt.json")" ] \
     && ok "zk send equals zk optimize bit for bit (elapsed_s aside)" || no "zk send vs optimize (rc $rc)"
 "$ZK" optimize "$tmp/bad.json" > "$tmp/opt_bad.json" 2>/dev/null
-send "$tmp/bad.json" > "$tmp/send_bad.json"; rc=$?
-[ "$rc" -eq 0 ] && [ "$(strip "$tmp/send_bad.json")" = "$(strip "$tmp/opt_bad.json")" ] && grep -q '"status":"size"' "$tmp/send_bad.json" \
+send "$tmp/bad.json" > "$tmp/send_bad.json" 2> "$tmp/send_bad.err"; rc=$?
+[ "$rc" -eq 2 ] && [ "$(strip "$tmp/send_bad.json")" = "$(strip "$tmp/opt_bad.json")" ] && grep -q '"status":"size"' "$tmp/send_bad.json" \
     && ok "an invalid request: the same error answer over LCM" || no "invalid over LCM: $(cat "$tmp/send_bad.json")"
 grep -q "group_sizes: sum 10" "$tmp/zkd.log" && ok "zkd logs the invalid request with its message" || no "zkd log"
 # a repeated id: answered from the cache, same bytes
@@ -148,6 +148,52 @@ in_ns timeout 120 "$PY" tests/lcm_tool.py garbage "$URL" 10000
 kill -0 "$ZKD_PID" 2>/dev/null && ok "zkd survived the bad packets" || no "zkd died on bad packets"
 
 kill -INT "$LOGGER"; zk_wait_bounded "$LOGGER" 10 "lcm-logger (session) on SIGINT"
+
+# --- zk send exits as zk optimize does, status by status, with the same
+# stderr line but for the command's name (SPEC 6.3): 0 converged and budget,
+# 1 infeasible and no_finite_loss, 2 a local parse error and a validation
+# error answered by zkd. (After the session log: none of this is replayed.)
+python3 - "$tmp/req.json" "$tmp" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1])); d = sys.argv[2]
+json.dump(dict(r, max_feval=2000), open(d + "/cls_converged.json", "w"))
+json.dump(r, open(d + "/cls_budget.json", "w"))
+cable = json.loads(json.dumps(r)); cable["poses"][-1] = [1.6, 0, 1.2, 0, 0, 1, 0]
+json.dump(cable, open(d + "/cls_infeasible.json", "w"))
+edge = {k: v for k, v in r.items() if k not in ("extaxis_bounds", "joint_state_seed")}
+json.dump(dict(edge, start_extaxis=0.5, interpolation_points=0), open(d + "/cls_nofinite.json", "w"))
+json.dump(dict(r, group_sizes=[3, 5, 2]), open(d + "/cls_size.json", "w"))
+t = dict(r); t["max_fevals"] = t.pop("max_feval")
+json.dump(t, open(d + "/cls_parse.json", "w"))
+PY
+"$ZK" model | sed '0,/^min = .*/s//min = 0.1454740894716009/' > "$tmp/short.model"
+ip netns exec "$NS" "$ZKD" --lcm-url "$URL" --model "$tmp/short.model" --request-channel ZK_SHORT_REQ \
+    --status-channel ZK_SHORT_STATUS > /dev/null 2>> "$tmp/zkd_short.log" &
+SHORT_PID=$!
+pids+=("$SHORT_PID")
+for cls in converged:0 budget:0 infeasible:1 nofinite:1 size:2 parse:2; do
+    name=${cls%:*}; want=${cls#*:}; f=$tmp/cls_$name.json; extra=()
+    [ "$name" = nofinite ] && extra=(--model "$tmp/short.model")
+    "$ZK" optimize "$f" "${extra[@]}" > "$tmp/o.json" 2> "$tmp/o.err"; orc=$?
+    if [ "$name" = nofinite ]; then
+        send "$f" "${extra[@]}" --channel ZK_SHORT_REQ --reply-channel ZK_SHORT_RESP --timeout 12 --retries 5 \
+            > "$tmp/s.json" 2> "$tmp/s.err"
+    else
+        send "$f" > "$tmp/s.json" 2> "$tmp/s.err"
+    fi
+    src=$?
+    oerr=$(sed 's/^zk optimize: //' "$tmp/o.err"); serr=$(sed 's/^zk send: //' "$tmp/s.err")
+    same_out=1
+    [ "$name" != parse ] && [ "$(strip "$tmp/s.json")" != "$(strip "$tmp/o.json")" ] && same_out=0
+    if [ "$orc" -eq "$want" ] && [ "$src" -eq "$want" ] && [ "$oerr" = "$serr" ] && [ "$same_out" -eq 1 ] &&
+       [ "$(wc -l < "$tmp/s.err")" -eq $((want > 0 ? 1 : 0)) ] &&
+       { [ "$want" -eq 0 ] || { grep -q '^zk send: .' "$tmp/s.err" && grep -q '^zk optimize: .' "$tmp/o.err"; }; }; then
+        ok "status class $name: zk optimize and zk send exit $want${serr:+, stderr '$serr'}"
+    else
+        no "status class $name: optimize exit $orc '$(cat "$tmp/o.err")', send exit $src '$(cat "$tmp/s.err")', want $want (stdout same: $same_out)"
+    fi
+done
+kill -TERM "$SHORT_PID"; zk_wait_bounded "$SHORT_PID" 10 "zkd (short model) on SIGTERM"
 
 # --- zkd's stderr into a pipe whose reader goes away: no SIGPIPE death,
 # every request still answered
@@ -217,7 +263,7 @@ kill -TERM "$ZKD_PID"; zk_wait_bounded "$ZKD_PID" 10 "zkd (replay) on SIGTERM"
 start_zkd valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite \
     --suppressions=tests/valgrind.supp --log-file="$tmp/vg.log" "$ZKD" --lcm-url "$URL" \
     || no "zkd under valgrind did not start"
-send "$tmp/req.json" > /dev/null && send "$tmp/bad.json" > /dev/null
+send "$tmp/req.json" > /dev/null && { send "$tmp/bad.json" > /dev/null 2>&1; [ $? -eq 2 ]; }
 in_ns timeout 60 "$PY" tests/lcm_tool.py garbage "$URL" 300 > /dev/null
 kill -TERM "$ZKD_PID"; zk_wait_bounded "$ZKD_PID" 60 "zkd under valgrind on SIGTERM"; vrc=$?
 [ "$vrc" -eq 0 ] && ok "zkd under valgrind: no errors, no definite leaks" || { no "zkd under valgrind (rc $vrc)"; head -40 "$tmp/vg.log"; }

@@ -63,6 +63,14 @@ void zk_cli_print(FILE *f, const double *v, int n)
     fputc('\n', f);
 }
 
+int zk_cli_answer_exit(const zk_cli_t *c, const zk_response_t *r)
+{
+    int st = r->status;
+    if (st == ZK_RESULT_CONVERGED || st == ZK_RESULT_BUDGET) return 0;
+    fprintf(stderr, "zk %s: %s\n", c && c->cmd ? c->cmd : "", r->message);
+    return st == ZK_EINFEASIBLE || st == ZK_ENOFINITE ? 1 : ZK_EXIT_BADINPUT;
+}
+
 void zk_cli_done(zk_cli_t *c)
 {
     zk_close_or_die(c->name, stdout, "stdout");

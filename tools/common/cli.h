@@ -38,6 +38,12 @@ void zk_cli_numbers(const zk_cli_t *c, int from, int n, double *out,
 /* Prints n numbers separated by spaces and a newline, exactly. */
 void zk_cli_print(FILE *f, const double *v, int n);
 
+/* The exit status of an answer (SPEC 6.3), one rule for zk optimize and
+ * zk send: 0 converged or budget; 1 a valid request without a usable path
+ * (infeasible, no_finite_loss); 2 every other error. Non-zero also prints
+ * "zk CMD: MESSAGE" (the answer's status_message) on stderr. */
+int zk_cli_answer_exit(const zk_cli_t *c, const zk_response_t *r);
+
 /* The checked end of a subcommand: stdout flushed or exit 2 naming it. */
 void zk_cli_done(zk_cli_t *c);
 

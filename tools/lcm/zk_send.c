@@ -1,9 +1,11 @@
 /* tools/lcm/zk_send.c - `zk send REQUEST.json`: publish a request to a running
  * zkd over LCM, wait for the response with the same request_id (retrying
  * with the same id, which the daemon answers from its cache if it already
- * did the work), print it as the JSON of `zk optimize`. Exit 0 on a
- * response, 3 on timeout, 2 on bad input. `--repeat N` sends N requests
- * with consecutive ids (load tests). */
+ * did the work), print it as the JSON of `zk optimize`. Exit as zk
+ * optimize does for the answer's status (zk_cli_answer_exit: 0, 1 or 2,
+ * with its stderr line), 3 on timeout, 2 on bad input. `--repeat N` sends
+ * N requests with consecutive ids (load tests) and stops at the first
+ * answer that is not converged or budget. */
 #define _GNU_SOURCE
 #include "common/clock.h"
 #include "common/cli.h"
@@ -47,8 +49,9 @@ int zk_cmd_send(int argc, char **argv)
         ZK_O_END};
     zk_cli_parse(&c, argc, argv, "REQUEST.json",
                  "The request (SPEC 6.2; - for stdin) through a running zkd over LCM; prints\n"
-                 "the JSON response as zk optimize does. Exit 3 when no response came in\n"
-                 "time, 2 on bad input.\n", opts);
+                 "the JSON response and exits as zk optimize does (0 converged or budget,\n"
+                 "1 no usable path, 2 bad input and other errors); 3 when no response came\n"
+                 "in time.\n", opts);
     if (c.npos != 1) zk_cli_die(&c, "want REQUEST.json");
     if (!id_set) id = zk__fresh_id();
     zk_cli_model(&c);
@@ -82,6 +85,8 @@ int zk_cmd_send(int argc, char **argv)
             puts(json);
             free(json);
         }
+        /* an error answer: zk optimize's exit status and stderr line */
+        rc = zk_cli_answer_exit(&c, resp);
     }
     if (repeat > 1 && rc == 0)
         printf("%d responses, ids %lld .. %lld, all matched\n", repeat, (long long)id,

@@ -107,14 +107,7 @@ int zk_cmd_optimize(int argc, char **argv)
     if (!json) zk_cli_die(&c, "cannot encode the response");
     puts(json);
     free(json);
-    int rc = 0;
-    if (st == ZK_EINFEASIBLE || st == ZK_ENOFINITE) { /* a valid request, no usable path */
-        fprintf(stderr, "zk optimize: %s\n", b->resp.message);
-        rc = 1;
-    } else if (st) {
-        fprintf(stderr, "zk optimize: %s\n", b->resp.message);
-        rc = ZK_EXIT_BADINPUT;
-    }
+    int rc = zk_cli_answer_exit(&c, &b->resp);
     free(b);
     zk_cli_done(&c);
     return rc;
