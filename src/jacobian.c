@@ -9,14 +9,24 @@
  * 2x2 minors and det G = (l00 l11 l22)^2 are sums of squares of L's entries
  * and minors (Cauchy-Binet), accurate to about eps * sigma_max as an SVD
  * of A would be. The largest root comes from the trigonometric cubic
- * formula, the two others from Vieta without cancellation. */
+ * formula, the two others from Vieta without cancellation.
+ *
+ * Singular is +inf (SPEC 3): a block whose sigma_min <= n eps sigma_max
+ * (n its column count, eps DBL_EPSILON) has a smallest singular value
+ * that is rounding, indistinguishable from 0 - the numerical rank of
+ * LAPACK and numpy.linalg.matrix_rank (tol = sigma_max max(M, N) eps). A
+ * computed 8.7e48 at q5 = 0 is noise, not a number to compare. */
 #include "zednik/jacobian.h"
 #include "zk_math.h"
 #include "zk_trig.h"
 
+#include <float.h>
+
 /* sqrt(lmax / lmin) for the eigenvalues of a 3x3 SPD matrix given its
- * characteristic polynomial l^3 - c2 l^2 + c1 l - c0. */
-static inline __attribute__((always_inline)) double zk__cond_from_invariants(double c2, double c1, double c0)
+ * characteristic polynomial l^3 - c2 l^2 + c1 l - c0; +inf when
+ * sqrt(lmin / lmax) <= tol (numerically singular). */
+static inline __attribute__((always_inline)) double zk__cond_from_invariants(double c2, double c1, double c0,
+                                                                           double tol)
 {
     /* Largest root: l = c2/3 + 2 sqrt(p) cos(phi). */
     double m3 = c2 / 3.0;
@@ -42,6 +52,7 @@ static inline __attribute__((always_inline)) double zk__cond_from_invariants(dou
     if (disc < 0) disc = 0;
     double r2 = lmax * 0.5 * (S + sqrt(disc)) / c0;
     if (!(r2 >= 1)) return r2 >= 0 ? 1.0 : INFINITY; /* round-off at cond ~ 1 */
+    if (r2 * (tol * tol) >= 1) return INFINITY; /* sigma_min / sigma_max <= tol */
     return sqrt(r2);
 }
 
@@ -80,9 +91,10 @@ zk_status zk_jacobian(const zk_model_t *m, const double q[ZK_NJ], double J[6][6]
     return ZK_OK;
 }
 
-/* Inlined with a constant n (3 or 6) so the row loops unroll. */
+/* Inlined with a constant n (3 or 6) so the row loops unroll; tol is the
+ * singular threshold of the block's true column count. */
 static inline __attribute__((always_inline)) double zk__cond3_n(const double cols[][3],
-                                                               const int n)
+                                                               const int n, double tol)
 {
     /* A = L Q by Gram-Schmidt on A's rows r0, r1, r2, kept unnormalized
      * (u0 = r0, u1 = r1 - a u0, u2 = r2 - b u0 - c u1) so that only squares
@@ -122,18 +134,19 @@ static inline __attribute__((always_inline)) double zk__cond3_n(const double col
     double c1 = n0 * (n1 + s21 + n2) + m2 + n2 * (s10 + n1);
     double c0 = n0 * n1 * n2;
     if (!(c0 > 0)) return INFINITY;
-    return zk__cond_from_invariants(c2, c1, c0);
+    return zk__cond_from_invariants(c2, c1, c0, tol);
 }
 
 double zk_cond3(const double cols[][3], int n)
 {
-    if (n == 6) return zk__cond3_n(cols, 6);
-    if (n == 3) return zk__cond3_n(cols, 3);
+    if (n == 6) return zk__cond3_n(cols, 6, 6 * DBL_EPSILON);
+    if (n == 3) return zk__cond3_n(cols, 3, 3 * DBL_EPSILON);
     if (n < 3 || n > 6) return NAN;
     double pad[6][3] = {{0}};
     for (int j = 0; j < n; j++)
         for (int i = 0; i < 3; i++) pad[j][i] = cols[j][i];
-    return zk__cond3_n((const double(*)[3])pad, 6); /* zero columns change nothing */
+    /* zero columns change nothing; the threshold stays that of n columns */
+    return zk__cond3_n((const double(*)[3])pad, 6, n * DBL_EPSILON);
 }
 
 zk_status zk_cond_from_fk(const zk_fk_t *fk, zk_cond_mode mode, double *cond_t,

@@ -47,6 +47,33 @@ echo "$c" | awk '{exit !(NF == 2 && $1 >= 1 && $2 >= 1)}' && ok "cond prints two
 w=$($ZK cond $q --mode wrist)
 [ "$w" != "$c" ] && ok "cond --mode wrist differs from rows" || no "cond wrist: $w"
 
+# singular blocks are infinite (SPEC 3: sigma_min <= n eps sigma_max), printed
+# inf and null in JSON; the wrist mode at q = 0 printed 8.711389406220654e+48
+w0=$($ZK cond 0 0 0 0 0 0 0 --mode wrist)
+echo "$w0" | awk '{exit !(NF == 2 && $1 + 0 > 1 && $1 + 0 < 10 && $2 == "inf")}' \
+    && ok "cond --mode wrist at q5 = 0: cond_r inf ($w0)" || no "cond wrist at q = 0: $w0"
+sh=$($ZK cond 0 0 -0.23692964521631843 1.2 0 0 0)
+echo "$sh" | awk '{exit !(NF == 2 && $1 == "inf" && $2 + 0 < 100)}' \
+    && ok "cond at the shoulder singularity (tool0 on the S axis): cond_t inf ($sh)" || no "cond shoulder: $sh"
+# a path point at q = 0 in wrist mode, the track pinned to [0, 1e-300]:
+# every loss is +inf, cond_r null in the JSON (it was a finite 6.3e15)
+cat > "$tmp/sing.json" <<'JSON'
+{"poses": [[2.14, 0, 2.556, 0, 0.7071067811865476, 0, 0.7071067811865476],
+           [2.14, 0, 2.556, 0, 0.7071067811865476, 0, 0.7071067811865476]],
+ "group_sizes": [1], "joint_state_seed": [0, 0, 0, 0, 0, 0], "cond_mode": "wrist",
+ "extaxis_bounds": [0, 1e-300], "interpolation_points": 0}
+JSON
+l=$($ZK loss "$tmp/sing.json" 0)
+echo "$l" | awk '{exit !($1 == "inf" && $4 == "inf" && $3 + 0 < 10)}' \
+    && ok "loss at a singular path point: loss and cond_r inf" || no "loss singular: $l"
+$ZK optimize "$tmp/sing.json" > "$tmp/sing.out" 2>/dev/null; rc=$?
+python3 - "$tmp/sing.out" <<'PY' && [ "$rc" -eq 1 ] && ok "optimize at a singular path point: exit 1, cond_r and loss null" || no "optimize singular: exit $rc $(head -c 300 "$tmp/sing.out")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["status"] == "no_finite_loss", r["status"]
+assert r["loss"] is None and r["criteria"][2] is None and r["criteria"][1] is not None
+PY
+
 # the model file: print, reload, same answers
 $ZK model > "$tmp/nominal.model"
 [ "$($ZK fk $q --model "$tmp/nominal.model")" = "$($ZK fk $q)" ] \

@@ -5,6 +5,8 @@
 // finite differences of FK, cond_t / cond_r against JacobiSVD. The same on
 // calibrated models with error terms and Hayati's beta.
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -57,6 +59,16 @@ static M6 eigen_jacobian(const M4 *F)
     return J;
 }
 
+// The singular rule of SPEC 3 applied to the SVD: sigma_min <= n eps
+// sigma_max, n = max(rows, cols) (numpy.linalg.matrix_rank's tolerance).
+static bool svd_singular(const Eigen::MatrixXd &A)
+{
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+    const Eigen::VectorXd &s = svd.singularValues();
+    double n = (double)std::max(A.rows(), A.cols());
+    return s(s.size() - 1) <= n * DBL_EPSILON * s(0);
+}
+
 static double svd_cond(const Eigen::MatrixXd &A)
 {
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
@@ -64,8 +76,16 @@ static double svd_cond(const Eigen::MatrixXd &A)
     return s(0) / s(s.size() - 1);
 }
 
-static void check_cond(double got, double want, const char *what, int it)
+// Relative 1e-9 agreement. The singular case: a block the SVD calls
+// singular by the rule must be +inf here; +inf here needs an SVD condition
+// beyond 1e8 (the two methods may round a nearly singular block to either
+// side of the threshold, so between 1e8 and the threshold only "both beyond
+// 1e8" is asked: those digits are rounding).
+static void check_cond(double got, const Eigen::MatrixXd &A, const char *what, int it)
 {
+    double want = svd_cond(A);
+    if (svd_singular(A) && !std::isinf(got))
+        fail_msg("%s at %d: %.17g, the SVD says singular (%.17g)", what, it, got, want);
     if (got > 1e8 && want > 1e8) return;
     if (!(std::fabs(got - want) <= 1e-9 * want))
         fail_msg("%s at %d: %.17g vs SVD %.17g", what, it, got, want);
@@ -132,8 +152,8 @@ static void run(const zk_model_t *m, const Row *rows, int n, unsigned seed)
         assert_int_equal(zk_cond_from_fk(&fk, ZK_COND_ROWS, &ct, &cr), ZK_OK);
         assert_int_equal(zk_cond_from_fk(&fk, ZK_COND_WRIST, &wt, &wr), ZK_OK);
         double et = svd_cond(JE.block<3,6>(0,0)), er = svd_cond(JE.block<3,6>(3,0));
-        check_cond(ct, et, "cond_t", it);
-        check_cond(cr, er, "cond_r", it);
+        check_cond(ct, JE.block<3,6>(0,0), "cond_t", it);
+        check_cond(cr, JE.block<3,6>(3,0), "cond_r", it);
         // wrist mode: the wrist-centre Jacobian's diagonal blocks
         Eigen::Matrix3d A, B;
         Eigen::Vector3d pw = F[5].block<3,1>(0,3);
@@ -142,9 +162,8 @@ static void run(const zk_model_t *m, const Row *rows, int n, unsigned seed)
             A.col(i) = z.cross(pw - p);
             B.col(i) = F[3 + i].block<3,1>(0,2);
         }
-        double ewt = svd_cond(A), ewr = svd_cond(B);
-        check_cond(wt, ewt, "wrist cond_t", it);
-        check_cond(wr, ewr, "wrist cond_r", it);
+        check_cond(wt, A, "wrist cond_t", it);
+        check_cond(wr, B, "wrist cond_r", it);
         if (et < 1e8) worst_c = std::fmax(worst_c, std::fabs(ct - et) / et);
         if (er < 1e8) worst_c = std::fmax(worst_c, std::fabs(cr - er) / er);
     }
@@ -169,6 +188,54 @@ static void test_nominal(void **)
     run(&m, rows, 10000, 2024);
 }
 
+// Known singular configurations of the nominal arm: the SVD calls the
+// block singular by the rule and the library answers +inf (SPEC 3).
+static void test_singular(void **)
+{
+    const Row rows[7] = {
+        {0, 0, 0, 90 * DEG, 0, 0, 0, 0, 0},
+        {90 * DEG, 1.106, 0.325, -90 * DEG, 0, 0, 0, 0, 0},
+        {-90 * DEG, 0, 1.150, 180 * DEG, 0, 0, 0, 0, 0},
+        {0, 0, 0.300, -90 * DEG, 0, 0, 0, 0, 0},
+        {0, -1.590, 0, 90 * DEG, 0, 0, 0, 0, 0},
+        {0, 0, 0, -90 * DEG, 0, 0, 0, 0, 0},
+        {0, -0.225, 0, 180 * DEG, 0, 0, 0, 0, 0},
+    };
+    zk_model_t m;
+    zk_model_nominal(&m);
+    // q = 0 (wrist: R and T aligned), tool0 on the S axis (rows, linear),
+    // forearm vertical (rows, angular), stretched elbow (wrist, linear)
+    const double qs[4][ZK_NJ] = {{0, 0, 0, 0, 0, 0, 0},
+                                 {0, 0, -0.23692964521631843, 1.2, 0, 0, 0},
+                                 {0, 0, 0, M_PI / 2, 0, 0, 0},
+                                 {0, 0.2, 0.1, m.prep.gamma, 0.3, 0.6, 0.2}};
+    const int block[4] = {3, 0, 1, 2}; // 0 cond_t, 1 cond_r, 2 wrist cond_t, 3 wrist cond_r
+    for (int k = 0; k < 4; k++) {
+        M4 F[7];
+        eigen_frames(rows, qs[k], F);
+        M6 JE = eigen_jacobian(F);
+        Eigen::Matrix3d A, B;
+        Eigen::Vector3d pw = F[5].block<3,1>(0,3);
+        for (int i = 0; i < 3; i++) {
+            Eigen::Vector3d z = F[i].block<3,1>(0,2), p = F[i].block<3,1>(0,3);
+            A.col(i) = z.cross(pw - p);
+            B.col(i) = F[3 + i].block<3,1>(0,2);
+        }
+        Eigen::MatrixXd blk[4] = {JE.block<3,6>(0,0), JE.block<3,6>(3,0), A, B};
+        zk_fk_t fk;
+        assert_int_equal(zk_fk(&m, qs[k], &fk), ZK_OK);
+        double c[4];
+        assert_int_equal(zk_cond_from_fk(&fk, ZK_COND_ROWS, &c[0], &c[1]), ZK_OK);
+        assert_int_equal(zk_cond_from_fk(&fk, ZK_COND_WRIST, &c[2], &c[3]), ZK_OK);
+        if (!svd_singular(blk[block[k]]))
+            fail_msg("configuration %d: the SVD does not call block %d singular (%.17g)", k,
+                     block[k], svd_cond(blk[block[k]]));
+        if (!std::isinf(c[block[k]]))
+            fail_msg("configuration %d: block %d is %.17g, not +inf", k, block[k], c[block[k]]);
+        for (int b = 0; b < 4; b++) check_cond(c[b], blk[b], "singular set", k);
+    }
+}
+
 static void test_calibrated(void **)
 {
     zk_rng_t r;
@@ -189,6 +256,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_nominal),
+        cmocka_unit_test(test_singular),
         cmocka_unit_test(test_calibrated),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

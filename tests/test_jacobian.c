@@ -84,6 +84,68 @@ static void test_cond_known(void **st)
     }
 }
 
+/* SPEC 3: a block is singular (+inf) when sigma_min <= n eps sigma_max,
+ * n its column count; just above that it is a (large) number */
+static void test_cond_singular_rule(void **st)
+{
+    (void)st;
+    const double eps = 2.220446049250313e-16;
+    double a[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 4 * eps}};
+    rel(zk_cond3((const double(*)[3])a, 3), 1 / (4 * eps), 1e-12);
+    a[2][2] = 2 * eps; /* below 3 eps: rounding */
+    assert_true(isinf(zk_cond3((const double(*)[3])a, 3)));
+    /* 3 x 6: the threshold is 6 eps */
+    double b[6][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 7 * eps}, {0}, {0}, {0}};
+    rel(zk_cond3((const double(*)[3])b, 6), 1 / (7 * eps), 1e-12);
+    b[2][2] = 5 * eps;
+    assert_true(isinf(zk_cond3((const double(*)[3])b, 6)));
+    /* 3 x 4 (padded inside): its own threshold, 4 eps */
+    double c[4][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 5 * eps}, {0}};
+    assert_true(isfinite(zk_cond3((const double(*)[3])c, 4)));
+    c[2][2] = 3 * eps;
+    assert_true(isinf(zk_cond3((const double(*)[3])c, 4)));
+}
+
+/* Distance of tool0 from the S axis (joint 1's z line). */
+static double zk__off_s_axis(const double q[ZK_NJ])
+{
+    zk_fk_t fk;
+    assert_int_equal(zk_fk(&M, q, &fk), ZK_OK);
+    double r[3], z[3], d = 0, h = 0;
+    for (int i = 0; i < 3; i++) {
+        r[i] = fk.frame[6].p[i] - fk.frame[0].p[i];
+        z[i] = fk.frame[0].R[i][2];
+        d += r[i] * z[i];
+    }
+    for (int i = 0; i < 3; i++) h += (r[i] - d * z[i]) * (r[i] - d * z[i]);
+    return sqrt(h);
+}
+
+/* Rows mode at two arm singularities of the nominal GP180 (q4 = q5 = 0:
+ * the whole arm in its vertical plane). */
+static void test_cond_rows_singular(void **st)
+{
+    (void)st;
+    double ct, cr;
+    /* shoulder: tool0 on the S axis (q2 found by bisection): no joint moves
+     * tool0 across the arm's plane -> the linear block has rank 2. It
+     * computed 9.8e15 before the rule. */
+    double sh[ZK_NJ] = {0, 0, -0.23692964521631843, 1.2, 0, 0, 0};
+    assert_true(zk__off_s_axis(sh) < 1e-14);
+    assert_int_equal(zk_cond(&M, sh, ZK_COND_ROWS, &ct, &cr), ZK_OK);
+    assert_true(isinf(ct) && isfinite(cr));
+    /* 1 mm off the axis it is a number again */
+    sh[2] += 1e-3;
+    assert_true(zk__off_s_axis(sh) > 1e-4);
+    assert_int_equal(zk_cond(&M, sh, ZK_COND_ROWS, &ct, &cr), ZK_OK);
+    assert_true(isfinite(ct) && ct > 1e2);
+    /* forearm vertical (q3 = 90 deg): S, R and T axes vertical, L, U and B
+     * parallel -> the angular block has rank 2 (1.7e16 before the rule) */
+    double up[ZK_NJ] = {0, 0, 0, M_PI / 2, 0, 0, 0};
+    assert_int_equal(zk_cond(&M, up, ZK_COND_ROWS, &ct, &cr), ZK_OK);
+    assert_true(isinf(cr) && isfinite(ct));
+}
+
 static void test_cond_modes(void **st)
 {
     (void)st;
@@ -93,17 +155,22 @@ static void test_cond_modes(void **st)
     assert_true(isfinite(ct) && ct >= 1 && isfinite(cr) && cr >= 1);
     assert_true(isfinite(wt) && wt >= 1 && isfinite(wr) && wr >= 1);
     /* the wrist mode's angular block is exactly the three wrist axes:
-     * at q5 = 0, R and T align -> infinite */
+     * at q5 = 0, R and T align -> +inf (it computed 2.2e16 here and 8.7e48
+     * at q = 0: rounding, not a condition number) */
     q[5] = 0;
     assert_int_equal(zk_cond(&M, q, ZK_COND_WRIST, &wt, &wr), ZK_OK);
-    assert_true(wr > 1e12);
+    assert_true(isinf(wr) && wr > 0);
+    assert_true(isfinite(wt));
+    double q0[ZK_NJ] = {0};
+    assert_int_equal(zk_cond(&M, q0, ZK_COND_WRIST, &wt, &wr), ZK_OK);
+    assert_true(isinf(wr) && isfinite(wt));
     /* rows mode stays finite there: S, L and U add angular directions */
     assert_int_equal(zk_cond(&M, q, ZK_COND_ROWS, &ct, &cr), ZK_OK);
     assert_true(isfinite(cr) && cr < 1e3);
     /* stretched elbow: the wrist-centre block loses rank */
     double s[ZK_NJ] = {0, 0.2, 0.1, M.prep.gamma, 0.3, 0.6, 0.2};
     assert_int_equal(zk_cond(&M, s, ZK_COND_WRIST, &wt, &wr), ZK_OK);
-    assert_true(wt > 1e10);
+    assert_true(isinf(wt) && isfinite(wr));
     /* bad input */
     assert_int_equal(zk_cond(&M, q, (zk_cond_mode)9, &ct, &cr), ZK_EINVAL);
     q[2] = NAN;
@@ -119,6 +186,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_jacobian_finite_differences),
         cmocka_unit_test(test_cond_known),
+        cmocka_unit_test(test_cond_singular_rule),
+        cmocka_unit_test(test_cond_rows_singular),
         cmocka_unit_test(test_cond_modes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
