@@ -62,8 +62,12 @@ void zk_pose_from_tf(const zk_tf_t *tf, zk_pose_t *out)
         z = 0.25 * s;
     }
     double n = sqrt(w * w + x * x + y * y + z * z);
-    if (w < 0) n = -n;
-    out->q[0] = w / n; out->q[1] = x / n; out->q[2] = y / n; out->q[3] = z / n;
+    /* q and -q are one rotation: print one of them (SPEC 6.3), w > 0, or
+     * at w = 0 (either sign) the first nonzero of x, y, z > 0, so one
+     * rotation prints one way and never as -0 */
+    if (w < 0 || (w == 0 && (x < 0 || (x == 0 && (y < 0 || (y == 0 && z < 0)))))) n = -n;
+    out->q[0] = w == 0 ? 0.0 : w / n;
+    out->q[1] = x / n; out->q[2] = y / n; out->q[3] = z / n;
     for (int i = 0; i < 3; i++) out->p[i] = tf->p[i];
 }
 

@@ -23,6 +23,26 @@ out=$($ZK fk 0 0 0 0 0 0 0)
 close "$out" "2.14 0 2.556 0 0.7071067811865476 0 0.7071067811865476" 1e-12 \
     && ok "fk at q = 0 is SPEC 1.1's pose" || no "fk at q = 0: $out"
 
+# printed quaternions: w > 0, or w = 0 and the first nonzero of x y z > 0
+# (SPEC 6.3): a half turn printed "0 -0.7071067811865475 0 0.7071067811865476"
+ht=$($ZK fk -0.5 0 0 3.141592653589793 -4.71238898038469 0 4.71238898038469)
+echo "$ht" | awk '{exit !($4 == "0" && $5 > 0.7071 && $6 == "0" && $7 < -0.7071)}' \
+    && ok "fk of a half turn: w = 0, x > 0 ($ht)" || no "fk half turn: $ht"
+python3 -c "
+import random
+random.seed(7)
+for _ in range(150):
+    print(' '.join(['%.4f' % random.uniform(-1.1, 1.1)] + [random.choice(['%.4f' % random.uniform(-6.2, 6.2), '3.141592653589793', '-1.5707963267948966', '0', '4.71238898038469']) for _ in range(6)]))
+" > "$tmp/joints"
+bad_w=0
+while read -r jl; do
+    $ZK fk $jl | awk '{ w = $4 + 0; x = $5 + 0; y = $6 + 0; z = $7 + 0
+        f = (x != 0) ? x : (y != 0) ? y : z
+        exit !(substr($4, 1, 1) != "-" && (w > 0 || (w == 0 && f > 0))) }' || bad_w=$((bad_w + 1))
+done < "$tmp/joints"
+[ "$bad_w" -eq 0 ] && ok "fk at 150 joint sets (half turns among them): every quaternion in the canonical hemisphere" \
+    || no "fk: $bad_w of 150 quaternions outside the canonical hemisphere"
+
 q="0.3 0.4 0.2 -0.3 1.0 -0.7 0.5"
 pose=$($ZK fk $q)
 first=$($ZK ik $pose 0.3 | head -1)

@@ -72,6 +72,56 @@ static void test_conversions(void **st)
     for (int i = 0; i < 4; i++) zk_assert_near(wb.q[i], wbq[i], 1e-16, "world_base q[%d]", i);
 }
 
+/* One rotation, one quaternion: w > 0, or w = +0 and the first nonzero of
+ * x, y, z positive (SPEC 6.3). Half turns have w = 0, where q and -q both
+ * had w >= 0 and either (and -0) came out. */
+static void test_quat_canonical(void **st)
+{
+    (void)st;
+    const double h = sqrt(0.5);
+    /* half turns about (-1, 0, 1)/sqrt2, -z, (0, -1, -1)/sqrt2: R = 2 a a^T - I */
+    const double axes[3][3] = {{-h, 0, h}, {0, 0, -1}, {0, -h, -h}};
+    const double want[3][4] = {{0, h, 0, -h}, {0, 0, 0, 1}, {0, 0, h, h}};
+    for (int k = 0; k < 3; k++) {
+        zk_tf_t t;
+        zk_tf_identity(&t);
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) t.R[i][j] = 2 * axes[k][i] * axes[k][j] - (i == j);
+        zk_pose_t p;
+        zk_pose_from_tf(&t, &p);
+        assert_true(p.q[0] == 0 && !signbit(p.q[0]));
+        for (int i = 1; i < 4; i++) zk_assert_near(p.q[i], want[k][i], 1e-15, "half turn %d: q[%d]", k, i);
+    }
+    /* joints whose tool pose is a half turn: it came out as (-0, -h, 0, h) */
+    zk_model_t m;
+    zk_model_nominal(&m);
+    const double q[ZK_NJ] = {-0.5, 0, 0, M_PI, -1.5 * M_PI, 0, 1.5 * M_PI};
+    zk_tf_t t;
+    assert_int_equal(zk_fk_tool(&m, q, &t), ZK_OK);
+    zk_pose_t p;
+    zk_pose_from_tf(&t, &p);
+    assert_true(p.q[0] == 0 && !signbit(p.q[0]));
+    zk_assert_near(p.q[1], h, 1e-15, "fk half turn: x");
+    zk_assert_near(p.q[3], -h, 1e-15, "fk half turn: z");
+    /* quarter-step joints hit w = 0 often: the rule holds on every one */
+    zk_rng_t r;
+    zk_rng_seed(&r, 5);
+    int zeros = 0;
+    for (int it = 0; it < 20000; it++) {
+        double g[ZK_NJ] = {zk_rng_uniform(&r, -1, 1)};
+        for (int i = 1; i < ZK_NJ; i++) g[i] = floor(zk_rng_uniform(&r, -4, 5)) * M_PI / 2;
+        assert_int_equal(zk_fk_tool(&m, g, &t), ZK_OK);
+        zk_pose_from_tf(&t, &p);
+        assert_true(p.q[0] >= 0 && !signbit(p.q[0]));
+        if (p.q[0] == 0) {
+            zeros++;
+            int f = p.q[1] != 0 ? 1 : p.q[2] != 0 ? 2 : 3;
+            if (!(p.q[f] > 0)) fail_msg("sample %d: w = 0 and q[%d] = %g", it, f, p.q[f]);
+        }
+    }
+    assert_true(zeros > 100);
+}
+
 static void test_distance(void **st)
 {
     (void)st;
@@ -185,6 +235,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_normalize),
         cmocka_unit_test(test_conversions),
+        cmocka_unit_test(test_quat_canonical),
         cmocka_unit_test(test_distance),
         cmocka_unit_test(test_apply),
         cmocka_unit_test(test_vec3),

@@ -37,7 +37,8 @@ zk_status zk_pose_normalize(const zk_pose_t *in, zk_pose_t *out);
 /* Unit quaternion -> transform (the quaternion is assumed unit). */
 void zk_tf_from_pose(const zk_pose_t *pose, zk_tf_t *out);
 
-/* Transform -> pose; the quaternion has w >= 0. */
+/* Transform -> pose; the quaternion has w > 0, or w = +0 and its first
+ * nonzero of x, y, z positive (one rotation, one quaternion). */
 void zk_pose_from_tf(const zk_tf_t *tf, zk_pose_t *out);
 
 /* out = a * b; out may alias either. */
