@@ -25,7 +25,7 @@ close "$out" "2.14 0 2.556 0 0.7071067811865476 0 0.7071067811865476" 1e-12 \
 
 # printed quaternions: w > 0, or w = 0 and the first nonzero of x y z > 0
 # (SPEC 6.3): a half turn printed "0 -0.7071067811865475 0 0.7071067811865476"
-ht=$($ZK fk -0.5 0 0 3.141592653589793 -4.71238898038469 0 4.71238898038469)
+ht=$($ZK fk -0.5 0 0 3.141592653589793 -4.71238898038469 0 4.71238898038469 2>/dev/null)
 echo "$ht" | awk '{exit !($4 == "0" && $5 > 0.7071 && $6 == "0" && $7 < -0.7071)}' \
     && ok "fk of a half turn: w = 0, x > 0 ($ht)" || no "fk half turn: $ht"
 python3 -c "
@@ -36,7 +36,7 @@ for _ in range(150):
 " > "$tmp/joints"
 bad_w=0
 while read -r jl; do
-    $ZK fk $jl | awk '{ w = $4 + 0; x = $5 + 0; y = $6 + 0; z = $7 + 0
+    $ZK fk $jl 2>/dev/null | awk '{ w = $4 + 0; x = $5 + 0; y = $6 + 0; z = $7 + 0
         f = (x != 0) ? x : (y != 0) ? y : z
         exit !(substr($4, 1, 1) != "-" && (w > 0 || (w == 0 && f > 0))) }' || bad_w=$((bad_w + 1))
 done < "$tmp/joints"
@@ -98,6 +98,22 @@ PY
 $ZK model > "$tmp/nominal.model"
 [ "$($ZK fk $q --model "$tmp/nominal.model")" = "$($ZK fk $q)" ] \
     && ok "model printed and reloaded gives identical fk" || no "model round trip"
+
+# a joint outside the model's limits: the pose as always, exit 0, and one
+# warning line naming the joint and its limits (it said nothing)
+$ZK fk 0 0 2 0 0 0 0 > "$tmp/fk.out" 2> "$tmp/fk.err"; rc=$?
+sed '/^\[joint2\]/,/^max/s/^max = .*/max = 2.5/' "$tmp/nominal.model" > "$tmp/wide.model"
+$ZK fk 0 0 2 0 0 0 0 --model "$tmp/wide.model" > "$tmp/fk_wide.out" 2> "$tmp/fk_wide.err"
+[ "$rc" -eq 0 ] && [ "$(wc -l < "$tmp/fk.err")" -eq 1 ] && cmp -s "$tmp/fk.out" "$tmp/fk_wide.out" &&
+    [ ! -s "$tmp/fk_wide.err" ] && grep -qF "zk fk: warning: q2 = 2 is outside its limits [-1.0472, 1.32645] rad" "$tmp/fk.err" \
+    && ok "fk beyond a joint limit: the same pose, exit 0, one warning line" \
+    || no "fk beyond a limit: exit $rc, stderr '$(cat "$tmp/fk.err")', wide stderr '$(cat "$tmp/fk_wide.err")'"
+$ZK fk 1.5 0 -2 0 0 0 9 2> "$tmp/fk.err" > /dev/null
+[ "$(wc -l < "$tmp/fk.err")" -eq 1 ] && grep -qF "q0 = 1.5 is outside its limits [-1.132, 1.203] m; q2 = -2" "$tmp/fk.err" \
+    && grep -qF "q6 = 9 is outside" "$tmp/fk.err" && ok "fk beyond three limits: still one line, each joint named" \
+    || no "fk beyond three limits: $(cat "$tmp/fk.err")"
+$ZK fk 1.203 0 1.3264502315156905 1.5707963267948966 0 0 0 2> "$tmp/fk.err" > /dev/null
+[ ! -s "$tmp/fk.err" ] && ok "fk on the limits themselves: no warning" || no "fk on the limits: $(cat "$tmp/fk.err")"
 
 # bad input: exit 2, exactly one line on stderr naming the problem
 bad() { ZK_EXPECT_QUIET=1 expect_error "bad input: $1" 2 "$2" "${@:3}"; } # name, fragment, command...

@@ -17,7 +17,8 @@ int zk_cmd_fk(int argc, char **argv)
     zk_cli_t c = {.cmd = "fk"};
     zk_cli_parse(&c, argc, argv, "q0 q1 .. q6",
                  "The pose of tool0 in W at the joint values (metres, radians):\n"
-                 "x y z qw qx qy qz on one line.\n", NULL);
+                 "x y z qw qx qy qz on one line. A joint outside the model's limits is\n"
+                 "computed anyway, with one warning line on stderr.\n", NULL);
     if (c.npos != ZK_NJ) zk_cli_die(&c, "want 7 joint values q0 .. q6, got %d", c.npos);
     double q[ZK_NJ];
     zk_cli_numbers(&c, 0, ZK_NJ, q, zk__qnames);
@@ -29,6 +30,19 @@ int zk_cmd_fk(int argc, char **argv)
     zk_pose_from_tf(&t, &p);
     double out[7] = {p.p[0], p.p[1], p.p[2], p.q[0], p.q[1], p.q[2], p.q[3]};
     zk_cli_print(stdout, out, 7);
+    /* FK is defined beyond the limits, but such joints are likely a typo
+     * or a unit slip: one warning line naming each, the pose still printed */
+    char warn[512] = "";
+    size_t len = 0;
+    for (int i = 0; i < ZK_NJ; i++) {
+        const zk_joint_t *j = &c.model.joint[i];
+        if (q[i] >= j->min && q[i] <= j->max) continue;
+        len += (size_t)snprintf(warn + len, len < sizeof warn ? sizeof warn - len : 0,
+                                "%s%s = %g is outside its limits [%g, %g] %s", len ? "; " : "",
+                                zk__qnames[i], q[i], j->min, j->max, i ? "rad" : "m");
+        if (len >= sizeof warn) len = sizeof warn - 1;
+    }
+    if (len) fprintf(stderr, "zk fk: warning: %s\n", warn);
     zk_cli_done(&c);
     return 0;
 }
