@@ -298,6 +298,9 @@ static void test_cell_errors(void **st)
          "\"q1_deg\": [" V16 "], \"q2_deg\": [" V16 "], \"q3_deg\": [" V16 "], \"q4_deg\": [" V16 "]}]}",
          "sets[0]: more than 50000 candidate poses"},
         {"{" RF NR TR ", \"link_radii\": {\"shoulder\": 0.2}}", "link_radii: unknown key 'shoulder'"},
+        {"{" RF NR TR ", \"gripper_box_tool0\": {\"min\": [0,0,0], \"max\": [1,1,1], \"mins\": 1}}",
+         "gripper_box_tool0: unknown key 'mins'"},
+        {"{" RF NR TR ", \"gripper_box_tool0\": [0, 1]}", "gripper_box_tool0: not an object"},
     };
     zk_cell_t *c = malloc(sizeof *c);
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {

@@ -140,6 +140,12 @@ int zk_cell_parse(const char *text, size_t len, zk_cell_t *c, char *msg, size_t 
         }
     }
     if ((v = json_object_get(root, "gripper_box_tool0"))) {
+        /* unknown keys are errors at every level (SPEC 6.7): "mins" was ignored */
+        static const char *const gk[] = {"min", "max", NULL};
+        if (!json_is_object(v) || zk_jknown(v, "gripper_box_tool0", gk, msg, cap)) {
+            if (!json_is_object(v)) snprintf(msg, cap, "gripper_box_tool0: not an object");
+            goto out;
+        }
         if (zk_jnums(json_object_get(v, "min"), "gripper_box_tool0.min", c->grip_lo, 3, msg, cap) ||
             zk_jnums(json_object_get(v, "max"), "gripper_box_tool0.max", c->grip_hi, 3, msg, cap))
             goto out;
