@@ -23,6 +23,26 @@ out=$($ZK fk 0 0 0 0 0 0 0)
 close "$out" "2.14 0 2.556 0 0.7071067811865476 0 0.7071067811865476" 1e-12 \
     && ok "fk at q = 0 is SPEC 1.1's pose" || no "fk at q = 0: $out"
 
+# printed quaternions: w > 0, or w = 0 and the first nonzero of x y z > 0
+# (SPEC 6.3): a half turn printed "0 -0.7071067811865475 0 0.7071067811865476"
+ht=$($ZK fk -0.5 0 0 3.141592653589793 -4.71238898038469 0 4.71238898038469 2>/dev/null)
+echo "$ht" | awk '{exit !($4 == "0" && $5 > 0.7071 && $6 == "0" && $7 < -0.7071)}' \
+    && ok "fk of a half turn: w = 0, x > 0 ($ht)" || no "fk half turn: $ht"
+python3 -c "
+import random
+random.seed(7)
+for _ in range(150):
+    print(' '.join(['%.4f' % random.uniform(-1.1, 1.1)] + [random.choice(['%.4f' % random.uniform(-6.2, 6.2), '3.141592653589793', '-1.5707963267948966', '0', '4.71238898038469']) for _ in range(6)]))
+" > "$tmp/joints"
+bad_w=0
+while read -r jl; do
+    $ZK fk $jl 2>/dev/null | awk '{ w = $4 + 0; x = $5 + 0; y = $6 + 0; z = $7 + 0
+        f = (x != 0) ? x : (y != 0) ? y : z
+        exit !(substr($4, 1, 1) != "-" && (w > 0 || (w == 0 && f > 0))) }' || bad_w=$((bad_w + 1))
+done < "$tmp/joints"
+[ "$bad_w" -eq 0 ] && ok "fk at 150 joint sets (half turns among them): every quaternion in the canonical hemisphere" \
+    || no "fk: $bad_w of 150 quaternions outside the canonical hemisphere"
+
 q="0.3 0.4 0.2 -0.3 1.0 -0.7 0.5"
 pose=$($ZK fk $q)
 first=$($ZK ik $pose 0.3 | head -1)
@@ -47,10 +67,53 @@ echo "$c" | awk '{exit !(NF == 2 && $1 >= 1 && $2 >= 1)}' && ok "cond prints two
 w=$($ZK cond $q --mode wrist)
 [ "$w" != "$c" ] && ok "cond --mode wrist differs from rows" || no "cond wrist: $w"
 
+# singular blocks are infinite (SPEC 3: sigma_min <= n eps sigma_max), printed
+# inf and null in JSON; the wrist mode at q = 0 printed 8.711389406220654e+48
+w0=$($ZK cond 0 0 0 0 0 0 0 --mode wrist)
+echo "$w0" | awk '{exit !(NF == 2 && $1 + 0 > 1 && $1 + 0 < 10 && $2 == "inf")}' \
+    && ok "cond --mode wrist at q5 = 0: cond_r inf ($w0)" || no "cond wrist at q = 0: $w0"
+sh=$($ZK cond 0 0 -0.23692964521631843 1.2 0 0 0)
+echo "$sh" | awk '{exit !(NF == 2 && $1 == "inf" && $2 + 0 < 100)}' \
+    && ok "cond at the shoulder singularity (tool0 on the S axis): cond_t inf ($sh)" || no "cond shoulder: $sh"
+# a path point at q = 0 in wrist mode, the track pinned to [0, 1e-300]:
+# every loss is +inf, cond_r null in the JSON (it was a finite 6.3e15)
+cat > "$tmp/sing.json" <<'JSON'
+{"poses": [[2.14, 0, 2.556, 0, 0.7071067811865476, 0, 0.7071067811865476],
+           [2.14, 0, 2.556, 0, 0.7071067811865476, 0, 0.7071067811865476]],
+ "group_sizes": [1], "joint_state_seed": [0, 0, 0, 0, 0, 0], "cond_mode": "wrist",
+ "extaxis_bounds": [0, 1e-300], "interpolation_points": 0}
+JSON
+l=$($ZK loss "$tmp/sing.json" 0)
+echo "$l" | awk '{exit !($1 == "inf" && $4 == "inf" && $3 + 0 < 10)}' \
+    && ok "loss at a singular path point: loss and cond_r inf" || no "loss singular: $l"
+$ZK optimize "$tmp/sing.json" > "$tmp/sing.out" 2>/dev/null; rc=$?
+python3 - "$tmp/sing.out" <<'PY' && [ "$rc" -eq 1 ] && ok "optimize at a singular path point: exit 1, cond_r and loss null" || no "optimize singular: exit $rc $(head -c 300 "$tmp/sing.out")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["status"] == "no_finite_loss", r["status"]
+assert r["loss"] is None and r["criteria"][2] is None and r["criteria"][1] is not None
+PY
+
 # the model file: print, reload, same answers
 $ZK model > "$tmp/nominal.model"
 [ "$($ZK fk $q --model "$tmp/nominal.model")" = "$($ZK fk $q)" ] \
     && ok "model printed and reloaded gives identical fk" || no "model round trip"
+
+# a joint outside the model's limits: the pose as always, exit 0, and one
+# warning line naming the joint and its limits (it said nothing)
+$ZK fk 0 0 2 0 0 0 0 > "$tmp/fk.out" 2> "$tmp/fk.err"; rc=$?
+sed '/^\[joint2\]/,/^max/s/^max = .*/max = 2.5/' "$tmp/nominal.model" > "$tmp/wide.model"
+$ZK fk 0 0 2 0 0 0 0 --model "$tmp/wide.model" > "$tmp/fk_wide.out" 2> "$tmp/fk_wide.err"
+[ "$rc" -eq 0 ] && [ "$(wc -l < "$tmp/fk.err")" -eq 1 ] && cmp -s "$tmp/fk.out" "$tmp/fk_wide.out" &&
+    [ ! -s "$tmp/fk_wide.err" ] && grep -qF "zk fk: warning: q2 = 2 is outside its limits [-1.0472, 1.32645] rad" "$tmp/fk.err" \
+    && ok "fk beyond a joint limit: the same pose, exit 0, one warning line" \
+    || no "fk beyond a limit: exit $rc, stderr '$(cat "$tmp/fk.err")', wide stderr '$(cat "$tmp/fk_wide.err")'"
+$ZK fk 1.5 0 -2 0 0 0 9 2> "$tmp/fk.err" > /dev/null
+[ "$(wc -l < "$tmp/fk.err")" -eq 1 ] && grep -qF "q0 = 1.5 is outside its limits [-1.132, 1.203] m; q2 = -2" "$tmp/fk.err" \
+    && grep -qF "q6 = 9 is outside" "$tmp/fk.err" && ok "fk beyond three limits: still one line, each joint named" \
+    || no "fk beyond three limits: $(cat "$tmp/fk.err")"
+$ZK fk 1.203 0 1.3264502315156905 1.5707963267948966 0 0 0 2> "$tmp/fk.err" > /dev/null
+[ ! -s "$tmp/fk.err" ] && ok "fk on the limits themselves: no warning" || no "fk on the limits: $(cat "$tmp/fk.err")"
 
 # bad input: exit 2, exactly one line on stderr naming the problem
 bad() { ZK_EXPECT_QUIET=1 expect_error "bad input: $1" 2 "$2" "${@:3}"; } # name, fragment, command...
