@@ -303,7 +303,7 @@ def resend(url, log, ids):
     w = Waiter(lc, "ZK_OPTIMIZE_RESPONSE")
     out = {}
     for rid, data in raw.items():
-        for _ in range(3):
+        for _ in range(5):  # a loaded machine drops UDP packets now and then
             lc.publish("ZK_OPTIMIZE_REQUEST", data)
             if wait_for(lc, lambda: rid in w.got, 5):
                 m = w.got[rid]
@@ -321,8 +321,9 @@ def compare(a, b, url=None):
     if url and missing and len(missing) <= max(1, len(ra) // 20):
         rb.update(resend(url, a, missing))
         again = ", %d of them sent again after a UDP drop" % len(missing)
-    check(set(ra) <= set(rb), "replay: every recorded request answered again (%d of %d%s)"
-          % (len(set(ra) & set(rb)), len(ra), again))
+    check(set(ra) <= set(rb), "replay: every recorded request answered again (%d of %d%s%s)"
+          % (len(set(ra) & set(rb)), len(ra), again,
+             "; missing ids %s" % sorted(set(ra) - set(rb))[:10] if set(ra) - set(rb) else ""))
     same = sum(1 for k in ra if rb.get(k) == ra[k])
     check(same == len(ra), "replay: %d of %d responses identical but elapsed_s" % (same, len(ra)))
 
