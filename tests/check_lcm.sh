@@ -210,6 +210,27 @@ for cls in converged:0 budget:0 infeasible:1 nofinite:1 size:2 parse:2; do
 done
 kill -TERM "$SHORT_PID"; zk_wait_bounded "$SHORT_PID" 10 "zkd (short model) on SIGTERM"
 
+# --- a calibrated model in zkd (joint 2 off by 3 mrad): the nominal start
+# pose is refused with what to do, the start given as joints is answered
+# as zk optimize --model answers it
+"$ZK" model | awk '/^\[joint2\]/ { j = 1 } j && /^dtheta = / { $0 = "dtheta = 0.003"; j = 0 } { print }' \
+    > "$tmp/cal.model"
+ip netns exec "$NS" "$ZKD" --lcm-url "$URL" --model "$tmp/cal.model" --request-channel ZK_CAL_REQ \
+    --status-channel ZK_CAL_STATUS > /dev/null 2>> "$tmp/zkd_cal.log" &
+CAL_PID=$!
+pids+=("$CAL_PID")
+calsend() { send "$@" --channel ZK_CAL_REQ --reply-channel ZK_CAL_RESP --timeout 12 --retries 5; }
+calsend "$tmp/req.json" > /dev/null 2> "$tmp/cal_nom.err"; rc=$?
+[ "$rc" -eq 2 ] && grep -q "give the start as joints" "$tmp/cal_nom.err" \
+    && ok "calibrated zkd: the nominal start pose is refused, saying to give the start as joints" \
+    || no "calibrated zkd, nominal start: rc $rc, $(cat "$tmp/cal_nom.err")"
+"$ZK" optimize "$tmp/joints.json" --model "$tmp/cal.model" > "$tmp/cal_opt.json"; orc=$?
+calsend "$tmp/joints.json" > "$tmp/cal_send.json"; rc=$?
+[ "$orc" -eq 0 ] && [ "$rc" -eq 0 ] && [ "$(strip "$tmp/cal_send.json")" = "$(strip "$tmp/cal_opt.json")" ] \
+    && ok "calibrated zkd: the start as joints (poses[0] null) answered as zk optimize --model" \
+    || no "calibrated zkd, start as joints: optimize rc $orc, send rc $rc"
+kill -TERM "$CAL_PID"; zk_wait_bounded "$CAL_PID" 10 "zkd (calibrated model) on SIGTERM"
+
 # --- zkd's stderr into a pipe whose reader goes away: no SIGPIPE death,
 # every request still answered
 mkfifo "$tmp/logpipe"

@@ -16,7 +16,8 @@ int zk_cmd_fk(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "fk"};
     zk_cli_parse(&c, argc, argv, "q0 q1 .. q6",
-                 "The pose of tool0 in W at the joint values (metres, radians):\n"
+                 "The pose of the tool frame (tool0 * the model's tool) in W at the joint\n"
+                 "values (metres, radians):\n"
                  "x y z qw qx qy qz on one line. A joint outside the model's limits is\n"
                  "computed anyway, with one warning line on stderr.\n", NULL);
     if (c.npos != ZK_NJ) zk_cli_die(&c, "want 7 joint values q0 .. q6, got %d", c.npos);
