@@ -185,3 +185,15 @@ assert abs(r["solutions"][0] + 1.108) < 1e-3, r["solutions"]
 PY
 $ZK optimize "$tmp/cable.json" 2>/dev/null | grep -qF '"status_message":"1 path point without an admissible IK solution at the best t found: path[21] = poses[11] of group 2"' \
     && ok "infeasible where no track value is admissible: the point named, no exact_intervals hint" || no "cable message: $($ZK optimize "$tmp/cable.json" 2>&1 | tail -1)"
+# a message the library cut inside a multi-byte character (a long unknown
+# key of é): status_message stays in the JSON, valid UTF-8 (it went missing)
+for pre in a aa; do
+    python3 -c 'import json, sys; print(json.dumps({sys.argv[1] + "é" * 400: 1}, ensure_ascii=False))' "$pre" \
+        > "$tmp/utf8.json"
+    $ZK optimize "$tmp/utf8.json" 2>/dev/null > "$tmp/utf8.out"
+    python3 - "$tmp/utf8.out" <<'PY' && ok "a message cut inside a character ($pre): status_message kept" || no "utf8 cut ($pre): $(head -c 200 "$tmp/utf8.out")"
+import json, sys
+r = json.load(open(sys.argv[1], encoding="utf-8"))
+assert r["status"] == "parse" and r["status_message"].startswith("unknown field"), r
+PY
+done

@@ -208,12 +208,48 @@ static json_t *zk__arr(const double *v, int n)
     return a;
 }
 
+/* The message as valid UTF-8 (jansson refuses anything else, and the key
+ * would silently go missing): the library cuts long messages at a byte,
+ * which may split a character that came from the request; such a tail is
+ * dropped and any other invalid byte becomes '?'. */
+static json_t *zk__utf8_string(const char *s)
+{
+    char buf[ZK_MSG_MAX * 2];
+    size_t n = 0;
+    for (const unsigned char *p = (const unsigned char *)s; *p && n + 4 < sizeof buf;) {
+        int len = *p < 0x80 ? 1 : (*p & 0xE0) == 0xC0 ? 2 : (*p & 0xF0) == 0xE0 ? 3
+                : (*p & 0xF8) == 0xF0 ? 4 : 0;
+        int ok = len > 0;
+        for (int k = 1; ok && k < len; k++) ok = (p[k] & 0xC0) == 0x80;
+        if (ok) {
+            memcpy(buf + n, p, (size_t)len);
+            json_t *t;
+            buf[n + (size_t)len] = '\0';
+            /* overlong forms and surrogates: let jansson judge the sequence */
+            if (len > 1 && !(t = json_string(buf + n))) ok = 0;
+            else if (len > 1) json_decref(t);
+        }
+        if (ok) {
+            n += (size_t)len;
+            p += len;
+        } else {
+            int tail = 1; /* an incomplete sequence at the very end is a cut: drop it */
+            for (const unsigned char *q = p + 1; *q; q++) if ((*q & 0xC0) != 0x80) { tail = 0; break; }
+            if (tail) break;
+            buf[n++] = '?';
+            p++;
+        }
+    }
+    buf[n] = '\0';
+    return json_string(buf);
+}
+
 char *zk_json_response(const zk_response_t *r)
 {
     json_t *o = json_object();
     json_object_set_new(o, "minimization_status", json_boolean(r->converged));
     json_object_set_new(o, "status", json_string(zk_result_name(r->status)));
-    json_object_set_new(o, "status_message", json_string(r->message));
+    json_object_set_new(o, "status_message", zk__utf8_string(r->message));
     json_object_set_new(o, "solutions", zk__arr(r->solutions, r->status < 0 && !r->n_path ? 0 : r->n_groups));
     json_object_set_new(o, "loss", zk__num(r->loss));
     json_object_set_new(o, "criteria", zk__arr(r->criteria, ZK_NCRIT));
