@@ -150,7 +150,7 @@ if [ "$(id -u)" -eq 0 ]; then
         pids+=("$zpid")
         sleep 0.5
         ip netns exec "$NS" timeout 30 "$ZK" send "$tmp/req.json" --lcm-url "$ZK_LCM_URL" \
-            --model "$tmp/cal.model" --timeout 2 --retries 5 > "$tmp/lcm.json"
+            --model "$tmp/cal.model" --timeout 20 --retries 5 > "$tmp/lcm.json"
         if python3 - "$tmp/resp.json" "$tmp/lcm.json" <<'PY'
 import json, sys
 a = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))

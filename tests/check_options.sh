@@ -176,7 +176,17 @@ ZK_EXPECT_QUIET=1 expect_error "a missing request file" 2 \
 ZK_EXPECT_QUIET=1 expect_error "a missing setup file" 2 \
     "cannot open $tmp/nope.json: No such file or directory" $ZK genposes --setup "$tmp/nope.json"
 ZK_EXPECT_QUIET=1 expect_error "a directory as the model" 2 \
-    "cannot read $tmp" $ZK fk $q --model "$tmp"
+    "cannot read $tmp: Is a directory" $ZK fk $q --model "$tmp"
+
+# positional numbers are plain decimals: no leading blank, no hex float
+ZK_EXPECT_QUIET=1 expect_error "a positional with a leading blank" 2 "q6: ' 1' is not" $ZK fk 0 0 0 0 0 0 ' 1'
+ZK_EXPECT_QUIET=1 expect_error "a hexadecimal positional" 2 "q6: '0x10' is not" $ZK fk 0 0 0 0 0 0 0x10
+# zk send refuses before it opens LCM: ids that would overflow, channels
+# longer than LCM's 63 characters (zkd would answer on its default one)
+ZK_EXPECT_QUIET=1 expect_error "zk send: --id + --repeat overflow" 2 "overflows" \
+    $ZK send tests/data/brick_cycle.json --id 9223372036854775807 --repeat 2 --lcm-url memq://
+ZK_EXPECT_QUIET=1 expect_error "zk send: a reply channel over 63 characters" 2 "--reply-channel: longer than" \
+    $ZK send tests/data/brick_cycle.json --reply-channel "$(printf 'r%.0s' $(seq 64))" --lcm-url memq://
 
 echo "check_options: $fails failures"
 exit $((fails > 0))

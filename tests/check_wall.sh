@@ -61,8 +61,8 @@ if [ "$(id -u)" -eq 0 ] && zk_netns_up "$NS"; then
     ip netns exec "$NS" "$ZKD" --lcm-url "$URL" --log-level warn 2>/dev/null &
     zpid=$!
     sleep 0.3
-    ip netns exec "$NS" timeout 120 "$ZK" wall --lcm "$URL" --json "$tmp/lcm.json" > /dev/null 2>&1 \
-        || no "zk wall --lcm"
+    ip netns exec "$NS" timeout 120 "$ZK" wall --lcm-url "$URL" --json "$tmp/lcm.json" > /dev/null 2>&1 \
+        || no "zk wall --lcm-url"
     python3 - "$tmp/in.json" "$tmp/lcm.json" <<'PY' && ok "the study through zkd equals the in-process one number for number" || no "LCM study differs"
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])

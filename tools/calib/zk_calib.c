@@ -108,8 +108,9 @@ int zk_cmd_calibrate(int argc, char **argv)
     zk__close(&c, f, out);
     if (report) {
         char *js = zk_cal_report_json(r);
+        if (!js) zk_cli_die(&c, "%s: out of memory building the report", report);
         FILE *g = zk__open(&c, report);
-        fprintf(g, "%s\n", js ? js : "null");
+        fprintf(g, "%s\n", js);
         free(js);
         if (g != stdout) zk__close(&c, g, report);
     }
@@ -206,7 +207,8 @@ int zk_cmd_simulate(int argc, char **argv)
         json_t *j = zk__truth_json(&l, &tm, &truth, outlier);
         FILE *g = zk__open(&c, truth_json);
         char *text = json_dumps(j, JSON_INDENT(1) | JSON_REAL_PRECISION(17));
-        fprintf(g, "%s\n", text ? text : "null");
+        if (!text) zk_cli_die(&c, "%s: out of memory building the truth", truth_json);
+        fprintf(g, "%s\n", text);
         free(text);
         json_decref(j);
         if (g != stdout) zk__close(&c, g, truth_json);

@@ -1,10 +1,12 @@
 /* tools/common/fmt.c - exact, short number output and strict number input. */
 #include "common/fmt.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 void zk_fmt_double(char *buf, size_t cap, double v)
 {
@@ -19,6 +21,9 @@ int zk_parse_double(const char *s, double *out)
 {
     char *end;
     if (!s || !*s) return -1;
+    /* a plain decimal number: no leading blank (strtod skips it) and no
+     * hexadecimal float (strtod reads 0x10 as 16) */
+    if (isspace((unsigned char)*s) || strpbrk(s, "xX")) return -1;
     double v = strtod(s, &end);
     if (*end || !isfinite(v)) return -1;
     *out = v;

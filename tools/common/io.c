@@ -13,11 +13,13 @@ char *zk_read_file(const char *path, size_t *len, char *msg, size_t cap)
         snprintf(msg, cap, "cannot open %s: %s", path, strerror(errno));
         return NULL;
     }
-    int big = 0;
+    int big = 0, rerr = 0;
     size_t n = 0, size = 1 << 16;
     char *buf = malloc(size);
     while (buf) {
+        errno = 0;
         size_t r = fread(buf + n, 1, size - n - 1, f);
+        if (ferror(f) && !rerr) rerr = errno ? errno : EIO; /* the reason, e.g. EISDIR */
         n += r;
         if (n < size - 1) break;
         if (size >= (64u << 20)) { free(buf); buf = NULL; big = 1; break; }
@@ -34,7 +36,7 @@ char *zk_read_file(const char *path, size_t *len, char *msg, size_t cap)
     }
     if (err) {
         free(buf);
-        snprintf(msg, cap, "cannot read %s: %s", path, strerror(EIO));
+        snprintf(msg, cap, "cannot read %s: %s", path, strerror(rerr ? rerr : EIO));
         return NULL;
     }
     buf[n] = '\0';

@@ -25,6 +25,11 @@ int zk_lcm_client_open(zk_lcm_client_t *c, const char *url, const char *channel,
     c->channel = channel ? channel : ZK_CHANNEL_REQUEST;
     c->reply = reply_channel ? reply_channel : "";
     c->sub = lcm_subscribe(c->lcm, c->reply[0] ? c->reply : ZK_CHANNEL_RESPONSE, zk__on_response, c);
+    if (!c->sub) {
+        lcm_destroy(c->lcm);
+        c->lcm = NULL;
+        return -1;
+    }
     lcm_subscription_set_queue_capacity(c->sub, 10000);
     return 0;
 }

@@ -16,6 +16,7 @@
 #include "lcm/lcm_client.h"
 
 #include <lcm/lcm.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -65,11 +66,17 @@ int zk_cmd_send(int argc, char **argv)
     zk_status st = zk_json_read_request(text, len, &c.model, req, msg, sizeof msg);
     free(text);
     if (st) zk_cli_die(&c, "%s", msg);
+    /* request ids id .. id + repeat - 1 must not overflow; LCM channels
+     * have at most 63 characters (zkd would answer elsewhere) */
+    if (id > INT64_MAX - (repeat - 1)) zk_cli_die(&c, "--id: %lld + --repeat %d overflows", (long long)id, repeat);
+    if (reply && strlen(reply) > 63) zk_cli_die(&c, "--reply-channel: longer than LCM's 63 characters");
+    if (channel && strlen(channel) > 63) zk_cli_die(&c, "--channel: longer than LCM's 63 characters");
     zk_lcm_client_t cl;
     if (zk_lcm_client_open(&cl, url, channel, reply) != 0)
         zk_cli_die(&c, "cannot open LCM at '%s'", url ? url : "(default)");
     int rc = 0;
     double *rtt = stats ? malloc(sizeof *rtt * (size_t)repeat) : NULL;
+    if (stats && !rtt) zk_cli_die(&c, "out of memory");
     double t_all = zk_clock_now();
     for (int n = 0; n < repeat && rc == 0; n++) {
         double t_req = zk_clock_now();
@@ -82,6 +89,7 @@ int zk_cmd_send(int argc, char **argv)
         if (rtt) rtt[n] = zk_clock_now() - t_req;
         if (repeat == 1 && !stats) {
             char *json = zk_json_response(resp);
+            if (!json) zk_cli_die(&c, "out of memory");
             puts(json);
             free(json);
         }

@@ -90,6 +90,10 @@ int main(int argc, char **argv)
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = zkd_on_signal;
+    /* a signal during a log write or the answer's publish must not fail
+     * them with EINTR; select() is never restarted, so the loop still
+     * notices a stop within its 200 ms wait */
+    sa.sa_flags = SA_RESTART;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGHUP, &sa, NULL);
