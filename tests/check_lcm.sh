@@ -292,6 +292,13 @@ kill -INT "$LOGGER"; zk_wait_bounded "$LOGGER" 10 "lcm-logger (replay) on SIGINT
 in_ns timeout 120 "$PY" tests/lcm_tool.py compare "$tmp/session.log" "$tmp/replay.log" "$URL"
 kill -TERM "$ZKD_PID"; zk_wait_bounded "$ZKD_PID" 10 "zkd (replay) on SIGTERM"
 
+# --- SIGINT on the real binary: between requests, exit 0 and say so
+start_zkd "$ZKD" --lcm-url "$URL" || no "zkd did not start (SIGINT)"
+send "$tmp/req.json" --id 4242 > /dev/null
+kill -INT "$ZKD_PID"; zk_wait_bounded "$ZKD_PID" 10 "zkd on SIGINT"; rc=$?
+[ "$rc" -eq 0 ] && grep -q "stopping (SIGINT)" "$tmp/zkd.log" \
+    && ok "SIGINT: zkd stops, exit 0, logged" || no "SIGINT: exit $rc"
+
 [ ! -e "$tmp/fake_ran" ] && ok "Debian's LCM tools by full path: the fakes first on PATH never ran" \
     || no "a PATH lcm tool ran: $(cat "$tmp/fake_ran")"
 

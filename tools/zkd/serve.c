@@ -129,7 +129,9 @@ static void zk__publish(zk_serve_t *s, int64_t id, const char *reply, int n_grou
     zednik_optimize_response_t out;
     zk_lcm_from_response(&s->resp, id, &out, s->rows);
     int len = zednik_optimize_response_t_encode(s->enc, 0, ZK_LCM_RESPONSE_MAX, &out);
-    if (len < 0) {
+    if (len < 0) { /* cannot happen within ZK_LCM_RESPONSE_MAX; counted if it does */
+        s->requests++;
+        s->errors++;
         zk_serve_log(s, ZK_LOG_ERROR, "request id=%lld: response did not encode", (long long)id);
         return;
     }
