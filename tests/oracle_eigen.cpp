@@ -171,18 +171,20 @@ static void run(const zk_model_t *m, const Row *rows, int n, unsigned seed)
                 worst_fk, worst_j, worst_fd, worst_c);
 }
 
+// SPEC 1.1, typed from the table (degrees), row 6 d = -0.225.
+static const Row NOMINAL_ROWS[7] = {
+    {0, 0, 0, 90 * DEG, 0, 0, 0, 0, 0},
+    {90 * DEG, 1.106, 0.325, -90 * DEG, 0, 0, 0, 0, 0},
+    {-90 * DEG, 0, 1.150, 180 * DEG, 0, 0, 0, 0, 0},
+    {0, 0, 0.300, -90 * DEG, 0, 0, 0, 0, 0},
+    {0, -1.590, 0, 90 * DEG, 0, 0, 0, 0, 0},
+    {0, 0, 0, -90 * DEG, 0, 0, 0, 0, 0},
+    {0, -0.225, 0, 180 * DEG, 0, 0, 0, 0, 0},
+};
+
 static void test_nominal(void **)
 {
-    // SPEC 1.1, typed from the table (degrees), row 6 d = -0.225.
-    const Row rows[7] = {
-        {0, 0, 0, 90 * DEG, 0, 0, 0, 0, 0},
-        {90 * DEG, 1.106, 0.325, -90 * DEG, 0, 0, 0, 0, 0},
-        {-90 * DEG, 0, 1.150, 180 * DEG, 0, 0, 0, 0, 0},
-        {0, 0, 0.300, -90 * DEG, 0, 0, 0, 0, 0},
-        {0, -1.590, 0, 90 * DEG, 0, 0, 0, 0, 0},
-        {0, 0, 0, -90 * DEG, 0, 0, 0, 0, 0},
-        {0, -0.225, 0, 180 * DEG, 0, 0, 0, 0, 0},
-    };
+    const Row *rows = NOMINAL_ROWS;
     zk_model_t m;
     zk_model_nominal(&m);
     run(&m, rows, 10000, 2024);
@@ -192,15 +194,7 @@ static void test_nominal(void **)
 // block singular by the rule and the library answers +inf (SPEC 3).
 static void test_singular(void **)
 {
-    const Row rows[7] = {
-        {0, 0, 0, 90 * DEG, 0, 0, 0, 0, 0},
-        {90 * DEG, 1.106, 0.325, -90 * DEG, 0, 0, 0, 0, 0},
-        {-90 * DEG, 0, 1.150, 180 * DEG, 0, 0, 0, 0, 0},
-        {0, 0, 0.300, -90 * DEG, 0, 0, 0, 0, 0},
-        {0, -1.590, 0, 90 * DEG, 0, 0, 0, 0, 0},
-        {0, 0, 0, -90 * DEG, 0, 0, 0, 0, 0},
-        {0, -0.225, 0, 180 * DEG, 0, 0, 0, 0, 0},
-    };
+    const Row *rows = NOMINAL_ROWS;
     zk_model_t m;
     zk_model_nominal(&m);
     // q = 0 (wrist: R and T aligned), tool0 on the S axis (rows, linear),
