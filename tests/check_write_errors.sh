@@ -21,19 +21,22 @@ $ZK genposes --setup "$SETUP" --out "$tmp/poses.csv" 2> /dev/null &&
 $ZK simulate-measurements "$tmp/poses.csv" --setup "$SETUP" --out "$tmp/meas.csv" \
     || no "calibration inputs"
 
-# full NAME CMD...: CMD with stdout on /dev/full exits 2, one line naming stdout
-full() {
-    local name=$1
-    shift
-    "$@" > /dev/full 2> "$tmp/err"
+# write_fails NAME OUT WANT CMD...: CMD with stdout to OUT exits 2 and its
+# last stderr line (a command's own progress may come first) contains WANT
+write_fails() {
+    local name=$1 out=$2 want=$3
+    shift 3
+    "$@" > "$out" 2> "$tmp/err"
     local rc=$?
-    # stderr may carry a command's own progress; the last line is the verdict
-    if [ "$rc" -eq 2 ] && tail -1 "$tmp/err" | grep -q "stdout: write error: No space left on device"; then
-        ok "$name > /dev/full: exit 2 naming stdout"
+    if [ "$rc" -eq 2 ] && tail -1 "$tmp/err" | grep -q -- "$want"; then
+        ok "$name: exit 2 naming ${want%%:*}"
     else
-        no "$name > /dev/full (exit $rc, stderr: $(tail -1 "$tmp/err"))"
+        no "$name (exit $rc, stderr: $(tail -1 "$tmp/err"))"
     fi
 }
+# full NAME CMD...: stdout on /dev/full; file NAME CMD...: a file option at it
+full() { write_fails "$1 > /dev/full" /dev/full "stdout: write error: No space left on device" "${@:2}"; }
+file() { write_fails "$1" /dev/null "/dev/full" "${@:2}"; }
 full "zk fk" $ZK fk $q
 full "zk ik" $ZK ik 1.6 0.3 1.2 0 1 0 0 0
 full "zk ik --all" $ZK ik 1.6 0.3 1.2 0 1 0 0 0 --all
@@ -56,18 +59,6 @@ full "zkd --help" $ZKD --help
 full "zkd --version" $ZKD --version
 full "zk-bench --help" $BENCH --help
 
-# file NAME CMD...: a file option at /dev/full: exit 2, one line naming it
-file() {
-    local name=$1
-    shift
-    "$@" > /dev/null 2> "$tmp/err"
-    local rc=$?
-    if [ "$rc" -eq 2 ] && tail -1 "$tmp/err" | grep -q "/dev/full"; then
-        ok "$name: exit 2 naming the file"
-    else
-        no "$name (exit $rc, stderr: $(tail -1 "$tmp/err"))"
-    fi
-}
 file "zk wall --json /dev/full" $ZK wall --rows 1-1 --json /dev/full
 file "zk wall --out /dev/full" $ZK wall --rows 1-1 --out /dev/full
 file "zk wall --write-requests /dev/full" $ZK wall --rows 1-1 --write-requests /dev/full
