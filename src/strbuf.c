@@ -7,15 +7,27 @@ void zk__sb_init(zk__sb_t *sb, char *buf, size_t cap)
     sb->buf = buf;
     sb->cap = buf ? cap : 0;
     sb->len = 0;
+    sb->full = 0;
     if (sb->cap) sb->buf[0] = '\0';
 }
 
+/* Appends one byte while it fits. At the first byte that does not, a
+ * message is cut: if that cut splits a UTF-8 character (from a request's
+ * text), the character's first bytes go too, so the message stays valid
+ * UTF-8 for JSON and the wire. */
 static void zk__sb_ch(zk__sb_t *sb, char c)
 {
+    if (sb->full) return;
     if (sb->len + 1 < sb->cap) {
         sb->buf[sb->len++] = c;
         sb->buf[sb->len] = '\0';
+        return;
     }
+    sb->full = 1;
+    if (((unsigned char)c & 0xC0) != 0x80 || !sb->cap) return; /* cut between characters */
+    while (sb->len > 0 && ((unsigned char)sb->buf[sb->len - 1] & 0xC0) == 0x80) sb->len--;
+    if (sb->len > 0 && (unsigned char)sb->buf[sb->len - 1] >= 0xC0) sb->len--;
+    sb->buf[sb->len] = '\0';
 }
 
 void zk__sb_strn(zk__sb_t *sb, const char *s, size_t n)

@@ -10,6 +10,7 @@ typedef struct zk__sb_t {
     char *buf;
     size_t cap;
     size_t len;
+    int full;   /* a byte did not fit: nothing more is appended */
 } zk__sb_t;
 
 void zk__sb_init(zk__sb_t *sb, char *buf, size_t cap); /* buf may be NULL */

@@ -77,6 +77,18 @@ static void test_strbuf(void **st)
     zk__sb_int(&sb, -42);
     zk__sb_strn(&sb, "xyz", 2);
     assert_string_equal(b, "-42xy");
+    /* a cut inside a UTF-8 character drops the character (the JSON answer
+     * lost its status_message on such a tail); nothing is appended after a
+     * cut, so no stray byte follows */
+    char u[6];
+    zk__sb_init(&sb, u, sizeof u);
+    zk__sb_str(&sb, "abc\xc3\xa9\xc3\xa9");
+    zk__sb_str(&sb, "z");
+    assert_string_equal(u, "abc\xc3\xa9");
+    zk__sb_init(&sb, u, 5);
+    zk__sb_str(&sb, "abc\xc3\xa9");
+    zk__sb_str(&sb, "z");
+    assert_string_equal(u, "abc");
     zk__sb_init(&sb, NULL, 0); /* no buffer: a no-op */
     zk__sb_str(&sb, "x");
     assert_int_equal(sb.len, 0);

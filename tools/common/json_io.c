@@ -209,38 +209,24 @@ static json_t *zk__arr(const double *v, int n)
 }
 
 /* The message as valid UTF-8 (jansson refuses anything else, and the key
- * would silently go missing): the library cuts long messages at a byte,
- * which may split a character that came from the request; such a tail is
- * dropped and any other invalid byte becomes '?'. */
+ * would silently go missing). The library cuts its messages between
+ * characters, but the tools' own (snprintf into ZK_MSG_MAX, e.g. a JSON
+ * decoding error quoting the request) may split one. Such a tail is
+ * dropped; if the text is still not UTF-8, every non-ASCII byte becomes
+ * '?'. */
 static json_t *zk__utf8_string(const char *s)
 {
-    char buf[ZK_MSG_MAX * 2];
-    size_t n = 0;
-    for (const unsigned char *p = (const unsigned char *)s; *p && n + 4 < sizeof buf;) {
-        int len = *p < 0x80 ? 1 : (*p & 0xE0) == 0xC0 ? 2 : (*p & 0xF0) == 0xE0 ? 3
-                : (*p & 0xF8) == 0xF0 ? 4 : 0;
-        int ok = len > 0;
-        for (int k = 1; ok && k < len; k++) ok = (p[k] & 0xC0) == 0x80;
-        if (ok) {
-            memcpy(buf + n, p, (size_t)len);
-            json_t *t;
-            buf[n + (size_t)len] = '\0';
-            /* overlong forms and surrogates: let jansson judge the sequence */
-            if (len > 1 && !(t = json_string(buf + n))) ok = 0;
-            else if (len > 1) json_decref(t);
-        }
-        if (ok) {
-            n += (size_t)len;
-            p += len;
-        } else {
-            int tail = 1; /* an incomplete sequence at the very end is a cut: drop it */
-            for (const unsigned char *q = p + 1; *q; q++) if ((*q & 0xC0) != 0x80) { tail = 0; break; }
-            if (tail) break;
-            buf[n++] = '?';
-            p++;
-        }
-    }
+    json_t *j = json_string(s);
+    if (j) return j;
+    char buf[ZK_MSG_MAX];
+    snprintf(buf, sizeof buf, "%s", s);
+    size_t n = strlen(buf);
+    while (n > 0 && ((unsigned char)buf[n - 1] & 0xC0) == 0x80) n--; /* continuation bytes */
+    if (n > 0 && (unsigned char)buf[n - 1] >= 0xC0) n--;              /* and their lead byte */
     buf[n] = '\0';
+    if ((j = json_string(buf))) return j;
+    for (size_t i = 0; i < n; i++)
+        if ((unsigned char)buf[i] >= 0x80) buf[i] = '?';
     return json_string(buf);
 }
 

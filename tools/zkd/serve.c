@@ -149,13 +149,6 @@ static void zk__publish(zk_serve_t *s, int64_t id, const char *reply, int n_grou
                  bad || s->stop_msg[0] ? " message=" : "", bad || s->stop_msg[0] ? s->resp.message : "");
 }
 
-/* An error answer without an evaluation: null loss and criteria, as the
- * library's own error answers. */
-static void zk__fail(zk_serve_t *s, zk_status st, const char *msg)
-{
-    zk_response_error(&s->resp, st, msg);
-}
-
 static const char *zk__reply(const zk_serve_t *s, const char *reply)
 {
     if (!reply || !reply[0] || strlen(reply) > 63) return s->resp_ch; /* LCM's channel limit */
@@ -190,7 +183,7 @@ void zk_serve_packet(zk_serve_t *s, const void *data, size_t len)
     if (pre > 0) { /* well formed, refused before the generated decoder */
         const char *reply = zk__reply(s, zk_lcm_request_reply_channel(data));
         if (zk__repeat(s, id, reply, t0)) return;
-        zk__fail(s, ZK_ESIZE, msg);
+        zk_response_error(&s->resp, ZK_ESIZE, msg); /* null loss, criteria */
         zk__publish(s, id, reply, 0, t0);
         return;
     }
@@ -207,7 +200,7 @@ void zk_serve_packet(zk_serve_t *s, const void *data, size_t len)
     if (!zk__repeat(s, m.request_id, reply, t0)) {
         zk_status st = zk_lcm_to_request(&m, &s->model, &s->req, msg, sizeof msg);
         if (st) {
-            zk__fail(s, st, msg);
+            zk_response_error(&s->resp, st, msg);
         } else {
             zk_optimize_hooks_t h = {.progress = zk__progress, .progress_ctx = s,
                                      .stop_message = s->stop_msg};
