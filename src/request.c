@@ -11,7 +11,7 @@
 
 /* The sizes request.h documents (in the source, so C++ including the
  * header is not affected). */
-_Static_assert(sizeof(zk_request_t) <= 16 * 1024, "zk_request_t beyond 16 KiB: update request.h");
+_Static_assert(sizeof(zk_request_t) <= 24 * 1024, "zk_request_t beyond 24 KiB: update request.h");
 _Static_assert(sizeof(zk_response_t) <= 48 * 1024, "zk_response_t beyond 48 KiB: update request.h");
 
 void zk_request_defaults(zk_request_t *req, const zk_model_t *m)

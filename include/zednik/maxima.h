@@ -30,4 +30,8 @@
 #define ZK_NM_CACHE 64       /* optimizer: remembered evaluations */
 #define ZK_MSG_MAX 320       /* validation / parse message buffer, bytes */
 
+/* Clearance (SPEC 10). */
+#define ZK_NLINKS 4          /* the arm's capsules: base, lower_arm, elbow, forearm */
+#define ZK_MAX_OBSTACLES 64  /* oriented boxes per request */
+
 #endif

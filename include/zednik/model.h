@@ -59,6 +59,8 @@ typedef struct zk_model_t {
     zk_tf_t tool;             /* tool0 -> tool frame */
     double carriage_height;   /* z of the robot base frame R in W (0.456) */
     double cable_limit;       /* |q4 + q6| <= cable_limit (3 pi / 4) */
+    double link_radius[ZK_NLINKS]; /* capsule radii of SPEC 10.1: base 0.30,
+                                      lower_arm 0.15, elbow 0.15, forearm 0.12 */
     zk_model_prep_t prep;
 } zk_model_t;
 

@@ -3,12 +3,13 @@
  *
  * Both structs are plain data sized at compile time, filled by the caller
  * or by a decoder (JSON in tools/, LCM in the daemon). src/request.c
- * asserts sizeof(zk_request_t) <= 16 KiB and sizeof(zk_response_t) <=
- * 48 KiB (14960 and 46872 bytes on x86-64). */
+ * asserts sizeof(zk_request_t) <= 24 KiB and sizeof(zk_response_t) <=
+ * 48 KiB (20096 and 46904 bytes on x86-64; the obstacles take 5 KiB). */
 #ifndef ZEDNIK_REQUEST_H
 #define ZEDNIK_REQUEST_H
 
 #include <stddef.h>
+#include "zednik/clearance.h"
 #include "zednik/jacobian.h"
 #include "zednik/model.h"
 
@@ -39,6 +40,11 @@ typedef struct zk_request_t {
     double bounds[2];                   /* extaxis_bounds (else the track limits) */
     zk_cond_mode cond_mode;             /* ZK_COND_ROWS */
     int exact_intervals;                /* 0: SPEC 4 approximation; 1: refine by IK */
+    /* Clearance (SPEC 10): with n_obstacles > 0 every path point k >= 1
+     * and every joint move is checked, criterion 6 joins the loss. */
+    int n_obstacles;                    /* 0 .. ZK_MAX_OBSTACLES */
+    zk_obstacle_t obstacles[ZK_MAX_OBSTACLES];
+    double clearance_margin;            /* 0: touching is infeasible */
 } zk_request_t;
 
 /* Result kinds of an optimization: >= 0 usable, < 0 a zk_status error. */
@@ -68,6 +74,16 @@ typedef struct zk_response_t {
      * (1..interpolation_points) of the group's straight entry line. */
     short path_group[ZK_MAX_PATH];
     short path_pose[ZK_MAX_PATH];
+    /* Clearance (SPEC 10.3): has_clearance = 1 when the request had
+     * obstacles (criteria then has six entries, else the five of SPEC 3
+     * and criteria[5] is 0); clearance = c_min over the checked
+     * configurations (NaN without obstacles); where it is: path point
+     * clearance_point (k >= 1), joint-move configuration
+     * clearance_joint_move (1..n, 0 on a path point), the link
+     * (ZK_LINK_*) and the obstacle's index. */
+    int has_clearance;
+    double clearance;
+    int clearance_point, clearance_joint_move, clearance_link, clearance_obstacle;
 } zk_response_t;
 
 /* Empties resp into an error answer: status st (a negative zk_status),

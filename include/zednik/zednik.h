@@ -11,6 +11,7 @@
 #include "zednik/fk.h"
 #include "zednik/ik.h"
 #include "zednik/jacobian.h"
+#include "zednik/clearance.h"
 #include "zednik/request.h"
 #include "zednik/intervals.h"
 #include "zednik/path.h"
