@@ -3,7 +3,7 @@
 # private network namespace made here (its own lo with multicast, ttl=0;
 # nothing reaches the host's network) and deleted afterwards: end to end
 # against zk optimize, a Python client on LCM's own bindings (the start
-# given as joints among its requests), a bounded
+# given as joints among its requests), obstacles (SPEC 10), a bounded
 # load, 10,000 bad packets, SIGHUP, a log pipe whose reader goes away
 # (SIGPIPE), kill -9 mid-request, SIGTERM during a long request (heartbeats
 # go on, the best point is answered at once), a log replay, and one run
@@ -137,6 +137,34 @@ in_ns timeout 60 "$PY" tests/lcm_tool.py joints "$URL" "$tmp/opt_joints.json"
 send "$tmp/joints.json" > "$tmp/send_joints.json"; rc=$?
 [ "$rc" -eq 0 ] && [ "$(strip "$tmp/send_joints.json")" = "$(strip "$tmp/opt_joints.json")" ] \
     && ok "zk send with poses[0] null (start_from_joints) equals zk optimize" || no "zk send start as joints (rc $rc)"
+
+# --- obstacles (SPEC 10): zk send and the Python client get zk optimize's
+# answer, clearance fields included; bad obstacles, 7 weights and 65
+# obstacles on the wire are answered with the field named
+python3 - "$tmp/req.json" "$tmp" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1])); d = sys.argv[2]
+# the nozzle's stand, a pallet's base, the first wall row (SPEC 10.4), one box turned 30 deg
+obst = [[2.2, 0, 0.5, 0.05, 0.05, 0.5, 1, 0, 0, 0], [0.7, -1.6, 0.075, 0.5, 0.6, 0.075, 1, 0, 0, 0],
+        [0, 2.0, 0.125, 2.0, 0.15, 0.125, 1, 0, 0, 0],
+        [1.2, -0.2, 0.4, 0.2, 0.1, 0.4, 0.9659258262890683, 0, 0, 0.25881904510252074]]
+ok = dict(r, obstacles=obst, clearance_margin=0.01, criteria_coefficients=[1, 1, 1, 1, 1, 2])
+json.dump(ok, open(d + "/obst.json", "w"))
+flat = json.loads(json.dumps(ok)); flat["obstacles"][2][5] = 0
+json.dump(flat, open(d + "/obst_flat.json", "w"))
+PY
+"$ZK" optimize "$tmp/obst.json" > "$tmp/opt_obst.json"; orc=$?
+send "$tmp/obst.json" > "$tmp/send_obst.json"; rc=$?
+[ "$orc" -eq 0 ] && [ "$rc" -eq 0 ] && [ "$(strip "$tmp/send_obst.json")" = "$(strip "$tmp/opt_obst.json")" ] &&
+    grep -q '"clearance_at":{"point":' "$tmp/send_obst.json" \
+    && ok "obstacles: zk send equals zk optimize (clearance fields included)" || no "obstacles over LCM: optimize rc $orc, send rc $rc"
+in_ns timeout 60 "$PY" tests/lcm_tool.py obstacles "$URL" "$tmp/obst.json" "$tmp/opt_obst.json"
+"$ZK" optimize "$tmp/obst_flat.json" > "$tmp/opt_flat.json" 2> "$tmp/opt_flat.err"; orc=$?
+send "$tmp/obst_flat.json" > "$tmp/send_flat.json" 2> "$tmp/send_flat.err"; rc=$?
+[ "$orc" -eq 2 ] && [ "$rc" -eq 2 ] && [ "$(strip "$tmp/send_flat.json")" = "$(strip "$tmp/opt_flat.json")" ] &&
+    grep -q '^zk send: obstacles\[2\]' "$tmp/send_flat.err" \
+    && ok "a flat obstacle over LCM: zkd's answer names obstacles[2] as zk optimize does" \
+    || no "flat obstacle over LCM: optimize rc $orc, send rc $rc, $(cat "$tmp/send_flat.err")"
 
 # --- load: 2,000 requests from 4 concurrent clients, bounded in time
 rss() { awk '/VmRSS/ {print $2}' "/proc/$ZKD_PID/status"; }

@@ -2,7 +2,9 @@
 # tests/check_optimize_cli.sh BUILD - zk intervals / loss / optimize on a
 # brick-cycle request (the wall's first cycle, tests/data/), the JSON
 # response's shape, loss consistency, and bad input (exit 2, one line
-# naming the field; exit 1 when no feasible path exists).
+# naming the field; exit 1 when no feasible path exists); with obstacles
+# (SPEC 10) zk loss, zk optimize and zk clearance agree, and bad obstacles
+# are refused naming the obstacle and the field.
 set -u
 B=${1:-build}
 ZK=$B/bin/zk
@@ -40,7 +42,9 @@ want = [["start", -1, 0]] + [["pose", 0, i] for i in (1, 2, 3)] \
     + [["entry", 1, j] for j in range(1, 6)] + [["pose", 1, i] for i in range(4, 9)] \
     + [["entry", 2, j] for j in range(1, 6)] + [["pose", 2, i] for i in (9, 10, 11)]
 assert lab == want, lab
-assert list(r)[-1] == "path_labels", list(r)
+# the clearance fields come last, null without obstacles (SPEC 10.3)
+assert list(r)[-3:] == ["path_labels", "clearance", "clearance_at"], list(r)
+assert r["clearance"] is None and r["clearance_at"] is None
 print(" ".join(repr(t) for t in r["solutions"]), repr(r["loss"]))
 PY
 )
@@ -197,3 +201,137 @@ r = json.load(open(sys.argv[1], encoding="utf-8"))
 assert r["status"] == "parse" and r["status_message"].startswith("unknown field"), r
 PY
 done
+
+# --- obstacles (SPEC 10)
+[ "$($ZK loss "$tmp/req.json" 0 0 0 | wc -w)" -eq 7 ] && ok "loss without obstacles: the seven numbers of before" \
+    || no "loss without obstacles: $($ZK loss "$tmp/req.json" 0 0 0)"
+python3 - "$tmp/req.json" "$tmp" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1])); d = sys.argv[2]
+# the nozzle's stand, a pallet's base, the first wall row (SPEC 10.4), a box turned 30 deg about z
+obst = [[2.2, 0, 0.5, 0.05, 0.05, 0.5, 1, 0, 0, 0], [0.7, -1.6, 0.075, 0.5, 0.6, 0.075, 1, 0, 0, 0],
+        [0, 2.0, 0.125, 2.0, 0.15, 0.125, 1, 0, 0, 0],
+        [1.2, -0.2, 0.4, 0.2, 0.1, 0.4, 0.9659258262890683, 0, 0, 0.25881904510252074]]
+json.dump(dict(r, obstacles=obst, clearance_margin=0.01), open(d + "/obst.json", "w"))
+# far away, criterion 6 weighted 0: the answer of the request without obstacles
+json.dump(dict(r, obstacles=[[0, 0, 30, 1, 1, 1, 1, 0, 0, 0]], criteria_coefficients=[1, 1, 1, 1, 1, 0]),
+          open(d + "/far0.json", "w"))
+def bad(name, **kw):
+    b = json.loads(json.dumps(dict(r, obstacles=obst)))
+    for k, v in kw.items():
+        if k == "obst":
+            b["obstacles"][1] = v
+        else:
+            b[k] = v
+    json.dump(b, open(d + "/bad_" + name + ".json", "w"))
+bad("short", obst=[0.7, -1.6, 0.075, 0.5, 0.6, 0.075, 1, 0, 0])
+bad("string", obst=[0.7, -1.6, 0.075, 0.5, "0.6", 0.075, 1, 0, 0, 0])
+bad("huge", obst=[1.7e308, -1.6, 0.075, 0.5, 0.6, 0.075, 1, 0, 0, 0])
+bad("hugeh", obst=[0.7, -1.6, 0.075, 1.7e308, 1.7e308, 1.7e308, 1, 0, 0, 0])
+bad("flat", obst=[0.7, -1.6, 0.075, 0.5, 0, 0.075, 1, 0, 0, 0])
+bad("negative", obst=[0.7, -1.6, 0.075, 0.5, 0.6, -0.075, 1, 0, 0, 0])
+bad("quat", obst=[0.7, -1.6, 0.075, 0.5, 0.6, 0.075, 1, 0.1, 0, 0])
+bad("many", obstacles=[obst[0]] * 65)
+bad("margin", clearance_margin="0.01")
+bad("margin_neg", clearance_margin=-0.5)
+bad("margin_big", clearance_margin=1e300)
+bad("weights7", criteria_coefficients=[1] * 7)
+PY
+$ZK optimize "$tmp/obst.json" > "$tmp/obst.out"; rc=$?
+info=$(python3 - "$tmp/obst.out" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["status"] in ("converged", "budget") and r["infeasible"] == 0, r["status"]
+assert len(r["criteria"]) == 6 and r["clearance"] > 0.01, (r["criteria"], r["clearance"])
+at = r["clearance_at"]
+assert list(at) == ["point", "joint_move", "link", "obstacle"], at
+assert 1 <= at["point"] < len(r["joint_path"]) and at["joint_move"] >= 0, at
+assert at["link"] in ("base", "lower_arm", "elbow", "forearm") and 0 <= at["obstacle"] < 4, at
+assert abs(r["criteria"][5] - 0.1 / r["clearance"]) <= 1e-12 * r["criteria"][5], r["criteria"]
+print(" ".join(repr(t) for t in r["solutions"]), repr(r["loss"]), repr(r["clearance"]))
+PY
+)
+[ $? -eq 0 ] && [ "$rc" -eq 0 ] && ok "optimize with obstacles: six criteria, clearance > margin, clearance_at ($info)" \
+    || no "optimize with obstacles: exit $rc, $info $(head -c 300 "$tmp/obst.out")"
+set -- $info
+ts="$1 $2 $3"; want_loss=$4; want_c=$5
+l=$($ZK loss "$tmp/obst.json" $ts)
+echo "$l" | python3 -c "
+import sys
+v = sys.stdin.read().split()
+sys.exit(not (len(v) == 8 and float(v[0]) == $want_loss and v[6] == '0' and float(v[7]) == $want_c))" \
+    && ok "loss with obstacles: loss and clearance after infeasible equal the response's ($l)" || no "loss with obstacles: $l"
+# zk clearance at every path point: the least of each >= c_min, equal where
+# c_min is (when it lies on a path point, not on a joint move)
+python3 - "$tmp/obst.out" > "$tmp/points" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+at = r["clearance_at"]
+for k, q in enumerate(r["joint_path"]):
+    if k >= 1:
+        print(k, 1 if k == at["point"] and at["joint_move"] == 0 else 0, " ".join(repr(x) for x in q))
+PY
+cl_ok=1; cl_eq=0
+while read -r k here q; do
+    out=$($ZK clearance "$tmp/obst.json" $q) || { cl_ok=0; break; }
+    echo "$out" | awk 'NR <= 4 { if (NF != 3 || $1 != (NR == 1 ? "base" : NR == 2 ? "lower_arm" : NR == 3 ? "elbow" : "forearm") || $3 < 0 || $3 > 3) bad = 1; m = (NR == 1 || $2 < m) ? $2 : m }
+        NR == 5 { if (NF != 4 || $1 != "least" || $2 != m) bad = 1 } END { exit bad || NR != 5 }' || { cl_ok=0; echo "$out"; break; }
+    least=$(echo "$out" | awk 'NR == 5 {print $2}')
+    python3 -c "import sys; sys.exit(not float('$least') >= $want_c)" || { cl_ok=0; break; }
+    if [ "$here" = 1 ]; then
+        python3 -c "import sys; sys.exit(float('$least') != $want_c)" && cl_eq=1 || { cl_ok=0; break; }
+    fi
+done < "$tmp/points"
+at_jm=$(python3 -c "import json; print(json.load(open('$tmp/obst.out'))['clearance_at']['joint_move'])")
+[ "$cl_ok" -eq 1 ] && { [ "$cl_eq" -eq 1 ] || [ "$at_jm" -gt 0 ]; } \
+    && ok "zk clearance at every path point: 4 links + least, >= c_min, = c_min at clearance_at (joint_move $at_jm)" \
+    || no "zk clearance along the path (eq $cl_eq, joint_move $at_jm)"
+# by hand at q = 0 (SPEC 10.1): a box 0.2 m wide centred at (1, 0, 3) is
+# 0.344 m above the forearm (z 2.556), 0.12 m its radius; a second box
+# beside the base
+cat > "$tmp/hand.json" <<'JSON'
+{"poses": [[2.14, 0, 2.556, 0, 0.7071067811865476, 0, 0.7071067811865476],
+           [1.6, 0.3, 1.2, 0, 1, 0, 0]], "group_sizes": [1],
+ "obstacles": [[1.0, 0, 3.0, 0.1, 0.1, 0.1, 1, 0, 0, 0], [0, -1.0, 0.5, 0.2, 0.2, 0.5, 1, 0, 0, 0]]}
+JSON
+h=$($ZK clearance "$tmp/hand.json" 0 0 0 0 0 0 0)
+echo "$h" | python3 -c "
+import math, sys
+L = {l.split()[0]: l.split()[1:] for l in sys.stdin.read().splitlines()}
+near = lambda a, b: abs(float(a) - b) <= 1e-12
+fore = 2.9 - 2.556 - 0.12                            # under the face z = 2.9
+elbow = math.hypot(0.9 - 0.325, 2.9 - 2.556) - 0.15  # to the edge x = 0.9, z = 2.9
+base = 0.8 - 0.30                                    # beside the face y = -0.8
+lower = math.sqrt(0.125 ** 2 + 0.8 ** 2 + 0.106 ** 2) - 0.15  # frame 1 to the corner (0.2, -0.8, 1.0)
+sys.exit(not (near(L['forearm'][0], fore) and L['forearm'][1] == '0' and near(L['elbow'][0], elbow) and
+              L['elbow'][1] == '0' and near(L['base'][0], base) and L['base'][1] == '1' and
+              near(L['lower_arm'][0], lower) and L['lower_arm'][1] == '1' and
+              L['least'] == [L['forearm'][0], 'forearm', '0']))" \
+    && ok "zk clearance at q = 0 by hand: forearm 0.224, elbow (obstacle 0), base 0.5, lower_arm (obstacle 1), least forearm" \
+    || no "zk clearance by hand: $h"
+# a far obstacle weighted 0: the same answer as without obstacles (but the
+# six criteria and the clearance fields)
+$ZK optimize "$tmp/far0.json" > "$tmp/far0.out"
+python3 - "$tmp/far0.out" "$tmp/resp.json" <<'PY' && ok "a far obstacle, criterion 6 weighted 0: solutions, loss, criteria, path as without obstacles" || no "far obstacle weighted 0: $(head -c 300 "$tmp/far0.out")"
+import json, sys
+a, b = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+for k in ("status", "solutions", "loss", "fevals", "intervals", "infeasible", "joint_path", "path_labels"):
+    assert a[k] == b[k], k
+assert a["criteria"][:5] == b["criteria"] and len(a["criteria"]) == 6 and a["clearance"] > 25
+PY
+# bad obstacles, each field wrong in turn: exit 2, one line naming it
+bad "an obstacle of 9 numbers" "obstacles[1]: 9 values, want 10" 2 $ZK optimize "$tmp/bad_short.json"
+bad "an obstacle with a string" "obstacles[1][4]: not a number" 2 $ZK optimize "$tmp/bad_string.json"
+bad "65 obstacles" "obstacles: 65 obstacles exceed the maximum 64" 2 $ZK optimize "$tmp/bad_many.json"
+bad "clearance_margin a string" "clearance_margin: not a number" 2 $ZK optimize "$tmp/bad_margin.json"
+bad "7 weights" "criteria_coefficients: 7 values, want 5 or 6" 2 $ZK optimize "$tmp/bad_weights7.json"
+for b in huge hugeh flat negative quat; do
+    bad "obstacle $b: refused by validation, naming obstacles[1]" "obstacles[1]" 2 $ZK optimize "$tmp/bad_$b.json"
+done
+for b in margin_neg margin_big; do
+    bad "$b: refused naming clearance_margin" "clearance_margin" 2 $ZK optimize "$tmp/bad_$b.json"
+done
+bad "clearance without obstacles" "obstacles: the request has none" 2 $ZK clearance "$tmp/req.json" 0 0 0 0 0 0 0
+bad "clearance with 6 joints" "want 7 joint values q0 .. q6 after REQUEST.json, got 6" 2 $ZK clearance "$tmp/obst.json" 0 0 0 0 0 0
+bad "clearance with a bad joint" "q3: 'x' is not a finite number" 2 $ZK clearance "$tmp/obst.json" 0 0 0 x 0 0 0
+bad "clearance with a bad obstacle" "obstacles[1]" 2 $ZK clearance "$tmp/bad_flat.json" 0 0 0 0 0 0 0

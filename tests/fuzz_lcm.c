@@ -3,8 +3,9 @@
  * its validation and preparation. LeakSanitizer catches a decoder that
  * allocates and fails (the layout check must prevent that); UBSan the
  * generated decoder's memcpy(NULL, buf, 0) on empty arrays (the layout
- * check answers n_groups = 0 before decoding). Seeds: tests/fuzz_corpus_lcm
- * (re-encoded whenever zednik.optimize_request_t changes its fingerprint).
+ * check answers n_groups = 0 and n_obstacles > 64 before decoding). Seeds:
+ * tests/fuzz_corpus_lcm (re-encoded whenever zednik.optimize_request_t
+ * changes its fingerprint).
  * Run longer:
  *   make fuzz && build/fuzz/fuzz_lcm -max_total_time=3600 build/fuzz/corpus_lcm */
 #include <stdint.h>
@@ -38,6 +39,18 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         for (int g = 0; g < R.n_groups; g++) R.group_sizes[g] = 1;
         /* half of them give the start as joints (poses[0] then ignored) */
         R.has_seed = R.start_from_joints = data[1] >> 7;
+        /* up to three obstacles (SPEC 10) near the poses */
+        R.n_obstacles = data[3] % 4;
+        for (int i = 0; i < R.n_obstacles; i++) {
+            zk_obstacle_t *o = &R.obstacles[i];
+            for (int k = 0; k < 3; k++) {
+                o->c[k] = (data[(5 + i + k) % size] - 128) / 64.0;
+                o->h[k] = 0.05 + data[(9 + i + k) % size] / 256.0;
+            }
+            o->q[0] = 1;
+            o->q[1] = o->q[2] = o->q[3] = 0;
+        }
+        R.clearance_margin = (data[4] & 3) * 0.01;
         static char cfg[ZK_MAX_POSES][2];
         static char *cfgp[ZK_MAX_POSES];
         zednik_optimize_request_t m;

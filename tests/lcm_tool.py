@@ -7,6 +7,11 @@ our wire format.
   lcm_tool.py client URL              one request built here, its response checked
   lcm_tool.py joints URL OPT.json     the first cycle with start_from_joints (poses[0]
                                       zeros): the answer equals OPT.json (zk optimize)
+  lcm_tool.py obstacles URL REQ.json OPT.json
+                                      the first cycle with REQ.json's obstacles, margin and
+                                      weights: the answer equals OPT.json (zk optimize of
+                                      REQ.json), clearance fields included; 7 weights and
+                                      65 obstacles are answered with size, naming the field
   lcm_tool.py garbage URL N           N undecodable packets (random, truncated,
                                       wrong fingerprint) with valid requests between
                                       them; the heartbeat's counter must grow by N
@@ -75,8 +80,8 @@ def brick_cycle(rid, reply=""):
     r.start_extaxis = 0.0
     r.has_seed = True
     r.joint_state_seed = [0.0] * 6
-    r.has_weights = False
-    r.criteria_coefficients = [1.0] * 5
+    r.n_weights = 0
+    r.criteria_coefficients = [1.0] * 6
     r.has_speeds = False
     r.max_joint_speeds = [1.0] * 7
     r.max_feval = 50
@@ -87,6 +92,9 @@ def brick_cycle(rid, reply=""):
     r.cond_mode = 0
     r.exact_intervals = False
     r.start_from_joints = False
+    r.n_obstacles = 0
+    r.obstacles = []
+    r.clearance_margin = 0.0
     return r
 
 
@@ -162,10 +170,64 @@ def joints(url, opt_json):
     m = w.got[rid]
     same = (m.status_name == want["status"] and m.status_message == want["status_message"] and
             list(m.solutions) == want["solutions"] and m.loss == want["loss"] and
-            list(m.criteria) == want["criteria"] and m.fevals == want["fevals"] and
+            # no obstacles: five criteria in JSON, the wire's sixth is 0
+            list(m.criteria) == want["criteria"] + [0.0] and not m.has_clearance and
+            want["clearance"] is None and m.fevals == want["fevals"] and
             [list(q) for q in m.joint_path] == want["joint_path"])
     check(same, "start_from_joints: the answer equals zk optimize's (%s, loss %r)" % (m.status_name, m.loss))
     check(list(m.joint_path[0]) == [0.0] * 7, "start_from_joints: the path starts at the seed")
+
+
+def obstacles(url, req_json, opt_json):
+    """The wall's first cycle with the obstacles (SPEC 10) of REQ.json: the
+    answer equals zk optimize's of REQ.json, clearance fields included;
+    seven weights and 65 obstacles are refused with status size, naming
+    the field (the 65 by zkd's layout check, before decoding)."""
+    import json
+    req, want = json.load(open(req_json)), json.load(open(opt_json))
+    lc = lcm.LCM(url)
+    w = Waiter(lc, "ZK_OPTIMIZE_RESPONSE")
+
+    def ask(r):
+        for _ in range(3):  # UDP may drop one
+            lc.publish("ZK_OPTIMIZE_REQUEST", r.encode())
+            if wait_for(lc, lambda: r.request_id in w.got, 10):
+                return w.got[r.request_id]
+        return None
+
+    r = brick_cycle(454545)
+    r.n_obstacles = len(req["obstacles"])
+    r.obstacles = [list(map(float, o)) for o in req["obstacles"]]
+    r.clearance_margin = float(req.get("clearance_margin", 0.0))
+    cc = req.get("criteria_coefficients", [1.0] * 5)
+    r.n_weights = len(cc)
+    r.criteria_coefficients = [float(x) for x in cc] + [1.0] * (6 - len(cc))
+    m = ask(r)
+    check(m is not None, "obstacles: a response with our request_id")
+    if m is None:
+        return
+    at = want["clearance_at"]
+    same = (m.status_name == want["status"] and list(m.solutions) == want["solutions"] and
+            m.loss == want["loss"] and list(m.criteria) == want["criteria"] and len(want["criteria"]) == 6 and
+            m.has_clearance and m.clearance == want["clearance"] and at is not None and
+            (m.clearance_point, m.clearance_joint_move, m.clearance_link, m.clearance_obstacle) ==
+            (at["point"], at["joint_move"], at["link"], at["obstacle"]) and
+            [list(q) for q in m.joint_path] == want["joint_path"])
+    check(same, "obstacles: the answer equals zk optimize's (%s, clearance %r at %s %d)"
+          % (m.status_name, m.clearance, m.clearance_link, m.clearance_obstacle))
+    seven = brick_cycle(454546)
+    seven.n_weights = 7
+    m = ask(seven)
+    check(m is not None and m.status_name == "size" and
+          m.status_message.startswith("criteria_coefficients: n_weights 7"),
+          "obstacles: 7 weights refused naming criteria_coefficients (%s)" % (m and m.status_message))
+    many = brick_cycle(454547)
+    many.n_obstacles = 65
+    many.obstacles = [r.obstacles[0]] * 65
+    m = ask(many)
+    check(m is not None and m.status_name == "size" and
+          m.status_message == "n_obstacles: 65 obstacles exceed the maximum 64",
+          "obstacles: 65 refused by the layout check naming n_obstacles (%s)" % (m and m.status_message))
 
 
 def long_request(rid):
@@ -334,6 +396,8 @@ if __name__ == "__main__":
         client(sys.argv[2])
     elif cmd == "joints":
         joints(sys.argv[2], sys.argv[3])
+    elif cmd == "obstacles":
+        obstacles(sys.argv[2], sys.argv[3], sys.argv[4])
     elif cmd == "garbage":
         garbage(sys.argv[2], int(sys.argv[3]))
     elif cmd == "status":

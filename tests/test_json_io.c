@@ -2,11 +2,14 @@
  * requests (SPEC 6.2, tools/common/json_io): a generated request round-trips,
  * absent fields take their defaults, every error names its field, arrays
  * beyond the maxima are refused while decoding, poses[0] null is the start
- * given as joints. */
+ * given as joints; the obstacles, clearance_margin and 5 or 6 weights of
+ * SPEC 10 decode, round-trip and are refused naming the field; the
+ * response's clearance fields (null without obstacles, last). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -16,6 +19,7 @@
 
 /* the expected message of the oversized request spells the maximum */
 _Static_assert(ZK_MAX_POSES == 256, "update '257 poses exceed the maximum 256' in test_json");
+_Static_assert(ZK_MAX_OBSTACLES == 64, "update '65 obstacles exceed the maximum 64' in test_obstacles");
 
 static zk_model_t M;
 static zk_request_t R0;
@@ -129,6 +133,136 @@ static void test_start_as_joints(void **st)
     assert_string_equal(msg, "poses[1]: null (only poses[0], the start, may be null)");
 }
 
+
+/* SPEC 10: obstacles as 10 numbers each, clearance_margin, 5 or 6 weights. */
+#define REQ_HEAD "{\"poses\": [[2.14,0,2.556,0,0.7071,0,0.7071],[1.6,0.3,1.2,0,1,0,0]], \"group_sizes\": [1]"
+static void test_obstacles(void **st)
+{
+    (void)st;
+    zk_request_t r;
+    char msg[256];
+    const char *ok = REQ_HEAD ", \"obstacles\": [[1, 2, 3, 0.1, 0.2, 0.3, 1, 0, 0, 0],"
+                     " [-1.5, 0.25, 0.5, 0.5, 0.5, 0.5, 0.7071, 0, 0, 0.7071]],"
+                     " \"clearance_margin\": 0.02, \"criteria_coefficients\": [1, 2, 3, 4, 5, 0.5]}";
+    assert_int_equal(decode(ok, &r, msg, sizeof msg), ZK_OK);
+    assert_int_equal(r.n_obstacles, 2);
+    const double want1[10] = {-1.5, 0.25, 0.5, 0.5, 0.5, 0.5, 0.7071, 0, 0, 0.7071};
+    const zk_obstacle_t *o = &r.obstacles[1];
+    const double got1[10] = {o->c[0], o->c[1], o->c[2], o->h[0], o->h[1], o->h[2],
+                             o->q[0], o->q[1], o->q[2], o->q[3]};
+    assert_memory_equal(got1, want1, sizeof want1);
+    assert_true(r.obstacles[0].c[2] == 3 && r.obstacles[0].h[2] == 0.3 && r.obstacles[0].q[0] == 1);
+    assert_true(r.clearance_margin == 0.02);
+    assert_true(r.weights[1] == 2 && r.weights[ZK_CRIT_CLEARANCE] == 0.5);
+    assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_OK);
+    /* written and read back: the same obstacles, margin and weights */
+    char *text = zk_json_request(&r);
+    assert_non_null(text);
+    zk_request_t r2;
+    assert_int_equal(decode(text, &r2, msg, sizeof msg), ZK_OK);
+    free(text);
+    assert_int_equal(r2.n_obstacles, 2);
+    assert_memory_equal(r2.obstacles, r.obstacles, 2 * sizeof r.obstacles[0]);
+    assert_true(r2.clearance_margin == 0.02 && r2.weights[ZK_CRIT_CLEARANCE] == 0.5);
+    /* five weights: the sixth stays 1, and five are written back */
+    const char *five = REQ_HEAD ", \"criteria_coefficients\": [1, 2, 3, 4, 5]}";
+    assert_int_equal(decode(five, &r, msg, sizeof msg), ZK_OK);
+    assert_true(r.weights[4] == 5 && r.weights[ZK_CRIT_CLEARANCE] == 1);
+    assert_int_equal(r.n_obstacles, 0);
+    assert_true(r.clearance_margin == 0);
+    text = zk_json_request(&r);
+    assert_non_null(text);
+    assert_non_null(strstr(text, "\"criteria_coefficients\": [\n  1.0,\n  2.0,\n  3.0,\n  4.0,\n  5.0\n ]"));
+    assert_null(strstr(text, "obstacles"));
+    assert_null(strstr(text, "clearance_margin"));
+    free(text);
+    /* each field wrong in turn: refused while decoding, naming it */
+    struct { const char *json, *expect; zk_status st; } bad[] = {
+        {REQ_HEAD ", \"obstacles\": 3}", "obstacles: not an array", ZK_EPARSE},
+        {REQ_HEAD ", \"obstacles\": [1]}", "obstacles[0]: not an array", ZK_EPARSE},
+        {REQ_HEAD ", \"obstacles\": [[1,2,3,0.1,0.1,0.1,1,0,0,0], [1,2,3,0.1,0.1,0.1,1,0,0]]}",
+         "obstacles[1]: 9 values, want 10", ZK_ESIZE},
+        {REQ_HEAD ", \"obstacles\": [[1,2,3,0.1,0.1,0.1,1,0,0,0,0]]}", "obstacles[0]: 11 values, want 10", ZK_ESIZE},
+        {REQ_HEAD ", \"obstacles\": [[1,2,3,0.1,\"x\",0.1,1,0,0,0]]}", "obstacles[0][4]: not a number", ZK_EPARSE},
+        {REQ_HEAD ", \"obstacles\": [[1,2,3,0.1,0.1,0.1,null,0,0,0]]}", "obstacles[0][6]: not a number", ZK_EPARSE},
+        {REQ_HEAD ", \"clearance_margin\": \"0.1\"}", "clearance_margin: not a number", ZK_EPARSE},
+        {REQ_HEAD ", \"clearance_margin\": [0.1]}", "clearance_margin: not a number", ZK_EPARSE},
+        {REQ_HEAD ", \"criteria_coefficients\": [1, 1, 1, 1, 1, 1, 1]}",
+         "criteria_coefficients: 7 values, want 5 or 6", ZK_ESIZE},
+        {REQ_HEAD ", \"criteria_coefficients\": [1, 1, 1, 1]}", "criteria_coefficients: 4 values, want 5 or 6",
+         ZK_ESIZE},
+        {REQ_HEAD ", \"criteria_coefficients\": [1, 1, 1, 1, 1, \"1\"]}", "criteria_coefficients[5]: not a number",
+         ZK_EPARSE},
+        {REQ_HEAD ", \"obstacle\": []}", "unknown field 'obstacle'", ZK_EPARSE},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        zk_status s = decode(bad[i].json, &r, msg, sizeof msg);
+        if (s != bad[i].st || strcmp(msg, bad[i].expect) != 0)
+            fail_msg("case %zu (%s): status %d message '%s' (want %d '%s')", i, bad[i].json, s, msg, bad[i].st,
+                     bad[i].expect);
+    }
+    /* 65 obstacles: beyond the maximum while decoding */
+    size_t cap = 256 + (ZK_MAX_OBSTACLES + 1) * 40;
+    char *big = malloc(cap);
+    assert_non_null(big);
+    strcpy(big, REQ_HEAD ", \"obstacles\": [");
+    for (int i = 0; i < ZK_MAX_OBSTACLES + 1; i++) strcat(big, i ? ",[1,2,3,0.1,0.1,0.1,1,0,0,0]" : "[1,2,3,0.1,0.1,0.1,1,0,0,0]");
+    strcat(big, "]}");
+    assert_int_equal(decode(big, &r, msg, sizeof msg), ZK_ESIZE);
+    assert_string_equal(msg, "obstacles: 65 obstacles exceed the maximum 64");
+    /* 64 are taken */
+    char *end = strstr(big, ",[1,2,3,0.1,0.1,0.1,1,0,0,0]]}");
+    assert_non_null(end);
+    strcpy(end, "]}");
+    assert_int_equal(decode(big, &r, msg, sizeof msg), ZK_OK);
+    assert_int_equal(r.n_obstacles, ZK_MAX_OBSTACLES);
+    free(big);
+}
+
+/* The response: without obstacles five criteria and the clearance fields
+ * null, last; with them six criteria, c_min and where it is. */
+static void test_response_clearance(void **st)
+{
+    (void)st;
+    zk_response_t *a = calloc(1, sizeof *a);
+    assert_non_null(a);
+    a->status = ZK_RESULT_BUDGET;
+    a->n_groups = 1;
+    a->loss = 2.5;
+    for (int j = 0; j < ZK_NCRIT; j++) a->criteria[j] = j + 0.5;
+    a->criteria[ZK_CRIT_CLEARANCE] = 0;
+    a->clearance = NAN;
+    char *s = zk_json_response(a);
+    assert_non_null(s);
+    assert_non_null(strstr(s, "\"criteria\":[0.5,1.5,2.5,3.5,4.5],\"fevals\""));
+    size_t n = strlen(s);
+    const char *tail = ",\"clearance\":null,\"clearance_at\":null}";
+    assert_true(n > strlen(tail) && strcmp(s + n - strlen(tail), tail) == 0);
+    free(s);
+    a->has_clearance = 1;
+    a->criteria[ZK_CRIT_CLEARANCE] = 0.1 / 0.0625;
+    a->clearance = 0.0625;
+    a->clearance_point = 7;
+    a->clearance_joint_move = 3;
+    a->clearance_link = ZK_LINK_LOWER_ARM;
+    a->clearance_obstacle = 12;
+    s = zk_json_response(a);
+    assert_non_null(s);
+    assert_non_null(strstr(s, "\"criteria\":[0.5,1.5,2.5,3.5,4.5,1.6000000000000001],\"fevals\""));
+    tail = ",\"clearance\":0.0625,\"clearance_at\":{\"point\":7,\"joint_move\":3,\"link\":\"lower_arm\",\"obstacle\":12}}";
+    n = strlen(s);
+    if (!(n > strlen(tail) && strcmp(s + n - strlen(tail), tail) == 0)) fail_msg("response tail: %s", s);
+    free(s);
+    /* an error answer of a request without obstacles: five nulls, as before */
+    zk_response_error(a, ZK_ERANGE, "max_feval: 0 must be >= 1");
+    s = zk_json_response(a);
+    assert_non_null(s);
+    assert_non_null(strstr(s, "\"loss\":null,\"criteria\":[null,null,null,null,null],\"fevals\":0"));
+    assert_non_null(strstr(s, "\"clearance\":null,\"clearance_at\":null}"));
+    free(s);
+    free(a);
+}
+
 int main(void)
 {
     zk_model_nominal(&M);
@@ -137,6 +271,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_json),
         cmocka_unit_test(test_start_as_joints),
+        cmocka_unit_test(test_obstacles),
+        cmocka_unit_test(test_response_clearance),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

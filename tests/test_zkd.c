@@ -5,7 +5,8 @@
  * is answered without the generated decoder, a repeated id gets the cached
  * bytes, the heartbeat's counters, the stop signal (best point, status
  * budget, "stopped by SIGTERM"), heartbeats during a long request, and
- * error answers with NaN numbers (null in zk send's JSON). The
+ * error answers with NaN numbers (null in zk send's JSON), obstacles
+ * (the same answer; more than 64 refused by the layout check). The
  * namespace tests over UDP multicast are tests/check_lcm.sh. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -212,7 +213,7 @@ static void expect_null_numbers(void)
     char *json = zk_json_response(&back);
     assert_non_null(json);
     assert_non_null(strstr(json, "\"loss\":null,\"criteria\":[null,null,null,null,null],\"fevals\":0,"));
-    assert_non_null(strstr(json, "\"joint_path\":[],\"path_labels\":[]}"));
+    assert_non_null(strstr(json, "\"joint_path\":[],\"path_labels\":[],\"clearance\":null,\"clearance_at\":null}"));
     free(json);
 }
 
@@ -388,6 +389,104 @@ static void test_heartbeat_during_long_request(void **st)
     assert_true(G.n_status - seen >= 2);
 }
 
+/* Obstacles (SPEC 10) on the wire: the answer's JSON equals the library's
+ * in-process (elapsed_s aside), clearance fields included; more than 64
+ * obstacles are refused by the layout check naming n_obstacles, a bad
+ * weight count and a bad obstacle by the conversion and validation. */
+static void with_obstacles(zk_request_t *r)
+{
+    static const zk_obstacle_t ob[2] = {
+        {{2.2, 0, 0.5}, {0.05, 0.05, 0.5}, {1, 0, 0, 0}},        /* the nozzle's stand */
+        {{0.7, -1.6, 0.075}, {0.5, 0.6, 0.075}, {1, 0, 0, 0}}};  /* a pallet's base */
+    r->n_obstacles = 2;
+    memcpy(r->obstacles, ob, sizeof ob);
+    r->clearance_margin = 0.01;
+    r->weights[ZK_CRIT_CLEARANCE] = 2;
+}
+
+static void test_obstacles_over_lcm(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ;
+    with_obstacles(&r);
+    send_req(&r, 31, "");
+    assert_int_equal(G.n, 1);
+    zk_model_t m;
+    zk_model_nominal(&m);
+    zk_request_t r2 = r;
+    static zk_workspace_t ws;
+    static zk_response_t want, back;
+    zk_optimize(&m, &r2, &ws, &want);
+    assert_true(want.status >= 0 && want.has_clearance);
+    assert_true(G.last.has_clearance && G.last.clearance == want.clearance);
+    assert_string_equal(G.last.clearance_link, zk_link_name(want.clearance_link));
+    assert_int_equal(zk_lcm_to_response(&G.last, &back), ZK_OK);
+    back.elapsed_s = want.elapsed_s;
+    char *a = zk_json_response(&back), *b = zk_json_response(&want);
+    assert_non_null(a);
+    assert_non_null(b);
+    assert_string_equal(a, b);
+    assert_non_null(strstr(a, "\"clearance_at\":{\"point\":"));
+    free(a);
+    free(b);
+}
+
+static void test_obstacles_refused(void **st)
+{
+    (void)st;
+    static unsigned char buf[1 << 17];
+    zk_request_t r = REQ;
+    with_obstacles(&r);
+    /* 65 obstacles: answered by the layout check, never decoded */
+    zednik_optimize_request_t m;
+    zk_lcm_from_request(&r, 41, "MY_REPLIES", &m, CFG, CFGP);
+    static double rows[ZK_MAX_OBSTACLES + 1][10];
+    static double *rowp[ZK_MAX_OBSTACLES + 1];
+    for (int i = 0; i <= ZK_MAX_OBSTACLES; i++) {
+        memcpy(rows[i], &r.obstacles[i % 2], sizeof rows[i]);
+        rowp[i] = rows[i];
+    }
+    m.n_obstacles = ZK_MAX_OBSTACLES + 1;
+    m.obstacles = rowp;
+    int n = zednik_optimize_request_t_encode(buf, 0, sizeof buf, &m);
+    assert_true(n > 0);
+    send_raw(buf, n);
+    assert_int_equal(GR.n, 1);
+    assert_true(GR.last.request_id == 41);
+    assert_int_equal(GR.last.status, ZK_ESIZE);
+    assert_string_equal(GR.last.status_message, "n_obstacles: 65 obstacles exceed the maximum 64");
+    expect_null_numbers();
+    send_raw(buf, n - 1); /* the same, truncated: dropped */
+    assert_int_equal(GR.n, 1);
+    assert_int_equal(S->undecodable, 1);
+    /* seven weights */
+    zk_lcm_from_request(&r, 42, "MY_REPLIES", &m, CFG, CFGP);
+    m.n_weights = 7;
+    n = zednik_optimize_request_t_encode(buf, 0, sizeof buf, &m);
+    assert_true(n > 0);
+    send_raw(buf, n);
+    assert_int_equal(GR.n, 2);
+    assert_int_equal(GR.last.status, ZK_ESIZE);
+    assert_non_null(strstr(GR.last.status_message, "criteria_coefficients: n_weights 7"));
+    /* five weights: the sixth is the default 1, as in JSON */
+    zk_lcm_from_request(&r, 43, "MY_REPLIES", &m, CFG, CFGP);
+    m.n_weights = 5;
+    zk_request_t back;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(zk_lcm_to_request(&m, &S->model, &back, msg, sizeof msg), ZK_OK);
+    assert_true(back.weights[4] == r.weights[4] && back.weights[ZK_CRIT_CLEARANCE] == 1);
+    assert_int_equal(back.n_obstacles, 2);
+    assert_memory_equal(back.obstacles, r.obstacles, 2 * sizeof r.obstacles[0]);
+    assert_true(back.clearance_margin == 0.01);
+    /* a flat obstacle: validation names it */
+    r.obstacles[1].h[2] = 0;
+    send_req(&r, 44, "MY_REPLIES");
+    assert_int_equal(GR.n, 3);
+    assert_true(GR.last.status < 0);
+    assert_non_null(strstr(GR.last.status_message, "obstacles[1]"));
+    expect_null_numbers();
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -400,6 +499,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_heartbeat_counters, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stop_signal, setup, teardown),
         cmocka_unit_test_setup_teardown(test_heartbeat_during_long_request, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_obstacles_over_lcm, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_obstacles_refused, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -159,7 +159,29 @@ zk_status zk_json_read_request(const char *text, size_t len, const zk_model_t *m
             if ((st = zk__numbers(v, key, req->seed, ZK_NARM, NULL, msg, cap))) goto done;
             req->has_seed = 1;
         } else if (strcmp(key, "criteria_coefficients") == 0) {
-            if ((st = zk__numbers(v, key, req->weights, ZK_NCRIT, NULL, msg, cap))) goto done;
+            /* 5 or 6: without the sixth (clearance, SPEC 10.3) it stays 1 */
+            long n = json_is_array(v) ? (long)json_array_size(v) : 0;
+            if (json_is_array(v) && n != ZK_NCRIT - 1 && n != ZK_NCRIT) {
+                st = zk__err(msg, cap, ZK_ESIZE, "%s: %ld values, want %d or %d", key, n, ZK_NCRIT - 1, ZK_NCRIT);
+                goto done;
+            }
+            if ((st = zk__numbers(v, key, req->weights, (int)n, NULL, msg, cap))) goto done;
+        } else if (strcmp(key, "obstacles") == 0) {
+            long n;
+            if ((st = zk__array(v, key, ZK_MAX_OBSTACLES, "obstacles", &n, msg, cap))) goto done;
+            for (long i = 0; i < n; i++) {
+                char name[48];
+                double x[10];
+                snprintf(name, sizeof name, "obstacles[%ld]", i);
+                if ((st = zk__numbers(json_array_get(v, (size_t)i), name, x, 10, NULL, msg, cap))) goto done;
+                zk_obstacle_t *o = &req->obstacles[i];
+                memcpy(o->c, x, sizeof o->c);
+                memcpy(o->h, x + 3, sizeof o->h);
+                memcpy(o->q, x + 6, sizeof o->q);
+            }
+            req->n_obstacles = (int)n;
+        } else if (strcmp(key, "clearance_margin") == 0) {
+            if ((st = zk__real(v, key, &req->clearance_margin, msg, cap))) goto done;
         } else if (strcmp(key, "max_joint_speeds") == 0) {
             if ((st = zk__numbers(v, key, req->speeds, ZK_NJ, NULL, msg, cap))) goto done;
         } else if (strcmp(key, "max_feval") == 0) {
@@ -238,7 +260,8 @@ char *zk_json_response(const zk_response_t *r)
     json_object_set_new(o, "status_message", zk__utf8_string(r->message));
     json_object_set_new(o, "solutions", zk__arr(r->solutions, r->status < 0 && !r->n_path ? 0 : r->n_groups));
     json_object_set_new(o, "loss", zk__num(r->loss));
-    json_object_set_new(o, "criteria", zk__arr(r->criteria, ZK_NCRIT));
+    /* six criteria with obstacles, the five of SPEC 3 without (SPEC 10.3) */
+    json_object_set_new(o, "criteria", zk__arr(r->criteria, r->has_clearance ? ZK_NCRIT : ZK_NCRIT - 1));
     json_object_set_new(o, "fevals", json_integer(r->fevals));
     json_object_set_new(o, "elapsed_s", zk__num(r->elapsed_s));
     json_t *iv = json_array();
@@ -257,6 +280,14 @@ char *zk_json_response(const zk_response_t *r)
         json_array_append_new(pl, json_pack("[sii]", kind, g, i < 0 ? -i : i));
     }
     json_object_set_new(o, "path_labels", pl);
+    /* last, so that an answer without obstacles reads as before up to them */
+    json_object_set_new(o, "clearance", r->has_clearance ? zk__num(r->clearance) : json_null());
+    json_object_set_new(o, "clearance_at",
+                        r->has_clearance ? json_pack("{sisisssi}", "point", r->clearance_point, "joint_move",
+                                                     r->clearance_joint_move, "link",
+                                                     zk_link_name(r->clearance_link), "obstacle",
+                                                     r->clearance_obstacle)
+                                         : json_null());
     char *s = json_dumps(o, JSON_COMPACT | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
     json_decref(o);
     return s;
@@ -290,7 +321,10 @@ char *zk_json_request(const zk_request_t *r)
     if (r->n_config) json_object_set_new(o, "configuration", cf);
     else json_decref(cf);
     if (r->has_seed) json_object_set_new(o, "joint_state_seed", zk__arr(r->seed, ZK_NARM));
-    json_object_set_new(o, "criteria_coefficients", zk__arr(r->weights, ZK_NCRIT));
+    /* five weights while the sixth (clearance) is its default 1: the
+     * requests written without obstacles stay as they were */
+    json_object_set_new(o, "criteria_coefficients",
+                        zk__arr(r->weights, r->weights[ZK_NCRIT - 1] == 1.0 ? ZK_NCRIT - 1 : ZK_NCRIT));
     json_object_set_new(o, "max_joint_speeds", zk__arr(r->speeds, ZK_NJ));
     json_object_set_new(o, "max_feval", json_integer(r->max_feval));
     json_object_set_new(o, "interpolation_points", json_integer(r->interpolation_points));
@@ -298,6 +332,17 @@ char *zk_json_request(const zk_request_t *r)
     if (r->has_bounds) json_object_set_new(o, "extaxis_bounds", zk__arr(r->bounds, 2));
     if (r->cond_mode == ZK_COND_WRIST) json_object_set_new(o, "cond_mode", json_string("wrist"));
     if (r->exact_intervals) json_object_set_new(o, "exact_intervals", json_true());
+    if (r->n_obstacles) {
+        json_t *ob = json_array();
+        for (int i = 0; i < r->n_obstacles; i++) {
+            const zk_obstacle_t *b = &r->obstacles[i];
+            double x[10] = {b->c[0], b->c[1], b->c[2], b->h[0], b->h[1], b->h[2],
+                            b->q[0], b->q[1], b->q[2], b->q[3]};
+            json_array_append_new(ob, zk__arr(x, 10));
+        }
+        json_object_set_new(o, "obstacles", ob);
+    }
+    if (r->clearance_margin != 0) json_object_set_new(o, "clearance_margin", json_real(r->clearance_margin));
     char *s = json_dumps(o, JSON_INDENT(1) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
     json_decref(o);
     return s;

@@ -1,10 +1,13 @@
 /* tools/lcm/lcm_conv.c - LCM <-> library structs (see lcm_conv.h). */
 #include "lcm/lcm_conv.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-/* the response's path labels go on the wire as they are */
+/* the criteria and the response's path labels go on the wire as they are */
+_Static_assert(sizeof(((zednik_optimize_response_t *)0)->criteria) == sizeof(((zk_response_t *)0)->criteria),
+               "criteria: the wire and zk_response_t differ");
 _Static_assert(sizeof(short) == sizeof(int16_t), "path labels: short is not 16 bits");
 
 static int32_t zk__be32(const unsigned char *p)
@@ -42,7 +45,7 @@ static int zk__string(zk__walk_t *w)
 int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg, size_t cap)
 {
     const unsigned char *p = buf;
-    if (len < 28) { snprintf(msg, cap, "packet of %zu bytes is too short", len); return -1; }
+    if (len < 32) { snprintf(msg, cap, "packet of %zu bytes is too short", len); return -1; }
     int64_t fp = 0;
     for (int i = 0; i < 8; i++) fp = (int64_t)(((uint64_t)fp << 8) | p[i]);
     if (fp != (int64_t)__zednik_optimize_request_t_get_hash()) {
@@ -52,17 +55,19 @@ int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg,
     uint64_t u = 0;
     for (int i = 8; i < 16; i++) u = (u << 8) | p[i];
     *id = (int64_t)u;
-    int32_t np = zk__be32(p + 16), ng = zk__be32(p + 20), nc = zk__be32(p + 24);
+    int32_t np = zk__be32(p + 16), ng = zk__be32(p + 20), nc = zk__be32(p + 24), no = zk__be32(p + 28);
     if (np < 0 || np > ZK_MAX_POSES) { snprintf(msg, cap, "n_poses %d outside [0, %d]", np, ZK_MAX_POSES); return -1; }
     if (ng < 0 || ng > ZK_MAX_GROUPS) { snprintf(msg, cap, "n_groups %d outside [0, %d]", ng, ZK_MAX_GROUPS); return -1; }
     if (nc < 0 || nc > ZK_MAX_POSES) { snprintf(msg, cap, "n_config %d outside [0, %d]", nc, ZK_MAX_POSES); return -1; }
-    zk__walk_t w = {p, len, 28};
+    if (no < 0) { snprintf(msg, cap, "n_obstacles %d is negative", no); return -1; }
+    zk__walk_t w = {p, len, 32};
     int bad = zk__string(&w)                       /* reply_channel */
               || zk__take(&w, (size_t)np * 56)    /* poses */
               || zk__take(&w, (size_t)ng * 5);    /* group_sizes, lin_interpolation */
     for (int i = 0; !bad && i < nc; i++) bad = zk__string(&w);
-    /* start_extaxis .. start_from_joints: 8+1+48+1+40+1+56+4+4+8+1+16+1+1+1 */
-    if (!bad) bad = zk__take(&w, 191);
+    /* start_extaxis .. start_from_joints: 8+1+48+1+48+1+56+4+4+8+1+16+1+1+1,
+     * then the obstacles (10 doubles each) and clearance_margin */
+    if (!bad) bad = zk__take(&w, 199) || zk__take(&w, (size_t)no * 80) || zk__take(&w, 8);
     if (bad) {
         snprintf(msg, cap, "truncated or malformed (%zu bytes, id %lld)", len, (long long)*id);
         return -1;
@@ -74,12 +79,18 @@ int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg,
         snprintf(msg, cap, "group_sizes: 0 groups; need at least one");
         return 1;
     }
+    /* more obstacles than a request holds: answered, not decoded (the
+     * decoder would allocate them all) */
+    if (no > ZK_MAX_OBSTACLES) {
+        snprintf(msg, cap, "n_obstacles: %d obstacles exceed the maximum %d", no, ZK_MAX_OBSTACLES);
+        return 1;
+    }
     return 0;
 }
 
 const char *zk_lcm_request_reply_channel(const void *buf)
 {
-    return (const char *)buf + 32; /* after the fingerprint, id, counts, length */
+    return (const char *)buf + 36; /* after the fingerprint, id, counts, length */
 }
 
 zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_t *m,
@@ -89,6 +100,16 @@ zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_
     if (in->n_poses < 0 || in->n_poses > ZK_MAX_POSES || in->n_groups < 0 ||
         in->n_groups > ZK_MAX_GROUPS || in->n_config < 0 || in->n_config > ZK_MAX_POSES) {
         snprintf(msg, cap, "counts beyond the maxima (%d poses, %d groups)", ZK_MAX_POSES, ZK_MAX_GROUPS);
+        return ZK_ESIZE;
+    }
+    if (in->n_obstacles < 0 || in->n_obstacles > ZK_MAX_OBSTACLES) {
+        snprintf(msg, cap, "n_obstacles: %d obstacles exceed the maximum %d", in->n_obstacles, ZK_MAX_OBSTACLES);
+        return ZK_ESIZE;
+    }
+    /* 0: the defaults; 5: the sixth (clearance) stays 1 */
+    if (in->n_weights != 0 && (in->n_weights < ZK_NCRIT - 1 || in->n_weights > ZK_NCRIT)) {
+        snprintf(msg, cap, "criteria_coefficients: n_weights %d, want 0 (the defaults), %d or %d",
+                 in->n_weights, ZK_NCRIT - 1, ZK_NCRIT);
         return ZK_ESIZE;
     }
     out->n_poses = in->n_poses;
@@ -113,7 +134,7 @@ zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_
     out->start_extaxis = in->start_extaxis;
     out->has_seed = in->has_seed != 0;
     if (out->has_seed) memcpy(out->seed, in->joint_state_seed, sizeof out->seed);
-    if (in->has_weights) memcpy(out->weights, in->criteria_coefficients, sizeof out->weights);
+    for (int j = 0; j < in->n_weights; j++) out->weights[j] = in->criteria_coefficients[j];
     if (in->has_speeds) memcpy(out->speeds, in->max_joint_speeds, sizeof out->speeds);
     out->max_feval = in->max_feval;
     out->interpolation_points = in->interpolation_points;
@@ -124,8 +145,20 @@ zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_
     out->exact_intervals = in->exact_intervals != 0;
     /* poses[0] is ignored: validation replaces it by the seed's FK */
     out->start_from_joints = in->start_from_joints != 0;
+    out->n_obstacles = in->n_obstacles;
+    for (int i = 0; i < in->n_obstacles; i++) {
+        zk_obstacle_t *o = &out->obstacles[i];
+        const double *v = in->obstacles[i];
+        memcpy(o->c, v, sizeof o->c);
+        memcpy(o->h, v + 3, sizeof o->h);
+        memcpy(o->q, v + 6, sizeof o->q);
+    }
+    out->clearance_margin = in->clearance_margin;
     return ZK_OK;
 }
+
+/* zk_obstacle_t is the wire's 10 doubles, in order */
+_Static_assert(sizeof(zk_obstacle_t) == 10 * sizeof(double), "zk_obstacle_t is not 10 doubles");
 
 void zk_lcm_from_request(const zk_request_t *r, int64_t id, const char *reply,
                          zednik_optimize_request_t *o, char (*cfg)[2], char **cfgp)
@@ -150,7 +183,7 @@ void zk_lcm_from_request(const zk_request_t *r, int64_t id, const char *reply,
     o->start_extaxis = r->start_extaxis;
     o->has_seed = (int8_t)r->has_seed;
     memcpy(o->joint_state_seed, r->seed, sizeof o->joint_state_seed);
-    o->has_weights = 1;
+    o->n_weights = ZK_NCRIT;
     memcpy(o->criteria_coefficients, r->weights, sizeof o->criteria_coefficients);
     o->has_speeds = 1;
     memcpy(o->max_joint_speeds, r->speeds, sizeof o->max_joint_speeds);
@@ -162,6 +195,12 @@ void zk_lcm_from_request(const zk_request_t *r, int64_t id, const char *reply,
     o->cond_mode = (int8_t)r->cond_mode;
     o->exact_intervals = (int8_t)r->exact_intervals;
     o->start_from_joints = (int8_t)r->start_from_joints;
+    static double *obst[ZK_MAX_OBSTACLES];
+    o->n_obstacles = r->n_obstacles;
+    for (int i = 0; i < r->n_obstacles && i < ZK_MAX_OBSTACLES; i++)
+        obst[i] = (double *)&r->obstacles[i]; /* c, h, q: 10 doubles (asserted above) */
+    o->obstacles = obst;
+    o->clearance_margin = r->clearance_margin;
 }
 
 void zk_lcm_from_response(const zk_response_t *r, int64_t id, zednik_optimize_response_t *o,
@@ -192,6 +231,12 @@ void zk_lcm_from_response(const zk_response_t *r, int64_t id, zednik_optimize_re
     o->joint_path = rows;
     o->path_group = (int16_t *)r->path_group; /* short is 16 bits (lcm_conv.c asserts) */
     o->path_pose = (int16_t *)r->path_pose;
+    o->has_clearance = (int8_t)(r->has_clearance != 0);
+    o->clearance = r->has_clearance ? r->clearance : NAN;
+    o->clearance_point = r->has_clearance ? r->clearance_point : 0;
+    o->clearance_joint_move = r->has_clearance ? r->clearance_joint_move : 0;
+    o->clearance_link = (char *)(r->has_clearance ? zk_link_name(r->clearance_link) : "");
+    o->clearance_obstacle = r->has_clearance ? r->clearance_obstacle : -1;
 }
 
 zk_status zk_lcm_to_response(const zednik_optimize_response_t *in, zk_response_t *out)
@@ -219,5 +264,14 @@ zk_status zk_lcm_to_response(const zednik_optimize_response_t *in, zk_response_t
         out->path_group[k] = in->path_group[k];
         out->path_pose[k] = in->path_pose[k];
     }
+    out->has_clearance = in->has_clearance != 0;
+    out->clearance = in->clearance;
+    out->clearance_point = in->clearance_point;
+    out->clearance_joint_move = in->clearance_joint_move;
+    out->clearance_obstacle = in->clearance_obstacle;
+    out->clearance_link = -1;
+    for (int i = 0; i < ZK_NLINKS; i++)
+        if (in->clearance_link && strcmp(in->clearance_link, zk_link_name(i)) == 0) out->clearance_link = i;
+    if (out->has_clearance && out->clearance_link < 0) return ZK_EPARSE;
     return ZK_OK;
 }

@@ -18,10 +18,13 @@
 #define ZK_CHANNEL_RESPONSE "ZK_OPTIMIZE_RESPONSE"
 #define ZK_CHANNEL_STATUS "ZK_STATUS"
 
-/* Largest encoded response (every array at its maximum, messages full). */
+/* Largest encoded response (every array at its maximum, messages full; the
+ * clearance fields last: has_clearance, clearance, point, joint_move, the
+ * link's name, obstacle). */
 #define ZK_LCM_RESPONSE_MAX (8 + 8 + 1 + 1 + 2 * (4 + ZK_MSG_MAX + 16) + 4 + \
-                             3 * 8 * ZK_MAX_GROUPS + 8 + 5 * 8 + 4 + 4 + 8 + 4 + \
-                             ZK_MAX_PATH * ZK_NJ * 8 + 2 * 2 * ZK_MAX_PATH)
+                             3 * 8 * ZK_MAX_GROUPS + 8 + ZK_NCRIT * 8 + 4 + 4 + 8 + 4 + \
+                             ZK_MAX_PATH * ZK_NJ * 8 + 2 * 2 * ZK_MAX_PATH + \
+                             1 + 8 + 4 + 4 + (4 + 16) + 4)
 
 /* Checks an encoded request before it is decoded: the fingerprint, the
  * counts against the maxima (the generated decoder would allocate what
@@ -29,8 +32,9 @@
  * that ends early; every string must end in its NUL). Returns 0 (*id is
  * the request_id and decoding cannot fail), -1 with msg (undecodable), or
  * 1: well formed but not to be decoded (n_groups = 0, on which the
- * generated decoder has undefined behaviour); *id is set and msg is the
- * error answer (status ZK_ESIZE), naming the field. */
+ * generated decoder has undefined behaviour, or n_obstacles beyond 64);
+ * *id is set and msg is the error answer (status ZK_ESIZE), naming the
+ * field. */
 int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg, size_t cap);
 
 /* The reply_channel inside an encoded request that passed the precheck

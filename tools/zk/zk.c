@@ -18,6 +18,7 @@ static const struct zk__cmd_t {
     {"intervals", zk_cmd_intervals, "where each group of a request can stand (SPEC 4)"},
     {"loss", zk_cmd_loss, "the loss and the five criteria at given track positions"},
     {"optimize", zk_cmd_optimize, "the JSON response to a request (SPEC 6.2)"},
+    {"clearance", zk_cmd_clearance, "the arm's clearance to a request's obstacles (SPEC 10)"},
     {"send", zk_cmd_send, "the same through a running zkd over LCM"},
     {"wall", zk_cmd_wall, "the wall study of SPEC 8"},
     {"genposes", zk_cmd_genposes, "measurable calibration poses (SPEC 9)"},

@@ -1,5 +1,6 @@
 /* tools/zk/zk_opt.c - the optimizer subcommands of zk: intervals, loss,
- * optimize (SPEC 6.2, 6.3). Requests are the JSON of SPEC 6.2. */
+ * optimize, clearance (SPEC 6.2, 6.3, 10.3). Requests are the JSON of
+ * SPEC 6.2. */
 #include "common/cli.h"
 #include "zk/commands.h"
 #include "common/fmt.h"
@@ -67,7 +68,9 @@ int zk_cmd_loss(int argc, char **argv)
     zk_status st;
     zk__big_t *b = zk__start(&c, argc, argv, -1, "REQUEST.json t_1 .. t_G",
                               "The loss, the five criteria and the count of infeasible path points\n"
-                              "at the track positions t_1 .. t_G (SPEC 5). REQUEST.json: - for stdin.\n",
+                              "at the track positions t_1 .. t_G (SPEC 5); with obstacles in the\n"
+                              "request the least clearance (m) after them (SPEC 10.3).\n"
+                              "REQUEST.json: - for stdin.\n",
                               &st);
     if (st) zk_cli_die(&c, "%s", b->resp.message);
     int G = b->req.n_groups;
@@ -85,11 +88,18 @@ int zk_cmd_loss(int argc, char **argv)
     for (int g = 0; g < G; g++)
         if (t[g] < lo || t[g] > hi)
             zk_cli_die(&c, "t_%d: %g outside the track bounds [%g, %g]", g + 1, t[g], lo, hi);
-    double crit[ZK_NCRIT + 2];
-    int bad;
-    crit[0] = zk_loss_at(&b->ws, t, crit + 1, &bad);
-    crit[ZK_NCRIT + 1] = bad;
-    zk_cli_print(stdout, crit, ZK_NCRIT + 2);
+    /* loss, the five criteria of SPEC 3, infeasible[, clearance]: the
+     * sixth criterion (0.1 m / clearance) is not printed, its clearance is */
+    double out[ZK_NCRIT + 2], crit[ZK_NCRIT];
+    int bad, n = ZK_CRIT_CLEARANCE + 2;
+    out[0] = zk_loss_at(&b->ws, t, crit, &bad);
+    memcpy(out + 1, crit, ZK_CRIT_CLEARANCE * sizeof *crit);
+    out[ZK_CRIT_CLEARANCE + 1] = bad;
+    if (b->req.n_obstacles > 0) {
+        zk_response_at(&b->ws, t, &b->resp);
+        out[n++] = b->resp.clearance;
+    }
+    zk_cli_print(stdout, out, n);
     free(b);
     zk_cli_done(&c);
     return 0;
@@ -112,4 +122,54 @@ int zk_cmd_optimize(int argc, char **argv)
     free(b);
     zk_cli_done(&c);
     return rc;
+}
+
+/* zk clearance REQUEST.json q0 .. q6: the clearance of one configuration
+ * against the request's obstacles (SPEC 10.2), per link and the least. */
+int zk_cmd_clearance(int argc, char **argv)
+{
+    static const char *const qn[ZK_NJ] = {"q0", "q1", "q2", "q3", "q4", "q5", "q6"};
+    zk_cli_t c = {.cmd = "clearance"};
+    zk_cli_parse(&c, argc, argv, "REQUEST.json q0 .. q6",
+                 "The clearance (m) of each link of the arm (SPEC 10.1) at the joint values\n"
+                 "q0 .. q6 against the request's obstacles (SPEC 10.2): one line per link,\n"
+                 "name clearance obstacle_index (the nearest obstacle), then\n"
+                 "least clearance link obstacle_index. REQUEST.json: - for stdin.\n", NULL);
+    if (c.npos < 1) zk_cli_die(&c, "want REQUEST.json q0 .. q6");
+    if (c.npos != 1 + ZK_NJ)
+        zk_cli_die(&c, "want 7 joint values q0 .. q6 after REQUEST.json, got %d", c.npos - 1);
+    double q[ZK_NJ];
+    zk_cli_numbers(&c, 1, ZK_NJ, q, qn);
+    zk_cli_model(&c);
+    char msg[512] = "";
+    size_t len;
+    char *text = zk_read_file(c.pos[0], &len, msg, sizeof msg);
+    if (!text) zk_cli_die(&c, "%s", msg);
+    zk_request_t *req = malloc(sizeof *req);
+    if (!req) zk_cli_die(&c, "out of memory");
+    zk_status st = zk_json_read_request(text, len, &c.model, req, msg, sizeof msg);
+    free(text);
+    if (!st) st = zk_request_validate(req, &c.model, msg, sizeof msg);
+    if (st) zk_cli_die(&c, "%s", msg);
+    int n = req->n_obstacles;
+    if (n == 0) zk_cli_die(&c, "obstacles: the request has none (SPEC 10.2)");
+    zk_box_t boxes[ZK_MAX_OBSTACLES];
+    for (int i = 0; i < n; i++)
+        if ((st = zk_box_prepare(&req->obstacles[i], &boxes[i], msg, sizeof msg)))
+            zk_cli_die(&c, "obstacles[%d]: %s", i, msg);
+    double per_link[ZK_NLINKS];
+    int per_obst[ZK_NLINKS];
+    zk_clearance_t least;
+    if ((st = zk_clearance(&c.model, q, boxes, n, per_link, per_obst, &least)))
+        zk_cli_die(&c, "%s", zk_strerror(st));
+    char v[32];
+    for (int i = 0; i < ZK_NLINKS; i++) {
+        zk_fmt_double(v, sizeof v, per_link[i]);
+        printf("%s %s %d\n", zk_link_name(i), v, per_obst[i]);
+    }
+    zk_fmt_double(v, sizeof v, least.clearance);
+    printf("least %s %s %d\n", v, zk_link_name(least.link), least.obstacle);
+    free(req);
+    zk_cli_done(&c);
+    return 0;
 }
