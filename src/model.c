@@ -26,6 +26,8 @@ static const unsigned zk__pat_zero[ZK_NJ] = {0, 0, 1, 1, 2, 3, 2};
 #define ZK__LEN_MAX 10.0
 #define ZK__HEIGHT_MAX 5.0
 #define ZK__VMAX_MAX 100.0
+/* A link's capsule is thinner than a metre (the GP180's are 0.12-0.30). */
+#define ZK__RADIUS_MAX 1.0
 
 /* How a range is written: "[lo, hi]" or "(lo, hi]" with names for pi.
  * Text in arrays, not pointers: a relocated pointer is writable data. */
@@ -60,6 +62,9 @@ static int zk__field_range(int joint, const char *f, zk__range_t *r)
             *r = c;
         } else if (zk__is_key(f, "world_base") || zk__is_key(f, "tool")) {
             *r = len;
+        } else if (f[0] == 'r' && f[1] == 'a' && f[2] == 'd') { /* radius_* */
+            static const zk__range_t rad = {0, ZK__RADIUS_MAX, 1, "(0, 1]", " m"};
+            *r = rad;
         } else {
             return 0;
         }
@@ -147,6 +152,7 @@ void zk_model_nominal(zk_model_t *m)
     zk_tf_identity(&m->tool);
     m->carriage_height = 0.456;
     m->cable_limit = 0.75 * M_PI;
+    zk__model_default_radii(m);
     zk_model_validate(m, NULL, 0);
 }
 
@@ -211,6 +217,11 @@ zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen)
     if (zk__model_check(&sb, -1, "carriage_height", m->carriage_height) ||
         zk__model_check(&sb, -1, "cable_limit", m->cable_limit))
         return ZK_ERANGE;
+    for (int l = 0; l < ZK_NLINKS; l++) {
+        if (!isfinite(m->link_radius[l]))
+            return zk__fail(&sb, ZK_ENONFINITE, -1, zk__radius_key[l], "non-finite number");
+        if (zk__model_check(&sb, -1, zk__radius_key[l], m->link_radius[l])) return ZK_ERANGE;
+    }
     for (int i = 0; i < 3; i++)
         if (zk__model_check(&sb, -1, "world_base", m->world_base.p[i]) ||
             zk__model_check(&sb, -1, "tool", m->tool.p[i]))
@@ -360,5 +371,12 @@ uint64_t zk_model_hash(const zk_model_t *m)
     h = zk__fnv_tf(h, &m->tool);
     h = zk__fnv_d(h, m->carriage_height);
     h = zk__fnv_d(h, m->cable_limit);
+    /* the radii join the identity only when they are not the defaults, so
+     * every model (and log) from before the radii keeps its hash */
+    int dflt = 1;
+    for (int l = 0; l < ZK_NLINKS; l++)
+        if (m->link_radius[l] != zk__default_radius[l]) dflt = 0;
+    if (!dflt)
+        for (int l = 0; l < ZK_NLINKS; l++) h = zk__fnv_d(h, m->link_radius[l]);
     return h;
 }

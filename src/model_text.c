@@ -84,8 +84,11 @@ static int zk__is(const char *s, size_t n, const char *lit)
 }
 
 /* Key tables. Bit positions double as "seen" flags. */
-static const char zk__top_keys[][16] = {"format", "name", "carriage_height",
-                                           "cable_limit", "world_base", "tool"};
+static const char zk__top_keys[][20] = {"format", "name", "carriage_height",
+                                        "cable_limit", "world_base", "tool",
+                                        "radius_base", "radius_lower_arm", "radius_elbow",
+                                        "radius_forearm"};
+#define ZK__TOP_NKEYS 10
 #define ZK__TOP_REQUIRED 0x1du /* format, carriage_height, cable_limit, world_base */
 static const char zk__joint_keys[][8] = {"type", "theta", "d", "a", "alpha",
                                              "min", "max", "vmax", "dtheta", "dd",
@@ -150,6 +153,7 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
     zk_model_t m;
     memset(&m, 0, sizeof m);
     zk_tf_identity(&m.tool);
+    zk__model_default_radii(&m);
     unsigned top_seen = 0, joint_seen[ZK_NJ] = {0};
     int section = -1; /* -1: top level, k: [jointk] */
     const char *s = text, *end = text + len;
@@ -196,7 +200,7 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
         if (v == b) return zk__perr(&ps, "missing value for", a, kl);
         zk_status st;
         if (section < 0) {
-            int idx = zk__find(&zk__top_keys[0][0], sizeof zk__top_keys[0], 6, a, kl);
+            int idx = zk__find(&zk__top_keys[0][0], sizeof zk__top_keys[0], ZK__TOP_NKEYS, a, kl);
             if (idx < 0) return zk__perr(&ps, "unknown key", a, kl);
             if (top_seen & (1u << idx)) return zk__perr(&ps, "duplicate key", a, kl);
             top_seen |= 1u << idx;
@@ -226,9 +230,16 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
                 if ((st = zk__pose_value(&ps, v, b, &m.world_base, "world_base", a, kl)))
                     return st;
                 break;
-            default:
+            case 5:
                 if ((st = zk__pose_value(&ps, v, b, &m.tool, "tool", a, kl))) return st;
                 break;
+            default: { /* radius_base .. radius_forearm (SPEC 10.1) */
+                double *r = &m.link_radius[idx - 6];
+                if ((st = zk__numbers(&ps, v, b, r, 1, a, kl)) ||
+                    (st = zk__plausible(&ps, -1, zk__radius_key[idx - 6], *r)))
+                    return st;
+                break;
+            }
             }
         } else {
             int idx = zk__find(&zk__joint_keys[0][0], sizeof zk__joint_keys[0], 13, a, kl);
@@ -240,7 +251,7 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
     }
     /* Missing keys are reported after the last line. */
     ps.line++;
-    for (int i = 0; i < 6; i++)
+    for (int i = 0; i < ZK__TOP_NKEYS; i++)
         if ((ZK__TOP_REQUIRED & (1u << i)) && !(top_seen & (1u << i)))
             return zk__perr(&ps, "end of file: missing key", zk__top_keys[i],
                             strlen(zk__top_keys[i]));

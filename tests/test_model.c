@@ -37,6 +37,14 @@ static void test_nominal(void **st)
     assert_true(zk_model_hash(&m) == zk_model_hash(&m2));
     m2.joint[3].a += 1e-12;
     assert_true(zk_model_hash(&m) != zk_model_hash(&m2));
+    /* the radii of SPEC 10.1; the nominal hash is the one it had before
+     * the radii (logs keep their model identity), a radius changes it */
+    static const double want_r[ZK_NLINKS] = {0.30, 0.15, 0.15, 0.12};
+    for (int l = 0; l < ZK_NLINKS; l++) assert_true(m.link_radius[l] == want_r[l]);
+    assert_true(zk_model_hash(&m) == 0x5c33384c08ba09b2ull);
+    zk_model_nominal(&m2);
+    m2.link_radius[3] = 0.13;
+    assert_true(zk_model_hash(&m) != zk_model_hash(&m2));
 }
 
 typedef void (*zk_mutator)(zk_model_t *);
@@ -136,6 +144,38 @@ static void test_parse_minimal(void **st)
     assert_int_equal(zk_model_parse(buf, strlen(buf), &m, msg, sizeof msg), ZK_OK);
     assert_int_equal(m.prep.closed_form, 1);
     assert_true(m.tool.R[0][0] == 1 && m.tool.p[2] == 0);
+    /* a file without the radius keys gets the defaults of SPEC 10.1, and
+     * its hash is the one of the same model before the radii existed */
+    static const double want_r[ZK_NLINKS] = {0.30, 0.15, 0.15, 0.12};
+    for (int l = 0; l < ZK_NLINKS; l++) assert_true(m.link_radius[l] == want_r[l]);
+    uint64_t h0 = zk_model_hash(&m);
+    /* the radius keys, in the header part */
+    char with[4096 + 256];
+    snprintf(with, sizeof with, "format = zednik-model-1\nradius_base = 0.35\nradius_lower_arm = 0.2\n"
+             "radius_elbow = 0.18\nradius_forearm = 0.1\n%s", buf + strlen("format = zednik-model-1\n"));
+    zk_model_t mr;
+    assert_int_equal(zk_model_parse(with, strlen(with), &mr, msg, sizeof msg), ZK_OK);
+    assert_true(mr.link_radius[0] == 0.35 && mr.link_radius[1] == 0.2 &&
+                mr.link_radius[2] == 0.18 && mr.link_radius[3] == 0.1);
+    assert_true(zk_model_hash(&mr) != h0);
+    /* the default values written out: the same hash as without the keys */
+    snprintf(with, sizeof with, "format = zednik-model-1\nradius_base = 0.3\nradius_lower_arm = 0.15\n"
+             "radius_elbow = 0.15\nradius_forearm = 0.12\n%s", buf + strlen("format = zednik-model-1\n"));
+    assert_int_equal(zk_model_parse(with, strlen(with), &mr, msg, sizeof msg), ZK_OK);
+    assert_true(zk_model_hash(&mr) == h0);
+    /* a bad radius names the line and the key */
+    snprintf(with, sizeof with, "format = zednik-model-1\nradius_elbow = 0\n%s",
+             buf + strlen("format = zednik-model-1\n"));
+    assert_int_equal(zk_model_parse(with, strlen(with), &mr, msg, sizeof msg), ZK_ERANGE);
+    assert_string_equal(msg, "line 2: radius_elbow: 0 outside (0, 1] m");
+    snprintf(with, sizeof with, "format = zednik-model-1\nradius_forearm = 1.5\n%s",
+             buf + strlen("format = zednik-model-1\n"));
+    assert_int_equal(zk_model_parse(with, strlen(with), &mr, msg, sizeof msg), ZK_ERANGE);
+    assert_string_equal(msg, "line 2: radius_forearm: 1.5 outside (0, 1] m");
+    snprintf(with, sizeof with, "format = zednik-model-1\nradius_base = 0.3\nradius_base = 0.3\n%s",
+             buf + strlen("format = zednik-model-1\n"));
+    assert_int_equal(zk_model_parse(with, strlen(with), &mr, msg, sizeof msg), ZK_EPARSE);
+    assert_string_equal(msg, "line 3: duplicate key 'radius_base'");
     /* embedded NUL and a NULL buffer */
     assert_int_equal(zk_model_parse("format\0= x\n", 11, &m, msg, sizeof msg), ZK_EPARSE);
     assert_int_equal(zk_model_parse(NULL, 0, &m, msg, sizeof msg), ZK_EINVAL);
@@ -162,6 +202,10 @@ MUT(pl_max0, m->joint[0].max = 1e300)
 MUT(pl_vmax, m->joint[3].vmax = 1e300)
 MUT(pl_vmax0, m->joint[0].vmax = 100.5)
 MUT(pl_err, m->joint[5].beta = -0.11)
+MUT(pl_rad0, m->link_radius[0] = 0)
+MUT(pl_rad1, m->link_radius[1] = -0.15)
+MUT(pl_rad2, m->link_radius[2] = 1.01)
+MUT(pl_rad3, m->link_radius[3] = 1e300)
 
 static void test_plausibility(void **st)
 {
@@ -183,6 +227,10 @@ static void test_plausibility(void **st)
         {pl_vmax, "joint 3 vmax: 1e+300 outside (0, 100] rad/s"},
         {pl_vmax0, "joint 0 vmax: 100.5 outside (0, 100] m/s"},
         {pl_err, "joint 5 beta: -0.11 outside [-0.1, 0.1] rad (error term)"},
+        {pl_rad0, "radius_base: 0 outside (0, 1] m"},
+        {pl_rad1, "radius_lower_arm: -0.15 outside (0, 1] m"},
+        {pl_rad2, "radius_elbow: 1.01 outside (0, 1] m"},
+        {pl_rad3, "radius_forearm: 1e+300 outside (0, 1] m"},
     };
     char msg[ZK_MSG_MAX];
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
@@ -204,7 +252,11 @@ static void test_plausibility(void **st)
     m.cable_limit = 4 * M_PI;
     assert_int_equal(zk_model_validate(&m, msg, sizeof msg), ZK_OK);
     m.carriage_height = 0;
+    m.link_radius[2] = 1;
     assert_int_equal(zk_model_validate(&m, msg, sizeof msg), ZK_OK);
+    m.link_radius[1] = NAN;
+    assert_int_equal(zk_model_validate(&m, msg, sizeof msg), ZK_ENONFINITE);
+    assert_string_equal(msg, "radius_lower_arm: non-finite number");
 }
 
 /* The model functions with NULL arguments. */

@@ -36,6 +36,11 @@ static void test_round_trip(void **st)
             zk_tf_from_pose(&tp, &m.tool);
             zk_model_validate(&m, NULL, 0);
         }
+        if (it == 5) { /* radii other than the defaults go through the file */
+            m.link_radius[0] = 0.3125;
+            m.link_radius[3] = 0.1 + 1e-9;
+            zk_model_validate(&m, NULL, 0);
+        }
         size_t len;
         char *text = model_text(&m, &len);
         char msg[ZK_MSG_MAX];
@@ -43,6 +48,8 @@ static void test_round_trip(void **st)
         if (s) fail_msg("parse: %s", msg);
         free(text);
         assert_memory_equal(back.joint, m.joint, sizeof m.joint);
+        assert_memory_equal(back.link_radius, m.link_radius, sizeof m.link_radius);
+        assert_true(zk_model_hash(&back) == zk_model_hash(&m));
         assert_string_equal(back.name, m.name);
         assert_int_equal(back.prep.closed_form, m.prep.closed_form);
         /* world_base and tool go through a quaternion: equal to 1e-15 */

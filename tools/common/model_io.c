@@ -61,6 +61,10 @@ int zk_tool_model_write(FILE *f, const zk_model_t *m)
     zk__num_line(f, "cable_limit", m->cable_limit, 1);
     zk__pose_line(f, "world_base", &m->world_base);
     zk__pose_line(f, "tool", &m->tool);
+    /* the arm's capsules for clearance (SPEC 10.1) */
+    static const char *rk[ZK_NLINKS] = {"radius_base", "radius_lower_arm", "radius_elbow",
+                                        "radius_forearm"};
+    for (int l = 0; l < ZK_NLINKS; l++) zk__num_line(f, rk[l], m->link_radius[l], 0);
     for (int k = 0; k < ZK_NJ; k++) {
         const zk_joint_t *j = &m->joint[k];
         int ang = j->type == ZK_REVOLUTE;
