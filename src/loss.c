@@ -39,6 +39,22 @@ void zk_criteria_parts(const zk_model_t *m, const double q[][ZK_NJ],
     }
 }
 
+/* 0.1 m / c of SPEC 10.3 (+inf on or inside an obstacle). */
+static double zk__inv_clearance(double c) { return c > 0 ? 0.1 / c : INFINITY; }
+
+void zk_clearance_parts(const zk_path_plan_t *plan, const zk_point_clearance_t *clr,
+                        zk_group_parts_t *parts)
+{
+    for (int k = 1; k < plan->n; k++) {
+        zk_group_parts_t *p = &parts[plan->group[k]];
+        const zk_point_clearance_t *c = &clr[k];
+        p->infeasible += c->move_bad;
+        /* an unchecked configuration (+inf) adds 0 */
+        double v = fmax(zk__inv_clearance(c->at), zk__inv_clearance(c->move));
+        p->c[ZK_CRIT_CLEARANCE] = fmax(p->c[ZK_CRIT_CLEARANCE], v);
+    }
+}
+
 void zk_criteria_reduce(const zk_group_parts_t *parts, int n_groups, double crit[ZK_NCRIT])
 {
     for (int j = 0; j < ZK_NCRIT; j++) crit[j] = 0;
@@ -62,6 +78,6 @@ double zk_loss_of(const double w[ZK_NCRIT], const double crit[ZK_NCRIT], int inf
     if (infeasible > 0) return ZK_INFEASIBLE_LOSS + infeasible;
     double s = 0;
     for (int j = 0; j < ZK_NCRIT; j++)
-        if (w[j] != 0) s += w[j] * crit[j];
+        if (w[j] != 0 && !(j == ZK_CRIT_CLEARANCE && crit[j] == 0)) s += w[j] * crit[j];
     return s;
 }

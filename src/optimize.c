@@ -20,7 +20,7 @@
 #include <time.h>
 
 /* The size optimize.h documents. */
-_Static_assert(sizeof(zk_workspace_t) <= 192 * 1024, "zk_workspace_t beyond 192 KiB: update optimize.h");
+_Static_assert(sizeof(zk_workspace_t) <= 224 * 1024, "zk_workspace_t beyond 224 KiB: update optimize.h");
 
 static double zk__mono(const zk_optimize_hooks_t *h)
 {
@@ -70,12 +70,47 @@ double zk_loss_at(zk_workspace_t *ws, const double *t, double crit[ZK_NCRIT], in
     if (!ws || !t || !crit) return NAN;
     const zk_path_plan_t *p = &ws->plan;
     int G = p->n_groups;
-    int bad = zk_path_solve(ws->model, p, t, ws->q, ws->feasible);
+    int bad = p->n_boxes ? zk_path_solve_clear(ws->model, p, t, ws->q, ws->feasible, ws->clr)
+                         : zk_path_solve(ws->model, p, t, ws->q, ws->feasible);
     zk_criteria_parts(ws->model, (const double(*)[ZK_NJ])ws->q, ws->feasible, p->group, p->n,
                       p->speeds, ws->req->cond_mode, ws->parts, G);
+    if (p->n_boxes) zk_clearance_parts(p, ws->clr, ws->parts);
     zk_criteria_reduce(ws->parts, G, crit);
     if (infeasible) *infeasible = bad;
     return zk_loss_of(ws->req->weights, crit, bad);
+}
+
+/* The least clearance of the last evaluation and where it is (SPEC
+ * 10.3): the first of the least over the points k >= 1, a point before
+ * the joint move entering it. +inf when nothing was checked (no point
+ * had IK). */
+static void zk__response_clearance(const zk_workspace_t *ws, zk_response_t *resp)
+{
+    const zk_path_plan_t *p = &ws->plan;
+    resp->has_clearance = p->n_boxes > 0;
+    resp->clearance = NAN;
+    resp->clearance_point = resp->clearance_joint_move = -1;
+    resp->clearance_link = resp->clearance_obstacle = -1;
+    if (!p->n_boxes) return;
+    double best = INFINITY;
+    for (int k = 1; k < p->n; k++) {
+        const zk_point_clearance_t *c = &ws->clr[k];
+        if (c->at < best) {
+            best = c->at;
+            resp->clearance_point = k;
+            resp->clearance_joint_move = 0;
+            resp->clearance_link = c->at_link;
+            resp->clearance_obstacle = c->at_obstacle;
+        }
+        if (c->move_j && c->move < best) {
+            best = c->move;
+            resp->clearance_point = k;
+            resp->clearance_joint_move = c->move_j;
+            resp->clearance_link = c->move_link;
+            resp->clearance_obstacle = c->move_obstacle;
+        }
+    }
+    resp->clearance = best;
 }
 
 void zk_response_at(zk_workspace_t *ws, const double *t, zk_response_t *resp)
@@ -88,6 +123,7 @@ void zk_response_at(zk_workspace_t *ws, const double *t, zk_response_t *resp)
     memcpy(resp->path, ws->q, (size_t)ws->plan.n * sizeof ws->q[0]);
     memcpy(resp->path_group, ws->plan.group, (size_t)ws->plan.n * sizeof ws->plan.group[0]);
     memcpy(resp->path_pose, ws->plan.pose, (size_t)ws->plan.n * sizeof ws->plan.pose[0]);
+    zk__response_clearance(ws, resp);
 }
 
 /* One optimization's bookkeeping across the seeding and Nelder-Mead. */
@@ -205,6 +241,70 @@ static double zk__nm_clock(void *ctx) { return zk__mono(((zk__nmctx_t *)ctx)->o-
 /* Points named in an infeasible answer's message; the rest are counted. */
 #define ZK__NAME_MAX 3
 
+/* 1 when point k of the last evaluation had IK but failed the clearance. */
+static int zk__clearance_failed(const zk_workspace_t *ws, int k)
+{
+    return ws->plan.n_boxes && !ws->feasible[k] && ws->clr[k].at != INFINITY;
+}
+
+static void zk__name_config(zk__sb_t *sb, int k, int j, double c, int link, int obstacle)
+{
+    zk__sb_str(sb, "point ");
+    zk__sb_int(sb, k);
+    if (j) {
+        zk__sb_str(sb, " joint move ");
+        zk__sb_int(sb, j);
+    }
+    zk__sb_str(sb, ": clearance ");
+    zk__sb_num(sb, c);
+    zk__sb_str(sb, " m <= margin at ");
+    zk__sb_str(sb, zk_link_name(link));
+    zk__sb_str(sb, ", obstacle ");
+    zk__sb_int(sb, obstacle);
+}
+
+/* The clearance failures of the last evaluation: "N configurations at or
+ * below clearance_margin: point 7: clearance 0.004 m <= margin at
+ * lower_arm, obstacle 3, point 9 joint move 2: ..." (a joint move named by
+ * its least configuration), at most ZK__NAME_MAX, then "and N more". */
+static void zk__name_clearance(zk__sb_t *sb, const zk_workspace_t *ws, int count)
+{
+    const zk_path_plan_t *p = &ws->plan;
+    zk__sb_int(sb, count);
+    zk__sb_str(sb, count == 1 ? " configuration" : " configurations");
+    zk__sb_str(sb, " at or below clearance_margin ");
+    zk__sb_num(sb, p->margin);
+    zk__sb_str(sb, " m");
+    int named = 0, more = 0;
+    for (int k = 1; k < p->n; k++) {
+        const zk_point_clearance_t *c = &ws->clr[k];
+        if (zk__clearance_failed(ws, k)) {
+            if (named < ZK__NAME_MAX) {
+                zk__sb_str(sb, named ? ", " : ": ");
+                zk__name_config(sb, k, 0, c->at, c->at_link, c->at_obstacle);
+                named++;
+            } else {
+                more++;
+            }
+        }
+        if (c->move_bad) {
+            if (named < ZK__NAME_MAX) {
+                zk__sb_str(sb, named ? ", " : ": ");
+                zk__name_config(sb, k, c->move_j, c->move, c->move_link, c->move_obstacle);
+                named++;
+                more += c->move_bad - 1;
+            } else {
+                more += c->move_bad;
+            }
+        }
+    }
+    if (more) {
+        zk__sb_str(sb, ", and ");
+        zk__sb_int(sb, more);
+        zk__sb_str(sb, " more");
+    }
+}
+
 /* The infeasible points of the last evaluation (the best t): "path[k] =
  * poses[i] of group g" or "path[k] = entry point j of group g", at most
  * ZK__NAME_MAX, then "and N more". With the approximate intervals, a group
@@ -217,7 +317,7 @@ static void zk__name_infeasible(zk__sb_t *sb, const zk_workspace_t *ws)
     double hlo = 0, hhi = 0;
     unsigned char tried[ZK_MAX_GROUPS] = {0};
     for (int k = 1; k < p->n; k++) {
-        if (ws->feasible[k]) continue;
+        if (ws->feasible[k] || zk__clearance_failed(ws, k)) continue;
         int g = p->group[k];
         if (named < ZK__NAME_MAX) {
             zk__sb_str(sb, named ? ", path[" : ": path[");
@@ -358,14 +458,25 @@ zk_status zk_optimize_with(const zk_model_t *m, zk_request_t *req, zk_workspace_
     resp->fevals = o.fevals;
     if (resp->infeasible > 0) {
         zk__fail(resp, ZK_EINFEASIBLE);
-        zk__sb_int(&sb, resp->infeasible);
-        zk__sb_str(&sb, resp->infeasible == 1 ? " path point" : " path points");
-        zk__sb_str(&sb, " without an admissible IK solution at the best t found");
-        zk__name_infeasible(&sb, ws);
+        /* without obstacles every infeasible point lacks IK */
+        int n_ik = 0;
+        for (int k = 1; k < ws->plan.n; k++) n_ik += !ws->feasible[k] && !zk__clearance_failed(ws, k);
+        if (n_ik > 0) {
+            zk__sb_int(&sb, n_ik);
+            zk__sb_str(&sb, n_ik == 1 ? " path point" : " path points");
+            zk__sb_str(&sb, " without an admissible IK solution at the best t found");
+            zk__name_infeasible(&sb, ws);
+        }
+        if (resp->infeasible > n_ik) {
+            zk__sb_str(&sb, n_ik ? "; " : "");
+            zk__name_clearance(&sb, ws, resp->infeasible - n_ik);
+            if (!n_ik) zk__sb_str(&sb, " at the best t found");
+        }
     } else if (!isfinite(resp->loss)) {
         /* validation keeps weights and speeds finite, so an infinite
          * criterion is why: a singular point or a joint on its limit */
-        static const char crit[ZK_NCRIT][8] = {"time", "cond_t", "cond_r", "limits", "track"};
+        static const char crit[ZK_NCRIT][10] = {"time", "cond_t", "cond_r", "limits", "track",
+                                                "clearance"};
         zk__fail(resp, ZK_ENOFINITE);
         zk__sb_str(&sb, "no finite loss in ");
         zk__sb_int(&sb, o.fevals);
@@ -377,7 +488,7 @@ zk_status zk_optimize_with(const zk_model_t *m, zk_request_t *req, zk_workspace_
                 zk__sb_str(&sb, crit[j]);
                 named++;
                 if (j == ZK_CRIT_COND_T || j == ZK_CRIT_COND_R) singular = 1;
-                else limit = 1;
+                else if (j != ZK_CRIT_CLEARANCE) limit = 1;
             }
         if (!named) zk__sb_str(&sb, " the weighted criteria overflow");
         else zk__sb_str(&sb, singular && limit ? " = +inf (a singular configuration, a joint on its limit)"

@@ -1,4 +1,5 @@
-/* src/path.c - the path plan and its IK solution (SPEC 5.1). */
+/* src/path.c - the path plan and its IK solution (SPEC 5.1), with the
+ * clearance checks of SPEC 10.3 when the request has obstacles. */
 #include "zednik/path.h"
 #include "request_priv.h"
 #include "zk_math.h"
@@ -36,6 +37,17 @@ zk_status zk_path_plan(const zk_model_t *m, const zk_request_t *r, zk_path_plan_
     if (st) return st;
     memcpy(p->speeds, r->speeds, sizeof p->speeds);
     p->n_groups = r->n_groups;
+    /* the obstacles, prepared once (validation has checked them) */
+    p->n_boxes = 0;
+    p->n_move = r->interpolation_points;
+    p->margin = r->clearance_margin;
+    if (r->n_obstacles < 0 || r->n_obstacles > ZK_MAX_OBSTACLES) return ZK_EINVAL;
+    for (int b = 0; b < r->n_obstacles; b++) {
+        st = zk_box_prepare(&r->obstacles[b], &p->boxes[b], msg, msglen);
+        if (st) return st;
+    }
+    p->n_boxes = r->n_obstacles;
+    p->move_entry[0] = 0;
     int k = 0, i = 0;
     zk_tf_from_pose(&r->poses[0], &p->target[0]);
     p->cfg[0] = zk__config_at(r, 0);
@@ -57,9 +69,11 @@ zk_status zk_path_plan(const zk_model_t *m, const zk_request_t *r, zk_path_plan_
             p->group[k] = (short)g;
             p->pose[k] = (short)-j; /* entry point j of group g */
             p->frac[k] = f;
+            p->move_entry[k] = 0;
             k++;
         }
         for (int j = 0; j < r->group_sizes[g]; j++) {
+            p->move_entry[k] = j == 0 && !r->lin_interpolation[g];
             i++;
             zk_tf_from_pose(&r->poses[i], &p->target[k]);
             p->cfg[k] = zk__config_at(r, i);
@@ -82,9 +96,94 @@ double zk_path_track(const zk_path_plan_t *p, int k, const double *t)
     return prev + p->frac[k] * (t[g] - prev);
 }
 
+/* The clearance of configuration q against the plan's boxes. */
+static void zk__clear(const zk_model_t *m, const zk_path_plan_t *p, const double q[ZK_NJ],
+                      zk_clearance_t *c)
+{
+    if (zk_clearance(m, q, p->boxes, p->n_boxes, NULL, NULL, c) != ZK_OK) {
+        /* a non-finite configuration counts as touching */
+        c->clearance = -INFINITY;
+        c->link = c->obstacle = -1;
+    }
+}
+
+/* The joint move from a to b (SPEC 10.3): configurations
+ * a + (b - a) j / (n + 1), j = 1..n. */
+static void zk__move(const zk_model_t *m, const zk_path_plan_t *p, const double a[ZK_NJ],
+                     const double b[ZK_NJ], zk_point_clearance_t *out)
+{
+    int n = p->n_move;
+    for (int j = 1; j <= n; j++) {
+        double f = (double)j / (double)(n + 1), qj[ZK_NJ];
+        for (int i = 0; i < ZK_NJ; i++) qj[i] = a[i] + (b[i] - a[i]) * f;
+        zk_clearance_t c;
+        zk__clear(m, p, qj, &c);
+        if (c.clearance <= p->margin) out->move_bad++;
+        if (c.clearance < out->move || out->move_j == 0) {
+            out->move = c.clearance;
+            out->move_link = (short)c.link;
+            out->move_obstacle = (short)c.obstacle;
+            out->move_j = (short)j;
+        }
+    }
+}
+
+static void zk__unchecked(zk_point_clearance_t *c)
+{
+    c->at = c->move = INFINITY;
+    c->at_link = c->at_obstacle = c->move_link = c->move_obstacle = -1;
+    c->move_j = c->move_bad = 0;
+}
+
+int zk_path_solve_clear(const zk_model_t *m, const zk_path_plan_t *p, const double *t,
+                        double q[][ZK_NJ], unsigned char *feasible, zk_point_clearance_t *clr)
+{
+    if (p->n_boxes == 0) {
+        if (clr)
+            for (int k = 1; k < p->n; k++) zk__unchecked(&clr[k]);
+        return zk_path_solve(m, p, t, q, feasible);
+    }
+    memcpy(q[0], p->q_start, sizeof q[0]);
+    feasible[0] = 1;
+    const double *last = q[0] + 1; /* the last joints with IK */
+    int bad = 0, prev_ik = 1;
+    for (int k = 1; k < p->n; k++) {
+        zk_point_clearance_t c;
+        zk__unchecked(&c);
+        double x = zk_path_track(p, k, t);
+        q[k][0] = x;
+        zk_status st = zk_ik_nearest(m, &p->target[k], x, p->cfg[k], last, p->speeds + 1,
+                                     q[k] + 1);
+        if (st == ZK_OK) {
+            zk_clearance_t at;
+            zk__clear(m, p, q[k], &at);
+            c.at = at.clearance;
+            c.at_link = (short)at.link;
+            c.at_obstacle = (short)at.obstacle;
+            /* too close is infeasible, but the joints are real: kept */
+            feasible[k] = at.clearance > p->margin;
+            bad += !feasible[k];
+            last = q[k] + 1;
+            if (p->move_entry[k] && prev_ik) {
+                zk__move(m, p, q[k - 1], q[k], &c);
+                bad += c.move_bad;
+            }
+            prev_ik = 1;
+        } else {
+            feasible[k] = 0;
+            memcpy(q[k] + 1, last, ZK_NARM * sizeof(double));
+            bad++;
+            prev_ik = 0;
+        }
+        if (clr) clr[k] = c;
+    }
+    return bad;
+}
+
 int zk_path_solve(const zk_model_t *m, const zk_path_plan_t *p, const double *t,
                   double q[][ZK_NJ], unsigned char *feasible)
 {
+    if (p->n_boxes > 0) return zk_path_solve_clear(m, p, t, q, feasible, NULL);
     memcpy(q[0], p->q_start, sizeof q[0]);
     feasible[0] = 1;
     const double *last = q[0] + 1; /* the last feasible joints */

@@ -3,6 +3,7 @@
 #include "zednik/request.h"
 #include "zednik/fk.h"
 #include "zednik/ik.h"
+#include "zednik/loss.h"
 #include "request_priv.h"
 #include "strbuf.h"
 #include "zk_math.h"
@@ -34,6 +35,9 @@ void zk_response_error(zk_response_t *resp, zk_status st, const char *msg)
     resp->status = st;
     resp->loss = NAN;
     for (int j = 0; j < ZK_NCRIT; j++) resp->criteria[j] = NAN;
+    resp->clearance = NAN;
+    resp->clearance_point = resp->clearance_joint_move = -1;
+    resp->clearance_link = resp->clearance_obstacle = -1;
     zk__sb_t sb;
     zk__sb_init(&sb, resp->message, sizeof resp->message);
     zk__sb_str(&sb, msg);
@@ -252,7 +256,8 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
             zk__range(&sb, 0, ZK_MAX_WEIGHT);
             return st;
         }
-        wsum += w;
+        /* without obstacles the sixth weighs nothing (SPEC 10.3) */
+        if (j != ZK_CRIT_CLEARANCE || r->n_obstacles > 0) wsum += w;
     }
     if (!(wsum > 0)) {
         st = zk__bad(&sb, ZK_ERANGE, "criteria_coefficients", -1);
@@ -312,6 +317,40 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         st = zk__bad(&sb, ZK_ERANGE, "exact_intervals", -1);
         zk__sb_int(&sb, r->exact_intervals);
         zk__sb_str(&sb, " is not true (1) or false (0)");
+        return st;
+    }
+    /* obstacles and the margin (SPEC 10.2-10.3) */
+    if (r->n_obstacles < 0 || r->n_obstacles > ZK_MAX_OBSTACLES) {
+        st = zk__bad(&sb, ZK_ESIZE, "obstacles", -1);
+        zk__sb_int(&sb, r->n_obstacles);
+        zk__sb_str(&sb, r->n_obstacles < 0 ? " obstacles" : " obstacles exceed the maximum ");
+        if (r->n_obstacles >= 0) zk__sb_int(&sb, ZK_MAX_OBSTACLES);
+        return st;
+    }
+    for (int b = 0; b < r->n_obstacles; b++) {
+        zk_box_t box;
+        char inner[ZK_MSG_MAX];
+        st = zk_box_prepare(&r->obstacles[b], &box, inner, sizeof inner);
+        if (st) {
+            zk__bad(&sb, st, "obstacles", b);
+            zk__sb_str(&sb, inner);
+            return st;
+        }
+        /* normalized in place, as the poses' quaternions */
+        double *q = r->obstacles[b].q;
+        double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+        for (int i = 0; i < 4; i++) q[i] /= n;
+    }
+    if (!isfinite(r->clearance_margin)) {
+        st = zk__bad(&sb, ZK_ENONFINITE, "clearance_margin", -1);
+        zk__sb_str(&sb, "non-finite number");
+        return st;
+    }
+    if (!(r->clearance_margin >= 0 && r->clearance_margin <= ZK_MAX_CLEARANCE_MARGIN)) {
+        st = zk__bad(&sb, ZK_ERANGE, "clearance_margin", -1);
+        zk__sb_num(&sb, r->clearance_margin);
+        zk__sb_str(&sb, " m outside ");
+        zk__range(&sb, 0, ZK_MAX_CLEARANCE_MARGIN);
         return st;
     }
     /* the start must have joints (checks the seed's reproduction) */

@@ -1,6 +1,8 @@
-/* zednik/loss.h - the five criteria of a joint path and the loss (SPEC 3):
+/* zednik/loss.h - the criteria of a joint path and the loss (SPEC 3):
  * time, worst cond_t, worst cond_r, joint-limit and track-limit closeness,
- * weighted; an infeasible path scores 1e9 + its count of infeasible points. */
+ * and with obstacles the clearance (SPEC 10.3: 0.1 m / least clearance),
+ * weighted; an infeasible path scores 1e9 + its count of infeasible points
+ * (and joint-move configurations). */
 #ifndef ZEDNIK_LOSS_H
 #define ZEDNIK_LOSS_H
 
@@ -16,6 +18,7 @@ extern "C" {
 #define ZK_CRIT_COND_R 2
 #define ZK_CRIT_LIMITS 3
 #define ZK_CRIT_TRACK 4
+#define ZK_CRIT_CLEARANCE 5 /* 0.1 m / least clearance; 0 without obstacles */
 #define ZK_INFEASIBLE_LOSS 1e9
 
 /* One group's share of the criteria: the time of the segments ending at
@@ -36,7 +39,15 @@ void zk_criteria_parts(const zk_model_t *m, const double q[][ZK_NJ],
                        const double speeds[ZK_NJ], zk_cond_mode mode,
                        zk_group_parts_t *parts, int n_groups);
 
-/* The five criteria from the groups' parts. */
+/* Adds the clearance checks of zk_path_solve_clear to the parts: each
+ * point's infeasible joint-move configurations to its group's count, and
+ * criterion 6 as the group's maximum of 0.1 m / c over its checked
+ * configurations (+inf for c <= 0). Only for a plan with obstacles. */
+void zk_clearance_parts(const zk_path_plan_t *plan, const zk_point_clearance_t *clr,
+                        zk_group_parts_t *parts);
+
+/* The criteria from the groups' parts (criterion 6 is 0 without
+ * obstacles). */
 void zk_criteria_reduce(const zk_group_parts_t *parts, int n_groups, double crit[ZK_NCRIT]);
 
 /* Criteria of a whole path (every point in one group). */
@@ -44,7 +55,9 @@ void zk_criteria(const zk_model_t *m, const double q[][ZK_NJ],
                  const unsigned char *feasible, int n, const double speeds[ZK_NJ],
                  zk_cond_mode mode, double crit[ZK_NCRIT]);
 
-/* sum w_j crit_j (terms with w_j = 0 left out), or 1e9 + infeasible. */
+/* sum w_j crit_j (terms with w_j = 0 left out, and criterion 6 when it is
+ * 0: a path without obstacles scores as before, bit for bit), or 1e9 +
+ * infeasible. */
 double zk_loss_of(const double w[ZK_NCRIT], const double crit[ZK_NCRIT], int infeasible);
 
 #ifdef __cplusplus

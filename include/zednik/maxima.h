@@ -26,12 +26,14 @@
  * 1e16); other criteria may still be +inf (a singular configuration). */
 #define ZK_MAX_WEIGHT 1e6    /* criteria_coefficients within [0, 1e6] */
 #define ZK_MIN_SPEED 1e-6    /* max_joint_speeds >= 1e-6 m/s or rad/s */
-#define ZK_NCRIT 5           /* criteria of SPEC 3 */
+#define ZK_NCRIT 6           /* criteria of SPEC 3 and clearance (SPEC 10.3) */
+#define ZK_NCRIT_BASE 5      /* without obstacles: the five of SPEC 3 */
 #define ZK_NM_CACHE 64       /* optimizer: remembered evaluations */
 #define ZK_MSG_MAX 320       /* validation / parse message buffer, bytes */
 
 /* Clearance (SPEC 10). */
 #define ZK_NLINKS 4          /* the arm's capsules: base, lower_arm, elbow, forearm */
 #define ZK_MAX_OBSTACLES 64  /* oriented boxes per request */
+#define ZK_MAX_CLEARANCE_MARGIN 1.0 /* clearance_margin within [0, 1] m */
 
 #endif

@@ -30,6 +30,7 @@ typedef struct zk_workspace_t {
     zk_path_plan_t plan;
     double q[ZK_MAX_PATH][ZK_NJ];
     unsigned char feasible[ZK_MAX_PATH];
+    zk_point_clearance_t clr[ZK_MAX_PATH];           /* with obstacles: the checks */
     zk_group_parts_t parts[ZK_MAX_GROUPS];           /* of the last evaluation */
     zk_group_parts_t seed_parts[ZK_OPT_DIAG][ZK_MAX_GROUPS];
     zk_interval_t box[ZK_MAX_GROUPS];

@@ -5,7 +5,13 @@
  *
  * The targets do not depend on the track values, so they are laid out once
  * per request (zk_path_plan); each loss evaluation only solves IK along the
- * plan for a vector t (zk_path_solve). */
+ * plan for a vector t (zk_path_solve).
+ *
+ * With obstacles (SPEC 10.3) the plan holds the prepared boxes, and the
+ * solve checks every point k >= 1 with an IK solution and every joint move
+ * (the entry of a group with lin_interpolation false) at
+ * interpolation_points configurations: at or below clearance_margin is
+ * infeasible like a point without IK. */
 #ifndef ZEDNIK_PATH_H
 #define ZEDNIK_PATH_H
 
@@ -26,10 +32,28 @@ typedef struct zk_path_plan_t {
     double frac[ZK_MAX_PATH];        /* along the entry line; 1 at group poses */
     double q_start[ZK_NJ];           /* the start joints, start_extaxis first */
     double speeds[ZK_NJ];
+    /* clearance (SPEC 10.3); n_boxes = 0: nothing is checked */
+    int n_boxes;
+    int n_move;                      /* joint-move configurations per move (interpolation_points) */
+    double margin;                   /* clearance_margin */
+    unsigned char move_entry[ZK_MAX_PATH]; /* 1: a joint move runs from point k - 1 to k */
+    zk_box_t boxes[ZK_MAX_OBSTACLES];
 } zk_path_plan_t;
 
-/* Lays out the points and finds the start joints (zk_request_start). The
- * request must be validated. */
+/* The clearance checks at one path point k >= 1 (zk_path_solve_clear):
+ * the point's own configuration and the joint move that enters it. A
+ * configuration not checked has clearance +inf and link, obstacle -1. */
+typedef struct zk_point_clearance_t {
+    double at;                       /* the point's clearance (+inf: no IK, or no boxes) */
+    double move;                     /* least over the joint move's configurations */
+    short at_link, at_obstacle;
+    short move_link, move_obstacle;
+    short move_j;                    /* the least one's j (1..n); 0: no joint move */
+    short move_bad;                  /* the joint move's configurations at or below the margin */
+} zk_point_clearance_t;
+
+/* Lays out the points, prepares the obstacles and finds the start joints
+ * (zk_request_start). The request must be validated. */
 zk_status zk_path_plan(const zk_model_t *m, const zk_request_t *r, zk_path_plan_t *plan,
                        char *msg, size_t msglen);
 
@@ -43,6 +67,15 @@ double zk_path_track(const zk_path_plan_t *plan, int k, const double *t);
  * number of infeasible points. */
 int zk_path_solve(const zk_model_t *m, const zk_path_plan_t *plan, const double *t,
                   double q[][ZK_NJ], unsigned char *feasible);
+
+/* zk_path_solve with the clearance checks of SPEC 10.3 reported in clr[k]
+ * (may be NULL; clr[0] is left alone). A point with IK whose clearance is
+ * at or below the margin gets feasible[k] = 0 but keeps its joints, and the
+ * next point starts from them. Returns the infeasible points plus the
+ * infeasible joint-move configurations. Without boxes this is exactly
+ * zk_path_solve (clr[k] then says "not checked"). */
+int zk_path_solve_clear(const zk_model_t *m, const zk_path_plan_t *plan, const double *t,
+                        double q[][ZK_NJ], unsigned char *feasible, zk_point_clearance_t *clr);
 
 /* Spherical linear interpolation on the shorter arc, unit quaternions. */
 void zk_slerp(const double a[4], const double b[4], double f, double out[4]);

@@ -31,7 +31,7 @@ typedef struct zk_request_t {
     double seed[ZK_NARM];               /* joint_state_seed q1..q6 */
     int start_from_joints;              /* 1: the start is (start_extaxis, seed); validation
                                          * sets poses[0] to their FK (JSON poses[0] null) */
-    double weights[ZK_NCRIT];           /* criteria_coefficients (1, 1, 1, 1, 1) */
+    double weights[ZK_NCRIT];           /* criteria_coefficients (1, 1, 1, 1, 1, 1) */
     double speeds[ZK_NJ];               /* max_joint_speeds, track first (model's) */
     int max_feval;                      /* 50 */
     int interpolation_points;           /* 5 */

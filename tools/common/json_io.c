@@ -159,7 +159,14 @@ zk_status zk_json_read_request(const char *text, size_t len, const zk_model_t *m
             if ((st = zk__numbers(v, key, req->seed, ZK_NARM, NULL, msg, cap))) goto done;
             req->has_seed = 1;
         } else if (strcmp(key, "criteria_coefficients") == 0) {
-            if ((st = zk__numbers(v, key, req->weights, ZK_NCRIT, NULL, msg, cap))) goto done;
+            /* five (SPEC 3) or six (clearance, SPEC 10.3; the sixth defaults to 1) */
+            int got = 0;
+            if ((st = zk__numbers(v, key, req->weights, -ZK_NCRIT, &got, msg, cap))) goto done;
+            if (got < ZK_NCRIT_BASE) {
+                st = zk__err(msg, cap, ZK_ESIZE, "%s: %d values, want %d or %d", key, got,
+                             ZK_NCRIT_BASE, ZK_NCRIT);
+                goto done;
+            }
         } else if (strcmp(key, "max_joint_speeds") == 0) {
             if ((st = zk__numbers(v, key, req->speeds, ZK_NJ, NULL, msg, cap))) goto done;
         } else if (strcmp(key, "max_feval") == 0) {
@@ -238,7 +245,7 @@ char *zk_json_response(const zk_response_t *r)
     json_object_set_new(o, "status_message", zk__utf8_string(r->message));
     json_object_set_new(o, "solutions", zk__arr(r->solutions, r->status < 0 && !r->n_path ? 0 : r->n_groups));
     json_object_set_new(o, "loss", zk__num(r->loss));
-    json_object_set_new(o, "criteria", zk__arr(r->criteria, ZK_NCRIT));
+    json_object_set_new(o, "criteria", zk__arr(r->criteria, r->has_clearance ? ZK_NCRIT : ZK_NCRIT_BASE));
     json_object_set_new(o, "fevals", json_integer(r->fevals));
     json_object_set_new(o, "elapsed_s", zk__num(r->elapsed_s));
     json_t *iv = json_array();
@@ -290,7 +297,8 @@ char *zk_json_request(const zk_request_t *r)
     if (r->n_config) json_object_set_new(o, "configuration", cf);
     else json_decref(cf);
     if (r->has_seed) json_object_set_new(o, "joint_state_seed", zk__arr(r->seed, ZK_NARM));
-    json_object_set_new(o, "criteria_coefficients", zk__arr(r->weights, ZK_NCRIT));
+    int nw = r->n_obstacles > 0 || r->weights[ZK_CRIT_CLEARANCE] != 1 ? ZK_NCRIT : ZK_NCRIT_BASE;
+    json_object_set_new(o, "criteria_coefficients", zk__arr(r->weights, nw));
     json_object_set_new(o, "max_joint_speeds", zk__arr(r->speeds, ZK_NJ));
     json_object_set_new(o, "max_feval", json_integer(r->max_feval));
     json_object_set_new(o, "interpolation_points", json_integer(r->interpolation_points));

@@ -113,7 +113,7 @@ zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_
     out->start_extaxis = in->start_extaxis;
     out->has_seed = in->has_seed != 0;
     if (out->has_seed) memcpy(out->seed, in->joint_state_seed, sizeof out->seed);
-    if (in->has_weights) memcpy(out->weights, in->criteria_coefficients, sizeof out->weights);
+    if (in->has_weights) memcpy(out->weights, in->criteria_coefficients, sizeof in->criteria_coefficients);
     if (in->has_speeds) memcpy(out->speeds, in->max_joint_speeds, sizeof out->speeds);
     out->max_feval = in->max_feval;
     out->interpolation_points = in->interpolation_points;
@@ -209,7 +209,7 @@ zk_status zk_lcm_to_response(const zednik_optimize_response_t *in, zk_response_t
         out->intervals[g][1] = in->interval_hi[g];
     }
     out->loss = in->loss;
-    memcpy(out->criteria, in->criteria, sizeof out->criteria);
+    memcpy(out->criteria, in->criteria, sizeof in->criteria);
     out->infeasible = in->infeasible;
     out->fevals = in->fevals;
     out->elapsed_s = in->elapsed_s;

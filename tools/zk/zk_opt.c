@@ -86,10 +86,10 @@ int zk_cmd_loss(int argc, char **argv)
         if (t[g] < lo || t[g] > hi)
             zk_cli_die(&c, "t_%d: %g outside the track bounds [%g, %g]", g + 1, t[g], lo, hi);
     double crit[ZK_NCRIT + 2];
-    int bad;
+    int bad, nc = b->req.n_obstacles > 0 ? ZK_NCRIT : ZK_NCRIT_BASE;
     crit[0] = zk_loss_at(&b->ws, t, crit + 1, &bad);
-    crit[ZK_NCRIT + 1] = bad;
-    zk_cli_print(stdout, crit, ZK_NCRIT + 2);
+    crit[nc + 1] = bad;
+    zk_cli_print(stdout, crit, nc + 2);
     free(b);
     zk_cli_done(&c);
     return 0;
