@@ -226,8 +226,6 @@ def bad(name, **kw):
     json.dump(b, open(d + "/bad_" + name + ".json", "w"))
 bad("short", obst=[0.7, -1.6, 0.075, 0.5, 0.6, 0.075, 1, 0, 0])
 bad("string", obst=[0.7, -1.6, 0.075, 0.5, "0.6", 0.075, 1, 0, 0, 0])
-bad("huge", obst=[1.7e308, -1.6, 0.075, 0.5, 0.6, 0.075, 1, 0, 0, 0])
-bad("hugeh", obst=[0.7, -1.6, 0.075, 1.7e308, 1.7e308, 1.7e308, 1, 0, 0, 0])
 bad("flat", obst=[0.7, -1.6, 0.075, 0.5, 0, 0.075, 1, 0, 0, 0])
 bad("negative", obst=[0.7, -1.6, 0.075, 0.5, 0.6, -0.075, 1, 0, 0, 0])
 bad("quat", obst=[0.7, -1.6, 0.075, 0.5, 0.6, 0.075, 1, 0.1, 0, 0])
@@ -325,7 +323,10 @@ bad "an obstacle with a string" "obstacles[1][4]: not a number" 2 $ZK optimize "
 bad "65 obstacles" "obstacles: 65 obstacles exceed the maximum 64" 2 $ZK optimize "$tmp/bad_many.json"
 bad "clearance_margin a string" "clearance_margin: not a number" 2 $ZK optimize "$tmp/bad_margin.json"
 bad "7 weights" "criteria_coefficients: 7 values, want 5 or 6" 2 $ZK optimize "$tmp/bad_weights7.json"
-for b in huge hugeh flat negative quat; do
+# JSON has no NaN or infinity: a number beyond a double is the decoder's error
+sed 's/\[0.7, -1.6, 0.075, 0.5, 0.6, 0.075,/[0.7, -1.6, 1.8e308, 0.5, 0.6, 0.075,/' "$tmp/obst.json" > "$tmp/bad_huge.json"
+bad "an obstacle's centre of 1.8e308" "real number overflow near '1.8e308'" 2 $ZK optimize "$tmp/bad_huge.json"
+for b in flat negative quat; do
     bad "obstacle $b: refused by validation, naming obstacles[1]" "obstacles[1]" 2 $ZK optimize "$tmp/bad_$b.json"
 done
 for b in margin_neg margin_big; do

@@ -478,12 +478,19 @@ static void test_obstacles_refused(void **st)
     assert_int_equal(back.n_obstacles, 2);
     assert_memory_equal(back.obstacles, r.obstacles, 2 * sizeof r.obstacles[0]);
     assert_true(back.clearance_margin == 0.01);
-    /* a flat obstacle: validation names it */
+    /* a flat obstacle, a NaN centre (which JSON cannot carry): validation names them */
     r.obstacles[1].h[2] = 0;
     send_req(&r, 44, "MY_REPLIES");
     assert_int_equal(GR.n, 3);
     assert_true(GR.last.status < 0);
     assert_non_null(strstr(GR.last.status_message, "obstacles[1]"));
+    expect_null_numbers();
+    with_obstacles(&r);
+    r.obstacles[0].c[1] = NAN;
+    send_req(&r, 45, "MY_REPLIES");
+    assert_int_equal(GR.n, 4);
+    assert_int_equal(GR.last.status, ZK_ENONFINITE);
+    assert_non_null(strstr(GR.last.status_message, "obstacles[0]"));
     expect_null_numbers();
 }
 

@@ -161,8 +161,8 @@ zk_status zk_json_read_request(const char *text, size_t len, const zk_model_t *m
         } else if (strcmp(key, "criteria_coefficients") == 0) {
             /* 5 or 6: without the sixth (clearance, SPEC 10.3) it stays 1 */
             long n = json_is_array(v) ? (long)json_array_size(v) : 0;
-            if (json_is_array(v) && n != ZK_NCRIT - 1 && n != ZK_NCRIT) {
-                st = zk__err(msg, cap, ZK_ESIZE, "%s: %ld values, want %d or %d", key, n, ZK_NCRIT - 1, ZK_NCRIT);
+            if (json_is_array(v) && n != ZK_NCRIT_BASE && n != ZK_NCRIT) {
+                st = zk__err(msg, cap, ZK_ESIZE, "%s: %ld values, want %d or %d", key, n, ZK_NCRIT_BASE, ZK_NCRIT);
                 goto done;
             }
             if ((st = zk__numbers(v, key, req->weights, (int)n, NULL, msg, cap))) goto done;
@@ -261,7 +261,7 @@ char *zk_json_response(const zk_response_t *r)
     json_object_set_new(o, "solutions", zk__arr(r->solutions, r->status < 0 && !r->n_path ? 0 : r->n_groups));
     json_object_set_new(o, "loss", zk__num(r->loss));
     /* six criteria with obstacles, the five of SPEC 3 without (SPEC 10.3) */
-    json_object_set_new(o, "criteria", zk__arr(r->criteria, r->has_clearance ? ZK_NCRIT : ZK_NCRIT - 1));
+    json_object_set_new(o, "criteria", zk__arr(r->criteria, r->has_clearance ? ZK_NCRIT : ZK_NCRIT_BASE));
     json_object_set_new(o, "fevals", json_integer(r->fevals));
     json_object_set_new(o, "elapsed_s", zk__num(r->elapsed_s));
     json_t *iv = json_array();
@@ -280,10 +280,11 @@ char *zk_json_response(const zk_response_t *r)
         json_array_append_new(pl, json_pack("[sii]", kind, g, i < 0 ? -i : i));
     }
     json_object_set_new(o, "path_labels", pl);
-    /* last, so that an answer without obstacles reads as before up to them */
+    /* last, so that an answer without obstacles reads as before up to them;
+     * clearance_at null also when no configuration was checked (no link) */
     json_object_set_new(o, "clearance", r->has_clearance ? zk__num(r->clearance) : json_null());
     json_object_set_new(o, "clearance_at",
-                        r->has_clearance ? json_pack("{sisisssi}", "point", r->clearance_point, "joint_move",
+                        r->has_clearance && r->clearance_link >= 0 ? json_pack("{sisisssi}", "point", r->clearance_point, "joint_move",
                                                      r->clearance_joint_move, "link",
                                                      zk_link_name(r->clearance_link), "obstacle",
                                                      r->clearance_obstacle)
@@ -321,10 +322,8 @@ char *zk_json_request(const zk_request_t *r)
     if (r->n_config) json_object_set_new(o, "configuration", cf);
     else json_decref(cf);
     if (r->has_seed) json_object_set_new(o, "joint_state_seed", zk__arr(r->seed, ZK_NARM));
-    /* five weights while the sixth (clearance) is its default 1: the
-     * requests written without obstacles stay as they were */
-    json_object_set_new(o, "criteria_coefficients",
-                        zk__arr(r->weights, r->weights[ZK_NCRIT - 1] == 1.0 ? ZK_NCRIT - 1 : ZK_NCRIT));
+    int nw = r->n_obstacles > 0 || r->weights[ZK_CRIT_CLEARANCE] != 1 ? ZK_NCRIT : ZK_NCRIT_BASE;
+    json_object_set_new(o, "criteria_coefficients", zk__arr(r->weights, nw));
     json_object_set_new(o, "max_joint_speeds", zk__arr(r->speeds, ZK_NJ));
     json_object_set_new(o, "max_feval", json_integer(r->max_feval));
     json_object_set_new(o, "interpolation_points", json_integer(r->interpolation_points));

@@ -107,9 +107,9 @@ zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_
         return ZK_ESIZE;
     }
     /* 0: the defaults; 5: the sixth (clearance) stays 1 */
-    if (in->n_weights != 0 && (in->n_weights < ZK_NCRIT - 1 || in->n_weights > ZK_NCRIT)) {
+    if (in->n_weights != 0 && (in->n_weights < ZK_NCRIT_BASE || in->n_weights > ZK_NCRIT)) {
         snprintf(msg, cap, "criteria_coefficients: n_weights %d, want 0 (the defaults), %d or %d",
-                 in->n_weights, ZK_NCRIT - 1, ZK_NCRIT);
+                 in->n_weights, ZK_NCRIT_BASE, ZK_NCRIT);
         return ZK_ESIZE;
     }
     out->n_poses = in->n_poses;
@@ -235,7 +235,7 @@ void zk_lcm_from_response(const zk_response_t *r, int64_t id, zednik_optimize_re
     o->clearance = r->has_clearance ? r->clearance : NAN;
     o->clearance_point = r->has_clearance ? r->clearance_point : 0;
     o->clearance_joint_move = r->has_clearance ? r->clearance_joint_move : 0;
-    o->clearance_link = (char *)(r->has_clearance ? zk_link_name(r->clearance_link) : "");
+    o->clearance_link = (char *)(r->has_clearance && r->clearance_link >= 0 ? zk_link_name(r->clearance_link) : "");
     o->clearance_obstacle = r->has_clearance ? r->clearance_obstacle : -1;
 }
 
@@ -254,7 +254,7 @@ zk_status zk_lcm_to_response(const zednik_optimize_response_t *in, zk_response_t
         out->intervals[g][1] = in->interval_hi[g];
     }
     out->loss = in->loss;
-    memcpy(out->criteria, in->criteria, sizeof out->criteria);
+    memcpy(out->criteria, in->criteria, sizeof in->criteria);
     out->infeasible = in->infeasible;
     out->fevals = in->fevals;
     out->elapsed_s = in->elapsed_s;
@@ -272,6 +272,7 @@ zk_status zk_lcm_to_response(const zednik_optimize_response_t *in, zk_response_t
     out->clearance_link = -1;
     for (int i = 0; i < ZK_NLINKS; i++)
         if (in->clearance_link && strcmp(in->clearance_link, zk_link_name(i)) == 0) out->clearance_link = i;
-    if (out->has_clearance && out->clearance_link < 0) return ZK_EPARSE;
+    /* "" is no link (nothing checked); any other name must be a link's */
+    if (in->clearance_link && in->clearance_link[0] && out->clearance_link < 0) return ZK_EPARSE;
     return ZK_OK;
 }

@@ -91,10 +91,10 @@ int zk_cmd_loss(int argc, char **argv)
     /* loss, the five criteria of SPEC 3, infeasible[, clearance]: the
      * sixth criterion (0.1 m / clearance) is not printed, its clearance is */
     double out[ZK_NCRIT + 2], crit[ZK_NCRIT];
-    int bad, n = ZK_CRIT_CLEARANCE + 2;
+    int bad, n = ZK_NCRIT_BASE + 2;
     out[0] = zk_loss_at(&b->ws, t, crit, &bad);
-    memcpy(out + 1, crit, ZK_CRIT_CLEARANCE * sizeof *crit);
-    out[ZK_CRIT_CLEARANCE + 1] = bad;
+    memcpy(out + 1, crit, ZK_NCRIT_BASE * sizeof *crit);
+    out[ZK_NCRIT_BASE + 1] = bad;
     if (b->req.n_obstacles > 0) {
         zk_response_at(&b->ws, t, &b->resp);
         out[n++] = b->resp.clearance;
