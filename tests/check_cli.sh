@@ -115,6 +115,17 @@ $ZK fk 1.5 0 -2 0 0 0 9 2> "$tmp/fk.err" > /dev/null
 $ZK fk 1.203 0 1.3264502315156905 1.5707963267948966 0 0 0 2> "$tmp/fk.err" > /dev/null
 [ ! -s "$tmp/fk.err" ] && ok "fk on the limits themselves: no warning" || no "fk on the limits: $(cat "$tmp/fk.err")"
 
+# zk clearance (SPEC 10.3) is listed, reads its request from stdin, and
+# its least clearance is the least of the four links
+$ZK --help | grep -q '^  clearance  ' && ok "zk --help lists clearance" || no "zk --help: no clearance"
+printf '%s\n' '{"poses": [[2.14, 0, 2.556, 0, 0.7071067811865476, 0, 0.7071067811865476],' \
+    '[1.6, 0.3, 1.2, 0, 1, 0, 0]], "group_sizes": [1], "obstacles": [[1.2, 0.4, 2.4, 0.1, 0.2, 0.3, 1, 0, 0, 0]]}' \
+    > "$tmp/box.json"
+cl=$($ZK clearance - $q < "$tmp/box.json")
+echo "$cl" | awk 'NR <= 4 { if (NR == 1 || $2 < m) { m = $2; l = $1 } if ($3 != 0) bad = 1 }
+    NR == 5 { if ($1 != "least" || $2 != m || $3 != l || $4 != 0) bad = 1 } END { exit bad || NR != 5 }' \
+    && ok "zk clearance from stdin: four links, the least of them last" || no "zk clearance: $cl"
+
 # bad input: exit 2, exactly one line on stderr naming the problem
 bad() { ZK_EXPECT_QUIET=1 expect_error "bad input: $1" 2 "$2" "${@:3}"; } # name, fragment, command...
 bad "fk with 2 values" "want 7 joint values" $ZK fk 1 2
