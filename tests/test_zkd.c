@@ -459,13 +459,21 @@ static void test_obstacles_refused(void **st)
     send_raw(buf, n - 1); /* the same, truncated: dropped */
     assert_int_equal(GR.n, 1);
     assert_int_equal(S->undecodable, 1);
+    /* 64, the maximum: decoded and answered */
+    m.request_id = 40;
+    m.n_obstacles = ZK_MAX_OBSTACLES;
+    n = zednik_optimize_request_t_encode(buf, 0, sizeof buf, &m);
+    assert_true(n > 0);
+    send_raw(buf, n);
+    assert_int_equal(GR.n, 2);
+    assert_true(GR.last.request_id == 40 && GR.last.status >= 0 && GR.last.has_clearance);
     /* seven weights */
     zk_lcm_from_request(&r, 42, "MY_REPLIES", &m, CFG, CFGP);
     m.n_weights = 7;
     n = zednik_optimize_request_t_encode(buf, 0, sizeof buf, &m);
     assert_true(n > 0);
     send_raw(buf, n);
-    assert_int_equal(GR.n, 2);
+    assert_int_equal(GR.n, 3);
     assert_int_equal(GR.last.status, ZK_ESIZE);
     assert_non_null(strstr(GR.last.status_message, "criteria_coefficients: n_weights 7"));
     /* five weights: the sixth is the default 1, as in JSON */
@@ -481,14 +489,14 @@ static void test_obstacles_refused(void **st)
     /* a flat obstacle, a NaN centre (which JSON cannot carry): validation names them */
     r.obstacles[1].h[2] = 0;
     send_req(&r, 44, "MY_REPLIES");
-    assert_int_equal(GR.n, 3);
+    assert_int_equal(GR.n, 4);
     assert_true(GR.last.status < 0);
     assert_non_null(strstr(GR.last.status_message, "obstacles[1]"));
     expect_null_numbers();
     with_obstacles(&r);
     r.obstacles[0].c[1] = NAN;
     send_req(&r, 45, "MY_REPLIES");
-    assert_int_equal(GR.n, 4);
+    assert_int_equal(GR.n, 5);
     assert_int_equal(GR.last.status, ZK_ENONFINITE);
     assert_non_null(strstr(GR.last.status_message, "obstacles[0]"));
     expect_null_numbers();
