@@ -138,12 +138,68 @@ static void test_infeasible_and_weights(void **st)
     assert_int_equal(p.infeasible, 1);
 }
 
+/* Criterion 6 (SPEC 10.3): 0 without obstacles and then left out of the
+ * sum (the loss is the five-term sum bit for bit); per group the maximum
+ * of 0.1 m / c over its points and joint-move configurations; the joint
+ * moves' infeasible configurations counted in their group. */
+static void test_clearance_criterion(void **st)
+{
+    (void)st;
+    double c[ZK_NCRIT] = {3.1, 5.3, 7.7, 11.9, 13.3, 0}, w[ZK_NCRIT] = {1.5, 1.25, 0.75, 2, 3, 1};
+    double five = 0;
+    for (int j = 0; j < ZK_NCRIT_BASE; j++) five += w[j] * c[j];
+    assert_true(zk_loss_of(w, c, 0) == five);
+    c[ZK_CRIT_CLEARANCE] = 0.4;
+    assert_true(zk_loss_of(w, c, 0) == five + 0.4);
+    w[ZK_CRIT_CLEARANCE] = 2.5;
+    assert_true(zk_loss_of(w, c, 0) == five + 2.5 * 0.4);
+    w[ZK_CRIT_CLEARANCE] = 0;
+    c[ZK_CRIT_CLEARANCE] = INFINITY;
+    assert_true(zk_loss_of(w, c, 0) == five); /* weight 0: left out even at +inf */
+    /* the parts: group 0 has points 1, 2 (with a joint move), group 1 point 3 */
+    static zk_path_plan_t plan;
+    plan.n = 4;
+    plan.n_groups = 2;
+    plan.group[0] = -1;
+    plan.group[1] = plan.group[2] = 0;
+    plan.group[3] = 1;
+    zk_point_clearance_t clr[4];
+    for (int k = 0; k < 4; k++)
+        clr[k] = (zk_point_clearance_t){INFINITY, INFINITY, -1, -1, -1, -1, 0, 0};
+    clr[1].at = 0.5;
+    clr[2].at = 0.2;
+    clr[2].move = 0.08;
+    clr[2].move_j = 2;
+    clr[3].at = 0.25;
+    clr[3].move = -0.01; /* inside an obstacle: +inf, and counted */
+    clr[3].move_j = 1;
+    clr[3].move_bad = 2;
+    zk_group_parts_t parts[2];
+    memset(parts, 0, sizeof parts);
+    parts[1].infeasible = 1;
+    zk_clearance_parts(&plan, clr, parts);
+    zk_assert_near(parts[0].c[ZK_CRIT_CLEARANCE], 0.1 / 0.08, 0, "group 0: its joint move is closest");
+    assert_true(isinf(parts[1].c[ZK_CRIT_CLEARANCE]));
+    assert_int_equal(parts[0].infeasible, 0);
+    assert_int_equal(parts[1].infeasible, 3);
+    double red[ZK_NCRIT];
+    zk_criteria_reduce(parts, 1, red);
+    zk_assert_near(red[ZK_CRIT_CLEARANCE], 0.1 / 0.08, 0, "reduced over group 0");
+    /* without obstacles the parts' sixth entry stays 0 */
+    double q[2][ZK_NJ] = {{0}, {0.1, 0.2, 0, 0, 0, 0.4, 0}};
+    unsigned char ok[2] = {1, 1};
+    double v[ZK_NJ] = {1, 1, 1, 1, 1, 1, 1};
+    zk_criteria(&M, (const double(*)[ZK_NJ])q, ok, 2, v, ZK_COND_ROWS, red);
+    assert_true(red[ZK_CRIT_CLEARANCE] == 0);
+}
+
 int main(void)
 {
     zk_model_nominal(&M);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_criteria_recomputed),
         cmocka_unit_test(test_infeasible_and_weights),
+        cmocka_unit_test(test_clearance_criterion),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,7 +1,9 @@
 /* tests/test_path.c - the path of SPEC 5.1: group splitting, interpolation
  * count and fractions, slerp endpoints and the shorter arc, track
- * interpolation, continuity of the nearest rule along a long line, and
- * infeasible points. */
+ * interpolation, continuity of the nearest rule along a long line,
+ * infeasible points, and the clearance checks of SPEC 10.3 (a box that
+ * only the joint move's swing hits, a point too close that keeps its
+ * joints, no boxes: nothing checked). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -148,6 +150,101 @@ static void test_continuity_and_infeasible(void **st)
     zk_assert_near(q[1][0], 1.0, 0, "track of the infeasible point");
 }
 
+/* From q = 0 a joint move to q1 = 150 deg (SPEC 10.3: configurations
+ * q1 = 25, 50, .. 125 deg at interpolation_points 5); a cube of 0.2 on the
+ * forearm's line at q1 = 75 deg, 1.2 m from the S axis, is hit only by
+ * the swing's third configuration. */
+static void swing_request(zk_request_t *r)
+{
+    zk_test_start_at_zero(r, &M);
+    double qp[ZK_NJ] = {0, 150 * M_PI / 180, 0, 0, 0, 0, 0};
+    zk_tf_t t;
+    zk_fk_tool(&M, qp, &t);
+    zk_pose_from_tf(&t, &r->poses[r->n_poses++]);
+    r->n_groups = r->n_lin = 1;
+    r->group_sizes[0] = 1;
+    r->lin_interpolation[0] = 0;
+    r->interpolation_points = 5;
+    const double a = 75 * M_PI / 180;
+    r->n_obstacles = 1;
+    r->obstacles[0] = (zk_obstacle_t){{1.2 * cos(a), 1.2 * sin(a), 2.556}, {0.1, 0.1, 0.1}, {1, 0, 0, 0}};
+}
+
+static void test_clearance_checks(void **st)
+{
+    (void)st;
+    static double q[ZK_MAX_PATH][ZK_NJ], q2[ZK_MAX_PATH][ZK_NJ];
+    static unsigned char ok[ZK_MAX_PATH], ok2[ZK_MAX_PATH];
+    static zk_point_clearance_t c[ZK_MAX_PATH];
+    char msg[ZK_MSG_MAX];
+    zk_request_t r;
+    swing_request(&r);
+    assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_OK);
+    assert_int_equal(zk_path_plan(&M, &r, &P, msg, sizeof msg), ZK_OK);
+    assert_int_equal(P.n, 2);
+    assert_int_equal(P.n_boxes, 1);
+    assert_int_equal(P.move_entry[1], 1);
+    double t = 0;
+    assert_int_equal(zk_path_solve_clear(&M, &P, &t, q, ok, c), 1);
+    assert_int_equal(ok[1], 1);            /* the pose itself is clear */
+    zk_assert_near(q[1][1], 150 * M_PI / 180, 1e-9, "the pose's q1");
+    assert_true(c[1].at > 0.5);
+    assert_int_equal(c[1].move_bad, 1);
+    assert_int_equal(c[1].move_j, 3);      /* q1 = 75 deg */
+    assert_int_equal(c[1].move_link, ZK_LINK_FOREARM);
+    assert_int_equal(c[1].move_obstacle, 0);
+    assert_true(c[1].move == -0.12);       /* the forearm's axis runs through the cube */
+    /* the same through zk_path_solve (no report) */
+    assert_int_equal(zk_path_solve(&M, &P, &t, q2, ok2), 1);
+    assert_memory_equal(q2, q, (size_t)P.n * sizeof q[0]);
+    /* the neighbours of the hit configuration are clear: by hand, the
+     * cube's corner is 0.1 sqrt 2 from its centre, the forearm 25 deg off */
+    zk_clearance_t cl;
+    double q50[ZK_NJ] = {0, 50 * M_PI / 180, 0, 0, 0, 0, 0};
+    assert_int_equal(zk_clearance(&M, q50, P.boxes, 1, NULL, NULL, &cl), ZK_OK);
+    assert_true(cl.clearance > 0);
+    /* a straight entry line instead of the joint move is not a joint move */
+    r.lin_interpolation[0] = 1;
+    assert_int_equal(zk_path_plan(&M, &r, &P, msg, sizeof msg), ZK_OK);
+    assert_int_equal(P.move_entry[P.n - 1], 0);
+    /* interpolation_points 0: no swing configurations to check */
+    swing_request(&r);
+    r.interpolation_points = 0;
+    assert_int_equal(zk_path_plan(&M, &r, &P, msg, sizeof msg), ZK_OK);
+    assert_int_equal(zk_path_solve_clear(&M, &P, &t, q, ok, c), 0);
+    assert_int_equal(c[1].move_j, 0);
+    assert_true(isinf(c[1].move));
+    /* a margin above the pose's clearance: the point is infeasible but
+     * keeps its joints (the next point starts from them), and each swing
+     * configuration at or below the margin counts one more */
+    swing_request(&r);
+    r.clearance_margin = 0.95;
+    assert_int_equal(zk_path_plan(&M, &r, &P, msg, sizeof msg), ZK_OK);
+    int bad = zk_path_solve_clear(&M, &P, &t, q, ok, c);
+    assert_int_equal(ok[1], 0);
+    assert_true(c[1].at <= 0.95);
+    zk_assert_near(q[1][1], 150 * M_PI / 180, 1e-9, "joints kept");
+    assert_true(c[1].move_bad >= 1);
+    assert_int_equal(bad, 1 + c[1].move_bad);
+    int count = 0;
+    for (int j = 1; j <= 5; j++) {
+        double qj[ZK_NJ];
+        for (int i = 0; i < ZK_NJ; i++) qj[i] = q[0][i] + (q[1][i] - q[0][i]) * j / 6.0;
+        assert_int_equal(zk_clearance(&M, qj, P.boxes, 1, NULL, NULL, &cl), ZK_OK);
+        count += cl.clearance <= 0.95;
+    }
+    assert_int_equal(c[1].move_bad, count);
+    /* no boxes: exactly zk_path_solve, nothing checked */
+    swing_request(&r);
+    r.n_obstacles = 0;
+    assert_int_equal(zk_path_plan(&M, &r, &P, msg, sizeof msg), ZK_OK);
+    assert_int_equal(zk_path_solve_clear(&M, &P, &t, q, ok, c), 0);
+    assert_int_equal(zk_path_solve(&M, &P, &t, q2, ok2), 0);
+    assert_memory_equal(q2, q, (size_t)P.n * sizeof q[0]);
+    assert_true(isinf(c[1].at) && isinf(c[1].move));
+    assert_int_equal(c[1].at_link, -1);
+}
+
 int main(void)
 {
     zk_model_nominal(&M);
@@ -155,6 +252,7 @@ int main(void)
         cmocka_unit_test(test_layout),
         cmocka_unit_test(test_slerp),
         cmocka_unit_test(test_continuity_and_infeasible),
+        cmocka_unit_test(test_clearance_checks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
