@@ -196,6 +196,77 @@ static void test_range_messages(void **st)
     assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_OK);
 }
 
+/* Obstacles and clearance_margin (SPEC 10.2-10.3): each field of a box
+ * wrong in turn, named with the obstacle's index; over the maximum; the
+ * margin's range; the sixth weight; quaternions normalized in place. */
+static void test_obstacles(void **st)
+{
+    (void)st;
+    const zk_obstacle_t ok = {{1, 2, 0.5}, {0.5, 0.1, 0.5}, {1, 0, 0, 0}};
+    zk_request_t r = R0;
+    char msg[ZK_MSG_MAX];
+    /* defaults: no obstacles, margin 0, the sixth weight 1 */
+    assert_int_equal(r.n_obstacles, 0);
+    assert_true(r.clearance_margin == 0);
+    assert_true(r.weights[5] == 1);
+    r.n_obstacles = 4;
+    for (int i = 0; i < 4; i++) r.obstacles[i] = ok;
+    r.obstacles[2].q[0] = 0.9996; /* within 1e-3: normalized */
+    assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_OK);
+    assert_true(r.obstacles[2].q[0] == 1);
+    struct { int field, idx; double v; zk_status want; const char *msg; } cases[] = {
+        {0, 0, NAN, ZK_ENONFINITE, "obstacles[3]: centre[0]: non-finite number"},
+        {0, 2, INFINITY, ZK_ENONFINITE, "obstacles[3]: centre[2]: non-finite number"},
+        {1, 1, 0, ZK_ERANGE, "obstacles[3]: half_extents[1]: 0 must be > 0"},
+        {1, 2, -0.25, ZK_ERANGE, "obstacles[3]: half_extents[2]: -0.25 must be > 0"},
+        {1, 0, NAN, ZK_ENONFINITE, "obstacles[3]: half_extents[0]: non-finite number"},
+        {2, 1, NAN, ZK_ENONFINITE, "obstacles[3]: orientation[1]: non-finite number"},
+        {2, 0, 1.002, ZK_EQUAT, "obstacles[3]: orientation: quaternion norm 1.002 is not within 0.001 of 1"},
+        {2, 0, 0, ZK_EQUAT, "obstacles[3]: orientation: quaternion norm 0 is not within 0.001 of 1"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        zk_request_t b = r;
+        double *f = cases[i].field == 0 ? b.obstacles[3].c : cases[i].field == 1 ? b.obstacles[3].h
+                                                                              : b.obstacles[3].q;
+        f[cases[i].idx] = cases[i].v;
+        zk_status s = zk_request_validate(&b, &M, msg, sizeof msg);
+        if (s != cases[i].want || strcmp(msg, cases[i].msg) != 0)
+            fail_msg("case %zu: status %d (want %d), message '%s' (want '%s')", i, s, cases[i].want, msg,
+                     cases[i].msg);
+    }
+    zk_request_t b = r;
+    b.n_obstacles = ZK_MAX_OBSTACLES + 1;
+    expect_msg(&b, ZK_ESIZE, "obstacles: 65 obstacles exceed the maximum 64");
+    b.n_obstacles = -1;
+    expect_msg(&b, ZK_ESIZE, "obstacles: -1 obstacles");
+    b = r;
+    b.n_obstacles = ZK_MAX_OBSTACLES;
+    for (int i = 0; i < ZK_MAX_OBSTACLES; i++) b.obstacles[i] = ok;
+    assert_int_equal(zk_request_validate(&b, &M, msg, sizeof msg), ZK_OK);
+    /* the margin */
+    b = r;
+    b.clearance_margin = NAN;
+    expect_msg(&b, ZK_ENONFINITE, "clearance_margin: non-finite number");
+    b.clearance_margin = -0.01;
+    expect_msg(&b, ZK_ERANGE, "clearance_margin: -0.01 m outside [0, 1]");
+    b.clearance_margin = 1.5;
+    expect_msg(&b, ZK_ERANGE, "clearance_margin: 1.5 m outside [0, 1]");
+    b.clearance_margin = 1;
+    assert_int_equal(zk_request_validate(&b, &M, msg, sizeof msg), ZK_OK);
+    /* the sixth weight: checked like the others; it alone is enough with
+     * obstacles, and weighs nothing without */
+    b = r;
+    b.weights[5] = -1;
+    expect_msg(&b, ZK_ERANGE, "criteria_coefficients[5]: -1 outside [0, 1e+06]");
+    b.weights[5] = NAN;
+    expect_msg(&b, ZK_ENONFINITE, "criteria_coefficients[5]: non-finite number");
+    for (int j = 0; j < 5; j++) b.weights[j] = 0;
+    b.weights[5] = 1;
+    assert_int_equal(zk_request_validate(&b, &M, msg, sizeof msg), ZK_OK);
+    b.n_obstacles = 0;
+    expect_msg(&b, ZK_ERANGE, "criteria_coefficients: all zero");
+}
+
 /* NULL arguments are ZK_EINVAL with a message, never a crash. */
 static void test_null_arguments(void **st)
 {
@@ -293,6 +364,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_validation_fields),
         cmocka_unit_test(test_range_messages),
+        cmocka_unit_test(test_obstacles),
         cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_start_from_joints),
     };

@@ -397,7 +397,7 @@ int zk_cmd_wall(int argc, char **argv)
         ZK_O_STR("--lcm-url", &s->lcm_url, "URL", "run the optimizer in a zkd at URL (default: in-process)",
                  .alias = "--lcm"),
         ZK_O_LIST("--weights", s->weights, "w1,..,w5", "the criteria coefficients (SPEC 5); default 1,1,1,1,1",
-                  0, 0, ZK_NCRIT_BASE, ZK_NCRIT),
+                  0, 0, ZK_NCRIT_BASE, ZK_NCRIT_BASE),
         ZK_O_INT("--max-feval", &s->max_feval, "N", "the optimizer's budget per cycle; default 50", 1, ZK_MAX_FEVAL),
         ZK_O_INT("--interp", &s->interp, "N", "interpolation points per segment; default 5", 0, ZK_MAX_INTERP),
         ZK_O_LIST("--bounds", s->bounds, "lo,hi", "the track bounds; default -1,1", 0, 0, 2, 2),
