@@ -1,8 +1,10 @@
 /* tests/test_optimize.c - zk_optimize on the wall study's brick cycles:
  * the evaluation cap, answers inside the intervals, joint paths that reach
  * their poses, determinism bit for bit, the trace, the seeding beating the
- * baseline, and the error answers (unreachable pose, empty interval,
- * infeasible, no time). */
+ * baseline, the error answers (unreachable pose, empty interval,
+ * infeasible, no time), and clearance (SPEC 10.3: a track region carved by
+ * obstacles, a margin nothing meets, criterion 6 and its weight, a joint
+ * move's swing, and without obstacles every number as before). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -12,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/json_io.h"
 #include "testutil.h"
 #include "wall/wall_gen.h"
 
@@ -518,6 +521,214 @@ static void test_error_answers_nan(void **st)
     zk_response_error(NULL, ZK_EPARSE, "x"); /* no-op */
 }
 
+/* ---- clearance (SPEC 10.3) ------------------------------------------- */
+
+static zk_obstacle_t aabb(double x0, double x1, double y0, double y1, double z0, double z1)
+{
+    return (zk_obstacle_t){{(x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2},
+                           {(x1 - x0) / 2, (y1 - y0) / 2, (z1 - z0) / 2}, {1, 0, 0, 0}};
+}
+
+/* One pose in front (the FK of a bent arm), reached from q = 0 on a
+ * straight line of 5 points, or by a joint move without interpolation.
+ * Two floor boxes (top z = 0.3, |y| <= 0.5) beside the carriage at
+ * x >= e_r and x <= e_l: the base capsule (start z 0.456, radius 0.30)
+ * meets a box's top edge when it stands within sqrt(0.3^2 - 0.156^2) =
+ * 0.2562 m of it. */
+static void carve_request(zk_request_t *r, int lin, double e_l, double e_r)
+{
+    zk_test_start_at_zero(r, &M);
+    double qp[ZK_NJ] = {0, 0, 0.3, -0.2, 0, 0.5, 0};
+    zk_tf_t t;
+    zk_fk_tool(&M, qp, &t);
+    zk_pose_from_tf(&t, &r->poses[r->n_poses++]);
+    r->n_groups = r->n_lin = 1;
+    r->group_sizes[0] = 1;
+    r->lin_interpolation[0] = lin;
+    r->interpolation_points = lin ? 5 : 0;
+    r->n_obstacles = 2;
+    r->obstacles[0] = aabb(e_r, 3, -0.5, 0.5, 0, 0.3);
+    r->obstacles[1] = aabb(-3, e_l, -0.5, 0.5, 0, 0.3);
+}
+
+static void test_clearance_carved_region(void **st)
+{
+    (void)st;
+    const double reach = sqrt(0.3 * 0.3 - 0.156 * 0.156);
+    /* without obstacles the optimum stands near the start (t ~ 0.06) */
+    zk_request_t r;
+    carve_request(&r, 0, -3, 3);
+    r.n_obstacles = 0;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
+    double t_free = A.solutions[0];
+    assert_true(fabs(t_free) < 0.2);
+    /* only (0.33, 0.47) is clear: the optimizer finds the region */
+    const double lo = 0.33, hi = 0.47;
+    carve_request(&r, 0, lo - reach, hi + reach);
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
+    assert_int_equal(A.infeasible, 0);
+    assert_true(A.solutions[0] > lo - 1e-3 && A.solutions[0] < hi + 1e-3);
+    assert_true(A.has_clearance == 1 && A.clearance > 0);
+    assert_int_equal(A.clearance_link, ZK_LINK_BASE);
+    assert_int_equal(A.clearance_point, 1);
+    assert_int_equal(A.clearance_joint_move, 0);
+    /* as good as a fine scan of the interval (the best clear value) */
+    double best = INFINITY;
+    for (int i = 0; i <= 400; i++) {
+        double t = A.intervals[0][0] + (A.intervals[0][1] - A.intervals[0][0]) * i / 400.0, crit[ZK_NCRIT];
+        double f = zk_loss_at(&WS, &t, crit, NULL);
+        if (f < best) best = f;
+        /* every value outside the region is infeasible */
+        if (t < lo - 1e-3 || t > hi + 1e-3) assert_true(f >= ZK_INFEASIBLE_LOSS);
+    }
+    assert_true(best < ZK_INFEASIBLE_LOSS);
+    assert_true(A.loss <= best * 1.001);
+    /* the clearance answered is the path's: recomputed at its point */
+    zk_clearance_t c;
+    assert_int_equal(zk_clearance(&M, A.path[A.clearance_point], WS.plan.boxes, 2, NULL, NULL, &c), ZK_OK);
+    assert_true(c.clearance == A.clearance && c.link == A.clearance_link && c.obstacle == A.clearance_obstacle);
+    zk_assert_near(A.criteria[ZK_CRIT_CLEARANCE], 0.1 / A.clearance, 0, "criterion 6");
+}
+
+/* A margin no track value meets: infeasible, the count of every checked
+ * configuration, the message naming them. */
+static void test_clearance_margin_unmet(void **st)
+{
+    (void)st;
+    zk_request_t r;
+    carve_request(&r, 1, -0.3562, 0.3562); /* clear within about +-0.1 */
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
+    assert_true(A.clearance > 0 && A.clearance < 0.1);
+    r.clearance_margin = 0.2;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EINFEASIBLE);
+    assert_int_equal(A.status, ZK_EINFEASIBLE);
+    assert_int_equal(A.infeasible, WS.plan.n - 1); /* all 6 points */
+    assert_true(A.loss == ZK_INFEASIBLE_LOSS + A.infeasible);
+    assert_true(A.clearance <= 0.2);
+    assert_non_null(strstr(A.message, "6 configurations at or below clearance_margin 0.2 m: point 1: clearance "));
+    assert_non_null(strstr(A.message, " m <= margin at base, obstacle "));
+    assert_non_null(strstr(A.message, ", and 3 more at the best t found"));
+    assert_null(strstr(A.message, "IK"));
+}
+
+/* Criterion 6 = 0.1 / c_min and its weight; the sixth weight 0 is the hard
+ * constraint alone (the loss of the five); where the least clearance is. */
+static void test_clearance_criterion(void **st)
+{
+    (void)st;
+    zk_request_t r;
+    carve_request(&r, 1, -0.3562, 0.3562);
+    zk_response_t prep;
+    assert_int_equal(zk_optimize_prepare(&M, &r, &WS, &prep), ZK_OK);
+    double t = 0.03, crit[ZK_NCRIT];
+    int bad;
+    double f = zk_loss_at(&WS, &t, crit, &bad);
+    assert_int_equal(bad, 0);
+    zk_response_at(&WS, &t, &A);
+    assert_true(A.has_clearance);
+    /* the least over the points k >= 1, recomputed */
+    double cmin = INFINITY;
+    for (int k = 1; k < WS.plan.n; k++) {
+        zk_clearance_t c;
+        zk_clearance(&M, WS.q[k], WS.plan.boxes, WS.plan.n_boxes, NULL, NULL, &c);
+        cmin = fmin(cmin, c.clearance);
+    }
+    assert_true(A.clearance == cmin);
+    assert_true(crit[ZK_CRIT_CLEARANCE] == 0.1 / cmin);
+    double five = 0;
+    for (int j = 0; j < ZK_NCRIT_BASE; j++) five += r.weights[j] * crit[j];
+    assert_true(f == five + crit[ZK_CRIT_CLEARANCE]);
+    r.weights[ZK_CRIT_CLEARANCE] = 3;
+    assert_int_equal(zk_optimize_prepare(&M, &r, &WS, &prep), ZK_OK);
+    assert_true(zk_loss_at(&WS, &t, crit, NULL) == five + 3 * crit[ZK_CRIT_CLEARANCE]);
+    r.weights[ZK_CRIT_CLEARANCE] = 0;
+    assert_int_equal(zk_optimize_prepare(&M, &r, &WS, &prep), ZK_OK);
+    assert_true(zk_loss_at(&WS, &t, crit, NULL) == five);
+    /* the weight pushes the answer toward the clear middle (t = 0) */
+    r.weights[ZK_CRIT_CLEARANCE] = 0;
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
+    zk_request_t r2 = r;
+    r2.weights[ZK_CRIT_CLEARANCE] = 50;
+    assert_int_equal(zk_optimize(&M, &r2, &WS, &B), ZK_OK);
+    assert_true(B.clearance >= A.clearance);
+    assert_true(fabs(B.solutions[0]) <= fabs(A.solutions[0]) + 1e-9);
+}
+
+/* An obstacle only the joint move's swing hits (test_path.c's geometry
+ * in the optimizer): infeasible everywhere, named as a joint move. */
+static void test_clearance_joint_move(void **st)
+{
+    (void)st;
+    zk_request_t r;
+    zk_test_start_at_zero(&r, &M);
+    double qp[ZK_NJ] = {0, 150 * M_PI / 180, 0, 0, 0, 0, 0};
+    zk_tf_t t;
+    zk_fk_tool(&M, qp, &t);
+    zk_pose_from_tf(&t, &r.poses[r.n_poses++]);
+    r.n_groups = r.n_lin = 1;
+    r.group_sizes[0] = 1;
+    r.lin_interpolation[0] = 0;
+    r.has_bounds = 1;
+    r.bounds[0] = -0.05;
+    r.bounds[1] = 0.05;
+    const double a = 75 * M_PI / 180;
+    r.n_obstacles = 1;
+    /* a tall box on the swing's line: the forearm at q1 = 75 deg */
+    r.obstacles[0] = (zk_obstacle_t){{1.2 * cos(a), 1.2 * sin(a), 2.556}, {0.1, 0.1, 0.1}, {1, 0, 0, 0}};
+    zk_request_t free_r = r;
+    free_r.n_obstacles = 0;
+    assert_int_equal(zk_optimize(&M, &free_r, &WS, &B), ZK_OK);
+    assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_EINFEASIBLE);
+    assert_int_equal(A.infeasible, 1);
+    assert_int_equal(A.clearance_point, 1);
+    assert_int_equal(A.clearance_joint_move, 3);
+    assert_int_equal(A.clearance_link, ZK_LINK_FOREARM);
+    assert_string_equal(A.message, "1 configuration at or below clearance_margin 0 m: point 1 joint move 3: "
+                                   "clearance -0.12 m <= margin at forearm, obstacle 0 at the best t found");
+}
+
+/* Without obstacles every number is as before: criterion 6 is 0 and the
+ * loss is the five-term sum bit for bit; an obstacle far away with the
+ * sixth weight 0 changes no answer (solutions, criteria, path, fevals):
+ * the wall's cycles and tests/data/brick_cycle.json. */
+static void test_clearance_absent_is_bit_identical(void **st)
+{
+    (void)st;
+    static zk_request_t reqs[13];
+    memcpy(reqs, REQ, sizeof REQ);
+    char msg[ZK_MSG_MAX];
+    size_t len;
+    char *text = zk_read_file("tests/data/brick_cycle.json", &len, msg, sizeof msg);
+    assert_non_null(text);
+    assert_int_equal(zk_json_read_request(text, len, &M, &reqs[12], msg, sizeof msg), ZK_OK);
+    free(text);
+    for (int i = 0; i < 13; i++) {
+        zk_request_t r = reqs[i];
+        assert_int_equal(zk_optimize(&M, &r, &WS, &A), ZK_OK);
+        assert_int_equal(A.has_clearance, 0);
+        assert_true(isnan(A.clearance));
+        assert_true(A.criteria[ZK_CRIT_CLEARANCE] == 0);
+        double five = 0;
+        for (int j = 0; j < ZK_NCRIT_BASE; j++)
+            if (r.weights[j] != 0) five += r.weights[j] * A.criteria[j];
+        assert_true(A.loss == five);
+        zk_request_t far = reqs[i];
+        far.n_obstacles = 1;
+        far.obstacles[0] = aabb(-0.5, 0.5, -0.5, 0.5, 60, 61);
+        far.weights[ZK_CRIT_CLEARANCE] = 0;
+        assert_int_equal(zk_optimize(&M, &far, &WS, &B), ZK_OK);
+        assert_int_equal(B.has_clearance, 1);
+        assert_true(B.clearance > 55);
+        assert_true(B.loss == A.loss);
+        assert_int_equal(B.fevals, A.fevals);
+        assert_int_equal(B.status, A.status);
+        assert_memory_equal(B.solutions, A.solutions, sizeof A.solutions);
+        assert_memory_equal(B.criteria, A.criteria, ZK_NCRIT_BASE * sizeof A.criteria[0]);
+        assert_memory_equal(B.path, A.path, (size_t)A.n_path * sizeof A.path[0]);
+        zk_assert_near(B.criteria[ZK_CRIT_CLEARANCE], 0.1 / B.clearance, 0, "far criterion 6 (cycle %d)", i);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -534,6 +745,11 @@ int main(void)
         cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_no_finite_loss),
         cmocka_unit_test(test_error_answers_nan),
+        cmocka_unit_test(test_clearance_carved_region),
+        cmocka_unit_test(test_clearance_margin_unmet),
+        cmocka_unit_test(test_clearance_criterion),
+        cmocka_unit_test(test_clearance_joint_move),
+        cmocka_unit_test(test_clearance_absent_is_bit_identical),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
