@@ -2,7 +2,9 @@
 // configurations inside the limits. FK against an Eigen product of the DH
 // matrices of SPEC 1.1 (typed in here from the table, not read from the
 // library), the Jacobian against an Eigen-built geometric Jacobian and
-// finite differences of FK, cond_t / cond_r against JacobiSVD. The same on
+// finite differences of FK, cond_t / cond_r against JacobiSVD, the arm's
+// capsule end points (SPEC 10.1: frame 0 raised by the carriage height,
+// the origins of frames 1..4) against the Eigen frames. The same on
 // calibrated models with error terms and Hayati's beta.
 #include <Eigen/Dense>
 #include <algorithm>
@@ -91,11 +93,11 @@ static void check_cond(double got, const Eigen::MatrixXd &A, const char *what, i
         fail_msg("%s at %d: %.17g vs SVD %.17g", what, it, got, want);
 }
 
-static void run(const zk_model_t *m, const Row *rows, int n, unsigned seed)
+static void run(const zk_model_t *m, const Row *rows, double carriage, int n, unsigned seed)
 {
     zk_rng_t r;
     zk_rng_seed(&r, seed);
-    double worst_fk = 0, worst_j = 0, worst_fd = 0, worst_c = 0;
+    double worst_fk = 0, worst_j = 0, worst_fd = 0, worst_c = 0, worst_cap = 0;
     for (int it = 0; it < n; it++) {
         double q[ZK_NJ];
         zk_rand_config(&r, m, 0, q);
@@ -119,6 +121,15 @@ static void run(const zk_model_t *m, const Row *rows, int n, unsigned seed)
             worst_fk = std::fmax(worst_fk, std::fabs(tool.p[i] - F[6](i,3)));
         }
         if (worst_fk > 1e-12) fail_msg("FK differs from Eigen by %g at %d", worst_fk, it);
+
+        // the capsules' end points (SPEC 10.1)
+        double pts[ZK_NLINKS + 1][3];
+        assert_int_equal(zk_arm_segments(m, q, pts), ZK_OK);
+        Eigen::Vector3d e0 = F[0].block<3,1>(0,3) + Eigen::Vector3d(0, 0, carriage);
+        for (int i = 0; i < 3; i++) worst_cap = std::fmax(worst_cap, std::fabs(pts[0][i] - e0(i)));
+        for (int k = 1; k <= ZK_NLINKS; k++)
+            for (int i = 0; i < 3; i++) worst_cap = std::fmax(worst_cap, std::fabs(pts[k][i] - F[k](i,3)));
+        if (worst_cap > 1e-12) fail_msg("capsule end points differ from Eigen by %g at %d", worst_cap, it);
 
         double J[6][6];
         zk_jacobian_from_fk(&fk, J);
@@ -167,8 +178,8 @@ static void run(const zk_model_t *m, const Row *rows, int n, unsigned seed)
         if (et < 1e8) worst_c = std::fmax(worst_c, std::fabs(ct - et) / et);
         if (er < 1e8) worst_c = std::fmax(worst_c, std::fabs(cr - er) / er);
     }
-    std::printf("# %d configurations: FK %.2g, J %.2g, J-fd %.2g, cond rel %.2g\n", n,
-                worst_fk, worst_j, worst_fd, worst_c);
+    std::printf("# %d configurations: FK %.2g, J %.2g, J-fd %.2g, cond rel %.2g, capsules %.2g\n", n,
+                worst_fk, worst_j, worst_fd, worst_c, worst_cap);
 }
 
 // SPEC 1.1, typed from the table (degrees), row 6 d = -0.225.
@@ -187,7 +198,7 @@ static void test_nominal(void **)
     const Row *rows = NOMINAL_ROWS;
     zk_model_t m;
     zk_model_nominal(&m);
-    run(&m, rows, 10000, 2024);
+    run(&m, rows, 0.456, 10000, 2024);
 }
 
 // Known singular configurations of the nominal arm: the SVD calls the
@@ -242,7 +253,7 @@ static void test_calibrated(void **)
             const zk_joint_t &j = m.joint[i];
             rows[i] = {j.theta, j.d, j.a, j.alpha, j.dtheta, j.dd, j.da, j.dalpha, j.beta};
         }
-        run(&m, rows, 1000, 100 + k);
+        run(&m, rows, m.carriage_height, 1000, 100 + k);
     }
 }
 
