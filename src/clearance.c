@@ -80,6 +80,8 @@ zk_status zk_box_prepare(const zk_obstacle_t *o, zk_box_t *out, char *msg, size_
     memcpy(out->h, o->h, sizeof out->h);
     memcpy(out->R, tf.R, sizeof out->R);
     out->rb = sqrt(o->h[0] * o->h[0] + o->h[1] * o->h[1] + o->h[2] * o->h[2]);
+    for (int i = 0; i < 3; i++)
+        out->ext[i] = fabs(tf.R[i][0]) * o->h[0] + fabs(tf.R[i][1]) * o->h[1] + fabs(tf.R[i][2]) * o->h[2];
     return ZK_OK;
 }
 
@@ -216,9 +218,115 @@ zk_status zk_arm_segments(const zk_model_t *m, const double q[ZK_NJ],
     return zk__points(m, q, pts);
 }
 
-/* Slack of the bounding-sphere cull: a box is skipped only when its lower
- * bound beats the current least by more than the rounding of the bound. */
+/* Slack of the cull: a pair is skipped only when its lower bound beats
+ * the current least by more than the bound's rounding. */
 #define ZK__CULL_SLACK 1e-9
+
+/* The squared gap between the world-axis bounding boxes of segment
+ * [a, b] and of box bx: a lower bound of their distance, squared. */
+static inline double zk__gap2(const double a[3], const double b[3], const zk_box_t *bx)
+{
+    double g2 = 0;
+    for (int i = 0; i < 3; i++) {
+        double lo = a[i] < b[i] ? a[i] : b[i], hi = a[i] < b[i] ? b[i] : a[i];
+        double g = lo - (bx->c[i] + bx->ext[i]), g2_ = (bx->c[i] - bx->ext[i]) - hi;
+        if (g2_ > g) g = g2_;
+        if (g > 0) g2 += g * g;
+    }
+    return g2;
+}
+
+/* One link's capsule: its segment, centre, half length and radius. */
+typedef struct zk__cap_t {
+    const double *a, *b;
+    double mc[3], half, r;
+} zk__cap_t;
+
+/* Whether the pair can reach below bound: the bounding-box gap first,
+ * then the bounding spheres (both squared: no root on the way). */
+static inline int zk__may_beat(const zk__cap_t *cp, const zk_box_t *bx, double g2, double bound)
+{
+    double thr = bound + cp->r + ZK__CULL_SLACK; /* distance below thr could beat bound */
+    if (thr < 0) return 0;
+    if (g2 > thr * thr) return 0;
+    double dx = cp->mc[0] - bx->c[0], dy = cp->mc[1] - bx->c[1], dz = cp->mc[2] - bx->c[2];
+    double s = thr + cp->half + bx->rb;
+    return dx * dx + dy * dy + dz * dz <= s * s;
+}
+
+static void zk__caps(const zk_model_t *m, const double pts[ZK_NLINKS + 1][3],
+                     zk__cap_t cap[ZK_NLINKS])
+{
+    for (int l = 0; l < ZK_NLINKS; l++) {
+        zk__cap_t *cp = &cap[l];
+        cp->a = pts[l];
+        cp->b = pts[l + 1];
+        double h2 = 0;
+        for (int i = 0; i < 3; i++) {
+            cp->mc[i] = 0.5 * (cp->a[i] + cp->b[i]);
+            double e = 0.5 * (cp->b[i] - cp->a[i]);
+            h2 += e * e;
+        }
+        cp->half = sqrt(h2);
+        cp->r = m->link_radius[l];
+    }
+}
+
+/* The least alone (no per-link answers): the whole arm's bounding box
+ * against each box first, so a box far from the arm costs one test; the
+ * box nearest the arm sets a first least; then every pair in order (link,
+ * then box) that may beat it is measured, so ties resolve as a plain scan
+ * would. */
+static void zk__least(const zk_model_t *m, const double pts[ZK_NLINKS + 1][3],
+                      const zk_box_t *boxes, int n, zk_clearance_t *least)
+{
+    zk__cap_t cap[ZK_NLINKS];
+    zk__caps(m, pts, cap);
+    double alo[3], ahi[3], rmax = 0;
+    for (int i = 0; i < 3; i++) {
+        alo[i] = ahi[i] = pts[0][i];
+        for (int k = 1; k <= ZK_NLINKS; k++) {
+            if (pts[k][i] < alo[i]) alo[i] = pts[k][i];
+            if (pts[k][i] > ahi[i]) ahi[i] = pts[k][i];
+        }
+    }
+    for (int l = 0; l < ZK_NLINKS; l++)
+        if (cap[l].r > rmax) rmax = cap[l].r;
+    double ag2[ZK_MAX_OBSTACLES], best = INFINITY;
+    int kb = 0;
+    for (int k = 0; k < n; k++) {
+        ag2[k] = zk__gap2(alo, ahi, &boxes[k]);
+        if (ag2[k] < best) { best = ag2[k]; kb = k; }
+    }
+    /* a first least: the nearest box against the link nearest it */
+    int lb = 0;
+    double lg = INFINITY, g2b[ZK_NLINKS];
+    for (int l = 0; l < ZK_NLINKS; l++) {
+        g2b[l] = zk__gap2(cap[l].a, cap[l].b, &boxes[kb]);
+        double v = sqrt(g2b[l]) - cap[l].r;
+        if (v < lg) { lg = v; lb = l; }
+    }
+    double pre = zk_segment_box_distance(cap[lb].a, cap[lb].b, &boxes[kb]) - cap[lb].r;
+    double glob = pre;
+    for (int l = 0; l < ZK_NLINKS; l++) {
+        const zk__cap_t *cp = &cap[l];
+        for (int k = 0; k < n; k++) {
+            double bound = glob;
+            double thr = bound + rmax + ZK__CULL_SLACK;
+            if (thr < 0 || ag2[k] > thr * thr) continue; /* the whole arm is too far */
+            double g2 = k == kb ? g2b[l] : zk__gap2(cp->a, cp->b, &boxes[k]);
+            if (!zk__may_beat(cp, &boxes[k], g2, bound)) continue;
+            double c = (l == lb && k == kb) ? pre
+                                            : zk_segment_box_distance(cp->a, cp->b, &boxes[k]) - cp->r;
+            if (c < least->clearance) {
+                least->clearance = c;
+                least->link = l;
+                least->obstacle = k;
+            }
+            if (c < glob) glob = c;
+        }
+    }
+}
 
 zk_status zk_clearance(const zk_model_t *m, const double q[ZK_NJ], const zk_box_t *boxes,
                        int n, double per_link[ZK_NLINKS], int per_obstacle[ZK_NLINKS],
@@ -231,40 +339,57 @@ zk_status zk_clearance(const zk_model_t *m, const double q[ZK_NJ], const zk_box_
     least->clearance = INFINITY;
     least->link = -1;
     least->obstacle = -1;
+    double lc[ZK_NLINKS];
+    int lo[ZK_NLINKS];
+    for (int l = 0; l < ZK_NLINKS; l++) {
+        lc[l] = INFINITY;
+        lo[l] = -1;
+    }
+    if (n == 0 && !per_link && !per_obstacle) return ZK_OK;
     double pts[ZK_NLINKS + 1][3];
     if (n > 0) zk__points(m, q, pts);
-    /* with per-link answers each link's least must be exact, so a link
-     * culls against its own least; else against the overall least */
-    int own = per_link || per_obstacle;
-    for (int l = 0; l < ZK_NLINKS; l++) {
-        double lc = INFINITY;
-        int lo = -1;
-        if (n > 0) {
-            const double *a = pts[l], *b = pts[l + 1];
-            double mc[3], half = 0;
-            for (int i = 0; i < 3; i++) {
-                mc[i] = 0.5 * (a[i] + b[i]);
-                double e = 0.5 * (b[i] - a[i]);
-                half += e * e;
-            }
-            half = sqrt(half);
-            double r = m->link_radius[l];
+    if (n > 0 && !per_link && !per_obstacle) {
+        zk__least(m, pts, boxes, n, least);
+        return ZK_OK;
+    }
+    /* per-link answers: each link's least exact, each link culls against
+     * its own least, its nearest box by the bounding boxes first */
+    if (n > 0) {
+        zk__cap_t cap[ZK_NLINKS];
+        zk__caps(m, pts, cap);
+        double g2[ZK_NLINKS][ZK_MAX_OBSTACLES];
+        int first[ZK_NLINKS];
+        for (int l = 0; l < ZK_NLINKS; l++) {
+            const zk__cap_t *cp = &cap[l];
+            double best = INFINITY;
+            first[l] = 0;
             for (int k = 0; k < n; k++) {
-                const zk_box_t *bx = &boxes[k];
-                double cur = own ? lc : fmin(lc, least->clearance);
-                double dx = mc[0] - bx->c[0], dy = mc[1] - bx->c[1], dz = mc[2] - bx->c[2];
-                double lb = sqrt(dx * dx + dy * dy + dz * dz) - half - bx->rb - r;
-                if (lb - ZK__CULL_SLACK > cur) continue;
-                double c = zk_segment_box_distance(a, b, bx) - r;
-                if (c < lc) { lc = c; lo = k; }
+                g2[l][k] = zk__gap2(cp->a, cp->b, &boxes[k]);
+                if (g2[l][k] < best) { best = g2[l][k]; first[l] = k; }
             }
         }
-        if (per_link) per_link[l] = lc;
-        if (per_obstacle) per_obstacle[l] = lo;
-        if (lc < least->clearance) {
-            least->clearance = lc;
+        for (int l = 0; l < ZK_NLINKS; l++) {
+            const zk__cap_t *cp = &cap[l];
+            /* the link's nearest box first, then the others in order */
+            int k0 = first[l], ck = k0;
+            double cur = zk_segment_box_distance(cp->a, cp->b, &boxes[k0]) - cp->r;
+            for (int k = 0; k < n; k++) {
+                if (k == k0 || !zk__may_beat(cp, &boxes[k], g2[l][k], cur)) continue;
+                double c = zk_segment_box_distance(cp->a, cp->b, &boxes[k]) - cp->r;
+                /* ties keep the lower index, as a plain scan would */
+                if (c < cur || (c == cur && k < ck)) { cur = c; ck = k; }
+            }
+            lc[l] = cur;
+            lo[l] = ck;
+        }
+    }
+    for (int l = 0; l < ZK_NLINKS; l++) {
+        if (per_link) per_link[l] = lc[l];
+        if (per_obstacle) per_obstacle[l] = lo[l];
+        if (lc[l] < least->clearance) {
+            least->clearance = lc[l];
             least->link = l;
-            least->obstacle = lo;
+            least->obstacle = lo[l];
         }
     }
     return ZK_OK;

@@ -33,12 +33,14 @@ typedef struct zk_obstacle_t {
     double q[4];
 } zk_obstacle_t;
 
-/* A prepared box: the world-to-box rotation and a bounding sphere. */
+/* A prepared box: the world-to-box rotation, a bounding sphere and the
+ * world-axis bounding box (both only cull, never decide). */
 typedef struct zk_box_t {
     double c[3];
     double h[3];
     double R[3][3];  /* box axes as columns: p_W = c + R p_box */
     double rb;       /* |h|: the bounding sphere's radius about c */
+    double ext[3];   /* half extents of the world-axis bounding box about c: |R| h */
 } zk_box_t;
 
 /* Checks o (finite, h > 0, quaternion norm within 1e-3 of 1) and fills
@@ -67,9 +69,12 @@ typedef struct zk_clearance_t {
 
 /* Clearance of configuration q against n boxes: per_link[i] (may be NULL)
  * the least over the boxes of link i, per_obstacle[i] (may be NULL) which
- * box; least the minimum over the links. The culled boxes are those whose
- * bounding sphere is farther than the current least; the answer is the
- * same as without the cull. ZK_EINVAL or ZK_ENONFINITE. */
+ * box; least the minimum over the links (ties: the first link, then the
+ * first box). A lower bound per link and box (the larger of the bounding
+ * spheres' and the world-axis bounding boxes' distances) orders the work:
+ * the pair with the least bound is measured first, and every pair whose
+ * bound exceeds the least so far is skipped; the answer is the same as
+ * without the cull. ZK_EINVAL or ZK_ENONFINITE. */
 zk_status zk_clearance(const zk_model_t *m, const double q[ZK_NJ], const zk_box_t *boxes,
                        int n, double per_link[ZK_NLINKS], int per_obstacle[ZK_NLINKS],
                        zk_clearance_t *least);
