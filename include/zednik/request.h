@@ -4,7 +4,7 @@
  * Both structs are plain data sized at compile time, filled by the caller
  * or by a decoder (JSON in tools/, LCM in the daemon). src/request.c
  * asserts sizeof(zk_request_t) <= 24 KiB and sizeof(zk_response_t) <=
- * 48 KiB (20096 and 46904 bytes on x86-64; the obstacles take 5 KiB). */
+ * 48 KiB (20104 and 46912 bytes on x86-64; the obstacles take 5 KiB). */
 #ifndef ZEDNIK_REQUEST_H
 #define ZEDNIK_REQUEST_H
 
