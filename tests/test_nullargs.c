@@ -24,6 +24,25 @@ static void test_kinematics(void **st)
     assert_int_equal(zk_fk_tool(&M, q, &tf), ZK_OK);
     assert_int_equal(zk_fk(&M, q, &fk), ZK_OK);
     assert_int_equal(zk_fk(NULL, q, &fk), ZK_EINVAL);
+    /* clearance (SPEC 10) */
+    double pts[ZK_NLINKS + 1][3];
+    zk_obstacle_t ob = {{1, 0, 0}, {1, 1, 1}, {1, 0, 0, 0}};
+    zk_box_t bx;
+    zk_clearance_t cl;
+    assert_int_equal(zk_box_prepare(&ob, &bx, NULL, 0), ZK_OK);
+    assert_int_equal(zk_box_prepare(NULL, &bx, NULL, 0), ZK_EINVAL);
+    assert_int_equal(zk_box_prepare(&ob, NULL, NULL, 0), ZK_EINVAL);
+    assert_int_equal(zk_arm_segments(NULL, q, pts), ZK_EINVAL);
+    assert_int_equal(zk_arm_segments(&M, NULL, pts), ZK_EINVAL);
+    assert_int_equal(zk_arm_segments(&M, q, NULL), ZK_EINVAL);
+    assert_int_equal(zk_clearance(&M, q, &bx, 1, NULL, NULL, &cl), ZK_OK);
+    assert_int_equal(zk_clearance(NULL, q, &bx, 1, NULL, NULL, &cl), ZK_EINVAL);
+    assert_int_equal(zk_clearance(&M, NULL, &bx, 1, NULL, NULL, &cl), ZK_EINVAL);
+    assert_int_equal(zk_clearance(&M, q, NULL, 1, NULL, NULL, &cl), ZK_EINVAL);
+    assert_int_equal(zk_clearance(&M, q, &bx, 1, NULL, NULL, NULL), ZK_EINVAL);
+    assert_true(isnan(zk_segment_box_distance(NULL, p, &bx)));
+    assert_true(isnan(zk_segment_box_distance(p, NULL, &bx)));
+    assert_true(isnan(zk_segment_box_distance(p, p, NULL)));
     assert_int_equal(zk_fk(&M, NULL, &fk), ZK_EINVAL);
     assert_int_equal(zk_fk(&M, q, NULL), ZK_EINVAL);
     assert_int_equal(zk_fk_tool(NULL, q, &tf), ZK_EINVAL);
