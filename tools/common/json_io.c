@@ -283,12 +283,11 @@ char *zk_json_response(const zk_response_t *r)
     /* last, so that an answer without obstacles reads as before up to them;
      * clearance_at null also when no configuration was checked (no link) */
     json_object_set_new(o, "clearance", r->has_clearance ? zk__num(r->clearance) : json_null());
-    json_object_set_new(o, "clearance_at",
-                        r->has_clearance && r->clearance_link >= 0 ? json_pack("{sisisssi}", "point", r->clearance_point, "joint_move",
-                                                     r->clearance_joint_move, "link",
-                                                     zk_link_name(r->clearance_link), "obstacle",
-                                                     r->clearance_obstacle)
-                                         : json_null());
+    json_t *at = json_null();
+    if (r->has_clearance && r->clearance_link >= 0)
+        at = json_pack("{sisisssi}", "point", r->clearance_point, "joint_move", r->clearance_joint_move,
+                       "link", zk_link_name(r->clearance_link), "obstacle", r->clearance_obstacle);
+    json_object_set_new(o, "clearance_at", at);
     char *s = json_dumps(o, JSON_COMPACT | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
     json_decref(o);
     return s;
