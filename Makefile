@@ -7,6 +7,9 @@ CC ?= cc
 CXX ?= g++
 OPT ?= -O2
 B := build
+# `make` alone builds everything (rules defined by the component loops
+# below come before `all:`)
+.DEFAULT_GOAL := all
 
 CPPFLAGS += -Iinclude -D_DEFAULT_SOURCE
 CFLAGS ?= $(OPT) -g
