@@ -29,6 +29,12 @@
  * limits: commanded joints are inside them, a little rounding is not an
  * error, a wrong column or unit is. */
 #define ZK_CAL_JOINT_MARGIN 0.05
+/* The tracker's uncertainty, 1 sigma per coordinate of a point d m away:
+ * SIGMA_CONST + SIGMA_PER_M d (the AT403's 15 um + 6 um/m, SPEC 9; the
+ * simulator's noise). The fit weighs each coordinate by 1 / sigma, so the
+ * reduced chi-square is about 1 when the model explains the data. */
+#define ZK_CAL_SIGMA_CONST 15e-6
+#define ZK_CAL_SIGMA_PER_M 6e-6
 
 /* One robot pose as measured. */
 typedef struct zk_meas_t {
@@ -61,6 +67,7 @@ typedef struct zk_cal_setup_t {
     int free_all_track_offsets;
     double rank_tol;                    /* rank_tolerance */
     int max_iter;                       /* max_iterations per stage */
+    double sigma_const, sigma_per_m;    /* tracker_sigma: m, m per m */
 } zk_cal_setup_t;
 
 /* Parses the calibration keys of a setup JSON (other keys are genposes'). */
@@ -101,7 +108,9 @@ typedef struct zk_cal_meas_params_t {
 /* One row of the parameter table. */
 typedef struct zk_cal_param_t {
     char name[ZK_CAL_NAME_MAX + 16];
-    double value, sigma;                /* sigma NAN when not estimated */
+    double value, sigma;                /* sigma NAN when not estimated; from the
+                                           tracker's sigmas (a priori) */
+    double sigma_scaled;                /* sigma * sqrt(reduced chi-square) */
     int stage;                          /* 1 or 2: the stage that estimates it */
     int fixed;                          /* held by definition (reference set) */
     int identifiable;                   /* 0: the rank check removed it */
@@ -121,9 +130,38 @@ typedef struct zk_cal_result_t {
     int converged[2];                   /* 0: a stage ran out of max_iterations */
     double tracker_w_initial[3];        /* the tracker in W after the Arun fit */
     double rms_residual[2];             /* per coordinate, after each stage */
+    /* per stage at its solution: chi2 = sum (residual / sigma)^2 over the m
+     * residual coordinates, p estimated parameters, chi2_red = chi2 / (m - p) */
+    double chi2[2], chi2_red[2];
+    int m[2], p[2];
+    double sigma_const, sigma_per_m;    /* the sigma model used */
     zk_cal_meas_params_t meas;
     zk_model_t model;                   /* the calibrated model (validated) */
+    zk_cal_meas_params_t meas_before;   /* the estimate after stage 1 ("before") */
+    zk_model_t model_before;
 } zk_cal_result_t;
+
+/* The tracker's 1-sigma per coordinate (m) of a point d m away. */
+double zk_cal_sigma(double sigma_const, double sigma_per_m, double d);
+/* sum over i < m of (r[i] / sigma[i])^2. */
+double zk_cal_chi2(const double *r, const double *sigma, int m);
+/* chi2 / (m - p), NAN when m <= p. */
+double zk_cal_chi2_reduced(double chi2, int m, int p);
+
+/* One pose of the input as the fit sees it. Residuals are predicted -
+ * measured, rotated into W (x along the track, z up), metres; NAN for a
+ * pose the filter dropped. */
+typedef struct zk_cal_pose_t {
+    int line, set, val;
+    int dropped;                        /* 0 kept, 1 missing reflector, 2 distance */
+    double before[ZK_CAL_NREFL][3];     /* at the stage 1 estimate */
+    double after[ZK_CAL_NREFL][3];      /* at the stage 2 estimate */
+    double sigma[ZK_CAL_NREFL];         /* the tracker's, per coordinate */
+} zk_cal_pose_t;
+/* Fills out[0 .. l->n) for the result r of zk_calibrate(s, l). 0, or -1
+ * when out of memory. */
+int zk_cal_poses(const zk_cal_result_t *r, const zk_cal_setup_t *s, const zk_meas_list_t *l,
+                 zk_cal_pose_t *out);
 
 /* Per LM iteration: stage, iteration, the rms residual per coordinate (m)
  * after it, the damping, and whether the step was accepted. */
@@ -171,9 +209,49 @@ int zk_cal_simulate(const zk_model_t *nominal, const zk_cal_setup_t *s,
                     zk_model_t *truth_model, zk_cal_meas_params_t *truth, char *msg,
                     size_t msglen);
 
-/* The report as JSON (malloc'ed text), the shape of SPEC 6.7's report. */
+/* What a commissioner signs off (zk calibrate's checks on a result). */
+#define ZK_CAL_DEFAULT_MAX_DROP_SHARE 0.10
+#define ZK_CAL_DEFAULT_MIN_POSES 30
+#define ZK_CAL_MAX_WARNINGS 8
+/* Warn above this reduced chi-square: residuals twice the tracker's sigma. */
+#define ZK_CAL_CHI2_WARN 4.0
+typedef struct zk_cal_signoff_t {
+    int total;                          /* poses in the input */
+    double drop_share;                  /* dropped / total */
+    double max_drop_share;              /* warn above */
+    int min_poses;                      /* warn when fewer are kept */
+    double tolerance;                   /* m; NAN: no pass/fail */
+    int pass;                           /* validation mean and max within it */
+    char warning[ZK_CAL_MAX_WARNINGS][320];
+    int nwarn;
+} zk_cal_signoff_t;
+/* Fills so's figures, the warnings (filter drops, too few poses, a stage
+ * cut short, the tracker far from its approximate position, a reduced
+ * chi-square over ZK_CAL_CHI2_WARN) and pass.
+ * so->max_drop_share, min_poses and tolerance are the caller's. */
+void zk_cal_signoff(const zk_cal_result_t *r, const zk_cal_setup_t *s, int total,
+                    zk_cal_signoff_t *so);
+
+/* The report as JSON (malloc'ed text), the shape of SPEC 6.7's report.
+ * so, poses (l->n of them, zk_cal_poses) and l may be NULL: the parts they
+ * carry are then left out. model_hash: 16 hex digits or NULL. */
 char *zk_cal_report_json(const zk_cal_result_t *r);
-/* The report as text tables. */
+char *zk_cal_report_json_full(const zk_cal_result_t *r, const zk_cal_signoff_t *so,
+                              const zk_cal_pose_t *poses, const zk_meas_list_t *l,
+                              const char *model_hash);
+/* The report as text tables (so may be NULL). */
 void zk_cal_report_print(FILE *f, const zk_cal_result_t *r);
+void zk_cal_report_print_full(FILE *f, const zk_cal_result_t *r, const zk_cal_signoff_t *so);
+
+/* Plots (gnuplot) and their data: DIR/calib_residuals.csv, one row per pose
+ * and reflector; DIR/calib_plots.gp; the PNGs (zk_cal_plot_names). 0, or
+ * -1 with msg. gnuplot: the program to run. */
+extern const char *const zk_cal_plot_names[];
+int zk_cal_plots(const char *dir, const char *gnuplot, const zk_cal_result_t *r,
+                 const zk_cal_signoff_t *so, const zk_cal_pose_t *poses,
+                 const zk_meas_list_t *l, char *msg, size_t msglen);
+
+/* SHA-256 of n bytes as 64 lowercase hex digits. */
+void zk_sha256_hex(const void *data, size_t n, char hex[65]);
 
 #endif

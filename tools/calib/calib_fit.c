@@ -3,6 +3,10 @@
  * scaling, covariance, error statistics. The linear algebra is SPQR's
  * (calib_spqr.c); the kinematics are the library's zk_fk.
  *
+ * Every residual coordinate is weighted by 1 / the tracker's sigma of that
+ * point (calib.h), so the sigmas are a priori and the reduced chi-square
+ * says how well the model explains the data.
+ *
  * Parameters, in this order (also the rank check's order, so a dependent
  * parameter is the later one of a confounded group):
  *   tracker.tx ty tz rx ry rz    W -> L; r* are small rotations about L's axes
@@ -96,6 +100,7 @@ typedef struct zk__prob_t {
     zk_cal_meas_params_t mp;
     zk_model_t model;
     zk_lsq_t *lsq;
+    double *w;              /* per residual coordinate: 1 / sigma */
 } zk__prob_t;
 
 static int zk__off0(void) { return ZK__NMEAS; }
@@ -120,6 +125,37 @@ static double zk__half_ss(const double *r, int m)
     double s = 0;
     for (int i = 0; i < m; i++) s += r[i] * r[i];
     return 0.5 * s;
+}
+
+double zk_cal_sigma(double sigma_const, double sigma_per_m, double d)
+{
+    return sigma_const + sigma_per_m * d;
+}
+
+double zk_cal_chi2(const double *r, const double *sigma, int m)
+{
+    double s = 0;
+    for (int i = 0; i < m; i++) s += (r[i] / sigma[i]) * (r[i] / sigma[i]);
+    return s;
+}
+
+double zk_cal_chi2_reduced(double chi2, int m, int p)
+{
+    return m > p ? chi2 / (m - p) : NAN;
+}
+
+/* The weighted residuals rw = w r, half their sum of squares returned. */
+static double zk__weigh(const zk__prob_t *p, const double *r, double *rw, int m)
+{
+    for (int i = 0; i < m; i++) rw[i] = p->w[i] * r[i];
+    return zk__half_ss(rw, m);
+}
+
+/* Rows of the column-major m x n J times w. */
+static void zk__weigh_rows(const zk__prob_t *p, double *J, int m, int n)
+{
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < m; i++) J[(size_t)j * (size_t)m + (size_t)i] *= p->w[i];
 }
 
 /* Jacobian columns of the parameters cols[0..n) (layout indices) at the
@@ -271,6 +307,7 @@ static int zk__rank_check(zk__prob_t *p, int stage, double tol, zk_cal_result_t 
                         stage);
             goto out;
         }
+    zk__weigh_rows(p, J, m, n);
     zk__scale(J, m, n, scale);
     if (zk_lsq_qr(p->lsq, J, m, n, tol, live, R) < 0) {
         zk_fail_msg(msg, cap, "stage %d: rank check: SPQR factorization failed", stage);
@@ -350,10 +387,11 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
     double *r = malloc(sizeof(double) * (size_t)m), *rt = malloc(sizeof(double) * (size_t)m);
     double *J = malloc(sizeof(double) * (size_t)m * (size_t)n), *b = malloc(sizeof(double) * (size_t)m);
     double *R = malloc(sizeof(double) * (size_t)n * (size_t)n);
+    double *rw = malloc(sizeof(double) * (size_t)m); /* weighted residuals */
     double D[ZK_CAL_MAX_PARAMS] = {0}, scale[ZK_CAL_MAX_PARAMS], u[ZK_CAL_MAX_PARAMS],
            delta[ZK_CAL_MAX_PARAMS];
     int live[ZK_CAL_MAX_PARAMS];
-    if (!r || !rt || !J || !b || !R) {
+    if (!r || !rt || !J || !b || !R || !rw) {
         zk_fail_msg(msg, cap, "out of memory");
         goto out;
     }
@@ -365,7 +403,7 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
         zk_fail_msg(msg, cap, "stage %d: forward kinematics failed", stage);
         goto out;
     }
-    double F = zk__half_ss(r, m), mu2 = -1, nu = 2;
+    double F = zk__weigh(p, r, rw, m), mu2 = -1, nu = 2;
     if (!isfinite(F)) { /* no step can be compared with it: never "converged" */
         zk_fail_msg(msg, cap, "stage %d: non-finite residual at the start", stage);
         goto out;
@@ -377,6 +415,7 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
                 zk_fail_msg(msg, cap, "stage %d: Jacobian failed", stage);
                 goto out;
             }
+            zk__weigh_rows(p, J, m, n);
             zk__scale(J, m, n, scale);
             /* More's scaling: the largest column norm seen so far */
             for (int j = 0; j < n; j++) {
@@ -387,7 +426,7 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
             if (mu2 < 0) mu2 = 1e-3;
             fresh = 0;
         }
-        for (int i = 0; i < m; i++) b[i] = -r[i];
+        for (int i = 0; i < m; i++) b[i] = -rw[i];
         if (zk_lsq_damped(p->lsq, J, m, n, b, sqrt(mu2), u)) {
             zk_fail_msg(msg, cap, "stage %d: SPQR solve failed", stage);
             goto out;
@@ -397,7 +436,7 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
         for (int i = 0; i < m; i++) {
             double ju = 0;
             for (int j = 0; j < n; j++) ju += J[(size_t)j * (size_t)m + (size_t)i] * u[j];
-            jtr_u += ju * r[i];
+            jtr_u += ju * rw[i];
             ju2 += ju * ju;
         }
         for (int j = 0; j < n; j++) {
@@ -409,15 +448,18 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
         zk_model_t mm;
         int ok = zk__apply(p, cols, n, delta, &mp, &mm) == 0 &&
                  zk__residuals(&mm, &mp, p, rt) == 0;
-        double Ft = ok ? zk__half_ss(rt, m) : INFINITY;
+        double Ft = ok ? zk__weigh(p, rt, b, m) : INFINITY; /* b: scratch until the next step */
         double rho = pred > 0 ? (F - Ft) / pred : -1;
         int accepted = ok && Ft < F && rho > 0;
-        if (progress) progress(ctx, stage, it + 1, sqrt(2 * (accepted ? Ft : F) / m), mu2, accepted);
+        if (progress)
+            progress(ctx, stage, it + 1, sqrt(2 * zk__half_ss(accepted ? rt : r, m) / m), mu2,
+                     accepted);
         if (accepted) {
             double dF = F - Ft;
             p->mp = mp;
             p->model = mm;
             memcpy(r, rt, sizeof(double) * (size_t)m);
+            memcpy(rw, b, sizeof(double) * (size_t)m);
             F = Ft;
             double x = 2 * rho - 1;
             mu2 *= fmax(1.0 / 3, 1 - x * x * x);
@@ -439,7 +481,7 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
         }
     }
     res->iterations[stage - 1] = it;
-    res->rms_residual[stage - 1] = sqrt(2 * F / m);
+    res->rms_residual[stage - 1] = sqrt(2 * zk__half_ss(r, m) / m);
     if (!isfinite(F) || !zk__finite_estimate(p)) {
         res->converged[stage - 1] = 0;
         zk_fail_msg(msg, cap, "stage %d: non-finite parameter or residual after %d iterations",
@@ -451,10 +493,17 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
         zk_fail_msg(msg, cap, "stage %d: Jacobian failed", stage);
         goto out;
     }
+    zk__weigh_rows(p, J, m, n);
     zk__scale(J, m, n, scale);
-    double s2 = 2 * F / (m - n);
+    /* a priori sigmas (unit weights are the tracker's sigmas), and scaled by
+     * the reduced chi-square: what the residuals say the noise was */
+    res->chi2[stage - 1] = 2 * F;
+    res->m[stage - 1] = m;
+    res->p[stage - 1] = n;
+    res->chi2_red[stage - 1] = zk_cal_chi2_reduced(2 * F, m, n);
+    double scaled = sqrt(res->chi2_red[stage - 1]);
     int rank = zk_lsq_qr(p->lsq, J, m, n, 0, live, R);
-    for (int jj = 0; jj < n; jj++) res->param[cols[jj]].sigma = NAN;
+    for (int jj = 0; jj < n; jj++) res->param[cols[jj]].sigma = res->param[cols[jj]].sigma_scaled = NAN;
     if (rank == n) {
         /* diag((R^T R)^-1) = row sums of squares of R^-1, column by column */
         double *Ri = calloc((size_t)n * (size_t)n, sizeof(double));
@@ -474,7 +523,8 @@ static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn pro
         for (int i = 0; i < n; i++) {
             double v = 0;
             for (int j = i; j < n; j++) v += Ri[(size_t)j * (size_t)n + (size_t)i] * Ri[(size_t)j * (size_t)n + (size_t)i];
-            res->param[cols[i]].sigma = sqrt(s2 * v) / scale[i];
+            res->param[cols[i]].sigma = sqrt(v) / scale[i];
+            res->param[cols[i]].sigma_scaled = res->param[cols[i]].sigma * scaled;
         }
         free(Ri);
     }
@@ -485,6 +535,7 @@ out:
     free(J);
     free(b);
     free(R);
+    free(rw);
     return rc;
 }
 
@@ -556,7 +607,7 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
         zk__param_name(p, j, pr->name, sizeof pr->name);
         pr->stage = j < zk__arm0(p) ? 1 : 2;
         pr->identifiable = 1;
-        pr->sigma = NAN;
+        pr->sigma = pr->sigma_scaled = NAN;
     }
     if (s->ref_set[0] && !s->free_all_track_offsets) {
         int k = 0;
@@ -583,6 +634,19 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
                  res->filter.missing, res->filter.distance);
         goto out;
     }
+    res->sigma_const = s->sigma_const;
+    res->sigma_per_m = s->sigma_per_m;
+    p->w = malloc(sizeof(double) * 9 * (size_t)p->ncal);
+    if (!p->w) {
+        zk_fail_msg(msg, cap, "out of memory");
+        goto out;
+    }
+    for (int i = 0; i < p->ncal; i++) /* the tracker stands at L's origin */
+        for (int k = 0; k < ZK_CAL_NREFL; k++) {
+            double sg = zk_cal_sigma(s->sigma_const, s->sigma_per_m,
+                                     zk_vec3_norm(l->m[p->cal[i]].r[k]));
+            for (int c = 0; c < 3; c++) p->w[9 * i + 3 * k + c] = 1 / sg;
+        }
     /* the reference set holds its offset at 0: it defines track zero. By
      * default the first set with calibration poses (an empty one defines
      * nothing). */
@@ -636,6 +700,8 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
         goto out;
     zk__stats(p, keep, 0, &res->before[0]);
     zk__stats(p, keep, 1, &res->before[1]);
+    res->meas_before = p->mp;
+    res->model_before = p->model;
 
     /* stage 2: plus the arm */
     for (int j = 0; j < p->np; j++) p->active[j] = !res->param[j].fixed;
@@ -665,8 +731,56 @@ out:
     if (p) {
         zk_lsq_finish(p->lsq);
         free(p->cal);
+        free(p->w);
     }
     free(p);
     free(keep);
     return rc;
+}
+
+/* predicted - measured of a pose's reflectors at one estimate, in W */
+static int zk__pose_resid(const zk_model_t *m, const zk_cal_meas_params_t *mp,
+                          const zk_meas_t *me, double out[ZK_CAL_NREFL][3])
+{
+    double pr[ZK_CAL_NREFL][3];
+    if (zk_cal_predict(m, mp, me, pr)) return -1;
+    for (int k = 0; k < ZK_CAL_NREFL; k++) {
+        double d[3];
+        zk_vec3_sub(pr[k], me->r[k], d);
+        zk_rot_tapply(mp->R, d, out[k]); /* L -> W: R^T */
+    }
+    return 0;
+}
+
+int zk_cal_poses(const zk_cal_result_t *r, const zk_cal_setup_t *s, const zk_meas_list_t *l,
+                 zk_cal_pose_t *out)
+{
+    int *keep = calloc((size_t)(l->n ? l->n : 1), sizeof(int));
+    zk_cal_filter_t f;
+    if (!keep || zk_cal_filter(l, s->threshold, keep, &f)) {
+        free(keep);
+        return -1;
+    }
+    const unsigned all = (1u << ZK_CAL_NREFL) - 1;
+    for (int i = 0; i < l->n; i++) {
+        const zk_meas_t *me = &l->m[i];
+        zk_cal_pose_t *o = &out[i];
+        o->line = me->line;
+        o->set = me->set;
+        o->val = me->val;
+        o->dropped = keep[i] ? 0 : me->have != all ? 1 : 2;
+        for (int k = 0; k < ZK_CAL_NREFL; k++) {
+            o->sigma[k] = me->have & (1u << k)
+                              ? zk_cal_sigma(s->sigma_const, s->sigma_per_m, zk_vec3_norm(me->r[k]))
+                              : NAN;
+            for (int c = 0; c < 3; c++) o->before[k][c] = o->after[k][c] = NAN;
+        }
+        if (o->dropped) continue;
+        if (zk__pose_resid(&r->model_before, &r->meas_before, me, o->before) ||
+            zk__pose_resid(&r->model, &r->meas, me, o->after))
+            for (int k = 0; k < ZK_CAL_NREFL; k++)
+                for (int c = 0; c < 3; c++) o->before[k][c] = o->after[k][c] = NAN;
+    }
+    free(keep);
+    return 0;
 }

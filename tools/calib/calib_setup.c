@@ -10,7 +10,7 @@
 static const char *const zk__known[] = {
     "comment", "reflectors_nominal_tool0", "reflector_normals_tool0", "filter_threshold_m",
     "tracker_position_world_approx", "track_reference_set", "rank_tolerance",
-    "max_iterations", "cage", "link_radii", "gripper_box_tool0", "sets", NULL};
+    "max_iterations", "tracker_sigma", "cage", "link_radii", "gripper_box_tool0", "sets", NULL};
 
 void zk_cal_setup_default(zk_cal_setup_t *s)
 {
@@ -18,6 +18,8 @@ void zk_cal_setup_default(zk_cal_setup_t *s)
     s->threshold = ZK_CAL_DEFAULT_THRESHOLD;
     s->rank_tol = ZK_CAL_DEFAULT_RANK_TOL;
     s->max_iter = 100;
+    s->sigma_const = ZK_CAL_SIGMA_CONST;
+    s->sigma_per_m = ZK_CAL_SIGMA_PER_M;
 }
 
 int zk_cal_setup_parse(const char *text, size_t len, zk_cal_setup_t *s, char *msg, size_t cap)
@@ -84,6 +86,17 @@ int zk_cal_setup_parse(const char *text, size_t len, zk_cal_setup_t *s, char *ms
     if ((v = json_object_get(root, "max_iterations")) &&
         zk_jint(v, "max_iterations", 1, 1000, &s->max_iter, msg, cap))
         goto out;
+    if ((v = json_object_get(root, "tracker_sigma"))) {
+        double sg[2];
+        if (zk_jnums(v, "tracker_sigma", sg, 2, msg, cap)) goto out;
+        if (!(sg[0] >= 1e-7 && sg[0] <= 1e-2) || !(sg[1] >= 0 && sg[1] <= 1e-3)) {
+            snprintf(msg, cap, "tracker_sigma: want [m, m per m] with 1e-7 <= m <= 0.01 and "
+                     "0 <= m per m <= 0.001 (the AT403: [15e-6, 6e-6])");
+            goto out;
+        }
+        s->sigma_const = sg[0];
+        s->sigma_per_m = sg[1];
+    }
     rc = 0;
 out:
     json_decref(root);

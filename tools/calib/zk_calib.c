@@ -1,5 +1,6 @@
 /* tools/calib/zk_calib.c - `zk calibrate` and `zk simulate-measurements` (SPEC 9,
- * 6.3, 6.7). */
+ * 6.3, 6.7): reading the inputs, the sign-off (warnings, --tolerance, exit
+ * 4), the model file with its provenance lines and hash, report and plots. */
 #include "calib/calib.h"
 #include "common/cli.h"
 #include "zk/commands.h"
@@ -7,10 +8,14 @@
 #include "common/json_io.h"
 #include "common/model_io.h"
 
+#include <errno.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
 
 /* The whole file, or the one-line death. */
 static char *zk__slurp(zk_cli_t *c, const char *path, size_t *len)
@@ -21,22 +26,36 @@ static char *zk__slurp(zk_cli_t *c, const char *path, size_t *len)
     return text;
 }
 
-static void zk__setup(zk_cli_t *c, const char *path, zk_cal_setup_t *s)
+/* An input file as read: its name and SHA-256, for the provenance lines. */
+typedef struct zk__input_t {
+    const char *path;
+    char sha[65];
+} zk__input_t;
+
+static void zk__setup(zk_cli_t *c, const char *path, zk_cal_setup_t *s, zk__input_t *in)
 {
     if (!path) zk_cli_die(c, "--setup SETUP.json is required");
     char msg[512];
     size_t len;
     char *text = zk__slurp(c, path, &len);
+    if (in) {
+        in->path = path;
+        zk_sha256_hex(text, len, in->sha);
+    }
     int rc = zk_cal_setup_parse(text, len, s, msg, sizeof msg);
     free(text);
     if (rc) zk_cli_die(c, "setup %s: %s", path, msg);
 }
 
-static void zk__measurements(zk_cli_t *c, const char *path, zk_meas_list_t *l)
+static void zk__measurements(zk_cli_t *c, const char *path, zk_meas_list_t *l, zk__input_t *in)
 {
     char msg[512];
     size_t len;
     char *text = zk__slurp(c, path, &len);
+    if (in) {
+        in->path = path;
+        zk_sha256_hex(text, len, in->sha);
+    }
     int rc = zk_meas_parse(text, len, l, msg, sizeof msg);
     free(text);
     if (rc) zk_cli_die(c, "%s: %s", path, msg);
@@ -60,54 +79,149 @@ static void zk__progress(void *ctx, int stage, int iter, double rms, double lamb
             iter, rms * 1e3, lambda, acc ? "accepted" : "rejected");
 }
 
+/* gnuplot on PATH (or ZK_GNUPLOT), checked before the calibration runs. */
+static const char *zk__gnuplot(zk_cli_t *c)
+{
+    const char *g = getenv("ZK_GNUPLOT");
+    if (g && *g) return g;
+    const char *path = getenv("PATH");
+    char buf[4096];
+    for (const char *p = path ? path : "/usr/bin:/bin"; *p;) {
+        size_t n = strcspn(p, ":");
+        if (n > 0 && n < sizeof buf - 10) {
+            snprintf(buf, sizeof buf, "%.*s/gnuplot", (int)n, p);
+            if (access(buf, X_OK) == 0) return "gnuplot";
+        }
+        p += n;
+        if (*p == ':') p++;
+    }
+    zk_cli_die(c, "--plots: gnuplot is not on PATH (Debian: apt-get install gnuplot-nox)");
+}
+
+/* The time of the calibration, UTC (SOURCE_DATE_EPOCH when set: reproducible). */
+static void zk__utc(char *out, size_t cap)
+{
+    const char *e = getenv("SOURCE_DATE_EPOCH");
+    time_t t = e && *e ? (time_t)strtoll(e, NULL, 10) : time(NULL);
+    struct tm tm;
+    if (!gmtime_r(&t, &tm) || !strftime(out, cap, "%Y-%m-%dT%H:%M:%SZ", &tm))
+        snprintf(out, cap, "unknown");
+}
+
+/* Where the model came from, as comment lines at its top (the parser skips
+ * them): software, date, inputs and their SHA-256, the figures a
+ * commissioner signs, the hash zkd's heartbeat will show. */
+static void zk__provenance(FILE *f, const zk_cli_t *c, const zk__input_t *in, int nin,
+                           const zk_cal_result_t *r, const zk_cal_signoff_t *so,
+                           unsigned long long hash)
+{
+    char when[40];
+    zk__utc(when, sizeof when);
+    fprintf(f, "# calibrated by zk calibrate %s (zednik), %s\n", ZK_VERSION, when);
+    static const char *const what[3] = {"measurements", "setup", "input model"};
+    for (int i = 0; i < nin; i++)
+        fprintf(f, "# %s: %s sha256 %s\n", what[i], in[i].path, in[i].sha);
+    if (nin < 3)
+        fprintf(f, "# input model: the built-in nominal (%s), hash %016llx\n", c->model.name,
+                (unsigned long long)zk_model_hash(&c->model));
+    fprintf(f, "# poses: %d in, %d kept, dropped %d missing a reflector, %d by distance\n",
+            so->total, r->filter.kept, r->filter.missing, r->filter.distance);
+    static const char *const split[2] = {"cal", "val"};
+    for (int i = 0; i < 2; i++)
+        fprintf(f, "# %s position error mm (n, mean, max, 3.4 sigma): before %d %.3f %.3f %.3f, "
+                   "after %d %.3f %.3f %.3f\n", split[i], r->before[i].n, r->before[i].mean * 1e3,
+                r->before[i].max * 1e3, r->before[i].s34 * 1e3, r->after[i].n,
+                r->after[i].mean * 1e3, r->after[i].max * 1e3, r->after[i].s34 * 1e3);
+    fprintf(f, "# fit: reduced chi-square %.4g (stage 1 %.4g), %d residuals, %d parameters, "
+               "tracker sigma %.4g um + %.4g um/m\n", r->chi2_red[1], r->chi2_red[0], r->m[1],
+            r->p[1], r->sigma_const * 1e6, r->sigma_per_m * 1e6);
+    if (isfinite(so->tolerance))
+        fprintf(f, "# validation against tolerance %.3f mm: %s\n", so->tolerance * 1e3,
+                so->pass ? "PASS" : "FAIL");
+    for (int i = 0; i < so->nwarn; i++) fprintf(f, "# warning: %s\n", so->warning[i]);
+    fprintf(f, "# model hash %016llx (zk_model_hash: zkd's heartbeat shows it)\n", hash);
+}
+
 int zk_cmd_calibrate(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "calibrate"};
-    const char *setup = NULL, *out = "calibrated.model", *report = NULL;
-    int quiet = 0;
+    const char *setup = NULL, *out = "calibrated.model", *report = NULL, *plots = NULL;
+    int quiet = 0, strict = 0;
+    zk_cal_signoff_t so = {.max_drop_share = ZK_CAL_DEFAULT_MAX_DROP_SHARE,
+                           .min_poses = ZK_CAL_DEFAULT_MIN_POSES};
+    double tol_mm = NAN;
     const zk_opt_t opts[] = {
         ZK_O_STR("--setup", &setup, "SETUP.json", "the cell setup (SPEC 9; - for stdin); required"),
         ZK_O_STR("--out", &out, "MODEL", "the calibrated model file (- for stdout); default calibrated.model"),
         ZK_O_STR("--report", &report, "FILE.json", "the fit report as JSON (- for stdout)"),
+        ZK_O_STR("--plots", &plots, "DIR", "PNG plots (gnuplot) and their CSV data into DIR (made if missing)"),
+        ZK_O_DBL("--tolerance", &tol_mm, "MM", "pass/fail of the validation split's mean and max position error; exit 4 on fail", 1e-4, 1000),
+        ZK_O_DBL("--max-drop-share", &so.max_drop_share, "F", "warn when the filter drops more than this share of the poses; default 0.1", 0, 1),
+        ZK_O_INT("--min-poses", &so.min_poses, "N", "warn when fewer poses are kept; default 30", 0, 20000),
+        ZK_O_FLAG("--strict", &strict, "exit 4 on any warning too"),
         ZK_O_FLAG("--quiet", &quiet, "no progress lines on stderr"),
         ZK_O_END};
     zk_cli_parse(&c, argc, argv, "MEASUREMENTS.csv --setup SETUP.json",
                  "The two-stage calibration of SPEC 9 from tracker measurements (- for\n"
                  "stdin): the tables on stdout (on stderr when the model goes to stdout),\n"
-                 "progress on stderr, the model file.\n", opts);
+                 "progress and warnings on stderr, the model file. Exit 4: the validation\n"
+                 "split fails --tolerance, or (--strict) a warning was given.\n", opts);
     if (c.npos != 1) zk_cli_die(&c, "usage: zk calibrate MEASUREMENTS.csv --setup SETUP.json "
-                                    "[--out MODEL] [--report FILE.json] [--quiet]");
+                                    "[--out MODEL] [--report FILE.json] [--plots DIR] "
+                                    "[--tolerance MM] [--max-drop-share F] [--min-poses N] "
+                                    "[--strict] [--quiet]");
+    so.tolerance = tol_mm * 1e-3;
+    const char *gnuplot = plots ? zk__gnuplot(&c) : NULL;
+    if (plots && mkdir(plots, 0777) && errno != EEXIST)
+        zk_cli_die(&c, "--plots %s: %s", plots, strerror(errno));
     zk_cli_model(&c);
+    zk__input_t in[3];
+    int nin = 2;
     zk_cal_setup_t s;
-    zk__setup(&c, setup, &s);
     zk_meas_list_t l;
-    zk__measurements(&c, c.pos[0], &l);
+    zk__setup(&c, setup, &s, &in[1]);
+    zk__measurements(&c, c.pos[0], &l, &in[0]);
+    if (c.model_path && strcmp(c.model_path, "-") != 0) {
+        size_t len;
+        char *text = zk__slurp(&c, c.model_path, &len);
+        in[2].path = c.model_path;
+        zk_sha256_hex(text, len, in[2].sha);
+        free(text);
+        nin = 3;
+    }
     zk_cal_result_t *r = malloc(sizeof *r);
-    if (!r) zk_cli_die(&c, "out of memory");
+    zk_cal_pose_t *poses = malloc(sizeof *poses * (size_t)l.n);
+    if (!r || !poses) zk_cli_die(&c, "out of memory");
     char msg[512];
     if (zk_calibrate(&c.model, &s, &l, zk__progress, &quiet, r, msg, sizeof msg)) {
         zk_meas_free(&l);
         free(r);
+        free(poses);
         zk_cli_die(&c, "%s", msg);
     }
-    /* warnings a commissioner should see before trusting the model */
-    for (int st = 0; st < 2; st++)
-        if (!r->converged[st])
-            fprintf(stderr, "zk calibrate: warning: stage %d stopped at max_iterations (%d) "
-                            "before converging\n", st + 1, s.max_iter);
-    if (s.has_tracker) {
-        double d = zk_vec3_dist(r->tracker_w_initial, s.tracker_w);
-        if (d > 0.5)
-            fprintf(stderr, "zk calibrate: warning: the fit puts the tracker at (%.3f, %.3f, "
-                            "%.3f) in W, %.2f m from tracker_position_world_approx: check the "
-                            "reflector order and the joint columns\n", r->tracker_w_initial[0],
-                    r->tracker_w_initial[1], r->tracker_w_initial[2], d);
-    }
+    if (zk_cal_poses(r, &s, &l, poses)) zk_cli_die(&c, "out of memory");
+    zk_cal_signoff(r, &s, l.n, &so);
+    for (int i = 0; i < so.nwarn; i++) fprintf(stderr, "zk calibrate: warning: %s\n", so.warning[i]);
+    /* the model as zkd will load it: written, parsed back, hashed */
+    char *mtext = NULL;
+    size_t mlen = 0;
+    FILE *mem = open_memstream(&mtext, &mlen);
+    if (!mem || zk_tool_model_write(mem, &r->model) || fclose(mem))
+        zk_cli_die(&c, "out of memory writing the model");
+    zk_model_t back;
+    char inner[ZK_MSG_MAX];
+    if (zk_model_parse(mtext, mlen, &back, inner, sizeof inner))
+        zk_cli_die(&c, "the calibrated model does not parse back: %s", inner);
+    unsigned long long hash = (unsigned long long)zk_model_hash(&back);
+    char hex[17];
+    snprintf(hex, sizeof hex, "%016llx", hash);
     FILE *f = zk__open(&c, out);
-    zk_tool_model_write(f, &r->model);
+    zk__provenance(f, &c, in, nin, r, &so, hash);
+    fwrite(mtext, 1, mlen, f);
+    free(mtext);
     zk__close(&c, f, out);
     if (report) {
-        char *js = zk_cal_report_json(r);
+        char *js = zk_cal_report_json_full(r, &so, poses, &l, hex);
         if (!js) zk_cli_die(&c, "%s: out of memory building the report", report);
         FILE *g = zk__open(&c, report);
         fprintf(g, "%s\n", js);
@@ -115,12 +229,31 @@ int zk_cmd_calibrate(int argc, char **argv)
         if (g != stdout) zk__close(&c, g, report);
     }
     FILE *tab = f == stdout ? stderr : stdout; /* the model may own stdout */
-    zk_cal_report_print(tab, r);
-    fprintf(tab, "model written to %s\n", out);
+    if (plots && zk_cal_plots(plots, gnuplot, r, &so, poses, &l, msg, sizeof msg))
+        zk_cli_die(&c, "%s", msg);
+    zk_cal_report_print_full(tab, r, &so);
+    fprintf(tab, "model written to %s, model hash %s (zkd's heartbeat shows it)\n", out, hex);
+    if (plots) {
+        fprintf(tab, "plots in %s:", plots);
+        for (int i = 0; zk_cal_plot_names[i]; i++) fprintf(tab, " %s", zk_cal_plot_names[i]);
+        fprintf(tab, " (data: calib_residuals.csv, calib_hist.csv, calib_normalized.csv; script: calib_plots.gp)\n");
+    }
+    int rc = 0;
+    if (isfinite(so.tolerance) && !so.pass) {
+        fprintf(stderr, "zk calibrate: validation fails the tolerance %.3f mm: mean %.3f mm, "
+                        "max %.3f mm (exit 4)\n", tol_mm, r->after[1].mean * 1e3,
+                r->after[1].max * 1e3);
+        rc = 4;
+    } else if (strict && so.nwarn) {
+        fprintf(stderr, "zk calibrate: %d warning%s with --strict (exit 4)\n", so.nwarn,
+                so.nwarn > 1 ? "s" : "");
+        rc = 4;
+    }
     zk_meas_free(&l);
     free(r);
+    free(poses);
     zk_cli_done(&c);
-    return 0;
+    return rc;
 }
 
 static json_t *zk__truth_json(const zk_meas_list_t *l, const zk_model_t *tm,
@@ -186,9 +319,9 @@ int zk_cmd_simulate(int argc, char **argv)
                        "[--outliers FRACTION] [--deflection M] [--noise-scale S]");
     zk_cli_model(&c);
     zk_cal_setup_t s;
-    zk__setup(&c, setup, &s);
+    zk__setup(&c, setup, &s, NULL);
     zk_meas_list_t l;
-    zk__measurements(&c, c.pos[0], &l);
+    zk__measurements(&c, c.pos[0], &l, NULL);
     o.seed = (unsigned long long)seed;
     o.noise_const *= ns;
     o.noise_per_m *= ns;
