@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # tests/check_calib.sh BUILD - the calibration commands end to end (SPEC 9):
 # zk genposes -> zk simulate-measurements (10 % outliers, 0.3 mm sag) ->
-# zk calibrate with --report; the report's shape and figures; the model
-# file in zk, zk optimize and zkd (over LCM in a private network namespace,
+# zk calibrate with --report and --plots; the report's shape and figures;
+# the sign-off (the reduced chi-square and scaled sigmas, the drop warning,
+# --tolerance, --strict, the provenance lines and the printed model hash);
+# the model file in zk, zk optimize and zkd (over LCM in a private network namespace,
 # as in check_lcm.sh); bad input answered with one line naming the place.
 set -u
 B=${1:-build}
@@ -45,8 +47,10 @@ fi
 "$ZK" simulate-measurements "$tmp/poses.csv" --setup "$SETUP" --seed 5 --outliers 0.1 \
     --deflection 0.0003 --out "$tmp/meas.csv" --truth "$tmp/truth.json" \
     --truth-model "$tmp/truth.model" || no "simulate-measurements ran"
-"$ZK" calibrate "$tmp/meas.csv" --setup "$SETUP" --out "$tmp/cal.model" \
-    --report "$tmp/report.json" > "$tmp/table" 2> "$tmp/progress"
+# 10 % outliers on purpose: about 12 % of the poses go, so the drop warning
+# is opened to 20 % here (the default's warning is checked below)
+"$ZK" calibrate "$tmp/meas.csv" --setup "$SETUP" --out "$tmp/cal.model" --max-drop-share 0.2 \
+    --report "$tmp/report.json" --plots "$tmp/plots" > "$tmp/table" 2> "$tmp/progress"
 rc=$?
 [ $rc -eq 0 ] && ok "calibrate ran" || no "calibrate exit $rc: $(tail -2 "$tmp/progress")"
 if grep -q '^zk calibrate: stage 1 iter   1 ' "$tmp/progress" &&
@@ -60,7 +64,7 @@ if grep -q '^val after  (stage 2)' "$tmp/table" && grep -q '^joint2.beta ' "$tmp
 else
     no "tables"
 fi
-if python3 - "$tmp/report.json" "$tmp/truth.json" <<'PY'
+if python3 - "$tmp/report.json" "$tmp/truth.json" "$tmp/poses.csv" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1])); t = json.load(open(sys.argv[2]))
 assert set(r) >= {"kept", "dropped", "splits", "parameters", "unidentifiable"}, r.keys()
@@ -76,8 +80,184 @@ assert "joint2.beta" in names and "tracker.tx" in names and len(names) == len(se
 for p in r["parameters"]:
     assert set(p) >= {"name", "value", "sigma", "identifiable"}
 assert r["unidentifiable"] == [] and r["converged"] == [True, True]
+# the sign-off figures: chi-square per stage, raw and scaled sigmas
+m, p = r["residuals"][1], r["estimated"][1]
+assert m == 9 * r["splits"]["cal"]["after"]["n"] // 3 and p == len(names) - 1, (m, p)
+c2 = r["chi2_reduced"][1]
+assert abs(c2 - r["chi2"][1] / (m - p)) < 1e-12 * c2 and 1.2 < c2 < 4, c2  # the 0.3 mm sag
+for q in r["parameters"]:
+    if q["sigma"] is not None:
+        assert abs(q["sigma_scaled"] / q["sigma"] - c2 ** 0.5) < 1e-9, q
+assert r["warnings"] == [] and r["poses_in"] == len(r["poses"]) and r["max_drop_share"] == 0.2
+# per pose and reflector: the residuals reproduce the split figures
+# the truth names poses.csv lines: its data lines in order are the poses
+rows = [i + 1 for i, x in enumerate(open(sys.argv[3])) if x.strip() and not x.startswith("#")][1:]
+drop = {rows.index(o["line"]) for o in t["outliers"]}
+for s in ("cal", "val"):
+    e = [x for q in r["poses"] if q["split"] == s and q["dropped"] is None for x in q["error_after"]]
+    assert len(e) == r["splits"][s]["after"]["n"], s
+    assert abs(sum(e) / len(e) - r["splits"][s]["after"]["mean"]) < 1e-12, s
+    assert abs(max(e) - r["splits"][s]["after"]["max"]) < 1e-15, s
+for i, q in enumerate(r["poses"]):
+    assert (q["dropped"] is not None) == (i in drop), q["line"]
+    if q["dropped"] is None:
+        for k in range(3):
+            d = (sum(x * x for x in q["residual_after"][k])) ** 0.5
+            assert abs(d - q["error_after"][k]) < 1e-15 and len(q["residual_before"][k]) == 3
+assert len(r["model_hash"]) == 16
 PY
-then ok "the --report JSON: shape, every outlier dropped, val mean under 0.2 mm"; else no "report JSON"; fi
+then ok "the --report JSON: shape, every outlier dropped, val mean under 0.2 mm, chi-square and scaled sigmas, per-pose residuals"; else no "report JSON"; fi
+
+# ---- the plots ------------------------------------------------------------------
+pngs=0
+for f in position_error error_hist residuals normalized; do
+    [ "$(head -c 8 "$tmp/plots/$f.png" 2>/dev/null | od -An -tx1 | tr -d ' ')" = 89504e470d0a1a0a ] &&
+        [ "$(stat -c %s "$tmp/plots/$f.png")" -gt 10000 ] && pngs=$((pngs + 1))
+done
+rows=$(($(wc -l < "$tmp/plots/calib_residuals.csv") - 1))
+poses=$(($(grep -vc '^#' "$tmp/meas.csv") - 1))
+if [ "$pngs" -eq 4 ] && [ "$rows" -eq $((3 * poses)) ] && [ -s "$tmp/plots/calib_plots.gp" ] &&
+   grep -q "^plots in $tmp/plots: position_error.png" "$tmp/table"; then
+    ok "--plots: four PNGs, the residuals CSV (a row per pose and reflector), the script"
+else
+    no "--plots: $pngs PNGs, $rows rows for $poses poses"
+fi
+ZK_GNUPLOT=/nonexistent/gnuplot bad "--plots without gnuplot: before calibrating" \
+    "--plots: /nonexistent/gnuplot (ZK_GNUPLOT) is not an executable" \
+    "$ZK" calibrate "$tmp/meas.csv" --setup "$SETUP" --out "$tmp/x.model" --plots "$tmp/p2"
+
+# ---- sign-off ---------------------------------------------------------------------
+# the model file says where it came from, and the hash printed is the one
+# the loaded file has (zkd's heartbeat shows the same zk_model_hash)
+printed=$(sed -n 's/^model written to .*, model hash \([0-9a-f]\{16\}\) (zkd.*/\1/p' "$tmp/table")
+loaded=$("$ZK" model --model "$tmp/cal.model" | sed -n 's/^# Poses: .* Hash \([0-9a-f]*\)\.$/\1/p')
+if [ -n "$printed" ] && [ "$printed" = "$loaded" ] &&
+   grep -q "^# model hash $printed " "$tmp/cal.model" &&
+   [ "$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["model_hash"])' "$tmp/report.json")" = "$printed" ]; then
+    ok "the printed model hash ($printed) is the loaded file's, in the file and the report"
+else
+    no "model hash: printed '$printed', loaded '$loaded'"
+fi
+m_sha=$(sha256sum "$tmp/meas.csv" | cut -d' ' -f1); s_sha=$(sha256sum "$SETUP" | cut -d' ' -f1)
+if head -1 "$tmp/cal.model" | grep -q '^# calibrated by zk calibrate [0-9.]* (zednik), 20[0-9-]*T[0-9:]*Z$' &&
+   grep -qx "# measurements: $tmp/meas.csv sha256 $m_sha" "$tmp/cal.model" &&
+   grep -qx "# setup: $SETUP sha256 $s_sha" "$tmp/cal.model" &&
+   grep -q '^# input model: the built-in nominal' "$tmp/cal.model" &&
+   grep -q '^# val position error mm (n, mean, max, 3.4 sigma): before [0-9]* [0-9.]* .*, after ' "$tmp/cal.model" &&
+   grep -q '^# fit: reduced chi-square [0-9.]* (stage 1 [0-9.]*), [0-9]* residuals, 40 parameters, tracker sigma 15 um + 6 um/m$' "$tmp/cal.model" &&
+   [ "$(sed -n '/^format = /q;p' "$tmp/cal.model" | grep -c '^# ')" -ge 11 ] &&
+   [ "$(sed -n '/^format = /q;p' "$tmp/cal.model" | grep -vc '^# ')" -eq 0 ]; then
+    ok "provenance: version and UTC date, inputs with their sha256, the figures, as comments"
+else
+    no "provenance lines: $(head -12 "$tmp/cal.model")"
+fi
+SOURCE_DATE_EPOCH=0 "$ZK" calibrate "$tmp/meas.csv" --setup "$SETUP" --out "$tmp/m1.model" \
+    --model "$tmp/truth.model" --quiet --max-drop-share 0.2 > /dev/null 2>&1
+t_sha=$(sha256sum "$tmp/truth.model" | cut -d' ' -f1)
+if head -1 "$tmp/m1.model" | grep -q ', 1970-01-01T00:00:00Z$' &&
+   grep -qx "# input model: $tmp/truth.model sha256 $t_sha" "$tmp/m1.model"; then
+    ok "provenance: SOURCE_DATE_EPOCH for the date, a --model file named with its sha256"
+else
+    no "provenance with --model: $(head -4 "$tmp/m1.model")"
+fi
+
+# the filter's drops: the default 10 % warns on this data (66 of 554)
+"$ZK" calibrate "$tmp/meas.csv" --setup "$SETUP" --out "$tmp/d.model" --quiet > "$tmp/d.tab" 2> "$tmp/d.err"
+rc=$?
+if [ $rc -eq 0 ] && grep -q '^zk calibrate: warning: the filter dropped [0-9]* of [0-9]* poses (1[0-9].[0-9] %, over --max-drop-share 10.0 %)' "$tmp/d.err" &&
+   grep -q '^warning: the filter dropped' "$tmp/d.tab" && grep -q '^# warning: the filter dropped' "$tmp/d.model"; then
+    ok "the default --max-drop-share 0.1 warns at 12 % dropped: stderr, the table and the model file, exit 0"
+else
+    no "the default drop warning (exit $rc): $(cat "$tmp/d.err")"
+fi
+# ten times the tracker noise: most poses fail the distance test
+"$ZK" simulate-measurements "$tmp/poses.csv" --setup "$SETUP" --seed 5 --noise-scale 10 \
+    --out "$tmp/noisy.csv" || no "simulate-measurements --noise-scale 10 ran"
+"$ZK" calibrate "$tmp/noisy.csv" --setup "$SETUP" --out "$tmp/n.model" --report "$tmp/n.json" \
+    --quiet > "$tmp/n.tab" 2> "$tmp/n.err"
+rc=$?
+"$ZK" calibrate "$tmp/noisy.csv" --setup "$SETUP" --out "$tmp/n2.model" --quiet --strict \
+    > /dev/null 2> "$tmp/n2.err"
+rc2=$?
+if [ $rc -eq 0 ] && [ $rc2 -eq 4 ] &&
+   grep -q '^zk calibrate: warning: the filter dropped [0-9]* of [0-9]* poses ([5-9][0-9].[0-9] %' "$tmp/n.err" &&
+   grep -q '^zk calibrate: warning: reduced chi-square' "$tmp/n.err" &&
+   grep -q '^zk calibrate: 2 warnings with --strict (exit 4)$' "$tmp/n2.err" &&
+   python3 - "$tmp/n.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["drop_share"] > 0.5 and len(r["warnings"]) == 2, r["warnings"]
+assert r["chi2_reduced"][1] > 20, r["chi2_reduced"]  # 100 if the noise were white and kept
+PY
+then
+    ok "10x tracker noise: the drop and chi-square warnings, exit 0; --strict exit 4"
+else
+    no "10x noise (exit $rc, --strict $rc2): $(head -c 400 "$tmp/n.err")"
+fi
+"$ZK" calibrate "$tmp/noisy.csv" --setup "$SETUP" --out /dev/null --quiet --min-poses 100 \
+    --max-drop-share 1 > /dev/null 2> "$tmp/n3.err"
+if grep -q '^zk calibrate: warning: only [0-9]* poses kept after filtering (fewer than --min-poses 100)$' "$tmp/n3.err" &&
+   ! grep -q 'filter dropped' "$tmp/n3.err"; then
+    ok "--min-poses warns when fewer poses remain"
+else
+    no "--min-poses: $(cat "$tmp/n3.err")"
+fi
+
+# --tolerance on the validation split: pass, and fail with exit 4 (the
+# model is still written, saying FAIL)
+"$ZK" calibrate "$tmp/meas.csv" --setup "$SETUP" --out "$tmp/t1.model" --quiet --tolerance 0.5 \
+    --max-drop-share 0.2 > "$tmp/t1.tab" 2> "$tmp/t1.err"
+rc1=$?
+"$ZK" calibrate "$tmp/meas.csv" --setup "$SETUP" --out "$tmp/t2.model" --quiet --tolerance 0.1 \
+    --max-drop-share 0.2 --report "$tmp/t2.json" > "$tmp/t2.tab" 2> "$tmp/t2.err"
+rc2=$?
+if [ $rc1 -eq 0 ] && [ $rc2 -eq 4 ] &&
+   grep -q '^validation against tolerance 0.500 mm: mean 0.[0-9]* mm, max 0.[0-4][0-9]* mm ([0-9]* reflector positions): PASS$' "$tmp/t1.tab" &&
+   grep -q '^validation against tolerance 0.100 mm: mean 0.[0-9]* mm, max 0.[0-9]* mm .*: FAIL$' "$tmp/t2.tab" &&
+   [ "$(cat "$tmp/t2.err")" = "$(sed -n 's/^validation against tolerance 0.100 mm: \(mean [0-9.]* mm, max [0-9.]* mm\) .*/zk calibrate: validation fails the tolerance 0.100 mm: \1 (exit 4)/p' "$tmp/t2.tab")" ] &&
+   grep -q '^# validation against tolerance 0.100 mm: FAIL$' "$tmp/t2.model" &&
+   grep -q '^# validation against tolerance 0.500 mm: PASS$' "$tmp/t1.model" &&
+   python3 -c 'import json,sys; t=json.load(open(sys.argv[1]))["tolerance"]; assert t == {"value": 0.0001, "pass": False}, t' "$tmp/t2.json"; then
+    ok "--tolerance: 0.5 mm passes (exit 0), 0.1 mm fails (exit 4, one stderr line); both recorded in the model"
+else
+    no "--tolerance (exit $rc1, $rc2): $(cat "$tmp/t1.err" "$tmp/t2.err")"
+fi
+
+# chi-square: clean data sits at 1 (raw and scaled sigmas agree); a 3 mm
+# unmodelled sag makes it large, and the scaled sigmas >> the raw ones
+"$ZK" simulate-measurements "$tmp/poses.csv" --setup "$SETUP" --seed 7 --out "$tmp/clean.csv" \
+    || no "simulate clean"
+"$ZK" simulate-measurements "$tmp/poses.csv" --setup "$SETUP" --seed 7 --deflection 0.003 \
+    --out "$tmp/sag.csv" --truth "$tmp/sag_truth.json" || no "simulate sag"
+"$ZK" calibrate "$tmp/clean.csv" --setup "$SETUP" --out /dev/null --quiet --report "$tmp/c.json" > /dev/null 2> "$tmp/c.err"
+"$ZK" calibrate "$tmp/sag.csv" --setup "$SETUP" --out /dev/null --quiet --report "$tmp/s.json" > "$tmp/s.tab" 2> "$tmp/s.err"
+if [ ! -s "$tmp/c.err" ] && grep -q '^zk calibrate: warning: reduced chi-square [0-9.]* after stage 2 (over 4)' "$tmp/s.err" &&
+   python3 - "$tmp/c.json" "$tmp/s.json" "$tmp/sag_truth.json" <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1])); s = json.load(open(sys.argv[2]))
+t = json.load(open(sys.argv[3]))["parameters"]
+assert 0.9 < c["chi2_reduced"][1] < 1.15, c["chi2_reduced"]  # 1 +- 0.023 for 3762 - 40
+assert s["chi2_reduced"][1] > 50, s["chi2_reduced"]
+z_raw, z_scaled = [], []
+for p in s["parameters"]:
+    if p["sigma"] is None or p["name"].startswith("tracker.r"):
+        continue
+    assert p["sigma_scaled"] > 7 * p["sigma"], p
+    e = abs(p["value"] - t[p["name"]])
+    z_raw.append(e / p["sigma"]); z_scaled.append(e / p["sigma_scaled"])
+z_raw.sort(); z_scaled.sort()
+# the raw sigmas claim micrometres while the sag pulls the estimates tens of sigmas off
+assert z_raw[len(z_raw) // 2] > 10 and z_scaled[len(z_scaled) // 2] < z_raw[len(z_raw) // 2] / 7
+PY
+then
+    ok "reduced chi-square: 1 on clean data; a 3 mm sag: > 50, a warning, scaled sigmas > 7x the raw"
+else
+    no "chi-square on clean and sagging data: $(head -c 300 "$tmp/s.err")"
+fi
+bad "--tolerance must be positive" "--tolerance" \
+    "$ZK" calibrate "$tmp/meas.csv" --setup "$SETUP" --tolerance -1
+bad "--max-drop-share within 0 .. 1" "--max-drop-share" \
+    "$ZK" calibrate "$tmp/meas.csv" --setup "$SETUP" --max-drop-share 2
 
 # warnings a commissioner must see: a tracker far from where the setup says,
 # a stage cut short by max_iterations

@@ -1,7 +1,9 @@
 /* tests/test_calib.c - the calibrator (SPEC 9): the measurement CSV (strict,
  * errors naming the line), the Arun fit, filtering, recovery of a known
  * truth from clean synthetic data within 3 reported sigmas, realistic data
- * (outliers, unmodelled sag), unidentifiable setups reported, and the
+ * (outliers, unmodelled sag), the sign-off arithmetic (the chi-square of
+ * the weighted fit, raw and scaled sigmas, warnings, the tolerance, the
+ * inputs' SHA-256), unidentifiable setups reported, and the
  * calibrated model in the optimizer's loop. The poses are the fixture
  * cell's (tests/data/calib_setup.json through zk_genposes). */
 #include <stdarg.h>
@@ -255,10 +257,13 @@ typedef struct sim_t {
     zk_cal_meas_params_t t;
 } sim_t;
 
-static void sim_make(sim_t *x, unsigned long long seed, double outliers, double deflection)
+static void sim_make_noisy(sim_t *x, unsigned long long seed, double outliers,
+                           double deflection, double noise_scale)
 {
     zk_cal_sim_opts_t o;
     zk_cal_sim_defaults(&o);
+    o.noise_const *= noise_scale;
+    o.noise_per_m *= noise_scale;
     o.seed = seed;
     o.outlier_fraction = outliers;
     o.deflection = deflection;
@@ -266,6 +271,11 @@ static void sim_make(sim_t *x, unsigned long long seed, double outliers, double 
     x->outlier = calloc((size_t)x->l.n, sizeof *x->outlier);
     char msg[256];
     assert_int_equal(zk_cal_simulate(&M, &S, &o, &x->l, x->outlier, &x->tm, &x->t, msg, sizeof msg), 0);
+}
+
+static void sim_make(sim_t *x, unsigned long long seed, double outliers, double deflection)
+{
+    sim_make_noisy(x, seed, outliers, deflection, 1);
 }
 
 static void sim_free(sim_t *x)
@@ -307,6 +317,126 @@ static void test_clean_recovery(void **st)
         assert_true(zk_tf_pos_err(&a, &b) < 0.05e-3);
     }
     sim_free(&x);
+}
+
+/* ---- the sign-off ----------------------------------------------------------- */
+
+/* The arithmetic by hand: the AT403's sigma at 5 m, a chi-square of three
+ * residuals, its reduction by m - p. */
+static void test_chi2_by_hand(void **st)
+{
+    (void)st;
+    assert_true(fabs(zk_cal_sigma(15e-6, 6e-6, 5.0) - 45e-6) < 1e-18);
+    assert_true(zk_cal_sigma(15e-6, 6e-6, 0) == 15e-6);
+    const double r[3] = {45e-6, -90e-6, 0}, sg[3] = {45e-6, 45e-6, 1e-3};
+    double c2 = zk_cal_chi2(r, sg, 3); /* 1 + 4 + 0 */
+    assert_true(fabs(c2 - 5) < 1e-12);
+    assert_true(fabs(zk_cal_chi2_reduced(c2, 3, 1) - 2.5) < 1e-12);
+    assert_true(isnan(zk_cal_chi2_reduced(c2, 3, 3))); /* no degree of freedom */
+}
+
+/* The fit's chi-square is the weighted sum of its own per-pose residuals;
+ * clean data gives 1; twice the noise gives 4 with the same raw sigmas
+ * (a priori: the data's geometry and the tracker's sigmas) and scaled
+ * sigmas twice those. */
+static void test_chi2_of_the_fit(void **st)
+{
+    (void)st;
+    zk_cal_setup_t s = S;
+    s.threshold = 1.0; /* nothing filtered at twice the noise */
+    double sig1[ZK_CAL_MAX_PARAMS], c2[2];
+    for (int run = 0; run < 2; run++) {
+        sim_t x;
+        sim_make_noisy(&x, 23, 0, 0, run ? 2.0 : 1.0);
+        char msg[256];
+        assert_int_equal(zk_calibrate(&M, &s, &x.l, NULL, NULL, &RES, msg, sizeof msg), 0);
+        zk_cal_pose_t *ps = malloc(sizeof *ps * (size_t)x.l.n);
+        assert_int_equal(zk_cal_poses(&RES, &s, &x.l, ps), 0);
+        double chi2 = 0;
+        int m = 0;
+        for (int i = 0; i < x.l.n; i++) {
+            assert_int_equal(ps[i].dropped, 0);
+            if (ps[i].val) continue;
+            double r[3 * ZK_CAL_NREFL], sg[3 * ZK_CAL_NREFL];
+            for (int k = 0; k < ZK_CAL_NREFL; k++)
+                for (int c = 0; c < 3; c++) {
+                    r[3 * k + c] = ps[i].after[k][c];
+                    sg[3 * k + c] = ps[i].sigma[k];
+                }
+            chi2 += zk_cal_chi2(r, sg, 3 * ZK_CAL_NREFL);
+            m += 3 * ZK_CAL_NREFL;
+        }
+        free(ps);
+        assert_int_equal(RES.m[1], m);
+        assert_int_equal(RES.p[1], RES.nparams - 1); /* all but the reference offset */
+        assert_true(fabs(chi2 - RES.chi2[1]) < 1e-9 * chi2);
+        assert_true(fabs(RES.chi2_red[1] - chi2 / (m - RES.p[1])) < 1e-12 * chi2);
+        c2[run] = RES.chi2_red[1];
+        for (int j = 0; j < RES.nparams; j++) {
+            const zk_cal_param_t *p = &RES.param[j];
+            if (p->fixed) continue;
+            assert_true(fabs(p->sigma_scaled - p->sigma * sqrt(c2[run])) < 1e-12 * p->sigma_scaled);
+            if (!run) sig1[j] = p->sigma;
+            else if (fabs(p->sigma / sig1[j] - 1) > 0.02) /* the weights move with the noise a little */
+                fail_msg("%s: raw sigma %.4g at twice the noise, %.4g at once", p->name, p->sigma, sig1[j]);
+        }
+        sim_free(&x);
+    }
+    /* chi^2 / (m - p) with m - p near 3700: 1 +- 0.023 */
+    if (!(fabs(c2[0] - 1) < 0.1 && fabs(c2[1] / 4 - 1) < 0.1))
+        fail_msg("reduced chi-square %.3f at the noise, %.3f at twice it", c2[0], c2[1]);
+}
+
+/* Warnings and the tolerance on a hand-made result. */
+static void test_signoff(void **st)
+{
+    (void)st;
+    zk_cal_result_t *r = calloc(1, sizeof *r);
+    r->filter.kept = 20;
+    r->filter.missing = 5;
+    r->filter.distance = 10;
+    r->converged[0] = r->converged[1] = 1;
+    r->chi2_red[1] = 3.9;
+    r->after[1] = (zk_cal_stats_t){.mean = 5e-5, .max = 1e-4, .n = 60};
+    zk_cal_setup_t s = S;
+    s.has_tracker = 0;
+    zk_cal_signoff_t so = {.max_drop_share = 0.1, .min_poses = 30, .tolerance = 1e-4};
+    zk_cal_signoff(r, &s, 35, &so);
+    assert_true(fabs(so.drop_share - 15.0 / 35) < 1e-15);
+    assert_int_equal(so.nwarn, 2);
+    assert_non_null(strstr(so.warning[0], "dropped 15 of 35 poses (42.9 %, over --max-drop-share 10.0 %)"));
+    assert_non_null(strstr(so.warning[1], "only 20 poses kept after filtering (fewer than --min-poses 30)"));
+    assert_int_equal(so.pass, 1); /* the max at the tolerance passes */
+    /* 15 of 35 is under a 50 % share, 20 poses meet 20; a stage cut short
+     * and a chi-square over 4 warn; the max over the tolerance fails */
+    so = (zk_cal_signoff_t){.max_drop_share = 0.5, .min_poses = 20, .tolerance = 0.99e-4};
+    r->converged[1] = 0;
+    r->chi2_red[1] = 4.1;
+    zk_cal_signoff(r, &s, 35, &so);
+    assert_int_equal(so.nwarn, 2);
+    assert_non_null(strstr(so.warning[0], "stage 2 stopped at max_iterations"));
+    assert_non_null(strstr(so.warning[1], "reduced chi-square 4.1 after stage 2 (over 4)"));
+    assert_int_equal(so.pass, 0);
+    /* no validation poses: no pass; no tolerance: no pass either */
+    so.tolerance = 1;
+    r->after[1] = (zk_cal_stats_t){.mean = NAN, .max = NAN, .n = 0};
+    zk_cal_signoff(r, &s, 35, &so);
+    assert_int_equal(so.pass, 0);
+    free(r);
+}
+
+/* FIPS 180-4's examples: empty, one block, two blocks of padding. */
+static void test_sha256(void **st)
+{
+    (void)st;
+    char hex[65];
+    zk_sha256_hex("", 0, hex);
+    assert_string_equal(hex, "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+    zk_sha256_hex("abc", 3, hex);
+    assert_string_equal(hex, "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    const char *two = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+    zk_sha256_hex(two, strlen(two), hex);
+    assert_string_equal(hex, "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
 }
 
 static void test_realistic(void **st)
@@ -574,6 +704,10 @@ int main(void)
         cmocka_unit_test(test_setup_errors),
         cmocka_unit_test(test_clean_recovery),
         cmocka_unit_test(test_realistic),
+        cmocka_unit_test(test_chi2_by_hand),
+        cmocka_unit_test(test_chi2_of_the_fit),
+        cmocka_unit_test(test_signoff),
+        cmocka_unit_test(test_sha256),
         cmocka_unit_test(test_unidentifiable_track_offsets),
         cmocka_unit_test(test_unidentifiable_one_track_position),
         cmocka_unit_test(test_calibrate_refuses),

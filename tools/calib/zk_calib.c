@@ -79,23 +79,28 @@ static void zk__progress(void *ctx, int stage, int iter, double rms, double lamb
             iter, rms * 1e3, lambda, acc ? "accepted" : "rejected");
 }
 
-/* gnuplot on PATH (or ZK_GNUPLOT), checked before the calibration runs. */
+/* The gnuplot to run (ZK_GNUPLOT, else gnuplot), found before the
+ * calibration runs: a path is checked as it is, a name on PATH. */
 static const char *zk__gnuplot(zk_cli_t *c)
 {
     const char *g = getenv("ZK_GNUPLOT");
-    if (g && *g) return g;
+    if (!g || !*g) g = "gnuplot";
+    if (strchr(g, '/')) {
+        if (access(g, X_OK) == 0) return g;
+        zk_cli_die(c, "--plots: %s (ZK_GNUPLOT) is not an executable", g);
+    }
     const char *path = getenv("PATH");
     char buf[4096];
     for (const char *p = path ? path : "/usr/bin:/bin"; *p;) {
         size_t n = strcspn(p, ":");
-        if (n > 0 && n < sizeof buf - 10) {
-            snprintf(buf, sizeof buf, "%.*s/gnuplot", (int)n, p);
-            if (access(buf, X_OK) == 0) return "gnuplot";
+        if (n > 0 && n + strlen(g) + 2 < sizeof buf) {
+            snprintf(buf, sizeof buf, "%.*s/%s", (int)n, p, g);
+            if (access(buf, X_OK) == 0) return g;
         }
         p += n;
         if (*p == ':') p++;
     }
-    zk_cli_die(c, "--plots: gnuplot is not on PATH (Debian: apt-get install gnuplot-nox)");
+    zk_cli_die(c, "--plots: %s is not on PATH (Debian: apt-get install gnuplot-nox)", g);
 }
 
 /* The time of the calibration, UTC (SOURCE_DATE_EPOCH when set: reproducible). */
