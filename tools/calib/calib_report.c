@@ -170,10 +170,11 @@ void zk_cal_report_print_full(FILE *f, const zk_cal_result_t *r, const zk_cal_si
             zk__mm(f, s->s34);
             fputc('\n', f);
         }
-    fprintf(f, "\nfit (tracker sigma %.1f um + %.1f um/m per coordinate)   residuals  "
-               "estimated       chi2  reduced chi2\n", r->sigma_const * 1e6, r->sigma_per_m * 1e6);
+    fprintf(f, "\nfit          residuals  estimated            chi2  reduced chi2   (chi2 = sum "
+               "(residual / sigma)^2, no unit; tracker sigma %.1f um + %.1f um/m per "
+               "coordinate)\n", r->sigma_const * 1e6, r->sigma_per_m * 1e6);
     for (int st = 0; st < 2; st++)
-        fprintf(f, "stage %d %52d %10d %10.1f %13.3f\n", st + 1, r->m[st], r->p[st], r->chi2[st],
+        fprintf(f, "stage %d %13d %10d %15.1f %13.3f\n", st + 1, r->m[st], r->p[st], r->chi2[st],
                 r->chi2_red[st]);
     fprintf(f, "\n%-28s %-4s %13s %12s %12s %7s  %s\n", "parameter", "unit", "value", "sigma",
             "sigma_scaled", "indep", "note");

@@ -4,7 +4,8 @@
 # afterwards), `zk wall` sends it the 80 brick cycles over LCM, prints the
 # summary against the baseline rule, and the plots land in BUILD/demo/.
 # Without root (no namespace) the study runs in-process instead. Then the
-# calibration: genposes, simulated tracker data, zk calibrate (BUILD/demo/).
+# calibration: genposes, simulated tracker data, zk calibrate with its
+# plots (BUILD/demo/calib/).
 set -eu
 B=${1:-build}
 D=$B/demo
@@ -38,14 +39,23 @@ tools/wall/wall-plots.sh "$D" | sed 's/^/  /'
 echo "data: $D/cycles.csv $D/path.csv $D/wall.json"
 
 # The commissioning side (SPEC 9): measurable poses of the cell, simulated
-# laser-tracker data with outliers and an unmodelled sag, the calibration.
+# laser-tracker data with outliers and an unmodelled sag, the calibration
+# with its sign-off (chi-square, tolerance, model hash) and its plots.
 S=tests/data/calib_setup.json
+C=$D/calib
+mkdir -p "$C"
 echo
 echo "calibration: zk genposes -> zk simulate-measurements (10 % outliers, 0.3 mm sag) -> zk calibrate"
-"$ZK" genposes --setup "$S" --out "$D/calib_poses.csv" 2> "$D/calib_genposes.txt"
-sed 's/^/  /' "$D/calib_genposes.txt"
-"$ZK" simulate-measurements "$D/calib_poses.csv" --setup "$S" --outliers 0.1 --deflection 0.0003 \
-    --out "$D/calib_measurements.csv" --truth "$D/calib_truth.json"
-"$ZK" calibrate "$D/calib_measurements.csv" --setup "$S" --out "$D/calibrated.model" \
-    --report "$D/calib_report.json" --quiet | sed -n '1,8p' | sed 's/^/  /'
-echo "  parameter table: zk calibrate ... (stdout); model: $D/calibrated.model, report: $D/calib_report.json"
+"$ZK" genposes --setup "$S" --out "$C/poses.csv" 2> "$C/genposes.txt"
+sed 's/^/  /' "$C/genposes.txt"
+"$ZK" simulate-measurements "$C/poses.csv" --setup "$S" --outliers 0.1 --deflection 0.0003 \
+    --out "$C/measurements.csv" --truth "$C/truth.json"
+"$ZK" calibrate "$C/measurements.csv" --setup "$S" --out "$C/calibrated.model" \
+    --report "$C/report.json" --plots "$C" --tolerance 0.5 --quiet \
+    > "$C/tables.txt"
+sed -n '1,12p;/^validation against/p;/^warning/p;/^model written/p' "$C/tables.txt" | sed 's/^/  /'
+echo "  the parameter table (value, sigma, sigma_scaled): $C/tables.txt"
+echo "  provenance (the model file's first lines):"
+sed -n '/^format = /q;p' "$C/calibrated.model" | sed -n '1,11p' | sed 's/^/    /'
+echo "plots and data:"
+ls "$C"/*.png "$C"/*.csv "$C"/*.json "$C"/calibrated.model | sed 's/^/  /'
