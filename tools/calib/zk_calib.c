@@ -207,6 +207,9 @@ int zk_cmd_calibrate(int argc, char **argv)
     if (zk_cal_poses(r, &s, &l, poses)) zk_cli_die(&c, "out of memory");
     zk_cal_signoff(r, &s, l.n, &so);
     for (int i = 0; i < so.nwarn; i++) fprintf(stderr, "zk calibrate: warning: %s\n", so.warning[i]);
+    /* before the model file: a failed plot leaves no model (exit 2) */
+    if (plots && zk_cal_plots(plots, gnuplot, r, &so, poses, &l, msg, sizeof msg))
+        zk_cli_die(&c, "%s", msg);
     /* the model as zkd will load it: written, parsed back, hashed */
     char *mtext = NULL;
     size_t mlen = 0;
@@ -234,8 +237,6 @@ int zk_cmd_calibrate(int argc, char **argv)
         if (g != stdout) zk__close(&c, g, report);
     }
     FILE *tab = f == stdout ? stderr : stdout; /* the model may own stdout */
-    if (plots && zk_cal_plots(plots, gnuplot, r, &so, poses, &l, msg, sizeof msg))
-        zk_cli_die(&c, "%s", msg);
     zk_cal_report_print_full(tab, r, &so);
     fprintf(tab, "model written to %s, model hash %s (zkd's heartbeat shows it)\n", out, hex);
     if (plots) {
