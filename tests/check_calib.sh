@@ -3,7 +3,8 @@
 # zk genposes -> zk simulate-measurements (10 % outliers, 0.3 mm sag) ->
 # zk calibrate with --report and --plots; the report's shape and figures;
 # the sign-off (the reduced chi-square and scaled sigmas, the drop warning,
-# --tolerance, --strict, the provenance lines and the printed model hash);
+# --tolerance, --strict, the provenance lines and the printed model hash,
+# which zkd's heartbeat shows too);
 # the model file in zk, zk optimize and zkd (over LCM in a private network namespace,
 # as in check_lcm.sh); bad input answered with one line naming the place.
 set -u
@@ -53,6 +54,7 @@ fi
     --report "$tmp/report.json" --plots "$tmp/plots" > "$tmp/table" 2> "$tmp/progress"
 rc=$?
 [ $rc -eq 0 ] && ok "calibrate ran" || no "calibrate exit $rc: $(tail -2 "$tmp/progress")"
+printed=$(sed -n 's/^model written to .*, model hash \([0-9a-f]\{16\}\) (zkd.*/\1/p' "$tmp/table")
 if grep -q '^zk calibrate: stage 1 iter   1 ' "$tmp/progress" &&
    grep -q '^zk calibrate: stage 2 iter ' "$tmp/progress"; then
     ok "a progress line per iteration on stderr"
@@ -129,7 +131,6 @@ ZK_GNUPLOT=/nonexistent/gnuplot bad "--plots without gnuplot: before calibrating
 # ---- sign-off ---------------------------------------------------------------------
 # the model file says where it came from, and the hash printed is the one
 # the loaded file has (zkd's heartbeat shows the same zk_model_hash)
-printed=$(sed -n 's/^model written to .*, model hash \([0-9a-f]\{16\}\) (zkd.*/\1/p' "$tmp/table")
 loaded=$("$ZK" model --model "$tmp/cal.model" | sed -n 's/^# Poses: .* Hash \([0-9a-f]*\)\.$/\1/p')
 if [ -n "$printed" ] && [ "$printed" = "$loaded" ] &&
    grep -q "^# model hash $printed " "$tmp/cal.model" &&
@@ -337,6 +338,13 @@ a = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))
 assert a["joint_path"] == b["joint_path"] and a["solutions"] == b["solutions"], "differ"
 PY
         then ok "zkd --model: the same joint path over LCM"; else no "zkd on the calibrated model"; fi
+        # the heartbeat shows the hash zk calibrate printed
+        beat=$(ip netns exec "$NS" timeout 10 "$B/venv/bin/python" tests/lcm_tool.py status "$ZK_LCM_URL")
+        if [ -n "$printed" ] && [ "$(echo "$beat" | sed -n 's/.* hash=\([0-9a-f]*\) .*/\1/p')" = "$printed" ]; then
+            ok "zkd's heartbeat shows the model hash zk calibrate printed ($printed)"
+        else
+            no "heartbeat hash: '$beat', printed '$printed'"
+        fi
         kill -TERM "$zpid"; zk_wait_bounded "$zpid" 10 "zkd --model on SIGTERM" || no "zkd --model did not stop cleanly"
     else
         no "a private network namespace"
