@@ -56,6 +56,6 @@ sed 's/^/  /' "$C/genposes.txt"
 sed -n '1,12p;/^validation against/p;/^warning/p;/^model written/p' "$C/tables.txt" | sed 's/^/  /'
 echo "  the parameter table (value, sigma, sigma_scaled): $C/tables.txt"
 echo "  provenance (the model file's first lines):"
-sed -n '/^format = /q;p' "$C/calibrated.model" | sed -n '1,11p' | sed 's/^/    /'
+sed -n '/^# zednik kinematic model/q;p' "$C/calibrated.model" | sed 's/^/    /'
 echo "plots and data:"
 ls "$C"/*.png "$C"/*.csv "$C"/*.json "$C"/calibrated.model | sed 's/^/  /'
