@@ -51,6 +51,8 @@ WALL_A := $(call comp_lib,wall)
 JSON_LIBS := -ljansson
 LCM_LIBS := -llcm
 CALIB_LIBS := -lspqr -lcholmod -lsuitesparseconfig -lccd
+# systemd's sd_notify (readiness, watchdog): zkd.c only, not the archives
+ZKD_LIBS := -lsystemd
 
 ZK_OBJ := $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(wildcard tools/zk/*.c tools/*/zk_*.c))
 ZKD_OBJ := $(B)/obj/tools/zkd/zkd.o
@@ -118,7 +120,7 @@ $(B)/bin/zk: $(ZK_OBJ) $(ALL_A)
 
 $(B)/bin/zkd: $(ZKD_OBJ) $(ZKD_A) $(LCM_A) $(COMMON_A) $(LIB)
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) $^ $(LCM_LIBS) $(LDLIBS) -o $@
+	$(CC) $(LDFLAGS) $^ $(LCM_LIBS) $(ZKD_LIBS) $(LDLIBS) -o $@
 
 $(B)/bin/zk-bench: $(BENCH_OBJ) $(ALL_A)
 	@mkdir -p $(@D)

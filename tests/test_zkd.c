@@ -5,8 +5,11 @@
  * is answered without the generated decoder, a repeated id gets the cached
  * bytes, the heartbeat's counters, the stop signal (best point, status
  * budget, "stopped by SIGTERM"), heartbeats during a long request, and
- * error answers with NaN numbers (null in zk send's JSON). The
- * namespace tests over UDP multicast are tests/check_lcm.sh. */
+ * error answers with NaN numbers (null in zk send's JSON), the model's
+ * reload (a good file swaps model, hash and answers and clears the cache; a
+ * bad one keeps all; counters stay), the heartbeat's version and the
+ * watchdog's beat from the loop and during a long request. The namespace
+ * tests over UDP multicast are tests/check_lcm.sh and check_service.sh. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -15,8 +18,10 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "common/json_io.h"
+#include "common/model_io.h"
 #include "zkd/serve.h"
 
 typedef struct got_t {
@@ -388,6 +393,147 @@ static void test_heartbeat_during_long_request(void **st)
     assert_true(G.n_status - seen >= 2);
 }
 
+/* A model file like a calibration's output: joint 2 off by 3 mrad. */
+static void write_calibrated(const char *path, zk_model_t *m)
+{
+    zk_model_nominal(m);
+    snprintf(m->name, sizeof m->name, "reload test, joint 2 +3 mrad");
+    m->joint[2].dtheta = 0.003;
+    assert_int_equal(zk_model_validate(m, NULL, 0), ZK_OK);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    assert_int_equal(zk_tool_model_write(f, m), 0);
+    assert_int_equal(fclose(f), 0);
+}
+
+static void fresh_status(void)
+{
+    S->next_beat = 0; /* due now */
+    zk_serve_tick(S);
+    pump();
+    assert_true(G.have_status);
+}
+
+static void expect_answer(const zk_model_t *m, const zk_request_t *req)
+{
+    zk_request_t r = *req;
+    static zk_workspace_t ws;
+    static zk_response_t want;
+    zk_optimize(m, &r, &ws, &want);
+    assert_true(want.status >= 0);
+    assert_int_equal(G.last.status, want.status);
+    assert_int_equal(G.last.fevals, want.fevals);
+    for (int g = 0; g < want.n_groups; g++) assert_true(G.last.solutions[g] == want.solutions[g]);
+    assert_true(G.last.loss == want.loss);
+}
+
+static void test_reload(void **st)
+{
+    (void)st;
+    char path[] = "/tmp/zk_test_zkd_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    static zk_model_t cal, nom;
+    write_calibrated(path, &cal);
+    zk_model_nominal(&nom);
+    /* the start as joints: a calibrated model refuses the nominal start pose */
+    static zk_request_t r;
+    r = REQ;
+    r.start_from_joints = 1;
+    send_req(&r, 51, "");
+    expect_answer(&nom, &r);
+    double before = G.last.loss;
+    fresh_status();
+    char old_hash[17];
+    snprintf(old_hash, sizeof old_hash, "%s", G.status.model_hash);
+    assert_string_equal(G.status.version, ZK_VERSION);
+    int64_t req0 = S->requests, err0 = S->errors;
+
+    char msg[512];
+    assert_int_equal(zk_serve_reload(S, path, msg, sizeof msg), 0);
+    char want_hash[17];
+    snprintf(want_hash, sizeof want_hash, "%016llx", (unsigned long long)zk_model_hash(&cal));
+    assert_string_equal(S->hash, want_hash);
+    assert_string_not_equal(want_hash, old_hash);
+    assert_non_null(strstr(msg, "model reloaded: 'reload test, joint 2 +3 mrad' hash "));
+    assert_non_null(strstr(msg, "serves from request 2"));
+    assert_non_null(strstr(log_text(), msg));
+    assert_int_equal(S->requests, req0);
+    assert_int_equal(S->errors, err0);
+    fresh_status();
+    assert_string_equal(G.status.model_hash, want_hash);
+    assert_string_equal(G.status.model_name, cal.name);
+    assert_int_equal(G.status.requests, req0);
+    /* the same id again: not the old model's cached answer */
+    int64_t cached = S->cached;
+    send_req(&r, 51, "");
+    assert_int_equal(S->cached, cached);
+    expect_answer(&cal, &r);
+    assert_true(G.last.loss != before);
+
+    /* a broken file: the old model keeps serving, the log names the file */
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("format = zednik-model-1\nbogus = 1\n", f);
+    assert_int_equal(fclose(f), 0);
+    req0 = S->requests;
+    assert_int_equal(zk_serve_reload(S, path, msg, sizeof msg), -1);
+    assert_non_null(strstr(msg, "model reload failed, still serving 'reload test, joint 2 +3 mrad'"));
+    assert_non_null(strstr(msg, path));
+    assert_non_null(strstr(msg, "unknown key 'bogus'"));
+    assert_non_null(strstr(log_text(), msg));
+    assert_string_equal(S->hash, want_hash);
+    assert_int_equal(S->requests, req0);
+    send_req(&r, 52, "");
+    expect_answer(&cal, &r);
+    /* a file gone, standard input: kept too */
+    assert_int_equal(unlink(path), 0);
+    assert_int_equal(zk_serve_reload(S, path, msg, sizeof msg), -1);
+    assert_non_null(strstr(msg, path));
+    assert_int_equal(zk_serve_reload(S, "-", msg, sizeof msg), -1);
+    assert_non_null(strstr(msg, "standard input"));
+    assert_string_equal(S->hash, want_hash);
+    /* no --model: the nominal model again */
+    assert_int_equal(zk_serve_reload(S, NULL, msg, sizeof msg), 0);
+    assert_non_null(strstr(msg, "the nominal model"));
+    snprintf(want_hash, sizeof want_hash, "%016llx", (unsigned long long)zk_model_hash(&nom));
+    assert_string_equal(S->hash, want_hash);
+    assert_string_equal(S->hash, old_hash);
+    send_req(&r, 53, "");
+    expect_answer(&nom, &r);
+    assert_int_equal(S->reloads, 2);
+}
+
+static int WD;
+static void count_watchdog(void *ctx)
+{
+    assert_ptr_equal(ctx, &WD);
+    WD++;
+}
+
+static void test_watchdog(void **st)
+{
+    (void)st;
+    S->watchdog = count_watchdog;
+    S->watchdog_ctx = &WD;
+    S->watchdog_s = 0.25;
+    WD = 0;
+    /* the loop: due at once, then not before watchdog_s */
+    int ms = zk_serve_tick(S);
+    assert_int_equal(WD, 1);
+    assert_true(ms > 0 && ms <= 251);
+    zk_serve_tick(S);
+    assert_int_equal(WD, 1);
+    /* a 2 s request beats from its progress hook */
+    static zk_request_t r;
+    slow_request(&r, 2.0);
+    send_req(&r, 61, "");
+    assert_int_equal(G.n, 1);
+    assert_true(WD >= 1 + 6); /* 2 s / 0.25 s, with slack for a loaded machine */
+    assert_int_equal(S->watchdog_beats, WD);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -400,6 +546,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_heartbeat_counters, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stop_signal, setup, teardown),
         cmocka_unit_test_setup_teardown(test_heartbeat_during_long_request, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_reload, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_watchdog, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -19,6 +19,7 @@ static const struct zk__cmd_t {
     {"loss", zk_cmd_loss, "the loss and the five criteria at given track positions"},
     {"optimize", zk_cmd_optimize, "the JSON response to a request (SPEC 6.2)"},
     {"send", zk_cmd_send, "the same through a running zkd over LCM"},
+    {"status", zk_cmd_status, "the next heartbeat of a running zkd (exit 3: none)"},
     {"wall", zk_cmd_wall, "the wall study of SPEC 8"},
     {"genposes", zk_cmd_genposes, "measurable calibration poses (SPEC 9)"},
     {"simulate-measurements", zk_cmd_simulate, "synthetic tracker data with a known truth"},

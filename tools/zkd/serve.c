@@ -1,9 +1,11 @@
 /* tools/zkd/serve.c - zkd's request handling (serve.h): layout check,
- * decode, convert, optimize with a progress hook (the heartbeat goes on and
- * a stop signal ends the run with the best point), encode, publish, cache. */
+ * decode, convert, optimize with a progress hook (the heartbeat and the
+ * watchdog go on and a stop signal ends the run with the best point),
+ * encode, publish, cache; the model's reload between requests. */
 #define _GNU_SOURCE
 #include "zkd/serve.h"
 #include "common/clock.h"
+#include "common/model_io.h"
 #include "common/stats.h"
 
 #include <stdarg.h>
@@ -90,6 +92,7 @@ void zk_serve_status(zk_serve_t *s, zednik_status_t *out)
     out->p99_latency_s = zk_percentile(s->lat_tmp, n, 99);
     out->model_name = s->model.name;
     out->model_hash = s->hash;
+    out->version = (char *)ZK_VERSION;
 }
 
 int zk_serve_tick(zk_serve_t *s)
@@ -103,7 +106,49 @@ int zk_serve_tick(zk_serve_t *s)
         s->next_beat += 1.0;
         if (s->next_beat < now) s->next_beat = now + 1.0; /* after a stall: no burst */
     }
-    return (int)((s->next_beat - now) * 1e3) + 1;
+    double next = s->next_beat;
+    if (s->watchdog && s->watchdog_s > 0) {
+        if (now >= s->next_wd) {
+            s->watchdog(s->watchdog_ctx);
+            s->watchdog_beats++;
+            s->next_wd = now + s->watchdog_s;
+        }
+        if (s->next_wd < next) next = s->next_wd;
+    }
+    return (int)((next - now) * 1e3) + 1;
+}
+
+int zk_serve_reload(zk_serve_t *s, const char *path, char *msg, size_t cap)
+{
+    char why[ZK_MSG_MAX + 64];
+    zk_status st = ZK_OK;
+    if (!path) {
+        zk_model_nominal(&s->staged);
+    } else if (strcmp(path, "-") == 0) {
+        snprintf(why, sizeof why, "model -: standard input cannot be read again");
+        st = ZK_EINVAL;
+    } else {
+        st = zk_tool_model_load(path, &s->staged, why, sizeof why);
+    }
+    char line[ZK_MSG_MAX + 256];
+    if (st) {
+        snprintf(line, sizeof line, "model reload failed, still serving '%s' hash %s: %s", s->model.name,
+                 s->hash, why);
+        zk_serve_log(s, ZK_LOG_ERROR, "%s", line);
+        if (msg && cap) snprintf(msg, cap, "%s", line);
+        return -1;
+    }
+    s->model = s->staged;
+    snprintf(s->hash, sizeof s->hash, "%016llx", (unsigned long long)zk_model_hash(&s->model));
+    /* the cached answers were computed on the old model */
+    for (int i = 0; i < s->cache_n; i++) s->cache[i].used = 0;
+    s->cache_next = 0;
+    s->reloads++;
+    snprintf(line, sizeof line, "model reloaded: '%s' hash %s serves from request %lld (%s)", s->model.name,
+             s->hash, (long long)s->requests + 1, path ? path : "no --model: the nominal model");
+    zk_serve_log(s, ZK_LOG_INFO, "%s", line);
+    if (msg && cap) snprintf(msg, cap, "%s", line);
+    return 0;
 }
 
 /* After every evaluation: the heartbeat keeps its 1 Hz through long
@@ -229,7 +274,7 @@ int zk_serve_start(zk_serve_t *s, lcm_t *lcm)
     s->sub = lcm_subscribe(lcm, s->req_ch, zk__on_request, s);
     if (!s->sub) return -1;
     lcm_subscription_set_queue_capacity(s->sub, 1000);
-    s->t_start = s->next_beat = zk_clock_now();
+    s->t_start = s->next_beat = s->next_wd = zk_clock_now();
     zk_serve_tick(s);
     return 0;
 }

@@ -1,7 +1,8 @@
 /* tools/zkd/serve.h - zkd's request handling without its main(): one
  * packet in (layout check, decode, convert, optimize), one response out
  * (encode, publish, remember for repeated request_ids), the counters and the
- * 1 Hz heartbeat (SPEC 6.1, 7). Tests drive it in-process over memq://.
+ * 1 Hz heartbeat, the model's reload between requests, the watchdog's
+ * beat (SPEC 6.1, 7). Tests drive it in-process over memq://.
  * Buffers are allocated at zk_serve_start; LCM's generated decoder still
  * allocates per request (and frees at the end of it). Single-threaded. */
 #ifndef ZK_TOOLS_ZKD_SERVE_H
@@ -31,9 +32,17 @@ typedef struct zk_serve_t {
     FILE *log;                    /* NULL: stderr */
     int cache_n;                  /* responses kept for repeated ids, 0 .. 1024 */
     volatile sig_atomic_t *stop;  /* a signal number: stop the optimization now */
+    /* systemd's watchdog (zkd.c: sd_notify WATCHDOG=1; NULL: none): called
+     * by zk_serve_tick every watchdog_s seconds, from the loop and from a
+     * long request's progress hook alike */
+    void (*watchdog)(void *ctx);
+    void *watchdog_ctx;
+    double watchdog_s;
     /* the counters of the heartbeat */
     int64_t requests, errors, undecodable, cached;
     int64_t beats;                /* heartbeats published */
+    int64_t watchdog_beats;       /* watchdog calls */
+    int64_t reloads;              /* successful model reloads */
     double last_lat;
     /* internal */
     lcm_t *lcm;
@@ -49,7 +58,8 @@ typedef struct zk_serve_t {
     zk_serve_slot_t *cache;
     double lat[ZK_SERVE_LAT_WINDOW], lat_tmp[ZK_SERVE_LAT_WINDOW];
     long lat_n;
-    double t_start, next_beat;
+    double t_start, next_beat, next_wd;
+    zk_model_t staged;            /* a reload's new model, parsed before the swap */
 } zk_serve_t;
 
 /* The defaults: the nominal model, channels ZK_OPTIMIZE_REQUEST /
@@ -65,8 +75,19 @@ int zk_serve_start(zk_serve_t *s, lcm_t *lcm);
  * logged. */
 void zk_serve_packet(zk_serve_t *s, const void *data, size_t len);
 
-/* Publishes the heartbeat when one is due (also called between a long
- * request's evaluations); returns the milliseconds until the next one. */
+/* Reloads the model from path (NULL: the nominal model) between requests:
+ * the file is read, parsed and validated into a staging copy first. On
+ * success the model, its hash (the heartbeat's) and nothing else swap, the
+ * response cache is cleared (its answers were the old model's), counters
+ * stay, and one line is logged: "model reloaded: 'NAME' hash H serves from
+ * request N (FILE)", N the next answered request. On failure the old model
+ * stays in service and the reason (naming the file) is logged. 0 or -1;
+ * msg (may be NULL) gets the same line. */
+int zk_serve_reload(zk_serve_t *s, const char *path, char *msg, size_t cap);
+
+/* Publishes the heartbeat when one is due and calls the watchdog when its
+ * beat is due (also called between a long request's evaluations); returns
+ * the milliseconds until the next of them. */
 int zk_serve_tick(zk_serve_t *s);
 
 /* The heartbeat as it would be published now; the strings point into s. */

@@ -1,5 +1,7 @@
 /* tools/zkd/zkd.c - the zednik daemon (SPEC 7): options, the model, LCM,
- * the signals and the receive loop; the handling of a request (answer
+ * the signals, systemd's notifications (readiness, watchdog, reload, stop;
+ * sd_notify is a no-op without NOTIFY_SOCKET) and the receive loop, where
+ * SIGHUP reloads the model between requests; the handling of a request (answer
  * every decodable one exactly once, errors included; count undecodable
  * packets; cache for repeated request_ids; the 1 Hz heartbeat, kept during
  * long requests) is tools/zkd/serve.c. SIGTERM/SIGINT stop a running
@@ -17,6 +19,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <systemd/sd-daemon.h>
+#include <time.h>
 
 static volatile sig_atomic_t zkd_stop, zkd_hup;
 
@@ -34,8 +38,11 @@ static const char zkd_about[] =
     "file or option: one line on stderr, exit 2. SIGTERM/SIGINT: a running\n"
     "optimization stops at its next evaluation and is answered with the best\n"
     "point so far (status budget, \"stopped by SIGTERM\"), then exit 0.\n"
-    "SIGHUP: logged and ignored (no reload). SIGPIPE: ignored (a closed log\n"
-    "pipe does not stop service).\n";
+    "SIGHUP: reloads --model (or the nominal model) between requests; a bad\n"
+    "file keeps the old model in service (logged). SIGPIPE: ignored (a closed\n"
+    "log pipe does not stop service). Under systemd (NOTIFY_SOCKET set):\n"
+    "READY=1 once subscribed, WATCHDOG=1 every WatchdogSec/2 (also during a\n"
+    "long request), RELOADING=1 around a reload, STOPPING=1 on a stop.\n";
 
 static void zkd_die(const char *fmt, ...) __attribute__((format(printf, 1, 2), noreturn));
 static void zkd_die(const char *fmt, ...)
@@ -47,6 +54,30 @@ static void zkd_die(const char *fmt, ...)
     va_end(ap);
     fputc('\n', stderr);
     exit(2);
+}
+
+static void zkd_watchdog(void *ctx)
+{
+    (void)ctx;
+    sd_notify(0, "WATCHDOG=1");
+}
+
+static void zkd_ready(const zk_serve_t *d)
+{
+    sd_notifyf(0, "READY=1\nSTATUS=serving %s, model '%s' hash %s", d->req_ch, d->model.name, d->hash);
+}
+
+/* SIGHUP: between requests (the one being served, if any, has finished on
+ * the old model); systemd sees RELOADING=1 .. READY=1 around it. */
+static void zkd_reload(zk_serve_t *d, const char *path)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    sd_notifyf(0, "RELOADING=1\nMONOTONIC_USEC=%llu",
+               (unsigned long long)ts.tv_sec * 1000000ull + (unsigned long long)ts.tv_nsec / 1000);
+    zk_serve_log(d, ZK_LOG_INFO, "SIGHUP: reloading %s", path ? path : "the nominal model (no --model)");
+    zk_serve_reload(d, path, NULL, 0);
+    zkd_ready(d);
 }
 
 int main(int argc, char **argv)
@@ -103,12 +134,20 @@ int main(int argc, char **argv)
     if (zk_serve_start(&d, lcm) != 0) zkd_die("%s", "out of memory");
     zk_serve_log(&d, ZK_LOG_INFO, "serving %s on %s (model '%s' %s)", d.req_ch,
                  url ? url : "the default LCM URL", d.model.name, d.hash);
+    /* the watchdog beats at half systemd's WatchdogSec, from the loop and
+     * from a long request's progress hook (zk_serve_tick) */
+    uint64_t wd_usec = 0;
+    if (sd_watchdog_enabled(0, &wd_usec) > 0 && wd_usec > 0) {
+        d.watchdog = zkd_watchdog;
+        d.watchdog_s = (double)wd_usec / 2e6;
+        zk_serve_log(&d, ZK_LOG_INFO, "systemd watchdog: WATCHDOG=1 every %.3f s", d.watchdog_s);
+    }
+    zkd_ready(&d);
     int rc = 0;
     while (!zkd_stop) {
         if (zkd_hup) {
             zkd_hup = 0;
-            zk_serve_log(&d, ZK_LOG_INFO, "SIGHUP: ignored (no reload); still serving model '%s' %s",
-                         d.model.name, d.hash);
+            zkd_reload(&d, model_path);
         }
         int ms = zk_serve_tick(&d);
         if (ms > 200) ms = 200;
@@ -118,6 +157,7 @@ int main(int argc, char **argv)
             break;
         }
     }
+    sd_notify(0, "STOPPING=1");
     zk_serve_log(&d, ZK_LOG_INFO, "stopping (%s): %lld requests, %lld errors, %lld undecodable, %lld cached",
                  zkd_stop == SIGINT ? "SIGINT" : zkd_stop == SIGTERM ? "SIGTERM" : "receive failed",
                  (long long)d.requests, (long long)d.errors, (long long)d.undecodable,
