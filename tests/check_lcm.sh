@@ -4,7 +4,7 @@
 # nothing reaches the host's network) and deleted afterwards: end to end
 # against zk optimize, a Python client on LCM's own bindings (the start
 # given as joints among its requests), a bounded
-# load, 10,000 bad packets, SIGHUP, a log pipe whose reader goes away
+# load, 10,000 bad packets, SIGHUP (the nominal model reloaded), a log pipe whose reader goes away
 # (SIGPIPE), kill -9 mid-request, SIGTERM during a long request (heartbeats
 # go on, the best point is answered at once), a log replay, and one run
 # under valgrind. Every wait is bounded (zk_wait_bounded): a hung step
@@ -114,12 +114,14 @@ echo "$st" | awk '{ for (i = 1; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = k
     END { exit !(v["rtt_p50_ms"] > 0 && v["rtt_p99_ms"] >= v["rtt_p50_ms"] && v["rtt_max_ms"] >= v["rtt_p99_ms"]) }' \
     && ok "zk send --stats: p50 <= p99 <= max ($st)" || no "zk send --stats: $st"
 
-# --- SIGHUP: logged and ignored (no reload yet); zkd keeps serving
+# --- SIGHUP without --model: the nominal model is reloaded (the reload
+# with model files is tests/check_service.sh); zkd keeps serving
 kill -HUP "$ZKD_PID"
 sleep 0.3
 send "$tmp/req.json" --id 778 --timeout 10 > "$tmp/hup.json"; rc=$?
-[ "$rc" -eq 0 ] && kill -0 "$ZKD_PID" 2>/dev/null && grep -q "SIGHUP: ignored" "$tmp/zkd.log" \
-    && ok "SIGHUP: logged, ignored, zkd keeps serving" || no "SIGHUP: send rc $rc, zkd $(kill -0 "$ZKD_PID" 2>&1 && echo alive || echo dead)"
+[ "$rc" -eq 0 ] && kill -0 "$ZKD_PID" 2>/dev/null && grep -q "SIGHUP: reloading the nominal model (no --model)" "$tmp/zkd.log" &&
+    grep -q "model reloaded: 'GP180-120 nominal' hash 5c33384c08ba09b2 serves from request" "$tmp/zkd.log" \
+    && ok "SIGHUP without --model: the nominal model reloaded, logged, zkd keeps serving" || no "SIGHUP: send rc $rc, zkd $(kill -0 "$ZKD_PID" 2>&1 && echo alive || echo dead)"
 
 # --- a Python client on LCM's own bindings
 in_ns timeout 60 "$PY" tests/lcm_tool.py client "$URL"

@@ -19,7 +19,7 @@ VERSION=$(sed -n 's/^#define ZK_VERSION "\(.*\)"/\1/p' include/zednik/zednik.h)
 cp tests/data/brick_cycle.json "$tmp/req.json"
 q="0.3 0.4 0.2 -0.3 1.0 -0.7 0.5"
 
-cmds="fk ik cond model intervals loss optimize send wall genposes simulate-measurements calibrate"
+cmds="fk ik cond model intervals loss optimize send status wall genposes simulate-measurements calibrate"
 
 # ---- --help and --version everywhere ----------------------------------------
 help_ok() { # NAME CMD...: exit 0, "usage: NAME" first on stdout, nothing on stderr

@@ -269,8 +269,8 @@ def status(url):
         print("FAIL: no heartbeat")
         sys.exit(1)
     print("requests=%d errors=%d undecodable=%d cached=%d last_latency_s=%g p99_latency_s=%g model=%s hash=%s uptime_s=%g"
-          % (s.requests, s.errors, s.undecodable, s.cached, s.last_latency_s, s.p99_latency_s, s.model_name,
-             s.model_hash, s.uptime_s))
+          " version=%s" % (s.requests, s.errors, s.undecodable, s.cached, s.last_latency_s, s.p99_latency_s,
+                           s.model_name, s.model_hash, s.uptime_s, s.version))
 
 
 def responses(path):

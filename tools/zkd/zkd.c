@@ -137,7 +137,7 @@ int main(int argc, char **argv)
     /* the watchdog beats at half systemd's WatchdogSec, from the loop and
      * from a long request's progress hook (zk_serve_tick) */
     uint64_t wd_usec = 0;
-    if (sd_watchdog_enabled(0, &wd_usec) > 0 && wd_usec > 0) {
+    if (getenv("NOTIFY_SOCKET") && sd_watchdog_enabled(0, &wd_usec) > 0 && wd_usec > 0) {
         d.watchdog = zkd_watchdog;
         d.watchdog_s = (double)wd_usec / 2e6;
         zk_serve_log(&d, ZK_LOG_INFO, "systemd watchdog: WATCHDOG=1 every %.3f s", d.watchdog_s);
