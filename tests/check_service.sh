@@ -73,6 +73,32 @@ dt=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
     awk -v d="$dt" 'BEGIN { exit !(d >= 1.5 && d < 4) }' \
     && ok "zk status with no zkd: exit 3 after $dt s (--timeout 1.5)" || no "zk status, no zkd: rc $rc in $dt s, $(cat "$tmp/none.err")"
 
+# --- a heartbeat of the old fingerprint (status_t before `version`): not
+# decoded, exit 3, and said so
+mkdir -p "$tmp/old"
+cat > "$tmp/old/zednik_status_t.lcm" <<'LCM'
+package zednik;
+struct status_t
+{
+    int64_t utime; double uptime_s; int64_t requests; int64_t errors; int64_t undecodable;
+    int64_t cached; double last_latency_s; double p99_latency_s; string model_name; string model_hash;
+}
+LCM
+/usr/bin/lcm-gen -p --ppath "$tmp/old" "$tmp/old/zednik_status_t.lcm" > /dev/null
+in_ns env PYTHONPATH="$tmp/old" timeout 10 "$B/venv/bin/python" - "$URL" <<'PY' &
+import sys, time, lcm
+from zednik import status_t
+m = status_t(); m.model_name, m.model_hash = "old", "0" * 16
+lc = lcm.LCM(sys.argv[1])
+for _ in range(25):
+    lc.publish("ZK_STATUS", m.encode()); time.sleep(0.1)
+PY
+OLD=$!
+status --timeout 1.5 > /dev/null 2> "$tmp/old.err"; rc=$?
+zk_wait_bounded "$OLD" 15 "the old heartbeat's sender"
+[ "$rc" -eq 3 ] && grep -q "did not decode as zednik.status_t" "$tmp/old.err" \
+    && ok "zk status with a heartbeat of the old fingerprint: exit 3, 'did not decode' said" || no "old heartbeat: rc $rc, $(cat "$tmp/old.err")"
+
 # --- systemd's side: a unix datagram socket of the test's own, each
 # notification one line "TIME MESSAGE" (newlines as |), bounded lifetime
 SOCK=$tmp/notify.sock
@@ -233,6 +259,23 @@ send tests/data/brick_cycle.json > /dev/null; src=$?
 [ "$rc" -eq 0 ] && [ "$src" -eq 0 ] && [ "$(wc -l < "$tmp/notify.log")" -eq "$n0" ] \
     && ok "without NOTIFY_SOCKET: zkd serves, no notification sent" || no "no NOTIFY_SOCKET: status rc $rc, send rc $src"
 kill -TERM "$ZKD_PID"; zk_wait_bounded "$ZKD_PID" 10 "zkd (no NOTIFY_SOCKET) on SIGTERM"
+
+# --- under valgrind: notifications, a good and a bad reload, a request
+"$ZK" model > "$tmp/cell.model"
+ip netns exec "$NS" env NOTIFY_SOCKET="$SOCK" WATCHDOG_USEC=1000000 valgrind -q --error-exitcode=1 --leak-check=full \
+    --errors-for-leak-kinds=definite --suppressions=tests/valgrind.supp --log-file="$tmp/vg.log" \
+    "$ZKD" --lcm-url "$URL" --model "$tmp/cell.model" > /dev/null 2>> "$tmp/zkd_vg.log" &
+ZKD_PID=$!
+pids+=("$ZKD_PID")
+status --timeout 20 > /dev/null || no "zkd under valgrind did not start"
+cp "$tmp/cal.model" "$tmp/cell.model"; kill -HUP "$ZKD_PID"
+wait_line "model reloaded: 'cell 7" 20 "$tmp/zkd_vg.log" || no "valgrind run: no reload"
+echo "format = zednik-model-1" > "$tmp/cell.model"; kill -HUP "$ZKD_PID"
+wait_line "model reload failed" 20 "$tmp/zkd_vg.log" || no "valgrind run: no failed reload"
+send "$tmp/joints.json" --timeout 30 > /dev/null || no "valgrind run: no answer"
+kill -TERM "$ZKD_PID"; zk_wait_bounded "$ZKD_PID" 60 "zkd under valgrind on SIGTERM"; vrc=$?
+[ "$vrc" -eq 0 ] && ok "zkd under valgrind (notify, reloads, a request): no errors, no definite leaks" \
+    || { no "zkd under valgrind (rc $vrc)"; head -40 "$tmp/vg.log"; }
 
 # --- and with zkd gone: exit 3 again
 status --timeout 1 > /dev/null 2>&1; rc=$?
