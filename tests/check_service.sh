@@ -157,6 +157,13 @@ done
     [ "$(field model "$tmp/st0.out")" = "'GP180-120 nominal'" ] \
     && ok "zk status: every field, hash $NOM_HASH as zk model prints it, version $(field version "$tmp/st0.out")" \
     || no "zk status (rc $rc): $(cat "$tmp/st0.out")"
+# zk status itself under valgrind, with a heartbeat and with none
+VGZ=(valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite --suppressions=tests/valgrind.supp)
+in_ns timeout 60 "${VGZ[@]}" "$ZK" status --lcm-url "$URL" --timeout 10 > "$tmp/vgs.out" 2> "$tmp/vgs.err"; rc=$?
+in_ns timeout 60 "${VGZ[@]}" "$ZK" status --lcm-url "$URL" --channel ZK_NOBODY --timeout 1 > /dev/null 2> "$tmp/vgs3.err"; rc3=$?
+[ "$rc" -eq 0 ] && [ ! -s "$tmp/vgs.err" ] && [ "$rc3" -eq 3 ] && [ "$(wc -l < "$tmp/vgs3.err")" -eq 1 ] \
+    && ok "zk status under valgrind: clean with a heartbeat (exit 0) and without (exit 3)" \
+    || no "zk status under valgrind: rc $rc / $rc3, $(head -5 "$tmp/vgs.err" "$tmp/vgs3.err")"
 status --watch --count 3 --timeout 3 > "$tmp/watch.out"; rc=$?
 [ "$rc" -eq 0 ] && [ "$(wc -l < "$tmp/watch.out")" -eq 3 ] &&
     awk '{ split($2, u, "="); if (NR > 1 && u[2] <= last) bad = 1; last = u[2] } END { exit bad }' "$tmp/watch.out" &&

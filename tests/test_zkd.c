@@ -461,7 +461,10 @@ static void test_reload(void **st)
     assert_non_null(strstr(log_text(), msg));
     assert_int_equal(S->requests, req0);
     assert_int_equal(S->errors, err0);
-    fresh_status();
+    int beats = G.n_status;
+    zk_serve_tick(S); /* a heartbeat at once, not within the second */
+    pump();
+    assert_int_equal(G.n_status, beats + 1);
     assert_string_equal(G.status.model_hash, want_hash);
     assert_string_equal(G.status.model_name, cal.name);
     assert_int_equal(G.status.requests, req0);

@@ -144,6 +144,7 @@ int zk_serve_reload(zk_serve_t *s, const char *path, char *msg, size_t cap)
     for (int i = 0; i < s->cache_n; i++) s->cache[i].used = 0;
     s->cache_next = 0;
     s->reloads++;
+    s->next_beat = zk_clock_now(); /* the heartbeat shows the new model at once */
     snprintf(line, sizeof line, "model reloaded: '%s' hash %s serves from request %lld (%s)", s->model.name,
              s->hash, (long long)s->requests + 1, path ? path : "no --model: the nominal model");
     zk_serve_log(s, ZK_LOG_INFO, "%s", line);

@@ -79,7 +79,7 @@ void zk_serve_packet(zk_serve_t *s, const void *data, size_t len);
  * the file is read, parsed and validated into a staging copy first. On
  * success the model, its hash (the heartbeat's) and nothing else swap, the
  * response cache is cleared (its answers were the old model's), counters
- * stay, and one line is logged: "model reloaded: 'NAME' hash H serves from
+ * stay, the next zk_serve_tick publishes a heartbeat, and one line is logged: "model reloaded: 'NAME' hash H serves from
  * request N (FILE)", N the next answered request. On failure the old model
  * stays in service and the reason (naming the file) is logged. 0 or -1;
  * msg (may be NULL) gets the same line. */
