@@ -96,7 +96,7 @@ int zk_cmd_status(int argc, char **argv)
         ZK_O_FLAG("--watch", &watch, "one line per heartbeat until killed (or --count)"),
         ZK_O_INT("--count", &count, "N", "with --watch: stop after N heartbeats", 1, 1000000, .seen = &count_set),
         ZK_O_END};
-    zk_cli_parse(&c, argc, argv, "",
+    zk_cli_parse(&c, argc, argv, NULL,
                  "The next heartbeat of a running zkd (SPEC 6.1, zednik.status_t), for a\n"
                  "person: version, uptime, requests, errors, undecodable packets, cached\n"
                  "replies, last and p99 latency, model name and hash. --watch: one line\n"
