@@ -36,7 +36,7 @@ LIB := $(B)/lib/libzednik.a
 TOOLS_INC := -iquote tools
 comp_src = $(filter-out tools/$(1)/zk_%.c,$(wildcard tools/$(1)/*.c))
 comp_lib = $(B)/lib/libzk_$(1).a
-COMPONENTS := common lcm calib wall
+COMPONENTS := common lcm calib jobs wall
 $(foreach c,$(COMPONENTS),$(eval $(call comp_lib,$(c)): \
   $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(call comp_src,$(c)))))
 COMMON_A := $(call comp_lib,common)
@@ -48,6 +48,19 @@ ZKD_LIB_SRC := $(filter-out tools/zkd/zkd.c,$(wildcard tools/zkd/*.c))
 ZKD_A := $(call comp_lib,zkd)
 $(ZKD_A): $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(ZKD_LIB_SRC))
 WALL_A := $(call comp_lib,wall)
+# the shipped section-8 job (jobs/section8.json) embedded in the jobs
+# archive as a C string, so `zk wall` needs no file at run time
+JOBS_A := $(call comp_lib,jobs)
+JOB_EMBED := $(B)/gen/jobs_section8.c
+$(JOBS_A): $(B)/obj/gen/jobs_section8.o
+$(JOB_EMBED): jobs/section8.json
+	@mkdir -p $(@D)
+	{ echo '/* generated from jobs/section8.json by the Makefile */'; echo '#include "jobs/job.h"'; \
+	  echo 'const char zk_job_section8_json[] ='; \
+	  sed -e 's/\\/\\\\/g' -e 's/"/\\"/g' -e 's/^/"/' -e 's/$$/\\n"/' $<; echo ';'; } > $@
+$(B)/obj/gen/%.o: $(B)/gen/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(TOOLS_INC) $(CFLAGS) -c $< -o $@
 JSON_LIBS := -ljansson
 LCM_LIBS := -llcm
 CALIB_LIBS := -lspqr -lcholmod -lsuitesparseconfig -lccd
@@ -110,7 +123,7 @@ $(B)/lib/libzk_%.a:
 	rm -f $@
 	ar rcs $@ $^
 
-ALL_A := $(ZKD_A) $(WALL_A) $(CALIB_A) $(LCM_A) $(COMMON_A) $(LIB)
+ALL_A := $(ZKD_A) $(WALL_A) $(JOBS_A) $(CALIB_A) $(LCM_A) $(COMMON_A) $(LIB)
 ALL_LIBS := $(JSON_LIBS) $(LCM_LIBS) $(CALIB_LIBS)
 $(B)/bin/zk: $(ZK_OBJ) $(ALL_A)
 	@mkdir -p $(@D)
@@ -187,7 +200,7 @@ $(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c $(FUZZ_LCM_SRC) $(FUZZ_DEPS) $(FUZZ_LCMGEN_
 SAN_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
   -fsanitize=address,undefined -fno-sanitize-recover=undefined
 SAN_TESTS := $(TEST_SRC:tests/%.c=$(B)/san/%)
-SAN_SRC := tests/testutil.c $(foreach c,$(COMPONENTS),$(call comp_src,$(c))) $(ZKD_LIB_SRC) $(LIB_SRC)
+SAN_SRC := tests/testutil.c $(foreach c,$(COMPONENTS),$(call comp_src,$(c))) $(JOB_EMBED) $(ZKD_LIB_SRC) $(LIB_SRC)
 SAN_A := $(B)/san/libzk_san.a
 $(B)/san/obj/%.o: %.c $(LCMGEN_C)/.stamp
 	@mkdir -p $(@D)
@@ -235,6 +248,8 @@ install: all
 	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
 	install -m 644 include/zednik/*.h $(DESTDIR)$(PREFIX)/include/zednik/
 	install -m 755 $(B)/bin/zk $(B)/bin/zkd $(DESTDIR)$(PREFIX)/bin/
+	install -d $(DESTDIR)$(PREFIX)/share/zednik/jobs
+	install -m 644 jobs/*.json $(DESTDIR)$(PREFIX)/share/zednik/jobs/
 	sed -e 's|@PREFIX@|$(PREFIX)|g' tools/scripts/zednik.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/zednik.pc
 
 clean:

@@ -11,6 +11,7 @@ int zk_cmd_loss(int argc, char **argv);
 int zk_cmd_optimize(int argc, char **argv);
 int zk_cmd_send(int argc, char **argv);
 int zk_cmd_wall(int argc, char **argv);
+int zk_cmd_job(int argc, char **argv);
 int zk_cmd_calibrate(int argc, char **argv);
 int zk_cmd_simulate(int argc, char **argv);
 int zk_cmd_genposes(int argc, char **argv);

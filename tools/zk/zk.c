@@ -20,6 +20,7 @@ static const struct zk__cmd_t {
     {"optimize", zk_cmd_optimize, "the JSON response to a request (SPEC 6.2)"},
     {"send", zk_cmd_send, "the same through a running zkd over LCM"},
     {"wall", zk_cmd_wall, "the wall study of SPEC 8"},
+    {"job", zk_cmd_job, "check a job file (SPEC 11.3)"},
     {"genposes", zk_cmd_genposes, "measurable calibration poses (SPEC 9)"},
     {"simulate-measurements", zk_cmd_simulate, "synthetic tracker data with a known truth"},
     {"calibrate", zk_cmd_calibrate, "the two-stage calibration (SPEC 9)"},

@@ -1,0 +1,144 @@
+/* tools/jobs/job.h - jobs as data (SPEC 11): the job file's contents, its
+ * strict reader, the plan (one cycle per laid pair), the generator of each
+ * cycle's request, its obstacles and the baseline rule, and the check
+ * before a run. One implementation for every job; the wall study of SPEC 8
+ * is the shipped job jobs/section8.json (embedded in the binary at build
+ * time: zk_job_section8()).
+ *
+ * Tool code: the plan's cycles are allocated (zk_job_free releases them);
+ * everything else is caller-owned. */
+#ifndef ZK_TOOLS_JOBS_JOB_H
+#define ZK_TOOLS_JOBS_JOB_H
+
+#include "zednik/zednik.h"
+
+#include <stddef.h>
+#include <stdio.h>
+
+#define ZK_JOB_FORMAT "zednik-job-1"
+#define ZK_JOB_MAX_WALLS 16
+#define ZK_JOB_MAX_OPENINGS 32  /* per wall */
+#define ZK_JOB_MAX_PALLETS 12   /* pick + extras + foam + lay <= ZK_MAX_GROUPS */
+#define ZK_JOB_MAX_WEIGHTS 6    /* criteria_coefficients: 5 or 6 entries */
+#define ZK_JOB_MAX_ROWS 1000
+#define ZK_JOB_MAX_PAIRS 1000   /* per wall and row */
+
+typedef struct zk_job_wall_t {
+    double start[2];          /* x, y of the centre line's start, on the floor */
+    double direction_deg;     /* laying direction from +x_W, within (-90, 90) */
+    int pairs, rows;
+    double even_row_shift;
+    int n_openings;
+    double openings[ZK_JOB_MAX_OPENINGS][4]; /* u0, u1, z0, z1 */
+    /* derived by the reader: u = (cos a, sin a, 0), n = z_W x u, and the
+     * place orientation (tool0 x = n, y = u, z = -z_W) */
+    double u[3], n[3], q_place[4];
+} zk_job_wall_t;
+
+typedef struct zk_job_pallet_t {
+    double centre_x, near_edge_y;
+    int depth_rows, layers;
+    double base;
+} zk_job_pallet_t;
+
+/* One cycle = one laid pair (SPEC 11.2). */
+typedef struct zk_job_cycle_t {
+    int cycle;               /* 1 .. n_cycles */
+    int wall, row, pair;     /* wall index from 0, row 1 (bottom) .., pair k from 0 */
+    double c;                /* the pair's centre along the wall */
+    double place[3];         /* the place pose position (its orientation: the wall's q_place) */
+    int pallet;              /* pallet index from 0 */
+    int position;            /* staircase number 1 .. depth_rows * layers */
+    int layer, depth;        /* layer 1 (bottom) .., depth row 1 (nearest the track) .. */
+    int left_pair;           /* 0: the position's right pair (picked first) */
+    int g_pick, g_extra, n_extra, g_foam, g_lay; /* group indices; g_extra = -1 when n_extra = 0 */
+    int n_groups;
+} zk_job_cycle_t;
+
+typedef struct zk_job_t {
+    double brick[3];         /* L, D, H */
+    double flange_above_top;
+    int n_walls;
+    zk_job_wall_t walls[ZK_JOB_MAX_WALLS];
+    double approach[3];      /* along the laying direction, toward the track, up */
+    double depart;           /* toward the track */
+    int n_pallets;
+    zk_job_pallet_t pallets[ZK_JOB_MAX_PALLETS]; /* emptied in list order */
+    double helper_y, helper_z, helper_dx;          /* pallet_helpers y, z, depart_dx */
+    double nozzle[3], pass_z, pass_half, nozzle_depart[3];
+    /* request */
+    int n_weights;           /* 5 or 6 */
+    double weights[ZK_JOB_MAX_WEIGHTS];
+    int max_feval, interpolation_points;
+    double time_limit_s;
+    double bounds[2];        /* extaxis_bounds */
+    int obstacles;           /* request.obstacles */
+    double clearance_margin;
+    /* baseline */
+    double base_track;
+    int follow_from_row;
+    double follow_offset;
+    /* the plan (zk_job_plan) */
+    int rows;                /* the highest row of any wall */
+    int n_cycles;
+    zk_job_cycle_t *cycles;  /* n_cycles, allocated; zk_job_free */
+    int n_skipped;           /* pairs not laid: they overlap an opening */
+} zk_job_t;
+
+/* Every default of SPEC 11.1, no walls or pallets, no plan. */
+void zk_job_defaults(zk_job_t *j);
+
+/* Reads a job file's text: strict JSON (unknown keys, wrong types, bad
+ * values are errors naming the key path: "walls[1].direction_deg: 95
+ * must be within (-90, 90)"), then plans it. 0, or -1 with msg (and
+ * nothing allocated). */
+int zk_job_parse(const char *text, size_t len, zk_job_t *j, char *msg, size_t cap);
+
+/* zk_job_parse of a file (PATH, or - for stdin). msg does not name the
+ * path. */
+int zk_job_load(const char *path, zk_job_t *j, char *msg, size_t cap);
+
+/* The shipped section-8 job (jobs/section8.json, embedded at build time). */
+extern const char zk_job_section8_json[];
+int zk_job_section8(zk_job_t *j, char *msg, size_t cap);
+
+/* Builds j->cycles from the walls, openings and pallets (called by
+ * zk_job_parse). -1 with msg when the pallets hold too few pairs. */
+int zk_job_plan(zk_job_t *j, char *msg, size_t cap);
+
+/* Releases the plan; j may be parsed again. */
+void zk_job_free(zk_job_t *j);
+
+/* The request of cycle 1 .. n_cycles (SPEC 11.2): start, groups pick,
+ * extras, foam, lay; the job's request settings. prev_q7: the last path
+ * point (track, q1..q6) of the previous cycle, NULL for cycle 1 (q = 0,
+ * track 0, seed zeros). with_obstacles: the cycle's obstacles go into the
+ * request (the job's request.obstacles or `zk wall --obstacles`). -1 with
+ * msg when they exceed ZK_MAX_OBSTACLES. */
+int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const double *prev_q7,
+                   int with_obstacles, zk_request_t *r, char *msg, size_t cap);
+
+/* The cycle's obstacles (SPEC 11.2, = SPEC 10.4 for section 8): the wall's
+ * runs of laid pairs per wall and row, each pallet's base and its stacks
+ * per depth row and side, the nozzle stand. Writes at most max, returns
+ * how many there are. */
+int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max);
+
+/* The baseline track values of a cycle (SPEC 11.2): base_track for pick,
+ * extras, foam and the lay groups of rows below follow_from_row; from it
+ * on x - follow_offset sign(x), clamped to the bounds; then each value
+ * clamped into its group's interval box[g] (box NULL: the bounds only).
+ * Returns how many values the intervals moved. */
+int zk_job_baseline(const zk_job_t *j, int cycle, const zk_interval_t *box,
+                    double t[ZK_MAX_GROUPS]);
+
+/* SPEC 11.3: every pose of every cycle (the same poses once) for a track
+ * interval within the bounds (SPEC 4) and an admissible IK solution in it
+ * (zk_pose_track_exact: IK every 2 mm along the interval, ends bisected),
+ * and every group for a common interval. One line per failure on out
+ * (NULL: silent) naming the wall, row, pair (or pallet, layer, depth row,
+ * side; helper and nozzle poses by name) and why. Returns the number of
+ * failures (0: all reachable). */
+int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out);
+
+#endif

@@ -1,0 +1,136 @@
+/* tools/jobs/job_check.c - SPEC 11.3: is every pose of every cycle in reach
+ * somewhere on the track, with an admissible IK solution, and can every
+ * group stand somewhere? Each failure named by what the pose is. */
+#include "jobs/job.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* What pose `pi` (1-based, in the request's order) of cycle c is. */
+static void zk__pose_name(const zk_job_t *j, const zk_job_cycle_t *c, int pi, const zk_pose_t *pose, char *buf,
+                          size_t cap)
+{
+    static const char *const side[] = {"right", "left"};
+    int pick = c->left_pair ? 4 : 3;
+    int k = pi - 1;
+    if (k < pick) {
+        int p = c->pallet;
+        if (k == 0) snprintf(buf, cap, "pallets[%d] approach helper", p);
+        else if (k == 1)
+            snprintf(buf, cap, "pallets[%d] layer %d depth row %d %s pair", p, c->layer, c->depth,
+                     side[c->left_pair]);
+        else snprintf(buf, cap, "pallets[%d] %s depart helper", p, side[k == 2 ? c->left_pair : 0]);
+        return;
+    }
+    k -= pick;
+    if (k < c->n_extra) {
+        /* the extra group's pallet: the one whose right depart this is */
+        int q = 0;
+        while (q + 1 < j->n_pallets && j->pallets[q].centre_x + j->helper_dx != pose->p[0]) q++;
+        snprintf(buf, cap, "pallets[%d] right depart helper (extra group)", q);
+        return;
+    }
+    k -= c->n_extra;
+    static const char *const foam[] = {"nozzle before", "nozzle behind", "nozzle before", "nozzle behind"};
+    if (k < 4) {
+        snprintf(buf, cap, "%s", foam[k]);
+        return;
+    }
+    if (k == 4) {
+        snprintf(buf, cap, "nozzle depart (walls[%d] orientation)", c->wall);
+        return;
+    }
+    static const char *const lay[] = {"approach", "place", "depart"};
+    snprintf(buf, cap, "walls[%d] row %d pair %d %s", c->wall, c->row, c->pair, lay[(k - 5) % 3]);
+}
+
+typedef struct zk__seen_t {
+    zk_pose_t pose;
+    int bad;
+} zk__seen_t;
+
+/* 0: the pose is in reach with an admissible solution; else why not in why. */
+static int zk__pose_ok(const zk_model_t *m, const zk_pose_t *p, double lo, double hi, char *why, size_t cap)
+{
+    zk_interval_t set[2];
+    int n = zk_pose_track_set(m, p, lo, hi, set);
+    if (n == 0) {
+        snprintf(why, cap, "no track position in [%g, %g] puts its wrist centre in reach (SPEC 4)", lo, hi);
+        return 1;
+    }
+    if (n == 2) {
+        snprintf(why, cap, "too near the track axis: its track interval is two pieces (SPEC 4)");
+        return 1;
+    }
+    zk_interval_t ex;
+    if (zk_pose_track_exact(m, p, ZK_CONFIG_ANY, set[0], &ex)) return 0;
+    snprintf(why, cap, "in reach for t in [%.4f, %.4f] (SPEC 4) but no admissible IK solution there", set[0].lo,
+             set[0].hi);
+    return 1;
+}
+
+int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
+{
+    double lo = j->bounds[0], hi = j->bounds[1];
+    if (m->joint[0].min > lo) lo = m->joint[0].min;
+    if (m->joint[0].max < hi) hi = m->joint[0].max;
+    zk_request_t *r = malloc(sizeof *r);
+    size_t cap = 64, n = 0;
+    zk__seen_t *seen = malloc(cap * sizeof *seen);
+    if (!r || !seen) {
+        free(r);
+        free(seen);
+        if (out) fprintf(out, "out of memory\n");
+        return 1;
+    }
+    int fails = 0;
+    char msg[ZK_MSG_MAX], name[160], why[200];
+    for (int ci = 1; ci <= j->n_cycles; ci++) {
+        const zk_job_cycle_t *c = &j->cycles[ci - 1];
+        /* every cycle from q = 0: the start is the previous cycle's
+         * depart, checked there, and no group's interval depends on it */
+        if (zk_job_request(j, m, ci, NULL, 0, r, msg, sizeof msg)) {
+            if (out) fprintf(out, "cycle %d: %s\n", ci, msg);
+            fails++;
+            continue;
+        }
+        int bad_here = 0;
+        for (int pi = 1; pi < r->n_poses; pi++) {
+            const zk_pose_t *p = &r->poses[pi];
+            size_t s = 0;
+            while (s < n && memcmp(&seen[s].pose, p, sizeof *p)) s++;
+            if (s < n) {
+                bad_here |= seen[s].bad;
+                continue; /* the same pose once */
+            }
+            if (n == cap) {
+                zk__seen_t *g = realloc(seen, 2 * cap * sizeof *seen);
+                if (!g) break;
+                seen = g;
+                cap *= 2;
+            }
+            seen[n].pose = *p;
+            seen[n].bad = zk__pose_ok(m, p, lo, hi, why, sizeof why);
+            if (seen[n].bad) {
+                zk__pose_name(j, c, pi, p, name, sizeof name);
+                if (out) fprintf(out, "cycle %d: %s at (%.4f, %.4f, %.4f): %s\n", ci, name, p->p[0], p->p[1], p->p[2], why);
+                fails++;
+                bad_here = 1;
+            }
+            n++;
+        }
+        if (bad_here) continue;
+        /* every pose in reach: can each group stand somewhere? */
+        zk_interval_t box[ZK_MAX_GROUPS];
+        zk_status st = zk_request_validate(r, m, msg, sizeof msg);
+        if (st == ZK_OK) st = zk_intervals(m, r, box, msg, sizeof msg);
+        if (st != ZK_OK) {
+            if (out)
+                fprintf(out, "cycle %d (walls[%d] row %d pair %d): %s\n", ci, c->wall, c->row, c->pair, msg);
+            fails++;
+        }
+    }
+    free(seen);
+    free(r);
+    return fails;
+}

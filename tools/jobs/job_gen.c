@@ -1,0 +1,350 @@
+/* tools/jobs/job_gen.c - the generator of SPEC 11.2: the plan (one cycle per
+ * laid pair, its pallet pair), each cycle's request, its obstacles and the
+ * baseline track values. The only place where a job's geometry becomes
+ * poses. */
+#include "jobs/job.h"
+#include "common/fmt.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define ZK__SQRT1_2 0.70710678118654752440
+/* tool0 z = -z_W; x = -y_W at the pallets, +x_W at the nozzle */
+static const double zk__q_pallet[4] = {0, ZK__SQRT1_2, -ZK__SQRT1_2, 0};
+static const double zk__q_nozzle[4] = {0, 1, 0, 0};
+static const double zk__q_id[4] = {1, 0, 0, 0};
+
+/* Staircase position pos (0-based) of a pallet with `layers` layers and
+ * `depth` depth rows: by the diagonal i + j ascending, on a diagonal i
+ * (layer from the top) descending. */
+static void zk__stair(int layers, int depth, int pos, int *i_out, int *j_out)
+{
+    int n = 0;
+    for (int d = 0; d <= layers - 1 + depth - 1; d++) {
+        int ihi = d < layers - 1 ? d : layers - 1;
+        int ilo = d - (depth - 1) > 0 ? d - (depth - 1) : 0;
+        for (int i = ihi; i >= ilo; i--, n++)
+            if (n == pos) {
+                *i_out = i;
+                *j_out = d - i;
+                return;
+            }
+    }
+    *i_out = *j_out = 0; /* not reached: pos < layers * depth */
+}
+
+static int zk__pallet_pairs(const zk_job_pallet_t *p)
+{
+    return 2 * p->depth_rows * p->layers;
+}
+
+/* Does pair k of row r of wall w overlap an opening's open interior? */
+static int zk__in_opening(const zk_job_t *j, const zk_job_wall_t *w, double c, int r)
+{
+    double L = j->brick[0], H = j->brick[2];
+    for (int o = 0; o < w->n_openings; o++) {
+        const double *op = w->openings[o];
+        if (c - L < op[1] && c + L > op[0] && (r - 1) * H < op[3] && r * H > op[2]) return 1;
+    }
+    return 0;
+}
+
+static double zk__pair_c(const zk_job_t *j, const zk_job_wall_t *w, int r, int k)
+{
+    double L = j->brick[0];
+    return L + 2 * L * k + (r % 2 == 0 ? w->even_row_shift : 0.0);
+}
+
+int zk_job_plan(zk_job_t *j, char *msg, size_t cap)
+{
+    free(j->cycles);
+    j->cycles = NULL;
+    j->n_cycles = j->n_skipped = 0;
+    j->rows = 0;
+    long total = 0;
+    for (int w = 0; w < j->n_walls; w++) {
+        if (j->walls[w].rows > j->rows) j->rows = j->walls[w].rows;
+        total += (long)j->walls[w].pairs * j->walls[w].rows;
+    }
+    long avail = 0;
+    for (int p = 0; p < j->n_pallets; p++) avail += zk__pallet_pairs(&j->pallets[p]);
+    j->cycles = calloc((size_t)(total > 0 ? total : 1), sizeof *j->cycles);
+    if (!j->cycles) return zk_fail_msg(msg, cap, "out of memory for %ld cycles", total);
+    double H = j->brick[2];
+    int n = 0;
+    for (int r = 1; r <= j->rows; r++)
+        for (int w = 0; w < j->n_walls; w++) {
+            const zk_job_wall_t *wl = &j->walls[w];
+            if (r > wl->rows) continue;
+            for (int k = 0; k < wl->pairs; k++) {
+                double c = zk__pair_c(j, wl, r, k);
+                if (zk__in_opening(j, wl, c, r)) {
+                    j->n_skipped++;
+                    continue;
+                }
+                zk_job_cycle_t *cy = &j->cycles[n++];
+                cy->cycle = n;
+                cy->wall = w;
+                cy->row = r;
+                cy->pair = k;
+                cy->c = c;
+                cy->place[0] = wl->start[0] + c * wl->u[0];
+                cy->place[1] = wl->start[1] + c * wl->u[1];
+                cy->place[2] = H * r + j->flange_above_top;
+            }
+        }
+    j->n_cycles = n;
+    if (n == 0) {
+        zk_job_free(j);
+        return zk_fail_msg(msg, cap, "walls: every pair overlaps an opening: nothing to lay");
+    }
+    if (n > avail) {
+        zk_job_free(j);
+        return zk_fail_msg(msg, cap, "pallets: %ld pairs for the walls' %d laid pairs", avail, n);
+    }
+    /* the pallet pair of each cycle, and its groups */
+    int p = 0, first = 0; /* the pallet in use and its first cycle index */
+    for (int i = 0; i < n; i++) {
+        zk_job_cycle_t *cy = &j->cycles[i];
+        while (i - first >= zk__pallet_pairs(&j->pallets[p])) first += zk__pallet_pairs(&j->pallets[p++]);
+        const zk_job_pallet_t *pl = &j->pallets[p];
+        int jj = i - first, li, dj;
+        cy->pallet = p;
+        cy->position = jj / 2 + 1;
+        cy->left_pair = jj % 2;
+        zk__stair(pl->layers, pl->depth_rows, jj / 2, &li, &dj);
+        cy->layer = pl->layers - li;
+        cy->depth = dj + 1;
+        int ne = 0;
+        for (int q = 0; q < j->n_pallets; q++)
+            if (q != p && j->pallets[q].centre_x > pl->centre_x && j->pallets[q].centre_x < j->nozzle[0]) ne++;
+        cy->g_pick = 0;
+        cy->n_extra = ne;
+        cy->g_extra = ne ? 1 : -1;
+        cy->g_foam = 1 + ne;
+        cy->g_lay = cy->g_foam + 1;
+        cy->n_groups = cy->g_lay + 1;
+    }
+    return 0;
+}
+
+/* The extra pallets of pallet p toward the nozzle, in that order. */
+static int zk__extras(const zk_job_t *j, int p, int out[ZK_JOB_MAX_PALLETS])
+{
+    int n = 0;
+    double x0 = j->pallets[p].centre_x;
+    for (int q = 0; q < j->n_pallets; q++) {
+        double x = j->pallets[q].centre_x;
+        if (q == p || !(x > x0 && x < j->nozzle[0])) continue;
+        int at = n++;
+        while (at > 0 && j->pallets[out[at - 1]].centre_x > x) {
+            out[at] = out[at - 1];
+            at--;
+        }
+        out[at] = q;
+    }
+    return n;
+}
+
+static void zk__pose(zk_request_t *r, double x, double y, double z, const double q[4])
+{
+    zk_pose_t *p = &r->poses[r->n_poses++];
+    p->p[0] = x;
+    p->p[1] = y;
+    p->p[2] = z;
+    memcpy(p->q, q, sizeof p->q);
+}
+
+static void zk__group(zk_request_t *r, int size, int lin)
+{
+    r->group_sizes[r->n_groups++] = size;
+    r->lin_interpolation[r->n_lin++] = lin;
+}
+
+int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const double *prev_q7,
+                   int with_obstacles, zk_request_t *r, char *msg, size_t cap)
+{
+    if (cycle < 1 || cycle > j->n_cycles)
+        return zk_fail_msg(msg, cap, "cycle %d: the job has cycles 1 .. %d", cycle, j->n_cycles);
+    const zk_job_cycle_t *c = &j->cycles[cycle - 1];
+    const zk_job_wall_t *w = &j->walls[c->wall];
+    zk_request_defaults(r, m);
+    for (int k = 0; k < ZK_NCRIT; k++) r->weights[k] = k < j->n_weights ? j->weights[k] : 1.0;
+    r->max_feval = j->max_feval;
+    r->interpolation_points = j->interpolation_points;
+    r->time_limit_s = j->time_limit_s;
+    r->has_bounds = 1;
+    r->bounds[0] = j->bounds[0];
+    r->bounds[1] = j->bounds[1];
+    r->has_seed = 1;
+    /* the start: q = 0 for cycle 1, else the previous cycle's wall depart */
+    if (!prev_q7) {
+        double q0[ZK_NJ] = {0};
+        zk_tf_t t;
+        zk_pose_t p;
+        zk_fk_tool(m, q0, &t);
+        zk_pose_from_tf(&t, &p);
+        r->poses[r->n_poses++] = p;
+        r->start_extaxis = 0;
+        memset(r->seed, 0, sizeof r->seed);
+    } else {
+        const zk_job_cycle_t *pc = &j->cycles[cycle - 2 >= 0 ? cycle - 2 : 0];
+        const zk_job_wall_t *pw = &j->walls[pc->wall];
+        zk__pose(r, pc->place[0] - j->depart * pw->n[0], pc->place[1] - j->depart * pw->n[1], pc->place[2],
+                 pw->q_place);
+        r->start_extaxis = prev_q7[0];
+        memcpy(r->seed, prev_q7 + 1, sizeof r->seed);
+    }
+    /* pick: approach, the pair, its side's depart (a left pair: then the
+     * right depart too) */
+    const zk_job_pallet_t *pl = &j->pallets[c->pallet];
+    double L = j->brick[0], D = j->brick[1], H = j->brick[2];
+    double xc = pl->centre_x;
+    double px = xc + (c->left_pair ? -L : L);
+    double py = pl->near_edge_y - D / 2 - D * (c->depth - 1);
+    double pz = pl->base + H * c->layer + j->flange_above_top;
+    zk__pose(r, xc, j->helper_y, j->helper_z, zk__q_pallet);
+    zk__pose(r, px, py, pz, zk__q_pallet);
+    double right_depart = xc + j->helper_dx, left_depart = xc - j->helper_dx;
+    zk__pose(r, c->left_pair ? left_depart : right_depart, j->helper_y, j->helper_z, zk__q_pallet);
+    if (c->left_pair) zk__pose(r, right_depart, j->helper_y, j->helper_z, zk__q_pallet);
+    zk__group(r, c->left_pair ? 4 : 3, 0);
+    /* extras: the right depart of every pallet between this one and the
+     * nozzle, toward the nozzle */
+    int ex[ZK_JOB_MAX_PALLETS];
+    int ne = zk__extras(j, c->pallet, ex);
+    for (int e = 0; e < ne; e++) {
+        zk__pose(r, j->pallets[ex[e]].centre_x + j->helper_dx, j->helper_y, j->helper_z, zk__q_pallet);
+        zk__group(r, 1, 1);
+    }
+    /* foam: over the nozzle along y twice, then away */
+    const double *nz = j->nozzle;
+    for (int k = 0; k < 2; k++) {
+        zk__pose(r, nz[0], nz[1] - j->pass_half, j->pass_z, zk__q_nozzle);
+        zk__pose(r, nz[0], nz[1] + j->pass_half, j->pass_z, zk__q_nozzle);
+    }
+    zk__pose(r, j->nozzle_depart[0], j->nozzle_depart[1], j->nozzle_depart[2], w->q_place);
+    zk__group(r, 5, 1);
+    /* lay: approach, place, depart */
+    const double *pp = c->place, *u = w->u, *n = w->n;
+    const double *a = j->approach;
+    zk__pose(r, pp[0] + a[0] * u[0] - a[1] * n[0], pp[1] + a[0] * u[1] - a[1] * n[1], pp[2] + a[2], w->q_place);
+    zk__pose(r, pp[0], pp[1], pp[2], w->q_place);
+    zk__pose(r, pp[0] - j->depart * n[0], pp[1] - j->depart * n[1], pp[2], w->q_place);
+    zk__group(r, 3, 1);
+    r->clearance_margin = j->clearance_margin;
+    if (with_obstacles) {
+        int nb = zk_job_obstacles(j, cycle, r->obstacles, ZK_MAX_OBSTACLES);
+        if (nb > ZK_MAX_OBSTACLES)
+            return zk_fail_msg(msg, cap, "cycle %d: %d obstacles exceed the maximum %d", cycle, nb,
+                               ZK_MAX_OBSTACLES);
+        r->n_obstacles = nb;
+    }
+    return 0;
+}
+
+/* Appends box b (written only while n < max). */
+static void zk__box(zk_obstacle_t *out, int max, int *n, const double c[3], const double h[3],
+                    const double q[4])
+{
+    if (*n < max) {
+        zk_obstacle_t *o = &out[*n];
+        memcpy(o->c, c, sizeof o->c);
+        memcpy(o->h, h, sizeof o->h);
+        memcpy(o->q, q, sizeof o->q);
+    }
+    (*n)++;
+}
+
+static void zk__aabb(zk_obstacle_t *out, int max, int *n, const double lo[3], const double hi[3])
+{
+    double c[3], h[3];
+    for (int i = 0; i < 3; i++) {
+        c[i] = (lo[i] + hi[i]) / 2;
+        h[i] = (hi[i] - lo[i]) / 2;
+    }
+    zk__box(out, max, n, c, h, zk__q_id);
+}
+
+/* A run of laid pairs (along-wall [a, b], row r) of wall w as one box,
+ * oriented with the wall: x along u, y along n, z up. */
+static void zk__run(const zk_job_t *j, int w, int r, double a, double b, zk_obstacle_t *out, int max,
+                    int *n)
+{
+    const zk_job_wall_t *wl = &j->walls[w];
+    double D = j->brick[1], H = j->brick[2];
+    double m = (a + b) / 2, zm = ((r - 1) * H + r * H) / 2;
+    double c[3] = {wl->start[0] + m * wl->u[0], wl->start[1] + m * wl->u[1], zm};
+    double h[3] = {(b - a) / 2, D / 2, H / 2};
+    double half = wl->direction_deg * (3.14159265358979323846 / 360.0);
+    double q[4] = {cos(half), 0, 0, sin(half)};
+    zk__box(out, max, n, c, h, q);
+}
+
+int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max)
+{
+    int n = 0;
+    double L = j->brick[0], D = j->brick[1], H = j->brick[2];
+    /* the walls: the cycles before this one are in row, wall, pair order,
+     * so a run is a stretch of them with one wall and row and k + 1 */
+    int s = 0;
+    for (int i = 1; i <= cycle - 1; i++) {
+        const zk_job_cycle_t *a = &j->cycles[i - 1], *b = i < cycle - 1 ? &j->cycles[i] : NULL;
+        if (b && b->wall == a->wall && b->row == a->row && b->pair == a->pair + 1) continue;
+        const zk_job_cycle_t *f = &j->cycles[s];
+        zk__run(j, a->wall, a->row, f->c - L, a->c + L, out, max, &n);
+        s = i;
+    }
+    /* the pallets: base, then stacks per depth row (from the track) and
+     * side (right, left) up to the highest pair not taken before this
+     * cycle nor by it */
+    int first = 0;
+    for (int p = 0; p < j->n_pallets; p++) {
+        const zk_job_pallet_t *pl = &j->pallets[p];
+        double lo[3] = {pl->centre_x - 2 * L, pl->near_edge_y - D * pl->depth_rows, 0};
+        double hi[3] = {pl->centre_x + 2 * L, pl->near_edge_y, pl->base};
+        zk__aabb(out, max, &n, lo, hi);
+        for (int d = 1; d <= pl->depth_rows; d++)
+            for (int side = 0; side < 2; side++) {
+                int top = 0;
+                for (int pos = 0; pos < pl->depth_rows * pl->layers; pos++) {
+                    int li, dj;
+                    zk__stair(pl->layers, pl->depth_rows, pos, &li, &dj);
+                    if (dj + 1 != d) continue;
+                    int g = first + 2 * pos + side; /* 0-based pair of the job */
+                    if (g >= cycle && pl->layers - li > top) top = pl->layers - li;
+                }
+                if (!top) continue;
+                double yd = pl->near_edge_y - D / 2 - D * (d - 1);
+                double blo[3] = {side ? pl->centre_x - 2 * L : pl->centre_x, yd - D / 2, pl->base};
+                double bhi[3] = {side ? pl->centre_x : pl->centre_x + 2 * L, yd + D / 2, pl->base + H * top};
+                zk__aabb(out, max, &n, blo, bhi);
+            }
+        first += zk__pallet_pairs(pl);
+    }
+    /* the nozzle's stand */
+    double lo[3] = {j->nozzle[0] - 0.05, j->nozzle[1] - 0.05, 0};
+    double hi[3] = {j->nozzle[0] + 0.05, j->nozzle[1] + 0.05, j->nozzle[2]};
+    zk__aabb(out, max, &n, lo, hi);
+    return n;
+}
+
+int zk_job_baseline(const zk_job_t *j, int cycle, const zk_interval_t *box, double t[ZK_MAX_GROUPS])
+{
+    const zk_job_cycle_t *c = &j->cycles[cycle - 1];
+    for (int g = 0; g < ZK_MAX_GROUPS; g++) t[g] = j->base_track;
+    if (c->row >= j->follow_from_row) {
+        double x = c->place[0];
+        t[c->g_lay] = x - j->follow_offset * (x >= 0 ? 1.0 : -1.0);
+    }
+    int moved = 0;
+    for (int g = 0; g < c->n_groups; g++) {
+        t[g] = fmin(fmax(t[g], j->bounds[0]), j->bounds[1]);
+        if (!box) continue;
+        double v = fmin(fmax(t[g], box[g].lo), box[g].hi);
+        moved += v != t[g];
+        t[g] = v;
+    }
+    return moved;
+}

@@ -1,0 +1,376 @@
+/* tools/jobs/job_parse.c - the job file's strict reader (SPEC 11.1): every
+ * key, its type, its range and the defaults; errors name the key path. */
+#include "jobs/job.h"
+#include "common/fmt.h"
+#include "common/io.h"
+#include "common/json_util.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define ZK__PI 3.14159265358979323846
+#define ZK__SQRT1_2 0.70710678118654752440
+
+void zk_job_defaults(zk_job_t *j)
+{
+    memset(j, 0, sizeof *j);
+    j->brick[0] = 0.25;
+    j->brick[1] = 0.30;
+    j->brick[2] = 0.25;
+    j->flange_above_top = 0.05;
+    j->approach[0] = 0.35;
+    j->approach[1] = 0.35;
+    j->approach[2] = 0.20;
+    j->depart = 0.35;
+    j->helper_y = -1.0;
+    j->helper_z = 1.9;
+    j->helper_dx = 0.6;
+    j->nozzle[0] = 2.2;
+    j->nozzle[1] = 0.0;
+    j->nozzle[2] = 1.0;
+    j->pass_z = 1.35;
+    j->pass_half = 0.4;
+    j->nozzle_depart[0] = 1.6;
+    j->nozzle_depart[1] = 1.0;
+    j->nozzle_depart[2] = 1.8;
+    j->n_weights = 6;
+    for (int k = 0; k < ZK_JOB_MAX_WEIGHTS; k++) j->weights[k] = 1.0;
+    j->max_feval = 50;
+    j->interpolation_points = 5;
+    j->time_limit_s = 15.0;
+    j->bounds[0] = -1.0;
+    j->bounds[1] = 1.0;
+    j->obstacles = 1;
+    j->clearance_margin = 0.0;
+    j->base_track = 0.0;
+    j->follow_from_row = 5;
+    j->follow_offset = 0.7;
+}
+
+static void zk__wall_defaults(zk_job_wall_t *w)
+{
+    memset(w, 0, sizeof *w);
+    w->start[0] = -2.0;
+    w->start[1] = 2.0;
+    w->pairs = 8;
+    w->rows = 10;
+    w->even_row_shift = -0.125;
+}
+
+static void zk__pallet_defaults(zk_job_pallet_t *p)
+{
+    p->centre_x = 0.7;
+    p->near_edge_y = -1.0;
+    p->depth_rows = 4;
+    p->layers = 5;
+    p->base = 0.15;
+}
+
+/* The parse context: the message buffer. */
+typedef struct zk__jp_t {
+    char *msg;
+    size_t cap;
+} zk__jp_t;
+
+#define ZK__RANGE_ANY 0
+#define ZK__RANGE_GE0 1 /* >= 0 */
+#define ZK__RANGE_GT0 2 /* > 0 */
+
+/* A finite number (absent: *out keeps its default). */
+static int zk__num(zk__jp_t *p, json_t *o, const char *key, const char *path, int range,
+                   double *out)
+{
+    json_t *v = json_object_get(o, key);
+    if (!v) return 0;
+    if (!json_is_number(v) || !isfinite(json_number_value(v)))
+        return zk_fail_msg(p->msg, p->cap, "%s%s: want a finite number", path, key);
+    double x = json_number_value(v);
+    if (range == ZK__RANGE_GE0 && !(x >= 0))
+        return zk_fail_msg(p->msg, p->cap, "%s%s: %g must be >= 0", path, key, x);
+    if (range == ZK__RANGE_GT0 && !(x > 0))
+        return zk_fail_msg(p->msg, p->cap, "%s%s: %g must be > 0", path, key, x);
+    *out = x;
+    return 0;
+}
+
+static int zk__int(zk__jp_t *p, json_t *o, const char *key, const char *path, int lo, int hi,
+                   int *out)
+{
+    json_t *v = json_object_get(o, key);
+    if (!v) return 0;
+    if (!json_is_integer(v)) return zk_fail_msg(p->msg, p->cap, "%s%s: want an integer", path, key);
+    json_int_t x = json_integer_value(v);
+    if (x < lo || x > hi)
+        return zk_fail_msg(p->msg, p->cap, "%s%s: %lld must be within [%d, %d]", path, key,
+                           (long long)x, lo, hi);
+    *out = (int)x;
+    return 0;
+}
+
+/* An array of n finite numbers (nmax > n: n .. nmax entries, count in
+ * *got), each in range. */
+static int zk__nums(zk__jp_t *p, json_t *o, const char *key, const char *path, int n, int nmax,
+                    int range, double *out, int *got)
+{
+    json_t *v = json_object_get(o, key);
+    if (!v) return 0;
+    size_t sz = json_is_array(v) ? json_array_size(v) : 0;
+    if (!json_is_array(v) || sz < (size_t)n || sz > (size_t)nmax) {
+        if (n == nmax) return zk_fail_msg(p->msg, p->cap, "%s%s: want an array of %d numbers", path, key, n);
+        return zk_fail_msg(p->msg, p->cap, "%s%s: want an array of %d to %d numbers", path, key, n, nmax);
+    }
+    for (size_t i = 0; i < sz; i++) {
+        json_t *e = json_array_get(v, i);
+        if (!json_is_number(e) || !isfinite(json_number_value(e)))
+            return zk_fail_msg(p->msg, p->cap, "%s%s[%zu]: want a finite number", path, key, i);
+        double x = json_number_value(e);
+        if (range == ZK__RANGE_GT0 && !(x > 0))
+            return zk_fail_msg(p->msg, p->cap, "%s%s[%zu]: %g must be > 0", path, key, i, x);
+        if (range == ZK__RANGE_GE0 && !(x >= 0))
+            return zk_fail_msg(p->msg, p->cap, "%s%s[%zu]: %g must be >= 0", path, key, i, x);
+        out[i] = x;
+    }
+    if (got) *got = (int)sz;
+    return 0;
+}
+
+/* An optional object member: NULL when absent, -1 (through *bad) when not
+ * an object or with an unknown key. */
+static json_t *zk__obj(zk__jp_t *p, json_t *o, const char *key, const char *path,
+                       const char *const *known, int *bad)
+{
+    json_t *v = json_object_get(o, key);
+    if (!v) return NULL;
+    char where[96];
+    snprintf(where, sizeof where, "%s%s", path, key);
+    if (!json_is_object(v)) {
+        *bad = zk_fail_msg(p->msg, p->cap, "%s: want an object", where);
+        return NULL;
+    }
+    if (zk_jknown(v, where, known, p->msg, p->cap)) {
+        *bad = -1;
+        return NULL;
+    }
+    return v;
+}
+
+static const char *const zk__top_keys[] = {"format", "brick", "flange_above_top", "walls", "approach",
+                                           "depart", "pallets", "pallet_helpers", "nozzle", "request",
+                                           "baseline", NULL};
+static const char *const zk__wall_keys[] = {"start", "direction_deg", "pairs", "rows",
+                                            "even_row_shift", "openings", NULL};
+static const char *const zk__pallet_keys[] = {"centre_x", "near_edge_y", "depth_rows", "layers", "base",
+                                              NULL};
+static const char *const zk__helper_keys[] = {"y", "z", "depart_dx", NULL};
+static const char *const zk__nozzle_keys[] = {"position", "pass_z", "pass_half", "depart", NULL};
+static const char *const zk__request_keys[] = {"criteria_coefficients", "max_feval", "interpolation_points",
+                                               "time_limit_s", "extaxis_bounds", "obstacles",
+                                               "clearance_margin", NULL};
+static const char *const zk__baseline_keys[] = {"track", "follow_from_row", "follow_offset", NULL};
+
+static int zk__wall(zk__jp_t *p, json_t *v, int i, const zk_job_t *j, zk_job_wall_t *w)
+{
+    char path[64];
+    snprintf(path, sizeof path, "walls[%d]", i);
+    if (!json_is_object(v)) return zk_fail_msg(p->msg, p->cap, "%s: want an object", path);
+    if (zk_jknown(v, path, zk__wall_keys, p->msg, p->cap)) return -1;
+    zk__wall_defaults(w);
+    strcat(path, ".");
+    if (zk__nums(p, v, "start", path, 2, 2, ZK__RANGE_ANY, w->start, NULL) ||
+        zk__num(p, v, "direction_deg", path, ZK__RANGE_ANY, &w->direction_deg) ||
+        zk__int(p, v, "pairs", path, 1, ZK_JOB_MAX_PAIRS, &w->pairs) ||
+        zk__int(p, v, "rows", path, 1, ZK_JOB_MAX_ROWS, &w->rows) ||
+        zk__num(p, v, "even_row_shift", path, ZK__RANGE_ANY, &w->even_row_shift))
+        return -1;
+    if (!(fabs(w->direction_deg) < 90))
+        return zk_fail_msg(p->msg, p->cap, "%sdirection_deg: %g must be within (-90, 90)", path,
+                           w->direction_deg);
+    json_t *op = json_object_get(v, "openings");
+    if (op) {
+        if (!json_is_array(op) || json_array_size(op) > ZK_JOB_MAX_OPENINGS)
+            return zk_fail_msg(p->msg, p->cap, "%sopenings: want an array of at most %d [u0, u1, z0, z1]",
+                               path, ZK_JOB_MAX_OPENINGS);
+        w->n_openings = (int)json_array_size(op);
+        for (int k = 0; k < w->n_openings; k++) {
+            json_t *e = json_array_get(op, (size_t)k);
+            char name[96];
+            snprintf(name, sizeof name, "%sopenings[%d]", path, k);
+            if (zk_jnums(e, name, w->openings[k], 4, p->msg, p->cap)) return -1;
+            const double *o = w->openings[k];
+            if (!(o[0] < o[1]))
+                return zk_fail_msg(p->msg, p->cap, "%s: u0 %g must be < u1 %g", name, o[0], o[1]);
+            if (!(o[2] < o[3]))
+                return zk_fail_msg(p->msg, p->cap, "%s: z0 %g must be < z1 %g", name, o[2], o[3]);
+        }
+    }
+    /* derived: the direction, the normal (z_W x u) and the place
+     * orientation Rz(a) (0, 1/sqrt2, 1/sqrt2, 0) (tool0 x = n, y = u);
+     * a = 0 gives SPEC 8's numbers exactly */
+    double a = w->direction_deg * (ZK__PI / 180.0);
+    w->u[0] = cos(a);
+    w->u[1] = sin(a);
+    w->n[0] = 0.0 - w->u[1];
+    w->n[1] = w->u[0];
+    double c = cos(a / 2), s = sin(a / 2);
+    w->q_place[0] = 0.0;
+    w->q_place[1] = ZK__SQRT1_2 * c - ZK__SQRT1_2 * s;
+    w->q_place[2] = ZK__SQRT1_2 * c + ZK__SQRT1_2 * s;
+    w->q_place[3] = 0.0;
+    /* every pair's centre at y > 0: the centre line is straight, so its
+     * extreme pairs (first and last of an odd and an even row) decide */
+    double L = j->brick[0];
+    for (int r = 1; r <= (w->rows > 1 ? 2 : 1); r++)
+        for (int e = 0; e < 2; e++) {
+            int k = e ? w->pairs - 1 : 0;
+            double cc = L + 2 * L * k + (r % 2 == 0 ? w->even_row_shift : 0.0);
+            double y = w->start[1] + cc * w->u[1];
+            if (!(y > 0))
+                return zk_fail_msg(p->msg, p->cap,
+                                   "%sstart: pair %d of row %d has its centre at y = %g; walls stand at y > 0",
+                                   path, k, r, y);
+        }
+    return 0;
+}
+
+static int zk__pallet(zk__jp_t *p, json_t *v, int i, zk_job_pallet_t *q)
+{
+    char path[64];
+    snprintf(path, sizeof path, "pallets[%d]", i);
+    if (!json_is_object(v)) return zk_fail_msg(p->msg, p->cap, "%s: want an object", path);
+    if (zk_jknown(v, path, zk__pallet_keys, p->msg, p->cap)) return -1;
+    zk__pallet_defaults(q);
+    strcat(path, ".");
+    if (zk__num(p, v, "centre_x", path, ZK__RANGE_ANY, &q->centre_x) ||
+        zk__num(p, v, "near_edge_y", path, ZK__RANGE_ANY, &q->near_edge_y) ||
+        zk__int(p, v, "depth_rows", path, 1, 1000, &q->depth_rows) ||
+        zk__int(p, v, "layers", path, 1, 1000, &q->layers) ||
+        zk__num(p, v, "base", path, ZK__RANGE_GE0, &q->base))
+        return -1;
+    if (!(q->near_edge_y < 0))
+        return zk_fail_msg(p->msg, p->cap, "%snear_edge_y: %g must be < 0 (pallets stand on the -y side)", path,
+                           q->near_edge_y);
+    return 0;
+}
+
+static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
+{
+    int bad = 0;
+    if (zk_jknown(root, "job", zk__top_keys, p->msg, p->cap)) return -1;
+    json_t *f = json_object_get(root, "format");
+    if (!f) return zk_fail_msg(p->msg, p->cap, "format: missing (want \"%s\")", ZK_JOB_FORMAT);
+    if (!json_is_string(f) || strcmp(json_string_value(f), ZK_JOB_FORMAT))
+        return zk_fail_msg(p->msg, p->cap, "format: want \"%s\"", ZK_JOB_FORMAT);
+    if (zk__nums(p, root, "brick", "", 3, 3, ZK__RANGE_GT0, j->brick, NULL) ||
+        zk__num(p, root, "flange_above_top", "", ZK__RANGE_GE0, &j->flange_above_top) ||
+        zk__nums(p, root, "approach", "", 3, 3, ZK__RANGE_ANY, j->approach, NULL) ||
+        zk__num(p, root, "depart", "", ZK__RANGE_GE0, &j->depart))
+        return -1;
+    json_t *ph = zk__obj(p, root, "pallet_helpers", "", zk__helper_keys, &bad);
+    if (bad) return -1;
+    if (ph && (zk__num(p, ph, "y", "pallet_helpers.", ZK__RANGE_ANY, &j->helper_y) ||
+               zk__num(p, ph, "z", "pallet_helpers.", ZK__RANGE_ANY, &j->helper_z) ||
+               zk__num(p, ph, "depart_dx", "pallet_helpers.", ZK__RANGE_GE0, &j->helper_dx)))
+        return -1;
+    json_t *nz = zk__obj(p, root, "nozzle", "", zk__nozzle_keys, &bad);
+    if (bad) return -1;
+    if (nz && (zk__nums(p, nz, "position", "nozzle.", 3, 3, ZK__RANGE_ANY, j->nozzle, NULL) ||
+               zk__num(p, nz, "pass_z", "nozzle.", ZK__RANGE_ANY, &j->pass_z) ||
+               zk__num(p, nz, "pass_half", "nozzle.", ZK__RANGE_GE0, &j->pass_half) ||
+               zk__nums(p, nz, "depart", "nozzle.", 3, 3, ZK__RANGE_ANY, j->nozzle_depart, NULL)))
+        return -1;
+    json_t *rq = zk__obj(p, root, "request", "", zk__request_keys, &bad);
+    if (bad) return -1;
+    if (rq) {
+        const char *P = "request.";
+        if (zk__nums(p, rq, "criteria_coefficients", P, 5, 6, ZK__RANGE_GE0, j->weights, &j->n_weights) ||
+            zk__int(p, rq, "max_feval", P, 1, ZK_MAX_FEVAL, &j->max_feval) ||
+            zk__int(p, rq, "interpolation_points", P, 0, ZK_MAX_INTERP, &j->interpolation_points) ||
+            zk__num(p, rq, "time_limit_s", P, ZK__RANGE_GT0, &j->time_limit_s) ||
+            zk__nums(p, rq, "extaxis_bounds", P, 2, 2, ZK__RANGE_ANY, j->bounds, NULL) ||
+            zk__num(p, rq, "clearance_margin", P, ZK__RANGE_GE0, &j->clearance_margin))
+            return -1;
+        for (int k = 0; k < j->n_weights; k++)
+            if (j->weights[k] > ZK_MAX_WEIGHT)
+                return zk_fail_msg(p->msg, p->cap, "request.criteria_coefficients[%d]: %g exceeds %g", k,
+                                   j->weights[k], ZK_MAX_WEIGHT);
+        if (j->time_limit_s > ZK_MAX_TIME_S)
+            return zk_fail_msg(p->msg, p->cap, "request.time_limit_s: %g exceeds %g", j->time_limit_s,
+                               ZK_MAX_TIME_S);
+        if (!(j->bounds[0] < j->bounds[1]))
+            return zk_fail_msg(p->msg, p->cap, "request.extaxis_bounds: lo %g must be < hi %g", j->bounds[0],
+                               j->bounds[1]);
+        json_t *ob = json_object_get(rq, "obstacles");
+        if (ob) {
+            if (!json_is_boolean(ob)) return zk_fail_msg(p->msg, p->cap, "request.obstacles: want true or false");
+            j->obstacles = json_is_true(ob);
+        }
+    }
+    json_t *bl = zk__obj(p, root, "baseline", "", zk__baseline_keys, &bad);
+    if (bad) return -1;
+    if (bl && (zk__num(p, bl, "track", "baseline.", ZK__RANGE_ANY, &j->base_track) ||
+               zk__int(p, bl, "follow_from_row", "baseline.", 1, ZK_JOB_MAX_ROWS + 1, &j->follow_from_row) ||
+               zk__num(p, bl, "follow_offset", "baseline.", ZK__RANGE_GE0, &j->follow_offset)))
+        return -1;
+    /* walls and pallets (required); the walls' checks need the brick */
+    json_t *ws = json_object_get(root, "walls");
+    if (!ws) return zk_fail_msg(p->msg, p->cap, "walls: missing (want an array of 1 to %d walls)", ZK_JOB_MAX_WALLS);
+    if (!json_is_array(ws) || json_array_size(ws) < 1 || json_array_size(ws) > ZK_JOB_MAX_WALLS)
+        return zk_fail_msg(p->msg, p->cap, "walls: want an array of 1 to %d walls", ZK_JOB_MAX_WALLS);
+    j->n_walls = (int)json_array_size(ws);
+    for (int i = 0; i < j->n_walls; i++)
+        if (zk__wall(p, json_array_get(ws, (size_t)i), i, j, &j->walls[i])) return -1;
+    json_t *ps = json_object_get(root, "pallets");
+    if (!ps)
+        return zk_fail_msg(p->msg, p->cap, "pallets: missing (want an array of 1 to %d pallets)", ZK_JOB_MAX_PALLETS);
+    if (!json_is_array(ps) || json_array_size(ps) < 1 || json_array_size(ps) > ZK_JOB_MAX_PALLETS)
+        return zk_fail_msg(p->msg, p->cap, "pallets: want an array of 1 to %d pallets", ZK_JOB_MAX_PALLETS);
+    j->n_pallets = (int)json_array_size(ps);
+    for (int i = 0; i < j->n_pallets; i++) {
+        if (zk__pallet(p, json_array_get(ps, (size_t)i), i, &j->pallets[i])) return -1;
+        double edge = j->pallets[i].centre_x + 2 * j->brick[0];
+        if (!(j->nozzle[0] > edge))
+            return zk_fail_msg(p->msg, p->cap,
+                               "nozzle.position[0]: %g must be larger than pallets[%d].centre_x + 2 L = %g", j->nozzle[0],
+                               i, edge);
+    }
+    return 0;
+}
+
+int zk_job_parse(const char *text, size_t len, zk_job_t *j, char *msg, size_t cap)
+{
+    zk_job_defaults(j);
+    json_t *root = zk_jload(text, len, msg, cap);
+    if (!root) return -1;
+    zk__jp_t p = {msg, cap};
+    int rc = zk__read(&p, root, j);
+    json_decref(root);
+    if (rc) return -1;
+    return zk_job_plan(j, msg, cap);
+}
+
+int zk_job_load(const char *path, zk_job_t *j, char *msg, size_t cap)
+{
+    size_t len;
+    char *text = zk_read_file(path, &len, msg, cap);
+    if (!text) {
+        zk_job_defaults(j);
+        return -1;
+    }
+    int rc = zk_job_parse(text, len, j, msg, cap);
+    free(text);
+    return rc;
+}
+
+int zk_job_section8(zk_job_t *j, char *msg, size_t cap)
+{
+    return zk_job_parse(zk_job_section8_json, strlen(zk_job_section8_json), j, msg, cap);
+}
+
+void zk_job_free(zk_job_t *j)
+{
+    free(j->cycles);
+    j->cycles = NULL;
+    j->n_cycles = 0;
+}

@@ -1,0 +1,40 @@
+/* tools/jobs/zk_job.c - `zk job check JOB.json` (SPEC 11.3): the job file
+ * read strictly, then every pose of every cycle checked for reach before
+ * anything is optimized. */
+#include "common/cli.h"
+#include "jobs/job.h"
+#include "zk/commands.h"
+
+#include <stdio.h>
+#include <string.h>
+
+int zk_cmd_job(int argc, char **argv)
+{
+    zk_cli_t c = {.cmd = "job"};
+    const zk_opt_t opts[] = {ZK_O_END};
+    zk_cli_parse(&c, argc, argv, "check JOB.json",
+                 "Checks a job file (SPEC 11): the file strictly, then every pose of every\n"
+                 "cycle for a track interval and an admissible IK solution in it (IK every\n"
+                 "2 mm along the SPEC 4 interval, ends bisected) and every group for a\n"
+                 "common interval. Prints the cycle count and what fails, by wall, row,\n"
+                 "pair (or pallet, layer, depth row, side; helpers and nozzle poses by\n"
+                 "name) and why. Exit 0: every pose in reach; 2: a bad file or a pose out\n"
+                 "of reach.\n",
+                 opts);
+    if (c.npos != 2 || strcmp(c.pos[0], "check"))
+        zk_cli_die(&c, "usage: zk job check JOB.json");
+    zk_cli_model(&c);
+    zk_job_t j;
+    char msg[ZK_MSG_MAX];
+    if (zk_job_load(c.pos[1], &j, msg, sizeof msg)) zk_cli_die(&c, "%s: %s", c.pos[1], msg);
+    int fails = zk_job_check(&j, &c.model, stdout);
+    printf("%s: %d cycles (%d pairs skipped at openings), %s\n", c.pos[1], j.n_cycles, j.n_skipped,
+           fails ? "NOT reachable" : "every pose reachable");
+    zk_job_free(&j);
+    zk_cli_done(&c);
+    if (fails) {
+        fprintf(stderr, "zk job: %s: %d unreachable poses or groups\n", c.pos[1], fails);
+        return 2;
+    }
+    return 0;
+}
