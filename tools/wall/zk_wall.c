@@ -1,8 +1,10 @@
-/* tools/wall/zk_wall.c - `zk wall`: the wall study of SPEC 8. Builds the 80
- * chained brick-cycle requests, runs each through the optimizer (in-process,
- * or through a running zkd with --lcm-url URL) and, as its own chain, through the
- * cell's baseline rule and the same loss; prints the summary per row and for
- * the wall, optionally as JSON, CSVs and request files. */
+/* tools/wall/zk_wall.c - `zk wall`: the wall study of SPEC 8, for any job
+ * (SPEC 11; the shipped section-8 job by default, --job FILE). Checks the
+ * job (SPEC 11.3), builds its chained brick-cycle requests, runs each
+ * through the optimizer (in-process, or through a running zkd with
+ * --lcm-url URL) and, as its own chain, through the job's baseline rule and
+ * the same loss; prints the summary per row and for the wall, optionally as
+ * JSON, CSVs and request files. */
 #define _GNU_SOURCE
 #include "common/clock.h"
 #include "common/cli.h"
@@ -10,7 +12,7 @@
 #include "common/fmt.h"
 #include "common/json_io.h"
 #include "lcm/lcm_client.h"
-#include "wall/wall_gen.h"
+#include "jobs/job.h"
 
 #include <errno.h>
 #include <math.h>
@@ -21,32 +23,31 @@
 #include <unistd.h>
 
 typedef struct zk__cycle_t {
-    zk_wall_cycle_t info;
+    zk_job_cycle_t info;
     int n_groups;
     double t_base[ZK_MAX_GROUPS], t_opt[ZK_MAX_GROUPS];
     double box[ZK_MAX_GROUPS][2];      /* the optimized request's intervals */
     double crit_base[ZK_NCRIT], crit_opt[ZK_NCRIT];
     double loss_base, loss_opt;
     double travel_base, travel_opt;    /* track distance along the path */
-    int infeasible_base, infeasible_opt;
+    int infeasible_base, infeasible_opt; /* infeasible_base -1: no baseline path at all */
     int fevals, status;
     double opt_s;
     int n_path_opt, n_path_base;
 } zk__cycle_t;
 
 typedef struct zk__study_t {
-    double weights[ZK_NCRIT];
-    int max_feval, interp;
-    double bounds[2];
+    zk_job_t job;                   /* with the options' request settings applied */
+    int obstacles;                  /* the cycles' obstacles go with the requests */
     int row_lo, row_hi;
     const char *lcm_url, *write_dir, *out_dir;
-    zk__cycle_t cyc[ZK_WALL_CYCLES];
+    zk__cycle_t *cyc;               /* job.n_cycles */
     int n;                          /* cycles run */
     /* scratch */
     zk_request_t req, req2;
     zk_workspace_t ws;
     zk_response_t resp;
-    double path_opt[ZK_WALL_CYCLES][ZK_MAX_PATH][ZK_NJ], path_base[ZK_WALL_CYCLES][ZK_MAX_PATH][ZK_NJ];
+    double (**path_opt)[ZK_NJ], (**path_base)[ZK_NJ]; /* per cycle, n_path points */
 } zk__study_t;
 
 static double zk__travel(const zk_response_t *r)
@@ -56,13 +57,29 @@ static double zk__travel(const zk_response_t *r)
     return s;
 }
 
-static void zk__apply(const zk__study_t *s, zk_request_t *r)
+/* The request of cycle k (1-based) chained on prev (NULL for cycle 1). */
+static void zk__request(zk_cli_t *c, const zk__study_t *s, int k, const double *prev, zk_request_t *r)
 {
-    memcpy(r->weights, s->weights, sizeof r->weights);
-    r->max_feval = s->max_feval;
-    r->interpolation_points = s->interp;
-    r->bounds[0] = s->bounds[0];
-    r->bounds[1] = s->bounds[1];
+    char msg[ZK_MSG_MAX];
+    if (zk_job_request(&s->job, &c->model, k, prev, s->obstacles, r, msg, sizeof msg))
+        zk_cli_die(c, "%s", msg);
+}
+
+/* Keeps a copy of a path (n points). */
+static double (*zk__keep_path(zk_cli_t *c, const zk_response_t *r))[ZK_NJ]
+{
+    double(*p)[ZK_NJ] = malloc((size_t)(r->n_path > 0 ? r->n_path : 1) * sizeof *p);
+    if (!p) zk_cli_die(c, "out of memory");
+    memcpy(p, r->path, (size_t)r->n_path * sizeof *p);
+    return p;
+}
+
+/* The last cycle of rows 1 .. row_hi (cycles are in row order). */
+static int zk__last_cycle(const zk_job_t *j, int row_hi)
+{
+    int last = 0;
+    while (last < j->n_cycles && j->cycles[last].row <= row_hi) last++;
+    return last;
 }
 
 static void zk__progress(int done, int total, double t0)
@@ -82,7 +99,8 @@ static void zk__progress(int done, int total, double t0)
 static void zk__run(zk_cli_t *c, zk__study_t *s)
 {
     double prev_opt[ZK_NJ], prev_base[ZK_NJ];
-    int last = s->row_hi * ZK_WALL_PAIRS_PER_ROW;
+    int last = zk__last_cycle(&s->job, s->row_hi);
+    int base_broken = 0; /* the previous baseline cycle left no usable end */
     zk_lcm_client_t cl;
     if (s->lcm_url && zk_lcm_client_open(&cl, s->lcm_url, NULL, NULL) != 0)
         zk_cli_die(c, "cannot open LCM at '%s'", s->lcm_url);
@@ -93,12 +111,17 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
     struct timespec now;
     clock_gettime(CLOCK_REALTIME, &now);
     int64_t id0 = ((int64_t)now.tv_sec * 1000000 + now.tv_nsec / 1000) * 1024 + (getpid() & 1023);
+    for (int k = 0; k < s->n; k++) {
+        free(s->path_opt[k]);
+        free(s->path_base[k]);
+        s->path_opt[k] = s->path_base[k] = NULL;
+    }
     s->n = 0;
     for (int k = 1; k <= last; k++) {
         zk__cycle_t *cy = &s->cyc[k - 1];
+        cy->info = s->job.cycles[k - 1];
         /* optimized chain */
-        zk_wall_request(&c->model, k, k == 1 ? NULL : prev_opt, &s->req, &cy->info);
-        zk__apply(s, &s->req);
+        zk__request(c, s, k, k == 1 ? NULL : prev_opt, &s->req);
         if (s->write_dir) {
             char path[1024];
             snprintf(path, sizeof path, "%s/cycle_%02d.json", s->write_dir, k);
@@ -130,26 +153,37 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
         cy->fevals = s->resp.fevals;
         cy->status = s->resp.status;
         cy->n_path_opt = s->resp.n_path;
-        memcpy(s->path_opt[k - 1], s->resp.path, (size_t)cy->n_path_opt * sizeof s->resp.path[0]);
+        s->path_opt[k - 1] = zk__keep_path(c, &s->resp);
         memcpy(prev_opt, s->path_opt[k - 1][cy->n_path_opt - 1], sizeof prev_opt);
-        /* baseline chain, the same loss */
-        zk_wall_cycle_t bi;
-        zk_wall_request(&c->model, k, k == 1 ? NULL : prev_base, &s->req2, &bi);
-        zk__apply(s, &s->req2);
-        zk_wall_baseline(&bi, cy->t_base);
-        if (zk_optimize_prepare(&c->model, &s->req2, &s->ws, &s->resp) != ZK_OK)
-            zk_cli_die(c, "cycle %d (baseline): %s", k, s->resp.message);
-        for (int g = 0; g < s->req2.n_groups; g++)
-            cy->t_base[g] = fmin(fmax(cy->t_base[g], s->bounds[0]), s->bounds[1]);
+        s->n = k;
+        /* baseline chain, the same loss; after a cycle without a feasible
+         * baseline path the next one starts from its request's own start
+         * (the previous depart pose at that track value, its IK nearest
+         * q = 0), never from the broken path's end */
+        zk__request(c, s, k, k == 1 ? NULL : prev_base, &s->req2);
+        if (base_broken) s->req2.has_seed = 0;
+        base_broken = 0;
+        if (zk_optimize_prepare(&c->model, &s->req2, &s->ws, &s->resp) != ZK_OK) {
+            zk_job_baseline(&s->job, k, NULL, cy->t_base);
+            cy->infeasible_base = -1;
+            cy->loss_base = NAN;
+            for (int j = 0; j < ZK_NCRIT; j++) cy->crit_base[j] = NAN;
+            cy->n_path_base = 0;
+            s->path_base[k - 1] = NULL;
+            base_broken = 1;
+            zk__progress(k, last, t0);
+            continue;
+        }
+        zk_job_baseline(&s->job, k, s->ws.box, cy->t_base);
         zk_response_at(&s->ws, cy->t_base, &s->resp);
         memcpy(cy->crit_base, s->resp.criteria, sizeof cy->crit_base);
         cy->loss_base = s->resp.loss;
         cy->infeasible_base = s->resp.infeasible;
         cy->travel_base = zk__travel(&s->resp);
         cy->n_path_base = s->resp.n_path;
-        memcpy(s->path_base[k - 1], s->resp.path, (size_t)cy->n_path_base * sizeof s->resp.path[0]);
+        s->path_base[k - 1] = zk__keep_path(c, &s->resp);
         memcpy(prev_base, s->path_base[k - 1][cy->n_path_base - 1], sizeof prev_base);
-        s->n = k;
+        base_broken = cy->infeasible_base != 0;
         zk__progress(k, last, t0);
     }
     if (s->lcm_url) zk_lcm_client_close(&cl);
@@ -159,12 +193,21 @@ typedef struct zk__sum_t {
     int n;
     double time_b, time_o, loss_b, loss_o, ct, cr, travel_b, travel_o, opt_s;
     double dmin, dsum;
-    int dn, fevals, infeasible;
+    int dn, fevals, infeasible, infeasible_base;
 } zk__sum_t;
 
-static void zk__add(zk__sum_t *a, const zk__cycle_t *cy)
+/* A cycle without a feasible baseline path is counted and left out of
+ * the time and loss totals (baseline and optimized alike, so the change
+ * compares the same cycles). dist_from: the rows whose |t - x| is
+ * reported (those after the baseline's first following row). */
+static void zk__add(zk__sum_t *a, const zk__cycle_t *cy, int dist_from)
 {
     a->n++;
+    if (cy->infeasible_base) {
+        a->infeasible_base++;
+        a->infeasible += cy->infeasible_opt > 0;
+        return;
+    }
     a->time_b += cy->crit_base[ZK_CRIT_TIME];
     a->time_o += cy->crit_opt[ZK_CRIT_TIME];
     a->loss_b += cy->loss_base;
@@ -176,7 +219,7 @@ static void zk__add(zk__sum_t *a, const zk__cycle_t *cy)
     a->opt_s += cy->opt_s;
     a->fevals += cy->fevals;
     a->infeasible += cy->infeasible_opt > 0;
-    if (cy->info.row >= 6) {
+    if (cy->info.row >= dist_from) {
         double d = fabs(cy->t_opt[cy->info.g_lay] - cy->info.place[0]);
         a->dmin = a->dn ? fmin(a->dmin, d) : d;
         a->dsum += d;
@@ -202,36 +245,48 @@ static void zk__summary(const zk__study_t *s, zk__sum_t *tot, FILE *out)
            "change", "loss_b", "loss_o", "change", "cond_t", "cond_r", "|t-x|", "mean", "trk_b",
            "trk_o", "fevals", "opt_ms");
     memset(tot, 0, sizeof *tot);
+    int dist_from = s->job.follow_from_row + 1;
     for (int row = s->row_lo; row <= s->row_hi; row++) {
         zk__sum_t a;
         memset(&a, 0, sizeof a);
-        for (int k = (row - 1) * ZK_WALL_PAIRS_PER_ROW; k < row * ZK_WALL_PAIRS_PER_ROW; k++) {
-            zk__add(&a, &s->cyc[k]);
-            zk__add(tot, &s->cyc[k]);
-        }
-        char name[8];
+        for (int k = 0; k < s->n; k++)
+            if (s->cyc[k].info.row == row) {
+                zk__add(&a, &s->cyc[k], dist_from);
+                zk__add(tot, &s->cyc[k], dist_from);
+            }
+        if (!a.n) continue; /* every pair of the row at an opening */
+        char name[16];
         snprintf(name, sizeof name, "%d", row);
         zk__row_line(out, name, &a);
     }
     zk__row_line(out, "wall", tot);
     if (out && tot->infeasible) fprintf(out, "(%d cycles without a feasible optimized path)\n", tot->infeasible);
+    if (out && tot->infeasible_base)
+        fprintf(out, "(%d cycles without a feasible baseline path: left out of the time and loss totals)\n",
+                tot->infeasible_base);
 }
 
 static void zk__write_json(zk_cli_t *c, const zk__study_t *s, const zk__sum_t *tot, const char *path)
 {
     FILE *f = zk_open_or_die(c->name, path);
     fprintf(f, "{\"cycles\": [");
-    for (int k = (s->row_lo - 1) * ZK_WALL_PAIRS_PER_ROW; k < s->row_hi * ZK_WALL_PAIRS_PER_ROW; k++) {
+    int first = 1;
+    for (int k = 0; k < s->n; k++) {
         const zk__cycle_t *cy = &s->cyc[k];
-        fprintf(f, "%s\n {\"cycle\": %d, \"row\": %d, \"place_x\": %.17g, \"t_baseline\": [", k ? "," : "",
+        if (cy->info.row < s->row_lo) continue;
+        fprintf(f, "%s\n {\"cycle\": %d, \"row\": %d, \"place_x\": %.17g, \"t_baseline\": [", first ? "" : ",",
                 cy->info.cycle, cy->info.row, cy->info.place[0]);
+        first = 0;
         for (int g = 0; g < cy->n_groups; g++) fprintf(f, "%s%.17g", g ? ", " : "", cy->t_base[g]);
         fprintf(f, "], \"t_optimized\": [");
         for (int g = 0; g < cy->n_groups; g++) fprintf(f, "%s%.17g", g ? ", " : "", cy->t_opt[g]);
         fprintf(f, "], \"intervals\": [");
         for (int g = 0; g < cy->n_groups; g++)
             fprintf(f, "%s[%.17g, %.17g]", g ? ", " : "", cy->box[g][0], cy->box[g][1]);
-        fprintf(f, "], \"infeasible\": %d, \"loss_baseline\": %.17g, \"loss_optimized\": %.17g, \"time_baseline\": %.17g, "
+        fprintf(f, "]");
+        /* only where it happens: section 8's JSON stays as it was */
+        if (cy->infeasible_base) fprintf(f, ", \"infeasible_baseline\": %d", cy->infeasible_base);
+        fprintf(f, ", \"infeasible\": %d, \"loss_baseline\": %.17g, \"loss_optimized\": %.17g, \"time_baseline\": %.17g, "
                    "\"time_optimized\": %.17g, \"fevals\": %d, \"status\": \"%s\"}",
                 cy->infeasible_opt, cy->loss_base, cy->loss_opt, cy->crit_base[0], cy->crit_opt[0], cy->fevals,
                 zk_result_name(cy->status));
@@ -240,9 +295,11 @@ static void zk__write_json(zk_cli_t *c, const zk__study_t *s, const zk__sum_t *t
                "\"loss_baseline\": %.17g, \"loss_optimized\": %.17g, \"worst_cond_t\": %.17g, "
                "\"worst_cond_r\": %.17g, \"distance_rows_6_10_min\": %.17g, "
                "\"distance_rows_6_10_mean\": %.17g, \"track_travel_baseline\": %.17g, "
-               "\"track_travel_optimized\": %.17g, \"fevals\": %d, \"optimizer_s\": %.17g}}\n",
+               "\"track_travel_optimized\": %.17g, \"fevals\": %d, \"optimizer_s\": %.17g",
             tot->time_b, tot->time_o, tot->loss_b, tot->loss_o, tot->ct, tot->cr, tot->dmin,
             tot->dn ? tot->dsum / tot->dn : 0, tot->travel_b, tot->travel_o, tot->fevals, tot->opt_s);
+    if (tot->infeasible_base) fprintf(f, ", \"infeasible_baseline_cycles\": %d", tot->infeasible_base);
+    fprintf(f, "}}\n");
     zk_close_or_die(c->name, f, f == stdout ? "stdout" : path);
 }
 
@@ -256,11 +313,11 @@ static void zk__write_csv(zk_cli_t *c, const zk__study_t *s)
         const zk__cycle_t *cy = &s->cyc[k];
         static const char *gname[] = {"pick", "extra", "foam", "lay"};
         for (int g = 0; g < cy->n_groups; g++) {
-            int kind = g == cy->info.g_pick ? 0 : g == cy->info.g_extra ? 1 : g == cy->info.g_foam ? 2 : 3;
+            int kind = g == cy->info.g_pick ? 0 : g < cy->info.g_foam ? 1 : g == cy->info.g_foam ? 2 : 3;
             for (int b = 0; b < 2; b++) {
                 const double *cr = b ? cy->crit_opt : cy->crit_base;
                 fprintf(f, "%d,%d,%d,%.6f,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%.3f\n",
-                        cy->info.cycle, cy->info.row, cy->info.col, cy->info.place[0], gname[kind],
+                        cy->info.cycle, cy->info.row, cy->info.pair, cy->info.place[0], gname[kind],
                         b ? "optimized" : "baseline", b ? cy->t_opt[g] : cy->t_base[g], cr[0], cr[1],
                         cr[2], cr[3], cr[4], b ? cy->loss_opt : cy->loss_base, b ? cy->fevals : 0,
                         b ? 1e3 * cy->opt_s : 0.0);
@@ -275,7 +332,7 @@ static void zk__write_csv(zk_cli_t *c, const zk__study_t *s)
         for (int b = 0; b < 2; b++) {
             int n = b ? s->cyc[k].n_path_opt : s->cyc[k].n_path_base;
             for (int p = 0; p < n; p++) {
-                const double *q = b ? s->path_opt[k][p] : s->path_base[k][p];
+                const double *q = b ? s->path_opt[k][p] : s->path_base[k][p]; /* n is 0 without a path */
                 fprintf(f, "%d,%s,%d,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n", k + 1,
                         b ? "optimized" : "baseline", p, q[0], q[1], q[2], q[3], q[4], q[5], q[6]);
             }
@@ -286,10 +343,8 @@ static void zk__write_csv(zk_cli_t *c, const zk__study_t *s)
 /* The request of cycle k on the optimized chain (rebuilt from the run). */
 static void zk__cycle_request(zk_cli_t *c, zk__study_t *s, int k)
 {
-    zk_wall_cycle_t info;
-    zk_wall_request(&c->model, k, k == 1 ? NULL : s->path_opt[k - 2][s->cyc[k - 2].n_path_opt - 1],
-                    &s->req, &info);
-    zk__apply(s, &s->req);
+    if (k > s->n) zk_cli_die(c, "cycle %d is beyond the cycles run (1 .. %d; see --rows)", k, s->n);
+    zk__request(c, s, k, k == 1 ? NULL : s->path_opt[k - 2][s->cyc[k - 2].n_path_opt - 1], &s->req);
     if (zk_optimize_prepare(&c->model, &s->req, &s->ws, &s->resp) != ZK_OK)
         zk_cli_die(c, "cycle %d: %s", k, s->resp.message);
 }
@@ -378,30 +433,44 @@ static int zk__ints(const char *v, char sep, int n, long long lo, long long hi, 
     return 0;
 }
 
+/* Releases the study. */
+static void zk__study_free(zk__study_t *s)
+{
+    for (int k = 0; k < s->n; k++) {
+        free(s->path_opt[k]);
+        free(s->path_base[k]);
+    }
+    free(s->path_opt);
+    free(s->path_base);
+    free(s->cyc);
+    zk_job_free(&s->job);
+    free(s);
+}
+
 int zk_cmd_wall(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "wall"};
     zk__study_t *s = calloc(1, sizeof *s);
     if (!s) zk_cli_die(&c, "out of memory");
-    for (int j = 0; j < ZK_NCRIT; j++) s->weights[j] = 1;
-    s->max_feval = 50;
-    s->interp = 5;
-    s->bounds[0] = -1;
-    s->bounds[1] = 1;
-    s->row_lo = 1;
-    s->row_hi = ZK_WALL_ROWS;
-    const char *rows = NULL, *json = NULL, *slice = NULL;
+    double weights[ZK_JOB_MAX_WEIGHTS], bounds[2];
+    int nweights = 0, max_feval = 0, interp = 0, seen_feval = 0, seen_interp = 0, nbounds = 0;
+    const char *job = NULL, *rows = NULL, *json = NULL, *slice = NULL;
     double sweep[16], step = 0.05;
     int nsweep = 0, prog_c = 0;
     const zk_opt_t opts[] = {
+        ZK_O_STR("--job", &job, "FILE", "the job file (SPEC 11); default the shipped section-8 job"),
+        ZK_O_FLAG("--obstacles", &s->obstacles, "send each cycle's obstacles (SPEC 11.2) even when the job does not ask"),
         ZK_O_STR("--lcm-url", &s->lcm_url, "URL", "run the optimizer in a zkd at URL (default: in-process)",
                  .alias = "--lcm"),
-        ZK_O_LIST("--weights", s->weights, "w1,..,w5", "the criteria coefficients (SPEC 5); default 1,1,1,1,1",
-                  0, 0, ZK_NCRIT, ZK_NCRIT),
-        ZK_O_INT("--max-feval", &s->max_feval, "N", "the optimizer's budget per cycle; default 50", 1, ZK_MAX_FEVAL),
-        ZK_O_INT("--interp", &s->interp, "N", "interpolation points per segment; default 5", 0, ZK_MAX_INTERP),
-        ZK_O_LIST("--bounds", s->bounds, "lo,hi", "the track bounds; default -1,1", 0, 0, 2, 2),
-        ZK_O_STR("--rows", &rows, "A-B", "report rows A .. B of 1-10 (the chain runs from 1); default 1-10"),
+        ZK_O_LIST("--weights", weights, "w1,..,w5[,w6]", "the criteria coefficients (SPEC 5, 10.3); default the job's",
+                  0, 0, 5, ZK_JOB_MAX_WEIGHTS, .count = &nweights),
+        ZK_O_INT("--max-feval", &max_feval, "N", "the optimizer's budget per cycle; default the job's (50)", 1,
+                 ZK_MAX_FEVAL, .seen = &seen_feval),
+        ZK_O_INT("--interp", &interp, "N", "interpolation points per segment; default the job's (5)", 0, ZK_MAX_INTERP,
+                 .seen = &seen_interp),
+        ZK_O_LIST("--bounds", bounds, "lo,hi", "the track bounds; default the job's (-1,1)", 0, 0, 2, 2,
+                  .count = &nbounds),
+        ZK_O_STR("--rows", &rows, "A-B", "report rows A .. B of the job's (the chain runs from 1); default all"),
         ZK_O_STR("--json", &json, "FILE", "the per-cycle results and the totals as JSON (- for stdout)"),
         ZK_O_STR("--out", &s->out_dir, "DIR", "cycles.csv and path.csv (and the --slice, --progress files) in DIR"),
         ZK_O_STR("--write-requests", &s->write_dir, "DIR", "each cycle's request as DIR/cycle_NN.json"),
@@ -409,12 +478,14 @@ int zk_cmd_wall(int argc, char **argv)
                   0, 1e12, 1, 16, .count = &nsweep),
         ZK_O_STR("--slice", &slice, "CYCLE,G1,G2", "DIR/slice.csv: the loss over two groups' track values (or CYCLE G1 G2)"),
         ZK_O_DBL("--step", &step, "S", "the --slice grid step; default 0.05", 0.001, 1),
-        ZK_O_INT("--progress", &prog_c, "CYCLE", "DIR/progress.csv: the optimizer's trace for one cycle", 1, ZK_WALL_CYCLES),
+        ZK_O_INT("--progress", &prog_c, "CYCLE", "DIR/progress.csv: the optimizer's trace for one cycle", 1, 1000000),
         ZK_O_END};
     zk_cli_parse(&c, argc, argv, NULL,
-                 "The wall study of SPEC 8: the 80 chained brick cycles, optimized against\n"
-                 "the baseline rule, per row and in total (a table on stdout). --lcm is\n"
-                 "the old name of --lcm-url.\n", opts);
+                 "The wall study of SPEC 8 for a job (SPEC 11; --job FILE, default the shipped\n"
+                 "section-8 job): the job checked (SPEC 11.3, as zk job check; an unreachable\n"
+                 "job is refused), its chained brick cycles optimized against the job's\n"
+                 "baseline rule, per row and in total (a table on stdout). Options override\n"
+                 "the job's request settings. --lcm is the old name of --lcm-url.\n", opts);
     /* --slice CYCLE G1 G2 (spaces, as the study was first asked for) or CYCLE,G1,G2 */
     char slice_buf[64];
     if (slice && !strchr(slice, ',') && c.npos == 2) {
@@ -424,13 +495,48 @@ int zk_cmd_wall(int argc, char **argv)
     }
     if (c.npos) zk_cli_die(&c, "takes no positional arguments (see zk wall --help)");
     zk_cli_model(&c);
+    char msg[ZK_MSG_MAX];
+    if (job ? zk_job_load(job, &s->job, msg, sizeof msg) : zk_job_section8(&s->job, msg, sizeof msg))
+        zk_cli_die(&c, "%s: %s", job ? job : "the section-8 job", msg);
+    zk_job_t *J = &s->job;
+    /* the options over the job's request settings */
+    if (nweights) {
+        memcpy(J->weights, weights, sizeof weights);
+        J->n_weights = nweights;
+    }
+    if (seen_feval) J->max_feval = max_feval;
+    if (seen_interp) J->interpolation_points = interp;
+    if (nbounds) {
+        if (!(bounds[0] < bounds[1])) zk_cli_die(&c, "--bounds: lo %g must be < hi %g", bounds[0], bounds[1]);
+        J->bounds[0] = bounds[0];
+        J->bounds[1] = bounds[1];
+    }
+    s->obstacles = s->obstacles || J->obstacles;
+    s->row_lo = 1;
+    s->row_hi = J->rows;
     if (rows) {
         int ab[2];
-        if (zk__ints(rows, '-', 2, 1, ZK_WALL_ROWS, ab) || ab[0] > ab[1])
-            zk_cli_die(&c, "--rows: '%s': want A-B within 1-10", rows);
+        if (zk__ints(rows, '-', 2, 1, J->rows, ab) || ab[0] > ab[1])
+            zk_cli_die(&c, "--rows: '%s': want A-B within 1-%d", rows, J->rows);
         s->row_lo = ab[0];
         s->row_hi = ab[1];
     }
+    int sl[3] = {0, 0, 0};
+    if (slice) {
+        if (zk__ints(slice, ',', 3, 0, 1000, sl) || sl[0] < 1 || sl[0] > J->n_cycles)
+            zk_cli_die(&c, "--slice: '%s': want CYCLE G1 G2 (cycle 1 .. %d, groups from 0)", slice, J->n_cycles);
+        if (!s->out_dir) zk_cli_die(&c, "--slice needs --out DIR");
+    }
+    if (prog_c > J->n_cycles) zk_cli_die(&c, "--progress: cycle %d: the job has cycles 1 .. %d", prog_c, J->n_cycles);
+    if (prog_c && !s->out_dir) zk_cli_die(&c, "--progress needs --out DIR");
+    /* SPEC 11.3 before anything is optimized */
+    int bad = zk_job_check(J, &c.model, stderr);
+    if (bad) zk_cli_die(&c, "%s: %d poses or groups out of reach (listed above; see zk job check)",
+                        job ? job : "the section-8 job", bad);
+    s->cyc = calloc((size_t)J->n_cycles, sizeof *s->cyc);
+    s->path_opt = calloc((size_t)J->n_cycles, sizeof *s->path_opt);
+    s->path_base = calloc((size_t)J->n_cycles, sizeof *s->path_base);
+    if (!s->cyc || !s->path_opt || !s->path_base) zk_cli_die(&c, "out of memory");
     if (s->write_dir && mkdir(s->write_dir, 0777) && errno != EEXIST)
         zk_cli_die(&c, "%s: %s", s->write_dir, strerror(errno));
     if (s->out_dir && mkdir(s->out_dir, 0777) && errno != EEXIST)
@@ -439,30 +545,23 @@ int zk_cmd_wall(int argc, char **argv)
     if (nsweep) {
         printf("%-8s %9s %9s %8s %8s %8s %10s\n", "w_time", "time_b", "time_o", "change", "cond_t", "cond_r", "loss_o");
         for (int i = 0; i < nsweep; i++) {
-            s->weights[0] = sweep[i];
+            J->weights[0] = sweep[i];
             zk__run(&c, s);
             zk__summary(s, &tot, NULL);
             printf("%-8g %9.2f %9.2f %+7.1f%% %8.2f %8.2f %10.2f\n", sweep[i], tot.time_b, tot.time_o,
                    100 * (tot.time_o - tot.time_b) / tot.time_b, tot.ct, tot.cr, tot.loss_o);
         }
-        free(s);
+        zk__study_free(s);
         zk_cli_done(&c);
         return 0;
     }
-    int sl[3] = {0, 0, 0};
-    if (slice) {
-        if (zk__ints(slice, ',', 3, 0, 1000, sl) || sl[0] < 1 || sl[0] > ZK_WALL_CYCLES)
-            zk_cli_die(&c, "--slice: '%s': want CYCLE G1 G2 (cycle 1 .. 80, groups from 0)", slice);
-        if (!s->out_dir) zk_cli_die(&c, "--slice needs --out DIR");
-    }
-    if (prog_c && !s->out_dir) zk_cli_die(&c, "--progress needs --out DIR");
     zk__run(&c, s);
     zk__summary(s, &tot, stdout);
     if (json) zk__write_json(&c, s, &tot, json);
     if (s->out_dir) zk__write_csv(&c, s);
     if (sl[0]) zk__slice(&c, s, sl[0], sl[1], sl[2], step);
     if (prog_c) zk__progress_csv(&c, s, prog_c);
-    free(s);
+    zk__study_free(s);
     zk_cli_done(&c);
     return 0;
 }
