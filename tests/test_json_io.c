@@ -12,7 +12,7 @@
 
 #include "common/json_io.h"
 #include "testutil.h"
-#include "wall/wall_gen.h"
+#include "jobs/job.h"
 
 /* the expected message of the oversized request spells the maximum */
 _Static_assert(ZK_MAX_POSES == 256, "update '257 poses exceed the maximum 256' in test_json");
@@ -132,8 +132,11 @@ static void test_start_as_joints(void **st)
 int main(void)
 {
     zk_model_nominal(&M);
-    zk_wall_cycle_t info;
-    zk_wall_request(&M, 1, NULL, &R0, &info); /* the wall's first cycle */
+    zk_job_t job;
+    char msg[ZK_MSG_MAX];
+    if (zk_job_section8(&job, msg, sizeof msg) || zk_job_request(&job, &M, 1, NULL, 0, &R0, msg, sizeof msg))
+        return 1;
+    zk_job_free(&job); /* the wall's first cycle */
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_json),
         cmocka_unit_test(test_start_as_joints),

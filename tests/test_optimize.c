@@ -13,11 +13,12 @@
 #include <string.h>
 
 #include "testutil.h"
-#include "wall/wall_gen.h"
+#include "jobs/job.h"
 
 static zk_model_t M;
 static zk_workspace_t WS;
 static zk_request_t REQ[12];
+static zk_job_t JOB; /* the shipped section-8 job */
 static zk_response_t A, B;
 
 static int trace_n, trace_last;
@@ -40,20 +41,27 @@ static int setup(void **st)
     static const int pick[12] = {1, 2, 3, 4, 5, 6, 7, 8, 41, 42, 43, 44};
     double prev[ZK_NJ];
     int have = 0;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(zk_job_section8(&JOB, msg, sizeof msg), 0);
     for (int c = 1, i = 0; c <= 44; c++) {
         zk_request_t r;
-        zk_wall_cycle_t info;
-        zk_wall_request(&M, c, have ? prev : NULL, &r, &info);
+        assert_int_equal(zk_job_request(&JOB, &M, c, have ? prev : NULL, 0, &r, msg, sizeof msg), 0);
         if (i < 12 && pick[i] == c) REQ[i++] = r;
         /* chain on the baseline, cheap and deterministic */
         double t[ZK_MAX_GROUPS];
-        zk_wall_baseline(&info, t);
         assert_int_equal(zk_optimize_prepare(&M, &r, &WS, &A), ZK_OK);
-        for (int g = 0; g < r.n_groups; g++) t[g] = fmin(fmax(t[g], WS.box[g].lo), WS.box[g].hi);
+        zk_job_baseline(&JOB, c, WS.box, t);
         zk_response_at(&WS, t, &A);
         memcpy(prev, A.path[A.n_path - 1], sizeof prev);
         have = 1;
     }
+    return 0;
+}
+
+static int teardown(void **st)
+{
+    (void)st;
+    zk_job_free(&JOB);
     return 0;
 }
 
@@ -91,11 +99,8 @@ static void test_cycles(void **st)
         B.elapsed_s = A.elapsed_s;
         assert_memory_equal(&A, &B, sizeof A);
         /* better than the baseline rule */
-        zk_wall_cycle_t info;
-        zk_wall_describe(i < 8 ? i + 1 : 33 + i, &info);
         double t[ZK_MAX_GROUPS];
-        zk_wall_baseline(&info, t);
-        for (int g = 0; g < A.n_groups; g++) t[g] = fmin(fmax(t[g], A.intervals[g][0]), A.intervals[g][1]);
+        zk_job_baseline(&JOB, i < 8 ? i + 1 : 33 + i, WS.box, t);
         double base = zk_loss_at(&WS, t, crit, NULL);
         assert_true(A.loss <= base);
         better += (base - A.loss) / base;
@@ -535,5 +540,5 @@ int main(void)
         cmocka_unit_test(test_no_finite_loss),
         cmocka_unit_test(test_error_answers_nan),
     };
-    return cmocka_run_group_tests(tests, setup, NULL);
+    return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "testutil.h"
-#include "wall/wall_gen.h"
+#include "jobs/job.h"
 
 /* the expected messages below spell these maxima */
 _Static_assert(ZK_MAX_POSES == 256 && ZK_MAX_GROUPS == 16 && ZK_MAX_FEVAL == 100000,
@@ -288,8 +288,11 @@ static void test_start_from_joints(void **st)
 int main(void)
 {
     zk_model_nominal(&M);
-    zk_wall_cycle_t info;
-    zk_wall_request(&M, 1, NULL, &R0, &info); /* the wall's first cycle */
+    zk_job_t job;
+    char msg[ZK_MSG_MAX];
+    if (zk_job_section8(&job, msg, sizeof msg) || zk_job_request(&job, &M, 1, NULL, 0, &R0, msg, sizeof msg))
+        return 1;
+    zk_job_free(&job); /* the wall's first cycle */
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_validation_fields),
         cmocka_unit_test(test_range_messages),

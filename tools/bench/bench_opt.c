@@ -5,12 +5,15 @@
 #include "bench/bench.h"
 #include "common/clock.h"
 #include "common/stats.h"
-#include "wall/wall_gen.h"
+#include "jobs/job.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* the section-8 job's cycles (checked when the job is read) */
+#define ZK_WALL_CYCLES 80
 
 typedef struct zk__bo_t {
     zk_model_t m;
@@ -94,11 +97,15 @@ void zk_bench_optimizer(long calls, int quality)
     zk_model_nominal(&b->m);
     /* the 80 chained requests, and the whole wall timed in-process */
     double prev[ZK_NJ];
+    zk_job_t job;
+    char msg[ZK_MSG_MAX];
+    if (zk_job_section8(&job, msg, sizeof msg) || job.n_cycles != ZK_WALL_CYCLES)
+        zk_bench_fail("optimizer: the section-8 job does not read");
     double t0 = zk_clock_now();
     long fevals = 0;
     for (int c = 1; c <= ZK_WALL_CYCLES; c++) {
-        zk_wall_cycle_t info;
-        zk_wall_request(&b->m, c, c == 1 ? NULL : prev, &b->req[c - 1], &info);
+        if (zk_job_request(&job, &b->m, c, c == 1 ? NULL : prev, 0, &b->req[c - 1], msg, sizeof msg))
+            zk_bench_fail("optimizer: a section-8 request does not build");
         b->scratch = b->req[c - 1];
         zk_optimize(&b->m, &b->scratch, &b->ws, &b->resp);
         fevals += b->resp.fevals;
@@ -107,6 +114,7 @@ void zk_bench_optimizer(long calls, int quality)
             b->t_mid[c - 1][g] = 0.5 * (b->resp.intervals[g][0] + b->resp.intervals[g][1]);
     }
     double wall_s = zk_clock_now() - t0;
+    zk_job_free(&job);
     printf("optimizer (the wall study's 80 brick-cycle requests)\n");
     /* the loss of a typical cycle: row 5, a right-pallet pick (3 groups) */
     b->cyc = 36;
