@@ -31,10 +31,7 @@ int zk_cmd_job(int argc, char **argv)
     printf("%s: %d cycles (%d pairs skipped at openings), %s\n", c.pos[1], j.n_cycles, j.n_skipped,
            fails ? "NOT reachable" : "every pose reachable");
     zk_job_free(&j);
-    zk_cli_done(&c);
-    if (fails) {
-        fprintf(stderr, "zk job: %s: %d unreachable poses or groups\n", c.pos[1], fails);
-        return 2;
-    }
-    return 0;
+    if (fails) fprintf(stderr, "zk job: %s: %d poses or groups out of reach\n", c.pos[1], fails);
+    zk_cli_done(&c); /* frees c.pos */
+    return fails ? 2 : 0;
 }

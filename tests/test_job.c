@@ -1,0 +1,416 @@
+/* tests/test_job.c - the job file (SPEC 11.1) and its generator (SPEC 11.2)
+ * beyond section 8: every reader error one key at a time (a table), the
+ * defaults, the shipped examples (cycle counts, openings, a non-5 x 4
+ * staircase, three pallets' extra groups, an angled wall's orientation),
+ * openings skipped and the wall's obstacles as runs around an opening by
+ * hand on a small wall, and the check (SPEC 11.3) naming an unreachable
+ * row's pairs. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+#include "jobs/job.h"
+
+static zk_model_t M;
+
+/* A job from its walls, pallets and further top-level keys. */
+static int parse(const char *walls, const char *pallets, const char *extra, zk_job_t *j, char *msg, size_t cap)
+{
+    char text[2048];
+    snprintf(text, sizeof text, "{\"format\": \"zednik-job-1\", \"walls\": [%s], \"pallets\": [%s]%s}", walls,
+             pallets, extra);
+    return zk_job_parse(text, strlen(text), j, msg, cap);
+}
+
+#define P2 "{}, {\"centre_x\": -0.7}"
+
+static void test_errors(void **st)
+{
+    (void)st;
+    static const struct {
+        const char *walls, *pallets, *extra, *want;
+    } cases[] = {
+        {"{}", P2, ", \"colour\": 1", "job: unknown key 'colour'"},
+        {"{}", P2, ", \"format\": 1", "line 1: duplicate object key near '\"format\"'"},
+        {"{}", P2, ", \"brick\": [0.25, 0.3]", "brick: want an array of 3 numbers"},
+        {"{}", P2, ", \"brick\": [0.25, -0.3, 0.25]", "brick[1]: -0.3 must be > 0"},
+        {"{}", P2, ", \"brick\": [0.25, \"0.3\", 0.25]", "brick[1]: want a finite number"},
+        {"{}", P2, ", \"brick\": [1e999, 0.3, 0.25]", "line 1: real number overflow near '1e999'"},
+        {"{}", P2, ", \"flange_above_top\": -0.01", "flange_above_top: -0.01 must be >= 0"},
+        {"{}", P2, ", \"approach\": [0.35, 0.35]", "approach: want an array of 3 numbers"},
+        {"{}", P2, ", \"depart\": -0.35", "depart: -0.35 must be >= 0"},
+        {"{}", P2, ", \"depart\": true", "depart: want a finite number"},
+        {"", P2, "", "walls: want an array of 1 to 16 walls"},
+        {"{}, 3", P2, "", "walls[1]: want an object"},
+        {"{\"lenght\": 4}", P2, "", "walls[0]: unknown key 'lenght'"},
+        {"{}, {\"direction_deg\": 95}", P2, "", "walls[1].direction_deg: 95 must be within (-90, 90)"},
+        {"{\"direction_deg\": -90}", P2, "", "walls[0].direction_deg: -90 must be within (-90, 90)"},
+        {"{\"start\": [-2.0]}", P2, "", "walls[0].start: want an array of 2 numbers"},
+        {"{\"start\": [-2.0, -0.5]}", P2, "",
+         "walls[0].start: pair 0 of row 1 has its centre at y = -0.5; walls stand at y > 0"},
+        {"{\"start\": [-2.0, 0.5], \"direction_deg\": -30}", P2, "",
+         "walls[0].start: pair 7 of row 1 has its centre at y = -1.375; walls stand at y > 0"},
+        {"{\"pairs\": 0}", P2, "", "walls[0].pairs: 0 must be within [1, 1000]"},
+        {"{\"pairs\": 8.5}", P2, "", "walls[0].pairs: want an integer"},
+        {"{\"rows\": 0}", P2, "", "walls[0].rows: 0 must be within [1, 1000]"},
+        {"{\"rows\": \"10\"}", P2, "", "walls[0].rows: want an integer"},
+        {"{\"even_row_shift\": null}", P2, "", "walls[0].even_row_shift: want a finite number"},
+        {"{\"openings\": {}}", P2, "", "walls[0].openings: want an array of at most 32 [u0, u1, z0, z1]"},
+        {"{\"openings\": [[1, 2, 0]]}", P2, "", "walls[0].openings[0]: want an array of 4 numbers"},
+        {"{\"openings\": [[1, 2, 0, 1], [2, 2, 0, 1]]}", P2, "", "walls[0].openings[1]: u0 2 must be < u1 2"},
+        {"{\"openings\": [[1, 2, 1, 0.5]]}", P2, "", "walls[0].openings[0]: z0 1 must be < z1 0.5"},
+        {"{\"openings\": [[0, 4, 0, 2.5]]}", P2, "", "walls: every pair overlaps an opening: nothing to lay"},
+        {"{}", "", "", "pallets: want an array of 1 to 12 pallets"},
+        {"{}", "{}", "", "pallets: 40 pairs for the walls' 80 laid pairs"},
+        {"{}", "{}, {\"size\": 3}", "", "pallets[1]: unknown key 'size'"},
+        {"{}", "{}, {\"depth_rows\": 0}", "", "pallets[1].depth_rows: 0 must be within [1, 1000]"},
+        {"{}", "{}, {\"layers\": -1}", "", "pallets[1].layers: -1 must be within [1, 1000]"},
+        {"{}", "{}, {\"base\": -0.15}", "", "pallets[1].base: -0.15 must be >= 0"},
+        {"{}", "{}, {\"centre_x\": \"left\"}", "", "pallets[1].centre_x: want a finite number"},
+        {"{}", "{}, {\"near_edge_y\": 0.5}", "",
+         "pallets[1].near_edge_y: 0.5 must be < 0 (pallets stand on the -y side)"},
+        {"{}", "{}, {\"centre_x\": 1.8}", "",
+         "nozzle.position[0]: 2.2 must be larger than pallets[1].centre_x + 2 L = 2.3"},
+        {"{}", P2, ", \"nozzle\": {\"position\": [1.0, 0, 1.0]}",
+         "nozzle.position[0]: 1 must be larger than pallets[0].centre_x + 2 L = 1.2"},
+        {"{}", P2, ", \"nozzle\": [2.2, 0, 1]", "nozzle: want an object"},
+        {"{}", P2, ", \"nozzle\": {\"height\": 1}", "nozzle: unknown key 'height'"},
+        {"{}", P2, ", \"nozzle\": {\"pass_half\": -0.4}", "nozzle.pass_half: -0.4 must be >= 0"},
+        {"{}", P2, ", \"nozzle\": {\"depart\": [1.6, 1.0]}", "nozzle.depart: want an array of 3 numbers"},
+        {"{}", P2, ", \"pallet_helpers\": {\"x\": 1}", "pallet_helpers: unknown key 'x'"},
+        {"{}", P2, ", \"pallet_helpers\": {\"depart_dx\": -0.6}", "pallet_helpers.depart_dx: -0.6 must be >= 0"},
+        {"{}", P2, ", \"pallet_helpers\": {\"z\": \"high\"}", "pallet_helpers.z: want a finite number"},
+        {"{}", P2, ", \"request\": {\"weights\": [1]}", "request: unknown key 'weights'"},
+        {"{}", P2, ", \"request\": {\"criteria_coefficients\": [1, 1, 1, 1]}",
+         "request.criteria_coefficients: want an array of 5 to 6 numbers"},
+        {"{}", P2, ", \"request\": {\"criteria_coefficients\": [1, 1, 1, 1, 1, 1, 1]}",
+         "request.criteria_coefficients: want an array of 5 to 6 numbers"},
+        {"{}", P2, ", \"request\": {\"criteria_coefficients\": [1, 1, -1, 1, 1]}",
+         "request.criteria_coefficients[2]: -1 must be >= 0"},
+        {"{}", P2, ", \"request\": {\"criteria_coefficients\": [1, 1, 1, 1, 1, 2e6]}",
+         "request.criteria_coefficients[5]: 2e+06 exceeds 1e+06"},
+        {"{}", P2, ", \"request\": {\"max_feval\": 0}", "request.max_feval: 0 must be within [1, 100000]"},
+        {"{}", P2, ", \"request\": {\"interpolation_points\": 33}",
+         "request.interpolation_points: 33 must be within [0, 32]"},
+        {"{}", P2, ", \"request\": {\"time_limit_s\": 0}", "request.time_limit_s: 0 must be > 0"},
+        {"{}", P2, ", \"request\": {\"time_limit_s\": 4000}", "request.time_limit_s: 4000 exceeds 3600"},
+        {"{}", P2, ", \"request\": {\"extaxis_bounds\": [1, -1]}", "request.extaxis_bounds: lo 1 must be < hi -1"},
+        {"{}", P2, ", \"request\": {\"obstacles\": \"yes\"}", "request.obstacles: want true or false"},
+        {"{}", P2, ", \"request\": {\"clearance_margin\": -0.1}", "request.clearance_margin: -0.1 must be >= 0"},
+        {"{}", P2, ", \"baseline\": {\"follow_from_row\": 0}", "baseline.follow_from_row: 0 must be within [1, 1001]"},
+        {"{}", P2, ", \"baseline\": {\"track\": \"0\"}", "baseline.track: want a finite number"},
+        {"{}", P2, ", \"baseline\": {\"follow_offset\": -0.7}", "baseline.follow_offset: -0.7 must be >= 0"},
+        {"{}", P2, ", \"baseline\": {\"rule\": 1}", "baseline: unknown key 'rule'"},
+    };
+    char msg[ZK_MSG_MAX];
+    zk_job_t j;
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        memset(msg, 0, sizeof msg);
+        if (parse(cases[i].walls, cases[i].pallets, cases[i].extra, &j, msg, sizeof msg) != -1)
+            fail_msg("case %zu (%s): accepted", i, cases[i].want);
+        if (strcmp(msg, cases[i].want)) fail_msg("case %zu: '%s', want '%s'", i, msg, cases[i].want);
+        assert_null(j.cycles);
+    }
+    /* the format, required and exact; the top level an object */
+    static const struct {
+        const char *text, *want;
+    } whole[] = {
+        {"{\"walls\": [{}], \"pallets\": [{}, {}]}", "format: missing (want \"zednik-job-1\")"},
+        {"{\"format\": \"zednik-job-2\", \"walls\": [{}], \"pallets\": [{}, {}]}", "format: want \"zednik-job-1\""},
+        {"{\"format\": \"zednik-job-1\", \"pallets\": [{}, {}]}", "walls: missing (want an array of 1 to 16 walls)"},
+        {"{\"format\": \"zednik-job-1\", \"walls\": [{}]}", "pallets: missing (want an array of 1 to 12 pallets)"},
+        {"[1]", "not a JSON object"},
+        {"{\"format\": ", "line 1: unexpected token near end of file"},
+    };
+    for (size_t i = 0; i < sizeof whole / sizeof whole[0]; i++) {
+        assert_int_equal(zk_job_parse(whole[i].text, strlen(whole[i].text), &j, msg, sizeof msg), -1);
+        if (strcmp(msg, whole[i].want)) fail_msg("whole %zu: '%s', want '%s'", i, msg, whole[i].want);
+    }
+    /* the base of the table is fine */
+    assert_int_equal(parse("{}", P2, "", &j, msg, sizeof msg), 0);
+    assert_int_equal(j.n_cycles, 80);
+    zk_job_free(&j);
+}
+
+static void test_defaults(void **st)
+{
+    (void)st;
+    /* every key but format, walls and pallets has SPEC 11.1's default:
+     * the shortest job equals the shipped section-8 file, except that
+     * its request asks for obstacles */
+    zk_job_t a, b;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(parse("{}", P2, "", &a, msg, sizeof msg), 0);
+    assert_int_equal(zk_job_section8(&b, msg, sizeof msg), 0);
+    assert_int_equal(a.obstacles, 1);
+    assert_int_equal(b.obstacles, 0);
+    assert_int_equal(a.n_weights, 6);
+    a.obstacles = 0;
+    assert_int_equal(a.n_cycles, b.n_cycles);
+    assert_memory_equal(a.cycles, b.cycles, (size_t)a.n_cycles * sizeof a.cycles[0]);
+    zk_job_cycle_t *ca = a.cycles, *cb = b.cycles;
+    a.cycles = b.cycles = NULL;
+    assert_memory_equal(&a, &b, sizeof a);
+    a.cycles = ca;
+    b.cycles = cb;
+    /* criteria_coefficients: 5 entries leave the sixth at 1 */
+    zk_job_free(&a);
+    assert_int_equal(parse("{}", P2, ", \"request\": {\"criteria_coefficients\": [2, 1, 1, 1, 3]}", &a, msg,
+                           sizeof msg), 0);
+    zk_request_t *r = calloc(1, sizeof *r);
+    assert_int_equal(zk_job_request(&a, &M, 1, NULL, 0, r, msg, sizeof msg), 0);
+    assert_true(r->weights[0] == 2 && r->weights[4] == 3);
+    if (ZK_NCRIT > 5) assert_true(r->weights[ZK_NCRIT - 1] == 1);
+    free(r);
+    zk_job_free(&a);
+    zk_job_free(&b);
+}
+
+static int load(const char *path, zk_job_t *j)
+{
+    char msg[ZK_MSG_MAX];
+    if (zk_job_load(path, j, msg, sizeof msg)) fail_msg("%s: %s", path, msg);
+    return j->n_cycles;
+}
+
+/* The rotation of a unit quaternion (w, x, y, z): column c is R e_c. */
+static void rot(const double q[4], double R[3][3])
+{
+    double w = q[0], x = q[1], y = q[2], z = q[3];
+    R[0][0] = 1 - 2 * (y * y + z * z), R[0][1] = 2 * (x * y - w * z), R[0][2] = 2 * (x * z + w * y);
+    R[1][0] = 2 * (x * y + w * z), R[1][1] = 1 - 2 * (x * x + z * z), R[1][2] = 2 * (y * z - w * x);
+    R[2][0] = 2 * (x * z - w * y), R[2][1] = 2 * (y * z + w * x), R[2][2] = 1 - 2 * (x * x + y * y);
+}
+
+static void test_door_window(void **st)
+{
+    (void)st;
+    zk_job_t j;
+    /* 8 pairs x 8 rows; the door (u 2.25-3.25, z 0-1.5) takes pairs 4-6 of
+     * rows 1-6 (odd rows [2, 2.5] .. [3, 3.5], even ones shifted by
+     * -0.125: [1.875, 2.375] .. [2.875, 3.375]), the window (u 0.75-1.75,
+     * z 1-1.75) pairs 1-3 of rows 5-7: 18 + 9 = 27 of 64 */
+    assert_int_equal(load("jobs/door_window.json", &j), 37);
+    assert_int_equal(j.n_skipped, 27);
+    int per_row[9] = {0};
+    for (int i = 0; i < j.n_cycles; i++) per_row[j.cycles[i].row]++;
+    int want[9] = {0, 5, 5, 5, 5, 2, 2, 5, 8};
+    assert_memory_equal(per_row, want, sizeof want);
+    /* three 3 x 3 pallets (18 pairs each), in list order at x 1.2, 0, -1.2:
+     * the staircase of a 3 x 3 pallet (layer from the top, depth row) */
+    static const int stairs[3][3] = {{1, 3, 6}, {2, 5, 8}, {4, 7, 9}};
+    for (int i = 0; i < j.n_cycles; i++) {
+        const zk_job_cycle_t *c = &j.cycles[i];
+        assert_int_equal(c->pallet, i / 18);
+        assert_int_equal(c->position, (i % 18) / 2 + 1);
+        assert_int_equal(stairs[3 - c->layer][c->depth - 1], c->position);
+        /* extra groups: the pallets between this one and the nozzle */
+        assert_int_equal(c->n_extra, c->pallet);
+        assert_int_equal(c->n_groups, 3 + c->pallet);
+    }
+    /* cycle 37: the third pallet's first pair; extras toward the nozzle:
+     * the pallet at x 0 (its right depart 0.6), then at 1.2 (1.8) */
+    zk_request_t *r = calloc(1, sizeof *r);
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(zk_job_request(&j, &M, 37, NULL, 1, r, msg, sizeof msg), 0);
+    int sizes[5] = {3, 1, 1, 5, 3}, lin[5] = {0, 1, 1, 1, 1};
+    assert_int_equal(r->n_groups, 5);
+    assert_memory_equal(r->group_sizes, sizes, sizeof sizes);
+    assert_memory_equal(r->lin_interpolation, lin, sizeof lin);
+    zk_assert_near(r->poses[1].p[0], -1.2, 1e-12, "the third pallet's approach");
+    zk_assert_near(r->poses[2].p[0], -0.95, 1e-12, "its right pair");
+    zk_assert_near(r->poses[2].p[1], -1.15, 1e-12, "depth row 1");
+    zk_assert_near(r->poses[2].p[2], 0.15 + 3 * 0.25 + 0.05, 1e-12, "layer 3's top");
+    zk_assert_near(r->poses[4].p[0], 0.6, 1e-12, "extra 1: the pallet at 0");
+    zk_assert_near(r->poses[5].p[0], 1.8, 1e-12, "extra 2: the pallet at 1.2");
+    assert_int_equal(zk_request_validate(r, &M, msg, sizeof msg), ZK_OK);
+    free(r);
+    zk_job_free(&j);
+    /* the pallets' order is the list's, the extras the geometry's */
+    assert_int_equal(parse("{\"rows\": 2}", "{\"centre_x\": 0}, {\"centre_x\": 1.2}, {\"centre_x\": -1.2}", "", &j, msg,
+                           sizeof msg), 0);
+    assert_int_equal(j.n_cycles, 16);
+    assert_int_equal(j.cycles[0].n_extra, 1); /* x 0: the one at 1.2 */
+    zk_job_free(&j);
+}
+
+static void test_small_wall_openings(void **st)
+{
+    (void)st;
+    /* 4 pairs x 3 rows, opening u (0.6, 1.4), z (0.3, 0.6). Row 1 (z 0-0.25)
+     * is below it; row 2 (even, footprints [-0.125, 0.375], [0.375, 0.875],
+     * [0.875, 1.375], [1.375, 1.875]) loses pairs 1, 2, 3; row 3 (odd,
+     * [0, 0.5] .. [1.5, 2]) pairs 1, 2 */
+    zk_job_t j;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(parse("{\"start\": [-1.0, 2.0], \"pairs\": 4, \"rows\": 3, \"openings\": [[0.6, 1.4, 0.3, 0.6]]}",
+                           "{}", "", &j, msg, sizeof msg), 0);
+    assert_int_equal(j.n_skipped, 5);
+    assert_int_equal(j.n_cycles, 7);
+    static const int rp[7][2] = {{1, 0}, {1, 1}, {1, 2}, {1, 3}, {2, 0}, {3, 0}, {3, 3}};
+    for (int i = 0; i < 7; i++) {
+        assert_int_equal(j.cycles[i].row, rp[i][0]);
+        assert_int_equal(j.cycles[i].pair, rp[i][1]);
+    }
+    /* the obstacles of the last cycle (row 3, pair 3): the runs laid
+     * before it (along the wall from x = -1): row 1 whole [0, 2], row 2's
+     * pair 0 [-0.125, 0.375], row 3's pair 0 [0, 0.5]; the pallet's base
+     * and its 8 stacks (7 of its 40 pairs taken, no column empty); the
+     * nozzle's stand */
+    zk_obstacle_t ob[ZK_MAX_OBSTACLES];
+    int n = zk_job_obstacles(&j, 7, ob, ZK_MAX_OBSTACLES);
+    assert_int_equal(n, 3 + 1 + 8 + 1);
+    static const double runs[3][4] = {{-1.0, 1.0, 0, 0.25}, {-1.125, -0.625, 0.25, 0.5}, {-1.0, -0.5, 0.5, 0.75}};
+    for (int i = 0; i < 3; i++) {
+        zk_assert_near(ob[i].c[0] - ob[i].h[0], runs[i][0], 1e-12, "run %d from", i);
+        zk_assert_near(ob[i].c[0] + ob[i].h[0], runs[i][1], 1e-12, "run %d to", i);
+        zk_assert_near(ob[i].c[1] - ob[i].h[1], 1.85, 1e-12, "run %d near face", i);
+        zk_assert_near(ob[i].c[1] + ob[i].h[1], 2.15, 1e-12, "run %d far face", i);
+        zk_assert_near(ob[i].c[2] - ob[i].h[2], runs[i][2], 1e-12, "run %d bottom", i);
+        zk_assert_near(ob[i].c[2] + ob[i].h[2], runs[i][3], 1e-12, "run %d top", i);
+    }
+    /* cycle 6 (row 3, pair 0): rows 1 and 2's runs only */
+    assert_int_equal(zk_job_obstacles(&j, 6, ob, ZK_MAX_OBSTACLES), 2 + 1 + 8 + 1);
+    zk_job_free(&j);
+    /* an opening's edge is not its interior: a pair touching it is laid */
+    assert_int_equal(parse("{\"pairs\": 4, \"rows\": 1, \"openings\": [[0.5, 1.5, 0.25, 1]]}", "{}", "", &j, msg,
+                           sizeof msg), 0);
+    assert_int_equal(j.n_skipped, 0);
+    zk_job_free(&j);
+    assert_int_equal(parse("{\"pairs\": 4, \"rows\": 1, \"openings\": [[0.5, 1.5, 0.2, 1]]}", "{}", "", &j, msg,
+                           sizeof msg), 0);
+    assert_int_equal(j.n_skipped, 2); /* [0.5, 1] and [1, 1.5] */
+    assert_true(j.cycles[0].pair == 0 && j.cycles[1].pair == 3);
+    zk_job_free(&j);
+}
+
+static void test_staircase_2x4(void **st)
+{
+    (void)st;
+    /* 2 layers, 4 depth rows: by diagonals, on a diagonal the lower layer
+     * first */
+    static const int stairs[2][4] = {{1, 3, 5, 7}, {2, 4, 6, 8}};
+    zk_job_t j;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(parse("{\"pairs\": 4, \"rows\": 4}", "{\"layers\": 2}", "", &j, msg, sizeof msg), 0);
+    assert_int_equal(j.n_cycles, 16);
+    for (int i = 0; i < 16; i++) {
+        const zk_job_cycle_t *c = &j.cycles[i];
+        assert_int_equal(c->left_pair, i % 2);
+        assert_int_equal(stairs[2 - c->layer][c->depth - 1], i / 2 + 1);
+    }
+    zk_job_free(&j);
+}
+
+static void test_corner(void **st)
+{
+    (void)st;
+    zk_job_t j;
+    assert_int_equal(load("jobs/corner.json", &j), 54);
+    /* rows first, then the walls in list order, then k */
+    assert_true(j.cycles[4].wall == 0 && j.cycles[5].wall == 1 && j.cycles[8].wall == 1 && j.cycles[9].row == 2 &&
+                j.cycles[9].wall == 0);
+    /* wall 1 at -30 deg: place pose tool0 x = n, y = u, z down */
+    double a = -30 * 3.14159265358979323846 / 180, u[3] = {cos(a), sin(a), 0}, n[3] = {-sin(a), cos(a), 0};
+    zk_request_t *r = calloc(1, sizeof *r);
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(zk_job_request(&j, &M, 7, NULL, 1, r, msg, sizeof msg), 0); /* row 1, wall 1, pair 1 */
+    const zk_job_cycle_t *c = &j.cycles[6];
+    assert_true(c->wall == 1 && c->row == 1 && c->pair == 1);
+    const zk_pose_t *pl = &r->poses[r->n_poses - 2], *ap = &r->poses[r->n_poses - 3], *dp = &r->poses[r->n_poses - 1];
+    double R[3][3];
+    rot(pl->q, R);
+    for (int i = 0; i < 3; i++) {
+        zk_assert_near(R[i][0], n[i], 1e-12, "tool0 x = n, component %d", i);
+        zk_assert_near(R[i][1], u[i], 1e-12, "tool0 y = u, component %d", i);
+        zk_assert_near(R[i][2], i == 2 ? -1 : 0, 1e-12, "tool0 z down, component %d", i);
+    }
+    /* the pair's centre at c = 0.75 along the wall from (0.5, 2.0), tool0
+     * 0.05 above its top; approach +0.35 u -0.35 n +0.2 z, depart -0.35 n */
+    zk_assert_near(pl->p[0], 0.5 + 0.75 * u[0], 1e-12, "place x");
+    zk_assert_near(pl->p[1], 2.0 + 0.75 * u[1], 1e-12, "place y");
+    zk_assert_near(pl->p[2], 0.30, 1e-12, "place z");
+    for (int i = 0; i < 2; i++) {
+        zk_assert_near(ap->p[i], pl->p[i] + 0.35 * u[i] - 0.35 * n[i], 1e-12, "approach %d", i);
+        zk_assert_near(dp->p[i], pl->p[i] - 0.35 * n[i], 1e-12, "depart %d", i);
+    }
+    zk_assert_near(ap->p[2], 0.50, 1e-12, "approach z");
+    assert_memory_equal(ap->q, pl->q, sizeof pl->q);
+    /* the foam depart takes this cycle's place orientation */
+    assert_memory_equal(r->poses[r->n_poses - 4].q, pl->q, sizeof pl->q);
+    /* the laid pairs before it: wall 0's row 1 (5 pairs, [0, 2.5]) and wall
+     * 1's pair 0, a box along the wall: x axis u, y axis n */
+    const zk_obstacle_t *o = &r->obstacles[1];
+    rot(o->q, R);
+    for (int i = 0; i < 3; i++) {
+        zk_assert_near(R[i][0], u[i], 1e-12, "the run's x = u, component %d", i);
+        zk_assert_near(R[i][1], n[i], 1e-12, "the run's y = n, component %d", i);
+    }
+    zk_assert_near(o->h[0], 0.25, 1e-12, "one pair long");
+    zk_assert_near(o->h[1], 0.15, 1e-12, "D / 2 deep");
+    zk_assert_near(o->c[0], 0.5 + 0.25 * u[0], 1e-12, "its centre x");
+    zk_assert_near(o->c[1], 2.0 + 0.25 * u[1], 1e-12, "its centre y");
+    zk_assert_near(r->obstacles[0].h[0], 1.25, 1e-12, "wall 0's row 1");
+    assert_int_equal(zk_request_validate(r, &M, msg, sizeof msg), ZK_OK);
+    free(r);
+    zk_job_free(&j);
+}
+
+static void test_check(void **st)
+{
+    (void)st;
+    zk_job_t j;
+    char msg[ZK_MSG_MAX];
+    /* the shipped jobs are in reach */
+    static const char *const shipped[] = {"jobs/section8.json", "jobs/door_window.json", "jobs/corner.json"};
+    for (int i = 0; i < 3; i++) {
+        load(shipped[i], &j);
+        assert_int_equal(zk_job_check(&j, &M, NULL), 0);
+        zk_job_free(&j);
+    }
+    /* an eleventh row is out of reach: its place poses at z 2.8 */
+    assert_int_equal(parse("{\"rows\": 11}", "{}, {\"centre_x\": -0.7}, {\"centre_x\": -2.0}", "", &j, msg, sizeof msg),
+                     0);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    int bad = zk_job_check(&j, &M, f);
+    fclose(f);
+    assert_true(bad > 0);
+    assert_non_null(strstr(buf, "cycle 81: walls[0] row 11 pair 0 place at (-1.7500, 2.0000, 2.8000): no track "
+                                "position in [-1, 1] puts its wrist centre in reach (SPEC 4)\n"));
+    assert_non_null(strstr(buf, "walls[0] row 11 pair 7 place"));
+    assert_null(strstr(buf, "row 10")); /* the rows below are fine */
+    int lines = 0;
+    for (char *p = buf; *p; p++) lines += *p == '\n';
+    assert_int_equal(lines, bad);
+    free(buf);
+    zk_job_free(&j);
+    /* a pallet out of reach is named by pallet, layer, depth row, side */
+    assert_int_equal(parse("{\"rows\": 1}", "{\"near_edge_y\": -3.0}", "", &j, msg, sizeof msg), 0);
+    buf = NULL;
+    f = open_memstream(&buf, &len);
+    assert_true(zk_job_check(&j, &M, f) > 0);
+    fclose(f);
+    assert_non_null(strstr(buf, "cycle 1: pallets[0] layer 5 depth row 1 right pair at (0.9500, -3.1500, 1.4500)"));
+    free(buf);
+    zk_job_free(&j);
+}
+
+int main(void)
+{
+    zk_model_nominal(&M);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_errors),          cmocka_unit_test(test_defaults),
+        cmocka_unit_test(test_door_window),     cmocka_unit_test(test_small_wall_openings),
+        cmocka_unit_test(test_staircase_2x4),   cmocka_unit_test(test_corner),
+        cmocka_unit_test(test_check),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
