@@ -20,7 +20,7 @@ VG=(valgrind --quiet --error-exitcode=1 --leak-check=full
 PERTURB=165
 # the checks whose zk commands also run under valgrind: the CLI ones
 # (check_lcm runs zkd under valgrind itself; check_wall is too slow)
-VG_CHECKS="check_cli check_optimize_cli check_calib"
+VG_CHECKS="check_cli check_optimize_cli check_calib check_job"
 
 count() { # $1 = pattern, $2 = log: sum of the numbers cmocka prints
     sed -n "s/^\[  $1  \] \([0-9][0-9]*\) test.*/\1/p" "$2" | awk '{s += $1} END {print s + 0}'

@@ -529,6 +529,9 @@ int zk_cmd_wall(int argc, char **argv)
     }
     if (prog_c > J->n_cycles) zk_cli_die(&c, "--progress: cycle %d: the job has cycles 1 .. %d", prog_c, J->n_cycles);
     if (prog_c && !s->out_dir) zk_cli_die(&c, "--progress needs --out DIR");
+    int last = zk__last_cycle(J, s->row_hi);
+    if (sl[0] > last || prog_c > last)
+        zk_cli_die(&c, "cycle %d is beyond the cycles run (1 .. %d; see --rows)", sl[0] > last ? sl[0] : prog_c, last);
     /* SPEC 11.3 before anything is optimized */
     int bad = zk_job_check(J, &c.model, stderr);
     if (bad) zk_cli_die(&c, "%s: %d poses or groups out of reach (listed above; see zk job check)",

@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# tests/check_job.sh BUILD - jobs as data (SPEC 11) from the command line:
+# zk job check on the shipped jobs (exit 0) and on bad and unreachable
+# ones (exit 2, the key or the pair named); zk wall --job on the section-8
+# job equals zk wall bit for bit (table, JSON, requests; timing aside) and
+# needs no file at run time; the example jobs run, their requests carry
+# the obstacles and replay through zk optimize; options against the job.
+set -u
+B=${1:-build}
+ZK=$(realpath "$B/bin/zk")
+tmp=$(mktemp -d)
+. tests/checklib.sh
+trap 'rm -rf "$tmp"' EXIT
+ZKN=$(realpath "$B/bin/zk") # native: the whole-wall runs (too slow under valgrind)
+
+for j in section8 door_window corner; do
+    out=$("$ZK" job check "jobs/$j.json" 2>&1)
+    rc=$?
+    [ "$rc" -eq 0 ] && echo "$out" | grep -q "every pose reachable" && ok "zk job check jobs/$j.json: $out" ||
+        no "zk job check jobs/$j.json (exit $rc): $out"
+done
+
+# bad files: one line naming the key, exit 2
+printf '{"format": "zednik-job-1", "walls": [{}, {"direction_deg": 95}], "pallets": [{}, {"centre_x": -0.7}]}' > "$tmp/angle.json"
+expect_error "a wall at 95 deg is named" 2 "walls[1].direction_deg: 95 must be within (-90, 90)" \
+    "$ZK" job check "$tmp/angle.json"
+printf '{"format": "zednik-job-1", "walls": [{}], "pallets": [{}]}' > "$tmp/few.json"
+expect_error "too few pallet pairs" 2 "pallets: 40 pairs for the walls' 80 laid pairs" "$ZK" job check "$tmp/few.json"
+printf '{"format": "zednik-job-1", "walls": [{"opening": []}], "pallets": [{}, {}]}' > "$tmp/key.json"
+expect_error "an unknown key" 2 "walls[0]: unknown key 'opening'" "$ZK" job check "$tmp/key.json"
+expect_error "zk wall refuses a bad job" 2 "$tmp/key.json: walls[0]: unknown key 'opening'" "$ZK" wall --job "$tmp/key.json"
+expect_error "a missing job file" 2 "cannot open" "$ZK" job check "$tmp/none.json"
+expect_error "zk job wants check" 2 "usage: zk job check JOB.json" "$ZK" job verify jobs/corner.json
+
+# an unreachable eleventh row: named pair by pair, exit 2, and zk wall refuses it
+printf '{"format": "zednik-job-1", "walls": [{"rows": 11}], "pallets": [{}, {"centre_x": -0.7}, {"centre_x": -2.0}]}' \
+    > "$tmp/high.json"
+"$ZK" job check "$tmp/high.json" > "$tmp/high.out" 2> "$tmp/high.err"
+rc=$?
+[ "$rc" -eq 2 ] && grep -q '^cycle 81: walls\[0\] row 11 pair 0 place at (-1.7500, 2.0000, 2.8000): no track position' "$tmp/high.out" &&
+    ! grep -q 'row 10 ' "$tmp/high.out" && grep -q 'NOT reachable' "$tmp/high.out" && [ "$(wc -l < "$tmp/high.err")" -eq 1 ] &&
+    ok "an unreachable row: refused with its pairs named ($(grep -c '^cycle' "$tmp/high.out") poses)" ||
+    no "unreachable row (exit $rc): $(head -3 "$tmp/high.out")"
+"$ZK" wall --job "$tmp/high.json" > "$tmp/wall.out" 2> "$tmp/wall.err"
+rc=$?
+[ "$rc" -eq 2 ] && [ ! -s "$tmp/wall.out" ] && grep -q 'walls\[0\] row 11 pair 0 place' "$tmp/wall.err" &&
+    tail -1 "$tmp/wall.err" | grep -q "out of reach" && ok "zk wall --job checks first and refuses the unreachable job" ||
+    no "zk wall --job on an unreachable job (exit $rc): $(tail -2 "$tmp/wall.err")"
+
+# the section-8 job is today's study, bit for bit; the embedded copy needs
+# no file (run from another directory)
+(cd "$tmp" && "$ZKN" wall --json "$tmp/a.json" --write-requests "$tmp/ra" > "$tmp/a.txt" 2>/dev/null) || no "zk wall"
+"$ZKN" wall --job jobs/section8.json --json "$tmp/b.json" --write-requests "$tmp/rb" > "$tmp/b.txt" 2>/dev/null ||
+    no "zk wall --job jobs/section8.json"
+strip() { awk '{$NF = ""; print}' "$1"; } # the opt_ms column is timing
+jstrip() { sed 's/"optimizer_s": [^}]*}/"optimizer_s": 0}/' "$1"; }
+[ "$(strip "$tmp/a.txt")" = "$(strip "$tmp/b.txt")" ] && [ "$(jstrip "$tmp/a.json")" = "$(jstrip "$tmp/b.json")" ] &&
+    diff -r "$tmp/ra" "$tmp/rb" > /dev/null && [ "$(ls "$tmp/ra" | wc -l)" -eq 80 ] &&
+    ok "zk wall (embedded job, another directory) = zk wall --job jobs/section8.json: table, JSON, 80 requests" ||
+    no "the section-8 job differs from zk wall"
+# the stored requests of the old generator (tests/data) are the optimized chain's
+python3 - "$tmp/ra" tests/data/section8_requests.jsonl <<'PY' && ok "the requests equal the old generator's, stored in tests/data" || no "requests vs the stored ones"
+import json, sys
+stored = [json.loads(l) for l in open(sys.argv[2])]
+for k, s in enumerate(stored, 1):
+    assert json.load(open("%s/cycle_%02d.json" % (sys.argv[1], k))) == s, k
+PY
+
+# the examples: obstacles in every request, a replay equals the study
+for j in door_window corner; do
+    "$ZKN" wall --job "jobs/$j.json" --json "$tmp/$j.json" --write-requests "$tmp/r_$j" > "$tmp/$j.txt" 2>/dev/null ||
+        no "zk wall --job jobs/$j.json"
+    python3 - "$tmp/$j.json" "$tmp/r_$j" "$j" <<'PY' && ok "jobs/$j.json: every cycle feasible, obstacles in each request, better in sum" || no "jobs/$j.json study"
+import json, os, sys
+d = json.load(open(sys.argv[1]))
+n = {"door_window": 37, "corner": 54}[sys.argv[3]]
+assert len(d["cycles"]) == n and len(os.listdir(sys.argv[2])) == n
+for c in d["cycles"]:
+    assert c["infeasible"] == 0, c["cycle"]
+    r = json.load(open("%s/cycle_%02d.json" % (sys.argv[2], c["cycle"])))
+    assert len(r["obstacles"]) >= 3, c["cycle"]
+assert d["total"]["loss_optimized"] < d["total"]["loss_baseline"]
+PY
+done
+python3 - "$tmp/corner.json" <("$ZK" optimize "$tmp/r_corner/cycle_07.json") <<'PY' && ok "a corner request (the angled wall, with obstacles) replays to the study's t" || no "replay of corner cycle 7"
+import json, sys
+assert json.load(open(sys.argv[1]))["cycles"][6]["t_optimized"] == json.load(open(sys.argv[2]))["solutions"]
+PY
+# the plots of a job's run
+"$ZKN" wall --job jobs/corner.json --out "$tmp/plots" --slice 12,0,2 --progress 12 > /dev/null 2>&1 || no "zk wall --job --out"
+if tools/wall/wall-plots.sh "$tmp/plots" > "$tmp/plots.txt" 2>&1 && [ "$(grep -c png "$tmp/plots.txt")" -eq 5 ]; then
+    ok "the five plots of the corner job"
+else
+    no "plots: $(cat "$tmp/plots.txt")"
+fi
+# --obstacles on a job without them; --rows within the job's rows
+out=$("$ZK" wall --rows 1-1 --obstacles --write-requests "$tmp/r_obs" 2>/dev/null)
+python3 -c "import json,sys; assert len(json.load(open(sys.argv[1]))['obstacles']) == 19" "$tmp/r_obs/cycle_01.json" &&
+    echo "$out" | grep -q '^wall ' && ok "--obstacles: section 8's cycle 1 carries its 19 boxes" || no "--obstacles"
+expect_error "--rows beyond the job's rows" 2 "--rows: '1-7': want A-B within 1-6" "$ZK" wall --job jobs/corner.json --rows 1-7
+expect_error "--progress beyond the job's cycles" 2 "--progress: cycle 55: the job has cycles 1 .. 54" \
+    "$ZK" wall --job jobs/corner.json --progress 55 --out "$tmp/o"
+expect_error "--slice beyond the cycles run" 2 "cycle 20 is beyond the cycles run (1 .. 9; see --rows)" \
+    "$ZK" wall --job jobs/corner.json --rows 1-1 --slice 20,0,1 --out "$tmp/o"
+[ "$fails" -eq 0 ]
