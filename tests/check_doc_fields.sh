@@ -14,7 +14,9 @@
 #  - setup file (6.7): every table that tools/calib/calib_setup.c and
 #    tools/calib/poses_gen.c pass to zk_jknown() (the parsers' known keys at
 #    each level) and the set kinds (strcmp(kind, "NAME"));
-#  - LCM (6.1): the fields of every struct in lcmtypes/*.lcm.
+#  - LCM (6.1): the fields of every struct in lcmtypes/*.lcm;
+#  - job file (11.1): every key table of tools/jobs/job_parse.c
+#    (zk__*_keys, one per level of the file).
 # First proves on planted copies that a missing field fails and that a key
 # added to a parser's table is picked up.
 set -u
@@ -51,6 +53,13 @@ setup_keys() { # ROOT
     { jknown_tables "$1" tools/calib/calib_setup.c; jknown_tables "$1" tools/calib/poses_gen.c
       grep -o 'strcmp(kind, "[a-z_]*")' "$1/tools/calib/poses_gen.c" | grep -o '"[a-z_]*"' | tr -d '"'
     } | sort -u
+}
+
+job_keys() { # ROOT
+    local t
+    for t in $(grep -o 'zk__[a-z]*_keys\[\] =' "$1/tools/jobs/job_parse.c" | sed 's/\[\] =//' | sort -u); do
+        table "$1" tools/jobs/job_parse.c "$t"
+    done | grep -vx NULL | sort -u
 }
 
 lcm_fields() { # ROOT: "type.field" per line
@@ -124,6 +133,7 @@ resp=$(response_keys .)
 model=$(model_keys .)
 setup=$(setup_keys .)
 lcm=$(lcm_fields .)
+job=$(job_keys .)
 has() { printf '%s\n' "$1" | grep -qxF "$2"; }
 sane=1
 for k in poses group_sizes joint_state_seed exact_intervals cond_mode; do has "$req" "$k" || sane=0; done
@@ -145,6 +155,9 @@ sane=1
 for k in optimize_request_t.request_id optimize_request_t.exact_intervals optimize_response_t.joint_path \
     pose_t.orientation status_t.model_hash; do has "$lcm" "$k" || sane=0; done
 [ "$sane" -eq 1 ] && ok "LCM fields from lcmtypes/*.lcm ($(echo $lcm | wc -w))" || no "LCM fields: $(echo $lcm)"
+sane=1
+for k in format walls openings pallets depart_dx pass_half criteria_coefficients follow_offset; do has "$job" "$k" || sane=0; done
+[ "$sane" -eq 1 ] && ok "job file keys from the reader's tables ($(echo $job | wc -w))" || no "job keys: $(echo $job)"
 
 # --- the tree: every field documented in its section of the reference
 doc=docs/reference.md
@@ -178,6 +191,7 @@ report "request field (JSON)" 6.2 "$req"
 report "response field (JSON)" 6.2 "$resp"
 report "model file key" 6.6 "$model"
 report "setup key and set kind" 6.7 "$setup"
+report "job file key" 11.1 "$job"
 section 6.1 "$doc" > "$tmp/sec61"
 miss=$(printf '%s\n' "$lcm" | while read -r tf; do
     grep -qF "\`${tf#*.}\`" "$tmp/sec61" || echo "$tf"; done | tr '\n' ' ')
