@@ -19,7 +19,7 @@ VERSION=$(sed -n 's/^#define ZK_VERSION "\(.*\)"/\1/p' include/zednik/zednik.h)
 cp tests/data/brick_cycle.json "$tmp/req.json"
 q="0.3 0.4 0.2 -0.3 1.0 -0.7 0.5"
 
-cmds="fk ik cond model intervals loss optimize send wall genposes simulate-measurements calibrate"
+cmds="fk ik cond model intervals loss optimize send wall job genposes simulate-measurements calibrate"
 
 # ---- --help and --version everywhere ----------------------------------------
 help_ok() { # NAME CMD...: exit 0, "usage: NAME" first on stdout, nothing on stderr
@@ -93,7 +93,7 @@ badnum "wall --interp ''" "--interp: ''" $ZK wall --interp ''
 badnum "wall --step nan" "--step: 'nan'" $ZK wall --step nan
 badnum "wall --max-feval 99999999999999999999" "--max-feval" $ZK wall --max-feval 99999999999999999999
 badnum "wall --weights 1,1,1,1,x" "--weights: '1,1,1,1,x'" $ZK wall --weights 1,1,1,1,x
-badnum "wall --weights with 6 values" "--weights" $ZK wall --weights 1,1,1,1,1,1
+badnum "wall --weights with 7 values (5 or 6)" "--weights" $ZK wall --weights 1,1,1,1,1,1,1
 badnum "wall --bounds -1," "--bounds: '-1,'" $ZK wall --bounds -1,
 badnum "wall --sweep-time-weight -1" "--sweep-time-weight" $ZK wall --sweep-time-weight -1
 badnum "wall --rows 1-3x" "--rows: '1-3x'" $ZK wall --rows 1-3x
