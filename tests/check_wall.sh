@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # tests/check_wall.sh BUILD - the wall study end to end: in-process against
 # through zkd over LCM (a private network namespace made here), number for
-# number; every optimized cycle feasible, inside its intervals, within the
-# budget; the written requests replay through zk optimize; the sweep and
+# number (the section-8 study and a job with obstacles); every optimized
+# cycle feasible, inside its intervals, within the budget; the written requests replay through zk optimize; the sweep and
 # the plots; bad options.
 set -u
 B=${1:-build}
@@ -68,6 +68,16 @@ import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
 a["total"].pop("optimizer_s"); b["total"].pop("optimizer_s")
 assert a == b
+PY
+    # a job with openings, three pallets and its obstacles, through zkd
+    "$ZK" wall --job jobs/door_window.json --json "$tmp/dw_in.json" > /dev/null 2>&1 || no "zk wall --job in-process"
+    ip netns exec "$NS" timeout 120 "$ZK" wall --job jobs/door_window.json --lcm-url "$URL" --json "$tmp/dw_lcm.json" \
+        > /dev/null 2>&1 || no "zk wall --job --lcm-url"
+    python3 - "$tmp/dw_in.json" "$tmp/dw_lcm.json" <<'PY' && ok "a job with obstacles through zkd equals the in-process one" || no "LCM job study differs"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+a["total"].pop("optimizer_s"); b["total"].pop("optimizer_s")
+assert len(a["cycles"]) == 37 and a == b
 PY
     # a sweep through zkd: every run needs fresh request ids (zkd caches by id)
     a=$(ip netns exec "$NS" timeout 60 "$ZK" wall --lcm "$URL" --rows 5-5 --sweep-time-weight 1,5 2>/dev/null)
