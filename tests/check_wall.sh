@@ -2,8 +2,9 @@
 # tests/check_wall.sh BUILD - the wall study end to end: in-process against
 # through zkd over LCM (a private network namespace made here), number for
 # number (the section-8 study and a job with obstacles); every optimized
-# cycle feasible, inside its intervals, within the budget; the written requests replay through zk optimize; the sweep and
-# the plots; bad options.
+# cycle feasible, inside its intervals, within the budget; the written
+# requests replay through zk optimize; the sweep and the plots; bad
+# options.
 set -u
 B=${1:-build}
 ZK=$(realpath "$B/bin/zk"); ZKD=$(realpath "$B/bin/zkd")
