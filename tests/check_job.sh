@@ -86,6 +86,20 @@ python3 - "$tmp/corner.json" <("$ZK" optimize "$tmp/r_corner/cycle_07.json") <<'
 import json, sys
 assert json.load(open(sys.argv[1]))["cycles"][6]["t_optimized"] == json.load(open(sys.argv[2]))["solutions"]
 PY
+# a margin the pick poses cannot keep: baseline cycles without a feasible
+# path are counted, left out of the totals, and the chain goes on
+printf '{"format": "zednik-job-1", "walls": [{"rows": 4}], "pallets": [{}], "request": {"clearance_margin": 0.05}}' > "$tmp/margin.json"
+"$ZKN" wall --job "$tmp/margin.json" --json "$tmp/margin_out.json" > "$tmp/margin.txt" 2>/dev/null
+rc=$?
+n=$(sed -n 's/^(\([0-9]*\) cycles without a feasible baseline path: left out of the time and loss totals)$/\1/p' "$tmp/margin.txt")
+python3 - "$tmp/margin_out.json" "${n:-0}" <<'PY' && [ "$rc" -eq 0 ] && ok "infeasible baseline cycles counted ($n of 32), left out, never a crash" || no "infeasible baseline (exit $rc): $(tail -2 "$tmp/margin.txt")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+n = int(sys.argv[2])
+bad = [c for c in d["cycles"] if "infeasible_baseline" in c]
+assert len(d["cycles"]) == 32 and 0 < n < 32 and len(bad) == n == d["total"]["infeasible_baseline_cycles"]
+assert all(c["infeasible_baseline"] != 0 for c in bad)
+PY
 # the plots of a job's run
 "$ZKN" wall --job jobs/corner.json --out "$tmp/plots" --slice 12,0,2 --progress 12 > /dev/null 2>&1 || no "zk wall --job --out"
 if tools/wall/wall-plots.sh "$tmp/plots" > "$tmp/plots.txt" 2>&1 && [ "$(grep -c png "$tmp/plots.txt")" -eq 5 ]; then
