@@ -56,9 +56,9 @@ static void test_errors(void **st)
          "walls[0].start: pair 0 of row 1 has its centre at y = -0.5; walls stand at y > 0"},
         {"{\"start\": [-2.0, 0.5], \"direction_deg\": -30}", P2, "",
          "walls[0].start: pair 7 of row 1 has its centre at y = -1.375; walls stand at y > 0"},
-        {"{\"pairs\": 0}", P2, "", "walls[0].pairs: 0 must be within [1, 1000]"},
+        {"{\"pairs\": 0}", P2, "", "walls[0].pairs: 0 must be within [1, 100]"},
         {"{\"pairs\": 8.5}", P2, "", "walls[0].pairs: want an integer"},
-        {"{\"rows\": 0}", P2, "", "walls[0].rows: 0 must be within [1, 1000]"},
+        {"{\"rows\": 0}", P2, "", "walls[0].rows: 0 must be within [1, 100]"},
         {"{\"rows\": \"10\"}", P2, "", "walls[0].rows: want an integer"},
         {"{\"even_row_shift\": null}", P2, "", "walls[0].even_row_shift: want a finite number"},
         {"{\"openings\": {}}", P2, "", "walls[0].openings: want an array of at most 32 [u0, u1, z0, z1]"},
@@ -69,8 +69,8 @@ static void test_errors(void **st)
         {"{}", "", "", "pallets: want an array of 1 to 12 pallets"},
         {"{}", "{}", "", "pallets: 40 pairs for the walls' 80 laid pairs"},
         {"{}", "{}, {\"size\": 3}", "", "pallets[1]: unknown key 'size'"},
-        {"{}", "{}, {\"depth_rows\": 0}", "", "pallets[1].depth_rows: 0 must be within [1, 1000]"},
-        {"{}", "{}, {\"layers\": -1}", "", "pallets[1].layers: -1 must be within [1, 1000]"},
+        {"{}", "{}, {\"depth_rows\": 0}", "", "pallets[1].depth_rows: 0 must be within [1, 32]"},
+        {"{}", "{}, {\"layers\": 33}", "", "pallets[1].layers: 33 must be within [1, 32]"},
         {"{}", "{}, {\"base\": -0.15}", "", "pallets[1].base: -0.15 must be >= 0"},
         {"{}", "{}, {\"centre_x\": \"left\"}", "", "pallets[1].centre_x: want a finite number"},
         {"{}", "{}, {\"near_edge_y\": 0.5}", "",
@@ -103,7 +103,7 @@ static void test_errors(void **st)
         {"{}", P2, ", \"request\": {\"extaxis_bounds\": [1, -1]}", "request.extaxis_bounds: lo 1 must be < hi -1"},
         {"{}", P2, ", \"request\": {\"obstacles\": \"yes\"}", "request.obstacles: want true or false"},
         {"{}", P2, ", \"request\": {\"clearance_margin\": -0.1}", "request.clearance_margin: -0.1 must be >= 0"},
-        {"{}", P2, ", \"baseline\": {\"follow_from_row\": 0}", "baseline.follow_from_row: 0 must be within [1, 1001]"},
+        {"{}", P2, ", \"baseline\": {\"follow_from_row\": 0}", "baseline.follow_from_row: 0 must be within [1, 101]"},
         {"{}", P2, ", \"baseline\": {\"track\": \"0\"}", "baseline.track: want a finite number"},
         {"{}", P2, ", \"baseline\": {\"follow_offset\": -0.7}", "baseline.follow_offset: -0.7 must be >= 0"},
         {"{}", P2, ", \"baseline\": {\"rule\": 1}", "baseline: unknown key 'rule'"},
@@ -290,6 +290,30 @@ static void test_small_wall_openings(void **st)
     zk_job_free(&j);
 }
 
+static void test_too_many_obstacles(void **st)
+{
+    (void)st;
+    /* one pallet of 32 depth rows x 1 layer: 64 stacks, its base and the
+     * nozzle are 66 boxes at cycle 1, more than a request takes */
+    zk_job_t j;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(parse("{\"rows\": 1}", "{\"depth_rows\": 32, \"layers\": 1}", "", &j, msg, sizeof msg), 0);
+    zk_obstacle_t ob[ZK_MAX_OBSTACLES];
+    assert_int_equal(zk_job_obstacles(&j, 1, ob, ZK_MAX_OBSTACLES), ZK_MAX_OBSTACLES + 1);
+    assert_int_equal(zk_job_obstacles(&j, 1, NULL, 0), 1); /* counting stops past max */
+    zk_request_t *r = calloc(1, sizeof *r);
+    assert_int_equal(zk_job_request(&j, &M, 1, NULL, 1, r, msg, sizeof msg), -1);
+    assert_string_equal(msg, "cycle 1: more than 64 obstacles (the request's maximum)");
+    assert_int_equal(zk_job_request(&j, &M, 1, NULL, 0, r, msg, sizeof msg), 0); /* without them it is fine */
+    /* one layer: the staircase is the depth rows in order, right pair
+     * then left. Cycle 8 (pairs 0..7 taken: depth rows 1-4 empty): row 1's
+     * first 7 pairs as one run, the base, 64 - 8 stacks, the nozzle */
+    assert_int_equal(zk_job_obstacles(&j, 8, ob, ZK_MAX_OBSTACLES), 1 + 1 + 56 + 1);
+    zk_assert_near(ob[2].c[1], -1.0 - 4 * 0.3 - 0.15, 1e-12, "the first stack left: depth row 5");
+    free(r);
+    zk_job_free(&j);
+}
+
 static void test_staircase_2x4(void **st)
 {
     (void)st;
@@ -410,7 +434,7 @@ int main(void)
         cmocka_unit_test(test_errors),          cmocka_unit_test(test_defaults),
         cmocka_unit_test(test_door_window),     cmocka_unit_test(test_small_wall_openings),
         cmocka_unit_test(test_staircase_2x4),   cmocka_unit_test(test_corner),
-        cmocka_unit_test(test_check),
+        cmocka_unit_test(test_check),          cmocka_unit_test(test_too_many_obstacles),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -20,8 +20,11 @@
 #define ZK_JOB_MAX_OPENINGS 32  /* per wall */
 #define ZK_JOB_MAX_PALLETS 12   /* pick + extras + foam + lay <= ZK_MAX_GROUPS */
 #define ZK_JOB_MAX_WEIGHTS 6    /* criteria_coefficients: 5 or 6 entries */
-#define ZK_JOB_MAX_ROWS 1000
-#define ZK_JOB_MAX_PAIRS 1000   /* per wall and row */
+/* A wall the cell reaches is a few metres long and high; these bound the
+ * plan (at most 16 x 100 x 100 cycles) and every loop over it. */
+#define ZK_JOB_MAX_ROWS 100
+#define ZK_JOB_MAX_PAIRS 100    /* per wall and row */
+#define ZK_JOB_MAX_STACK 32     /* a pallet's depth_rows and layers */
 
 typedef struct zk_job_wall_t {
     double start[2];          /* x, y of the centre line's start, on the floor */
@@ -120,8 +123,8 @@ int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const doub
 
 /* The cycle's obstacles (SPEC 11.2, = SPEC 10.4 for section 8): the wall's
  * runs of laid pairs per wall and row, each pallet's base and its stacks
- * per depth row and side, the nozzle stand. Writes at most max, returns
- * how many there are. */
+ * per depth row and side, the nozzle stand. Writes at most max; returns
+ * how many there are, or max + 1 when there are more than max. */
 int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max);
 
 /* The baseline track values of a cycle (SPEC 11.2): base_track for pick,

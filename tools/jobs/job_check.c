@@ -3,6 +3,7 @@
  * group stand somewhere? Each failure named by what the pose is. */
 #include "jobs/job.h"
 
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -49,6 +50,47 @@ typedef struct zk__seen_t {
     int bad;
 } zk__seen_t;
 
+/* The poses checked so far, found by their bytes (FNV-1a, open
+ * addressing): the same pose recurs in many cycles and is checked once. */
+typedef struct zk__set_t {
+    zk__seen_t *v;
+    size_t n, cap;   /* entries, their room */
+    size_t *slot;    /* 2 * cap slots: index + 1, 0 empty */
+} zk__set_t;
+
+static size_t zk__hash(const zk_pose_t *p)
+{
+    const unsigned char *b = (const unsigned char *)p;
+    uint64_t h = 1469598103934665603u;
+    for (size_t i = 0; i < sizeof *p; i++) h = (h ^ b[i]) * 1099511628211u;
+    return (size_t)h;
+}
+
+/* The slot of pose p: its entry's, or the empty one where it goes. */
+static size_t *zk__find(zk__set_t *s, const zk_pose_t *p)
+{
+    size_t m = 2 * s->cap - 1, k = zk__hash(p) & m;
+    while (s->slot[k] && memcmp(&s->v[s->slot[k] - 1].pose, p, sizeof *p)) k = (k + 1) & m;
+    return &s->slot[k];
+}
+
+/* Room for one more entry (the slots rebuilt at twice the size). */
+static int zk__grow(zk__set_t *s)
+{
+    if (s->n < s->cap) return 0;
+    size_t cap = s->cap ? 2 * s->cap : 256;
+    zk__seen_t *v = realloc(s->v, cap * sizeof *v);
+    if (!v) return -1;
+    s->v = v;
+    size_t *slot = calloc(2 * cap, sizeof *slot);
+    if (!slot) return -1;
+    free(s->slot);
+    s->slot = slot;
+    s->cap = cap;
+    for (size_t i = 0; i < s->n; i++) *zk__find(s, &s->v[i].pose) = i + 1;
+    return 0;
+}
+
 /* 0: the pose is in reach with an admissible solution; else why not in why. */
 static int zk__pose_ok(const zk_model_t *m, const zk_pose_t *p, double lo, double hi, char *why, size_t cap)
 {
@@ -75,11 +117,11 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
     if (m->joint[0].min > lo) lo = m->joint[0].min;
     if (m->joint[0].max < hi) hi = m->joint[0].max;
     zk_request_t *r = malloc(sizeof *r);
-    size_t cap = 64, n = 0;
-    zk__seen_t *seen = malloc(cap * sizeof *seen);
-    if (!r || !seen) {
+    zk__set_t set = {0};
+    if (!r || zk__grow(&set)) {
         free(r);
-        free(seen);
+        free(set.v);
+        free(set.slot);
         if (out) fprintf(out, "out of memory\n");
         return 1;
     }
@@ -97,27 +139,27 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
         int bad_here = 0;
         for (int pi = 1; pi < r->n_poses; pi++) {
             const zk_pose_t *p = &r->poses[pi];
-            size_t s = 0;
-            while (s < n && memcmp(&seen[s].pose, p, sizeof *p)) s++;
-            if (s < n) {
-                bad_here |= seen[s].bad;
+            size_t *at = zk__find(&set, p);
+            if (*at) {
+                bad_here |= set.v[*at - 1].bad;
                 continue; /* the same pose once */
             }
-            if (n == cap) {
-                zk__seen_t *g = realloc(seen, 2 * cap * sizeof *seen);
-                if (!g) break;
-                seen = g;
-                cap *= 2;
+            if (zk__grow(&set)) {
+                if (out) fprintf(out, "out of memory\n");
+                fails++;
+                break;
             }
-            seen[n].pose = *p;
-            seen[n].bad = zk__pose_ok(m, p, lo, hi, why, sizeof why);
-            if (seen[n].bad) {
+            at = zk__find(&set, p); /* the slots may have moved */
+            zk__seen_t *e = &set.v[set.n];
+            *at = ++set.n;
+            e->pose = *p;
+            e->bad = zk__pose_ok(m, p, lo, hi, why, sizeof why);
+            if (e->bad) {
                 zk__pose_name(j, c, pi, p, name, sizeof name);
                 if (out) fprintf(out, "cycle %d: %s at (%.4f, %.4f, %.4f): %s\n", ci, name, p->p[0], p->p[1], p->p[2], why);
                 fails++;
                 bad_here = 1;
             }
-            n++;
         }
         if (bad_here) continue;
         /* every pose in reach: can each group stand somewhere? */
@@ -130,7 +172,8 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
             fails++;
         }
     }
-    free(seen);
+    free(set.v);
+    free(set.slot);
     free(r);
     return fails;
 }

@@ -15,23 +15,35 @@ static const double zk__q_pallet[4] = {0, ZK__SQRT1_2, -ZK__SQRT1_2, 0};
 static const double zk__q_nozzle[4] = {0, 1, 0, 0};
 static const double zk__q_id[4] = {1, 0, 0, 0};
 
-/* Staircase position pos (0-based) of a pallet with `layers` layers and
- * `depth` depth rows: by the diagonal i + j ascending, on a diagonal i
- * (layer from the top) descending. */
+/* The staircase of a pallet with `layers` layers and `depth` depth rows:
+ * positions (i = layer from the top, j = depth row) by the diagonal
+ * d = i + j ascending, on a diagonal by i descending. Diagonal d holds
+ * i = ihi(d) .. ilo(d). */
+static int zk__ihi(int layers, int d) { return d < layers - 1 ? d : layers - 1; }
+static int zk__ilo(int depth, int d) { return d - (depth - 1) > 0 ? d - (depth - 1) : 0; }
+
+/* Position pos (0-based) -> (i, j). */
 static void zk__stair(int layers, int depth, int pos, int *i_out, int *j_out)
 {
     int n = 0;
     for (int d = 0; d <= layers - 1 + depth - 1; d++) {
-        int ihi = d < layers - 1 ? d : layers - 1;
-        int ilo = d - (depth - 1) > 0 ? d - (depth - 1) : 0;
-        for (int i = ihi; i >= ilo; i--, n++)
-            if (n == pos) {
-                *i_out = i;
-                *j_out = d - i;
-                return;
-            }
+        int ihi = zk__ihi(layers, d), len = ihi - zk__ilo(depth, d) + 1;
+        if (pos < n + len) {
+            *i_out = ihi - (pos - n);
+            *j_out = d - *i_out;
+            return;
+        }
+        n += len;
     }
     *i_out = *j_out = 0; /* not reached: pos < layers * depth */
+}
+
+/* (i, j) -> its position (0-based). */
+static int zk__stair_pos(int layers, int depth, int i, int j)
+{
+    int n = 0, d = i + j;
+    for (int e = 0; e < d; e++) n += zk__ihi(layers, e) - zk__ilo(depth, e) + 1;
+    return n + zk__ihi(layers, d) - i;
 }
 
 static int zk__pallet_pairs(const zk_job_pallet_t *p)
@@ -237,14 +249,14 @@ int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const doub
     if (with_obstacles) {
         int nb = zk_job_obstacles(j, cycle, r->obstacles, ZK_MAX_OBSTACLES);
         if (nb > ZK_MAX_OBSTACLES)
-            return zk_fail_msg(msg, cap, "cycle %d: %d obstacles exceed the maximum %d", cycle, nb,
+            return zk_fail_msg(msg, cap, "cycle %d: more than %d obstacles (the request's maximum)", cycle,
                                ZK_MAX_OBSTACLES);
         r->n_obstacles = nb;
     }
     return 0;
 }
 
-/* Appends box b (written only while n < max). */
+/* Appends box b (written only while n < max; *n counts on). */
 static void zk__box(zk_obstacle_t *out, int max, int *n, const double c[3], const double h[3],
                     const double q[4])
 {
@@ -294,6 +306,7 @@ int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max)
         if (b && b->wall == a->wall && b->row == a->row && b->pair == a->pair + 1) continue;
         const zk_job_cycle_t *f = &j->cycles[s];
         zk__run(j, a->wall, a->row, f->c - L, a->c + L, out, max, &n);
+        if (n > max) return max + 1; /* too many: no need to count them all */
         s = i;
     }
     /* the pallets: base, then stacks per depth row (from the track) and
@@ -307,13 +320,14 @@ int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max)
         zk__aabb(out, max, &n, lo, hi);
         for (int d = 1; d <= pl->depth_rows; d++)
             for (int side = 0; side < 2; side++) {
+                /* a depth row is taken from the top down (its positions
+                 * ascend with i), so its highest remaining layer is that
+                 * of its first pair not taken before this cycle nor by
+                 * it (job pair index >= cycle) */
                 int top = 0;
-                for (int pos = 0; pos < pl->depth_rows * pl->layers; pos++) {
-                    int li, dj;
-                    zk__stair(pl->layers, pl->depth_rows, pos, &li, &dj);
-                    if (dj + 1 != d) continue;
-                    int g = first + 2 * pos + side; /* 0-based pair of the job */
-                    if (g >= cycle && pl->layers - li > top) top = pl->layers - li;
+                for (int i = 0; i < pl->layers && !top; i++) {
+                    int g = first + 2 * zk__stair_pos(pl->layers, pl->depth_rows, i, d - 1) + side;
+                    if (g >= cycle) top = pl->layers - i;
                 }
                 if (!top) continue;
                 double yd = pl->near_edge_y - D / 2 - D * (d - 1);
@@ -321,13 +335,14 @@ int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max)
                 double bhi[3] = {side ? pl->centre_x : pl->centre_x + 2 * L, yd + D / 2, pl->base + H * top};
                 zk__aabb(out, max, &n, blo, bhi);
             }
+        if (n > max) return max + 1;
         first += zk__pallet_pairs(pl);
     }
     /* the nozzle's stand */
     double lo[3] = {j->nozzle[0] - 0.05, j->nozzle[1] - 0.05, 0};
     double hi[3] = {j->nozzle[0] + 0.05, j->nozzle[1] + 0.05, j->nozzle[2]};
     zk__aabb(out, max, &n, lo, hi);
-    return n;
+    return n > max ? max + 1 : n;
 }
 
 int zk_job_baseline(const zk_job_t *j, int cycle, const zk_interval_t *box, double t[ZK_MAX_GROUPS])

@@ -244,8 +244,8 @@ static int zk__pallet(zk__jp_t *p, json_t *v, int i, zk_job_pallet_t *q)
     strcat(path, ".");
     if (zk__num(p, v, "centre_x", path, ZK__RANGE_ANY, &q->centre_x) ||
         zk__num(p, v, "near_edge_y", path, ZK__RANGE_ANY, &q->near_edge_y) ||
-        zk__int(p, v, "depth_rows", path, 1, 1000, &q->depth_rows) ||
-        zk__int(p, v, "layers", path, 1, 1000, &q->layers) ||
+        zk__int(p, v, "depth_rows", path, 1, ZK_JOB_MAX_STACK, &q->depth_rows) ||
+        zk__int(p, v, "layers", path, 1, ZK_JOB_MAX_STACK, &q->layers) ||
         zk__num(p, v, "base", path, ZK__RANGE_GE0, &q->base))
         return -1;
     if (!(q->near_edge_y < 0))
