@@ -114,8 +114,8 @@ void zk_job_free(zk_job_t *j);
 
 /* The request of cycle 1 .. n_cycles (SPEC 11.2): start, groups pick,
  * extras, foam, lay; the job's request settings. prev_q7: the last path
- * point (track, q1..q6) of the previous cycle, NULL for cycle 1 (q = 0,
- * track 0, seed zeros). with_obstacles: the cycle's obstacles go into the
+ * point (track, q1..q6) of the previous cycle; cycle 1, or NULL, starts
+ * at q = 0 (track 0, seed zeros). with_obstacles: the cycle's obstacles go into the
  * request (the job's request.obstacles or `zk wall --obstacles`). -1 with
  * msg when they exceed ZK_MAX_OBSTACLES. */
 int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const double *prev_q7,

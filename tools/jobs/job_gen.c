@@ -191,7 +191,7 @@ int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const doub
     r->bounds[1] = j->bounds[1];
     r->has_seed = 1;
     /* the start: q = 0 for cycle 1, else the previous cycle's wall depart */
-    if (!prev_q7) {
+    if (!prev_q7 || cycle == 1) {
         double q0[ZK_NJ] = {0};
         zk_tf_t t;
         zk_pose_t p;
@@ -201,7 +201,7 @@ int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const doub
         r->start_extaxis = 0;
         memset(r->seed, 0, sizeof r->seed);
     } else {
-        const zk_job_cycle_t *pc = &j->cycles[cycle - 2 >= 0 ? cycle - 2 : 0];
+        const zk_job_cycle_t *pc = &j->cycles[cycle - 2];
         const zk_job_wall_t *pw = &j->walls[pc->wall];
         zk__pose(r, pc->place[0] - j->depart * pw->n[0], pc->place[1] - j->depart * pw->n[1], pc->place[2],
                  pw->q_place);
