@@ -13,6 +13,7 @@ int zk_cmd_clearance(int argc, char **argv);
 int zk_cmd_send(int argc, char **argv);
 int zk_cmd_status(int argc, char **argv);
 int zk_cmd_wall(int argc, char **argv);
+int zk_cmd_job(int argc, char **argv);
 int zk_cmd_calibrate(int argc, char **argv);
 int zk_cmd_simulate(int argc, char **argv);
 int zk_cmd_genposes(int argc, char **argv);
