@@ -6,7 +6,8 @@
  * inside the slab |p_i| <= h_i, the squared excess outside). The <= 6
  * parameters where some p_i(s) crosses +-h_i split [0, 1] into pieces on
  * which the sum is one convex quadratic; each piece is minimized in closed
- * form and the least value taken. No sampling, no iteration. */
+ * form, from s = 0 on, until a piece's minimum lies before its end (the sum
+ * is convex: it only grows after that). No sampling, no iteration. */
 #include "zednik/clearance.h"
 #include "zednik/fk.h"
 #include "strbuf.h"
@@ -80,8 +81,11 @@ zk_status zk_box_prepare(const zk_obstacle_t *o, zk_box_t *out, char *msg, size_
     memcpy(out->h, o->h, sizeof out->h);
     memcpy(out->R, tf.R, sizeof out->R);
     out->rb = sqrt(o->h[0] * o->h[0] + o->h[1] * o->h[1] + o->h[2] * o->h[2]);
-    for (int i = 0; i < 3; i++)
-        out->ext[i] = fabs(tf.R[i][0]) * o->h[0] + fabs(tf.R[i][1]) * o->h[1] + fabs(tf.R[i][2]) * o->h[2];
+    for (int i = 0; i < 3; i++) {
+        double e = fabs(tf.R[i][0]) * o->h[0] + fabs(tf.R[i][1]) * o->h[1] + fabs(tf.R[i][2]) * o->h[2];
+        out->lo[i] = o->c[i] - e;
+        out->hi[i] = o->c[i] + e;
+    }
     return ZK_OK;
 }
 
@@ -133,10 +137,12 @@ static double zk__seg_box_local(const double p0[3], const double d[3], const dou
         if (!active) return 0.0; /* the piece runs inside the box */
         double s = A > 0 ? -B / A : lo;
         if (!(s >= lo)) s = lo; /* also catches a NaN */
-        if (s > hi) s = hi;
+        int rises = s < hi;     /* the sum grows after s: by convexity s is the minimum */
+        if (!rises) s = hi;
         double x[3] = {p0[0] + s * d[0], p0[1] + s * d[1], p0[2] + s * d[2]};
         double v = zk__pt_box2(x, h);
         if (v < best) best = v;
+        if (rises) break;
     }
     return sqrt(best);
 }
@@ -226,12 +232,14 @@ zk_status zk_arm_segments(const zk_model_t *m, const double q[ZK_NJ],
  * [a, b] and of box bx: a lower bound of their distance, squared. */
 static inline double zk__gap2(const double a[3], const double b[3], const zk_box_t *bx)
 {
+    /* branch-free: the signs are unpredictable */
     double g2 = 0;
     for (int i = 0; i < 3; i++) {
         double lo = a[i] < b[i] ? a[i] : b[i], hi = a[i] < b[i] ? b[i] : a[i];
-        double g = lo - (bx->c[i] + bx->ext[i]), g2_ = (bx->c[i] - bx->ext[i]) - hi;
-        if (g2_ > g) g = g2_;
-        if (g > 0) g2 += g * g;
+        double g = lo - bx->hi[i], g_ = bx->lo[i] - hi;
+        g = g_ > g ? g_ : g;
+        g = g > 0 ? g : 0;
+        g2 += g * g;
     }
     return g2;
 }

@@ -40,7 +40,7 @@ typedef struct zk_box_t {
     double h[3];
     double R[3][3];  /* box axes as columns: p_W = c + R p_box */
     double rb;       /* |h|: the bounding sphere's radius about c */
-    double ext[3];   /* half extents of the world-axis bounding box about c: |R| h */
+    double lo[3], hi[3]; /* the world-axis bounding box: c -+ |R| h */
 } zk_box_t;
 
 /* Checks o (finite, h > 0, quaternion norm within 1e-3 of 1) and fills
