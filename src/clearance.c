@@ -81,6 +81,10 @@ zk_status zk_box_prepare(const zk_obstacle_t *o, zk_box_t *out, char *msg, size_
     memcpy(out->h, o->h, sizeof out->h);
     memcpy(out->R, tf.R, sizeof out->R);
     out->rb = sqrt(o->h[0] * o->h[0] + o->h[1] * o->h[1] + o->h[2] * o->h[2]);
+    out->aligned = 1;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            if (tf.R[i][j] != (i == j)) out->aligned = 0;
     for (int i = 0; i < 3; i++) {
         double e = fabs(tf.R[i][0]) * o->h[0] + fabs(tf.R[i][1]) * o->h[1] + fabs(tf.R[i][2]) * o->h[2];
         out->lo[i] = o->c[i] - e;
@@ -153,6 +157,13 @@ static inline void zk__to_box(const zk_box_t *box, const double a[3], const doub
 {
     double ra[3] = {a[0] - box->c[0], a[1] - box->c[1], a[2] - box->c[2]};
     double ab[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    if (box->aligned) { /* the same numbers as the product with the identity */
+        for (int j = 0; j < 3; j++) {
+            p0[j] = ra[j];
+            d[j] = ab[j];
+        }
+        return;
+    }
     for (int j = 0; j < 3; j++) {
         p0[j] = box->R[0][j] * ra[0] + box->R[1][j] * ra[1] + box->R[2][j] * ra[2];
         d[j] = box->R[0][j] * ab[0] + box->R[1][j] * ab[1] + box->R[2][j] * ab[2];

@@ -497,11 +497,17 @@ static void test_box_prepare(void **st)
     zk_assert_near(b.R[1][0], 1, 1e-15, "axis x -> y");
     zk_assert_near(b.R[2][1], 1, 1e-15, "axis y -> z");
     zk_assert_near(b.R[0][2], 1, 1e-15, "axis z -> x");
+    assert_int_equal(b.aligned, 0);
+    /* the world-axis bounds of the turned box: x from its z half extent */
+    zk_assert_near(b.lo[0], 1 - 0.3, 1e-15, "bounds x lo");
+    zk_assert_near(b.hi[1], 2 + 0.1, 1e-15, "bounds y hi");
+    zk_assert_near(b.hi[2], 3 + 0.2, 1e-15, "bounds z hi");
     /* a quaternion 1e-4 off unit length is normalized */
     o.q[0] = 1.0001;
     o.q[1] = o.q[2] = o.q[3] = 0;
     assert_int_equal(zk_box_prepare(&o, &b, NULL, 0), ZK_OK);
     zk_assert_near(b.R[0][0], 1, 1e-15, "normalized");
+    assert_int_equal(b.aligned, 1);
     o = ok; o.c[1] = NAN;
     expect_bad(&o, ZK_ENONFINITE, "centre[1]: non-finite number");
     o = ok; o.h[2] = INFINITY;

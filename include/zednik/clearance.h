@@ -41,6 +41,7 @@ typedef struct zk_box_t {
     double R[3][3];  /* box axes as columns: p_W = c + R p_box */
     double rb;       /* |h|: the bounding sphere's radius about c */
     double lo[3], hi[3]; /* the world-axis bounding box: c -+ |R| h */
+    int aligned;     /* 1: R is exactly the identity (no rotation to apply) */
 } zk_box_t;
 
 /* Checks o (finite, h > 0, quaternion norm within 1e-3 of 1) and fills
