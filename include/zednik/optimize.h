@@ -23,8 +23,8 @@ extern "C" {
 
 /* Every scratch array of one optimization; sizeof(zk_workspace_t) is fixed
  * so a controller can place it statically: src/optimize.c asserts at most
- * 224 KiB (193064 bytes on x86-64; the obstacles and their checks take
- * 35 KiB). It needs no
+ * 224 KiB (195112 bytes on x86-64; the obstacles and their checks take
+ * 37 KiB). It needs no
  * initialisation: zk_optimize_prepare() sets every field that is read
  * later, so a fresh malloc() (or a reused workspace) is fine. */
 typedef struct zk_workspace_t {
