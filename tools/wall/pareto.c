@@ -1,0 +1,163 @@
+/* tools/wall/pareto.c - the weight grid of `zk wall --pareto`, its points and
+ * the non-dominated filter (see pareto.h). */
+#include "wall/pareto.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+const int zk_pareto_sense[ZK_PARETO_OBJ] = {+1, +1, +1, -1, -1};
+
+static const char *const zk__dim_name[ZK_PARETO_DIMS] = {"time", "conditioning", "limit distance",
+                                                          "clearance"};
+
+/* One comma list [s, e) into g->v[d]. */
+static int zk__list(const char *s, const char *e, zk_pareto_grid_t *g, int d, char *err, size_t errlen)
+{
+    g->n[d] = 0;
+    while (s < e) {
+        const char *c = memchr(s, ',', (size_t)(e - s));
+        if (!c) c = e;
+        char tok[32];
+        if (c == s || c - s >= (long)sizeof tok) {
+            snprintf(err, errlen, "%s weights: empty or overlong value", zk__dim_name[d]);
+            return -1;
+        }
+        memcpy(tok, s, (size_t)(c - s));
+        tok[c - s] = '\0';
+        char *end;
+        errno = 0;
+        double v = strtod(tok, &end);
+        if (*end || errno || !isfinite(v) || v < 0 || v > 1e6) {
+            snprintf(err, errlen, "%s weights: '%s' is not a number in [0, 1e6]", zk__dim_name[d], tok);
+            return -1;
+        }
+        if (g->n[d] == ZK_PARETO_MAX_VALUES) {
+            snprintf(err, errlen, "%s weights: more than %d values", zk__dim_name[d], ZK_PARETO_MAX_VALUES);
+            return -1;
+        }
+        g->v[d][g->n[d]++] = v;
+        s = c < e ? c + 1 : e;
+        if (c < e && s == e) {
+            snprintf(err, errlen, "%s weights: a trailing comma", zk__dim_name[d]);
+            return -1;
+        }
+    }
+    if (!g->n[d]) {
+        snprintf(err, errlen, "%s weights: no value", zk__dim_name[d]);
+        return -1;
+    }
+    return 0;
+}
+
+int zk_pareto_grid_parse(const char *s, zk_pareto_grid_t *g, char *err, size_t errlen)
+{
+    memset(g, 0, sizeof *g);
+    const char *sl = strchr(s, '/');
+    if (!sl) { /* one list for the three non-time dimensions */
+        g->n[0] = 1;
+        g->v[0][0] = 1;
+        for (int d = 1; d < ZK_PARETO_DIMS; d++)
+            if (zk__list(s, s + strlen(s), g, d, err, errlen)) return -1;
+        return 0;
+    }
+    for (int d = 0; d < ZK_PARETO_DIMS; d++) {
+        const char *e = d + 1 < ZK_PARETO_DIMS ? strchr(s, '/') : s + strlen(s);
+        if (!e) {
+            snprintf(err, errlen, "want four lists T/C/L/K (time/conditioning/limit distance/clearance)");
+            return -1;
+        }
+        /* the last list ends the string: a fifth '/' fails as its number */
+        if (zk__list(s, e, g, d, err, errlen)) return -1;
+        s = e + 1;
+    }
+    return 0;
+}
+
+int zk_pareto_grid_points(const zk_pareto_grid_t *g, int obstacles, double (*w)[ZK_PARETO_DIMS], int max,
+                          char *err, size_t errlen)
+{
+    int nk = obstacles ? g->n[3] : 1;
+    long total = (long)g->n[0] * g->n[1] * g->n[2] * nk;
+    if (total + 1 > max) {
+        snprintf(err, errlen, "%ld weight vectors, at most %d", total, max - 1);
+        return -1;
+    }
+    int n = 0, have_default = 0;
+    for (int a = 0; a < g->n[0]; a++)
+        for (int b = 0; b < g->n[1]; b++)
+            for (int c = 0; c < g->n[2]; c++)
+                for (int k = 0; k < nk; k++) {
+                    double p[ZK_PARETO_DIMS] = {g->v[0][a], g->v[1][b], g->v[2][c], obstacles ? g->v[3][k] : 1};
+                    if (p[0] == 0 && p[1] == 0 && p[2] == 0 && (p[3] == 0 || !obstacles)) continue;
+                    int dup = 0;
+                    for (int i = 0; i < n && !dup; i++) dup = !memcmp(w[i], p, sizeof p);
+                    if (dup) continue;
+                    memcpy(w[n++], p, sizeof p);
+                    have_default |= p[0] == 1 && p[1] == 1 && p[2] == 1 && p[3] == 1;
+                }
+    if (!have_default) {
+        for (int d = 0; d < ZK_PARETO_DIMS; d++) w[n][d] = 1;
+        n++;
+    }
+    if (n < 1) {
+        snprintf(err, errlen, "no weight vector (every weight 0)");
+        return -1;
+    }
+    return n;
+}
+
+void zk_pareto_coefficients(const double w[ZK_PARETO_DIMS], double coef[6])
+{
+    coef[0] = w[0];
+    coef[1] = coef[2] = w[1];
+    coef[3] = coef[4] = w[2];
+    coef[5] = w[3];
+}
+
+/* a dominates b: no worse anywhere, better somewhere. */
+static int zk__dominates(const double *a, const double *b, int m, const int *sense)
+{
+    int better = 0;
+    for (int j = 0; j < m; j++) {
+        double x = sense[j] * a[j], y = sense[j] * b[j];
+        if (x > y) return 0;
+        better |= x < y;
+    }
+    return better;
+}
+
+static int zk__has_nan(const double *a, int m)
+{
+    for (int j = 0; j < m; j++)
+        if (isnan(a[j])) return 1;
+    return 0;
+}
+
+int zk_pareto_filter(const double *obj, int n, int m, const int *sense, unsigned char *keep)
+{
+    int kept = 0;
+    for (int i = 0; i < n; i++) {
+        const double *a = obj + (size_t)i * m;
+        keep[i] = !zk__has_nan(a, m);
+        for (int j = 0; j < n && keep[i]; j++) {
+            const double *b = obj + (size_t)j * m;
+            if (j != i && !zk__has_nan(b, m) && zk__dominates(b, a, m, sense)) keep[i] = 0;
+        }
+        kept += keep[i];
+    }
+    return kept;
+}
+
+void zk_pareto_progress(FILE *err, int tty, int done, int total, double elapsed_s)
+{
+    if (tty) {
+        int w = 40, k = done * w / total;
+        fprintf(err, "\r  [%.*s%*s] %d/%d weight vectors %.1f s", k, "########################################",
+                w - k, "", done, total, elapsed_s);
+        if (done == total) fputc('\n', err);
+    } else {
+        fprintf(err, "zk wall --pareto: %d/%d weight vectors, %.1f s\n", done, total, elapsed_s);
+    }
+}
