@@ -1,11 +1,13 @@
 /* tools/wall/pareto.c - the weight grid of `zk wall --pareto`, its points and
  * the non-dominated filter (see pareto.h). */
 #include "wall/pareto.h"
+#include "common/clock.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 const int zk_pareto_sense[ZK_PARETO_OBJ] = {+1, +1, +1, -1, -1};
 
@@ -160,4 +162,99 @@ void zk_pareto_progress(FILE *err, int tty, int done, int total, double elapsed_
     } else {
         fprintf(err, "zk wall --pareto: %d/%d weight vectors, %.1f s\n", done, total, elapsed_s);
     }
+}
+
+typedef struct zk__pt_t {
+    double w[ZK_PARETO_DIMS];
+    double obj[ZK_PARETO_OBJ];
+    int infeasible;
+} zk__pt_t;
+
+static int zk__is_default(const double *w)
+{
+    return w[0] == 1 && w[1] == 1 && w[2] == 1 && w[3] == 1;
+}
+
+static void zk__pt_line(FILE *out, const zk__pt_t *p, int obstacles, const char *mark)
+{
+    fprintf(out, "%7g %7g %7g %7g  %9.2f %7.3f %7.3f %7.4f ", p->w[0], p->w[1], p->w[2], p->w[3],
+            p->obj[0], p->obj[1], p->obj[2], p->obj[3]);
+    if (obstacles) fprintf(out, "%9.4f", p->obj[4]);
+    else fprintf(out, "%9s", "-");
+    fprintf(out, "%s%s\n", *mark ? "  " : "", mark);
+}
+
+int zk_pareto_study(const zk_pareto_grid_t *g, int obstacles, int cycles, int max_feval,
+                    zk_pareto_run_fn run, void *ctx, FILE *out, FILE *csv, char *err, size_t errlen)
+{
+    double w[ZK_PARETO_MAX_POINTS][ZK_PARETO_DIMS]; /* 8 KiB */
+    int n = zk_pareto_grid_points(g, obstacles, w, ZK_PARETO_MAX_POINTS, err, errlen);
+    if (n < 0) return -1;
+    zk__pt_t *pt = calloc((size_t)n, sizeof *pt);
+    double *obj = calloc((size_t)n * ZK_PARETO_OBJ, sizeof *obj);
+    unsigned char *keep = calloc((size_t)n, 1);
+    int *order = calloc((size_t)n, sizeof *order);
+    if (!pt || !obj || !keep || !order) {
+        free(pt), free(obj), free(keep), free(order);
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    int m = obstacles ? ZK_PARETO_OBJ : ZK_PARETO_OBJ - 1;
+    fprintf(out, "%d weight vectors x %d cycles x at most %d evaluations = at most %ld evaluations%s\n", n,
+            cycles, max_feval, (long)n * cycles * max_feval,
+            obstacles ? "" : " (no obstacles: the clearance weight is moot, held at 1)");
+    int tty = isatty(fileno(stderr));
+    double t0 = zk_clock_now();
+    for (int i = 0; i < n; i++) {
+        double coef[6];
+        memcpy(pt[i].w, w[i], sizeof pt[i].w);
+        zk_pareto_coefficients(w[i], coef);
+        pt[i].infeasible = run(ctx, coef, pt[i].obj);
+        for (int j = 0; j < ZK_PARETO_OBJ; j++)
+            obj[(size_t)i * ZK_PARETO_OBJ + j] = pt[i].infeasible ? NAN : pt[i].obj[j];
+        zk_pareto_progress(stderr, tty, i + 1, n, zk_clock_now() - t0);
+    }
+    /* the filter over the first m objectives of rows ZK_PARETO_OBJ apart */
+    double *o = calloc((size_t)n * (size_t)m, sizeof *o);
+    if (!o) {
+        free(pt), free(obj), free(keep), free(order);
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    for (int i = 0; i < n; i++) memcpy(o + (size_t)i * m, obj + (size_t)i * ZK_PARETO_OBJ, sizeof *o * (size_t)m);
+    int kept = zk_pareto_filter(o, n, m, zk_pareto_sense, keep);
+    free(o);
+    /* kept points by total time (insertion sort: n <= 256) */
+    int nk = 0;
+    for (int i = 0; i < n; i++) {
+        if (!keep[i]) continue;
+        int j = nk++;
+        while (j > 0 && pt[order[j - 1]].obj[0] > pt[i].obj[0]) { order[j] = order[j - 1]; j--; }
+        order[j] = i;
+    }
+    fprintf(out, "%7s %7s %7s %7s  %9s %7s %7s %7s %9s\n", "w_time", "w_cond", "w_limit", "w_clear", "time_o",
+            "cond_t", "cond_r", "limits", "clearance");
+    int def = -1;
+    for (int i = 0; i < n; i++)
+        if (zk__is_default(pt[i].w)) def = i;
+    for (int k = 0; k < nk; k++) zk__pt_line(out, &pt[order[k]], obstacles, order[k] == def ? "* default" : "");
+    fprintf(out, "(%d of %d weight vectors non-dominated: time, cond_t, cond_r minimized, limits%s maximized)\n",
+            kept, n, obstacles ? " and clearance" : "");
+    int n_inf = 0;
+    for (int i = 0; i < n; i++) n_inf += pt[i].infeasible > 0;
+    if (n_inf) fprintf(out, "(%d weight vectors left out: a cycle without a feasible path)\n", n_inf);
+    if (def >= 0 && !keep[def]) {
+        fprintf(out, "the default weights' point is dominated:\n");
+        zk__pt_line(out, &pt[def], obstacles, pt[def].infeasible ? "default (infeasible)" : "default (dominated)");
+    }
+    if (csv) {
+        fprintf(csv, "w_time,w_cond,w_limits,w_clearance,time,cond_t,cond_r,limits,clearance,nondominated,"
+                     "default,infeasible\n");
+        for (int i = 0; i < n; i++)
+            fprintf(csv, "%g,%g,%g,%g,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d\n", pt[i].w[0], pt[i].w[1], pt[i].w[2],
+                    pt[i].w[3], pt[i].obj[0], pt[i].obj[1], pt[i].obj[2], pt[i].obj[3], pt[i].obj[4], keep[i],
+                    i == def, pt[i].infeasible);
+    }
+    free(pt), free(obj), free(keep), free(order);
+    return 0;
 }

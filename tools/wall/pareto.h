@@ -60,4 +60,18 @@ int zk_pareto_filter(const double *obj, int n, int m, const int *sense, unsigned
 /* The progress bar of a run on a terminal (stderr), plain lines otherwise. */
 void zk_pareto_progress(FILE *err, int tty, int done, int total, double elapsed_s);
 
+/* One study at the criteria coefficients coef: fills obj (the five
+ * objectives; obj[4] NaN without obstacles) and returns the count of
+ * cycles without a feasible path (such a run is left out of the set). */
+typedef int (*zk_pareto_run_fn)(void *ctx, const double coef[6], double obj[ZK_PARETO_OBJ]);
+
+/* Runs every point of the grid through run, then prints on out the
+ * non-dominated set with the weights of each point (sorted by time, the
+ * default weights' point marked, and named when dominated); csv (may be
+ * NULL) gets every point with its flags. Progress on stderr. Returns 0,
+ * or -1 with err set (a bad grid for the budget). */
+int zk_pareto_study(const zk_pareto_grid_t *g, int obstacles, int cycles, int max_feval,
+                    zk_pareto_run_fn run, void *ctx, FILE *out, FILE *csv, char *err,
+                    size_t errlen);
+
 #endif

@@ -10,6 +10,7 @@
 #include "common/fmt.h"
 #include "common/json_io.h"
 #include "lcm/lcm_client.h"
+#include "wall/pareto.h"
 #include "wall/wall_gen.h"
 
 #include <errno.h>
@@ -32,6 +33,7 @@ typedef struct zk__cycle_t {
     int fevals, status;
     double opt_s;
     int n_path_opt, n_path_base;
+    double clr_base, clr_opt;          /* least clearance (NaN without obstacles) */
 } zk__cycle_t;
 
 typedef struct zk__study_t {
@@ -42,6 +44,7 @@ typedef struct zk__study_t {
     const char *lcm_url, *write_dir, *out_dir;
     zk__cycle_t cyc[ZK_WALL_CYCLES];
     int n;                          /* cycles run */
+    int quiet;                      /* no per-cycle progress (--pareto has its own) */
     /* scratch */
     zk_request_t req, req2;
     zk_workspace_t ws;
@@ -130,6 +133,7 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
         cy->fevals = s->resp.fevals;
         cy->status = s->resp.status;
         cy->n_path_opt = s->resp.n_path;
+        cy->clr_opt = s->resp.has_clearance ? s->resp.clearance : NAN;
         memcpy(s->path_opt[k - 1], s->resp.path, (size_t)cy->n_path_opt * sizeof s->resp.path[0]);
         memcpy(prev_opt, s->path_opt[k - 1][cy->n_path_opt - 1], sizeof prev_opt);
         /* baseline chain, the same loss */
@@ -147,10 +151,11 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
         cy->infeasible_base = s->resp.infeasible;
         cy->travel_base = zk__travel(&s->resp);
         cy->n_path_base = s->resp.n_path;
+        cy->clr_base = s->resp.has_clearance ? s->resp.clearance : NAN;
         memcpy(s->path_base[k - 1], s->resp.path, (size_t)cy->n_path_base * sizeof s->resp.path[0]);
         memcpy(prev_base, s->path_base[k - 1][cy->n_path_base - 1], sizeof prev_base);
         s->n = k;
-        zk__progress(k, last, t0);
+        if (!s->quiet) zk__progress(k, last, t0);
     }
     if (s->lcm_url) zk_lcm_client_close(&cl);
 }
@@ -160,6 +165,7 @@ typedef struct zk__sum_t {
     double time_b, time_o, loss_b, loss_o, ct, cr, travel_b, travel_o, opt_s;
     double dmin, dsum;
     int dn, fevals, infeasible;
+    double lim, clr_b, clr_o; /* least limit distance, least clearances (NaN: none) */
 } zk__sum_t;
 
 static void zk__add(zk__sum_t *a, const zk__cycle_t *cy)
@@ -176,6 +182,11 @@ static void zk__add(zk__sum_t *a, const zk__cycle_t *cy)
     a->opt_s += cy->opt_s;
     a->fevals += cy->fevals;
     a->infeasible += cy->infeasible_opt > 0;
+    /* criteria 4 and 5 are 1 / the least normalized limit distance */
+    double lim = 1 / fmax(cy->crit_opt[ZK_CRIT_LIMITS], cy->crit_opt[ZK_CRIT_TRACK]);
+    a->lim = a->n == 1 ? lim : fmin(a->lim, lim);
+    a->clr_b = a->n == 1 ? cy->clr_base : fmin(a->clr_b, cy->clr_base);
+    a->clr_o = a->n == 1 ? cy->clr_opt : fmin(a->clr_o, cy->clr_opt);
     if (cy->info.row >= 6) {
         double d = fabs(cy->t_opt[cy->info.g_lay] - cy->info.place[0]);
         a->dmin = a->dn ? fmin(a->dmin, d) : d;
@@ -378,6 +389,46 @@ static int zk__ints(const char *v, char sep, int n, long long lo, long long hi, 
     return 0;
 }
 
+/* --pareto: one study per weight vector of the grid (tools/wall/pareto.c). */
+typedef struct zk__pareto_ctx_t {
+    zk_cli_t *c;
+    zk__study_t *s;
+} zk__pareto_ctx_t;
+
+static int zk__pareto_run(void *ctx, const double coef[6], double obj[ZK_PARETO_OBJ])
+{
+    zk__pareto_ctx_t *p = ctx;
+    for (int j = 0; j < ZK_NCRIT; j++) p->s->weights[j] = coef[j];
+    zk__run(p->c, p->s);
+    zk__sum_t tot;
+    zk__summary(p->s, &tot, NULL);
+    obj[ZK_PARETO_OBJ_TIME] = tot.time_o;
+    obj[ZK_PARETO_OBJ_COND_T] = tot.ct;
+    obj[ZK_PARETO_OBJ_COND_R] = tot.cr;
+    obj[ZK_PARETO_OBJ_LIMITS] = tot.lim;
+    obj[ZK_PARETO_OBJ_CLEARANCE] = tot.clr_o;
+    return tot.infeasible;
+}
+
+static void zk__pareto(zk_cli_t *c, zk__study_t *s, const char *grid, int obstacles)
+{
+    zk_pareto_grid_t g;
+    char err[200];
+    if (zk_pareto_grid_parse(grid, &g, err, sizeof err)) zk_cli_die(c, "--pareto: '%s': %s", grid, err);
+    FILE *csv = NULL;
+    char path[1024];
+    if (s->out_dir) {
+        snprintf(path, sizeof path, "%s/pareto.csv", s->out_dir);
+        csv = zk_open_or_die(c->name, path);
+    }
+    s->quiet = 1;
+    zk__pareto_ctx_t p = {c, s};
+    if (zk_pareto_study(&g, obstacles, s->row_hi * ZK_WALL_PAIRS_PER_ROW, s->max_feval, zk__pareto_run, &p, stdout,
+                        csv, err, sizeof err))
+        zk_cli_die(c, "--pareto: %s", err);
+    if (csv) zk_close_or_die(c->name, csv, path);
+}
+
 int zk_cmd_wall(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "wall"};
@@ -392,7 +443,8 @@ int zk_cmd_wall(int argc, char **argv)
     s->row_hi = ZK_WALL_ROWS;
     const char *rows = NULL, *json = NULL, *slice = NULL;
     double sweep[16], step = 0.05;
-    int nsweep = 0, prog_c = 0;
+    int nsweep = 0, prog_c = 0, pareto = 0;
+    const char *grid = NULL;
     const zk_opt_t opts[] = {
         ZK_O_STR("--lcm-url", &s->lcm_url, "URL", "run the optimizer in a zkd at URL (default: in-process)",
                  .alias = "--lcm"),
@@ -410,6 +462,10 @@ int zk_cmd_wall(int argc, char **argv)
         ZK_O_STR("--slice", &slice, "CYCLE,G1,G2", "DIR/slice.csv: the loss over two groups' track values (or CYCLE G1 G2)"),
         ZK_O_DBL("--step", &step, "S", "the --slice grid step; default 0.05", 0.001, 1),
         ZK_O_INT("--progress", &prog_c, "CYCLE", "DIR/progress.csv: the optimizer's trace for one cycle", 1, ZK_WALL_CYCLES),
+        ZK_O_FLAG("--pareto", &pareto, "one study per weight vector of a grid (--grid, or GRID after --pareto): "
+                  "the non-dominated set; DIR/pareto.csv"),
+        ZK_O_STR("--grid", &grid, "T/C/L/K", "the --pareto grid: weight lists for time/conditioning/limit "
+                 "distance/clearance; default " ZK_PARETO_DEFAULT_GRID),
         ZK_O_END};
     zk_cli_parse(&c, argc, argv, NULL,
                  "The wall study of SPEC 8: the 80 chained brick cycles, optimized against\n"
@@ -422,7 +478,13 @@ int zk_cmd_wall(int argc, char **argv)
         slice = slice_buf;
         c.npos = 0;
     }
+    /* --pareto GRID: the grid as the one positional */
+    if (pareto && !grid && c.npos == 1) {
+        grid = c.pos[0];
+        c.npos = 0;
+    }
     if (c.npos) zk_cli_die(&c, "takes no positional arguments (see zk wall --help)");
+    if (grid && !pareto) zk_cli_die(&c, "--grid needs --pareto");
     zk_cli_model(&c);
     if (rows) {
         int ab[2];
@@ -436,6 +498,14 @@ int zk_cmd_wall(int argc, char **argv)
     if (s->out_dir && mkdir(s->out_dir, 0777) && errno != EEXIST)
         zk_cli_die(&c, "%s: %s", s->out_dir, strerror(errno));
     zk__sum_t tot;
+    if (pareto) {
+        if (nsweep || slice || prog_c || json || s->write_dir)
+            zk_cli_die(&c, "--pareto runs alone (not with --sweep-time-weight, --slice, --progress, --json, --write-requests)");
+        zk__pareto(&c, s, grid ? grid : ZK_PARETO_DEFAULT_GRID, 0);
+        free(s);
+        zk_cli_done(&c);
+        return 0;
+    }
     if (nsweep) {
         printf("%-8s %9s %9s %8s %8s %8s %10s\n", "w_time", "time_b", "time_o", "change", "cond_t", "cond_r", "loss_o");
         for (int i = 0; i < nsweep; i++) {
