@@ -5,10 +5,16 @@
 #   cycles.png         per-cycle loss and time, baseline against optimized
 #   slice.png          the loss over two groups (zk wall --slice), if present
 #   progress.png       one cycle's optimization (zk wall --progress), if present
+#   clearance.png      least clearance per cycle, baseline against optimized with
+#                      and without criterion 6 (zk wall --obstacles), if present
+#   pareto.png         time against worst cond_t and cond_r over the weight grid,
+#                      the non-dominated set and the default (zk wall --pareto), if present
 set -eu
 D=${1:?usage: wall-plots.sh DIR}
 command -v gnuplot >/dev/null || { echo "wall-plots: gnuplot is missing (tools/scripts/install-deps.sh)" >&2; exit 1; }
 C=$D/cycles.csv
+# a --pareto run writes pareto.csv alone
+if [ -f "$C" ]; then
 awk -F, 'NR > 1 && $6 == "optimized" {print $7}' "$C" > "$D/.t_all"
 awk -F, 'NR > 1 && $6 == "optimized" && $5 == "foam" {print $7}' "$C" > "$D/.t_foam"
 awk -F, 'NR > 1 && $6 == "optimized" && $5 == "lay" && $2 >= 6 {d = $7 - $4; if (d < 0) d = -d; print d}' "$C" > "$D/.dist"
@@ -43,6 +49,7 @@ plot "$D/.cycles" using 1:4 with linespoints pt 7 ps 0.5 lc rgb "#a03030" title 
      "" using 1:5 with linespoints pt 7 ps 0.5 lc rgb "#3060a0" title "optimized"
 unset multiplot
 GP
+fi
 if [ -f "$D/slice.csv" ]; then
     g=$(head -1 "$D/slice.csv")
     gnuplot <<GP
@@ -72,5 +79,42 @@ plot "$D/progress.csv" using 1:$((n + 2)) skip 1 with linespoints pt 7 ps 0.4 lw
 unset multiplot
 GP
 fi
-rm -f "$D/.t_all" "$D/.t_foam" "$D/.dist" "$D/.cycles"
+if [ -f "$D/clearance.csv" ]; then
+    # one column per series: baseline (run b's; c's is the same path),
+    # optimized with criterion 6 (b), without it (c), without obstacles (a)
+    awk -F, 'NR > 1 {if ($3 == "b") {bb[$1] = $4; ob[$1] = $5} else if ($3 == "c") oc[$1] = $5; else oa[$1] = $5; n = $1 > n ? $1 : n}
+             END {for (k = 1; k <= n; k++) if (k in ob) print k, bb[k], ob[k], oc[k], oa[k]}' "$D/clearance.csv" > "$D/.clr"
+    gnuplot <<GP
+set terminal pngcairo size 1000,460 font ",11" noenhanced
+set output "$D/clearance.png"
+set title "Least clearance per brick cycle against the cell's obstacles (SPEC 10.4)"
+set xlabel "cycle"; set ylabel "least clearance [m]"; set key outside right
+set datafile missing "nan"
+set xrange [0:*]
+plot "$D/.clr" using 1:2 with linespoints pt 7 ps 0.5 lc rgb "#a03030" title "baseline", \
+     "" using 1:3 with linespoints pt 7 ps 0.5 lc rgb "#3060a0" title "optimized, criterion 6", \
+     "" using 1:4 with linespoints pt 6 ps 0.5 lc rgb "#30a060" title "optimized, weight 0", \
+     "" using 1:5 with lines dt 2 lc rgb "#808080" title "optimized without obstacles", \
+     0 with lines lc rgb "black" notitle
+GP
+fi
+if [ -f "$D/pareto.csv" ]; then
+    awk -F, 'NR > 1 && $12 == 0 {print $5, $6, $7, $10, $11}' "$D/pareto.csv" > "$D/.par"
+    gnuplot <<GP
+set terminal pngcairo size 1000,440 font ",11" noenhanced
+set output "$D/pareto.png"
+set multiplot layout 1,2 title "zk wall --pareto: every weight vector; the non-dominated set over all five objectives"
+set xlabel "total time, optimized [s]"; set key top right
+set title "worst cond_t"; set ylabel "cond_t"
+plot "$D/.par" using 1:(\$4 == 0 ? \$2 : 1/0) with points pt 6 ps 0.8 lc rgb "#909090" title "dominated", \
+     "" using 1:(\$4 == 1 ? \$2 : 1/0) with points pt 7 ps 0.8 lc rgb "#3060a0" title "non-dominated", \
+     "" using 1:(\$5 == 1 ? \$2 : 1/0) with points pt 3 ps 2.5 lw 2 lc rgb "#c03030" title "default weights"
+set title "worst cond_r"; set ylabel "cond_r"
+plot "$D/.par" using 1:(\$4 == 0 ? \$3 : 1/0) with points pt 6 ps 0.8 lc rgb "#909090" title "dominated", \
+     "" using 1:(\$4 == 1 ? \$3 : 1/0) with points pt 7 ps 0.8 lc rgb "#3060a0" title "non-dominated", \
+     "" using 1:(\$5 == 1 ? \$3 : 1/0) with points pt 3 ps 2.5 lw 2 lc rgb "#c03030" title "default weights"
+unset multiplot
+GP
+fi
+rm -f "$D/.clr" "$D/.par" "$D/.t_all" "$D/.t_foam" "$D/.dist" "$D/.cycles"
 ls "$D"/*.png
