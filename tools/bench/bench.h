@@ -31,6 +31,11 @@ void zk_bench_kinematics(long calls);
 /* The optimizer benchmarks (SPEC 4-5); quality = 0 skips the slow part. */
 void zk_bench_optimizer(long calls, int quality);
 
+/* The study with the cell's obstacles (SPEC 10.4, 11): clearance, loss,
+ * optimize and the whole wall with against without, the shipped jobs end
+ * to end, the default --pareto grid (the zk beside zk-bench). */
+void zk_bench_study(long calls);
+
 /* The calibration benchmark (SPEC 9): reps runs end to end. */
 void zk_bench_calibration(int reps);
 

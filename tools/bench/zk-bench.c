@@ -28,11 +28,12 @@ static void zk__pin(void)
 int main(int argc, char **argv)
 {
     long long calls = 1500000;
-    int calib_only = 0;
+    int calib_only = 0, study_only = 0;
     const zk_opt_t opts[] = {
         ZK_O_I64("--calls", &calls, "N", "calls per kinematics and optimizer benchmark; default 1500000",
                  15, 1000000000000LL),
         ZK_O_FLAG("--calib", &calib_only, "only the calibration benchmark"),
+        ZK_O_FLAG("--study", &study_only, "only the study with obstacles, the shipped jobs and --pareto"),
         ZK_O_END};
     const zk_prog_t prog = {"zk-bench", "[calib | CALLS]",
                             "The performance figures of the library: medians per call with their\n"
@@ -54,9 +55,15 @@ int main(int argc, char **argv)
     }
     free(pos);
     zk__pin();
+    if (study_only) {
+        zk_bench_study((long)calls);
+        zk_close_or_die(prog.name, stdout, "stdout");
+        return 0;
+    }
     if (!calib_only) {
         zk_bench_kinematics((long)calls);
         zk_bench_optimizer((long)calls, 1);
+        zk_bench_study((long)calls);
     }
     zk_bench_calibration(15);
     zk_close_or_die(prog.name, stdout, "stdout");

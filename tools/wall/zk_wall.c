@@ -14,6 +14,7 @@
 #include "lcm/lcm_client.h"
 #include "jobs/job.h"
 #include "wall/pareto.h"
+#include "wall/study_clearance.h"
 
 #include <errno.h>
 #include <math.h>
@@ -36,6 +37,9 @@ typedef struct zk__cycle_t {
     double opt_s;
     int n_path_opt, n_path_base;
     double clr_base, clr_opt;          /* least clearance (NaN without obstacles) */
+    int clr_link, clr_obstacle;        /* where the optimized path's is (-1: none) */
+    double spread;                     /* --obstacles: the track spread of it (NaN: not measured) */
+    int n_spread;
 } zk__cycle_t;
 
 typedef struct zk__study_t {
@@ -46,6 +50,11 @@ typedef struct zk__study_t {
     zk__cycle_t *cyc;               /* job.n_cycles */
     int n;                          /* cycles run */
     int quiet;                      /* no per-cycle progress (--pareto has its own) */
+    /* --obstacles' three runs: measure: a run without obstacles measured
+     * against them afterwards; spread: the track spread of each optimized
+     * request's least clearance */
+    int measure, spread;
+    zk_request_t req3;
     /* scratch */
     zk_request_t req, req2;
     zk_workspace_t ws;
@@ -94,6 +103,39 @@ static void zk__progress(int done, int total, double t0)
         if (done == total) fputc('\n', stderr);
     } else if (done % 10 == 0 || done == total) {
         fprintf(stderr, "zk wall: %d/%d cycles, %.1f s\n", done, total, zk_clock_now() - t0);
+    }
+}
+
+/* The least clearance of r's path at t against the cycle's obstacles
+ * (r was run without them: the same path, measured). */
+static double zk__measure(zk_cli_t *c, zk__study_t *s, int k, const zk_request_t *r, const double *t, int *link,
+                          int *obstacle)
+{
+    s->req3 = *r;
+    s->req3.n_obstacles = zk_job_obstacles(&s->job, k, s->req3.obstacles, ZK_MAX_OBSTACLES);
+    if (s->req3.n_obstacles > ZK_MAX_OBSTACLES) zk_cli_die(c, "cycle %d: more than %d obstacles", k, ZK_MAX_OBSTACLES);
+    if (zk_optimize_prepare(&c->model, &s->req3, &s->ws, &s->resp) != ZK_OK)
+        zk_cli_die(c, "cycle %d (measured against the obstacles): %s", k, s->resp.message);
+    zk_response_at(&s->ws, t, &s->resp);
+    if (link) *link = s->resp.clearance_link;
+    if (obstacle) *obstacle = s->resp.clearance_obstacle;
+    return s->resp.clearance;
+}
+
+/* --obstacles' additions after both chains of cycle k (s->req and s->req2
+ * still hold its requests). */
+static void zk__clearance_extras(zk_cli_t *c, zk__study_t *s, int k, zk__cycle_t *cy)
+{
+    cy->spread = NAN;
+    cy->n_spread = 0;
+    if (s->measure) {
+        cy->clr_opt = zk__measure(c, s, k, &s->req, cy->t_opt, &cy->clr_link, &cy->clr_obstacle);
+        if (cy->infeasible_base >= 0) cy->clr_base = zk__measure(c, s, k, &s->req2, cy->t_base, NULL, NULL);
+    }
+    if (s->spread) {
+        if (zk_optimize_prepare(&c->model, &s->req, &s->ws, &s->resp) != ZK_OK)
+            zk_cli_die(c, "cycle %d: %s", k, s->resp.message);
+        zk_clr_track_spread(&s->ws, &s->resp, &cy->spread, &cy->n_spread);
     }
 }
 
@@ -157,6 +199,8 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
         cy->status = s->resp.status;
         cy->n_path_opt = s->resp.n_path;
         cy->clr_opt = s->resp.has_clearance ? s->resp.clearance : NAN;
+        cy->clr_link = s->resp.has_clearance ? s->resp.clearance_link : -1;
+        cy->clr_obstacle = s->resp.has_clearance ? s->resp.clearance_obstacle : -1;
         s->path_opt[k - 1] = zk__keep_path(c, &s->resp);
         memcpy(prev_opt, s->path_opt[k - 1][cy->n_path_opt - 1], sizeof prev_opt);
         s->n = k;
@@ -175,7 +219,9 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
             cy->n_path_base = 0;
             s->path_base[k - 1] = NULL;
             base_broken = 1;
-            zk__progress(k, last, t0);
+            cy->clr_base = NAN;
+            zk__clearance_extras(c, s, k, cy);
+            if (!s->quiet) zk__progress(k, last, t0);
             continue;
         }
         zk_job_baseline(&s->job, k, s->ws.box, cy->t_base);
@@ -189,6 +235,7 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
         s->path_base[k - 1] = zk__keep_path(c, &s->resp);
         memcpy(prev_base, s->path_base[k - 1][cy->n_path_base - 1], sizeof prev_base);
         base_broken = cy->infeasible_base != 0;
+        zk__clearance_extras(c, s, k, cy);
         if (!s->quiet) zk__progress(k, last, t0);
     }
     if (s->lcm_url) zk_lcm_client_close(&cl);
@@ -277,10 +324,10 @@ static void zk__summary(const zk__study_t *s, zk__sum_t *tot, FILE *out)
                 tot->infeasible_base);
 }
 
-static void zk__write_json(zk_cli_t *c, const zk__study_t *s, const zk__sum_t *tot, const char *path)
+/* The members "cycles" and "total" of the study's JSON object. */
+static void zk__json_body(FILE *f, const zk__study_t *s, const zk__sum_t *tot)
 {
-    FILE *f = zk_open_or_die(c->name, path);
-    fprintf(f, "{\"cycles\": [");
+    fprintf(f, "\"cycles\": [");
     int first = 1;
     for (int k = 0; k < s->n; k++) {
         const zk__cycle_t *cy = &s->cyc[k];
@@ -310,7 +357,15 @@ static void zk__write_json(zk_cli_t *c, const zk__study_t *s, const zk__sum_t *t
             tot->time_b, tot->time_o, tot->loss_b, tot->loss_o, tot->ct, tot->cr, tot->dmin,
             tot->dn ? tot->dsum / tot->dn : 0, tot->travel_b, tot->travel_o, tot->fevals, tot->opt_s);
     if (tot->infeasible_base) fprintf(f, ", \"infeasible_baseline_cycles\": %d", tot->infeasible_base);
-    fprintf(f, "}}\n");
+    fputc('}', f);
+}
+
+static void zk__write_json(zk_cli_t *c, const zk__study_t *s, const zk__sum_t *tot, const char *path)
+{
+    FILE *f = zk_open_or_die(c->name, path);
+    fputc('{', f);
+    zk__json_body(f, s, tot);
+    fprintf(f, "}\n");
     zk_close_or_die(c->name, f, f == stdout ? "stdout" : path);
 }
 
@@ -458,6 +513,82 @@ static void zk__study_free(zk__study_t *s)
     free(s);
 }
 
+/* --obstacles: the three runs of the clearance study (SPEC 10.4), their
+ * tables in the order a, b, c, and the report of study_clearance.c. Run b
+ * (the job's weights with the obstacles) goes last, so --out's CSVs,
+ * --write-requests, --slice and --progress are of it. */
+static void zk__clearance_study(zk_cli_t *c, zk__study_t *s, const char *json)
+{
+    static const char *const name[ZK_CLR_RUNS] = {"a", "b", "c"};
+    static const char *const title[ZK_CLR_RUNS] = {
+        "run a: without obstacles (today's numbers; its paths measured against the obstacles afterwards)",
+        "run b: with obstacles, criterion 6 weighted",
+        "run c: with obstacles, criterion 6 weighted 0 (clearance only as the hard constraint)"};
+    static const int order[ZK_CLR_RUNS] = {0, 2, 1};
+    zk_job_t *J = &s->job;
+    for (int j = J->n_weights; j < 6; j++) J->weights[j] = 1; /* the defaults of the missing ones */
+    J->n_weights = 6;
+    double w6 = J->weights[5];
+    zk_clr_study_t cs = {.n = zk__last_cycle(J, s->row_hi), .row_lo = s->row_lo, .row_hi = s->row_hi};
+    const char *write_dir = s->write_dir;
+    char *table[ZK_CLR_RUNS] = {NULL, NULL, NULL};
+    size_t tlen[ZK_CLR_RUNS];
+    FILE *jf = json ? zk_open_or_die(c->name, json) : NULL;
+    if (jf) fprintf(jf, "{\"runs\": {");
+    for (int i = 0; i < ZK_CLR_RUNS; i++) {
+        int r = order[i];
+        cs.run[r] = calloc((size_t)(cs.n > 0 ? cs.n : 1), sizeof *cs.run[r]);
+        FILE *t = open_memstream(&table[r], &tlen[r]);
+        if (!cs.run[r] || !t) zk_cli_die(c, "out of memory");
+        s->obstacles = r > 0;
+        s->measure = r == 0;
+        s->spread = r == 1;
+        J->weights[5] = r == 2 ? 0 : w6;
+        s->write_dir = r == 1 ? write_dir : NULL;
+        zk__run(c, s);
+        fprintf(t, "%s== %s", r ? "\n" : "", title[r]);
+        if (r == 1) fprintf(t, " %g", w6);
+        fputc('\n', t);
+        zk__sum_t tot;
+        zk__summary(s, &tot, t);
+        fclose(t);
+        if (jf) {
+            fprintf(jf, "%s\"%s\": {", i ? ",\n" : "", name[r]);
+            zk__json_body(jf, s, &tot);
+            fputc('}', jf);
+        }
+        for (int k = 0; k < cs.n; k++) {
+            const zk__cycle_t *cy = &s->cyc[k];
+            cs.run[r][k] = (zk_clr_cycle_t){cy->info.cycle, cy->info.row, cy->crit_base[ZK_CRIT_TIME],
+                                            cy->crit_opt[ZK_CRIT_TIME], cy->loss_base, cy->loss_opt, cy->clr_base,
+                                            cy->clr_opt, cy->clr_link, cy->clr_obstacle, cy->infeasible_base,
+                                            cy->infeasible_opt, cy->spread, cy->n_spread};
+        }
+    }
+    s->measure = s->spread = 0;
+    s->write_dir = write_dir;
+    for (int r = 0; r < ZK_CLR_RUNS; r++) {
+        fwrite(table[r], 1, tlen[r], stdout);
+        free(table[r]);
+    }
+    zk_clr_report(stdout, &cs);
+    if (jf) {
+        fprintf(jf, "},\n ");
+        zk_clr_json(jf, &cs);
+        fprintf(jf, "}\n");
+        zk_close_or_die(c->name, jf, jf == stdout ? "stdout" : json);
+    }
+    if (s->out_dir) {
+        char path[1024];
+        snprintf(path, sizeof path, "%s/clearance.csv", s->out_dir);
+        FILE *f = zk_open_or_die(c->name, path);
+        zk_clr_csv(f, &cs);
+        zk_close_or_die(c->name, f, path);
+        zk__write_csv(c, s);
+    }
+    for (int r = 0; r < ZK_CLR_RUNS; r++) free(cs.run[r]);
+}
+
 /* --pareto: one study per weight vector of the grid (tools/wall/pareto.c). */
 typedef struct zk__pareto_ctx_t {
     zk_cli_t *c;
@@ -508,11 +639,12 @@ int zk_cmd_wall(int argc, char **argv)
     int nweights = 0, max_feval = 0, interp = 0, seen_feval = 0, seen_interp = 0, nbounds = 0;
     const char *job = NULL, *rows = NULL, *json = NULL, *slice = NULL;
     double sweep[16], step = 0.05;
-    int nsweep = 0, prog_c = 0, pareto = 0;
+    int nsweep = 0, prog_c = 0, pareto = 0, obstacles = 0;
     const char *grid = NULL;
     const zk_opt_t opts[] = {
         ZK_O_STR("--job", &job, "FILE", "the job file (SPEC 11); default the shipped section-8 job"),
-        ZK_O_FLAG("--obstacles", &s->obstacles, "send each cycle's obstacles (SPEC 11.2) even when the job does not ask"),
+        ZK_O_FLAG("--obstacles", &obstacles, "the cell's obstacles (SPEC 10.4, 11.2): three runs (a: none, b: with "
+                  "criterion 6, c: it weighted 0) and the clearance report; with --pareto: the grid with them"),
         ZK_O_STR("--lcm-url", &s->lcm_url, "URL", "run the optimizer in a zkd at URL (default: in-process)",
                  .alias = "--lcm"),
         ZK_O_LIST("--weights", weights, "w1,..,w5[,w6]", "the criteria coefficients (SPEC 5, 10.3); default the job's",
@@ -574,7 +706,7 @@ int zk_cmd_wall(int argc, char **argv)
         J->bounds[0] = bounds[0];
         J->bounds[1] = bounds[1];
     }
-    s->obstacles = s->obstacles || J->obstacles;
+    s->obstacles = obstacles || J->obstacles;
     s->row_lo = 1;
     s->row_hi = J->rows;
     if (rows) {
@@ -613,6 +745,7 @@ int zk_cmd_wall(int argc, char **argv)
         zk_cli_done(&c);
         return 0;
     }
+    if (nsweep && obstacles) zk_cli_die(&c, "--obstacles does not go with --sweep-time-weight");
     if (nsweep) {
         printf("%-8s %9s %9s %8s %8s %8s %10s\n", "w_time", "time_b", "time_o", "change", "cond_t", "cond_r", "loss_o");
         for (int i = 0; i < nsweep; i++) {
@@ -626,10 +759,14 @@ int zk_cmd_wall(int argc, char **argv)
         zk_cli_done(&c);
         return 0;
     }
-    zk__run(&c, s);
-    zk__summary(s, &tot, stdout);
-    if (json) zk__write_json(&c, s, &tot, json);
-    if (s->out_dir) zk__write_csv(&c, s);
+    if (obstacles) {
+        zk__clearance_study(&c, s, json);
+    } else {
+        zk__run(&c, s);
+        zk__summary(s, &tot, stdout);
+        if (json) zk__write_json(&c, s, &tot, json);
+        if (s->out_dir) zk__write_csv(&c, s);
+    }
     if (sl[0]) zk__slice(&c, s, sl[0], sl[1], sl[2], step);
     if (prog_c) zk__progress_csv(&c, s, prog_c);
     zk__study_free(s);
