@@ -83,3 +83,86 @@ bad --rows 0-3
 bad --weights 1,2
 bad --slice 99,0,1 --out "$tmp/out"
 bad --max-feval 0
+
+# --pareto (SPEC 11, issue 12): a small grid over row 5; the printed set is
+# non-dominated among every point of pareto.csv, the printed numbers are the
+# CSV's, and the default weights' point is printed (marked) exactly when no
+# point dominates it
+"$ZK" wall --pareto 0,1 --rows 5-5 --out "$tmp/par" > "$tmp/par.txt" 2>/dev/null || no "zk wall --pareto"
+python3 - "$tmp/par.txt" "$tmp/par/pareto.csv" <<'PY' && ok "--pareto: the printed set is non-dominated, the default's point in it when not dominated" || no "--pareto set: $(head -5 "$tmp/par.txt")"
+import csv, sys
+rows = [l.split() for l in open(sys.argv[1]) if l[:1] == " " and l.split()[0][0].isdigit()]
+pts = list(csv.DictReader(open(sys.argv[2])))
+assert len(pts) == 4, len(pts)  # 1 x {0,1}^2, clearance moot without obstacles
+key = lambda p: [float(p[k]) for k in ("time", "cond_t", "cond_r", "limits")]
+sense = [1, 1, 1, -1]
+def dom(a, b):
+    return all(s * x <= s * y for s, x, y in zip(sense, a, b)) and any(s * x < s * y for s, x, y in zip(sense, a, b))
+nd = [p for p in pts if not any(dom(key(q), key(p)) for q in pts)]
+assert len(rows) == len(nd), (rows, nd)
+printed = {tuple(float(x) for x in r[:4]) for r in rows}
+want = {tuple(float(p[k]) for k in ("w_time", "w_cond", "w_limits", "w_clearance")) for p in nd}
+assert printed == want, (printed, want)
+for r in rows:  # the printed numbers are the point's, to the printed digits
+    p = next(p for p in pts if tuple(float(p[k]) for k in ("w_time", "w_cond", "w_limits", "w_clearance")) == tuple(float(x) for x in r[:4]))
+    assert abs(float(r[4]) - float(p["time"])) < 0.006 and abs(float(r[7]) - float(p["limits"])) < 6e-5, (r, p)
+d = [p for p in pts if p["default"] == "1"]
+assert len(d) == 1 and d[0]["w_cond"] == "1" and d[0]["w_limits"] == "1"
+marked = [r for r in rows if "default" in r]
+assert (len(marked) == 1) == (d[0] in nd), (marked, d)
+PY
+out=$("$ZK" wall --pareto --grid 1,2/0/0/0 --rows 5-5 2>/dev/null)
+echo "$out" | grep -q '^3 weight vectors' && echo "$out" | grep -q 'default' \
+    && ok "--pareto --grid: a grid without the default gets it added" || no "--grid: $out"
+bad --pareto 1/x/1/1
+bad --pareto --grid 1/1/1
+bad --grid 1,2
+bad --pareto --json "$tmp/p.json"
+
+# --obstacles (SPEC 10.4, issue 11): three runs; run a's table is today's
+# (zk wall's, the optimizer-time column aside); the clearance report and CSV
+"$ZK" wall --obstacles --json "$tmp/obs.json" --out "$tmp/obs" > "$tmp/obs.txt" 2>/dev/null || no "zk wall --obstacles"
+[ "$(grep -c '^== run [abc]:' "$tmp/obs.txt")" -eq 3 ] && ok "--obstacles: three runs" || no "runs: $(grep '^==' "$tmp/obs.txt")"
+awk '/^== run a/ {on = 1; next} /^$/ {on = 0} on {NF--; print}' "$tmp/obs.txt" > "$tmp/obs_a.txt"
+awk '{NF--; print}' "$tmp/in.txt" | diff -q - "$tmp/obs_a.txt" > /dev/null \
+    && ok "--obstacles: run a's numbers are today's" || no "run a differs: $(head -3 "$tmp/obs_a.txt")"
+grep -q '^pose-set: [0-9]* of [0-9]* measured' "$tmp/obs.txt" && grep -q '^the criterion buys clearance in' "$tmp/obs.txt" \
+    && ok "--obstacles: the pose-set count and where the criterion buys clearance" || no "clearance report"
+python3 - "$tmp/obs.json" "$tmp/in.json" "$tmp/obs/clearance.csv" <<'PY' && ok "--obstacles: JSON (run a = today's cycles) and clearance.csv columns" || no "--obstacles JSON / CSV"
+import csv, json, sys
+d = json.load(open(sys.argv[1]))
+today = json.load(open(sys.argv[2]))
+assert sorted(d["runs"]) == ["a", "b", "c"]
+assert d["runs"]["a"]["cycles"] == today["cycles"]
+assert len(d["clearance_cycles"]) == 80 and set(d["clearance_cycles"][0]["b"]) >= {"clearance_baseline", "clearance_optimized"}
+for k in ("pose_set_cycles", "criterion_buys_cycles", "criterion_buys_time_s"):
+    assert k in d["clearance_total"], k
+rows = list(csv.DictReader(open(sys.argv[3])))
+assert list(rows[0]) == ["cycle", "row", "run", "clearance_baseline", "clearance_optimized", "time_baseline",
+                         "time_optimized", "link", "obstacle", "track_spread"], list(rows[0])
+assert len(rows) == 240 and {r["run"] for r in rows} == {"a", "b", "c"}
+b = {int(r["cycle"]): r for r in rows if r["run"] == "b"}
+for c in d["clearance_cycles"]:  # the CSV's numbers are the JSON's
+    assert abs(float(b[c["cycle"]]["clearance_optimized"]) - c["b"]["clearance_optimized"]) < 1e-8
+PY
+if tools/wall/wall-plots.sh "$tmp/obs" > "$tmp/plots2.txt" 2>&1 && grep -q clearance.png "$tmp/plots2.txt" &&
+   tools/wall/wall-plots.sh "$tmp/par" 2>&1 | grep -q pareto.png; then
+    ok "clearance.png and pareto.png are drawn"
+else
+    no "plots: $(cat "$tmp/plots2.txt")"
+fi
+bad --obstacles --sweep-time-weight 1,2
+
+# --pareto through zkd (fresh request ids per weight vector): the same set
+NS2=zk-wallp-$$
+trap 'cleanup; zk_netns_down "$NS2"' EXIT
+if [ "$(id -u)" -eq 0 ] && zk_netns_up "$NS2"; then
+    ip netns exec "$NS2" "$ZKD" --lcm-url "$URL" --log-level warn 2>/dev/null &
+    zpid=$!
+    sleep 0.3
+    a=$(ip netns exec "$NS2" timeout 60 "$ZK" wall --lcm "$URL" --rows 5-5 --pareto 0,1 2>/dev/null)
+    [ -n "$a" ] && [ "$a" = "$(cat "$tmp/par.txt")" ] && ok "--pareto through zkd equals the in-process set" || no "LCM pareto: $a"
+    kill -TERM "$zpid"; zk_wait_bounded "$zpid" 10 "zkd on SIGTERM" || no "zkd did not stop cleanly"
+else
+    no "the LCM --pareto needs root and a network namespace"
+fi
