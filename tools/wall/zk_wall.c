@@ -460,7 +460,7 @@ static int zk__trace(void *ctx, int k, const double *t, double f)
     fprintf(tr->f, "%d", k);
     for (int g = 0; g < tr->G; g++) fprintf(tr->f, ",%.6f", t[g]);
     fprintf(tr->f, ",%.6f", f >= ZK_INFEASIBLE_LOSS ? NAN : f);
-    for (int j = 0; j < ZK_NCRIT; j++) fprintf(tr->f, ",%.6f", crit[j]);
+    for (int j = 0; j < ZK_NCRIT_BASE; j++) fprintf(tr->f, ",%.6f", crit[j]);
     fputc('\n', tr->f);
     return 0;
 }
