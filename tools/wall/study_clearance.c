@@ -95,6 +95,19 @@ void zk_clr_report(FILE *out, const zk_clr_study_t *s)
     for (int k = 0; k < s->n; k++)
         if (zk__in_rows(s, k)) zk__agg_add(&wall, s, k);
     zk__agg_line(out, "wall", &wall);
+    /* the per-row least is mostly one pose-set value: the mean says more */
+    fprintf(out, "%-6s", "mean");
+    for (int r = 0; r < ZK_CLR_RUNS; r++)
+        for (int o = 0; o < 2; o++) {
+            double sum = 0;
+            int n = 0;
+            for (int k = 0; k < s->n; k++) {
+                double v = o ? s->run[r][k].clr_o : s->run[r][k].clr_b;
+                if (zk__in_rows(s, k) && !isnan(v)) sum += v, n++;
+            }
+            fprintf(out, " %8.4f", n ? sum / n : NAN);
+        }
+    fprintf(out, "   (of the cycles' least clearance)\n");
     /* collisions: cycles whose least clearance is at or below 0 */
     for (int r = 0; r < ZK_CLR_RUNS; r++) {
         int nb = 0, no = 0;
