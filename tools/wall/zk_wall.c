@@ -635,7 +635,7 @@ int zk_cmd_wall(int argc, char **argv)
     zk_cli_t c = {.cmd = "wall"};
     zk__study_t *s = calloc(1, sizeof *s);
     if (!s) zk_cli_die(&c, "out of memory");
-    double weights[ZK_JOB_MAX_WEIGHTS], bounds[2];
+    double weights[ZK_JOB_MAX_WEIGHTS] = {1, 1, 1, 1, 1, 1}, bounds[2];
     int nweights = 0, max_feval = 0, interp = 0, seen_feval = 0, seen_interp = 0, nbounds = 0;
     const char *job = NULL, *rows = NULL, *json = NULL, *slice = NULL;
     double sweep[16], step = 0.05;
