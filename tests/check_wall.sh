@@ -166,3 +166,19 @@ if [ "$(id -u)" -eq 0 ] && zk_netns_up "$NS2"; then
 else
     no "the LCM --pareto needs root and a network namespace"
 fi
+
+# --obstacles --write-requests: run b's requests carry their cycle's
+# obstacles (SPEC 10.4: 13 to 22 boxes) and replay to run b's answer
+"$ZK" wall --obstacles --rows 5-5 --write-requests "$tmp/oreq" --json "$tmp/oreq.json" > /dev/null 2>&1 || no "--obstacles --write-requests"
+python3 - "$tmp/oreq" "$tmp/oreq.json" <("$ZK" optimize "$tmp/oreq/cycle_37.json") <<'PY' && ok "--obstacles --write-requests: the obstacles in every request, cycle 37 replays to run b's t" || no "--obstacles requests"
+import glob, json, sys
+files = sorted(glob.glob(sys.argv[1] + "/cycle_*.json"))
+assert len(files) == 40, len(files)
+for f in files:
+    n = len(json.load(open(f)).get("obstacles", []))
+    assert 13 <= n <= 22, (f, n)
+b = [c for c in json.load(open(sys.argv[2]))["runs"]["b"]["cycles"] if c["cycle"] == 37][0]
+r = json.load(open(sys.argv[3]))
+assert r["solutions"] == b["t_optimized"], (r["solutions"], b["t_optimized"])
+assert r["clearance"] > 0
+PY
