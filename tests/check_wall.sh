@@ -162,6 +162,18 @@ if [ "$(id -u)" -eq 0 ] && zk_netns_up "$NS2"; then
     sleep 0.3
     a=$(ip netns exec "$NS2" timeout 60 "$ZK" wall --lcm "$URL" --rows 5-5 --pareto 0,1 2>/dev/null)
     [ -n "$a" ] && [ "$a" = "$(cat "$tmp/par.txt")" ] && ok "--pareto through zkd equals the in-process set" || no "LCM pareto: $a"
+    # the clearance study through zkd: the obstacles travel on the wire
+    ip netns exec "$NS2" timeout 60 "$ZK" wall --lcm "$URL" --rows 5-5 --obstacles --json "$tmp/olcm.json" > /dev/null 2>&1
+    "$ZK" wall --rows 5-5 --obstacles --json "$tmp/oin.json" > /dev/null 2>&1
+    python3 - "$tmp/oin.json" "$tmp/olcm.json" <<'PY' && ok "--obstacles through zkd equals the in-process study" || no "LCM --obstacles differs"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+for d in (a, b):
+    for r in d["runs"].values():
+        r["total"].pop("optimizer_s")
+assert a == b
+assert a["clearance_total"]["b"]["clearance_optimized"] > 0
+PY
     kill -TERM "$zpid"; zk_wait_bounded "$zpid" 10 "zkd on SIGTERM" || no "zkd did not stop cleanly"
 else
     no "the LCM --pareto needs root and a network namespace"
