@@ -96,7 +96,9 @@ $(LCMGEN_C)/.stamp: $(LCM_TYPES)
 	$(LCM_GEN) -c --c-cpath $(LCMGEN_C) --c-hpath $(LCMGEN_C) $(LCM_TYPES)
 	$(LCM_GEN) -p --ppath $(B)/lcmgen/python $(LCM_TYPES)
 	@touch $@
-$(LCMGEN_SRC): $(LCMGEN_C)/.stamp
+# the empty recipe makes make look at the regenerated files again (without
+# it a changed .lcm left the old objects in place)
+$(LCMGEN_SRC): $(LCMGEN_C)/.stamp ;
 $(B)/obj/lcmgen/%.o: $(LCMGEN_C)/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -std=c11 -O2 -g -w -c $< -o $@
