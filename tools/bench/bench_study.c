@@ -7,6 +7,7 @@
 #define _GNU_SOURCE
 #include "bench/bench.h"
 #include "common/clock.h"
+#include "common/stats.h"
 #include "jobs/job.h"
 
 #include <glob.h>
@@ -27,9 +28,10 @@ typedef struct zk__bs_t {
     int n;                       /* cycles */
     zk_request_t *req[2];        /* without / with obstacles, chained on their answers */
     zk_request_t scratch;
-    zk_workspace_t ws;
+    zk_workspace_t ws, ws2[2];  /* ws2: the loss cycle prepared without / with */
     zk_response_t resp;
-    double t_mid[ZK_MAX_GROUPS];
+    double t_mid[2][ZK_MAX_GROUPS];
+    zk_request_t r37[2];
     zk_box_t boxes[ZK_MAX_OBSTACLES];
     int n_boxes;
     double path[ZK_MAX_PATH][ZK_NJ];
@@ -67,9 +69,34 @@ static double zk__clearance_call(void *c, long i)
 static double zk__loss_call(void *c, long i)
 {
     zk__bs_t *b = c;
+    zk_workspace_t *ws = &b->ws2[b->which];
     double crit[ZK_NCRIT], t[ZK_MAX_GROUPS];
-    for (int g = 0; g < b->ws.plan.n_groups; g++) t[g] = b->t_mid[g] + 1e-4 * (double)(i & 7);
-    return zk_loss_at(&b->ws, t, crit, NULL);
+    for (int g = 0; g < ws->plan.n_groups; g++) t[g] = b->t_mid[b->which][g] + 1e-4 * (double)(i & 7);
+    return zk_loss_at(ws, t, crit, NULL);
+}
+
+/* The medians of fn without (which = 0) and with (1) obstacles, their
+ * batches alternating: the shared machine's load drifts, and a ratio of
+ * two runs minutes apart would measure the drift. */
+static void zk__paired(zk__bs_t *b, double (*fn)(void *, long), long batch, int reps, zk_bench_result_t out[2])
+{
+    double *per[2] = {calloc((size_t)reps, sizeof(double)), calloc((size_t)reps, sizeof(double))};
+    if (!per[0] || !per[1]) zk_bench_fail("study: out of memory");
+    for (int w = 0; w < 2; w++) {
+        b->which = w;
+        zk_bench_run(fn, b, batch, 1); /* warm-up */
+    }
+    for (int r = 0; r < reps; r++)
+        for (int w = 0; w < 2; w++) {
+            b->which = w;
+            per[w][r] = zk_bench_run(fn, b, batch, 1).median_ns;
+        }
+    for (int w = 0; w < 2; w++) {
+        zk_stats_sort(per[w], (size_t)reps);
+        out[w] = (zk_bench_result_t){zk_percentile_sorted(per[w], (size_t)reps, 50), per[w][0], per[w][reps - 1],
+                                     batch * reps};
+        free(per[w]);
+    }
 }
 
 static double zk__optimize_call(void *c, long i)
@@ -82,9 +109,10 @@ static double zk__optimize_call(void *c, long i)
 
 static void zk__prepare_cycle(zk__bs_t *b, int with)
 {
-    b->scratch = b->req[with][ZK__CYC - 1];
-    if (zk_optimize_prepare(&b->m, &b->scratch, &b->ws, &b->resp) != ZK_OK) zk_bench_fail(b->resp.message);
-    for (int g = 0; g < b->ws.plan.n_groups; g++) b->t_mid[g] = 0.5 * (b->ws.box[g].lo + b->ws.box[g].hi);
+    zk_workspace_t *ws = &b->ws2[with];
+    b->r37[with] = b->req[with][ZK__CYC - 1]; /* the workspace keeps a pointer to it */
+    if (zk_optimize_prepare(&b->m, &b->r37[with], ws, &b->resp) != ZK_OK) zk_bench_fail(b->resp.message);
+    for (int g = 0; g < ws->plan.n_groups; g++) b->t_mid[with][g] = 0.5 * (ws->box[g].lo + ws->box[g].hi);
 }
 
 /* One shipped job end to end: check, the baseline chain and the optimized
@@ -157,6 +185,14 @@ void zk_bench_study(long calls)
     long fe[2] = {0, 0};
     double wall_s[2];
     for (int w = 0; w < 2; w++) wall_s[w] = zk__chain(b, &b->job, w, b->req[w], &fe[w]);
+    /* the whole wall: the median of 5 runs each way, alternating */
+    double ws_runs[2][5];
+    for (int r = 0; r < 5; r++)
+        for (int w = 0; w < 2; w++) {
+            long unused = 0;
+            ws_runs[w][r] = zk__chain(b, &b->job, w, NULL, &unused);
+        }
+    for (int w = 0; w < 2; w++) wall_s[w] = zk_percentile(ws_runs[w], 5, 50);
     int omin = ZK_MAX_OBSTACLES, omax = 0;
     for (int c = 0; c < b->n; c++) {
         omin = b->req[1][c].n_obstacles < omin ? b->req[1][c].n_obstacles : omin;
@@ -184,23 +220,18 @@ void zk_bench_study(long calls)
     zk_bench_result_t lr[2];
     batch = calls / reps / 40;
     if (batch < 1) batch = 1;
-    for (int w = 0; w < 2; w++) {
-        zk__prepare_cycle(b, w);
-        lr[w] = zk_bench_run(zk__loss_call, b, batch, reps);
-    }
+    for (int w = 0; w < 2; w++) zk__prepare_cycle(b, w);
+    zk__paired(b, zk__loss_call, batch, reps, lr);
     snprintf(name, sizeof name, "loss evaluation, cycle %d, with obstacles", ZK__CYC);
     zk_bench_print(name, &lr[1], 0);
     printf("    without %.1f ns: %.2fx  (target <= 2x) %s\n", lr[0].median_ns, lr[1].median_ns / lr[0].median_ns,
            lr[1].median_ns <= 2 * lr[0].median_ns ? "ok" : "MISSED");
     /* one optimization at 50 evaluations, over the 80 requests */
     zk_bench_result_t orr[2];
-    for (int w = 0; w < 2; w++) {
-        b->which = w;
-        orr[w] = zk_bench_run(zk__optimize_call, b, b->n / 2, 5);
-    }
+    zk__paired(b, zk__optimize_call, b->n / 2, 5, orr);
     zk_bench_print("zk_optimize at 50 evaluations, with obstacles", &orr[1], 3e6);
     printf("    without %.1f ns: %.2fx\n", orr[0].median_ns, orr[1].median_ns / orr[0].median_ns);
-    printf("  %-44s %9.1f ms  (%ld evaluations)  <= 500 ms %s\n", "the whole wall in-process, with obstacles",
+    printf("  %-44s %9.1f ms  (%ld evaluations, median of 5)  <= 500 ms %s\n", "the whole wall in-process, with obstacles",
            1e3 * wall_s[1], fe[1], wall_s[1] <= 0.5 ? "ok" : "MISSED");
     printf("    without %.1f ms (%ld evaluations): %.2fx\n", 1e3 * wall_s[0], fe[0], wall_s[1] / wall_s[0]);
     /* the shipped jobs end to end (the source tree's jobs/, make bench runs there) */
