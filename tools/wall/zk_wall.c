@@ -13,6 +13,8 @@
 #include "common/json_io.h"
 #include "lcm/lcm_client.h"
 #include "jobs/job.h"
+#include "wall/pareto.h"
+#include "wall/study_clearance.h"
 
 #include <errno.h>
 #include <math.h>
@@ -34,6 +36,10 @@ typedef struct zk__cycle_t {
     int fevals, status;
     double opt_s;
     int n_path_opt, n_path_base;
+    double clr_base, clr_opt;          /* least clearance (NaN without obstacles) */
+    int clr_link, clr_obstacle;        /* where the optimized path's is (-1: none) */
+    double spread;                     /* --obstacles: the track spread of it (NaN: not measured) */
+    int n_spread;
 } zk__cycle_t;
 
 typedef struct zk__study_t {
@@ -43,6 +49,12 @@ typedef struct zk__study_t {
     const char *lcm_url, *write_dir, *out_dir;
     zk__cycle_t *cyc;               /* job.n_cycles */
     int n;                          /* cycles run */
+    int quiet;                      /* no per-cycle progress (--pareto has its own) */
+    /* --obstacles' three runs: measure: a run without obstacles measured
+     * against them afterwards; spread: the track spread of each optimized
+     * request's least clearance */
+    int measure, spread;
+    zk_request_t req3;
     /* scratch */
     zk_request_t req, req2;
     zk_workspace_t ws;
@@ -91,6 +103,39 @@ static void zk__progress(int done, int total, double t0)
         if (done == total) fputc('\n', stderr);
     } else if (done % 10 == 0 || done == total) {
         fprintf(stderr, "zk wall: %d/%d cycles, %.1f s\n", done, total, zk_clock_now() - t0);
+    }
+}
+
+/* The least clearance of r's path at t against the cycle's obstacles
+ * (r was run without them: the same path, measured). */
+static double zk__measure(zk_cli_t *c, zk__study_t *s, int k, const zk_request_t *r, const double *t, int *link,
+                          int *obstacle)
+{
+    s->req3 = *r;
+    s->req3.n_obstacles = zk_job_obstacles(&s->job, k, s->req3.obstacles, ZK_MAX_OBSTACLES);
+    if (s->req3.n_obstacles > ZK_MAX_OBSTACLES) zk_cli_die(c, "cycle %d: more than %d obstacles", k, ZK_MAX_OBSTACLES);
+    if (zk_optimize_prepare(&c->model, &s->req3, &s->ws, &s->resp) != ZK_OK)
+        zk_cli_die(c, "cycle %d (measured against the obstacles): %s", k, s->resp.message);
+    zk_response_at(&s->ws, t, &s->resp);
+    if (link) *link = s->resp.clearance_link;
+    if (obstacle) *obstacle = s->resp.clearance_obstacle;
+    return s->resp.clearance;
+}
+
+/* --obstacles' additions after both chains of cycle k (s->req and s->req2
+ * still hold its requests). */
+static void zk__clearance_extras(zk_cli_t *c, zk__study_t *s, int k, zk__cycle_t *cy)
+{
+    cy->spread = NAN;
+    cy->n_spread = 0;
+    if (s->measure) {
+        cy->clr_opt = zk__measure(c, s, k, &s->req, cy->t_opt, &cy->clr_link, &cy->clr_obstacle);
+        if (cy->infeasible_base >= 0) cy->clr_base = zk__measure(c, s, k, &s->req2, cy->t_base, NULL, NULL);
+    }
+    if (s->spread) {
+        if (zk_optimize_prepare(&c->model, &s->req, &s->ws, &s->resp) != ZK_OK)
+            zk_cli_die(c, "cycle %d: %s", k, s->resp.message);
+        zk_clr_track_spread(&s->ws, &s->resp, &cy->spread, &cy->n_spread);
     }
 }
 
@@ -153,6 +198,9 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
         cy->fevals = s->resp.fevals;
         cy->status = s->resp.status;
         cy->n_path_opt = s->resp.n_path;
+        cy->clr_opt = s->resp.has_clearance ? s->resp.clearance : NAN;
+        cy->clr_link = s->resp.has_clearance ? s->resp.clearance_link : -1;
+        cy->clr_obstacle = s->resp.has_clearance ? s->resp.clearance_obstacle : -1;
         s->path_opt[k - 1] = zk__keep_path(c, &s->resp);
         memcpy(prev_opt, s->path_opt[k - 1][cy->n_path_opt - 1], sizeof prev_opt);
         s->n = k;
@@ -171,7 +219,9 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
             cy->n_path_base = 0;
             s->path_base[k - 1] = NULL;
             base_broken = 1;
-            zk__progress(k, last, t0);
+            cy->clr_base = NAN;
+            zk__clearance_extras(c, s, k, cy);
+            if (!s->quiet) zk__progress(k, last, t0);
             continue;
         }
         zk_job_baseline(&s->job, k, s->ws.box, cy->t_base);
@@ -181,10 +231,12 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
         cy->infeasible_base = s->resp.infeasible;
         cy->travel_base = zk__travel(&s->resp);
         cy->n_path_base = s->resp.n_path;
+        cy->clr_base = s->resp.has_clearance ? s->resp.clearance : NAN;
         s->path_base[k - 1] = zk__keep_path(c, &s->resp);
         memcpy(prev_base, s->path_base[k - 1][cy->n_path_base - 1], sizeof prev_base);
         base_broken = cy->infeasible_base != 0;
-        zk__progress(k, last, t0);
+        zk__clearance_extras(c, s, k, cy);
+        if (!s->quiet) zk__progress(k, last, t0);
     }
     if (s->lcm_url) zk_lcm_client_close(&cl);
 }
@@ -194,6 +246,7 @@ typedef struct zk__sum_t {
     double time_b, time_o, loss_b, loss_o, ct, cr, travel_b, travel_o, opt_s;
     double dmin, dsum;
     int dn, fevals, infeasible, infeasible_base;
+    double lim, clr_b, clr_o; /* least limit distance, least clearances (NaN: none) */
 } zk__sum_t;
 
 /* A cycle without a feasible baseline path is counted and left out of
@@ -219,6 +272,11 @@ static void zk__add(zk__sum_t *a, const zk__cycle_t *cy, int dist_from)
     a->opt_s += cy->opt_s;
     a->fevals += cy->fevals;
     a->infeasible += cy->infeasible_opt > 0;
+    /* criteria 4 and 5 are 1 / the least normalized limit distance */
+    double lim = 1 / fmax(cy->crit_opt[ZK_CRIT_LIMITS], cy->crit_opt[ZK_CRIT_TRACK]);
+    a->lim = a->n == 1 ? lim : fmin(a->lim, lim);
+    a->clr_b = a->n == 1 ? cy->clr_base : fmin(a->clr_b, cy->clr_base);
+    a->clr_o = a->n == 1 ? cy->clr_opt : fmin(a->clr_o, cy->clr_opt);
     if (cy->info.row >= dist_from) {
         double d = fabs(cy->t_opt[cy->info.g_lay] - cy->info.place[0]);
         a->dmin = a->dn ? fmin(a->dmin, d) : d;
@@ -266,10 +324,10 @@ static void zk__summary(const zk__study_t *s, zk__sum_t *tot, FILE *out)
                 tot->infeasible_base);
 }
 
-static void zk__write_json(zk_cli_t *c, const zk__study_t *s, const zk__sum_t *tot, const char *path)
+/* The members "cycles" and "total" of the study's JSON object. */
+static void zk__json_body(FILE *f, const zk__study_t *s, const zk__sum_t *tot)
 {
-    FILE *f = zk_open_or_die(c->name, path);
-    fprintf(f, "{\"cycles\": [");
+    fprintf(f, "\"cycles\": [");
     int first = 1;
     for (int k = 0; k < s->n; k++) {
         const zk__cycle_t *cy = &s->cyc[k];
@@ -299,7 +357,15 @@ static void zk__write_json(zk_cli_t *c, const zk__study_t *s, const zk__sum_t *t
             tot->time_b, tot->time_o, tot->loss_b, tot->loss_o, tot->ct, tot->cr, tot->dmin,
             tot->dn ? tot->dsum / tot->dn : 0, tot->travel_b, tot->travel_o, tot->fevals, tot->opt_s);
     if (tot->infeasible_base) fprintf(f, ", \"infeasible_baseline_cycles\": %d", tot->infeasible_base);
-    fprintf(f, "}}\n");
+    fputc('}', f);
+}
+
+static void zk__write_json(zk_cli_t *c, const zk__study_t *s, const zk__sum_t *tot, const char *path)
+{
+    FILE *f = zk_open_or_die(c->name, path);
+    fputc('{', f);
+    zk__json_body(f, s, tot);
+    fprintf(f, "}\n");
     zk_close_or_die(c->name, f, f == stdout ? "stdout" : path);
 }
 
@@ -447,6 +513,123 @@ static void zk__study_free(zk__study_t *s)
     free(s);
 }
 
+/* --obstacles: the three runs of the clearance study (SPEC 10.4), their
+ * tables in the order a, b, c, and the report of study_clearance.c. Run b
+ * (the job's weights with the obstacles) goes last, so --out's CSVs,
+ * --write-requests, --slice and --progress are of it. */
+static void zk__clearance_study(zk_cli_t *c, zk__study_t *s, const char *json)
+{
+    static const char *const name[ZK_CLR_RUNS] = {"a", "b", "c"};
+    static const char *const title[ZK_CLR_RUNS] = {
+        "run a: without obstacles (today's numbers; its paths measured against the obstacles afterwards)",
+        "run b: with obstacles, criterion 6 weighted",
+        "run c: with obstacles, criterion 6 weighted 0 (clearance only as the hard constraint)"};
+    static const int order[ZK_CLR_RUNS] = {0, 2, 1};
+    zk_job_t *J = &s->job;
+    for (int j = J->n_weights; j < 6; j++) J->weights[j] = 1; /* the defaults of the missing ones */
+    J->n_weights = 6;
+    double w6 = J->weights[5];
+    zk_clr_study_t cs = {.n = zk__last_cycle(J, s->row_hi), .row_lo = s->row_lo, .row_hi = s->row_hi};
+    const char *write_dir = s->write_dir;
+    char *table[ZK_CLR_RUNS] = {NULL, NULL, NULL};
+    size_t tlen[ZK_CLR_RUNS];
+    FILE *jf = json ? zk_open_or_die(c->name, json) : NULL;
+    if (jf) fprintf(jf, "{\"runs\": {");
+    for (int i = 0; i < ZK_CLR_RUNS; i++) {
+        int r = order[i];
+        cs.run[r] = calloc((size_t)(cs.n > 0 ? cs.n : 1), sizeof *cs.run[r]);
+        FILE *t = open_memstream(&table[r], &tlen[r]);
+        if (!cs.run[r] || !t) zk_cli_die(c, "out of memory");
+        s->obstacles = r > 0;
+        s->measure = r == 0;
+        s->spread = r == 1;
+        J->weights[5] = r == 2 ? 0 : w6;
+        s->write_dir = r == 1 ? write_dir : NULL;
+        zk__run(c, s);
+        fprintf(t, "%s== %s", r ? "\n" : "", title[r]);
+        if (r == 1) fprintf(t, " %g", w6);
+        fputc('\n', t);
+        zk__sum_t tot;
+        zk__summary(s, &tot, t);
+        fclose(t);
+        if (jf) {
+            fprintf(jf, "%s\"%s\": {", i ? ",\n" : "", name[r]);
+            zk__json_body(jf, s, &tot);
+            fputc('}', jf);
+        }
+        for (int k = 0; k < cs.n; k++) {
+            const zk__cycle_t *cy = &s->cyc[k];
+            cs.run[r][k] = (zk_clr_cycle_t){cy->info.cycle, cy->info.row, cy->crit_base[ZK_CRIT_TIME],
+                                            cy->crit_opt[ZK_CRIT_TIME], cy->loss_base, cy->loss_opt, cy->clr_base,
+                                            cy->clr_opt, cy->clr_link, cy->clr_obstacle, cy->infeasible_base,
+                                            cy->infeasible_opt, cy->spread, cy->n_spread};
+        }
+    }
+    s->measure = s->spread = 0;
+    s->write_dir = write_dir;
+    for (int r = 0; r < ZK_CLR_RUNS; r++) {
+        fwrite(table[r], 1, tlen[r], stdout);
+        free(table[r]);
+    }
+    zk_clr_report(stdout, &cs);
+    if (jf) {
+        fprintf(jf, "},\n ");
+        zk_clr_json(jf, &cs);
+        fprintf(jf, "}\n");
+        zk_close_or_die(c->name, jf, jf == stdout ? "stdout" : json);
+    }
+    if (s->out_dir) {
+        char path[1024];
+        snprintf(path, sizeof path, "%s/clearance.csv", s->out_dir);
+        FILE *f = zk_open_or_die(c->name, path);
+        zk_clr_csv(f, &cs);
+        zk_close_or_die(c->name, f, path);
+        zk__write_csv(c, s);
+    }
+    for (int r = 0; r < ZK_CLR_RUNS; r++) free(cs.run[r]);
+}
+
+/* --pareto: one study per weight vector of the grid (tools/wall/pareto.c). */
+typedef struct zk__pareto_ctx_t {
+    zk_cli_t *c;
+    zk__study_t *s;
+} zk__pareto_ctx_t;
+
+static int zk__pareto_run(void *ctx, const double coef[6], double obj[ZK_PARETO_OBJ])
+{
+    zk__pareto_ctx_t *p = ctx;
+    for (int j = 0; j < 6; j++) p->s->job.weights[j] = coef[j];
+    p->s->job.n_weights = 6;
+    zk__run(p->c, p->s);
+    zk__sum_t tot;
+    zk__summary(p->s, &tot, NULL);
+    obj[ZK_PARETO_OBJ_TIME] = tot.time_o;
+    obj[ZK_PARETO_OBJ_COND_T] = tot.ct;
+    obj[ZK_PARETO_OBJ_COND_R] = tot.cr;
+    obj[ZK_PARETO_OBJ_LIMITS] = tot.lim;
+    obj[ZK_PARETO_OBJ_CLEARANCE] = tot.clr_o;
+    return tot.infeasible;
+}
+
+static void zk__pareto(zk_cli_t *c, zk__study_t *s, const char *grid, int obstacles)
+{
+    zk_pareto_grid_t g;
+    char err[200];
+    if (zk_pareto_grid_parse(grid, &g, err, sizeof err)) zk_cli_die(c, "--pareto: '%s': %s", grid, err);
+    FILE *csv = NULL;
+    char path[1024];
+    if (s->out_dir) {
+        snprintf(path, sizeof path, "%s/pareto.csv", s->out_dir);
+        csv = zk_open_or_die(c->name, path);
+    }
+    s->quiet = 1;
+    zk__pareto_ctx_t p = {c, s};
+    if (zk_pareto_study(&g, obstacles, zk__last_cycle(&s->job, s->row_hi), s->job.max_feval, zk__pareto_run, &p,
+                        stdout, csv, err, sizeof err))
+        zk_cli_die(c, "--pareto: %s", err);
+    if (csv) zk_close_or_die(c->name, csv, path);
+}
+
 int zk_cmd_wall(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "wall"};
@@ -456,10 +639,12 @@ int zk_cmd_wall(int argc, char **argv)
     int nweights = 0, max_feval = 0, interp = 0, seen_feval = 0, seen_interp = 0, nbounds = 0;
     const char *job = NULL, *rows = NULL, *json = NULL, *slice = NULL;
     double sweep[16], step = 0.05;
-    int nsweep = 0, prog_c = 0;
+    int nsweep = 0, prog_c = 0, pareto = 0, obstacles = 0;
+    const char *grid = NULL;
     const zk_opt_t opts[] = {
         ZK_O_STR("--job", &job, "FILE", "the job file (SPEC 11); default the shipped section-8 job"),
-        ZK_O_FLAG("--obstacles", &s->obstacles, "send each cycle's obstacles (SPEC 11.2) even when the job does not ask"),
+        ZK_O_FLAG("--obstacles", &obstacles, "the cell's obstacles (SPEC 10.4, 11.2): three runs (a: none, b: with "
+                  "criterion 6, c: it weighted 0) and the clearance report; with --pareto: the grid with them"),
         ZK_O_STR("--lcm-url", &s->lcm_url, "URL", "run the optimizer in a zkd at URL (default: in-process)",
                  .alias = "--lcm"),
         ZK_O_LIST("--weights", weights, "w1,..,w5[,w6]", "the criteria coefficients (SPEC 5, 10.3); default the job's",
@@ -479,6 +664,10 @@ int zk_cmd_wall(int argc, char **argv)
         ZK_O_STR("--slice", &slice, "CYCLE,G1,G2", "DIR/slice.csv: the loss over two groups' track values (or CYCLE G1 G2)"),
         ZK_O_DBL("--step", &step, "S", "the --slice grid step; default 0.05", 0.001, 1),
         ZK_O_INT("--progress", &prog_c, "CYCLE", "DIR/progress.csv: the optimizer's trace for one cycle", 1, 1000000),
+        ZK_O_FLAG("--pareto", &pareto, "one study per weight vector of a grid (--grid, or GRID after --pareto): "
+                  "the non-dominated set; DIR/pareto.csv"),
+        ZK_O_STR("--grid", &grid, "T/C/L/K", "the --pareto grid: weight lists for time/conditioning/limit "
+                 "distance/clearance; default " ZK_PARETO_DEFAULT_GRID),
         ZK_O_END};
     zk_cli_parse(&c, argc, argv, NULL,
                  "The wall study of SPEC 8 for a job (SPEC 11; --job FILE, default the shipped\n"
@@ -493,7 +682,13 @@ int zk_cmd_wall(int argc, char **argv)
         slice = slice_buf;
         c.npos = 0;
     }
+    /* --pareto GRID: the grid as the one positional */
+    if (pareto && !grid && c.npos == 1) {
+        grid = c.pos[0];
+        c.npos = 0;
+    }
     if (c.npos) zk_cli_die(&c, "takes no positional arguments (see zk wall --help)");
+    if (grid && !pareto) zk_cli_die(&c, "--grid needs --pareto");
     zk_cli_model(&c);
     char msg[ZK_MSG_MAX];
     if (job ? zk_job_load(job, &s->job, msg, sizeof msg) : zk_job_section8(&s->job, msg, sizeof msg))
@@ -511,7 +706,7 @@ int zk_cmd_wall(int argc, char **argv)
         J->bounds[0] = bounds[0];
         J->bounds[1] = bounds[1];
     }
-    s->obstacles = s->obstacles || J->obstacles;
+    s->obstacles = obstacles || J->obstacles;
     s->row_lo = 1;
     s->row_hi = J->rows;
     if (rows) {
@@ -545,6 +740,15 @@ int zk_cmd_wall(int argc, char **argv)
     if (s->out_dir && mkdir(s->out_dir, 0777) && errno != EEXIST)
         zk_cli_die(&c, "%s: %s", s->out_dir, strerror(errno));
     zk__sum_t tot;
+    if (pareto) {
+        if (nsweep || slice || prog_c || json || s->write_dir)
+            zk_cli_die(&c, "--pareto runs alone (not with --sweep-time-weight, --slice, --progress, --json, --write-requests)");
+        zk__pareto(&c, s, grid ? grid : ZK_PARETO_DEFAULT_GRID, s->obstacles);
+        zk__study_free(s);
+        zk_cli_done(&c);
+        return 0;
+    }
+    if (nsweep && obstacles) zk_cli_die(&c, "--obstacles does not go with --sweep-time-weight");
     if (nsweep) {
         printf("%-8s %9s %9s %8s %8s %8s %10s\n", "w_time", "time_b", "time_o", "change", "cond_t", "cond_r", "loss_o");
         for (int i = 0; i < nsweep; i++) {
@@ -558,10 +762,14 @@ int zk_cmd_wall(int argc, char **argv)
         zk_cli_done(&c);
         return 0;
     }
-    zk__run(&c, s);
-    zk__summary(s, &tot, stdout);
-    if (json) zk__write_json(&c, s, &tot, json);
-    if (s->out_dir) zk__write_csv(&c, s);
+    if (obstacles) {
+        zk__clearance_study(&c, s, json);
+    } else {
+        zk__run(&c, s);
+        zk__summary(s, &tot, stdout);
+        if (json) zk__write_json(&c, s, &tot, json);
+        if (s->out_dir) zk__write_csv(&c, s);
+    }
     if (sl[0]) zk__slice(&c, s, sl[0], sl[1], sl[2], step);
     if (prog_c) zk__progress_csv(&c, s, prog_c);
     zk__study_free(s);
