@@ -45,6 +45,13 @@ zk_status zk_box_prepare(const zk_obstacle_t *o, zk_box_t *out, char *msg, size_
             zk__sb_str(&sb, "non-finite number");
             return ZK_ENONFINITE;
         }
+    for (int i = 0; i < 3; i++)
+        if (!(fabs(o->c[i]) <= ZK_MAX_OBSTACLE_EXTENT)) {
+            zk__box_field(&sb, ZK_ERANGE, "centre", i);
+            zk__sb_num(&sb, o->c[i]);
+            zk__sb_str(&sb, " m outside [-1000, 1000]");
+            return ZK_ERANGE;
+        }
     for (int i = 0; i < 3; i++) {
         if (!isfinite(o->h[i])) {
             zk__box_field(&sb, ZK_ENONFINITE, "half_extents", i);
@@ -55,6 +62,12 @@ zk_status zk_box_prepare(const zk_obstacle_t *o, zk_box_t *out, char *msg, size_
             zk__box_field(&sb, ZK_ERANGE, "half_extents", i);
             zk__sb_num(&sb, o->h[i]);
             zk__sb_str(&sb, " must be > 0");
+            return ZK_ERANGE;
+        }
+        if (!(o->h[i] <= ZK_MAX_OBSTACLE_EXTENT)) {
+            zk__box_field(&sb, ZK_ERANGE, "half_extents", i);
+            zk__sb_num(&sb, o->h[i]);
+            zk__sb_str(&sb, " m exceeds 1000");
             return ZK_ERANGE;
         }
     }

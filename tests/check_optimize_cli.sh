@@ -326,6 +326,11 @@ bad "7 weights" "criteria_coefficients: 7 values, want 5 or 6" 2 $ZK optimize "$
 # JSON has no NaN or infinity: a number beyond a double is the decoder's error
 sed 's/\[0.7, -1.6, 0.075, 0.5, 0.6, 0.075,/[0.7, -1.6, 1.8e308, 0.5, 0.6, 0.075,/' "$tmp/obst.json" > "$tmp/bad_huge.json"
 bad "an obstacle's centre of 1.8e308" "real number overflow near '1.8e308'" 2 $ZK optimize "$tmp/bad_huge.json"
+# finite but absurd: refused by validation before a distance overflows
+sed 's/\[0.7, -1.6, 0.075, 0.5, 0.6, 0.075,/[0.7, -1.6, 1.7e308, 0.5, 0.6, 0.075,/' "$tmp/obst.json" > "$tmp/bad_far.json"
+bad "an obstacle's centre of 1.7e308" "obstacles[1]: centre[2]: 1.7e+308 m outside [-1000, 1000]" 2 $ZK optimize "$tmp/bad_far.json"
+sed 's/\[0.7, -1.6, 0.075, 0.5, 0.6, 0.075,/[0.7, -1.6, 0.075, 0.5, 1e200, 0.075,/' "$tmp/obst.json" > "$tmp/bad_vast.json"
+bad "an obstacle's half extent of 1e200" "obstacles[1]: half_extents[1]: 1e+200 m exceeds 1000" 2 $ZK optimize "$tmp/bad_vast.json"
 for b in flat negative quat; do
     bad "obstacle $b: refused by validation, naming obstacles[1]" "obstacles[1]" 2 $ZK optimize "$tmp/bad_$b.json"
 done

@@ -516,6 +516,13 @@ static void test_box_prepare(void **st)
     expect_bad(&o, ZK_ERANGE, "half_extents[0]: 0 must be > 0");
     o = ok; o.h[1] = -0.1;
     expect_bad(&o, ZK_ERANGE, "half_extents[1]: -0.1 must be > 0");
+    /* finite but absurd: refused before a distance could overflow */
+    o = ok; o.c[0] = 1.7e308;
+    expect_bad(&o, ZK_ERANGE, "centre[0]: 1.7e+308 m outside [-1000, 1000]");
+    o = ok; o.h[2] = 1e200;
+    expect_bad(&o, ZK_ERANGE, "half_extents[2]: 1e+200 m exceeds 1000");
+    o = ok; o.c[2] = -1000; o.h[0] = 1000;
+    assert_int_equal(zk_box_prepare(&o, &b, NULL, 0), ZK_OK);
     o = ok; o.q[3] = NAN;
     expect_bad(&o, ZK_ENONFINITE, "orientation[3]: non-finite number");
     o = ok; o.q[0] = 1;

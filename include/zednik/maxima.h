@@ -34,6 +34,9 @@
 /* Clearance (SPEC 10). */
 #define ZK_NLINKS 4          /* the arm's capsules: base, lower_arm, elbow, forearm */
 #define ZK_MAX_OBSTACLES 64  /* oriented boxes per request */
+/* An obstacle's centre coordinates and half extents are within 1000 m:
+ * a cell is metres across, and larger values only overflow distances. */
+#define ZK_MAX_OBSTACLE_EXTENT 1000.0
 #define ZK_MAX_CLEARANCE_MARGIN 1.0 /* clearance_margin within [0, 1] m */
 
 #endif
