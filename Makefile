@@ -229,13 +229,102 @@ demo: deps
 	@$(MAKE) --no-print-directory all
 	@tools/scripts/demo.sh $(B)
 
-install: all
-	install -d $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/zednik \
-	  $(DESTDIR)$(PREFIX)/bin
-	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
-	install -m 644 include/zednik/*.h $(DESTDIR)$(PREFIX)/include/zednik/
-	install -m 755 $(B)/bin/zk $(B)/bin/zkd $(DESTDIR)$(PREFIX)/bin/
-	sed -e 's|@PREFIX@|$(PREFIX)|g' tools/scripts/zednik.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/zednik.pc
+# Install, uninstall, the Debian package (tools/deb/README.md: the layout
+# and how it maps to the package). DESTDIR is prepended to every path
+# (staged installs, packaging); the directories are GNU-style variables.
+# With PREFIX=/usr they are Debian's: /etc, the multiarch libdir,
+# /lib/systemd/system, python3's dist-packages.
+zk__usr = $(filter /usr,$(PREFIX))
+BINDIR ?= $(PREFIX)/bin
+LIBDIR ?= $(if $(zk__usr),/usr/lib/$(shell $(CC) -print-multiarch),$(PREFIX)/lib)
+INCLUDEDIR ?= $(PREFIX)/include
+PKGCONFIGDIR ?= $(LIBDIR)/pkgconfig
+DATADIR ?= $(PREFIX)/share/zednik
+DOCDIR ?= $(PREFIX)/share/doc/zednik
+MANDIR ?= $(PREFIX)/share/man
+SYSCONFDIR ?= $(if $(zk__usr),/etc,$(PREFIX)/etc)
+UNITDIR ?= $(if $(zk__usr),/lib/systemd/system,$(PREFIX)/lib/systemd/system)
+PYTHONDIR ?= $(PREFIX)/lib/python3/dist-packages
+ZK_VERSION = $(shell sed -n 's/^#define ZK_VERSION "\(.*\)"/\1/p' include/zednik/zednik.h)
+# lcm-gen's outputs: C as zednik_<type>.c/.h, Python as zednik/<type>.py
+LCMGEN_PY := $(LCM_TYPES:lcmtypes/zednik_%.lcm=%.py) __init__.py
+LCMGEN_CH := $(notdir $(LCMGEN_SRC) $(LCMGEN_SRC:.c=.h))
+JOBS := $(wildcard jobs/*.json)
+NOMINAL_MODEL := $(B)/share/nominal.model
+MANPAGES := $(B)/share/zk.1.gz $(B)/share/zkd.1.gz
+# docs: the tree's name -> the installed name
+INSTALL_DOCS := README.md:README.md docs/reference.md:reference.md \
+  tools/deb/README.md:deployment.md tools/python/README.md:python-client.md
+# every file install puts there (uninstall removes exactly these), but the
+# model in SYSCONFDIR, which is the cell's own once calibrated
+INSTALLED = $(BINDIR)/zk $(BINDIR)/zkd $(LIBDIR)/libzednik.a $(PKGCONFIGDIR)/zednik.pc \
+  $(addprefix $(INCLUDEDIR)/zednik/,$(notdir $(wildcard include/zednik/*.h))) \
+  $(addprefix $(DATADIR)/lcmtypes/,$(notdir $(LCM_TYPES))) \
+  $(addprefix $(DATADIR)/c/,$(LCMGEN_CH)) $(addprefix $(DATADIR)/python/zednik/,$(LCMGEN_PY)) \
+  $(DATADIR)/nominal.model $(addprefix $(DATADIR)/jobs/,$(notdir $(JOBS))) \
+  $(UNITDIR)/zkd.service $(PYTHONDIR)/zednik_client.py $(addprefix $(PYTHONDIR)/zednik/,$(LCMGEN_PY)) \
+  $(addprefix $(DOCDIR)/,$(foreach d,$(INSTALL_DOCS),$(lastword $(subst :, ,$(d))))) \
+  $(addprefix $(MANDIR)/man1/,$(notdir $(MANPAGES)))
+# zednik's own directories, innermost first (uninstall removes them when empty)
+INSTALLED_DIRS = $(INCLUDEDIR)/zednik $(DATADIR)/lcmtypes $(DATADIR)/c $(DATADIR)/python/zednik \
+  $(DATADIR)/python $(DATADIR)/jobs $(DATADIR) $(PYTHONDIR)/zednik $(DOCDIR) $(SYSCONFDIR)/zednik
+
+# the nominal model as `zk model` writes it
+$(NOMINAL_MODEL): $(B)/bin/zk
+	@mkdir -p $(@D)
+	$(B)/bin/zk model > $@.tmp && mv $@.tmp $@
+
+# manual pages from --help (help2man; compressed as Debian wants them)
+$(B)/share/%.1.gz: $(B)/bin/% tools/deb/man.h2m
+	@mkdir -p $(@D)
+	help2man -N -i tools/deb/man.h2m -n "$(MAN_NAME_$*)" $< | gzip -9n > $@.tmp && mv $@.tmp $@
+MAN_NAME_zk := the zednik command line: kinematics, optimize, calibration, zk send
+MAN_NAME_zkd := the zednik daemon: optimize requests over LCM
+
+.PHONY: uninstall deb
+install: all $(NOMINAL_MODEL) $(MANPAGES)
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(PKGCONFIGDIR) \
+	  $(DESTDIR)$(INCLUDEDIR)/zednik $(DESTDIR)$(DATADIR)/lcmtypes $(DESTDIR)$(DATADIR)/c \
+	  $(DESTDIR)$(DATADIR)/python/zednik $(DESTDIR)$(UNITDIR) $(DESTDIR)$(PYTHONDIR)/zednik \
+	  $(DESTDIR)$(DOCDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(SYSCONFDIR)/zednik \
+	  $(if $(JOBS),$(DESTDIR)$(DATADIR)/jobs)
+	install -m 644 $(MANPAGES) $(DESTDIR)$(MANDIR)/man1/
+	install -m 755 $(B)/bin/zk $(B)/bin/zkd $(DESTDIR)$(BINDIR)/
+	install -m 644 $(LIB) $(DESTDIR)$(LIBDIR)/
+	install -m 644 include/zednik/*.h $(DESTDIR)$(INCLUDEDIR)/zednik/
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@LIBDIR@|$(LIBDIR)|g' -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|g' \
+	  -e 's|@VERSION@|$(ZK_VERSION)|g' tools/scripts/zednik.pc.in > $(DESTDIR)$(PKGCONFIGDIR)/zednik.pc
+	chmod 644 $(DESTDIR)$(PKGCONFIGDIR)/zednik.pc
+	install -m 644 $(LCM_TYPES) $(DESTDIR)$(DATADIR)/lcmtypes/
+	install -m 644 $(addprefix $(LCMGEN_C)/,$(LCMGEN_CH)) $(DESTDIR)$(DATADIR)/c/
+	install -m 644 $(addprefix $(B)/lcmgen/python/zednik/,$(LCMGEN_PY)) $(DESTDIR)$(DATADIR)/python/zednik/
+	install -m 644 $(addprefix $(B)/lcmgen/python/zednik/,$(LCMGEN_PY)) $(DESTDIR)$(PYTHONDIR)/zednik/
+	install -m 644 tools/python/zednik_client.py $(DESTDIR)$(PYTHONDIR)/
+	install -m 644 $(NOMINAL_MODEL) $(DESTDIR)$(DATADIR)/nominal.model
+	$(if $(JOBS),install -m 644 $(JOBS) $(DESTDIR)$(DATADIR)/jobs/)
+	sed -e 's|^ExecStart=[^ ]*/zkd |ExecStart=$(BINDIR)/zkd |' -e 's|/etc/zednik/|$(SYSCONFDIR)/zednik/|g' \
+	  tools/zkd/zkd.service > $(DESTDIR)$(UNITDIR)/zkd.service
+	chmod 644 $(DESTDIR)$(UNITDIR)/zkd.service
+	$(foreach d,$(INSTALL_DOCS),install -m 644 $(firstword $(subst :, ,$(d))) \
+	  $(DESTDIR)$(DOCDIR)/$(lastword $(subst :, ,$(d)));)
+	@# the cell's model: installed when absent, never overwritten (it may
+	@# be the calibrated one)
+	@m=$(DESTDIR)$(SYSCONFDIR)/zednik/cell.model; \
+	  if [ -e "$$m" ]; then echo "install: keeping $$m (the cell's model)"; \
+	  else echo "install -m 644 $(NOMINAL_MODEL) $$m"; install -m 644 $(NOMINAL_MODEL) "$$m"; fi
+
+uninstall:
+	@# the cell's model goes only when it is still the nominal one
+	@m=$(DESTDIR)$(SYSCONFDIR)/zednik/cell.model; \
+	  if [ -e "$$m" ] && ! cmp -s "$$m" $(DESTDIR)$(DATADIR)/nominal.model; then \
+	    echo "uninstall: keeping $$m (not the nominal model)"; else rm -f "$$m"; fi
+	rm -f $(addprefix $(DESTDIR),$(INSTALLED))
+	@for d in $(addprefix $(DESTDIR),$(INSTALLED_DIRS)); do \
+	  if [ -d "$$d" ]; then rmdir "$$d" 2>/dev/null || echo "uninstall: keeping $$d (not empty)"; fi; done
+
+# The Debian binary package, from make install PREFIX=/usr (no network)
+deb: all $(NOMINAL_MODEL) $(MANPAGES)
+	tools/deb/build-deb.sh $(B)
 
 clean:
 	rm -rf $(B)

@@ -18,9 +18,13 @@ set -euo pipefail
 #   gnuplot-nox: the wall study's plots (tools/wall/wall-plots.sh)
 #   libsuitesparse-dev: SPQR, the calibrator's least-squares solves
 #   libccd-dev: MPR/GJK collision checks of the calibration poses
+#   dpkg-dev: make deb (dpkg-shlibdeps computes Depends, dpkg-gencontrol the control file)
+#   lintian: check_deb.sh lints the package
+#   help2man: the manual pages of zk and zkd from their --help (make install, make deb)
+#   systemd: check_deb.sh runs systemd-analyze verify on the packaged unit
 PKGS=(gcc g++ make binutils pkg-config libcmocka-dev valgrind libeigen3-dev libjansson-dev
       python3 clang libclang-rt-14-dev liblcm-dev liblcm-bin iproute2 procps python3-venv gnuplot-nox
-      libsuitesparse-dev libccd-dev)
+      libsuitesparse-dev libccd-dev dpkg-dev lintian help2man systemd)
 
 # Test side only: LCM's Python bindings from PyPI into a venv under build/
 # (Debian has no python3-lcm). Pinned; the wheel's own lcm-gen is never

@@ -1,0 +1,206 @@
+#!/usr/bin/env bash
+# tests/check_deb.sh BUILD - `make deb` and `make install`/`uninstall`
+# (tools/deb/README.md): the package builds from the tree; lintian reports
+# no error; its control fields (Depends = the packages of the libraries zk
+# and zkd link, from dpkg-shlibdeps; the version; the conffile; no unit
+# enabled); its files extracted run (zk fk, zkd --help, the model, the
+# library through its pkg-config file, the generated C types, the Python
+# client); systemd-analyze verify accepts the unit in the extracted tree;
+# its file list and contents are make install PREFIX=/usr's plus the
+# Debian-only files; make uninstall removes exactly what make install put
+# there and keeps a model that is no longer the nominal one.
+set -u
+B=${1:-build}
+ZK=$(realpath "$B/bin/zk")
+PY=$(cd "$B" && pwd)/venv/bin/python # not realpath: the venv is its symlink
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. tests/checklib.sh
+
+for t in dpkg-deb dpkg-shlibdeps lintian systemd-analyze help2man; do
+    command -v "$t" > /dev/null || { no "$t is missing (tools/scripts/install-deps.sh)"; exit 1; }
+done
+ma=$(cc -print-multiarch)
+upstream=$(sed -n 's/^#define ZK_VERSION "\(.*\)"/\1/p' include/zednik/zednik.h)
+
+# --- the package
+deb=$(tools/deb/build-deb.sh "$B" 2> "$tmp/build.err" | tail -1)
+if [ -f "$deb" ]; then
+    ok "make deb's script built $deb ($(stat -c %s "$deb") bytes)"
+else
+    no "the package did not build: $(tail -5 "$tmp/build.err")"
+    exit 1
+fi
+field() { dpkg-deb -f "$deb" "$1"; }
+[ "$(field Package)" = zednik ] && [ "$(field Version)" = "$upstream-1" ] &&
+    [ "$(field Architecture)" = "$(dpkg-architecture -qDEB_HOST_ARCH)" ] &&
+    ok "zednik $(field Version) $(field Architecture): the version is ZK_VERSION $upstream" ||
+    no "control: $(field Package) $(field Version) $(field Architecture), ZK_VERSION $upstream"
+
+lintian --no-tag-display-limit "$deb" > "$tmp/lintian" 2>&1
+errs=$(grep -c '^E: ' "$tmp/lintian")
+warns=$(grep -c '^W: ' "$tmp/lintian")
+[ "$errs" -eq 0 ] && ok "lintian: no errors ($warns warnings)" ||
+    no "lintian: $errs errors: $(grep '^E: ' "$tmp/lintian" | head -5 | tr '\n' ' ')"
+grep '^[WE]: ' "$tmp/lintian" | sed 's/^/    lintian: /'
+
+# Depends: exactly the packages of the libraries zk and zkd need, and python3
+x=$tmp/x
+mkdir -p "$x"
+dpkg-deb -x "$deb" "$x"
+need=$(for b in "$x/usr/bin/zk" "$x/usr/bin/zkd"; do
+    for lib in $(readelf -d "$b" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p'); do
+        path=$(ldd "$b" | awk -v l="$lib" '$1 == l {print $3}')
+        # dpkg knows a library by the path it shipped (/lib on merged /usr)
+        { dpkg-query -S "$path" 2>/dev/null || dpkg-query -S "$(realpath "$path")"; } | head -1 | sed 's/[:,].*//'
+    done
+done | sort -u | tr '\n' ' ')
+deps=$(field Depends | tr ',' '\n' | sed 's/^ *//; s/ .*//' | grep -vx python3 | sort -u | tr '\n' ' ')
+[ -n "$need" ] && [ "$need" = "$deps" ] && field Depends | grep -q 'python3' &&
+    ok "Depends: the packages of the linked libraries ($deps) and python3" ||
+    no "Depends '$(field Depends)'; the libraries are in: $need"
+grep -q 'libccd\|libspqr\|libjansson' <<< "$(ldd "$x/usr/bin/zkd")" &&
+    no "the packaged zkd links the calibrator's or JSON libraries" ||
+    ok "the packaged zkd links no SuiteSparse, libccd or jansson"
+
+dpkg-deb -c "$deb" | awk '$2 != "root/root" {bad++} END {exit bad > 0}' &&
+    ok "every file of the package is root/root (dpkg-deb --root-owner-group)" ||
+    no "files not owned by root: $(dpkg-deb -c "$deb" | awk '$2 != "root/root"' | head -3)"
+dpkg-deb --ctrl-tarfile "$deb" | tar -x -C "$tmp" ./conffiles ./postinst ./prerm 2>/dev/null
+[ "$(cat "$tmp/conffiles" 2>/dev/null)" = /etc/zednik/cell.model ] &&
+    ok "conffiles: /etc/zednik/cell.model" || no "conffiles: $(cat "$tmp/conffiles" 2>/dev/null)"
+if grep -q 'systemctl\|deb-systemd\|invoke-rc' "$tmp/postinst" "$tmp/prerm" ||
+   [ -e "$x/etc/systemd" ]; then
+    no "the package enables or starts the unit"
+else
+    ok "the package neither enables nor starts zkd.service"
+fi
+
+# --- the extracted files run
+[ "$("$x/usr/bin/zk" fk 0 0 0 0 0 0 0)" = "$("$ZK" fk 0 0 0 0 0 0 0)" ] &&
+    ok "the packaged zk fk 0 0 0 0 0 0 0: $("$x/usr/bin/zk" fk 0 0 0 0 0 0 0)" || no "the packaged zk fk"
+"$x/usr/bin/zkd" --help > "$tmp/zkd.help" 2>&1 && head -1 "$tmp/zkd.help" | grep -q '^usage: zkd' &&
+    ok "the packaged zkd --help" || no "the packaged zkd --help: $(head -2 "$tmp/zkd.help")"
+"$x/usr/bin/zk" model > "$tmp/nominal" &&
+    cmp -s "$tmp/nominal" "$x/etc/zednik/cell.model" && cmp -s "$tmp/nominal" "$x/usr/share/zednik/nominal.model" &&
+    "$x/usr/bin/zk" fk --model "$x/etc/zednik/cell.model" 0 0 0 0 0 0 0 > /dev/null &&
+    ok "/etc/zednik/cell.model is the nominal model as zk model writes it, and reads back" ||
+    no "the packaged model"
+grep -q "^ExecStart=/usr/bin/zkd .*/etc/zednik/cell.model" "$x/lib/systemd/system/zkd.service" &&
+    ok "the unit runs /usr/bin/zkd on /etc/zednik/cell.model" ||
+    no "the unit's ExecStart: $(grep ExecStart "$x/lib/systemd/system/zkd.service")"
+# the library, through its pkg-config file, in the extracted tree
+cat > "$tmp/fk.c" <<'EOF'
+#include <stdio.h>
+#include <zednik/zednik.h>
+int main(void)
+{
+    zk_model_t m;
+    zk_model_nominal(&m);
+    zk_tf_t p;
+    double q[ZK_NJ] = {0};
+    if (zk_fk_tool(&m, q, &p) != ZK_OK) return 1;
+    printf("%s %.6f %.6f %.6f\n", ZK_VERSION, p.p[0], p.p[1], p.p[2]);
+    return 0;
+}
+EOF
+pc=$x/usr/lib/$ma/pkgconfig
+flags=$(PKG_CONFIG_PATH=$pc PKG_CONFIG_SYSROOT_DIR=$x pkg-config --cflags --libs zednik 2>&1)
+if cc -std=c11 -Wall -Werror "$tmp/fk.c" $flags -o "$tmp/fk" 2> "$tmp/cc.err" && "$tmp/fk" > "$tmp/fk.out"; then
+    read -r v px py pz < "$tmp/fk.out"
+    read -r zx zy zz _ <<< "$("$ZK" fk 0 0 0 0 0 0 0)"
+    python3 -c "import sys; a = [float(s) for s in sys.argv[1:4]]; b = [float(s) for s in sys.argv[4:7]]
+sys.exit(max(abs(u - w) for u, w in zip(a, b)) > 1e-6)" "$px" "$py" "$pz" "$zx" "$zy" "$zz" &&
+        [ "$v" = "$upstream" ] && [ "$(PKG_CONFIG_PATH=$pc pkg-config --modversion zednik)" = "$upstream" ] &&
+        ok "a program on the packaged headers and libzednik.a (pkg-config: $flags) computes zk fk's pose" ||
+        no "the program on the packaged library printed $(cat "$tmp/fk.out")"
+else
+    no "compiling against the packaged library ($flags): $(head -3 "$tmp/cc.err")"
+fi
+for c in "$x"/usr/share/zednik/c/*.c; do
+    cc -std=c11 -c -w -I"$x/usr/share/zednik/c" "$c" -o "$tmp/lcmtype.o" 2>> "$tmp/cc.err" || no "compiling $c"
+done
+ok "the packaged generated C types compile"
+for l in "$x"/usr/share/zednik/lcmtypes/*.lcm; do cmp -s "$l" "lcmtypes/$(basename "$l")" || no "$l differs from the tree's"; done
+# the packaged Python client and types (LCM's bindings from the test venv)
+where=$(PYTHONDONTWRITEBYTECODE=1 PYTHONPATH=$x/usr/lib/python3/dist-packages "$PY" -c \
+    'import zednik_client, zednik; print(zednik_client.__file__, zednik.__file__)')
+[ "$where" = "$x/usr/lib/python3/dist-packages/zednik_client.py $x/usr/lib/python3/dist-packages/zednik/__init__.py" ] &&
+    ok "Python finds the packaged client and types in dist-packages" || no "Python imported: $where"
+PYTHONDONTWRITEBYTECODE=1 PYTHONPATH=$x/usr/lib/python3/dist-packages "$PY" tests/pyclient_tool.py memq > "$tmp/memq" 2>&1 &&
+    ok "the packaged client's in-process round trips ($(grep -c '^PASS' "$tmp/memq") checks)" ||
+    no "the packaged client: $(grep -v '^PASS' "$tmp/memq" | head -3)"
+
+# --- systemd-analyze verify: in a scratch root of the extracted package
+# and the host's systemd units (the targets the unit names)
+r=$tmp/root
+cp -a "$x" "$r"
+mkdir -p "$r/usr/lib/systemd"
+cp -a /usr/lib/systemd/system "$r/usr/lib/systemd/"
+systemd-analyze verify --root="$r" /lib/systemd/system/zkd.service > "$tmp/verify" 2>&1 &&
+    ok "systemd-analyze verify accepts the packaged unit" || no "systemd-analyze verify: $(head -3 "$tmp/verify")"
+mv "$r/usr/bin/zkd" "$r/zkd.moved"
+systemd-analyze verify --root="$r" /lib/systemd/system/zkd.service > "$tmp/verify" 2>&1 &&
+    no "systemd-analyze verify accepts a unit whose zkd is missing" ||
+    ok "systemd-analyze verify refuses the unit when /usr/bin/zkd is missing (the check can fail)"
+
+# --- the file list: make install PREFIX=/usr plus the Debian-only files
+inst=$tmp/inst
+make --no-print-directory -s install PREFIX=/usr DESTDIR="$inst" B="$B" > "$tmp/install.log" 2>&1 ||
+    no "make install PREFIX=/usr: $(tail -3 "$tmp/install.log")"
+list() { (cd "$1" && find . \( -type f -o -type l \) -printf '%P %m\n' | LC_ALL=C sort); }
+DEBIAN_ONLY="usr/share/doc/zednik/copyright usr/share/doc/zednik/changelog.Debian.gz usr/share/lintian/overrides/zednik"
+list "$x" > "$tmp/deb.list"
+list "$inst" > "$tmp/inst.list"
+for f in $DEBIAN_ONLY; do
+    grep -q "^$f 644$" "$tmp/deb.list" || no "the package lacks $f"
+done
+grep -vE "^($(echo $DEBIAN_ONLY | tr ' ' '|')) " "$tmp/deb.list" > "$tmp/deb.mapped"
+if cmp -s "$tmp/deb.mapped" "$tmp/inst.list"; then
+    ok "the package's files (and modes) are make install PREFIX=/usr's ($(wc -l < "$tmp/inst.list") files) plus $(echo $DEBIAN_ONLY | wc -w) Debian-only ones"
+else
+    no "file lists differ (< package, > make install): $(diff "$tmp/deb.mapped" "$tmp/inst.list" | grep '^[<>]' | head -5 | tr '\n' ' ')"
+fi
+# the same bytes, the ELF files once both are stripped alike
+differ=""
+while read -r f _; do
+    a=$x/$f b=$inst/$f
+    if [ "$(head -c 4 "$b" | od -An -c | tr -d ' ')" = 177ELF ] || [[ $f == *.a ]]; then
+        strip --strip-unneeded -R .comment -R .note --enable-deterministic-archives -o "$tmp/s.a" "$a" 2>/dev/null
+        strip --strip-unneeded -R .comment -R .note --enable-deterministic-archives -o "$tmp/s.b" "$b" 2>/dev/null
+        cmp -s "$tmp/s.a" "$tmp/s.b" || differ="$differ $f"
+    else
+        cmp -s "$a" "$b" || differ="$differ $f"
+    fi
+done < "$tmp/inst.list"
+[ -z "$differ" ] && ok "every packaged file has make install's bytes (ELF: once stripped)" || no "contents differ:$differ"
+grep -q "^Version: $upstream$" "$inst/usr/lib/$ma/pkgconfig/zednik.pc" &&
+    grep -q "^libdir=/usr/lib/$ma$" "$inst/usr/lib/$ma/pkgconfig/zednik.pc" &&
+    ok "zednik.pc: version $upstream, libdir /usr/lib/$ma" || no "zednik.pc: $(cat "$inst/usr/lib/$ma/pkgconfig/zednik.pc")"
+
+# --- make uninstall removes exactly that
+make --no-print-directory -s uninstall PREFIX=/usr DESTDIR="$inst" > "$tmp/uninstall.log" 2>&1
+left=$(cd "$inst" && find . \( -type f -o -type l \) | head -5)
+ours=$(cd "$inst" && find . -type d -name '*zednik*' | head -5)
+[ -z "$left" ] && [ -z "$ours" ] && ok "make uninstall removes every file and zednik directory make install made" ||
+    no "left after make uninstall: $left $ours"
+# a calibrated model stays, in both directions
+inst2=$tmp/inst2
+make --no-print-directory -s install PREFIX=/opt/zednik DESTDIR="$inst2" B="$B" > "$tmp/install2.log" 2>&1
+m=$inst2/opt/zednik/etc/zednik/cell.model
+grep -q "^ExecStart=/opt/zednik/bin/zkd .*--model /opt/zednik/etc/zednik/cell.model" \
+    "$inst2/opt/zednik/lib/systemd/system/zkd.service" && [ -f "$inst2/opt/zednik/lib/libzednik.a" ] &&
+    [ -f "$m" ] && [ -f "$inst2/opt/zednik/lib/python3/dist-packages/zednik_client.py" ] &&
+    ok "make install PREFIX=/opt/zednik: the unit runs /opt/zednik/bin/zkd on /opt/zednik/etc/zednik/cell.model" ||
+    no "make install PREFIX=/opt/zednik: $(grep ExecStart "$inst2/opt/zednik/lib/systemd/system/zkd.service" 2>&1)"
+echo "# calibrated" >> "$m"
+make --no-print-directory install PREFIX=/opt/zednik DESTDIR="$inst2" B="$B" > "$tmp/install3.log" 2>&1
+tail -1 "$m" | grep -q '^# calibrated$' && grep -q "keeping .*cell.model" "$tmp/install3.log" &&
+    ok "make install keeps an existing cell.model" || no "make install overwrote the cell's model"
+make --no-print-directory uninstall PREFIX=/opt/zednik DESTDIR="$inst2" > "$tmp/uninstall2.log" 2>&1
+left=$(cd "$inst2" && find . \( -type f -o -type l \) -printf '%P\n')
+[ "$left" = opt/zednik/etc/zednik/cell.model ] && grep -q "keeping .*cell.model" "$tmp/uninstall2.log" &&
+    ok "make uninstall keeps a cell.model that is not the nominal one, and says so" ||
+    no "after make uninstall of a calibrated cell: $(echo $left)"
+
+[ "$fails" -eq 0 ]
