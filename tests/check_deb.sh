@@ -86,6 +86,13 @@ fi
     "$x/usr/bin/zk" fk --model "$x/etc/zednik/cell.model" 0 0 0 0 0 0 0 > /dev/null &&
     ok "/etc/zednik/cell.model is the nominal model as zk model writes it, and reads back" ||
     no "the packaged model"
+strip_t() { sed 's/"elapsed_s":[^,]*,//'; }
+ex=$x/usr/share/zednik/examples/brick_cycle.json
+[ -n "$("$ZK" optimize tests/data/brick_cycle.json | strip_t)" ] &&
+    [ "$("$x/usr/bin/zk" optimize --model "$x/etc/zednik/cell.model" "$ex" | strip_t)" = \
+      "$("$ZK" optimize tests/data/brick_cycle.json | strip_t)" ] &&
+    ok "the packaged zk optimize of the packaged example on the packaged model answers as the build's" ||
+    no "the packaged zk optimize of $ex"
 grep -q "^ExecStart=/usr/bin/zkd .*/etc/zednik/cell.model" "$x/lib/systemd/system/zkd.service" &&
     ok "the unit runs /usr/bin/zkd on /etc/zednik/cell.model" ||
     no "the unit's ExecStart: $(grep ExecStart "$x/lib/systemd/system/zkd.service")"
