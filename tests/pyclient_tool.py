@@ -144,6 +144,15 @@ def memq():
     c.optimize(req)
     c.optimize(req)
     check(len(tries) == 2 and tries[1][1] > tries[0][1], "two calls, two increasing ids (%s)" % tries)
+    class Array:  # what numpy arrays and scalars offer: tolist()
+        def __init__(self, v):
+            self.v = v
+
+        def tolist(self):
+            return self.v
+    arr = {"poses": Array([Array(p) for p in req["poses"]]), "group_sizes": Array([Array(1)])}
+    check(zednik_client.request_message(arr, 1).encode() == zednik_client.request_message(req, 1).encode(),
+          "arrays with tolist() (numpy) encode as the lists")
     tries.clear()
     got = c.optimize(req, request_id=42)
     check(tries and tries[0][1] == 42, "request_id=42 is sent as given")

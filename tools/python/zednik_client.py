@@ -55,6 +55,23 @@ def _is_number(v):
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
+def _plain(v):
+    """numpy arrays and scalars (anything with tolist()) as Python lists and
+    numbers, so a planner's arrays go through the same checks."""
+    if hasattr(v, "tolist") and not isinstance(v, (list, tuple, str, bytes, dict)):
+        v = v.tolist()
+    if isinstance(v, (list, tuple)):
+        return [_plain(e) for e in v]
+    return v
+
+
+def _float(v, name):
+    try:
+        return float(v)
+    except OverflowError:
+        raise ValueError("%s: out of range" % name) from None
+
+
 def _numbers(v, name, want):
     """A list of exactly `want` numbers (want a tuple: any of those counts)."""
     if not isinstance(v, (list, tuple)):
@@ -65,7 +82,7 @@ def _numbers(v, name, want):
     for i, e in enumerate(v):
         if not _is_number(e):
             raise ValueError("%s[%d]: not a number" % (name, i))
-    return [float(e) for e in v]
+    return [_float(e, "%s[%d]" % (name, i)) for i, e in enumerate(v)]
 
 
 def _array(v, name, most, what):
@@ -88,7 +105,7 @@ def _int(v, name):
 def _real(v, name):
     if not _is_number(v):
         raise ValueError("%s: not a number" % name)
-    return float(v)
+    return _float(v, name)
 
 
 def _bool(v, name):
@@ -126,6 +143,7 @@ def request_message(request, request_id, reply_channel=""):
     m.cond_mode, m.exact_intervals, m.start_from_joints = 0, False, False
     margin = 0.0
     for key, v in request.items():
+        v = _plain(v)
         if key == "poses":
             poses = []
             for i, e in enumerate(_array(v, key, MAX_POSES, "poses")):
