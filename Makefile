@@ -321,6 +321,9 @@ uninstall:
 	  if [ -e "$$m" ] && ! cmp -s "$$m" $(DESTDIR)$(DATADIR)/nominal.model; then \
 	    echo "uninstall: keeping $$m (not the nominal model)"; else rm -f "$$m"; fi
 	rm -f $(addprefix $(DESTDIR),$(INSTALLED))
+	@# and what Python compiled from them (py3compile or an import as root)
+	rm -rf $(DESTDIR)$(PYTHONDIR)/__pycache__/zednik_client.*.pyc $(DESTDIR)$(PYTHONDIR)/zednik/__pycache__ \
+	  $(DESTDIR)$(DATADIR)/python/zednik/__pycache__
 	@for d in $(addprefix $(DESTDIR),$(INSTALLED_DIRS)); do \
 	  if [ -d "$$d" ]; then rmdir "$$d" 2>/dev/null || echo "uninstall: keeping $$d (not empty)"; fi; done
 

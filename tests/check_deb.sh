@@ -185,7 +185,9 @@ grep -q "^Version: $upstream$" "$inst/usr/lib/$ma/pkgconfig/zednik.pc" &&
     grep -q "^libdir=/usr/lib/$ma$" "$inst/usr/lib/$ma/pkgconfig/zednik.pc" &&
     ok "zednik.pc: version $upstream, libdir /usr/lib/$ma" || no "zednik.pc: $(cat "$inst/usr/lib/$ma/pkgconfig/zednik.pc")"
 
-# --- make uninstall removes exactly that
+# --- make uninstall removes exactly that (and what Python compiled of it)
+PYTHONDONTWRITEBYTECODE= PYTHONPATH=$inst/usr/lib/python3/dist-packages "$PY" -c 'import zednik_client' 2>/dev/null
+[ -n "$(find "$inst" -name '*.pyc' | head -1)" ] || no "importing the installed client wrote no .pyc (the uninstall check below proves less)"
 make --no-print-directory -s uninstall PREFIX=/usr DESTDIR="$inst" > "$tmp/uninstall.log" 2>&1
 left=$(cd "$inst" && find . \( -type f -o -type l \) | head -5)
 ours=$(cd "$inst" && find . -type d -name '*zednik*' | head -5)
