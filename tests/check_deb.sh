@@ -138,12 +138,16 @@ PYTHONDONTWRITEBYTECODE=1 PYTHONPATH=$x/usr/lib/python3/dist-packages "$PY" test
     ok "the packaged client's in-process round trips ($(grep -c '^PASS' "$tmp/memq") checks)" ||
     no "the packaged client: $(grep -v '^PASS' "$tmp/memq" | head -3)"
 
-# --- systemd-analyze verify: in a scratch root of the extracted package
-# and the host's systemd units (the targets the unit names)
+# --- systemd-analyze verify: in a scratch root of the extracted package,
+# the host's systemd units (the targets the unit names) and the host's
+# programs of Exec lines other than the package's (ExecReload's kill)
 r=$tmp/root
 cp -a "$x" "$r"
 mkdir -p "$r/usr/lib/systemd"
 cp -a /usr/lib/systemd/system "$r/usr/lib/systemd/"
+for c in $(sed -n 's/^Exec[A-Za-z]*=[-@:+!]*\([^ ]*\).*/\1/p' "$x/lib/systemd/system/zkd.service"); do
+    [ -e "$r$c" ] || install -D "$(realpath "$c")" "$r$c"
+done
 systemd-analyze verify --root="$r" /lib/systemd/system/zkd.service > "$tmp/verify" 2>&1 &&
     ok "systemd-analyze verify accepts the packaged unit" || no "systemd-analyze verify: $(head -3 "$tmp/verify")"
 mv "$r/usr/bin/zkd" "$r/zkd.moved"

@@ -74,6 +74,14 @@ put("full", edit(configuration=["-"] * (n - 1) + ["U"], cond_mode="wrist", exact
                  max_joint_speeds=[1.5, 2.0, 2.0, 2.0, 3.0, 3.0, 4.0], max_feval=30,
                  interpolation_points=3, time_limit_s=10, start_extaxis=0.0, joint_state_seed=None))
 put("defaults", {"poses": brick["poses"], "group_sizes": brick["group_sizes"]})
+# obstacles (SPEC 10), a margin and the sixth weight
+stand = [2.2, 0, 0.5, 0.05, 0.05, 0.5, 1, 0, 0, 0]      # the nozzle's stand
+pallet = [0.7, -1.6, 0.075, 0.5, 0.6, 0.075, 1, 0, 0, 0]  # a pallet's base
+put("obstacles", edit(obstacles=[stand, pallet], clearance_margin=0.01,
+                      criteria_coefficients=[1, 1, 1, 1, 1, 2]))
+put("badobstacle", edit(obstacles=[stand[:6] + [0, 0, 0, 0]]))
+bad("obstacle9", edit(obstacles=[stand, pallet[:9]]))
+bad("weights7", edit(criteria_coefficients=[1] * 7))
 put("badsum", edit(group_sizes=[3, 5, 2]))
 q = edit(); q["poses"][4] = [2.2, -0.4, 1.35, 0, 0, 0, 0]
 put("badquat", q)
@@ -104,6 +112,8 @@ for f in "$d"/*.json; do
 done
 grep -q '"status":"converged"\|"status":"budget"' "$d/joints.out" &&
     ok "zk optimize answers the start as joints" || no "zk optimize on the start as joints: $(head -c 200 "$d/joints.out")"
+grep -q '"clearance":[0-9].*"clearance_at":{"point":' "$d/obstacles.out" &&
+    ok "zk optimize answers the obstacles with their clearance" || no "the obstacles' answer: $(head -c 300 "$d/obstacles.out")"
 grep -q '"status":"size"' "$d/badsum.out" && grep -q '"status":"quaternion"' "$d/badquat.out" &&
     ok "zk optimize answers the invalid requests with an error status" || no "the invalid requests' answers"
 
@@ -125,10 +135,10 @@ for _ in $(seq 50); do
 done
 [ "$up" = 1 ] && ok "zkd is up in the namespace" || { no "zkd did not start: $(tail -3 "$tmp/zkd.log")"; exit 1; }
 in_ns timeout 120 "$PY" tests/pyclient_tool.py against "$URL" "$d"
-for n in badsum badquat badfeval badconfig; do
+for n in badsum badquat badfeval badconfig badobstacle; do
     msg=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["status_message"])' "$d/$n.out")
     case $msg in
-    *poses*|*group_sizes*|*max_feval*|*configuration*) ok "$n: the answer names the field ($msg)" ;;
+    *poses*|*group_sizes*|*max_feval*|*configuration*|*obstacles*) ok "$n: the answer names the field ($msg)" ;;
     *) no "$n: the status_message names no field ($msg)" ;;
     esac
 done

@@ -251,8 +251,10 @@ def response_dict(msg):
     if _has(msg, "has_clearance"):
         on = bool(msg.has_clearance)
         r["clearance"] = _num(msg.clearance) if on else None
+        # null also when no configuration was checked (no link named)
         r["clearance_at"] = {"point": msg.clearance_point, "joint_move": msg.clearance_joint_move,
-                             "link": msg.clearance_link, "obstacle": msg.clearance_obstacle} if on else None
+                             "link": msg.clearance_link, "obstacle": msg.clearance_obstacle} \
+            if on and msg.clearance_link else None
     return r
 
 
