@@ -23,6 +23,7 @@ pids=()
 cleanup() {
     for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done
     zk_netns_down "$NS"
+    ip netns del "zk-pyc-noroute-$$" 2>/dev/null
     rm -rf "$tmp"
 }
 trap cleanup EXIT
@@ -119,6 +120,22 @@ grep -q '"status":"size"' "$d/badsum.out" && grep -q '"status":"quaternion"' "$d
 
 zk_netns_up "$NS" || { no "a private network namespace with a multicast lo"; exit 1; }
 in_ns() { ip netns exec "$NS" "$@"; }
+
+# --- a namespace without the multicast route (the cell's network
+# misconfigured): the client says it cannot open LCM, as zk send does
+NS2=zk-pyc-noroute-$$
+if ip netns add "$NS2" 2>/dev/null && ip netns exec "$NS2" ip link set lo up; then
+    out=$(ip netns exec "$NS2" timeout 10 "$PY" -c 'import sys, zednik_client
+try:
+    zednik_client.Client(url=sys.argv[1])
+except OSError as e:
+    print(e)' "$URL" 2>/dev/null)
+    [ "$out" = "cannot open LCM at '$URL'" ] && ok "no multicast route: OSError '$out'" ||
+        no "no multicast route: '$out'"
+    ip netns del "$NS2"
+else
+    no "a second namespace"
+fi
 
 # --- no zkd: a Timeout after the timeout, every try sent
 in_ns timeout 20 "$PY" tests/pyclient_tool.py timeout "$URL" 1.5 2

@@ -164,6 +164,11 @@ def memq():
             check(False, "%s: refused" % what)
         except ValueError as e:
             check(str(e).startswith(what + ":"), "%s: ValueError names it ('%s')" % (what, e))
+    try:
+        zednik_client.Client(url="bogus://nowhere")
+        check(False, "a bad URL is refused")
+    except OSError as e:
+        check(str(e) == "cannot open LCM at 'bogus://nowhere'", "a bad URL: OSError '%s'" % e)
     c.close()
     # a reply_channel: the request carries it, the answer is awaited there
     c = zednik_client.Client(url="memq://", reply_channel="PLANNER_7")

@@ -16,7 +16,9 @@ every try with the same id (zkd answers a repeat from its cache).
   names it; what the library checks (ranges, group sums, quaternions, the
   model) comes back from zkd as an answer with an error status and a
   status_message naming the field, like zk optimize's.
-- No answer in time raises zednik_client.Timeout (a TimeoutError).
+- No answer in time raises zednik_client.Timeout (a TimeoutError); LCM
+  that cannot be opened (a bad URL, no multicast route) raises OSError
+  "cannot open LCM at 'URL'" from Client().
 - Fields left out get zk optimize's defaults; the weights and speeds left
   out are the daemon's model's (has_weights / has_speeds false).
 
@@ -286,7 +288,11 @@ class Client:
         self.url = url
         self.channel = channel
         self.reply_channel = reply_channel or ""
-        self._lcm = lcm.LCM(url) if url else lcm.LCM()
+        try:
+            self._lcm = lcm.LCM(url) if url else lcm.LCM()
+        except RuntimeError:
+            # as zk send says it (LCM prints why on stderr, e.g. no multicast route)
+            raise OSError("cannot open LCM at '%s'" % (url or "(default)")) from None
         self._want = None
         self._got = None
         self._sub = self._lcm.subscribe(self.reply_channel or RESPONSE_CHANNEL, self._on_response)
