@@ -19,9 +19,12 @@ set -euo pipefail
 #   libsuitesparse-dev: SPQR, the calibrator's least-squares solves
 #   libccd-dev: MPR/GJK collision checks of the calibration poses
 #   libsystemd-dev: zkd's sd_notify (readiness, watchdog); systemd: systemd-analyze verify of the unit
+#   dpkg-dev: make deb (dpkg-shlibdeps computes Depends, dpkg-gencontrol the control file)
+#   lintian: check_deb.sh lints the package
+#   help2man: the manual pages of zk and zkd from their --help (make install, make deb)
 PKGS=(gcc g++ make binutils pkg-config libcmocka-dev valgrind libeigen3-dev libjansson-dev
       python3 clang libclang-rt-14-dev liblcm-dev liblcm-bin iproute2 procps python3-venv gnuplot-nox
-      libsuitesparse-dev libccd-dev libsystemd-dev systemd)
+      libsuitesparse-dev libccd-dev libsystemd-dev systemd dpkg-dev lintian help2man)
 
 # Test side only: LCM's Python bindings from PyPI into a venv under build/
 # (Debian has no python3-lcm). Pinned; the wheel's own lcm-gen is never
