@@ -291,10 +291,19 @@ static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
             zk__nums(p, rq, "extaxis_bounds", P, 2, 2, ZK__RANGE_ANY, j->bounds, NULL) ||
             zk__num(p, rq, "clearance_margin", P, ZK__RANGE_GE0, &j->clearance_margin))
             return -1;
-        for (int k = 0; k < j->n_weights; k++)
+        double wsum = 0;
+        for (int k = 0; k < j->n_weights; k++) {
             if (j->weights[k] > ZK_MAX_WEIGHT)
                 return zk_fail_msg(p->msg, p->cap, "request.criteria_coefficients[%d]: %g exceeds %g", k,
                                    j->weights[k], ZK_MAX_WEIGHT);
+            wsum += j->weights[k];
+        }
+        /* refused here, naming the key, not once per cycle by validation */
+        if (!(wsum > 0))
+            return zk_fail_msg(p->msg, p->cap, "request.criteria_coefficients: every weight is 0");
+        if (j->clearance_margin > ZK_MAX_CLEARANCE_MARGIN)
+            return zk_fail_msg(p->msg, p->cap, "request.clearance_margin: %g exceeds %g", j->clearance_margin,
+                               ZK_MAX_CLEARANCE_MARGIN);
         if (j->time_limit_s > ZK_MAX_TIME_S)
             return zk_fail_msg(p->msg, p->cap, "request.time_limit_s: %g exceeds %g", j->time_limit_s,
                                ZK_MAX_TIME_S);
