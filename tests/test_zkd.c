@@ -9,7 +9,8 @@
  * (the same answer; more than 64 refused by the layout check), the model's
  * reload (a good file swaps model, hash and answers and clears the cache; a
  * bad one keeps all; counters stay), the heartbeat's version and the
- * watchdog's beat from the loop and during a long request. The namespace
+ * watchdog's beat from the loop and during a long request, zk status's
+ * decoder of heartbeat packets (cut, unterminated, forged). The namespace
  * tests over UDP multicast are tests/check_lcm.sh and check_service.sh. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -651,6 +652,49 @@ static void test_watchdog(void **st)
     assert_int_equal(S->watchdog_beats, WD);
 }
 
+/* zk status's decoder of heartbeats from the network (lcm_conv.c): a
+ * whole packet decodes; a cut one, a string without its NUL, a forged
+ * string length or another fingerprint is refused with nothing allocated
+ * (the generated decoder leaks on the first and hands back the second
+ * unterminated: valgrind runs this test). */
+static void test_status_packets(void **st)
+{
+    (void)st;
+    zednik_status_t s = {0};
+    s.utime = 1234567;
+    s.requests = 3;
+    s.model_name = "nominal";
+    s.model_hash = "0123456789abcdef";
+    s.version = "0.1.0";
+    int n = zednik_status_t_encoded_size(&s);
+    unsigned char *b = malloc((size_t)n);
+    assert_non_null(b);
+    assert_int_equal(zednik_status_t_encode(b, 0, n, &s), n);
+    zednik_status_t o;
+    assert_int_equal(zk_lcm_status_decode(b, (size_t)n, &o), 0);
+    assert_int_equal(o.requests, 3);
+    assert_string_equal(o.model_hash, "0123456789abcdef");
+    assert_string_equal(o.version, "0.1.0");
+    zednik_status_t_decode_cleanup(&o);
+    for (int len = 0; len < n; len++) /* every cut, the strings' included */
+        if (zk_lcm_status_decode(b, (size_t)len, &o) != -1) fail_msg("a packet cut to %d of %d bytes decoded", len, n);
+    /* model_hash (after 72 bytes, model_name's 4 + 8) without its NUL */
+    size_t at = 72 + 4 + 8 + 4 + 16;
+    assert_int_equal(b[at], 0);
+    b[at] = 'x';
+    assert_int_equal(zk_lcm_status_decode(b, (size_t)n, &o), -1);
+    b[at] = 0;
+    /* model_name's length forged to 2^31 - 1 */
+    b[72] = 0x7f, b[73] = b[74] = b[75] = 0xff;
+    assert_int_equal(zk_lcm_status_decode(b, (size_t)n, &o), -1);
+    b[72] = b[73] = b[74] = 0, b[75] = 8;
+    assert_int_equal(zk_lcm_status_decode(b, (size_t)n, &o), 0);
+    zednik_status_t_decode_cleanup(&o);
+    b[0] ^= 1; /* another fingerprint */
+    assert_int_equal(zk_lcm_status_decode(b, (size_t)n, &o), -1);
+    free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -667,6 +711,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_obstacles_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(test_reload, setup, teardown),
         cmocka_unit_test_setup_teardown(test_watchdog, setup, teardown),
+        cmocka_unit_test(test_status_packets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

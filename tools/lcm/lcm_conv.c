@@ -93,6 +93,20 @@ const char *zk_lcm_request_reply_channel(const void *buf)
     return (const char *)buf + 36; /* after the fingerprint, id, counts, length */
 }
 
+int zk_lcm_status_decode(const void *buf, size_t len, zednik_status_t *out)
+{
+    const unsigned char *p = buf;
+    if (!buf || !out || len < 72 || len > INT32_MAX) return -1;
+    int64_t fp = 0;
+    for (int i = 0; i < 8; i++) fp = (int64_t)(((uint64_t)fp << 8) | p[i]);
+    if (fp != (int64_t)__zednik_status_t_get_hash()) return -1;
+    /* the fingerprint and eight 8-byte numbers, then model_name,
+     * model_hash, version: each whole and NUL-terminated */
+    zk__walk_t w = {p, len, 72};
+    if (zk__string(&w) || zk__string(&w) || zk__string(&w)) return -1;
+    return zednik_status_t_decode(buf, 0, (int)len, out) < 0 ? -1 : 0;
+}
+
 zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_t *m,
                             zk_request_t *out, char *msg, size_t cap)
 {

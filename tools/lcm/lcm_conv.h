@@ -41,6 +41,14 @@ int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg,
  * (return value 0 or 1): a NUL-terminated string in buf. */
 const char *zk_lcm_request_reply_channel(const void *buf);
 
+/* Decodes a heartbeat (zednik.status_t) from the network: the layout is
+ * walked first (fingerprint, the numbers, three whole NUL-terminated
+ * strings), so the generated decoder never leaks on a packet that ends
+ * early nor hands back a string without its NUL. 0: *out holds it (free
+ * with zednik_status_t_decode_cleanup); -1: not a heartbeat, nothing
+ * allocated. */
+int zk_lcm_status_decode(const void *buf, size_t len, zednik_status_t *out);
+
 /* Decoded LCM request -> zk_request_t (not validated). */
 zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_t *m,
                             zk_request_t *out, char *msg, size_t cap);

@@ -23,7 +23,7 @@ static void zk__on_status(const lcm_recv_buf_t *rb, const char *ch, void *user)
     (void)ch;
     zk__beat_t *b = user;
     if (b->got) return; /* one beat at a time; the next waits for the next call */
-    if (zednik_status_t_decode(rb->data, 0, (int)rb->data_size, &b->st) < 0) {
+    if (zk_lcm_status_decode(rb->data, rb->data_size, &b->st) != 0) {
         b->bad++;
         return;
     }
