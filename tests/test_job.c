@@ -317,6 +317,40 @@ static void test_too_many_obstacles(void **st)
     zk_job_free(&j);
 }
 
+/* Two walls of 8 rows with three narrow openings each: every row is four
+ * runs of laid pairs, so the late cycles need more than 64 boxes. zk job
+ * check refuses the job when it has obstacles (naming the first such
+ * cycle), not zk wall after 72 cycles; without them it passes. */
+static void test_check_counts_obstacles(void **st)
+{
+    (void)st;
+#define OPN "\"openings\": [[0.6, 0.85, 0, 2.5], [1.6, 1.85, 0, 2.5], [2.6, 2.85, 0, 2.5]]"
+    zk_job_t j;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(parse("{\"rows\": 8, " OPN "}, {\"start\": [-2.0, 2.35], \"rows\": 8, " OPN "}", P2, "", &j, msg,
+                           sizeof msg),
+                     0);
+#undef OPN
+    assert_int_equal(j.n_cycles, 80);
+    zk_obstacle_t ob[ZK_MAX_OBSTACLES];
+    int first = 0;
+    for (int k = 1; k <= j.n_cycles && !first; k++)
+        if (zk_job_obstacles(&j, k, ob, ZK_MAX_OBSTACLES) > ZK_MAX_OBSTACLES) first = k;
+    assert_int_equal(first, 73);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *out = open_memstream(&buf, &len);
+    assert_non_null(out);
+    int fails = zk_job_check(&j, &M, out);
+    fclose(out);
+    assert_int_equal(fails, j.n_cycles - first + 1);
+    assert_memory_equal(buf, "cycle 73: more than 64 obstacles (the request's maximum)\ncycle 74: ", 67);
+    free(buf);
+    j.obstacles = 0;
+    assert_int_equal(zk_job_check(&j, &M, NULL), 0);
+    zk_job_free(&j);
+}
+
 static void test_staircase_2x4(void **st)
 {
     (void)st;
@@ -438,6 +472,7 @@ int main(void)
         cmocka_unit_test(test_door_window),     cmocka_unit_test(test_small_wall_openings),
         cmocka_unit_test(test_staircase_2x4),   cmocka_unit_test(test_corner),
         cmocka_unit_test(test_check),          cmocka_unit_test(test_too_many_obstacles),
+        cmocka_unit_test(test_check_counts_obstacles),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -140,8 +140,9 @@ int zk_job_baseline(const zk_job_t *j, int cycle, const zk_interval_t *box,
  * (zk_pose_track_exact: IK every 2 mm along the interval, ends bisected),
  * and every group for a common interval. One line per failure on out
  * (NULL: silent) naming the wall, row, pair (or pallet, layer, depth row,
- * side; helper and nozzle poses by name) and why. Returns the number of
- * failures (0: all reachable). */
+ * side; helper and nozzle poses by name) and why; with j->obstacles also
+ * a cycle with more obstacles than a request takes (SPEC 11.2, 10.2).
+ * Returns the number of failures (0: all reachable). */
 int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out);
 
 #endif

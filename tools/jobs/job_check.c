@@ -130,9 +130,11 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
     for (int ci = 1; ci <= j->n_cycles; ci++) {
         const zk_job_cycle_t *c = &j->cycles[ci - 1];
         /* every cycle from q = 0: the start is the previous cycle's
-         * depart, checked there, and no group's interval depends on it */
-        if (zk_job_request(j, m, ci, NULL, 0, r, msg, sizeof msg)) {
-            if (out) fprintf(out, "cycle %d: %s\n", ci, msg);
+         * depart, checked there, and no group's interval depends on it;
+         * with the job's obstacles, so a cycle beyond the request's 64
+         * boxes is refused here, not after a study has run up to it */
+        if (zk_job_request(j, m, ci, NULL, j->obstacles, r, msg, sizeof msg)) {
+            if (out) fprintf(out, "%s\n", msg); /* "cycle N: ..." */
             fails++;
             continue;
         }

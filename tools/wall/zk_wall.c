@@ -707,6 +707,7 @@ int zk_cmd_wall(int argc, char **argv)
         J->bounds[1] = bounds[1];
     }
     s->obstacles = obstacles || J->obstacles;
+    J->obstacles = s->obstacles; /* the check below counts the obstacles the runs send */
     s->row_lo = 1;
     s->row_hi = J->rows;
     if (rows) {
