@@ -10,7 +10,8 @@
  * reload (a good file swaps model, hash and answers and clears the cache; a
  * bad one keeps all; counters stay), the heartbeat's version and the
  * watchdog's beat from the loop and during a long request, zk status's
- * decoder of heartbeat packets (cut, unterminated, forged). The namespace
+ * decoder of heartbeat packets (cut, unterminated, forged) and the
+ * client's layout check of responses. The namespace
  * tests over UDP multicast are tests/check_lcm.sh and check_service.sh. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -695,6 +696,49 @@ static void test_status_packets(void **st)
     free(b);
 }
 
+/* The client's layout check of a response (lcm_client.c uses it before
+ * the generated decoder): a whole answer passes and decodes; every cut,
+ * an unterminated clearance_link and counts beyond the maxima fail. */
+static void test_response_precheck(void **st)
+{
+    (void)st;
+    zednik_optimize_response_t r = {0};
+    double sol[1] = {0.25}, lo[1] = {-1}, hi[1] = {1}, q0[7] = {0}, q1[7] = {0}, *path[2] = {q0, q1};
+    int16_t pg[2] = {-1, 0}, pp[2] = {0, 1};
+    r.request_id = 42;
+    r.status_name = "converged";
+    r.status_message = "";
+    r.n_groups = 1;
+    r.solutions = sol, r.interval_lo = lo, r.interval_hi = hi;
+    r.n_path = 2;
+    r.joint_path = path, r.path_group = pg, r.path_pose = pp;
+    r.has_clearance = 1;
+    r.clearance_link = "forearm";
+    int n = zednik_optimize_response_t_encoded_size(&r);
+    unsigned char *b = malloc((size_t)n);
+    assert_non_null(b);
+    assert_int_equal(zednik_optimize_response_t_encode(b, 0, n, &r), n);
+    assert_int_equal(zk_lcm_response_precheck(b, (size_t)n), 0);
+    zednik_optimize_response_t o;
+    assert_true(zednik_optimize_response_t_decode(b, 0, n, &o) >= 0);
+    assert_string_equal(o.clearance_link, "forearm");
+    zednik_optimize_response_t_decode_cleanup(&o);
+    for (int len = 0; len < n; len++)
+        if (zk_lcm_response_precheck(b, (size_t)len) != -1) fail_msg("a response cut to %d of %d bytes passed", len, n);
+    b[n - 5] = 'x'; /* clearance_link's NUL */
+    assert_int_equal(zk_lcm_response_precheck(b, (size_t)n), -1);
+    free(b);
+    r.n_groups = ZK_MAX_GROUPS + 1; /* a count beyond the maxima (arrays large enough to encode) */
+    double big[ZK_MAX_GROUPS + 1] = {0};
+    r.solutions = r.interval_lo = r.interval_hi = big;
+    n = zednik_optimize_response_t_encoded_size(&r);
+    b = malloc((size_t)n);
+    assert_non_null(b);
+    assert_int_equal(zednik_optimize_response_t_encode(b, 0, n, &r), n);
+    assert_int_equal(zk_lcm_response_precheck(b, (size_t)n), -1);
+    free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -712,6 +756,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_reload, setup, teardown),
         cmocka_unit_test_setup_teardown(test_watchdog, setup, teardown),
         cmocka_unit_test(test_status_packets),
+        cmocka_unit_test(test_response_precheck),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

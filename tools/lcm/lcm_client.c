@@ -10,7 +10,11 @@ static void zk__on_response(const lcm_recv_buf_t *rb, const char *ch, void *user
     (void)ch;
     zk_lcm_client_t *c = user;
     zednik_optimize_response_t m;
-    if (zednik_optimize_response_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) return;
+    /* the layout first: the generated decoder leaks on a packet that ends
+     * early and hands back strings without their NUL */
+    if (zk_lcm_response_precheck(rb->data, rb->data_size) ||
+        zednik_optimize_response_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0)
+        return;
     if (m.request_id == c->want && !c->got && c->resp && zk_lcm_to_response(&m, c->resp) == ZK_OK)
         c->got = 1;
     zednik_optimize_response_t_decode_cleanup(&m);

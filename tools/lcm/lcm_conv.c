@@ -93,6 +93,33 @@ const char *zk_lcm_request_reply_channel(const void *buf)
     return (const char *)buf + 36; /* after the fingerprint, id, counts, length */
 }
 
+int zk_lcm_response_precheck(const void *buf, size_t len)
+{
+    const unsigned char *p = buf;
+    if (!buf || len < 18 || len > INT32_MAX) return -1;
+    int64_t fp = 0;
+    for (int i = 0; i < 8; i++) fp = (int64_t)(((uint64_t)fp << 8) | p[i]);
+    if (fp != (int64_t)__zednik_optimize_response_t_get_hash()) return -1;
+    /* request_id, minimization_status, status; status_name, status_message */
+    zk__walk_t w = {p, len, 18};
+    if (zk__string(&w) || zk__string(&w) || w.len - w.pos < 4) return -1;
+    int32_t ng = zk__be32(p + w.pos);
+    w.pos += 4;
+    if (ng < 0 || ng > ZK_MAX_GROUPS) return -1;
+    /* solutions, interval_lo, interval_hi; loss, criteria, infeasible,
+     * fevals, elapsed_s */
+    if (zk__take(&w, (size_t)ng * 24) || zk__take(&w, 8 + 8 * ZK_NCRIT + 4 + 4 + 8) || w.len - w.pos < 4) return -1;
+    int32_t np = zk__be32(p + w.pos);
+    w.pos += 4;
+    if (np < 0 || np > ZK_MAX_PATH) return -1;
+    /* joint_path, path_group, path_pose; has_clearance, clearance,
+     * clearance_point, clearance_joint_move; clearance_link;
+     * clearance_obstacle */
+    if (zk__take(&w, (size_t)np * (56 + 4)) || zk__take(&w, 1 + 8 + 4 + 4) || zk__string(&w) || zk__take(&w, 4))
+        return -1;
+    return 0;
+}
+
 int zk_lcm_status_decode(const void *buf, size_t len, zednik_status_t *out)
 {
     const unsigned char *p = buf;

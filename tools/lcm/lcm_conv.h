@@ -41,6 +41,12 @@ int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg,
  * (return value 0 or 1): a NUL-terminated string in buf. */
 const char *zk_lcm_request_reply_channel(const void *buf);
 
+/* 0 when buf is a whole zednik.optimize_response_t that the generated
+ * decoder decodes completely (counts within the maxima, every string
+ * whole and NUL-terminated), else -1: the client side's layout check,
+ * as zk_lcm_request_precheck is zkd's. */
+int zk_lcm_response_precheck(const void *buf, size_t len);
+
 /* Decodes a heartbeat (zednik.status_t) from the network: the layout is
  * walked first (fingerprint, the numbers, three whole NUL-terminated
  * strings), so the generated decoder never leaks on a packet that ends
