@@ -351,6 +351,28 @@ static void test_check_counts_obstacles(void **st)
     zk_job_free(&j);
 }
 
+/* Track bounds beyond the model's limits: one failure naming the key
+ * (every cycle's request would be refused by validation otherwise). */
+static void test_check_bounds_beyond_limits(void **st)
+{
+    (void)st;
+    zk_job_t j;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(parse("{\"rows\": 2}", P2, ", \"request\": {\"extaxis_bounds\": [-100, 100]}", &j, msg, sizeof msg),
+                     0);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *out = open_memstream(&buf, &len);
+    assert_non_null(out);
+    assert_int_equal(zk_job_check(&j, &M, out), 1);
+    fclose(out);
+    assert_string_equal(buf, "request.extaxis_bounds: [-100, 100] outside the model's track limits [-1.132, 1.203]\n");
+    free(buf);
+    j.bounds[0] = -1.132, j.bounds[1] = 1.203; /* the limits themselves are fine */
+    assert_int_equal(zk_job_check(&j, &M, NULL), 0);
+    zk_job_free(&j);
+}
+
 static void test_staircase_2x4(void **st)
 {
     (void)st;
@@ -472,7 +494,7 @@ int main(void)
         cmocka_unit_test(test_door_window),     cmocka_unit_test(test_small_wall_openings),
         cmocka_unit_test(test_staircase_2x4),   cmocka_unit_test(test_corner),
         cmocka_unit_test(test_check),          cmocka_unit_test(test_too_many_obstacles),
-        cmocka_unit_test(test_check_counts_obstacles),
+        cmocka_unit_test(test_check_counts_obstacles), cmocka_unit_test(test_check_bounds_beyond_limits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -114,8 +114,13 @@ static int zk__pose_ok(const zk_model_t *m, const zk_pose_t *p, double lo, doubl
 int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
 {
     double lo = j->bounds[0], hi = j->bounds[1];
-    if (m->joint[0].min > lo) lo = m->joint[0].min;
-    if (m->joint[0].max < hi) hi = m->joint[0].max;
+    /* every request would refuse them: said once, naming the key */
+    if (lo < m->joint[0].min || hi > m->joint[0].max) {
+        if (out)
+            fprintf(out, "request.extaxis_bounds: [%g, %g] outside the model's track limits [%g, %g]\n", lo, hi,
+                    m->joint[0].min, m->joint[0].max);
+        return 1;
+    }
     zk_request_t *r = malloc(sizeof *r);
     zk__set_t set = {0};
     if (!r || zk__grow(&set)) {
