@@ -66,6 +66,11 @@ printf '{"poses": [' > "$tmp/trunc.json"
 bad "malformed JSON" "JSON line 1" 2 $ZK optimize "$tmp/trunc.json"
 sed 's/"group_sizes": \[3, 5, 3\]/"group_sizes": [3, 5, 2]/' "$tmp/req.json" > "$tmp/sizes.json"
 bad "group sizes that do not add up" "group_sizes: sum 10" 2 $ZK optimize "$tmp/sizes.json"
+# a lin_interpolation count the wire cannot carry: zk send refuses it as
+# zk optimize does, before anything is sent (it was padded with false)
+sed 's/"lin_interpolation": \[false, true, true\]/"lin_interpolation": [false, true]/' "$tmp/req.json" > "$tmp/lin2.json"
+bad "lin_interpolation for 2 of 3 groups (optimize)" "lin_interpolation: 2 entries for 3 groups" 2 $ZK optimize "$tmp/lin2.json"
+bad "lin_interpolation for 2 of 3 groups (send, nothing sent)" "zk send: lin_interpolation: 2 entries for 3 groups" 2 $ZK send --lcm-url memq:// --timeout 0.2 "$tmp/lin2.json"
 sed 's/\[-1.75, 2.0, 0.3,/[-1.75, 4.6, 0.3,/' "$tmp/req.json" > "$tmp/far.json"
 bad "a pose no track position reaches: unreachable, naming the pose" "poses[10]: out of reach from every track position [-1.132, 1.203] (SPEC 4)" 2 $ZK intervals "$tmp/far.json"
 $ZK optimize "$tmp/far.json" 2>/dev/null | grep -q '"status":"unreachable"' \

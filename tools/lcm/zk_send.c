@@ -66,6 +66,11 @@ int zk_cmd_send(int argc, char **argv)
     zk_status st = zk_json_read_request(text, len, &c.model, req, msg, sizeof msg);
     free(text);
     if (st) zk_cli_die(&c, "%s", msg);
+    /* the wire carries one lin_interpolation per group: a count that
+     * differs would be padded or cut silently, so it is refused here in
+     * zk optimize's words */
+    if (req->n_lin != req->n_groups)
+        zk_cli_die(&c, "lin_interpolation: %d entries for %d groups", req->n_lin, req->n_groups);
     /* request ids id .. id + repeat - 1 must not overflow; LCM channels
      * have at most 63 characters (zkd would answer elsewhere) */
     if (id > INT64_MAX - (repeat - 1)) zk_cli_die(&c, "--id: %lld + --repeat %d overflows", (long long)id, repeat);
