@@ -414,9 +414,9 @@ static void test_corner(void **st)
         zk_assert_near(R[i][1], u[i], 1e-12, "tool0 y = u, component %d", i);
         zk_assert_near(R[i][2], i == 2 ? -1 : 0, 1e-12, "tool0 z down, component %d", i);
     }
-    /* the pair's centre at c = 0.75 along the wall from (0.5, 2.0), tool0
+    /* the pair's centre at c = 0.75 along the wall from (0.6, 2.0), tool0
      * 0.05 above its top; approach +0.35 u -0.35 n +0.2 z, depart -0.35 n */
-    zk_assert_near(pl->p[0], 0.5 + 0.75 * u[0], 1e-12, "place x");
+    zk_assert_near(pl->p[0], 0.6 + 0.75 * u[0], 1e-12, "place x");
     zk_assert_near(pl->p[1], 2.0 + 0.75 * u[1], 1e-12, "place y");
     zk_assert_near(pl->p[2], 0.30, 1e-12, "place z");
     for (int i = 0; i < 2; i++) {
@@ -437,7 +437,7 @@ static void test_corner(void **st)
     }
     zk_assert_near(o->h[0], 0.25, 1e-12, "one pair long");
     zk_assert_near(o->h[1], 0.15, 1e-12, "D / 2 deep");
-    zk_assert_near(o->c[0], 0.5 + 0.25 * u[0], 1e-12, "its centre x");
+    zk_assert_near(o->c[0], 0.6 + 0.25 * u[0], 1e-12, "its centre x");
     zk_assert_near(o->c[1], 2.0 + 0.25 * u[1], 1e-12, "its centre y");
     zk_assert_near(r->obstacles[0].h[0], 1.25, 1e-12, "wall 0's row 1");
     assert_int_equal(zk_request_validate(r, &M, msg, sizeof msg), ZK_OK);
