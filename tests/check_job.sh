@@ -81,7 +81,13 @@ for c in d["cycles"]:
     assert len(r["obstacles"]) >= 3, c["cycle"]
 assert d["total"]["loss_optimized"] < d["total"]["loss_baseline"]
 PY
+    grep -Eq "^obstacles: each cycle's \(SPEC 11.2\); least clearance 0\.[0-9]{4} m baseline, 0\.[0-9]{4} m optimized$" "$tmp/$j.txt" \
+        && ok "jobs/$j.json: the table says its obstacles went with the requests, with the least clearance" \
+        || no "jobs/$j.json: no obstacles line under the table: $(tail -2 "$tmp/$j.txt")"
 done
+"$ZKN" wall --rows 1-1 > "$tmp/s8.txt" 2>/dev/null
+grep -q '^obstacles:' "$tmp/s8.txt" && no "section 8 (no obstacles) prints an obstacles line" \
+    || ok "section 8 without obstacles: no obstacles line"
 python3 - "$tmp/corner.json" <("$ZK" optimize "$tmp/r_corner/cycle_07.json") <<'PY' && ok "a corner request (the angled wall, with obstacles) replays to the study's t" || no "replay of corner cycle 7"
 import json, sys
 assert json.load(open(sys.argv[1]))["cycles"][6]["t_optimized"] == json.load(open(sys.argv[2]))["solutions"]

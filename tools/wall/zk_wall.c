@@ -768,6 +768,10 @@ int zk_cmd_wall(int argc, char **argv)
     } else {
         zk__run(&c, s);
         zk__summary(s, &tot, stdout);
+        /* a job that asks for its obstacles says so under its table */
+        if (s->obstacles)
+            printf("obstacles: each cycle's (SPEC 11.2); least clearance %.4f m baseline, %.4f m optimized\n",
+                   tot.clr_b, tot.clr_o);
         if (json) zk__write_json(&c, s, &tot, json);
         if (s->out_dir) zk__write_csv(&c, s);
     }
