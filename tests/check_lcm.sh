@@ -17,17 +17,8 @@ ZKD=$(realpath "$B/bin/zkd")
 PY=$B/venv/bin/python
 . tools/scripts/netns.sh
 URL=$ZK_LCM_URL
-NS=zk-test-$$
-tmp=$(mktemp -d)
-pids=()
+zk_netns_check test
 . tests/checklib.sh
-
-cleanup() {
-    for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done
-    zk_netns_down "$NS"
-    rm -rf "$tmp"
-}
-trap cleanup EXIT
 
 if [ "$(id -u)" -ne 0 ]; then no "the LCM tests need root for a private network namespace"; exit 1; fi
 msg=$(zk_lcm_tools_check) || { no "$msg"; exit 1; }

@@ -15,18 +15,8 @@ ZKD=$(realpath "$B/bin/zkd")
 PY=$(cd "$B" && pwd)/venv/bin/python # not realpath: the venv is its symlink
 . tools/scripts/netns.sh
 URL=$ZK_LCM_URL
-NS=zk-pyc-$$
-tmp=$(mktemp -d)
-pids=()
+zk_netns_check pyc "zk-pyc-noroute-$$"
 . tests/checklib.sh
-
-cleanup() {
-    for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done
-    zk_netns_down "$NS"
-    ip netns del "zk-pyc-noroute-$$" 2>/dev/null
-    rm -rf "$tmp"
-}
-trap cleanup EXIT
 
 if [ "$(id -u)" -ne 0 ]; then no "the LCM tests need root for a private network namespace"; exit 1; fi
 "$PY" -c 'import lcm' 2>/dev/null || { no "LCM's Python bindings in $B/venv (tools/scripts/install-deps.sh)"; exit 1; }

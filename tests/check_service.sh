@@ -17,17 +17,8 @@ ZK=$(realpath "$B/bin/zk")
 ZKD=$(realpath "$B/bin/zkd")
 . tools/scripts/netns.sh
 URL=$ZK_LCM_URL
-NS=zk-svc-$$
-tmp=$(mktemp -d)
-pids=()
+zk_netns_check svc
 . tests/checklib.sh
-
-cleanup() {
-    for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done
-    zk_netns_down "$NS"
-    rm -rf "$tmp"
-}
-trap cleanup EXIT
 
 # --- the unit: systemd-analyze verify wants ExecStart's binary present, so
 # a copy pointing at this build's zkd is verified (the rest unchanged)

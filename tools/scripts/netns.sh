@@ -11,6 +11,11 @@
 #                               wait for PID (a child of this shell) at most SECS
 #                               seconds; its exit status, or 124 after killing it
 #                               with "FAIL: NAME: ..." on stdout
+#   zk_netns_check NAME [EXTRA_NS..]
+#                               a namespace check's start: NS=zk-NAME-PID, a
+#                               scratch $tmp, the array pids (processes to kill)
+#                               and an EXIT trap that kills them, deletes NS and
+#                               the EXTRA_NS namespaces and removes $tmp
 ZK_LCM_URL="udpm://239.255.76.67:7667?ttl=0"
 # not whichever lcm-logger is first on PATH: PyPI's lcm wrapper does not pass
 # SIGINT on to the logger it starts, and is a newer LCM
@@ -29,6 +34,22 @@ zk_netns_down() {
     sleep 0.2
     ip netns pids "$1" 2>/dev/null | xargs -r kill -9 2>/dev/null
     ip netns del "$1" 2>/dev/null || true
+}
+
+zk_netns_check() {
+    NS=zk-$1-$$
+    shift
+    ZK__NETNS_EXTRA=("$@")
+    tmp=$(mktemp -d)
+    pids=()
+    trap zk__netns_check_cleanup EXIT
+}
+zk__netns_check_cleanup() {
+    local p n
+    for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done
+    zk_netns_down "$NS"
+    for n in "${ZK__NETNS_EXTRA[@]}"; do ip netns del "$n" 2>/dev/null; done
+    rm -rf "$tmp"
 }
 
 # The tools have no --version: the package that owns them tells (the
