@@ -2,7 +2,8 @@
 # tools/scripts/demo.sh BUILD - `make demo`: the wall study end to end. zkd runs in
 # a private network namespace (own lo, multicast route, ttl=0; deleted
 # afterwards), `zk wall` sends it the 80 brick cycles over LCM, prints the
-# summary against the baseline rule, and the plots land in BUILD/demo/.
+# summary against the baseline rule, and the plots land in BUILD/demo/;
+# then the clearance study against the cell's obstacles (BUILD/demo/obstacles/).
 # Without root (no namespace) the study runs in-process instead. Then the
 # calibration: genposes, simulated tracker data, zk calibrate with its
 # plots (BUILD/demo/calib/).
@@ -37,6 +38,15 @@ echo
 echo "plots:"
 tools/wall/wall-plots.sh "$D" | sed 's/^/  /'
 echo "data: $D/cycles.csv $D/path.csv $D/wall.json"
+
+# The same wall against the cell's obstacles (SPEC 10.4), in-process: the
+# three runs of zk wall --obstacles; the clearance table and its plot.
+echo
+echo "zk wall --obstacles: the least clearance [m] against the cell (runs a: none, b: criterion 6, c: weight 0)"
+mkdir -p "$D/obstacles"
+"$ZK" wall --obstacles --out "$D/obstacles" 2>/dev/null > "$D/obstacles/summary.txt"
+sed -n '/^least clearance/,$p' "$D/obstacles/summary.txt"
+tools/wall/wall-plots.sh "$D/obstacles" | grep clearance | sed 's/^/  /'
 
 # The commissioning side (SPEC 9): measurable poses of the cell, simulated
 # laser-tracker data with outliers and an unmodelled sag, the calibration
