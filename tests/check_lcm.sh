@@ -54,18 +54,7 @@ strip() { sed 's/"elapsed_s":[^,]*,//' "$1"; }
 
 cp tests/data/brick_cycle.json "$tmp/req.json" # the wall's first cycle
 sed 's/"group_sizes": \[3, 5, 3\]/"group_sizes": [3, 5, 2]/' "$tmp/req.json" > "$tmp/bad.json"
-# a request that runs until its 3 s time limit: 16 groups of 15 poses, long
-# entry lines (about 0.5 ms per evaluation, far from converging)
-python3 - "$tmp/slow.json" <<'PY'
-import json, sys
-s = 0.7071067811865476
-poses = [[2.14, 0, 2.556, 0, s, 0, s]]
-for g in range(16):
-    poses += [[1.3, -1.0, 1.9, 0, s, -s, 0] if g % 2 == 0 else [1.0, 1.65, 0.8, 0, s, s, 0]] * 15
-json.dump({"poses": poses, "group_sizes": [15] * 16, "lin_interpolation": [True] * 16,
-           "joint_state_seed": [0] * 6, "max_feval": 100000, "interpolation_points": 32,
-           "time_limit_s": 3.0, "extaxis_bounds": [-1, 1]}, open(sys.argv[1], "w"))
-PY
+zk_slow_request "$tmp/slow.json"
 
 # --- a bad model file: a clear error, exit 2
 printf 'format = zednik-model-1\nbogus = 1\n' > "$tmp/bad.model"

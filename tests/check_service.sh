@@ -221,16 +221,7 @@ send "$tmp/joints.json" > "$tmp/after2.json"; rc=$?
     && ok "broken file: the calibrated model keeps serving" || no "request after a broken reload (rc $rc)"
 
 # --- a 3 s request (time_limit_s 3, max_feval 100000): the watchdog goes on
-python3 - "$tmp/slow.json" <<'PY'
-import json, sys
-s = 0.7071067811865476
-poses = [[2.14, 0, 2.556, 0, s, 0, s]]
-for g in range(16):
-    poses += [[1.3, -1.0, 1.9, 0, s, -s, 0] if g % 2 == 0 else [1.0, 1.65, 0.8, 0, s, s, 0]] * 15
-json.dump({"poses": poses, "group_sizes": [15] * 16, "lin_interpolation": [True] * 16,
-           "joint_state_seed": [0] * 6, "max_feval": 100000, "interpolation_points": 32,
-           "time_limit_s": 3.0, "extaxis_bounds": [-1, 1]}, open(sys.argv[1], "w"))
-PY
+zk_slow_request "$tmp/slow.json"
 # (the slow request's start pose is the nominal FK: the nominal model serves it)
 "$ZK" model > "$tmp/cell.model"
 kill -HUP "$ZKD_PID"

@@ -1,6 +1,7 @@
 /* tools/common/cli.c - shared command-line plumbing of zk (see cli.h). */
 #include "common/cli.h"
 #include "common/fmt.h"
+#include "common/json_io.h"
 #include "common/model_io.h"
 
 #include <stdarg.h>
@@ -32,6 +33,17 @@ void zk_cli_parse(zk_cli_t *c, int argc, char **argv, const char *synopsis,
     static const zk_opt_t none[] = {ZK_O_END};
     zk_prog_t p = {c->name, synopsis, about, opts ? opts : none, more};
     zk_opt_parse(&p, argc, argv, c->pos, &c->npos);
+}
+
+zk_status zk_cli_request(zk_cli_t *c, const char *path, zk_request_t *req, char *msg, size_t cap)
+{
+    size_t len;
+    zk_cli_model(c);
+    char *text = zk_read_file(path, &len, msg, cap);
+    if (!text) zk_cli_die(c, "%s", msg);
+    zk_status st = zk_json_read_request(text, len, &c->model, req, msg, cap);
+    free(text);
+    return st;
 }
 
 void zk_cli_model(zk_cli_t *c)

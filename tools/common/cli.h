@@ -31,6 +31,11 @@ void zk_cli_parse(zk_cli_t *c, int argc, char **argv, const char *synopsis,
 /* Loads --model (or the nominal model). */
 void zk_cli_model(zk_cli_t *c);
 
+/* Loads the model (zk_cli_model) and the JSON request file at path (-:
+ * stdin) into req; an unreadable file is fatal (exit 2). Returns the
+ * decoder's status, msg naming the field (the request is not validated). */
+zk_status zk_cli_request(zk_cli_t *c, const char *path, zk_request_t *req, char *msg, size_t cap);
+
 /* Parses positionals [from, from + n) as finite numbers named names[i]. */
 void zk_cli_numbers(const zk_cli_t *c, int from, int n, double *out,
                     const char *const *names);

@@ -55,16 +55,11 @@ int zk_cmd_send(int argc, char **argv)
                  "in time.\n", opts);
     if (c.npos != 1) zk_cli_die(&c, "want REQUEST.json");
     if (!id_set) id = zk__fresh_id();
-    zk_cli_model(&c);
     char msg[512] = "";
-    size_t len;
-    char *text = zk_read_file(c.pos[0], &len, msg, sizeof msg);
-    if (!text) zk_cli_die(&c, "%s", msg);
     zk_request_t *req = malloc(sizeof *req);
     zk_response_t *resp = malloc(sizeof *resp);
     if (!req || !resp) zk_cli_die(&c, "out of memory");
-    zk_status st = zk_json_read_request(text, len, &c.model, req, msg, sizeof msg);
-    free(text);
+    zk_status st = zk_cli_request(&c, c.pos[0], req, msg, sizeof msg);
     if (st) zk_cli_die(&c, "%s", msg);
     /* the wire carries one lin_interpolation per group: a count that
      * differs would be padded or cut silently, so it is refused here in

@@ -16,12 +16,7 @@ static zk_status zk__prepare(zk_cli_t *c, const char *path, zk_request_t *req,
                              zk_workspace_t *ws, zk_response_t *resp)
 {
     char msg[512] = "";
-    size_t len;
-    zk_cli_model(c);
-    char *text = zk_read_file(path, &len, msg, sizeof msg);
-    if (!text) zk_cli_die(c, "%s", msg);
-    zk_status st = zk_json_read_request(text, len, &c->model, req, msg, sizeof msg);
-    free(text);
+    zk_status st = zk_cli_request(c, path, req, msg, sizeof msg);
     if (st) {
         zk_response_error(resp, st, msg);
         return st;
@@ -140,15 +135,10 @@ int zk_cmd_clearance(int argc, char **argv)
         zk_cli_die(&c, "want 7 joint values q0 .. q6 after REQUEST.json, got %d", c.npos - 1);
     double q[ZK_NJ];
     zk_cli_numbers(&c, 1, ZK_NJ, q, qn);
-    zk_cli_model(&c);
     char msg[512] = "";
-    size_t len;
-    char *text = zk_read_file(c.pos[0], &len, msg, sizeof msg);
-    if (!text) zk_cli_die(&c, "%s", msg);
     zk_request_t *req = malloc(sizeof *req);
     if (!req) zk_cli_die(&c, "out of memory");
-    zk_status st = zk_json_read_request(text, len, &c.model, req, msg, sizeof msg);
-    free(text);
+    zk_status st = zk_cli_request(&c, c.pos[0], req, msg, sizeof msg);
     if (!st) st = zk_request_validate(req, &c.model, msg, sizeof msg);
     if (st) zk_cli_die(&c, "%s", msg);
     int n = req->n_obstacles;
