@@ -70,8 +70,7 @@ double zk_loss_at(zk_workspace_t *ws, const double *t, double crit[ZK_NCRIT], in
     if (!ws || !t || !crit) return NAN;
     const zk_path_plan_t *p = &ws->plan;
     int G = p->n_groups;
-    int bad = p->n_boxes ? zk_path_solve_clear(ws->model, p, t, ws->q, ws->feasible, ws->clr)
-                         : zk_path_solve(ws->model, p, t, ws->q, ws->feasible);
+    int bad = zk_path_solve_clear(ws->model, p, t, ws->q, ws->feasible, p->n_boxes ? ws->clr : NULL);
     zk_criteria_parts(ws->model, (const double(*)[ZK_NJ])ws->q, ws->feasible, p->group, p->n,
                       p->speeds, ws->req->cond_mode, ws->parts, G);
     if (p->n_boxes) zk_clearance_parts(p, ws->clr, ws->parts);

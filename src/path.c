@@ -135,38 +135,39 @@ static void zk__unchecked(zk_point_clearance_t *c)
     c->move_j = c->move_bad = 0;
 }
 
-int zk_path_solve_clear(const zk_model_t *m, const zk_path_plan_t *p, const double *t,
-                        double q[][ZK_NJ], unsigned char *feasible, zk_point_clearance_t *clr)
+/* One solve for both entry points: the IK of every point from the one
+ * before and, when the plan has boxes, the clearance checks. */
+static int zk__solve(const zk_model_t *m, const zk_path_plan_t *p, const double *t,
+                     double q[][ZK_NJ], unsigned char *feasible, zk_point_clearance_t *clr)
 {
-    if (p->n_boxes == 0) {
-        if (clr)
-            for (int k = 1; k < p->n; k++) zk__unchecked(&clr[k]);
-        return zk_path_solve(m, p, t, q, feasible);
-    }
+    int check = p->n_boxes > 0;
     memcpy(q[0], p->q_start, sizeof q[0]);
     feasible[0] = 1;
     const double *last = q[0] + 1; /* the last joints with IK */
     int bad = 0, prev_ik = 1;
     for (int k = 1; k < p->n; k++) {
         zk_point_clearance_t c;
-        zk__unchecked(&c);
+        if (check || clr) zk__unchecked(&c);
         double x = zk_path_track(p, k, t);
         q[k][0] = x;
         zk_status st = zk_ik_nearest(m, &p->target[k], x, p->cfg[k], last, p->speeds + 1,
                                      q[k] + 1);
         if (st == ZK_OK) {
-            zk_clearance_t at;
-            zk__clear(m, p, q[k], &at);
-            c.at = at.clearance;
-            c.at_link = (short)at.link;
-            c.at_obstacle = (short)at.obstacle;
-            /* too close is infeasible, but the joints are real: kept */
-            feasible[k] = at.clearance > p->margin;
-            bad += !feasible[k];
+            feasible[k] = 1;
             last = q[k] + 1;
-            if (p->move_entry[k] && prev_ik) {
-                zk__move(m, p, q[k - 1], q[k], &c);
-                bad += c.move_bad;
+            if (check) {
+                zk_clearance_t at;
+                zk__clear(m, p, q[k], &at);
+                c.at = at.clearance;
+                c.at_link = (short)at.link;
+                c.at_obstacle = (short)at.obstacle;
+                /* too close is infeasible, but the joints are real: kept */
+                feasible[k] = at.clearance > p->margin;
+                bad += !feasible[k];
+                if (p->move_entry[k] && prev_ik) {
+                    zk__move(m, p, q[k - 1], q[k], &c);
+                    bad += c.move_bad;
+                }
             }
             prev_ik = 1;
         } else {
@@ -180,27 +181,14 @@ int zk_path_solve_clear(const zk_model_t *m, const zk_path_plan_t *p, const doub
     return bad;
 }
 
+int zk_path_solve_clear(const zk_model_t *m, const zk_path_plan_t *p, const double *t,
+                        double q[][ZK_NJ], unsigned char *feasible, zk_point_clearance_t *clr)
+{
+    return zk__solve(m, p, t, q, feasible, clr);
+}
+
 int zk_path_solve(const zk_model_t *m, const zk_path_plan_t *p, const double *t,
                   double q[][ZK_NJ], unsigned char *feasible)
 {
-    if (p->n_boxes > 0) return zk_path_solve_clear(m, p, t, q, feasible, NULL);
-    memcpy(q[0], p->q_start, sizeof q[0]);
-    feasible[0] = 1;
-    const double *last = q[0] + 1; /* the last feasible joints */
-    int bad = 0;
-    for (int k = 1; k < p->n; k++) {
-        double x = zk_path_track(p, k, t);
-        q[k][0] = x;
-        zk_status st = zk_ik_nearest(m, &p->target[k], x, p->cfg[k], last, p->speeds + 1,
-                                     q[k] + 1);
-        if (st == ZK_OK) {
-            feasible[k] = 1;
-            last = q[k] + 1;
-        } else {
-            feasible[k] = 0;
-            memcpy(q[k] + 1, last, ZK_NARM * sizeof(double));
-            bad++;
-        }
-    }
-    return bad;
+    return zk__solve(m, p, t, q, feasible, NULL);
 }
