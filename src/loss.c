@@ -78,6 +78,6 @@ double zk_loss_of(const double w[ZK_NCRIT], const double crit[ZK_NCRIT], int inf
     if (infeasible > 0) return ZK_INFEASIBLE_LOSS + infeasible;
     double s = 0;
     for (int j = 0; j < ZK_NCRIT; j++)
-        if (w[j] != 0 && !(j == ZK_CRIT_CLEARANCE && crit[j] == 0)) s += w[j] * crit[j];
+        if (w[j] != 0) s += w[j] * crit[j];
     return s;
 }

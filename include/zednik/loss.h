@@ -55,9 +55,9 @@ void zk_criteria(const zk_model_t *m, const double q[][ZK_NJ],
                  const unsigned char *feasible, int n, const double speeds[ZK_NJ],
                  zk_cond_mode mode, double crit[ZK_NCRIT]);
 
-/* sum w_j crit_j (terms with w_j = 0 left out, and criterion 6 when it is
- * 0: a path without obstacles scores as before, bit for bit), or 1e9 +
- * infeasible. */
+/* sum w_j crit_j (terms with w_j = 0 left out), or 1e9 + infeasible.
+ * Without obstacles criterion 6 is 0: its term adds +0 (the weight is at
+ * most 1e6), so the sum is the five-term one of before, bit for bit. */
 double zk_loss_of(const double w[ZK_NCRIT], const double crit[ZK_NCRIT], int infeasible);
 
 #ifdef __cplusplus
