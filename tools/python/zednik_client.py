@@ -20,7 +20,7 @@ every try with the same id (zkd answers a repeat from its cache).
   that cannot be opened (a bad URL, no multicast route) raises OSError
   "cannot open LCM at 'URL'" from Client().
 - Fields left out get zk optimize's defaults; the weights and speeds left
-  out are the daemon's model's (has_weights / has_speeds false).
+  out are the daemon's model's (n_weights 0, has_speeds false).
 
 Needs LCM's Python bindings (Debian has none: `pip install lcm`) and the
 types lcm-gen makes from zednik's lcmtypes/ (the package zednik, shipped
@@ -41,16 +41,12 @@ MAX_POSES = 256      # zednik/maxima.h
 MAX_GROUPS = 16
 MAX_OBSTACLES = 64
 MAX_CHANNEL = 63     # LCM's longest channel name
-NCRIT = len(zednik.optimize_response_t().criteria)  # 5, or 6 with clearance (SPEC 10)
+NCRIT = 6            # criteria with clearance (SPEC 10.3); five without obstacles
 LINKS = ("base", "lower_arm", "elbow", "forearm")   # SPEC 10.1, for clearance_at
 
 
 class Timeout(TimeoutError):
     """No response with the request's id came within the timeout."""
-
-
-def _has(msg, field):
-    return field in type(msg).__slots__
 
 
 def _is_number(v):
@@ -177,7 +173,7 @@ def request_message(request, request_id, reply_channel=""):
             if v is not None:
                 m.has_seed, m.joint_state_seed = True, _numbers(v, key, 6)
         elif key == "criteria_coefficients":
-            weights = _numbers(v, key, (NCRIT - 1, NCRIT) if NCRIT > 5 else 5)
+            weights = _numbers(v, key, (NCRIT - 1, NCRIT))
         elif key == "max_joint_speeds":
             m.has_speeds, m.max_joint_speeds = True, _numbers(v, key, 7)
         elif key == "max_feval":
@@ -195,10 +191,10 @@ def request_message(request, request_id, reply_channel=""):
             m.cond_mode = 0 if v == "rows" else 1
         elif key == "exact_intervals":
             m.exact_intervals = _bool(v, key)
-        elif key == "obstacles" and _has(m, "obstacles"):
+        elif key == "obstacles":
             obstacles = [_numbers(e, "obstacles[%d]" % i, 10)
                          for i, e in enumerate(_array(v, key, MAX_OBSTACLES, "obstacles"))]
-        elif key == "clearance_margin" and _has(m, "clearance_margin"):
+        elif key == "clearance_margin":
             margin = _real(v, key)
         else:
             raise ValueError("unknown field '%s'" % key)
@@ -214,14 +210,9 @@ def request_message(request, request_id, reply_channel=""):
     m.n_poses, m.poses = len(poses), poses
     m.n_groups, m.group_sizes, m.lin_interpolation = len(groups), groups, lin
     m.n_config, m.configuration = len(config), config
-    if _has(m, "n_weights"):
-        m.n_weights = len(weights) if weights else 0
-        m.criteria_coefficients = (weights or []) + [1.0] * (NCRIT - len(weights or []))
-    else:
-        m.has_weights = weights is not None
-        m.criteria_coefficients = weights or [1.0] * NCRIT
-    if _has(m, "obstacles"):
-        m.n_obstacles, m.obstacles, m.clearance_margin = len(obstacles), obstacles, margin
+    m.n_weights = len(weights) if weights else 0
+    m.criteria_coefficients = (weights or []) + [1.0] * (NCRIT - len(weights or []))
+    m.n_obstacles, m.obstacles, m.clearance_margin = len(obstacles), obstacles, margin
     return m
 
 
@@ -240,7 +231,7 @@ def response_dict(msg):
         "status_message": msg.status_message,
         "solutions": [] if error_without_path else [_num(t) for t in msg.solutions[:msg.n_groups]],
         "loss": _num(msg.loss),
-        "criteria": [_num(c) for c in msg.criteria[:NCRIT if getattr(msg, "has_clearance", False) else 5]],
+        "criteria": [_num(c) for c in msg.criteria[:NCRIT if msg.has_clearance else NCRIT - 1]],
         "fevals": msg.fevals,
         "elapsed_s": _num(msg.elapsed_s),
         "intervals": [[_num(lo), _num(hi)] for lo, hi in
@@ -250,13 +241,12 @@ def response_dict(msg):
         "path_labels": [["start" if g < 0 else "entry" if i < 0 else "pose", g, abs(i)]
                         for g, i in zip(msg.path_group[:msg.n_path], msg.path_pose[:msg.n_path])],
     }
-    if _has(msg, "has_clearance"):
-        on = bool(msg.has_clearance)
-        r["clearance"] = _num(msg.clearance) if on else None
-        # null also when no configuration was checked (no link named)
-        r["clearance_at"] = {"point": msg.clearance_point, "joint_move": msg.clearance_joint_move,
-                             "link": msg.clearance_link, "obstacle": msg.clearance_obstacle} \
-            if on and msg.clearance_link else None
+    on = bool(msg.has_clearance)
+    r["clearance"] = _num(msg.clearance) if on else None
+    # null also when no configuration was checked (no link named)
+    r["clearance_at"] = {"point": msg.clearance_point, "joint_move": msg.clearance_joint_move,
+                         "link": msg.clearance_link, "obstacle": msg.clearance_obstacle} \
+        if on and msg.clearance_link else None
     return r
 
 
