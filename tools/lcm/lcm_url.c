@@ -1,0 +1,120 @@
+/* tools/lcm/lcm_url.c - LCM URLs (see lcm_url.h): the parse follows LCM
+ * 1.3.1's lcm_parse_url and its udpm provider, but refuses what LCM only
+ * warns about (an unknown key, a ttl that is not a number), since such a
+ * URL would never open however long zkd waited. */
+#include "lcm/lcm_url.h"
+
+#include <arpa/inet.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char *zk_lcm_url_resolve(const char *url, const char **from)
+{
+    const char *env = getenv("LCM_DEFAULT_URL");
+    const char *f = "--lcm-url";
+    if (!url || !url[0]) {
+        url = env;
+        f = "LCM_DEFAULT_URL";
+    }
+    if (!url || !url[0]) {
+        url = ZK_LCM_DEFAULT_URL;
+        f = "LCM's default";
+    }
+    if (from) *from = f;
+    return url;
+}
+
+/* A whole decimal integer in [lo, hi]. */
+static int zk__int(const char *s, size_t n, long lo, long hi)
+{
+    if (n == 0 || n > 10) return -1;
+    long v = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (s[i] < '0' || s[i] > '9') return -1;
+        v = v * 10 + (s[i] - '0');
+    }
+    return v >= lo && v <= hi ? 0 : -1;
+}
+
+static int zk__udpm_network(const char *net, size_t n, const char *url, char *msg, size_t cap)
+{
+    if (n == 0) return 0; /* LCM's 239.255.76.67:7667 */
+    const char *colon = memchr(net, ':', n);
+    size_t alen = colon ? (size_t)(colon - net) : n;
+    char addr[16];
+    struct in_addr a;
+    if (alen == 0 || alen >= sizeof addr) {
+        snprintf(msg, cap, "LCM URL '%s': '%.*s' is not an IPv4 address", url, (int)alen, net);
+        return -1;
+    }
+    memcpy(addr, net, alen);
+    addr[alen] = '\0';
+    if (inet_pton(AF_INET, addr, &a) != 1) {
+        snprintf(msg, cap, "LCM URL '%s': '%s' is not an IPv4 address", url, addr);
+        return -1;
+    }
+    if ((ntohl(a.s_addr) >> 28) != 0xe) {
+        snprintf(msg, cap, "LCM URL '%s': %s is not a multicast address (224.0.0.0/4)", url, addr);
+        return -1;
+    }
+    if (colon && zk__int(colon + 1, n - alen - 1, 1, 65535) != 0) {
+        snprintf(msg, cap, "LCM URL '%s': port '%.*s' is not 1-65535", url, (int)(n - alen - 1), colon + 1);
+        return -1;
+    }
+    return 0;
+}
+
+/* One KEY=VALUE of a udpm URL. */
+static int zk__udpm_arg(const char *kv, size_t n, const char *url, char *msg, size_t cap)
+{
+    const char *eq = memchr(kv, '=', n);
+    size_t klen = eq ? (size_t)(eq - kv) : n;
+    const char *v = eq ? eq + 1 : kv + n;
+    size_t vlen = eq ? n - klen - 1 : 0;
+    if (klen == 3 && memcmp(kv, "ttl", 3) == 0) {
+        if (zk__int(v, vlen, 0, 255) == 0) return 0;
+        snprintf(msg, cap, "LCM URL '%s': ttl '%.*s' is not 0-255", url, (int)vlen, v);
+        return -1;
+    }
+    if (klen == 13 && memcmp(kv, "recv_buf_size", 13) == 0) {
+        if (zk__int(v, vlen, 1, 2147483647L) == 0) return 0;
+        snprintf(msg, cap, "LCM URL '%s': recv_buf_size '%.*s' is not a positive integer", url, (int)vlen, v);
+        return -1;
+    }
+    snprintf(msg, cap, "LCM URL '%s': unknown option '%.*s' (udpm takes ttl and recv_buf_size)", url, (int)klen,
+             kv);
+    return -1;
+}
+
+int zk_lcm_url_check(const char *url, char *msg, size_t cap)
+{
+    static const char *providers[] = {"udpm", "mpudpm", "memq", "file", "tcpq"};
+    const char *sep = url ? strstr(url, "://") : NULL;
+    if (!sep) {
+        snprintf(msg, cap, "LCM URL '%s': not PROVIDER://NETWORK (e.g. %s)", url ? url : "", ZK_LCM_DEFAULT_URL);
+        return -1;
+    }
+    size_t plen = (size_t)(sep - url);
+    int k = -1;
+    for (int i = 0; i < 5; i++)
+        if (strlen(providers[i]) == plen && memcmp(url, providers[i], plen) == 0) k = i;
+    if (k < 0) {
+        snprintf(msg, cap, "LCM URL '%s': unknown provider '%.*s' (udpm, mpudpm, memq, file, tcpq)", url, (int)plen,
+                 url);
+        return -1;
+    }
+    if (k > 1) return 0; /* memq, file, tcpq: LCM checks their networks */
+    const char *net = sep + 3;
+    size_t nlen = strcspn(net, "?");
+    if (zk__udpm_network(net, nlen, url, msg, cap) != 0) return -1;
+    /* LCM splits the rest at every '?' and '&'; empty pieces are ignored */
+    const char *p = net + nlen;
+    while (*p) {
+        p++;
+        size_t n = strcspn(p, "?&");
+        if (n && zk__udpm_arg(p, n, url, msg, cap) != 0) return -1;
+        p += n;
+    }
+    return 0;
+}
