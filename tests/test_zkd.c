@@ -10,8 +10,10 @@
  * reload (a good file swaps model, hash and answers and clears the cache; a
  * bad one keeps all; counters stay), the heartbeat's version and the
  * watchdog's beat from the loop and during a long request, zk status's
- * decoder of heartbeat packets (cut, unterminated, forged) and the
- * client's layout check of responses. The namespace
+ * decoder of heartbeat packets (cut, unterminated, forged), the
+ * client's layout check of responses, and the receive side: the largest
+ * request's size, a packet longer than that never kept, a full queue's
+ * drops counted and logged while the queued requests are answered. The namespace
  * tests over UDP multicast are tests/check_lcm.sh and check_service.sh. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -68,10 +70,17 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user)
     g->n_status++;
 }
 
-/* Dispatches everything queued (requests, then the answers they publish). */
+/* Dispatches everything queued: LCM's messages (a request goes into zkd's
+ * receive queue), then zkd's queue (its answers go out on LCM), until
+ * neither has anything left. */
 static void pump(void)
 {
-    while (lcm_handle_timeout(L, 20) > 0) {}
+    int more;
+    do {
+        more = 0;
+        while (lcm_handle_timeout(L, 20) > 0) more = 1;
+        if (zk_serve_drain(S) > 0) more = 1;
+    } while (more);
 }
 
 static void send_raw(const void *buf, int len)
@@ -142,7 +151,7 @@ static int teardown(void **st)
 /* The whole log so far, for the lines a request must leave. */
 static const char *log_text(void)
 {
-    static char buf[1 << 16];
+    static char buf[1 << 20];
     fflush(S->log);
     long end = ftell(S->log);
     rewind(S->log);
@@ -260,7 +269,8 @@ static void test_malformed_dropped(void **st)
     buf[0] ^= 1;                    /* wrong fingerprint */
     send_raw(buf, n);
     assert_int_equal(G.n, 0);
-    assert_int_equal(S->undecodable, 3);
+    /* dropped by the receive side: never queued */
+    assert_int_equal(S->undecodable + S->rx_undecodable, 3);
     assert_int_equal(S->requests, 0);
     assert_non_null(strstr(log_text(), "undecodable packet (13 bytes)"));
     /* still serving */
@@ -465,7 +475,7 @@ static void test_obstacles_refused(void **st)
     expect_null_numbers();
     send_raw(buf, n - 1); /* the same, truncated: dropped */
     assert_int_equal(GR.n, 1);
-    assert_int_equal(S->undecodable, 1);
+    assert_int_equal(S->undecodable + S->rx_undecodable, 1);
     /* 64, the maximum: decoded and answered */
     m.request_id = 40;
     m.n_obstacles = ZK_MAX_OBSTACLES;
@@ -679,16 +689,16 @@ static void test_status_packets(void **st)
     zednik_status_t_decode_cleanup(&o);
     for (int len = 0; len < n; len++) /* every cut, the strings' included */
         if (zk_lcm_status_decode(b, (size_t)len, &o) != -1) fail_msg("a packet cut to %d of %d bytes decoded", len, n);
-    /* model_hash (after 72 bytes, model_name's 4 + 8) without its NUL */
-    size_t at = 72 + 4 + 8 + 4 + 16;
+    /* model_hash (after 80 bytes, model_name's 4 + 8) without its NUL */
+    size_t at = 80 + 4 + 8 + 4 + 16;
     assert_int_equal(b[at], 0);
     b[at] = 'x';
     assert_int_equal(zk_lcm_status_decode(b, (size_t)n, &o), -1);
     b[at] = 0;
     /* model_name's length forged to 2^31 - 1 */
-    b[72] = 0x7f, b[73] = b[74] = b[75] = 0xff;
+    b[80] = 0x7f, b[81] = b[82] = b[83] = 0xff;
     assert_int_equal(zk_lcm_status_decode(b, (size_t)n, &o), -1);
-    b[72] = b[73] = b[74] = 0, b[75] = 8;
+    b[80] = b[81] = b[82] = 0, b[83] = 8;
     assert_int_equal(zk_lcm_status_decode(b, (size_t)n, &o), 0);
     zednik_status_t_decode_cleanup(&o);
     b[0] ^= 1; /* another fingerprint */
@@ -739,6 +749,129 @@ static void test_response_precheck(void **st)
     free(b);
 }
 
+
+/* The largest request a client can encode (every array at its maximum, a
+ * 63-character reply_channel, one-character configuration strings) is
+ * exactly ZK_LCM_REQUEST_MAX bytes and passes the layout check; one byte
+ * more (a 64-character reply channel) is not a request. */
+static void test_request_max_size(void **st)
+{
+    (void)st;
+    static zednik_pose_t poses[ZK_MAX_POSES];
+    static int32_t gs[ZK_MAX_GROUPS];
+    static int8_t lin[ZK_MAX_GROUPS];
+    static char *cfg[ZK_MAX_POSES];
+    static double obs[ZK_MAX_OBSTACLES][10];
+    static double *obsp[ZK_MAX_OBSTACLES];
+    char reply[ZK_LCM_CHANNEL_MAX + 2];
+    memset(reply, 'R', sizeof reply);
+    reply[ZK_LCM_CHANNEL_MAX] = '\0';
+    for (int i = 0; i < ZK_MAX_POSES; i++) cfg[i] = "U";
+    for (int i = 0; i < ZK_MAX_OBSTACLES; i++) obsp[i] = obs[i];
+    zednik_optimize_request_t m = {.request_id = 7, .n_poses = ZK_MAX_POSES, .n_groups = ZK_MAX_GROUPS,
+                                   .n_config = ZK_MAX_POSES, .n_obstacles = ZK_MAX_OBSTACLES,
+                                   .reply_channel = reply, .poses = poses, .group_sizes = gs,
+                                   .lin_interpolation = lin, .configuration = cfg, .obstacles = obsp};
+    int n = zednik_optimize_request_t_encoded_size(&m);
+    assert_int_equal(n, ZK_LCM_REQUEST_MAX);
+    unsigned char *b = malloc((size_t)n + 1);
+    assert_non_null(b);
+    assert_int_equal(zednik_optimize_request_t_encode(b, 0, n, &m), n);
+    int64_t id = 0;
+    char msg[ZK_MSG_MAX];
+    assert_true(zk_lcm_request_precheck(b, (size_t)n, &id, msg, sizeof msg) >= 0);
+    assert_true(id == 7);
+    reply[ZK_LCM_CHANNEL_MAX] = 'R';
+    reply[ZK_LCM_CHANNEL_MAX + 1] = '\0';
+    assert_int_equal(zednik_optimize_request_t_encoded_size(&m), n + 1);
+    assert_int_equal(zednik_optimize_request_t_encode(b, 0, n + 1, &m), n + 1);
+    assert_int_equal(zk_lcm_request_precheck(b, (size_t)n + 1, &id, msg, sizeof msg), -1);
+    assert_non_null(strstr(msg, "longer than the largest request (21379 bytes)"));
+    free(b);
+}
+
+/* A packet longer than any request is dropped by the receive side before
+ * a byte of it is kept: counted undecodable, the queue stays empty. */
+static void test_too_long_not_kept(void **st)
+{
+    (void)st;
+    size_t n = (size_t)1 << 20;
+    unsigned char *b = calloc(1, n);
+    assert_non_null(b);
+    static unsigned char req[1 << 16];
+    int len = encode(&REQ, 41, "", req, sizeof req);
+    memcpy(b, req, (size_t)len); /* a valid request's head: only its length is wrong */
+    assert_int_equal(lcm_publish(L, ZK_CHANNEL_REQUEST, b, (unsigned)n), 0);
+    while (lcm_handle_timeout(L, 20) > 0) {}
+    int queued;
+    size_t peak;
+    zk_rxq_stats(&S->q, &queued, NULL, &peak, NULL, NULL);
+    assert_int_equal(queued, 0);
+    assert_int_equal(peak, 0);
+    assert_int_equal(S->rx_undecodable, 1);
+    assert_non_null(strstr(log_text(), "undecodable packet (1048576 bytes): packet of 1048576 bytes is longer"));
+    free(b);
+    pump();
+    assert_int_equal(G.n, 0);
+    send_req(&REQ, 42, "");
+    assert_int_equal(G.n, 1);
+}
+
+/* While the serving side is busy (here: not draining), requests beyond the
+ * queue's 1 MiB are dropped and counted, each logged with its id (up to 10
+ * lines a second, the rest summed at the next heartbeat); those queued are
+ * answered exactly once, and the heartbeat's dropped says how many were
+ * not. */
+static void test_queue_full_dropped(void **st)
+{
+    (void)st;
+    static unsigned char req[1 << 16];
+    int len = encode(&REQ, 1, "", req, sizeof req);
+    int fit = (int)(ZK_SERVE_QUEUE_BYTES / ZK_RXQ_ENTRY(len));
+    int sent = fit + 25;
+    for (int i = 0; i < sent; i++) {
+        encode(&REQ, 1000 + i, "", req, sizeof req);
+        assert_int_equal(lcm_publish(L, ZK_CHANNEL_REQUEST, req, (unsigned)len), 0);
+        while (lcm_handle_timeout(L, 0) > 0) {} /* the receive side only */
+    }
+    int queued;
+    size_t used, peak;
+    zk_rxq_stats(&S->q, &queued, &used, &peak, NULL, NULL);
+    assert_int_equal(queued, fit);
+    assert_true(peak <= ZK_SERVE_QUEUE_BYTES);
+    assert_int_equal(S->rx_dropped, sent - fit);
+    assert_int_equal(S->rx_undecodable, 0);
+    char want[96];
+    snprintf(want, sizeof want, "request id=%d dropped unanswered (%d bytes): the receive queue is full", 1000 + fit,
+             len);
+    const char *lt = log_text();
+    assert_non_null(strstr(lt, want));
+    /* 10 lines in a second, unless this ran longer (valgrind) */
+    int logged = 0;
+    for (const char *p = lt; (p = strstr(p, "dropped unanswered")); p++) logged++;
+    int64_t unlogged = S->rx_unlogged;
+    assert_true(logged >= 10);
+    assert_int_equal(logged + unlogged, sent - fit);
+    pump();
+    assert_int_equal(G.n, fit);
+    assert_int_equal(S->requests, fit);
+    assert_true(G.last.request_id == 1000 + fit - 1);
+    S->next_beat = 0; /* the next tick publishes */
+    zk_serve_tick(S);
+    pump();
+    assert_true(G.have_status);
+    assert_int_equal(G.status.dropped, sent - fit);
+    assert_int_equal(G.status.requests, fit);
+    snprintf(want, sizeof want, "%lld more packets dropped", (long long)unlogged);
+    assert_non_null(strstr(log_text(), want));
+    assert_int_equal(S->rx_unlogged, 0);
+    /* a retry of a dropped id is answered once there is room */
+    encode(&REQ, 1000 + fit + 3, "", req, sizeof req);
+    send_raw(req, len);
+    assert_int_equal(G.n, fit + 1);
+    assert_true(G.last.request_id == 1000 + fit + 3);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -755,6 +888,9 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_obstacles_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(test_reload, setup, teardown),
         cmocka_unit_test_setup_teardown(test_watchdog, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_too_long_not_kept, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_queue_full_dropped, setup, teardown),
+        cmocka_unit_test(test_request_max_size),
         cmocka_unit_test(test_status_packets),
         cmocka_unit_test(test_response_precheck),
     };

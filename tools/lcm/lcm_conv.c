@@ -46,6 +46,11 @@ int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg,
 {
     const unsigned char *p = buf;
     if (len < 32) { snprintf(msg, cap, "packet of %zu bytes is too short", len); return -1; }
+    if (len > ZK_LCM_REQUEST_MAX) {
+        snprintf(msg, cap, "packet of %zu bytes is longer than the largest request (%d bytes)", len,
+                 ZK_LCM_REQUEST_MAX);
+        return -1;
+    }
     int64_t fp = 0;
     for (int i = 0; i < 8; i++) fp = (int64_t)(((uint64_t)fp << 8) | p[i]);
     if (fp != (int64_t)__zednik_optimize_request_t_get_hash()) {
@@ -123,13 +128,13 @@ int zk_lcm_response_precheck(const void *buf, size_t len)
 int zk_lcm_status_decode(const void *buf, size_t len, zednik_status_t *out)
 {
     const unsigned char *p = buf;
-    if (!buf || !out || len < 72 || len > INT32_MAX) return -1;
+    if (!buf || !out || len < 80 || len > INT32_MAX) return -1;
     int64_t fp = 0;
     for (int i = 0; i < 8; i++) fp = (int64_t)(((uint64_t)fp << 8) | p[i]);
     if (fp != (int64_t)__zednik_status_t_get_hash()) return -1;
-    /* the fingerprint and eight 8-byte numbers, then model_name,
+    /* the fingerprint and nine 8-byte numbers, then model_name,
      * model_hash, version: each whole and NUL-terminated */
-    zk__walk_t w = {p, len, 72};
+    zk__walk_t w = {p, len, 80};
     if (zk__string(&w) || zk__string(&w) || zk__string(&w)) return -1;
     return zednik_status_t_decode(buf, 0, (int)len, out) < 0 ? -1 : 0;
 }

@@ -26,10 +26,24 @@
                              ZK_MAX_PATH * ZK_NJ * 8 + 2 * 2 * ZK_MAX_PATH + \
                              1 + 8 + 4 + 4 + (4 + 16) + 4)
 
+/* Largest request a client can encode that zkd decodes (SPEC 6.5, 7):
+ * every array at its maximum, a reply_channel of LCM's 63 characters and
+ * one-character configuration strings ("U", "D" or "-"), so 21379 bytes.
+ * The precheck refuses anything longer as undecodable, and zkd's receive
+ * thread drops it before it is kept. The fingerprint and id, the four
+ * counts, reply_channel, poses, group_sizes and lin_interpolation,
+ * configuration, the fixed fields start_extaxis .. start_from_joints
+ * (199 bytes), the obstacles, clearance_margin. */
+#define ZK_LCM_CHANNEL_MAX 63 /* LCM_MAX_CHANNEL_NAME_LENGTH */
+#define ZK_LCM_REQUEST_MAX (16 + 16 + (4 + ZK_LCM_CHANNEL_MAX + 1) + ZK_MAX_POSES * 56 + \
+                            ZK_MAX_GROUPS * 5 + ZK_MAX_POSES * (4 + 2) + 199 + \
+                            ZK_MAX_OBSTACLES * 80 + 8)
+
 /* Checks an encoded request before it is decoded: the fingerprint, the
  * counts against the maxima (the generated decoder would allocate what
  * they say), and the whole layout (the generated decoder leaks on a packet
- * that ends early; every string must end in its NUL). Returns 0 (*id is
+ * that ends early; every string must end in its NUL; a packet longer than
+ * ZK_LCM_REQUEST_MAX is not a request). Returns 0 (*id is
  * the request_id and decoding cannot fail), -1 with msg (undecodable), or
  * 1: well formed but not to be decoded (n_groups = 0, on which the
  * generated decoder has undefined behaviour, or n_obstacles beyond 64);

@@ -64,6 +64,7 @@ static void zk__print(const zednik_status_t *s, const char *channel)
     printf("  errors:       %lld\n", (long long)s->errors);
     printf("  undecodable:  %lld\n", (long long)s->undecodable);
     printf("  cached:       %lld\n", (long long)s->cached);
+    printf("  dropped:      %lld (the receive queue was full)\n", (long long)s->dropped);
     printf("  last latency: %.3f ms\n", s->last_latency_s * 1e3);
     printf("  p99 latency:  %.3f ms\n", s->p99_latency_s * 1e3);
     printf("  model:        '%s'\n", s->model_name);
@@ -74,10 +75,10 @@ static void zk__line(const zednik_status_t *s)
 {
     char when[48];
     zk__when(s->utime, when, sizeof when);
-    printf("%s uptime_s=%.1f requests=%lld errors=%lld undecodable=%lld cached=%lld last_ms=%.3f "
+    printf("%s uptime_s=%.1f requests=%lld errors=%lld undecodable=%lld cached=%lld dropped=%lld last_ms=%.3f "
            "p99_ms=%.3f model='%s' hash=%s version=%s\n",
            when, s->uptime_s, (long long)s->requests, (long long)s->errors, (long long)s->undecodable,
-           (long long)s->cached, s->last_latency_s * 1e3, s->p99_latency_s * 1e3, s->model_name,
+           (long long)s->cached, (long long)s->dropped, s->last_latency_s * 1e3, s->p99_latency_s * 1e3, s->model_name,
            s->model_hash, s->version);
     fflush(stdout);
 }
@@ -99,9 +100,10 @@ int zk_cmd_status(int argc, char **argv)
     zk_cli_parse(&c, argc, argv, NULL,
                  "The next heartbeat of a running zkd (SPEC 6.1, zednik.status_t), for a\n"
                  "person: version, uptime, requests, errors, undecodable packets, cached\n"
-                 "replies, last and p99 latency, model name and hash. --watch: one line\n"
-                 "per heartbeat. Exit 0, 3 when no heartbeat came within --timeout (a\n"
-                 "health check), 2 on bad options.\n",
+                 "replies, dropped requests (zkd's receive queue was full), last and\n"
+                 "p99 latency, model name and hash. --watch: one line per heartbeat.\n"
+                 "Exit 0, 3 when no heartbeat came within --timeout (a health check), 2 on\n"
+                 "bad options.\n",
                  opts);
     if (c.npos) zk_cli_die(&c, "takes no positional arguments ('%s')", c.pos[0]);
     if (count_set && !watch) zk_cli_die(&c, "--count: only with --watch");

@@ -84,8 +84,9 @@ void zk_serve_status(zk_serve_t *s, zednik_status_t *out)
     out->uptime_s = zk_clock_now() - s->t_start;
     out->requests = s->requests;
     out->errors = s->errors;
-    out->undecodable = s->undecodable;
+    out->undecodable = s->undecodable + atomic_load(&s->rx_undecodable);
     out->cached = s->cached;
+    out->dropped = atomic_load(&s->rx_dropped);
     out->last_latency_s = s->last_lat;
     size_t n = (size_t)(s->lat_n < ZK_SERVE_LAT_WINDOW ? s->lat_n : ZK_SERVE_LAT_WINDOW);
     memcpy(s->lat_tmp, s->lat, n * sizeof *s->lat_tmp);
@@ -99,6 +100,10 @@ int zk_serve_tick(zk_serve_t *s)
 {
     double now = zk_clock_now();
     if (now >= s->next_beat) {
+        int64_t quiet = atomic_exchange(&s->rx_unlogged, 0);
+        if (quiet)
+            zk_serve_log(s, ZK_LOG_WARN, "%lld more packets dropped (undecodable or the queue full), not logged "
+                         "one by one; the heartbeat counts them", (long long)quiet);
         zednik_status_t st;
         zk_serve_status(s, &st);
         zednik_status_t_publish(s->lcm, s->status_ch, &st);
@@ -260,30 +265,104 @@ void zk_serve_packet(zk_serve_t *s, const void *data, size_t len)
 static void zk__on_request(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     (void)channel;
-    zk_serve_packet(user, rb->data, rb->data_size);
+    zk_serve_admit(user, rb->data, rb->data_size);
+}
+
+/* The receive side logs at most 10 lines a second: a flood must not
+ * flood the journal too (the rest are counted, and the heartbeat's tick
+ * says how many went unlogged). */
+static int zk__rx_may_log(zk_serve_t *s)
+{
+    double now = zk_clock_now();
+    if (now - s->rx_log_t >= 1.0) {
+        s->rx_log_t = now;
+        s->rx_log_n = 0;
+    }
+    if (s->rx_log_n < 10) {
+        s->rx_log_n++;
+        return 1;
+    }
+    atomic_fetch_add(&s->rx_unlogged, 1);
+    return 0;
+}
+
+void zk_serve_admit(zk_serve_t *s, const void *data, size_t len)
+{
+    char msg[ZK_MSG_MAX];
+    int64_t id = 0;
+    /* the precheck refuses anything longer than the largest request first,
+     * before a byte of it is copied */
+    if (zk_lcm_request_precheck(data, len, &id, msg, sizeof msg) < 0) {
+        atomic_fetch_add(&s->rx_undecodable, 1);
+        if (zk__rx_may_log(s)) zk_serve_log(s, ZK_LOG_WARN, "undecodable packet (%zu bytes): %s", len, msg);
+        return;
+    }
+    if (zk_rxq_push(&s->q, data, len) == 0) return;
+    atomic_fetch_add(&s->rx_dropped, 1);
+    if (zk__rx_may_log(s)) {
+        int n;
+        size_t used;
+        zk_rxq_stats(&s->q, &n, &used, NULL, NULL, NULL);
+        zk_serve_log(s, ZK_LOG_WARN,
+                     "request id=%lld dropped unanswered (%zu bytes): the receive queue is full (%d requests, "
+                     "%zu of %zu bytes); the client's retry is answered once there is room",
+                     (long long)id, len, n, used, s->q.cap);
+    }
+}
+
+int zk_serve_next(zk_serve_t *s, int timeout_ms)
+{
+    size_t n = zk_rxq_pop(&s->q, s->pkt, ZK_LCM_REQUEST_MAX, timeout_ms);
+    if (n == 0) return 0;
+    zk_serve_packet(s, s->pkt, n);
+    return 1;
+}
+
+int zk_serve_drain(zk_serve_t *s)
+{
+    int k = 0;
+    while (zk_serve_next(s, 0)) k++;
+    return k;
+}
+
+int zk_serve_alloc(zk_serve_t *s)
+{
+    snprintf(s->hash, sizeof s->hash, "%016llx", (unsigned long long)zk_model_hash(&s->model));
+    s->enc = malloc(ZK_LCM_RESPONSE_MAX);
+    s->pkt = malloc(ZK_LCM_REQUEST_MAX);
+    s->cache = calloc((size_t)(s->cache_n ? s->cache_n : 1), sizeof *s->cache);
+    if (!s->enc || !s->pkt || !s->cache) return -1;
+    for (int i = 0; i < s->cache_n; i++)
+        if (!(s->cache[i].buf = malloc(ZK_LCM_RESPONSE_MAX))) return -1;
+    if (zk_rxq_init(&s->q, ZK_SERVE_QUEUE_BYTES, ZK_LCM_REQUEST_MAX) != 0) return -1;
+    s->t_start = s->next_beat = s->next_wd = zk_clock_now();
+    return 0;
+}
+
+int zk_serve_subscribe(zk_serve_t *s, lcm_t *lcm)
+{
+    s->sub = lcm_subscribe(lcm, s->req_ch, zk__on_request, s);
+    if (!s->sub) return -1;
+    s->lcm = lcm;
+    lcm_subscription_set_queue_capacity(s->sub, ZK_SERVE_LCM_QUEUE);
+    s->next_beat = s->next_wd = zk_clock_now();
+    zk_serve_tick(s);
+    return 0;
 }
 
 int zk_serve_start(zk_serve_t *s, lcm_t *lcm)
 {
-    s->lcm = lcm;
-    snprintf(s->hash, sizeof s->hash, "%016llx", (unsigned long long)zk_model_hash(&s->model));
-    s->enc = malloc(ZK_LCM_RESPONSE_MAX);
-    s->cache = calloc((size_t)(s->cache_n ? s->cache_n : 1), sizeof *s->cache);
-    if (!s->enc || !s->cache) return -1;
-    for (int i = 0; i < s->cache_n; i++)
-        if (!(s->cache[i].buf = malloc(ZK_LCM_RESPONSE_MAX))) return -1;
-    s->sub = lcm_subscribe(lcm, s->req_ch, zk__on_request, s);
-    if (!s->sub) return -1;
-    lcm_subscription_set_queue_capacity(s->sub, 1000);
-    s->t_start = s->next_beat = s->next_wd = zk_clock_now();
-    zk_serve_tick(s);
-    return 0;
+    if (zk_serve_alloc(s) != 0) return -1;
+    return zk_serve_subscribe(s, lcm);
 }
 
 void zk_serve_end(zk_serve_t *s)
 {
     if (s->sub) lcm_unsubscribe(s->lcm, s->sub);
     s->sub = NULL;
+    zk_rxq_free(&s->q);
+    free(s->pkt);
+    s->pkt = NULL;
     if (s->cache)
         for (int i = 0; i < s->cache_n; i++) free(s->cache[i].buf);
     free(s->cache);
