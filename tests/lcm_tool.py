@@ -20,6 +20,12 @@ our wire format.
                                       heartbeats counted over SECS s while it runs,
                                       then SIGTERM to PID (zkd): the answer's latency,
                                       status budget, "stopped by SIGTERM"
+  lcm_tool.py flood URL PID N SIZE SECS [MIB]
+                                      while a SECS s request runs, N random packets of
+                                      SIZE bytes on the request channel and 20 valid
+                                      requests among them: zkd's (PID) VmHWM stays under
+                                      MIB MiB (default 64), each valid request is answered
+                                      once or counted dropped, one sent after it answered
   lcm_tool.py compare LOG_A LOG_B [URL]
                                       responses in two LCM logs, equal but elapsed_s;
                                       with URL, requests whose answer B lacks (UDP
@@ -324,14 +330,71 @@ def garbage(url, n):
     check(grew == n, "garbage: the undecodable counter grew by %d (sent %d)" % (grew, n))
 
 
+def vm(pid, key):
+    """VmRSS or VmHWM of pid in MiB (/proc's kB / 1024)"""
+    with open("/proc/%d/status" % pid) as f:
+        for line in f:
+            if line.startswith(key + ":"):
+                return int(line.split()[1]) / 1024.0
+    return -1.0
+
+
+def flood(url, pid, n, size, secs, mib=64.0):
+    lc = lcm.LCM(url)
+    w = Waiter(lc, "ZK_OPTIMIZE_RESPONSE")
+    before = next_status(lc)
+    check(before is not None, "flood: a heartbeat before")
+    if before is None:
+        return
+    hwm0 = vm(pid, "VmHWM")
+    slow = long_request(8800001)
+    slow.time_limit_s = secs
+    lc.publish("ZK_OPTIMIZE_REQUEST", slow.encode())
+    wait_for(lc, lambda: False, 0.3)  # the long request is under way
+    rnd = random.Random(99)
+    blob = bytes(rnd.getrandbits(8) for _ in range(size))
+    valid = [8800100 + k for k in range(20)]
+    t0 = time.time()
+    for i in range(n):
+        # a different packet each time, cheaply: the random block rotated
+        k = (i * 7919) % size
+        lc.publish("ZK_OPTIMIZE_REQUEST", blob[k:] + blob[:k])
+        if i % (max(1, n // 20)) == 0 and valid:
+            lc.publish("ZK_OPTIMIZE_REQUEST", brick_cycle(valid.pop(0)).encode())
+        lc.handle_timeout(0)
+        time.sleep(0.006)  # pace: the kernel's receive buffer holds about one 1 MiB message
+    dt = time.time() - t0
+    sent_valid = [8800100 + k for k in range(20 - len(valid))]
+    ok = wait_for(lc, lambda: 8800001 in w.got and all(r in w.got for r in sent_valid), secs + 30)
+    after = next_status(lc)
+    answered = sum(1 for r in sent_valid if r in w.got)
+    dropped = after.dropped - before.dropped if after else -1
+    check(8800001 in w.got, "flood: the long request answered")
+    # UDP may lose a valid request in the flood (the kernel's buffer), but
+    # zkd itself answers or counts every one it got
+    check(answered + dropped <= len(sent_valid) and answered >= len(sent_valid) // 2,
+          "flood: %d of %d valid requests among the packets answered, %d counted dropped" %
+          (answered, len(sent_valid), dropped))
+    rid = 8800999
+    lc.publish("ZK_OPTIMIZE_REQUEST", brick_cycle(rid).encode())
+    check(wait_for(lc, lambda: rid in w.got, 10) and w.got[rid].status in (0, 1),
+          "flood: a valid request sent after it is answered")
+    hwm1 = vm(pid, "VmHWM")
+    grew = after.undecodable - before.undecodable if after else -1
+    check(0 < hwm1 < mib, "flood: %d packets of %d bytes in %.1f s (%d reached zkd, undecodable): VmHWM %.1f MiB "
+          "before, %.1f MiB after (bound %.0f MiB)" % (n, size, dt, grew, hwm0, hwm1, mib))
+    print("flood-figure: packets=%d size=%d undecodable=%d hwm_before_mib=%.1f hwm_after_mib=%.1f"
+          % (n, size, grew, hwm0, hwm1))
+
+
 def status(url):
     lc = lcm.LCM(url)
     s = next_status(lc)
     if s is None:
         print("FAIL: no heartbeat")
         sys.exit(1)
-    print("requests=%d errors=%d undecodable=%d cached=%d last_latency_s=%g p99_latency_s=%g model=%s hash=%s uptime_s=%g"
-          " version=%s" % (s.requests, s.errors, s.undecodable, s.cached, s.last_latency_s, s.p99_latency_s,
+    print("requests=%d errors=%d undecodable=%d cached=%d dropped=%d last_latency_s=%g p99_latency_s=%g model=%s hash=%s uptime_s=%g"
+          " version=%s" % (s.requests, s.errors, s.undecodable, s.cached, s.dropped, s.last_latency_s, s.p99_latency_s,
                            s.model_name, s.model_hash, s.uptime_s, s.version))
 
 
@@ -404,6 +467,9 @@ if __name__ == "__main__":
         status(sys.argv[2])
     elif cmd == "longstop":
         longstop(sys.argv[2], int(sys.argv[3]), float(sys.argv[4]))
+    elif cmd == "flood":
+        flood(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), float(sys.argv[6]),
+              float(sys.argv[7]) if len(sys.argv) > 7 else 64.0)
     elif cmd == "compare":
         compare(sys.argv[2], sys.argv[3], sys.argv[4] if len(sys.argv) > 4 else None)
     else:

@@ -1,19 +1,26 @@
-/* tools/zkd/zkd.c - the zednik daemon (SPEC 7): options, the model, LCM,
- * the signals, systemd's notifications (readiness, watchdog, reload, stop;
- * sd_notify is a no-op without NOTIFY_SOCKET) and the receive loop, where
- * SIGHUP reloads the model between requests; the handling of a request (answer
- * every decodable one exactly once, errors included; count undecodable
- * packets; cache for repeated request_ids; the 1 Hz heartbeat, kept during
- * long requests) is tools/zkd/serve.c. SIGTERM/SIGINT stop a running
- * optimization at its next evaluation (answered with the best point so
- * far), then exit 0: a stop never waits for a long time limit. */
+/* tools/zkd/zkd.c - the zednik daemon (SPEC 7): options, the model, LCM
+ * (opened and subscribed with a capped backoff until the network is
+ * there), the signals, systemd's notifications (readiness, watchdog,
+ * reload, stop, the start timeout's extension while waiting; sd_notify is
+ * a no-op without NOTIFY_SOCKET), the receive thread (lcm_handle: each
+ * packet into the bounded queue at once) and the serving loop, where
+ * SIGHUP reloads the model between requests; the handling of a request
+ * (answer every queued decodable one exactly once, errors included; count
+ * undecodable and dropped packets; cache for repeated request_ids; the 1 Hz
+ * heartbeat, kept during long requests) is tools/zkd/serve.c. SIGTERM/SIGINT
+ * stop a running optimization at its next evaluation (answered with the
+ * best point so far), then exit 0: a stop never waits for a long time
+ * limit. */
 #define _GNU_SOURCE
 #include "zkd/serve.h"
 #include "common/model_io.h"
+#include "common/clock.h"
 #include "common/opt.h"
+#include "lcm/lcm_url.h"
 
 #include <errno.h>
 #include <lcm/lcm.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -32,17 +39,22 @@ static void zkd_on_signal(int sig)
 
 static const char zkd_about[] =
     "Serves zednik optimize requests over LCM (SPEC 6.1, 7). Defaults: the\n"
-    "LCM default URL (LCM_DEFAULT_URL), the nominal model, channels\n"
+    "LCM URL from LCM_DEFAULT_URL, else " ZK_LCM_DEFAULT_URL ", the nominal model, channels\n"
     "ZK_OPTIMIZE_REQUEST / ZK_OPTIMIZE_RESPONSE / ZK_STATUS, a cache of the\n"
     "last 16 responses for repeated request_ids, log level info. A bad model\n"
-    "file or option: one line on stderr, exit 2. SIGTERM/SIGINT: a running\n"
+    "file or option (a malformed URL among them): one line on stderr, exit 2.\n"
+    "A network that is not there yet (no multicast route): LCM is opened again\n"
+    "after 0.5 s, doubling to 30 s, until it is (one log line per try).\n"
+    "Requests wait in a receive queue of 1 MiB; one that finds it full is\n"
+    "dropped and counted (the heartbeat's dropped). SIGTERM/SIGINT: a running\n"
     "optimization stops at its next evaluation and is answered with the best\n"
     "point so far (status budget, \"stopped by SIGTERM\"), then exit 0.\n"
     "SIGHUP: reloads --model (or the nominal model) between requests; a bad\n"
     "file keeps the old model in service (logged). SIGPIPE: ignored (a closed\n"
     "log pipe does not stop service). Under systemd (NOTIFY_SOCKET set):\n"
-    "READY=1 once subscribed, WATCHDOG=1 every WatchdogSec/2 (also during a\n"
-    "long request), RELOADING=1 around a reload, STOPPING=1 on a stop.\n";
+    "READY=1 once subscribed, EXTEND_TIMEOUT_USEC while waiting for the\n"
+    "network, WATCHDOG=1 every WatchdogSec/2 (also during a long request and\n"
+    "the wait), RELOADING=1 around a reload, STOPPING=1 on a stop.\n";
 
 static void zkd_die(const char *fmt, ...) __attribute__((format(printf, 1, 2), noreturn));
 static void zkd_die(const char *fmt, ...)
@@ -80,14 +92,95 @@ static void zkd_reload(zk_serve_t *d, const char *path)
     zkd_ready(d);
 }
 
+/* The receive thread: takes every packet from LCM as it comes (the
+ * handler, zk_serve_admit, keeps it in the bounded queue or drops it), so
+ * LCM's own queue stays near empty while a long request is served. */
+typedef struct zkd_rx_t {
+    lcm_t *lcm;
+    zk_serve_t *d;
+    atomic_int quit, failed;
+    int err;
+} zkd_rx_t;
+
+static void *zkd_rx_main(void *arg)
+{
+    zkd_rx_t *r = arg;
+    while (!atomic_load(&r->quit)) {
+        if (lcm_handle_timeout(r->lcm, 100) < 0 && errno != EINTR) {
+            r->err = errno;
+            atomic_store(&r->failed, 1);
+            zk_rxq_wake(&r->d->q);
+            break;
+        }
+    }
+    return NULL;
+}
+
+/* Starts it with every signal blocked: they go to the serving thread,
+ * whose flags the optimizer's progress hook and the loop read. */
+static int zkd_rx_start(zkd_rx_t *r, pthread_t *th)
+{
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, &old);
+    int rc = pthread_create(th, NULL, zkd_rx_main, r);
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    return rc;
+}
+
+/* Sleeps up to secs, beating the watchdog, until a stop signal. */
+static void zkd_wait(zk_serve_t *d, double secs)
+{
+    double end = zk_clock_now() + secs;
+    while (!zkd_stop) {
+        double left = end - zk_clock_now();
+        if (left <= 0) break;
+        if (d->watchdog && zk_clock_now() >= d->next_wd) {
+            d->watchdog(d->watchdog_ctx);
+            d->next_wd = zk_clock_now() + d->watchdog_s;
+        }
+        struct timespec ts = {0, (long)((left < 0.1 ? left : 0.1) * 1e9)};
+        nanosleep(&ts, NULL);
+    }
+}
+
+/* Opens LCM at url and subscribes, again and again with a capped backoff
+ * (0.5 s doubling to 30 s) while the network is not there: at boot the
+ * cell interface's multicast route may come after zkd. Each try logs one
+ * line and extends systemd's start timeout past the next one. NULL only
+ * on a stop signal. */
+static lcm_t *zkd_open(zk_serve_t *d, const char *url)
+{
+    double delay = 0.5;
+    for (long tries = 1; !zkd_stop; tries++) {
+        lcm_t *lcm = lcm_create(url);
+        const char *what = "cannot open LCM";
+        if (lcm) {
+            if (zk_serve_subscribe(d, lcm) == 0) {
+                if (tries > 1) zk_serve_log(d, ZK_LOG_INFO, "LCM at %s opened on try %ld", url, tries);
+                return lcm;
+            }
+            what = "cannot subscribe (join the multicast group)";
+            lcm_destroy(lcm);
+        }
+        zk_serve_log(d, ZK_LOG_WARN, "%s at %s (try %ld: no route to the group yet?); trying again in %.1f s",
+                     what, url, tries, delay);
+        sd_notifyf(0, "EXTEND_TIMEOUT_USEC=%llu\nSTATUS=waiting for the network: %s at %s (try %ld)",
+                   (unsigned long long)((delay + 30) * 1e6), what, url, tries);
+        zkd_wait(d, delay);
+        delay = delay * 2 > 30 ? 30 : delay * 2;
+    }
+    return NULL;
+}
+
 int main(int argc, char **argv)
 {
-    static zk_serve_t d; /* about 240 KB: the workspace, request, response */
+    static zk_serve_t d; /* about 290 KB: the workspace, request, response */
     const char *url = NULL, *model_path = NULL;
     zk_serve_defaults(&d);
     const char *level = NULL;
     const zk_opt_t opts[] = {
-        ZK_O_STR("--lcm-url", &url, "URL", "the LCM URL; default: LCM's default"),
+        ZK_O_STR("--lcm-url", &url, "URL", "the LCM URL; default: LCM_DEFAULT_URL, else " ZK_LCM_DEFAULT_URL),
         ZK_O_STR("--model", &model_path, "FILE", "the model file (SPEC 1.3; - for stdin); default: the nominal model"),
         ZK_O_STR("--request-channel", &d.req_ch, "C", "default " ZK_CHANNEL_REQUEST),
         ZK_O_STR("--response-channel", &d.resp_ch, "C", "default " ZK_CHANNEL_RESPONSE " (or the request's reply_channel)"),
@@ -109,8 +202,11 @@ int main(int argc, char **argv)
         if (k < 0) zkd_die("--log-level: '%s' is not error, warn, info or debug", level);
         d.level = k;
     }
+    const char *url_from;
+    url = zk_lcm_url_resolve(url, &url_from);
+    char msg[512];
+    if (zk_lcm_url_check(url, msg, sizeof msg) != 0) zkd_die("%s: %s", url_from, msg);
     if (model_path) {
-        char msg[512];
         if (zk_tool_model_load(model_path, &d.model, msg, sizeof msg) != ZK_OK) zkd_die("%s", msg);
     } else {
         zk_model_nominal(&d.model);
@@ -122,47 +218,61 @@ int main(int argc, char **argv)
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = zkd_on_signal;
     /* a signal during a log write or the answer's publish must not fail
-     * them with EINTR; select() is never restarted, so the loop still
-     * notices a stop within its 200 ms wait */
+     * them with EINTR; the loop's waits are at most 200 ms, so it still
+     * notices a stop within that */
     sa.sa_flags = SA_RESTART;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGHUP, &sa, NULL);
     d.stop = &zkd_stop;
-    lcm_t *lcm = lcm_create(url);
-    if (!lcm) zkd_die("cannot open LCM at '%s'", url ? url : "(default)");
-    if (zk_serve_start(&d, lcm) != 0) zkd_die("%s", "out of memory");
-    zk_serve_log(&d, ZK_LOG_INFO, "serving %s on %s (model '%s' %s)", d.req_ch,
-                 url ? url : "the default LCM URL", d.model.name, d.hash);
-    /* the watchdog beats at half systemd's WatchdogSec, from the loop and
-     * from a long request's progress hook (zk_serve_tick) */
+    if (zk_serve_alloc(&d) != 0) zkd_die("%s", "out of memory");
+    /* the watchdog beats at half systemd's WatchdogSec, from the loop, from
+     * a long request's progress hook (zk_serve_tick) and while waiting for
+     * the network */
     uint64_t wd_usec = 0;
     if (getenv("NOTIFY_SOCKET") && sd_watchdog_enabled(0, &wd_usec) > 0 && wd_usec > 0) {
         d.watchdog = zkd_watchdog;
         d.watchdog_s = (double)wd_usec / 2e6;
         zk_serve_log(&d, ZK_LOG_INFO, "systemd watchdog: WATCHDOG=1 every %.3f s", d.watchdog_s);
     }
-    zkd_ready(&d);
+    lcm_t *lcm = zkd_open(&d, url);
     int rc = 0;
-    while (!zkd_stop) {
+    zkd_rx_t rx = {.lcm = lcm, .d = &d};
+    pthread_t th;
+    if (lcm && zkd_rx_start(&rx, &th) != 0) zkd_die("%s", "cannot start the receive thread");
+    if (lcm) {
+        zk_serve_log(&d, ZK_LOG_INFO, "serving %s on %s (%s; model '%s' %s)", d.req_ch, url, url_from,
+                     d.model.name, d.hash);
+        zkd_ready(&d);
+    }
+    while (lcm && !zkd_stop) {
         if (zkd_hup) {
             zkd_hup = 0;
             zkd_reload(&d, model_path);
         }
-        int ms = zk_serve_tick(&d);
-        if (ms > 200) ms = 200;
-        if (lcm_handle_timeout(lcm, ms) < 0 && errno != EINTR && !zkd_stop) {
-            zk_serve_log(&d, ZK_LOG_ERROR, "LCM receive failed");
+        if (atomic_load(&rx.failed)) {
+            zk_serve_log(&d, ZK_LOG_ERROR, "LCM receive failed: %s", strerror(rx.err));
             rc = 1;
             break;
         }
+        int ms = zk_serve_tick(&d);
+        zk_serve_next(&d, ms > 200 ? 200 : ms);
     }
     sd_notify(0, "STOPPING=1");
-    zk_serve_log(&d, ZK_LOG_INFO, "stopping (%s): %lld requests, %lld errors, %lld undecodable, %lld cached",
+    if (lcm) {
+        atomic_store(&rx.quit, 1);
+        pthread_join(th, NULL);
+    }
+    int q;
+    zk_rxq_stats(&d.q, &q, NULL, NULL, NULL, NULL);
+    zk_serve_log(&d, ZK_LOG_INFO,
+                 "stopping (%s): %lld requests, %lld errors, %lld undecodable, %lld cached, %lld dropped, %d queued "
+                 "unanswered",
                  zkd_stop == SIGINT ? "SIGINT" : zkd_stop == SIGTERM ? "SIGTERM" : "receive failed",
-                 (long long)d.requests, (long long)d.errors, (long long)d.undecodable,
-                 (long long)d.cached);
+                 (long long)d.requests, (long long)d.errors,
+                 (long long)(d.undecodable + atomic_load(&d.rx_undecodable)), (long long)d.cached,
+                 (long long)atomic_load(&d.rx_dropped), q);
     zk_serve_end(&d);
-    lcm_destroy(lcm);
+    if (lcm) lcm_destroy(lcm);
     return rc;
 }
