@@ -3,7 +3,8 @@
 # (tools/deb/README.md): the package builds from the tree; lintian reports
 # no error; its control fields (Depends = the packages of the libraries zk
 # and zkd link, from dpkg-shlibdeps; the version; the conffile; no unit
-# enabled); its files extracted run (zk fk, zkd --help, the model, the
+# enabled); what its maintainer scripts do with zkd.service (with stubs
+# that record the calls, systemd running or not); its files extracted run (zk fk, zkd --help, the model, the
 # library through its pkg-config file, the generated C types, the Python
 # client); systemd-analyze verify accepts the unit in the extracted tree;
 # its file list and contents are make install PREFIX=/usr's plus the
@@ -66,15 +67,111 @@ grep -q 'libccd\|libspqr\|libjansson' <<< "$(ldd "$x/usr/bin/zkd")" &&
 dpkg-deb -c "$deb" | awk '$2 != "root/root" {bad++} END {exit bad > 0}' &&
     ok "every file of the package is root/root (dpkg-deb --root-owner-group)" ||
     no "files not owned by root: $(dpkg-deb -c "$deb" | awk '$2 != "root/root"' | head -3)"
-dpkg-deb --ctrl-tarfile "$deb" | tar -x -C "$tmp" ./conffiles ./postinst ./prerm 2>/dev/null
-[ "$(cat "$tmp/conffiles" 2>/dev/null)" = /etc/zednik/cell.model ] &&
-    ok "conffiles: /etc/zednik/cell.model" || no "conffiles: $(cat "$tmp/conffiles" 2>/dev/null)"
-if grep -q 'systemctl\|deb-systemd\|invoke-rc' "$tmp/postinst" "$tmp/prerm" ||
-   [ -e "$x/etc/systemd" ]; then
-    no "the package enables or starts the unit"
-else
-    ok "the package neither enables nor starts zkd.service"
-fi
+dpkg-deb -e "$deb" "$tmp/ctl"
+[ "$(cat "$tmp/ctl/conffiles" 2>/dev/null)" = /etc/zednik/cell.model ] &&
+    ok "conffiles: /etc/zednik/cell.model" || no "conffiles: $(cat "$tmp/ctl/conffiles" 2>/dev/null)"
+modes=$(dpkg-deb --ctrl-tarfile "$deb" | tar -tvf - | awk '$6 ~ /post|pre/ {print $1, $6}' | sort | tr '\n' ' ')
+[ "$modes" = "-rwxr-xr-x ./postinst -rwxr-xr-x ./postrm -rwxr-xr-x ./prerm " ] &&
+    ok "the maintainer scripts postinst, prerm, postrm, mode 755" || no "maintainer scripts: $modes"
+[ -e "$x/etc/systemd" ] && no "the package ships an enable link of zkd.service" ||
+    ok "the package ships no enable link (zkd.service is not enabled)"
+
+# --- the maintainer scripts' behaviour: dh_installsystemd --no-enable
+# --no-start's (tools/deb/README.md). Each script runs with sh in a private
+# mount namespace: a tmpfs on /run, with /run/systemd/system (systemd is
+# running) or without (a chroot); stubs of the tools it may call first on
+# PATH and bound over /usr/bin's, or (HELPERS=no) a file that is not
+# executable bound there (`[ -x /usr/bin/deb-systemd-helper ]` is false);
+# each stub appends its command line to $tmp/calls. deb-systemd-helper's
+# `debian-installed` and `was-enabled` answer $ZK_STUB_INSTALLED and
+# $ZK_STUB_ENABLED (0 yes, 1 no).
+mkdir -p "$tmp/stubs"
+MAINT_TOOLS="systemctl deb-systemd-helper deb-systemd-invoke py3compile py3clean"
+for t in $MAINT_TOOLS; do
+    cat > "$tmp/stubs/$t" <<'EOF'
+#!/bin/sh
+echo "${0##*/} $*" >> "$ZK_STUB_LOG"
+case "${0##*/} $*" in
+"deb-systemd-helper debian-installed "*) exit "${ZK_STUB_INSTALLED:-1}" ;;
+"deb-systemd-helper --quiet was-enabled "*) exit "${ZK_STUB_ENABLED:-1}" ;;
+esac
+exit 0
+EOF
+    chmod 755 "$tmp/stubs/$t"
+done
+echo "not installed" > "$tmp/absent"
+# maint SYSTEMD HELPERS SCRIPT ARGS..: its exit status, its calls in $tmp/calls
+maint() {
+    : > "$tmp/calls"
+    ZK_STUB_LOG=$tmp/calls unshare -rm sh -c '
+        sysd=$1 helpers=$2 stubs=$3 absent=$4; shift 4
+        mount -t tmpfs tmpfs /run || exit 99
+        if [ "$sysd" = yes ]; then mkdir -p /run/systemd/system; fi
+        for t in '"$MAINT_TOOLS"'; do
+            [ -e "/usr/bin/$t" ] || continue
+            if [ "$helpers" = yes ]; then src=$stubs/$t; else src=$absent; fi
+            mount --bind "$src" "/usr/bin/$t" || exit 99
+        done
+        PATH=$stubs:/usr/bin:/bin exec env -u DPKG_ROOT sh "$@"' \
+        sh "$1" "$2" "$tmp/stubs" "$tmp/absent" "$tmp/ctl/$3" "${@:4}" > "$tmp/maint.out" 2>&1
+}
+called() { grep -qxF "$1" "$tmp/calls"; }
+calls() { tr '\n' ';' < "$tmp/calls"; }
+sd_calls() { grep -c 'systemctl\|deb-systemd' "$tmp/calls"; }
+[ -x /usr/bin/deb-systemd-helper ] && [ -x /usr/bin/deb-systemd-invoke ] ||
+    no "init-system-helpers' deb-systemd-helper, deb-systemd-invoke are missing (the guards below prove less)"
+maint yes yes postinst configure
+rc=$?
+[ "$rc" -eq 0 ] && called "systemctl --system daemon-reload" && called "deb-systemd-helper update-state zkd.service" &&
+    ! grep -q 'deb-systemd-invoke\|systemctl .*start\|helper enable' "$tmp/calls" &&
+    ok "postinst configure (fresh install): daemon-reload, the unit's state recorded, zkd neither enabled nor started" ||
+    no "postinst configure (fresh install): exit $rc, calls: $(calls) $(head -2 "$tmp/maint.out")"
+ZK_STUB_INSTALLED=0 maint yes yes postinst configure "$upstream-1"
+rc=$?
+[ "$rc" -eq 0 ] && [ "$(grep -xF -e 'systemctl --system daemon-reload' -e 'deb-systemd-invoke try-restart zkd.service' "$tmp/calls" |
+    tr '\n' ';')" = "systemctl --system daemon-reload;deb-systemd-invoke try-restart zkd.service;" ] &&
+    ! called "deb-systemd-helper enable zkd.service" && ! grep -q 'invoke start\|invoke restart' "$tmp/calls" &&
+    ok "postinst configure $upstream-1 (upgrade): daemon-reload, then try-restart (a running zkd restarts, a stopped one stays stopped)" ||
+    no "postinst configure on upgrade: exit $rc, calls: $(calls) $(head -2 "$tmp/maint.out")"
+ZK_STUB_INSTALLED=0 ZK_STUB_ENABLED=0 maint yes yes postinst configure "$upstream-1"
+rc=$?
+[ "$rc" -eq 0 ] && called "deb-systemd-helper enable zkd.service" && called "deb-systemd-invoke try-restart zkd.service" &&
+    ok "postinst on upgrade of an enabled zkd: its enable links refreshed (deb-systemd-helper enable), try-restart" ||
+    no "postinst on upgrade of an enabled zkd: exit $rc, calls: $(calls)"
+maint yes yes prerm remove
+rc=$?
+[ "$rc" -eq 0 ] && called "deb-systemd-invoke stop zkd.service" && called "py3clean -p zednik" &&
+    ok "prerm remove: stops zkd (deb-systemd-invoke stop), cleans the byte-code" ||
+    no "prerm remove: exit $rc, calls: $(calls) $(head -2 "$tmp/maint.out")"
+maint yes yes prerm upgrade "$upstream-1"
+rc=$?
+[ "$rc" -eq 0 ] && [ "$(sd_calls)" -eq 0 ] && ok "prerm upgrade: zkd keeps running until postinst restarts it" ||
+    no "prerm upgrade: exit $rc, calls: $(calls)"
+maint yes yes postrm remove
+rc=$?
+[ "$rc" -eq 0 ] && called "systemctl --system daemon-reload" && ! grep -q 'helper purge' "$tmp/calls" &&
+    ok "postrm remove: daemon-reload (systemd forgets the deleted unit), the enable state kept" ||
+    no "postrm remove: exit $rc, calls: $(calls) $(head -2 "$tmp/maint.out")"
+maint yes yes postrm purge
+rc=$?
+[ "$rc" -eq 0 ] && called "deb-systemd-helper purge zkd.service" &&
+    ok "postrm purge: the enable links and their state go (deb-systemd-helper purge)" ||
+    no "postrm purge: exit $rc, calls: $(calls) $(head -2 "$tmp/maint.out")"
+# without a running systemd (a chroot, an image build): no systemctl, no
+# deb-systemd-invoke; without init-system-helpers either: no call at all
+bad=""
+for h in yes no; do
+    for a in "postinst configure" "postinst configure $upstream-1" "prerm remove" "prerm upgrade $upstream-1" \
+             "postrm remove" "postrm purge"; do
+        ZK_STUB_INSTALLED=0 ZK_STUB_ENABLED=0 maint no "$h" $a
+        rc=$?
+        if [ "$h" = yes ]; then n=$(grep -c 'systemctl\|deb-systemd-invoke' "$tmp/calls"); else n=$(sd_calls); fi
+        [ "$rc" -eq 0 ] && [ "$n" -eq 0 ] || bad="$bad [helpers $h: $a: exit $rc, $(calls)]"
+    done
+done
+[ -z "$bad" ] &&
+    ok "without /run/systemd/system every script exits 0 and calls neither systemctl nor deb-systemd-invoke; without deb-systemd-helper too, no call at all" ||
+    no "without systemd:$bad"
 
 # --- the extracted files run
 [ "$("$x/usr/bin/zk" fk 0 0 0 0 0 0 0)" = "$("$ZK" fk 0 0 0 0 0 0 0)" ] &&

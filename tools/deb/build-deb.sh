@@ -7,7 +7,10 @@
 #                      dpkg-shlibdeps on zk and zkd, Installed-Size by
 #                      dpkg-gencontrol (in a scratch debian/ folder)
 #   DEBIAN/conffiles   /etc/zednik/cell.model
-#   DEBIAN/postinst, prerm   py3compile / py3clean of the Python files
+#   DEBIAN/postinst, prerm, postrm   py3compile / py3clean of the Python
+#                      files; zkd.service as dh_installsystemd --no-enable
+#                      --no-start: daemon-reload, try-restart on upgrade,
+#                      stop on remove, purge of its enable links
 #   DEBIAN/md5sums
 #   usr/share/doc/zednik/copyright, changelog.Debian.gz
 #   usr/share/lintian/overrides/zednik (each override with its reason)
@@ -51,7 +54,7 @@ install -D -m 644 tools/deb/lintian-overrides "$root/usr/share/lintian/overrides
 # DEBIAN/: control with computed Depends, conffiles, maintainer scripts
 install -d -m 755 "$root/DEBIAN"
 install -m 644 tools/deb/conffiles "$root/DEBIAN/conffiles"
-install -m 755 tools/deb/postinst tools/deb/prerm "$root/DEBIAN/"
+install -m 755 tools/deb/postinst tools/deb/prerm tools/deb/postrm "$root/DEBIAN/"
 cp tools/deb/control "$work/src/debian/control"
 cp tools/deb/changelog "$work/src/debian/changelog"
 abs_root=$(realpath "$root")
