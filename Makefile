@@ -295,10 +295,11 @@ $(NOMINAL_MODEL): $(B)/bin/zk
 	@mkdir -p $(@D)
 	$(B)/bin/zk model > $@.tmp && mv $@.tmp $@
 
-# manual pages from --help (help2man; compressed as Debian wants them)
-$(B)/share/%.1.gz: $(B)/bin/% tools/deb/man.h2m
+# manual pages, one per program, from --help and every zk COMMAND --help
+# (tools/deb/manpage.sh: help2man; compressed as Debian wants them)
+$(B)/share/%.1.gz: $(B)/bin/% tools/deb/manpage.sh tools/deb/man.h2m
 	@mkdir -p $(@D)
-	help2man -N -i tools/deb/man.h2m -n "$(MAN_NAME_$*)" $< | gzip -9n > $@.tmp && mv $@.tmp $@
+	tools/deb/manpage.sh $< "$(MAN_NAME_$*)" > $@.roff && gzip -9n < $@.roff > $@.tmp && rm $@.roff && mv $@.tmp $@
 MAN_NAME_zk := the zednik command line: kinematics, optimize, calibration, zk send
 MAN_NAME_zkd := the zednik daemon: optimize requests over LCM
 

@@ -6,7 +6,8 @@
 # enabled); what its maintainer scripts do with zkd.service (with stubs
 # that record the calls, systemd running or not); its files extracted run (zk fk, zkd --help, the model, the
 # library through its pkg-config file, the generated C types, the Python
-# client); systemd-analyze verify accepts the unit in the extracted tree;
+# client); the manual pages (every zk command's options, what "SPEC n"
+# means); systemd-analyze verify accepts the unit in the extracted tree;
 # its file list and contents are make install PREFIX=/usr's plus the
 # Debian-only files; make uninstall removes exactly what make install put
 # there and keeps a model that is no longer the nominal one.
@@ -234,6 +235,40 @@ where=$(PYTHONDONTWRITEBYTECODE=1 PYTHONPATH=$x/usr/lib/python3/dist-packages "$
 PYTHONDONTWRITEBYTECODE=1 PYTHONPATH=$x/usr/lib/python3/dist-packages "$PY" tests/pyclient_tool.py memq > "$tmp/memq" 2>&1 &&
     ok "the packaged client's in-process round trips ($(grep -c '^PASS' "$tmp/memq") checks)" ||
     no "the packaged client: $(grep -v '^PASS' "$tmp/memq" | head -3)"
+
+# --- the manual pages: one per program; zk's has every command with every
+# option of its --help, and both say what "SPEC n" means
+render() { MANWIDTH=250 man --nh --nj -l "$1" 2> "$tmp/man.err" | col -bx; }
+render "$x/usr/share/man/man1/zk.1.gz" > "$tmp/zk.txt"
+render "$x/usr/share/man/man1/zkd.1.gz" > "$tmp/zkd.txt"
+cmds=$("$ZK" --help | awk '/^commands:$/ { f = 1; next } /^$/ { f = 0 } f { print $1 }')
+missing="" n=0
+for c in $cmds; do
+    # the command's subsection: from its heading "zk COMMAND ..." to the next heading
+    awk -v h="   zk $c" '$0 == h || index($0, h " ") == 1 { f = 1; next } f && /^ ? ? ?[^ ]/ { exit } f' \
+        "$tmp/zk.txt" > "$tmp/block"
+    [ -s "$tmp/block" ] || { missing="$missing [zk $c: no subsection]"; continue; }
+    for o in $("$ZK" "$c" --help | sed -n 's/^  \(--[a-z0-9-]*\).*/\1/p'); do
+        n=$((n + 1))
+        grep -qE -- "^ {7}$o( |$)" "$tmp/block" || missing="$missing [zk $c $o]"
+    done
+done
+for o in $("$B/bin/zkd" --help | sed -n 's/^  \(--[a-z0-9-]*\).*/\1/p'); do
+    n=$((n + 1))
+    grep -qE -- "^ {7}$o( |$)" "$tmp/zkd.txt" || missing="$missing [zkd $o]"
+done
+[ -n "$cmds" ] && [ -z "$missing" ] &&
+    ok "zk.1 has a subsection per command ($(echo $cmds | wc -w)) with every option of its --help, zkd.1 every zkd option ($n options)" ||
+    no "the manual pages lack:$missing"
+bad=""
+for p in zk zkd; do
+    tr -s ' \n' ' ' < "$tmp/$p.txt" | grep -qF '"SPEC n" and "section n" in this page name section n of the reference' &&
+        grep -qF /usr/share/doc/zednik/reference.md "$tmp/$p.txt" || bad="$bad $p.1: no word on SPEC n;"
+    grep -qi 'five criteria' "$tmp/$p.txt" && bad="$bad $p.1 says \"the five criteria\";"
+done
+[ -z "$bad" ] && [ ! -s "$tmp/man.err" ] &&
+    ok "zk.1, zkd.1: \"SPEC n\" is section n of /usr/share/doc/zednik/reference.md; neither says \"the five criteria\"" ||
+    no "manual pages:$bad $(head -2 "$tmp/man.err")"
 
 # --- systemd-analyze verify: in a scratch root of the extracted package,
 # the host's systemd units (the targets the unit names) and the host's

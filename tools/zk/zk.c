@@ -16,7 +16,7 @@ static const struct zk__cmd_t {
     {"cond", zk_cmd_cond, "the condition numbers cond_t cond_r"},
     {"model", zk_cmd_model, "print the model file (nominal or --model)"},
     {"intervals", zk_cmd_intervals, "where each group of a request can stand (SPEC 4)"},
-    {"loss", zk_cmd_loss, "the loss and the five criteria at given track positions"},
+    {"loss", zk_cmd_loss, "the loss and its criteria (SPEC 3, 10.3) at given track positions"},
     {"optimize", zk_cmd_optimize, "the JSON response to a request (SPEC 6.2)"},
     {"clearance", zk_cmd_clearance, "the arm's clearance to a request's obstacles (SPEC 10)"},
     {"send", zk_cmd_send, "the same through a running zkd over LCM"},

@@ -62,9 +62,10 @@ int zk_cmd_loss(int argc, char **argv)
     zk_cli_t c = {.cmd = "loss"};
     zk_status st;
     zk__big_t *b = zk__start(&c, argc, argv, -1, "REQUEST.json t_1 .. t_G",
-                              "The loss, the five criteria and the count of infeasible path points\n"
-                              "at the track positions t_1 .. t_G (SPEC 5); with obstacles in the\n"
-                              "request the least clearance (m) after them (SPEC 10.3).\n"
+                              "The loss, criteria 1-5 (SPEC 3) and the count of infeasible path\n"
+                              "points at the track positions t_1 .. t_G (SPEC 5); with obstacles in\n"
+                              "the request the loss has criterion 6 too (SPEC 10.3), and the least\n"
+                              "clearance (m) it comes from follows the count.\n"
                               "REQUEST.json: - for stdin.\n",
                               &st);
     if (st) zk_cli_die(&c, "%s", b->resp.message);
