@@ -48,7 +48,7 @@ zk_status zk_box_prepare(const zk_obstacle_t *o, zk_box_t *out, char *msg, size_
     for (int i = 0; i < 3; i++)
         if (!(fabs(o->c[i]) <= ZK_MAX_OBSTACLE_EXTENT)) {
             zk__box_field(&sb, ZK_ERANGE, "centre", i);
-            zk__sb_num(&sb, o->c[i]);
+            zk__sb_exact(&sb, o->c[i]);
             zk__sb_str(&sb, " m outside [-1000, 1000]");
             return ZK_ERANGE;
         }
@@ -60,13 +60,13 @@ zk_status zk_box_prepare(const zk_obstacle_t *o, zk_box_t *out, char *msg, size_
         }
         if (!(o->h[i] > 0)) {
             zk__box_field(&sb, ZK_ERANGE, "half_extents", i);
-            zk__sb_num(&sb, o->h[i]);
+            zk__sb_exact(&sb, o->h[i]);
             zk__sb_str(&sb, " must be > 0");
             return ZK_ERANGE;
         }
         if (!(o->h[i] <= ZK_MAX_OBSTACLE_EXTENT)) {
             zk__box_field(&sb, ZK_ERANGE, "half_extents", i);
-            zk__sb_num(&sb, o->h[i]);
+            zk__sb_exact(&sb, o->h[i]);
             zk__sb_str(&sb, " m exceeds 1000");
             return ZK_ERANGE;
         }

@@ -65,6 +65,156 @@ static void zk__range(zk__sb_t *sb, double lo, double hi)
     zk__sb_str(sb, "]");
 }
 
+/* [lo, hi] of a request's own values, exact (the bounds they fail are
+ * zk__range's). */
+static void zk__range_exact(zk__sb_t *sb, double lo, double hi)
+{
+    zk__sb_str(sb, "[");
+    zk__sb_exact(sb, lo);
+    zk__sb_str(sb, ", ");
+    zk__sb_exact(sb, hi);
+    zk__sb_str(sb, "]");
+}
+
+/* extaxis_bounds; m NULL: without the track limits. */
+static zk_status zk__check_bounds(zk__sb_t *sb, const zk_request_t *r, const zk_model_t *m)
+{
+    zk_status st;
+    if (!r->has_bounds) return ZK_OK;
+    double lo = r->bounds[0], hi = r->bounds[1];
+    if (!isfinite(lo) || !isfinite(hi)) {
+        st = zk__bad(sb, ZK_ENONFINITE, "extaxis_bounds", -1);
+        zk__sb_str(sb, "non-finite number");
+        return st;
+    }
+    if (!(lo < hi)) {
+        st = zk__bad(sb, ZK_ERANGE, "extaxis_bounds", -1);
+        zk__range_exact(sb, lo, hi);
+        zk__sb_str(sb, lo == hi ? " is empty" : " is inverted");
+        return st;
+    }
+    const zk_joint_t *tr = m ? &m->joint[0] : NULL;
+    if (tr && (lo < tr->min || hi > tr->max)) {
+        st = zk__bad(sb, ZK_ERANGE, "extaxis_bounds", -1);
+        zk__range_exact(sb, lo, hi);
+        zk__sb_str(sb, " outside the track limits ");
+        zk__range(sb, tr->min, tr->max);
+        return st;
+    }
+    return ZK_OK;
+}
+
+/* criteria_coefficients: each in [0, ZK_MAX_WEIGHT], not all zero (the
+ * sixth counts with obstacles only, SPEC 10.3). */
+static zk_status zk__check_weights(zk__sb_t *sb, const zk_request_t *r)
+{
+    zk_status st;
+    double wsum = 0;
+    for (int j = 0; j < ZK_NCRIT; j++) {
+        double w = r->weights[j];
+        if (!isfinite(w)) {
+            st = zk__bad(sb, ZK_ENONFINITE, "criteria_coefficients", j);
+            zk__sb_str(sb, "non-finite number");
+            return st;
+        }
+        if (!(w >= 0 && w <= ZK_MAX_WEIGHT)) {
+            st = zk__bad(sb, ZK_ERANGE, "criteria_coefficients", j);
+            zk__sb_exact(sb, w);
+            zk__sb_str(sb, " outside ");
+            zk__range(sb, 0, ZK_MAX_WEIGHT);
+            return st;
+        }
+        if (j != ZK_CRIT_CLEARANCE || r->n_obstacles > 0) wsum += w;
+    }
+    if (!(wsum > 0)) {
+        st = zk__bad(sb, ZK_ERANGE, "criteria_coefficients", -1);
+        zk__sb_str(sb, "all zero");
+        return st;
+    }
+    return ZK_OK;
+}
+
+/* max_feval, interpolation_points, time_limit_s, cond_mode,
+ * exact_intervals. */
+static zk_status zk__check_budgets(zk__sb_t *sb, const zk_request_t *r)
+{
+    zk_status st;
+    if (r->max_feval < 1 || r->max_feval > ZK_MAX_FEVAL) {
+        st = zk__bad(sb, ZK_ERANGE, "max_feval", -1);
+        zk__sb_int(sb, r->max_feval);
+        zk__sb_str(sb, r->max_feval < 1 ? " must be >= 1" : " exceeds the maximum ");
+        if (r->max_feval >= 1) zk__sb_int(sb, ZK_MAX_FEVAL);
+        return st;
+    }
+    if (r->interpolation_points < 0 || r->interpolation_points > ZK_MAX_INTERP) {
+        st = zk__bad(sb, ZK_ERANGE, "interpolation_points", -1);
+        zk__sb_int(sb, r->interpolation_points);
+        zk__sb_str(sb, " outside [0, ");
+        zk__sb_int(sb, ZK_MAX_INTERP);
+        zk__sb_str(sb, "]");
+        return st;
+    }
+    if (!isfinite(r->time_limit_s)) {
+        st = zk__bad(sb, ZK_ENONFINITE, "time_limit_s", -1);
+        zk__sb_str(sb, "non-finite number");
+        return st;
+    }
+    if (!(r->time_limit_s > 0) || r->time_limit_s > ZK_MAX_TIME_S) {
+        st = zk__bad(sb, ZK_ERANGE, "time_limit_s", -1);
+        zk__sb_exact(sb, r->time_limit_s);
+        zk__sb_str(sb, " outside (0, ");
+        zk__sb_num(sb, ZK_MAX_TIME_S);
+        zk__sb_str(sb, "]");
+        return st;
+    }
+    if (r->cond_mode != ZK_COND_ROWS && r->cond_mode != ZK_COND_WRIST) {
+        st = zk__bad(sb, ZK_ERANGE, "cond_mode", -1);
+        zk__sb_int(sb, (int)r->cond_mode);
+        zk__sb_str(sb, " is not rows (0) or wrist (1)");
+        return st;
+    }
+    if (r->exact_intervals != 0 && r->exact_intervals != 1) {
+        st = zk__bad(sb, ZK_ERANGE, "exact_intervals", -1);
+        zk__sb_int(sb, r->exact_intervals);
+        zk__sb_str(sb, " is not true (1) or false (0)");
+        return st;
+    }
+    return ZK_OK;
+}
+
+static zk_status zk__check_margin(zk__sb_t *sb, const zk_request_t *r)
+{
+    zk_status st;
+    if (!isfinite(r->clearance_margin)) {
+        st = zk__bad(sb, ZK_ENONFINITE, "clearance_margin", -1);
+        zk__sb_str(sb, "non-finite number");
+        return st;
+    }
+    if (!(r->clearance_margin >= 0 && r->clearance_margin <= ZK_MAX_CLEARANCE_MARGIN)) {
+        st = zk__bad(sb, ZK_ERANGE, "clearance_margin", -1);
+        zk__sb_exact(sb, r->clearance_margin);
+        zk__sb_str(sb, " m outside ");
+        zk__range(sb, 0, ZK_MAX_CLEARANCE_MARGIN);
+        return st;
+    }
+    return ZK_OK;
+}
+
+zk_status zk_request_check_settings(const zk_request_t *r, const zk_model_t *m, char *msg, size_t msglen)
+{
+    zk__sb_t sb;
+    zk__sb_init(&sb, msg, msglen);
+    if (!r || (m && !zk_model_ready(m))) {
+        zk__sb_str(&sb, "request: NULL or model not validated");
+        return ZK_EINVAL;
+    }
+    zk_status st = zk__check_bounds(&sb, r, m);
+    if (!st) st = zk__check_weights(&sb, r);
+    if (!st) st = zk__check_budgets(&sb, r);
+    if (!st) st = zk__check_margin(&sb, r);
+    return st;
+}
+
 zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
                               size_t msglen)
 {
@@ -181,32 +331,13 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
     }
     if (r->start_extaxis < tr->min || r->start_extaxis > tr->max) {
         st = zk__bad(&sb, ZK_ERANGE, "start_extaxis", -1);
-        zk__sb_num(&sb, r->start_extaxis);
+        zk__sb_exact(&sb, r->start_extaxis);
         zk__sb_str(&sb, " outside the track limits ");
         zk__range(&sb, tr->min, tr->max);
         return st;
     }
-    if (r->has_bounds) {
-        double lo = r->bounds[0], hi = r->bounds[1];
-        if (!isfinite(lo) || !isfinite(hi)) {
-            st = zk__bad(&sb, ZK_ENONFINITE, "extaxis_bounds", -1);
-            zk__sb_str(&sb, "non-finite number");
-            return st;
-        }
-        if (!(lo < hi)) {
-            st = zk__bad(&sb, ZK_ERANGE, "extaxis_bounds", -1);
-            zk__range(&sb, lo, hi);
-            zk__sb_str(&sb, lo == hi ? " is empty" : " is inverted");
-            return st;
-        }
-        if (lo < tr->min || hi > tr->max) {
-            st = zk__bad(&sb, ZK_ERANGE, "extaxis_bounds", -1);
-            zk__range(&sb, lo, hi);
-            zk__sb_str(&sb, " outside the track limits ");
-            zk__range(&sb, tr->min, tr->max);
-            return st;
-        }
-    }
+    st = zk__check_bounds(&sb, r, m);
+    if (st) return st;
     /* the seed */
     if (r->start_from_joints && !r->has_seed) {
         st = zk__bad(&sb, ZK_ESEED, "joint_state_seed", -1);
@@ -223,7 +354,7 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
             }
             if (r->seed[i] < j->min || r->seed[i] > j->max) {
                 st = zk__bad(&sb, ZK_ERANGE, "joint_state_seed", i);
-                zk__sb_num(&sb, r->seed[i]);
+                zk__sb_exact(&sb, r->seed[i]);
                 zk__sb_str(&sb, " outside the joint limits ");
                 zk__range(&sb, j->min, j->max);
                 return st;
@@ -241,29 +372,8 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         }
     }
     /* weights and speeds */
-    double wsum = 0;
-    for (int j = 0; j < ZK_NCRIT; j++) {
-        double w = r->weights[j];
-        if (!isfinite(w)) {
-            st = zk__bad(&sb, ZK_ENONFINITE, "criteria_coefficients", j);
-            zk__sb_str(&sb, "non-finite number");
-            return st;
-        }
-        if (!(w >= 0 && w <= ZK_MAX_WEIGHT)) {
-            st = zk__bad(&sb, ZK_ERANGE, "criteria_coefficients", j);
-            zk__sb_num(&sb, w);
-            zk__sb_str(&sb, " outside ");
-            zk__range(&sb, 0, ZK_MAX_WEIGHT);
-            return st;
-        }
-        /* without obstacles the sixth weighs nothing (SPEC 10.3) */
-        if (j != ZK_CRIT_CLEARANCE || r->n_obstacles > 0) wsum += w;
-    }
-    if (!(wsum > 0)) {
-        st = zk__bad(&sb, ZK_ERANGE, "criteria_coefficients", -1);
-        zk__sb_str(&sb, "all zero");
-        return st;
-    }
+    st = zk__check_weights(&sb, r);
+    if (st) return st;
     for (int i = 0; i < ZK_NJ; i++) {
         if (!isfinite(r->speeds[i])) {
             st = zk__bad(&sb, ZK_ENONFINITE, "max_joint_speeds", i);
@@ -272,53 +382,15 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         }
         if (!(r->speeds[i] >= ZK_MIN_SPEED)) {
             st = zk__bad(&sb, ZK_ERANGE, "max_joint_speeds", i);
-            zk__sb_num(&sb, r->speeds[i]);
+            zk__sb_exact(&sb, r->speeds[i]);
             zk__sb_str(&sb, " is below the minimum ");
             zk__sb_num(&sb, ZK_MIN_SPEED);
             return st;
         }
     }
     /* budgets */
-    if (r->max_feval < 1 || r->max_feval > ZK_MAX_FEVAL) {
-        st = zk__bad(&sb, ZK_ERANGE, "max_feval", -1);
-        zk__sb_int(&sb, r->max_feval);
-        zk__sb_str(&sb, r->max_feval < 1 ? " must be >= 1" : " exceeds the maximum ");
-        if (r->max_feval >= 1) zk__sb_int(&sb, ZK_MAX_FEVAL);
-        return st;
-    }
-    if (r->interpolation_points < 0 || r->interpolation_points > ZK_MAX_INTERP) {
-        st = zk__bad(&sb, ZK_ERANGE, "interpolation_points", -1);
-        zk__sb_int(&sb, r->interpolation_points);
-        zk__sb_str(&sb, " outside [0, ");
-        zk__sb_int(&sb, ZK_MAX_INTERP);
-        zk__sb_str(&sb, "]");
-        return st;
-    }
-    if (!isfinite(r->time_limit_s)) {
-        st = zk__bad(&sb, ZK_ENONFINITE, "time_limit_s", -1);
-        zk__sb_str(&sb, "non-finite number");
-        return st;
-    }
-    if (!(r->time_limit_s > 0) || r->time_limit_s > ZK_MAX_TIME_S) {
-        st = zk__bad(&sb, ZK_ERANGE, "time_limit_s", -1);
-        zk__sb_num(&sb, r->time_limit_s);
-        zk__sb_str(&sb, " outside (0, ");
-        zk__sb_num(&sb, ZK_MAX_TIME_S);
-        zk__sb_str(&sb, "]");
-        return st;
-    }
-    if (r->cond_mode != ZK_COND_ROWS && r->cond_mode != ZK_COND_WRIST) {
-        st = zk__bad(&sb, ZK_ERANGE, "cond_mode", -1);
-        zk__sb_int(&sb, (int)r->cond_mode);
-        zk__sb_str(&sb, " is not rows (0) or wrist (1)");
-        return st;
-    }
-    if (r->exact_intervals != 0 && r->exact_intervals != 1) {
-        st = zk__bad(&sb, ZK_ERANGE, "exact_intervals", -1);
-        zk__sb_int(&sb, r->exact_intervals);
-        zk__sb_str(&sb, " is not true (1) or false (0)");
-        return st;
-    }
+    st = zk__check_budgets(&sb, r);
+    if (st) return st;
     /* obstacles and the margin (SPEC 10.2-10.3) */
     if (r->n_obstacles < 0 || r->n_obstacles > ZK_MAX_OBSTACLES) {
         st = zk__bad(&sb, ZK_ESIZE, "obstacles", -1);
@@ -341,18 +413,8 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
         for (int i = 0; i < 4; i++) q[i] /= n;
     }
-    if (!isfinite(r->clearance_margin)) {
-        st = zk__bad(&sb, ZK_ENONFINITE, "clearance_margin", -1);
-        zk__sb_str(&sb, "non-finite number");
-        return st;
-    }
-    if (!(r->clearance_margin >= 0 && r->clearance_margin <= ZK_MAX_CLEARANCE_MARGIN)) {
-        st = zk__bad(&sb, ZK_ERANGE, "clearance_margin", -1);
-        zk__sb_num(&sb, r->clearance_margin);
-        zk__sb_str(&sb, " m outside ");
-        zk__range(&sb, 0, ZK_MAX_CLEARANCE_MARGIN);
-        return st;
-    }
+    st = zk__check_margin(&sb, r);
+    if (st) return st;
     /* the start must have joints (checks the seed's reproduction) */
     double q7[ZK_NJ];
     return zk_request_start(r, m, q7, msg, msglen);

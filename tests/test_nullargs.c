@@ -99,6 +99,8 @@ static void test_model_request_optimize(void **st)
     double q7[ZK_NJ];
     assert_int_equal(zk_request_validate(NULL, &M, msg, sizeof msg), ZK_EINVAL);
     assert_int_equal(zk_request_validate(&r, NULL, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_request_check_settings(NULL, &M, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(zk_request_check_settings(&r, NULL, NULL, 0), ZK_OK); /* defaults; NULL msg */
     assert_int_equal(zk_request_start(NULL, &M, q7, msg, sizeof msg), ZK_EINVAL);
     assert_int_equal(zk_request_start(&r, NULL, q7, msg, sizeof msg), ZK_EINVAL);
     assert_int_equal(zk_request_start(&r, &M, NULL, msg, sizeof msg), ZK_EINVAL);

@@ -14,6 +14,7 @@
 
 #include "testutil.h"
 #include "jobs/job.h"
+#include "../src/strbuf.h"
 
 /* the expected messages below spell these maxima */
 _Static_assert(ZK_MAX_POSES == 256 && ZK_MAX_GROUPS == 16 && ZK_MAX_FEVAL == 100000,
@@ -142,7 +143,7 @@ static void test_range_messages(void **st)
     expect_msg(&r, ZK_ESIZE, "group_sizes[2]: -3 outside [1, 255]");
     r = R0;
     r.weights[0] = DBL_MAX;
-    expect_msg(&r, ZK_ERANGE, "criteria_coefficients[0]: 1.79769e+308 outside [0, 1e+06]");
+    expect_msg(&r, ZK_ERANGE, "criteria_coefficients[0]: 1.7976931348623157e+308 outside [0, 1e+06]");
     r = R0;
     r.weights[4] = -0.5;
     expect_msg(&r, ZK_ERANGE, "criteria_coefficients[4]: -0.5 outside [0, 1e+06]");
@@ -153,7 +154,7 @@ static void test_range_messages(void **st)
         r = R0;
         r.speeds[i] = DBL_TRUE_MIN; /* 5e-324 */
         char want[64];
-        snprintf(want, sizeof want, "max_joint_speeds[%d]: 4.94066e-324 is below the minimum 1e-06", i);
+        snprintf(want, sizeof want, "max_joint_speeds[%d]: 4.94065645841247e-324 is below the minimum 1e-06", i);
         expect_msg(&r, ZK_ERANGE, want);
     }
     r = R0;
@@ -267,6 +268,124 @@ static void test_obstacles(void **st)
     expect_msg(&b, ZK_ERANGE, "criteria_coefficients: all zero");
 }
 
+/* printf's shortest round trip (tools/common/fmt.c's rule) */
+static void shortest(char buf[32], double v)
+{
+    for (int prec = 15; prec <= 17; prec++) {
+        snprintf(buf, 32, "%.*g", prec, v == 0 ? 0.0 : v);
+        if (strtod(buf, NULL) == v) return;
+    }
+}
+
+/* A value just past its bound is printed so that it is visibly past it
+ * (issue 19: "clearance_margin: 1 m outside [0, 1]" for 1.0000001,
+ * "half_extents[0]: 1000 m exceeds 1000"): the shortest decimal that
+ * reads back to the value. */
+static void test_value_past_bound(void **st)
+{
+    (void)st;
+    zk_request_t r = R0;
+    r.clearance_margin = 1.0000001;
+    expect_msg(&r, ZK_ERANGE, "clearance_margin: 1.0000001 m outside [0, 1]");
+    r.clearance_margin = nextafter(1.0, 2.0);
+    expect_msg(&r, ZK_ERANGE, "clearance_margin: 1.0000000000000002 m outside [0, 1]");
+    r = R0;
+    r.weights[2] = nextafter(ZK_MAX_WEIGHT, INFINITY);
+    expect_msg(&r, ZK_ERANGE, "criteria_coefficients[2]: 1000000.0000000001 outside [0, 1e+06]");
+    r = R0;
+    r.time_limit_s = 3600.0000001;
+    expect_msg(&r, ZK_ERANGE, "time_limit_s: 3600.0000001 outside (0, 3600]");
+    r = R0;
+    r.speeds[3] = 9.99999999e-7;
+    expect_msg(&r, ZK_ERANGE, "max_joint_speeds[3]: 9.99999999e-07 is below the minimum 1e-06");
+    r = R0;
+    r.start_extaxis = M.joint[0].max + 1e-12;
+    char want[ZK_MSG_MAX];
+    char num[32];
+    shortest(num, r.start_extaxis);
+    snprintf(want, sizeof want, "start_extaxis: %s outside the track limits", num);
+    expect_msg(&r, ZK_ERANGE, want);
+    r = R0;
+    r.has_bounds = 1;
+    r.bounds[0] = M.joint[0].min - 1e-9;
+    r.bounds[1] = 1;
+    shortest(num, r.bounds[0]);
+    snprintf(want, sizeof want, "extaxis_bounds: [%s, 1] outside the track limits", num);
+    expect_msg(&r, ZK_ERANGE, want);
+    /* an obstacle's half extent just beyond 1000 m */
+    r = R0;
+    r.n_obstacles = 1;
+    r.obstacles[0] = (zk_obstacle_t){{5, 5, 0}, {1000.0000000000001, 1, 1}, {1, 0, 0, 0}};
+    expect_msg(&r, ZK_ERANGE, "obstacles[0]: half_extents[0]: 1000.0000000000001 m exceeds 1000");
+    r.obstacles[0] = (zk_obstacle_t){{1000.5, 5, 0}, {1, 1, 1}, {1, 0, 0, 0}};
+    expect_msg(&r, ZK_ERANGE, "obstacles[0]: centre[0]: 1000.5 m outside [-1000, 1000]");
+}
+
+/* zk__sb_exact is printf's shortest of %.15g, %.16g, %.17g that reads
+ * back (the core has no stdio): at the edges of the double range and on
+ * random bit patterns. */
+static void test_exact_numbers(void **st)
+{
+    (void)st;
+    static const double fixed[] = {1.0000001, 1000.0000000000001, 1e308, DBL_MAX, DBL_MIN, 5e-324, 1e-310,
+                                   0.1, 1e7, 1e15, 1e16, 1e17, 1e23, 9.999999999999999e22, 2.0 / 3, 1e-5,
+                                   0.0001, -1.5, 123456789012345678.0, 0.30000000000000004, -0.0};
+    uint64_t x = 88172645463325252u;
+    for (int i = 0; i < 30000; i++) {
+        double v;
+        if (i < (int)(sizeof fixed / sizeof fixed[0])) {
+            v = fixed[i];
+        } else {
+            x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+            memcpy(&v, &x, sizeof v);
+            if (!isfinite(v)) continue;
+            if (i % 3 == 0) v = (double)(x % 100000) / 1000.0; /* short decimals */
+        }
+        char got[64], want[32];
+        zk__sb_t sb;
+        zk__sb_init(&sb, got, sizeof got);
+        zk__sb_exact(&sb, v);
+        shortest(want, v);
+        if (strcmp(got, want)) fail_msg("%a: '%s', want '%s'", v, got, want);
+    }
+}
+
+/* The settings check on its own (what the tools call for their options
+ * and job keys): the rules of validation, with or without a model. */
+static void test_check_settings(void **st)
+{
+    (void)st;
+    char msg[ZK_MSG_MAX];
+    zk_request_t r;
+    zk_request_defaults(&r, NULL); /* no speeds: not a setting */
+    assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_OK);
+    for (int j = 0; j < 5; j++) r.weights[j] = 0;
+    assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_ERANGE);
+    assert_string_equal(msg, "criteria_coefficients: all zero");
+    r.n_obstacles = 1; /* the sixth counts with obstacles */
+    assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_OK);
+    r.weights[0] = 1e7;
+    assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_ERANGE);
+    assert_string_equal(msg, "criteria_coefficients[0]: 10000000 outside [0, 1e+06]");
+    zk_request_defaults(&r, NULL);
+    r.has_bounds = 1;
+    r.bounds[0] = -5, r.bounds[1] = 5;
+    assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_OK);
+    assert_int_equal(zk_request_check_settings(&r, &M, msg, sizeof msg), ZK_ERANGE);
+    assert_non_null(strstr(msg, "extaxis_bounds: [-5, 5] outside the track limits"));
+    r.bounds[0] = 1, r.bounds[1] = -1;
+    assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_ERANGE);
+    assert_string_equal(msg, "extaxis_bounds: [1, -1] is inverted");
+    zk_request_defaults(&r, NULL);
+    r.max_feval = 0;
+    assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_ERANGE);
+    assert_string_equal(msg, "max_feval: 0 must be >= 1");
+    r.max_feval = 50;
+    r.clearance_margin = 2;
+    assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_ERANGE);
+    assert_string_equal(msg, "clearance_margin: 2 m outside [0, 1]");
+}
+
 /* NULL arguments are ZK_EINVAL with a message, never a crash. */
 static void test_null_arguments(void **st)
 {
@@ -368,6 +487,9 @@ int main(void)
         cmocka_unit_test(test_validation_fields),
         cmocka_unit_test(test_range_messages),
         cmocka_unit_test(test_obstacles),
+        cmocka_unit_test(test_value_past_bound),
+        cmocka_unit_test(test_exact_numbers),
+        cmocka_unit_test(test_check_settings),
         cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_start_from_joints),
     };

@@ -103,6 +103,18 @@ void zk_request_defaults(zk_request_t *req, const zk_model_t *m);
 zk_status zk_request_validate(zk_request_t *req, const zk_model_t *m, char *msg,
                               size_t msglen);
 
+/* Checks the settings a request carries besides its poses, start and
+ * obstacles, by the rules zk_request_validate applies to them:
+ * extaxis_bounds (with m NULL not against the track limits),
+ * criteria_coefficients (the sixth counts only when n_obstacles > 0),
+ * max_feval, interpolation_points, time_limit_s, cond_mode,
+ * exact_intervals and clearance_margin. Tools check their options and job
+ * settings with it once, before building any request from them. msg
+ * names the field as validation does ("criteria_coefficients: all
+ * zero"). */
+zk_status zk_request_check_settings(const zk_request_t *req, const zk_model_t *m, char *msg,
+                                    size_t msglen);
+
 /* The start joints (SPEC 5.1): the seed when the start is given as
  * joints (start_from_joints), else the seed when given (it must reproduce
  * poses[0] within 1 mm / 1 mrad), else the admissible solution nearest to
