@@ -153,7 +153,7 @@ static void test_range_messages(void **st)
     for (int i = 0; i < ZK_NJ; i++) {
         r = R0;
         r.speeds[i] = DBL_TRUE_MIN; /* 5e-324 */
-        char want[64];
+        char want[96];
         snprintf(want, sizeof want, "max_joint_speeds[%d]: 4.94065645841247e-324 is below the minimum 1e-06", i);
         expect_msg(&r, ZK_ERANGE, want);
     }
