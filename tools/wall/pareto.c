@@ -2,6 +2,7 @@
  * the non-dominated filter (see pareto.h). */
 #include "wall/pareto.h"
 #include "common/clock.h"
+#include "zednik/request.h"
 
 #include <errno.h>
 #include <math.h>
@@ -13,6 +14,29 @@ const int zk_pareto_sense[ZK_PARETO_OBJ] = {+1, +1, +1, -1, -1};
 
 static const char *const zk__dim_name[ZK_PARETO_DIMS] = {"time", "conditioning", "limit distance",
                                                           "clearance"};
+
+/* Weight v of dimension d by the library's rule for a request's
+ * coefficients (zk_request_check_settings), the others 1. */
+static int zk__weight_ok(double v, int d, char *err, size_t errlen)
+{
+    zk_request_t *r = malloc(sizeof *r);
+    if (!r) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    zk_request_defaults(r, NULL);
+    double w[ZK_PARETO_DIMS] = {1, 1, 1, 1};
+    w[d] = v;
+    zk_pareto_coefficients(w, r->weights);
+    r->n_obstacles = 1; /* the sixth is checked too */
+    char msg[ZK_MSG_MAX];
+    zk_status st = zk_request_check_settings(r, NULL, msg, sizeof msg);
+    free(r);
+    if (st == ZK_OK) return 0;
+    const char *rest = strstr(msg, ": ");
+    snprintf(err, errlen, "%s weights: %s", zk__dim_name[d], rest ? rest + 2 : msg);
+    return -1;
+}
 
 /* One comma list [s, e) into g->v[d]. */
 static int zk__list(const char *s, const char *e, zk_pareto_grid_t *g, int d, char *err, size_t errlen)
@@ -31,10 +55,11 @@ static int zk__list(const char *s, const char *e, zk_pareto_grid_t *g, int d, ch
         char *end;
         errno = 0;
         double v = strtod(tok, &end);
-        if (*end || errno || !isfinite(v) || v < 0 || v > 1e6) {
-            snprintf(err, errlen, "%s weights: '%s' is not a number in [0, 1e6]", zk__dim_name[d], tok);
+        if (*end || errno || !isfinite(v)) {
+            snprintf(err, errlen, "%s weights: '%s' is not a number", zk__dim_name[d], tok);
             return -1;
         }
+        if (zk__weight_ok(v, d, err, errlen)) return -1;
         if (g->n[d] == ZK_PARETO_MAX_VALUES) {
             snprintf(err, errlen, "%s weights: more than %d values", zk__dim_name[d], ZK_PARETO_MAX_VALUES);
             return -1;

@@ -589,6 +589,52 @@ static void zk__clearance_study(zk_cli_t *c, zk__study_t *s, const char *json)
     for (int r = 0; r < ZK_CLR_RUNS; r++) free(cs.run[r]);
 }
 
+/* Which options set the request's fields (NULL: the job's key). */
+typedef struct zk__setting_src_t {
+    const char *weights, *max_feval, *interp, *bounds;
+    const char *job; /* the job's name for its own keys */
+    int one_weight;  /* weights is an option for the first weight only */
+} zk__setting_src_t;
+
+/* The runs' request settings checked once by the library's rule
+ * (zk_request_check_settings), before any cycle: weights as the runs
+ * send them (with_obstacles: the sixth counts). A failure is one line
+ * naming the option that set the field ("--weights: all zero",
+ * "--weights: w1: 10000000 outside [0, 1e+06]"), else the job's key. */
+static void zk__check_settings(zk_cli_t *c, const zk_job_t *J, int with_obstacles, const zk__setting_src_t *src,
+                               const char *what)
+{
+    zk_request_t *r = malloc(sizeof *r);
+    if (!r) zk_cli_die(c, "out of memory");
+    zk_request_defaults(r, &c->model);
+    for (int k = 0; k < ZK_NCRIT; k++) r->weights[k] = k < J->n_weights ? J->weights[k] : 1.0;
+    r->max_feval = J->max_feval;
+    r->interpolation_points = J->interpolation_points;
+    r->time_limit_s = J->time_limit_s;
+    r->has_bounds = 1;
+    r->bounds[0] = J->bounds[0];
+    r->bounds[1] = J->bounds[1];
+    r->clearance_margin = J->clearance_margin;
+    r->n_obstacles = with_obstacles; /* only whether there are any counts here */
+    char msg[ZK_MSG_MAX];
+    zk_status st = zk_request_check_settings(r, &c->model, msg, sizeof msg);
+    free(r);
+    if (st == ZK_OK) return;
+    static const char *const field[] = {"criteria_coefficients", "max_feval", "interpolation_points",
+                                        "extaxis_bounds"};
+    const char *opt[] = {src->weights, src->max_feval, src->interp, src->bounds};
+    const char *colon = strstr(msg, ": ");
+    const char *rest = colon ? colon + 2 : msg;
+    for (int f = 0; f < 4; f++) {
+        size_t n = strlen(field[f]);
+        if (!opt[f] || strncmp(msg, field[f], n) || (msg[n] != ':' && msg[n] != '[')) continue;
+        if (msg[n] == '[' && !src->one_weight) /* criteria_coefficients[k]: the option's wK+1 */
+            zk_cli_die(c, "%s: w%d: %s%s", opt[f], atoi(msg + n + 1) + 1, rest, what);
+        zk_cli_die(c, "%s: %s%s", opt[f], rest, what);
+    }
+    zk_cli_die(c, "%s: request.%s%s", src->job, msg, what);
+}
+
 /* --pareto: one study per weight vector of the grid (tools/wall/pareto.c). */
 typedef struct zk__pareto_ctx_t {
     zk_cli_t *c;
@@ -611,11 +657,9 @@ static int zk__pareto_run(void *ctx, const double coef[6], double obj[ZK_PARETO_
     return tot.infeasible;
 }
 
-static void zk__pareto(zk_cli_t *c, zk__study_t *s, const char *grid, int obstacles)
+static void zk__pareto(zk_cli_t *c, zk__study_t *s, const zk_pareto_grid_t *g, int obstacles)
 {
-    zk_pareto_grid_t g;
     char err[200];
-    if (zk_pareto_grid_parse(grid, &g, err, sizeof err)) zk_cli_die(c, "--pareto: '%s': %s", grid, err);
     FILE *csv = NULL;
     char path[1024];
     if (s->out_dir) {
@@ -624,7 +668,7 @@ static void zk__pareto(zk_cli_t *c, zk__study_t *s, const char *grid, int obstac
     }
     s->quiet = 1;
     zk__pareto_ctx_t p = {c, s};
-    if (zk_pareto_study(&g, obstacles, zk__last_cycle(&s->job, s->row_hi), s->job.max_feval, zk__pareto_run, &p,
+    if (zk_pareto_study(g, obstacles, zk__last_cycle(&s->job, s->row_hi), s->job.max_feval, zk__pareto_run, &p,
                         stdout, csv, err, sizeof err))
         zk_cli_die(c, "--pareto: %s", err);
     if (csv) zk_close_or_die(c->name, csv, path);
@@ -660,7 +704,7 @@ int zk_cmd_wall(int argc, char **argv)
         ZK_O_STR("--out", &s->out_dir, "DIR", "cycles.csv and path.csv (and the --slice, --progress files) in DIR"),
         ZK_O_STR("--write-requests", &s->write_dir, "DIR", "each cycle's request as DIR/cycle_NN.json"),
         ZK_O_LIST("--sweep-time-weight", sweep, "w,w,..", "one study per time weight (up to 16): a table of the totals",
-                  0, 1e12, 1, 16, .count = &nsweep),
+                  0, ZK_MAX_WEIGHT, 1, 16, .count = &nsweep),
         ZK_O_STR("--slice", &slice, "CYCLE,G1,G2", "DIR/slice.csv: the loss over two groups' track values (or CYCLE G1 G2)"),
         ZK_O_DBL("--step", &step, "S", "the --slice grid step; default 0.05", 0.001, 1),
         ZK_O_INT("--progress", &prog_c, "CYCLE", "DIR/progress.csv: the optimizer's trace for one cycle", 1, 1000000),
@@ -702,12 +746,45 @@ int zk_cmd_wall(int argc, char **argv)
     if (seen_feval) J->max_feval = max_feval;
     if (seen_interp) J->interpolation_points = interp;
     if (nbounds) {
-        if (!(bounds[0] < bounds[1])) zk_cli_die(&c, "--bounds: lo %g must be < hi %g", bounds[0], bounds[1]);
         J->bounds[0] = bounds[0];
         J->bounds[1] = bounds[1];
     }
     s->obstacles = obstacles || J->obstacles;
     J->obstacles = s->obstacles; /* the check below counts the obstacles the runs send */
+    /* the options as options: once, before the job check and any cycle */
+    zk__setting_src_t src = {nweights ? "--weights" : NULL, seen_feval ? "--max-feval" : NULL,
+                             seen_interp ? "--interp" : NULL, nbounds ? "--bounds" : NULL,
+                             job ? job : "the section-8 job", 0};
+    zk_pareto_grid_t pgrid;
+    if (pareto) {
+        char err[200];
+        if (zk_pareto_grid_parse(grid ? grid : ZK_PARETO_DEFAULT_GRID, &pgrid, err, sizeof err))
+            zk_cli_die(&c, "--pareto: '%s': %s", grid ? grid : ZK_PARETO_DEFAULT_GRID, err);
+        /* the grid's vectors replace the weights */
+        zk_job_t one = *J;
+        for (int k = 0; k < ZK_JOB_MAX_WEIGHTS; k++) one.weights[k] = 1;
+        zk__check_settings(&c, &one, s->obstacles, &src, "");
+        memcpy(J->weights, one.weights, sizeof J->weights); /* for the job check: each run sets its own */
+    } else if (nsweep) {
+        /* the sweep's values replace the first weight: the others first,
+         * then each value with them */
+        zk_job_t one = *J;
+        one.weights[0] = 1;
+        zk__check_settings(&c, &one, s->obstacles, &src, "");
+        src.weights = "--sweep-time-weight";
+        src.one_weight = 1;
+        for (int i = 0; i < nsweep; i++) {
+            one.weights[0] = sweep[i];
+            zk__check_settings(&c, &one, s->obstacles, &src, "");
+        }
+        J->weights[0] = sweep[0]; /* for the job check: each run sets its own */
+    } else if (obstacles) {
+        /* run a without obstacles, b with, c with the sixth weight 0 */
+        zk__check_settings(&c, J, 0, &src, " (run a, without obstacles)");
+        zk__check_settings(&c, J, 1, &src, "");
+    } else {
+        zk__check_settings(&c, J, s->obstacles, &src, "");
+    }
     s->row_lo = 1;
     s->row_hi = J->rows;
     if (rows) {
@@ -744,7 +821,7 @@ int zk_cmd_wall(int argc, char **argv)
     if (pareto) {
         if (nsweep || slice || prog_c || json || s->write_dir)
             zk_cli_die(&c, "--pareto runs alone (not with --sweep-time-weight, --slice, --progress, --json, --write-requests)");
-        zk__pareto(&c, s, grid ? grid : ZK_PARETO_DEFAULT_GRID, s->obstacles);
+        zk__pareto(&c, s, &pgrid, s->obstacles);
         zk__study_free(s);
         zk_cli_done(&c);
         return 0;
