@@ -94,18 +94,40 @@ static void test_errors(void **st)
         {"{}", P2, ", \"request\": {\"criteria_coefficients\": [1, 1, -1, 1, 1]}",
          "request.criteria_coefficients[2]: -1 must be >= 0"},
         {"{}", P2, ", \"request\": {\"criteria_coefficients\": [1, 1, 1, 1, 1, 2e6]}",
-         "request.criteria_coefficients[5]: 2e+06 exceeds 1e+06"},
+         "request.criteria_coefficients[5]: 2000000 outside [0, 1e+06]"},
         {"{}", P2, ", \"request\": {\"max_feval\": 0}", "request.max_feval: 0 must be within [1, 100000]"},
         {"{}", P2, ", \"request\": {\"interpolation_points\": 33}",
          "request.interpolation_points: 33 must be within [0, 32]"},
         {"{}", P2, ", \"request\": {\"time_limit_s\": 0}", "request.time_limit_s: 0 must be > 0"},
-        {"{}", P2, ", \"request\": {\"time_limit_s\": 4000}", "request.time_limit_s: 4000 exceeds 3600"},
-        {"{}", P2, ", \"request\": {\"extaxis_bounds\": [1, -1]}", "request.extaxis_bounds: lo 1 must be < hi -1"},
+        {"{}", P2, ", \"request\": {\"time_limit_s\": 4000}", "request.time_limit_s: 4000 outside (0, 3600]"},
+        {"{}", P2, ", \"request\": {\"extaxis_bounds\": [1, -1]}", "request.extaxis_bounds: [1, -1] is inverted"},
         {"{}", P2, ", \"request\": {\"obstacles\": \"yes\"}", "request.obstacles: want true or false"},
         {"{}", P2, ", \"request\": {\"clearance_margin\": -0.1}", "request.clearance_margin: -0.1 must be >= 0"},
-        {"{}", P2, ", \"request\": {\"clearance_margin\": 5}", "request.clearance_margin: 5 exceeds 1"},
+        {"{}", P2, ", \"request\": {\"clearance_margin\": 5}", "request.clearance_margin: 5 m outside [0, 1]"},
         {"{}", P2, ", \"request\": {\"criteria_coefficients\": [0, 0, 0, 0, 0, 0]}",
-         "request.criteria_coefficients: every weight is 0"},
+         "request.criteria_coefficients: all zero"},
+        /* issue 19: the library's rule, once, naming the key: the sixth
+         * weight counts only with obstacles; values past a bound visibly
+         * past it */
+        {"{}", P2, ", \"request\": {\"criteria_coefficients\": [0, 0, 0, 0, 0, 1], \"obstacles\": false}",
+         "request.criteria_coefficients: all zero"},
+        {"{}", P2, ", \"request\": {\"criteria_coefficients\": [1e7, 1, 1, 1, 1]}",
+         "request.criteria_coefficients[0]: 10000000 outside [0, 1e+06]"},
+        {"{}", P2, ", \"request\": {\"clearance_margin\": 1.0000001}",
+         "request.clearance_margin: 1.0000001 m outside [0, 1]"},
+        {"{}", P2, ", \"request\": {\"time_limit_s\": 3600.0000000000005}",
+         "request.time_limit_s: 3600.0000000000005 outside (0, 3600]"},
+        /* a brick or coordinate that would make every derived position or
+         * obstacle invalid is blamed on its key, not on a wall's y = -nan */
+        {"{}", P2, ", \"brick\": [1e308, 0.3, 0.25]", "brick[0]: 1e+308 m is beyond 2 m"},
+        {"{}", P2, ", \"brick\": [0.25, 2.0000000000000004, 0.25]", "brick[1]: 2.0000000000000004 m is beyond 2 m"},
+        {"{\"start\": [-2, 1e300]}", P2, "", "walls[0].start[1]: 1e+300 m is beyond 100 m (the cell's size)"},
+        {"{}", "{}, {\"centre_x\": -1e200}", "", "pallets[1].centre_x: -1e+200 m is beyond 100 m (the cell's size)"},
+        {"{}", P2, ", \"nozzle\": {\"position\": [2.2, 0, 0]}", "nozzle.position[2]: 0 must be > 0 (above the floor)"},
+        {"{}", P2, ", \"nozzle\": {\"position\": [1e300, 0, 1]}",
+         "nozzle.position[0]: 1e+300 m is beyond 100 m (the cell's size)"},
+        {"{}", P2, ", \"pallet_helpers\": {\"z\": 100.00000000000001}",
+         "pallet_helpers.z: 100.00000000000001 m is beyond 100 m (the cell's size)"},
         {"{}", P2, ", \"baseline\": {\"follow_from_row\": 0}", "baseline.follow_from_row: 0 must be within [1, 101]"},
         {"{}", P2, ", \"baseline\": {\"track\": \"0\"}", "baseline.track: want a finite number"},
         {"{}", P2, ", \"baseline\": {\"follow_offset\": -0.7}", "baseline.follow_offset: -0.7 must be >= 0"},
@@ -366,7 +388,7 @@ static void test_check_bounds_beyond_limits(void **st)
     assert_non_null(out);
     assert_int_equal(zk_job_check(&j, &M, out), 1);
     fclose(out);
-    assert_string_equal(buf, "request.extaxis_bounds: [-100, 100] outside the model's track limits [-1.132, 1.203]\n");
+    assert_string_equal(buf, "request.extaxis_bounds: [-100, 100] outside the track limits [-1.132, 1.203]\n");
     free(buf);
     j.bounds[0] = -1.132, j.bounds[1] = 1.203; /* the limits themselves are fine */
     assert_int_equal(zk_job_check(&j, &M, NULL), 0);

@@ -25,6 +25,11 @@
 #define ZK_JOB_MAX_ROWS 100
 #define ZK_JOB_MAX_PAIRS 100    /* per wall and row */
 #define ZK_JOB_MAX_STACK 32     /* a pallet's depth_rows and layers */
+/* Every length and coordinate of a job within 100 m and a brick's sizes
+ * within 2 m: then every derived position and obstacle box stays inside
+ * the request's 1000 m (SPEC 10.2), and a bad value is blamed on its key. */
+#define ZK_JOB_MAX_COORD 100.0
+#define ZK_JOB_MAX_BRICK 2.0
 
 typedef struct zk_job_wall_t {
     double start[2];          /* x, y of the centre line's start, on the floor */
@@ -108,6 +113,16 @@ int zk_job_section8(zk_job_t *j, char *msg, size_t cap);
 /* Builds j->cycles from the walls, openings and pallets (called by
  * zk_job_parse). -1 with msg when the pallets hold too few pairs. */
 int zk_job_plan(zk_job_t *j, char *msg, size_t cap);
+
+/* The job's request settings (weights as the requests take them, budget,
+ * interpolation points, time limit, bounds, margin) into r. */
+void zk_job_settings(const zk_job_t *j, zk_request_t *r);
+
+/* Those settings checked by the library's rule (zk_request_check_settings;
+ * m NULL: the bounds not against the track limits; with_obstacles: the
+ * sixth weight counts). 0, or -1 with msg naming the request's field
+ * ("criteria_coefficients: all zero"). */
+int zk_job_check_settings(const zk_job_t *j, const zk_model_t *m, int with_obstacles, char *msg, size_t cap);
 
 /* Releases the plan; j may be parsed again. */
 void zk_job_free(zk_job_t *j);

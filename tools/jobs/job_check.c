@@ -114,11 +114,11 @@ static int zk__pose_ok(const zk_model_t *m, const zk_pose_t *p, double lo, doubl
 int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
 {
     double lo = j->bounds[0], hi = j->bounds[1];
-    /* every request would refuse them: said once, naming the key */
-    if (lo < m->joint[0].min || hi > m->joint[0].max) {
-        if (out)
-            fprintf(out, "request.extaxis_bounds: [%g, %g] outside the model's track limits [%g, %g]\n", lo, hi,
-                    m->joint[0].min, m->joint[0].max);
+    /* settings every request would refuse (bounds beyond the model's track
+     * limits): said once, naming the key, by the library's rule */
+    char msg[ZK_MSG_MAX];
+    if (zk_job_check_settings(j, m, j->obstacles, msg, sizeof msg)) {
+        if (out) fprintf(out, "request.%s\n", msg);
         return 1;
     }
     zk_request_t *r = malloc(sizeof *r);
@@ -131,7 +131,7 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
         return 1;
     }
     int fails = 0;
-    char msg[ZK_MSG_MAX], name[160], why[200];
+    char name[160], why[200];
     for (int ci = 1; ci <= j->n_cycles; ci++) {
         const zk_job_cycle_t *c = &j->cycles[ci - 1];
         /* every cycle from q = 0: the start is the previous cycle's

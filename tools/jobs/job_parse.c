@@ -77,6 +77,22 @@ typedef struct zk__jp_t {
 #define ZK__RANGE_ANY 0
 #define ZK__RANGE_GE0 1 /* >= 0 */
 #define ZK__RANGE_GT0 2 /* > 0 */
+#define ZK__RANGE_M 4   /* or'ed in: a length or coordinate in metres, |x| <= ZK_JOB_MAX_COORD */
+
+/* A number out of its range class (value in its shortest round-trip
+ * form, so a value just past a bound shows it); 0 when in range. */
+static int zk__range(zk__jp_t *p, const char *path, const char *key, int idx, int range, double x)
+{
+    char v[32], where[96];
+    if (idx >= 0) snprintf(where, sizeof where, "%s%s[%d]", path, key, idx);
+    else snprintf(where, sizeof where, "%s%s", path, key);
+    zk_fmt_double(v, sizeof v, x);
+    if ((range & 3) == ZK__RANGE_GE0 && !(x >= 0)) return zk_fail_msg(p->msg, p->cap, "%s: %s must be >= 0", where, v);
+    if ((range & 3) == ZK__RANGE_GT0 && !(x > 0)) return zk_fail_msg(p->msg, p->cap, "%s: %s must be > 0", where, v);
+    if ((range & ZK__RANGE_M) && !(fabs(x) <= ZK_JOB_MAX_COORD))
+        return zk_fail_msg(p->msg, p->cap, "%s: %s m is beyond %g m (the cell's size)", where, v, ZK_JOB_MAX_COORD);
+    return 0;
+}
 
 /* A finite number (absent: *out keeps its default). */
 static int zk__num(zk__jp_t *p, json_t *o, const char *key, const char *path, int range,
@@ -87,10 +103,7 @@ static int zk__num(zk__jp_t *p, json_t *o, const char *key, const char *path, in
     if (!json_is_number(v) || !isfinite(json_number_value(v)))
         return zk_fail_msg(p->msg, p->cap, "%s%s: want a finite number", path, key);
     double x = json_number_value(v);
-    if (range == ZK__RANGE_GE0 && !(x >= 0))
-        return zk_fail_msg(p->msg, p->cap, "%s%s: %g must be >= 0", path, key, x);
-    if (range == ZK__RANGE_GT0 && !(x > 0))
-        return zk_fail_msg(p->msg, p->cap, "%s%s: %g must be > 0", path, key, x);
+    if (zk__range(p, path, key, -1, range, x)) return -1;
     *out = x;
     return 0;
 }
@@ -126,10 +139,7 @@ static int zk__nums(zk__jp_t *p, json_t *o, const char *key, const char *path, i
         if (!json_is_number(e) || !isfinite(json_number_value(e)))
             return zk_fail_msg(p->msg, p->cap, "%s%s[%zu]: want a finite number", path, key, i);
         double x = json_number_value(e);
-        if (range == ZK__RANGE_GT0 && !(x > 0))
-            return zk_fail_msg(p->msg, p->cap, "%s%s[%zu]: %g must be > 0", path, key, i, x);
-        if (range == ZK__RANGE_GE0 && !(x >= 0))
-            return zk_fail_msg(p->msg, p->cap, "%s%s[%zu]: %g must be >= 0", path, key, i, x);
+        if (zk__range(p, path, key, (int)i, range, x)) return -1;
         out[i] = x;
     }
     if (got) *got = (int)sz;
@@ -178,11 +188,11 @@ static int zk__wall(zk__jp_t *p, json_t *v, int i, const zk_job_t *j, zk_job_wal
     if (zk_jknown(v, path, zk__wall_keys, p->msg, p->cap)) return -1;
     zk__wall_defaults(w);
     strcat(path, ".");
-    if (zk__nums(p, v, "start", path, 2, 2, ZK__RANGE_ANY, w->start, NULL) ||
+    if (zk__nums(p, v, "start", path, 2, 2, ZK__RANGE_M, w->start, NULL) ||
         zk__num(p, v, "direction_deg", path, ZK__RANGE_ANY, &w->direction_deg) ||
         zk__int(p, v, "pairs", path, 1, ZK_JOB_MAX_PAIRS, &w->pairs) ||
         zk__int(p, v, "rows", path, 1, ZK_JOB_MAX_ROWS, &w->rows) ||
-        zk__num(p, v, "even_row_shift", path, ZK__RANGE_ANY, &w->even_row_shift))
+        zk__num(p, v, "even_row_shift", path, ZK__RANGE_M, &w->even_row_shift))
         return -1;
     if (!(fabs(w->direction_deg) < 90))
         return zk_fail_msg(p->msg, p->cap, "%sdirection_deg: %g must be within (-90, 90)", path,
@@ -242,11 +252,11 @@ static int zk__pallet(zk__jp_t *p, json_t *v, int i, zk_job_pallet_t *q)
     if (zk_jknown(v, path, zk__pallet_keys, p->msg, p->cap)) return -1;
     zk__pallet_defaults(q);
     strcat(path, ".");
-    if (zk__num(p, v, "centre_x", path, ZK__RANGE_ANY, &q->centre_x) ||
-        zk__num(p, v, "near_edge_y", path, ZK__RANGE_ANY, &q->near_edge_y) ||
+    if (zk__num(p, v, "centre_x", path, ZK__RANGE_M, &q->centre_x) ||
+        zk__num(p, v, "near_edge_y", path, ZK__RANGE_M, &q->near_edge_y) ||
         zk__int(p, v, "depth_rows", path, 1, ZK_JOB_MAX_STACK, &q->depth_rows) ||
         zk__int(p, v, "layers", path, 1, ZK_JOB_MAX_STACK, &q->layers) ||
-        zk__num(p, v, "base", path, ZK__RANGE_GE0, &q->base))
+        zk__num(p, v, "base", path, ZK__RANGE_GE0 | ZK__RANGE_M, &q->base))
         return -1;
     if (!(q->near_edge_y < 0))
         return zk_fail_msg(p->msg, p->cap, "%snear_edge_y: %g must be < 0 (pallets stand on the -y side)", path,
@@ -263,23 +273,36 @@ static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
     if (!json_is_string(f) || strcmp(json_string_value(f), ZK_JOB_FORMAT))
         return zk_fail_msg(p->msg, p->cap, "format: want \"%s\"", ZK_JOB_FORMAT);
     if (zk__nums(p, root, "brick", "", 3, 3, ZK__RANGE_GT0, j->brick, NULL) ||
-        zk__num(p, root, "flange_above_top", "", ZK__RANGE_GE0, &j->flange_above_top) ||
-        zk__nums(p, root, "approach", "", 3, 3, ZK__RANGE_ANY, j->approach, NULL) ||
-        zk__num(p, root, "depart", "", ZK__RANGE_GE0, &j->depart))
+        zk__num(p, root, "flange_above_top", "", ZK__RANGE_GE0 | ZK__RANGE_M, &j->flange_above_top) ||
+        zk__nums(p, root, "approach", "", 3, 3, ZK__RANGE_M, j->approach, NULL) ||
+        zk__num(p, root, "depart", "", ZK__RANGE_GE0 | ZK__RANGE_M, &j->depart))
         return -1;
+    /* the brick sizes every position and box of the plan: bounded, so none
+     * is blamed on a wall or an obstacle it derives */
+    for (int k = 0; k < 3; k++)
+        if (!(j->brick[k] <= ZK_JOB_MAX_BRICK)) {
+            char v[32];
+            zk_fmt_double(v, sizeof v, j->brick[k]);
+            return zk_fail_msg(p->msg, p->cap, "brick[%d]: %s m is beyond %g m", k, v, ZK_JOB_MAX_BRICK);
+        }
     json_t *ph = zk__obj(p, root, "pallet_helpers", "", zk__helper_keys, &bad);
     if (bad) return -1;
-    if (ph && (zk__num(p, ph, "y", "pallet_helpers.", ZK__RANGE_ANY, &j->helper_y) ||
-               zk__num(p, ph, "z", "pallet_helpers.", ZK__RANGE_ANY, &j->helper_z) ||
-               zk__num(p, ph, "depart_dx", "pallet_helpers.", ZK__RANGE_GE0, &j->helper_dx)))
+    if (ph && (zk__num(p, ph, "y", "pallet_helpers.", ZK__RANGE_M, &j->helper_y) ||
+               zk__num(p, ph, "z", "pallet_helpers.", ZK__RANGE_M, &j->helper_z) ||
+               zk__num(p, ph, "depart_dx", "pallet_helpers.", ZK__RANGE_GE0 | ZK__RANGE_M, &j->helper_dx)))
         return -1;
     json_t *nz = zk__obj(p, root, "nozzle", "", zk__nozzle_keys, &bad);
     if (bad) return -1;
-    if (nz && (zk__nums(p, nz, "position", "nozzle.", 3, 3, ZK__RANGE_ANY, j->nozzle, NULL) ||
-               zk__num(p, nz, "pass_z", "nozzle.", ZK__RANGE_ANY, &j->pass_z) ||
-               zk__num(p, nz, "pass_half", "nozzle.", ZK__RANGE_GE0, &j->pass_half) ||
-               zk__nums(p, nz, "depart", "nozzle.", 3, 3, ZK__RANGE_ANY, j->nozzle_depart, NULL)))
+    if (nz && (zk__nums(p, nz, "position", "nozzle.", 3, 3, ZK__RANGE_M, j->nozzle, NULL) ||
+               zk__num(p, nz, "pass_z", "nozzle.", ZK__RANGE_M, &j->pass_z) ||
+               zk__num(p, nz, "pass_half", "nozzle.", ZK__RANGE_GE0 | ZK__RANGE_M, &j->pass_half) ||
+               zk__nums(p, nz, "depart", "nozzle.", 3, 3, ZK__RANGE_M, j->nozzle_depart, NULL)))
         return -1;
+    if (!(j->nozzle[2] > 0)) { /* its stand (an obstacle) reaches from the floor to it */
+        char v[32];
+        zk_fmt_double(v, sizeof v, j->nozzle[2]);
+        return zk_fail_msg(p->msg, p->cap, "nozzle.position[2]: %s must be > 0 (above the floor)", v);
+    }
     json_t *rq = zk__obj(p, root, "request", "", zk__request_keys, &bad);
     if (bad) return -1;
     if (rq) {
@@ -291,36 +314,25 @@ static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
             zk__nums(p, rq, "extaxis_bounds", P, 2, 2, ZK__RANGE_ANY, j->bounds, NULL) ||
             zk__num(p, rq, "clearance_margin", P, ZK__RANGE_GE0, &j->clearance_margin))
             return -1;
-        double wsum = 0;
-        for (int k = 0; k < j->n_weights; k++) {
-            if (j->weights[k] > ZK_MAX_WEIGHT)
-                return zk_fail_msg(p->msg, p->cap, "request.criteria_coefficients[%d]: %g exceeds %g", k,
-                                   j->weights[k], ZK_MAX_WEIGHT);
-            wsum += j->weights[k];
-        }
-        /* refused here, naming the key, not once per cycle by validation */
-        if (!(wsum > 0))
-            return zk_fail_msg(p->msg, p->cap, "request.criteria_coefficients: every weight is 0");
-        if (j->clearance_margin > ZK_MAX_CLEARANCE_MARGIN)
-            return zk_fail_msg(p->msg, p->cap, "request.clearance_margin: %g exceeds %g", j->clearance_margin,
-                               ZK_MAX_CLEARANCE_MARGIN);
-        if (j->time_limit_s > ZK_MAX_TIME_S)
-            return zk_fail_msg(p->msg, p->cap, "request.time_limit_s: %g exceeds %g", j->time_limit_s,
-                               ZK_MAX_TIME_S);
-        if (!(j->bounds[0] < j->bounds[1]))
-            return zk_fail_msg(p->msg, p->cap, "request.extaxis_bounds: lo %g must be < hi %g", j->bounds[0],
-                               j->bounds[1]);
         json_t *ob = json_object_get(rq, "obstacles");
         if (ob) {
             if (!json_is_boolean(ob)) return zk_fail_msg(p->msg, p->cap, "request.obstacles: want true or false");
             j->obstacles = json_is_true(ob);
         }
     }
+    /* the request settings by the library's rule (the track limits wait
+     * for a model: zk_job_check), refused here naming the key, not once
+     * per cycle by validation */
+    if (zk_job_check_settings(j, NULL, j->obstacles, p->msg, p->cap)) {
+        char why[ZK_MSG_MAX];
+        snprintf(why, sizeof why, "%s", p->msg);
+        return zk_fail_msg(p->msg, p->cap, "request.%s", why);
+    }
     json_t *bl = zk__obj(p, root, "baseline", "", zk__baseline_keys, &bad);
     if (bad) return -1;
     if (bl && (zk__num(p, bl, "track", "baseline.", ZK__RANGE_ANY, &j->base_track) ||
                zk__int(p, bl, "follow_from_row", "baseline.", 1, ZK_JOB_MAX_ROWS + 1, &j->follow_from_row) ||
-               zk__num(p, bl, "follow_offset", "baseline.", ZK__RANGE_GE0, &j->follow_offset)))
+               zk__num(p, bl, "follow_offset", "baseline.", ZK__RANGE_GE0 | ZK__RANGE_M, &j->follow_offset)))
         return -1;
     /* walls and pallets (required); the walls' checks need the brick */
     json_t *ws = json_object_get(root, "walls");
@@ -345,6 +357,30 @@ static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
                                i, edge);
     }
     return 0;
+}
+
+void zk_job_settings(const zk_job_t *j, zk_request_t *r)
+{
+    for (int k = 0; k < ZK_NCRIT; k++) r->weights[k] = k < j->n_weights ? j->weights[k] : 1.0;
+    r->max_feval = j->max_feval;
+    r->interpolation_points = j->interpolation_points;
+    r->time_limit_s = j->time_limit_s;
+    r->has_bounds = 1;
+    r->bounds[0] = j->bounds[0];
+    r->bounds[1] = j->bounds[1];
+    r->clearance_margin = j->clearance_margin;
+}
+
+int zk_job_check_settings(const zk_job_t *j, const zk_model_t *m, int with_obstacles, char *msg, size_t cap)
+{
+    zk_request_t *r = malloc(sizeof *r);
+    if (!r) return zk_fail_msg(msg, cap, "out of memory");
+    zk_request_defaults(r, m);
+    zk_job_settings(j, r);
+    r->n_obstacles = with_obstacles != 0; /* only whether there are any counts */
+    zk_status st = zk_request_check_settings(r, m, msg, cap);
+    free(r);
+    return st == ZK_OK ? 0 : -1;
 }
 
 int zk_job_parse(const char *text, size_t len, zk_job_t *j, char *msg, size_t cap)
