@@ -28,6 +28,16 @@ printf '{"format": "zednik-job-1", "walls": [{}], "pallets": [{}]}' > "$tmp/few.
 expect_error "too few pallet pairs" 2 "pallets: 40 pairs for the walls' 80 laid pairs" "$ZK" job check "$tmp/few.json"
 printf '{"format": "zednik-job-1", "walls": [{"opening": []}], "pallets": [{}, {}]}' > "$tmp/key.json"
 expect_error "an unknown key" 2 "walls[0]: unknown key 'opening'" "$ZK" job check "$tmp/key.json"
+# issue 19: a brick that breaks every derived position is blamed on the brick
+# (main: "walls[0].start: ... y = -nan"); a value past its bound shows it
+printf '{"format": "zednik-job-1", "brick": [1e308, 0.3, 0.25], "walls": [{}], "pallets": [{}, {}]}' > "$tmp/brick.json"
+expect_error "a brick of 1e308 m is named" 2 "brick.json: brick[0]: 1e+308 m is beyond 2 m" "$ZK" job check "$tmp/brick.json"
+printf '{"format": "zednik-job-1", "walls": [{"start": [-2, 1e300]}], "pallets": [{}, {}]}' > "$tmp/far.json"
+expect_error "a wall 1e300 m away is named, in few digits" 2 "walls[0].start[1]: 1e+300 m is beyond 100 m" \
+    "$ZK" job check "$tmp/far.json"
+printf '{"format": "zednik-job-1", "walls": [{}], "pallets": [{}, {}], "request": {"clearance_margin": 1.0000001}}' > "$tmp/margin.json"
+expect_error "a margin just past 1 m shows it" 2 "request.clearance_margin: 1.0000001 m outside [0, 1]" \
+    "$ZK" job check "$tmp/margin.json"
 expect_error "zk wall refuses a bad job" 2 "$tmp/key.json: walls[0]: unknown key 'opening'" "$ZK" wall --job "$tmp/key.json"
 expect_error "a missing job file" 2 "cannot open" "$ZK" job check "$tmp/none.json"
 expect_error "zk job wants check" 2 "usage: zk job check JOB.json" "$ZK" job verify jobs/corner.json

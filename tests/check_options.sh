@@ -100,6 +100,30 @@ badnum "wall --rows 1-3x" "--rows: '1-3x'" $ZK wall --rows 1-3x
 badnum "wall --rows ' 1-3' (no blanks)" "--rows: ' 1-3'" $ZK wall --rows " 1-3"
 badnum "wall --slice 37 0 2x" "--slice: '37,0,2x'" $ZK wall --slice 37 0 2x --out "$tmp/o"
 badnum "wall --step ' 0.1' (no blanks)" "--step: ' 0.1'" $ZK wall --step " 0.1"
+# issue 19: values the cycles' requests would refuse are refused as options,
+# once, by the library's rule, before the job check and any cycle (main
+# printed one "criteria_coefficients: all zero" line per cycle, then
+# blamed reach)
+opt_refused() { ZK_EXPECT_QUIET=1 expect_error "refused as an option: $1" 2 "zk wall: $2" "${@:3}"; }
+opt_refused "wall --weights 0,0,0,0,0" "--weights: all zero" $ZK wall --weights 0,0,0,0,0 --rows 1-1
+opt_refused "wall --weights 1e7,1,1,1,1" "--weights: w1: 10000000 outside [0, 1e+06]" $ZK wall --weights 1e7,1,1,1,1 --rows 1-1
+opt_refused "wall --weights 0,0,0,0,0,1 (no obstacles: the sixth weighs nothing)" "--weights: all zero" \
+    $ZK wall --weights 0,0,0,0,0,1 --rows 1-1
+opt_refused "wall --obstacles --weights 0,0,0,0,0,1 (run a has no obstacles)" \
+    "--weights: all zero (run a, without obstacles)" $ZK wall --obstacles --weights 0,0,0,0,0,1 --rows 1-1
+opt_refused "wall --bounds 1,-1" "--bounds: [1, -1] is inverted" $ZK wall --bounds 1,-1 --rows 1-1
+opt_refused "wall --bounds -5,5 (beyond the track limits)" "--bounds: [-5, 5] outside the track limits [" \
+    $ZK wall --bounds -5,5 --rows 1-1
+opt_refused "wall --sweep-time-weight 0 with --weights 0,0,0,0,0" "--sweep-time-weight: all zero" \
+    $ZK wall --sweep-time-weight 1,0 --weights 0,0,0,0,0 --rows 1-1
+opt_refused "wall --sweep-time-weight 2e6 (the library's maximum weight)" "--sweep-time-weight: '2e6'" \
+    $ZK wall --sweep-time-weight 2e6 --rows 1-1
+opt_refused "wall --pareto grid value 1e7" "--pareto: '1/0/0/1e7': clearance weights: 10000000 outside [0, 1e+06]" \
+    $ZK wall --pareto 1/0/0/1e7 --rows 1-1
+# the grid's vectors replace --weights: these are not refused
+$ZK wall --pareto 1 --weights 0,0,0,0,0 --rows 1-1 > /dev/null 2> "$tmp/e" &&
+    ok "wall --pareto 1 --weights 0,0,0,0,0 runs (the grid sets the weights)" ||
+    no "wall --pareto 1 --weights 0,0,0,0,0: $(head -c 300 "$tmp/e")"
 badnum "send --retries abc" "--retries: 'abc'" $ZK send "$tmp/req.json" --retries abc
 badnum "send --id abc" "--id: 'abc'" $ZK send "$tmp/req.json" --id abc
 badnum "send --id 12x" "--id: '12x'" $ZK send "$tmp/req.json" --id 12x
