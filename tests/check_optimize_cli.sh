@@ -94,7 +94,7 @@ bad "no feasible path" "without an admissible IK solution" 1 $ZK optimize "$tmp/
 # refused before any evaluation, naming the field, the value and the rule
 speeds() { sed "s/\"max_feval\": 50/\"max_feval\": 50, \"max_joint_speeds\": [$1]/" "$tmp/req.json"; }
 speeds '5e-324, 5e-324, 5e-324, 5e-324, 5e-324, 5e-324, 5e-324' > "$tmp/slow.json"
-bad "speeds of 5e-324" "max_joint_speeds[0]: 4.94066e-324 is below the minimum 1e-06" 2 $ZK optimize "$tmp/slow.json"
+bad "speeds of 5e-324" "max_joint_speeds[0]: 4.94065645841247e-324 is below the minimum 1e-06" 2 $ZK optimize "$tmp/slow.json"
 grep -q '"status":"range"' "$tmp/expect.out" && grep -q '"solutions":\[\]' "$tmp/expect.out" \
     && ok "speeds of 5e-324: a range answer without solutions" || no "speeds: $(cat "$tmp/expect.out")"
 speeds '0.422, 2.18, 2.01, 2.18, 3.18, 3.05, 1e-7' > "$tmp/slow6.json"

@@ -604,22 +604,8 @@ typedef struct zk__setting_src_t {
 static void zk__check_settings(zk_cli_t *c, const zk_job_t *J, int with_obstacles, const zk__setting_src_t *src,
                                const char *what)
 {
-    zk_request_t *r = malloc(sizeof *r);
-    if (!r) zk_cli_die(c, "out of memory");
-    zk_request_defaults(r, &c->model);
-    for (int k = 0; k < ZK_NCRIT; k++) r->weights[k] = k < J->n_weights ? J->weights[k] : 1.0;
-    r->max_feval = J->max_feval;
-    r->interpolation_points = J->interpolation_points;
-    r->time_limit_s = J->time_limit_s;
-    r->has_bounds = 1;
-    r->bounds[0] = J->bounds[0];
-    r->bounds[1] = J->bounds[1];
-    r->clearance_margin = J->clearance_margin;
-    r->n_obstacles = with_obstacles; /* only whether there are any counts here */
     char msg[ZK_MSG_MAX];
-    zk_status st = zk_request_check_settings(r, &c->model, msg, sizeof msg);
-    free(r);
-    if (st == ZK_OK) return;
+    if (!zk_job_check_settings(J, &c->model, with_obstacles, msg, sizeof msg)) return;
     static const char *const field[] = {"criteria_coefficients", "max_feval", "interpolation_points",
                                         "extaxis_bounds"};
     const char *opt[] = {src->weights, src->max_feval, src->interp, src->bounds};
