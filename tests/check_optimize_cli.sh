@@ -71,6 +71,55 @@ bad "group sizes that do not add up" "group_sizes: sum 10" 2 $ZK optimize "$tmp/
 sed 's/"lin_interpolation": \[false, true, true\]/"lin_interpolation": [false, true]/' "$tmp/req.json" > "$tmp/lin2.json"
 bad "lin_interpolation for 2 of 3 groups (optimize)" "lin_interpolation: 2 entries for 3 groups" 2 $ZK optimize "$tmp/lin2.json"
 bad "lin_interpolation for 2 of 3 groups (send, nothing sent)" "zk send: lin_interpolation: 2 entries for 3 groups" 2 $ZK send --lcm-url memq:// --timeout 0.2 "$tmp/lin2.json"
+# what zk send refuses before sending gets zk optimize's error answer on
+# stdout (it printed nothing) and its exit status and stderr line; nothing
+# is sent: over memq:// no zkd answers, a request sent would time out (exit 3)
+printf '{"poses": [[2.14, 0, 2.556], [1.6, 0.3, 1.2, 0, 1, 0, 0]], "group_sizes": [1]}' > "$tmp/shortpose.json"
+nojson() { sed 's/"elapsed_s":[^,]*,//' "$1"; }
+# same_answer NAME FILE [ZK OPTIONS]: zk send FILE and zk optimize FILE
+# print the same JSON (elapsed_s aside), the same stderr line, the same exit
+# (FILE -: each reads $tmp/stdin.json on its stdin)
+same_answer() {
+    local name=$1 f=$2 in=/dev/null orc src
+    shift 2
+    [ "$f" = - ] && in=$tmp/stdin.json
+    $ZK optimize "$f" "$@" < "$in" > "$tmp/o.json" 2> "$tmp/o.err"; orc=$?
+    timeout 20 $ZK send --lcm-url memq:// --timeout 2 --retries 0 "$f" "$@" < "$in" > "$tmp/s.json" 2> "$tmp/s.err"; src=$?
+    if [ "$orc" -eq 2 ] && [ "$src" -eq 2 ] && [ -s "$tmp/s.json" ] && [ "$(nojson "$tmp/s.json")" = "$(nojson "$tmp/o.json")" ] &&
+       [ "$(sed 's/^zk send: //' "$tmp/s.err")" = "$(sed 's/^zk optimize: //' "$tmp/o.err")" ] &&
+       [ "$(wc -l < "$tmp/s.err")" -eq 1 ]; then
+        ok "zk send, $name: zk optimize's error answer and exit 2, nothing sent"
+    else
+        no "zk send, $name: exit $src (optimize $orc), stdout '$(head -c 200 "$tmp/s.json")', stderr '$(head -c 200 "$tmp/s.err")'"
+    fi
+}
+same_answer "a JSON syntax error" "$tmp/trunc.json"
+same_answer "an unknown field" "$tmp/typo.json"
+same_answer "a short pose" "$tmp/shortpose.json"
+same_answer "lin_interpolation for 2 of 3 groups" "$tmp/lin2.json"
+cp "$tmp/trunc.json" "$tmp/stdin.json"
+same_answer "a JSON syntax error from stdin" -
+# --model FILE: validated against that model as zk optimize --model FILE
+# does before sending; the start given as joints, a higher carriage puts
+# poses[10] out of reach (the nominal model reaches it), a track starting
+# at 0.145 puts start_extaxis 0 outside its limits
+python3 -c "import json, sys; r = json.load(open(sys.argv[1])); r['poses'][0] = None; json.dump(r, open(sys.argv[2], 'w'))" \
+    "$tmp/req.json" "$tmp/joints.json"
+$ZK model > "$tmp/nominal.model"
+sed 's/^carriage_height = .*/carriage_height = 1.1/' "$tmp/nominal.model" > "$tmp/high.model"
+sed '0,/^min = .*/s//min = 0.1454740894716009/' "$tmp/nominal.model" > "$tmp/short.model"
+same_answer "--model with a pose out of its reach" "$tmp/joints.json" --model "$tmp/high.model"
+grep -qF '"status":"unreachable","status_message":"poses[10]: out of reach' "$tmp/s.json" \
+    && ok "zk send --model: the unreachable pose named (status unreachable)" || no "zk send --model reach: $(head -c 200 "$tmp/s.json")"
+same_answer "--model with start_extaxis outside its track limits" "$tmp/req.json" --model "$tmp/short.model"
+grep -qF '"status":"range","status_message":"start_extaxis: 0 outside the track limits' "$tmp/s.json" \
+    && ok "zk send --model: the track limit named (status range)" || no "zk send --model limits: $(head -c 200 "$tmp/s.json")"
+# a request valid for the model is sent: over memq:// nobody answers (exit 3)
+timeout 20 $ZK send --lcm-url memq:// --timeout 0.3 --retries 0 "$tmp/joints.json" --model "$tmp/nominal.model" > "$tmp/s.json" 2> "$tmp/s.err"
+rc=$?
+[ "$rc" -eq 3 ] && [ ! -s "$tmp/s.json" ] && grep -q "no response for request_id" "$tmp/s.err" \
+    && ok "zk send --model: a request valid for that model is sent (no zkd: exit 3)" || no "zk send --model valid: exit $rc, $(cat "$tmp/s.err")"
+expect_error "zk send --model with a missing model file: exit 2 naming it" 2 "nope.model" $ZK send --lcm-url memq:// "$tmp/req.json" --model "$tmp/nope.model"
 sed 's/\[-1.75, 2.0, 0.3,/[-1.75, 4.6, 0.3,/' "$tmp/req.json" > "$tmp/far.json"
 bad "a pose no track position reaches: unreachable, naming the pose" "poses[10]: out of reach from every track position [-1.132, 1.203] (SPEC 4)" 2 $ZK intervals "$tmp/far.json"
 $ZK optimize "$tmp/far.json" 2>/dev/null | grep -q '"status":"unreachable"' \

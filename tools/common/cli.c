@@ -28,7 +28,8 @@ void zk_cli_parse(zk_cli_t *c, int argc, char **argv, const char *synopsis,
     if (!c->pos) zk_cli_die(c, "out of memory");
     const zk_opt_t more[] = {
         ZK_O_STR("--model", &c->model_path, "FILE",
-                 "the model file (SPEC 1.3; - for stdin); default: the nominal model"),
+                 c->model_help ? c->model_help
+                               : "the model file (SPEC 1.3; - for stdin); default: the nominal model"),
         ZK_O_END};
     static const zk_opt_t none[] = {ZK_O_END};
     zk_prog_t p = {c->name, synopsis, about, opts ? opts : none, more};
@@ -44,6 +45,18 @@ zk_status zk_cli_request(zk_cli_t *c, const char *path, zk_request_t *req, char 
     zk_status st = zk_json_read_request(text, len, &c->model, req, msg, cap);
     free(text);
     return st;
+}
+
+zk_status zk_cli_prepare(zk_cli_t *c, const char *path, zk_request_t *req, zk_workspace_t *ws,
+                         zk_response_t *resp)
+{
+    char msg[512] = "";
+    zk_status st = zk_cli_request(c, path, req, msg, sizeof msg);
+    if (st) {
+        zk_response_error(resp, st, msg);
+        return st;
+    }
+    return ws ? zk_optimize_prepare(&c->model, req, ws, resp) : ZK_OK;
 }
 
 void zk_cli_model(zk_cli_t *c)
@@ -81,6 +94,15 @@ int zk_cli_answer_exit(const zk_cli_t *c, const zk_response_t *r)
     if (st == ZK_RESULT_CONVERGED || st == ZK_RESULT_BUDGET) return 0;
     fprintf(stderr, "zk %s: %s\n", c && c->cmd ? c->cmd : "", r->message);
     return st == ZK_EINFEASIBLE || st == ZK_ENOFINITE ? 1 : ZK_EXIT_BADINPUT;
+}
+
+int zk_cli_answer(const zk_cli_t *c, const zk_response_t *r)
+{
+    char *json = zk_json_response(r);
+    if (!json) zk_cli_die(c, "cannot encode the response");
+    puts(json);
+    free(json);
+    return zk_cli_answer_exit(c, r);
 }
 
 void zk_cli_done(zk_cli_t *c)

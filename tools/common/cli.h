@@ -13,6 +13,7 @@ typedef struct zk_cli_t {
     const char *cmd;         /* subcommand name, for messages */
     char name[48];           /* "zk CMD" */
     const char *model_path;  /* --model FILE or NULL */
+    const char *model_help;  /* --model's help text; NULL: the generic one */
     zk_model_t model;        /* loaded model (nominal by default) */
     int npos;
     char **pos;              /* positional arguments */
@@ -36,6 +37,15 @@ void zk_cli_model(zk_cli_t *c);
  * decoder's status, msg naming the field (the request is not validated). */
 zk_status zk_cli_request(zk_cli_t *c, const char *path, zk_request_t *req, char *msg, size_t cap);
 
+/* zk optimize's steps before optimizing, shared with zk send: the request
+ * at path decoded (zk_cli_request) and, when ws is given, validated and
+ * prepared against c->model (zk_optimize_prepare: fields, limits, reach,
+ * intervals; req is normalised in place). Returns the status; non-zero
+ * leaves the error answer (SPEC 6.2: the status, the message naming the
+ * field, null loss) in resp. */
+zk_status zk_cli_prepare(zk_cli_t *c, const char *path, zk_request_t *req, zk_workspace_t *ws,
+                         zk_response_t *resp);
+
 /* Parses positionals [from, from + n) as finite numbers named names[i]. */
 void zk_cli_numbers(const zk_cli_t *c, int from, int n, double *out,
                     const char *const *names);
@@ -48,6 +58,10 @@ void zk_cli_print(FILE *f, const double *v, int n);
  * (infeasible, no_finite_loss); 2 every other error. Non-zero also prints
  * "zk CMD: MESSAGE" (the answer's status_message) on stderr. */
 int zk_cli_answer_exit(const zk_cli_t *c, const zk_response_t *r);
+
+/* Prints the answer as zk optimize's JSON (SPEC 6.2) on stdout, error
+ * answers included, and returns its exit status (zk_cli_answer_exit). */
+int zk_cli_answer(const zk_cli_t *c, const zk_response_t *r);
 
 /* The checked end of a subcommand: stdout flushed or exit 2 naming it. */
 void zk_cli_done(zk_cli_t *c);

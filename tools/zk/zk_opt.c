@@ -9,21 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Loads the model and the request file, prepares the workspace. Bad input
- * is fatal (exit 2) unless resp_out is given, then the error response is
- * returned for printing first. */
-static zk_status zk__prepare(zk_cli_t *c, const char *path, zk_request_t *req,
-                             zk_workspace_t *ws, zk_response_t *resp)
-{
-    char msg[512] = "";
-    zk_status st = zk_cli_request(c, path, req, msg, sizeof msg);
-    if (st) {
-        zk_response_error(resp, st, msg);
-        return st;
-    }
-    return zk_optimize_prepare(&c->model, req, ws, resp);
-}
-
 typedef struct zk__big_t {
     zk_request_t req;
     zk_workspace_t ws;
@@ -39,7 +24,7 @@ static zk__big_t *zk__start(zk_cli_t *c, int argc, char **argv, int want_pos,
     if (want_pos >= 0 ? c->npos != want_pos : c->npos < 1) zk_cli_die(c, "want %s", usage);
     zk__big_t *b = malloc(sizeof *b);
     if (!b) zk_cli_die(c, "out of memory");
-    *st = zk__prepare(c, c->pos[0], &b->req, &b->ws, &b->resp);
+    *st = zk_cli_prepare(c, c->pos[0], &b->req, &b->ws, &b->resp);
     return b;
 }
 
@@ -109,11 +94,7 @@ int zk_cmd_optimize(int argc, char **argv)
                               "when no usable path was found (infeasible, no_finite_loss), 2 on\n"
                               "bad input.\n", &st);
     if (!st) st = zk_optimize(&c.model, &b->req, &b->ws, &b->resp);
-    char *json = zk_json_response(&b->resp);
-    if (!json) zk_cli_die(&c, "cannot encode the response");
-    puts(json);
-    free(json);
-    int rc = zk_cli_answer_exit(&c, &b->resp);
+    int rc = zk_cli_answer(&c, &b->resp);
     free(b);
     zk_cli_done(&c);
     return rc;
