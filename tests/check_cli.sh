@@ -145,3 +145,38 @@ bad "model with a bad value names the line" "line $line: not a number for 'vmax'
     $ZK fk $q --model "$tmp/bad.model"
 bad "unknown option" "unknown option --fast" $ZK fk $q --fast
 bad "unknown command" "unknown command" $ZK frobnicate
+
+# --- zk status --model FILE: whether a running zkd serves FILE (its hash
+# against the heartbeat's); zkd (the nominal model) in a private network
+# namespace (tools/scripts/netns.sh: its own lo, ttl=0), every wait bounded
+expect_error "zk status --model with a missing model file: exit 2 naming it" 2 "nope.model" \
+    $ZK status --lcm-url memq:// --timeout 0.1 --model "$tmp/nope.model"
+if [ "$(id -u)" -ne 0 ]; then
+    no "zk status --model against zkd needs root for a private network namespace"
+else
+    . tools/scripts/netns.sh
+    NS=zk-cli-$$
+    trap 'zk_netns_down "$NS"; rm -rf "$tmp"' EXIT
+    if ! zk_netns_up "$NS"; then
+        no "a private network namespace with a multicast lo"
+    else
+        ip netns exec "$NS" "$B/bin/zkd" --lcm-url "$ZK_LCM_URL" > /dev/null 2> "$tmp/zkd.log" &
+        status() { ip netns exec "$NS" timeout 30 $ZK status --lcm-url "$ZK_LCM_URL" --timeout 10 "$@"; }
+        sed 's/^carriage_height = .*/carriage_height = 1.1/' "$tmp/nominal.model" > "$tmp/other.model"
+        nh=$(sed -n 's/^# Poses: .* Hash \([0-9a-f]\{16\}\)\.$/\1/p' "$tmp/nominal.model")
+        oh=$($ZK model --model "$tmp/other.model" | sed -n 's/^# Poses: .* Hash \([0-9a-f]\{16\}\)\.$/\1/p')
+        status --model "$tmp/nominal.model" > "$tmp/st.out" 2> "$tmp/st.err"; rc=$?
+        [ "$rc" -eq 0 ] && [ ! -s "$tmp/st.err" ] && grep -qxF "  serves $tmp/nominal.model (hash $nh)" "$tmp/st.out" \
+            && ok "zk status --model, the model zkd serves: exit 0, 'serves FILE (hash $nh)'" \
+            || no "zk status --model (same): exit $rc, $(tail -2 "$tmp/st.out") $(cat "$tmp/st.err")"
+        status --model "$tmp/other.model" > "$tmp/st.out" 2> "$tmp/st.err"; rc=$?
+        [ "$rc" -eq 4 ] && [ "$(wc -l < "$tmp/st.err")" -eq 1 ] && grep -q "^  model hash: *$nh$" "$tmp/st.out" &&
+            grep -qxF "zk status: zkd serves another model ('GP180-120 nominal' hash $nh; $tmp/other.model is 'GP180-120 nominal' hash $oh)" "$tmp/st.err" \
+            && ok "zk status --model, another model: exit 4 naming both hashes" \
+            || no "zk status --model (other): exit $rc, $(cat "$tmp/st.err")"
+        status --model "$tmp/other.model" --watch --count 3 > "$tmp/st.out" 2> "$tmp/st.err"; rc=$?
+        [ "$rc" -eq 4 ] && [ "$(wc -l < "$tmp/st.out")" -eq 1 ] && [ "$(wc -l < "$tmp/st.err")" -eq 1 ] \
+            && ok "zk status --watch --model, another model: stops at the first heartbeat, exit 4" \
+            || no "zk status --watch --model (other): exit $rc, $(wc -l < "$tmp/st.out") lines, $(cat "$tmp/st.err")"
+    fi
+fi

@@ -1,7 +1,8 @@
 /* tools/lcm/zk_status.c - `zk status`: the next heartbeat of a running zkd
  * (zednik.status_t on ZK_STATUS, SPEC 6.1), printed for a person; --watch
  * one line per beat. Exit 3 when no heartbeat came within --timeout (a
- * health check for scripts and systemd), 2 on bad options. */
+ * health check for scripts and systemd), 2 on bad options; with --model
+ * FILE, 4 when zkd serves another model than FILE (zk__serves). */
 #define _GNU_SOURCE
 #include "common/cli.h"
 #include "common/clock.h"
@@ -82,9 +83,28 @@ static void zk__line(const zednik_status_t *s)
     fflush(stdout);
 }
 
+/* --model FILE: whether the heartbeat's zkd serves FILE, by the model hash
+ * (the heartbeat's model_hash is zkd's "%016llx" of zk_model_hash). 0 when
+ * it does (and a line on stdout unless quiet), else 4 with a line on
+ * stderr. */
+static int zk__serves(const zk_cli_t *c, const zednik_status_t *s, int quiet)
+{
+    char want[24];
+    snprintf(want, sizeof want, "%016llx", (unsigned long long)zk_model_hash(&c->model));
+    if (strcmp(s->model_hash, want) == 0) {
+        if (!quiet) printf("  serves %s (hash %s)\n", c->model_path, want);
+        return 0;
+    }
+    fprintf(stderr, "zk status: zkd serves another model ('%s' hash %s; %s is '%s' hash %s)\n",
+            s->model_name, s->model_hash, c->model_path, c->model.name, want);
+    return 4;
+}
+
 int zk_cmd_status(int argc, char **argv)
 {
-    zk_cli_t c = {.cmd = "status"};
+    zk_cli_t c = {.cmd = "status",
+                  .model_help = "check that zkd serves this model file (the same hash; exit 4 if not); "
+                                "default: no check"};
     const char *url = NULL, *channel = ZK_CHANNEL_STATUS;
     double timeout = 3.0;
     int watch = 0, count = 0, count_set = 0;
@@ -101,11 +121,15 @@ int zk_cmd_status(int argc, char **argv)
                  "person: version, uptime, requests, errors, undecodable packets, cached\n"
                  "replies, last and p99 latency, model name and hash. --watch: one line\n"
                  "per heartbeat. Exit 0, 3 when no heartbeat came within --timeout (a\n"
-                 "health check), 2 on bad options.\n",
+                 "health check), 2 on bad options or a bad model file. --model FILE: also\n"
+                 "whether zkd serves FILE (the same model hash): 0 and \"serves FILE\", or\n"
+                 "exit 4 with \"zkd serves another model\" and both hashes on stderr (with\n"
+                 "--watch: at the first heartbeat from another model).\n",
                  opts);
     if (c.npos) zk_cli_die(&c, "takes no positional arguments ('%s')", c.pos[0]);
     if (count_set && !watch) zk_cli_die(&c, "--count: only with --watch");
     if (strlen(channel) > 63) zk_cli_die(&c, "--channel: longer than LCM's 63 characters");
+    if (c.model_path) zk_cli_model(&c); /* a bad file: exit 2 before waiting */
     lcm_t *lcm = lcm_create(url);
     if (!lcm) zk_cli_die(&c, "cannot open LCM at '%s'", url ? url : "(default)");
     static zk__beat_t b;
@@ -122,9 +146,10 @@ int zk_cmd_status(int argc, char **argv)
         }
         if (watch) zk__line(&b.st);
         else zk__print(&b.st, channel);
+        if (c.model_path) rc = zk__serves(&c, &b.st, watch);
         zednik_status_t_decode_cleanup(&b.st);
         n++;
-        if (!watch || (count_set && n >= count)) break;
+        if (rc || !watch || (count_set && n >= count)) break;
     }
     lcm_unsubscribe(lcm, sub);
     lcm_destroy(lcm);
