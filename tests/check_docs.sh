@@ -5,7 +5,10 @@
 #  - every folder of tools/ has a README.md;
 #  - docs/reference.md has the sections 1 .. 11, and every "SPEC n" or
 #    "SPEC n.m" a file cites (code comments cite the reference that way) is
-#    a section heading there.
+#    a section heading there;
+#  - README.md shows how to run zkd by hand (the private namespace with its
+#    multicast route, the cell's route and unit) and how to run the Python
+#    client (PYTHONPATH from a checkout, Debian's /usr/bin/python3).
 # First proves on a deliberately bad tree that each check can fail.
 # BUILD is accepted for the run-tests.sh convention and not used.
 set -u
@@ -49,6 +52,18 @@ unresolved_citations() {
         done
 }
 
+# readme_lacks FILE: the commands a newcomer needs that FILE does not show
+# (fixed strings, one per line).
+readme_lacks() {
+    local s
+    for s in 'ip netns add zk' 'ip netns exec zk ip link set lo up' 'ip netns exec zk ip link set lo multicast on' \
+             'ip netns exec zk ip route add 224.0.0.0/4 dev lo' 'ip netns exec zk build/bin/zkd --lcm-url' \
+             'ip route add 224.0.0.0/4 dev eth1' 'systemctl enable --now zkd' \
+             'PYTHONPATH=tools/python:build/lcmgen/python' '/usr/bin/python3'; do
+        grep -qF -- "$s" "$1" 2>/dev/null || echo "$s"
+    done
+}
+
 # --- the checks can fail: a bad tree
 bad=$tmp/bad
 mkdir -p "$bad/tools/good" "$bad/tools/bare" "$bad/src" "$bad/docs"
@@ -62,6 +77,10 @@ printf '# Reference\n## 4. Where\n' > "$bad/docs/reference.md"
     no "the README check misses a bare tools folder"
 [ "$(unresolved_citations "$bad")" = "SPEC $((6 * 2))" ] && ok "the citation check finds a missing section" ||
     no "the citation check misses a missing section (got: $(unresolved_citations "$bad" | tr '\n' ' '))"
+
+printf '# zednik\nsudo ip netns add zk\nsystemctl enable --now zkd\n' > "$bad/README.md"
+[ "$(readme_lacks "$bad/README.md" | wc -l)" -eq 7 ] && ok "the README check finds missing commands" ||
+    no "the README check misses missing commands (got: $(readme_lacks "$bad/README.md" | tr '\n' '|'))"
 
 # --- the tree
 refs=$(outside_refs .)
@@ -86,6 +105,10 @@ if [ -f docs/reference.md ]; then
 else
     no "docs/reference.md is missing"
 fi
+
+lack=$(readme_lacks README.md)
+[ -z "$lack" ] && ok "README.md shows zkd by hand (namespace, route, unit) and the Python client's PYTHONPATH and /usr/bin/python3" ||
+    no "README.md does not show: $(echo "$lack" | tr '\n' '|')"
 
 for f in README.md docs/reference.md; do
     [ -s "$f" ] && ok "$f exists" || no "$f is missing or empty"
