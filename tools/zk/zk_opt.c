@@ -4,7 +4,6 @@
 #include "common/cli.h"
 #include "zk/commands.h"
 #include "common/fmt.h"
-#include "common/json_io.h"
 
 #include <stdlib.h>
 #include <string.h>
