@@ -1,7 +1,7 @@
 /* src/model_text.c - the strict parser of the text model format (SPEC
- * 6.6). Reads from a caller's buffer, no stdio, no allocation;
- * every error names the line. Writing the format needs exact %.17g output
- * and lives with the tools (tools/common/model_io.c). */
+ * 6.6) and its hash check. Reads from a caller's buffer, no stdio, no
+ * allocation; every error names the line. Writing the format needs exact
+ * %.17g output and lives with the tools (tools/common/model_io.c). */
 #include "zednik/model.h"
 #include "model_priv.h"
 #include "strbuf.h"
@@ -87,8 +87,9 @@ static int zk__is(const char *s, size_t n, const char *lit)
 static const char zk__top_keys[][20] = {"format", "name", "carriage_height",
                                         "cable_limit", "world_base", "tool",
                                         "radius_base", "radius_lower_arm", "radius_elbow",
-                                        "radius_forearm"};
-#define ZK__TOP_NKEYS 10
+                                        "radius_forearm", "hash"};
+#define ZK__TOP_NKEYS 11
+#define ZK__TOP_HASH 10
 #define ZK__TOP_REQUIRED 0x1du /* format, carriage_height, cable_limit, world_base */
 static const char zk__joint_keys[][8] = {"type", "theta", "d", "a", "alpha",
                                              "min", "max", "vmax", "dtheta", "dd",
@@ -140,12 +141,59 @@ static zk_status zk__joint_value(zk__parser_t *ps, zk_joint_t *j, int joint, int
     return zk__plausible(ps, joint, zk__joint_keys[idx], *dst[idx]);
 }
 
+/* The hash key's value: exactly 16 hex digits (as zk_tool_model_write
+ * prints zk_model_hash). */
+static zk_status zk__hash_value(zk__parser_t *ps, const char *v, const char *e, uint64_t *h)
+{
+    if (e - v != 16) return zk__perr(ps, "hash: want 16 hex digits, key", "hash", 4);
+    uint64_t x = 0;
+    for (; v < e; v++) {
+        int d = *v >= '0' && *v <= '9'   ? *v - '0'
+                : *v >= 'a' && *v <= 'f' ? *v - 'a' + 10
+                : *v >= 'A' && *v <= 'F' ? *v - 'A' + 10
+                                         : -1;
+        if (d < 0) return zk__perr(ps, "hash: want 16 hex digits, key", "hash", 4);
+        x = x << 4 | (uint64_t)d;
+    }
+    *h = x;
+    return ZK_OK;
+}
+
+static void zk__sb_hex(zk__sb_t *sb, uint64_t h)
+{
+    char b[17];
+    for (int i = 15; i >= 0; i--, h >>= 4) b[i] = "0123456789abcdef"[h & 15u];
+    b[16] = '\0';
+    zk__sb_str(sb, b);
+}
+
+/* A stated hash that the numbers do not give: a cut or edited file. */
+static zk_status zk__hash_mismatch(zk__parser_t *ps, int line, uint64_t stated, uint64_t got)
+{
+    ps->line = line;
+    zk__perr(ps, "hash: the file states ", NULL, 0);
+    zk__sb_hex(&ps->sb, stated);
+    zk__sb_str(&ps->sb, " but its numbers give ");
+    zk__sb_hex(&ps->sb, got);
+    zk__sb_str(&ps->sb, ": the file was cut short or a number edited; if its numbers are "
+                        "right, delete this line (zk model --model FILE then writes the "
+                        "file with its hash), else write the file again");
+    return ZK_EPARSE;
+}
+
 zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *msg,
                          size_t msglen)
+{
+    return zk_model_parse_hashed(text, len, out, NULL, msg, msglen);
+}
+
+zk_status zk_model_parse_hashed(const char *text, size_t len, zk_model_t *out, int *hashed,
+                                char *msg, size_t msglen)
 {
     zk__parser_t ps;
     zk__sb_init(&ps.sb, msg, msglen);
     ps.line = 0;
+    if (hashed) *hashed = 0;
     if (!text || !out) {
         zk__sb_str(&ps.sb, !out ? "model: NULL" : "text: NULL");
         return ZK_EINVAL;
@@ -156,6 +204,8 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
     zk__model_default_radii(&m);
     unsigned top_seen = 0, joint_seen[ZK_NJ] = {0};
     int section = -1; /* -1: top level, k: [jointk] */
+    int nkeys = 0, hash_line = 0; /* keys read; the line of the hash key */
+    uint64_t stated = 0;
     const char *s = text, *end = text + len;
     while (s < end) {
         ps.line++;
@@ -204,6 +254,11 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
             if (idx < 0) return zk__perr(&ps, "unknown key", a, kl);
             if (top_seen & (1u << idx)) return zk__perr(&ps, "duplicate key", a, kl);
             top_seen |= 1u << idx;
+            /* right after format, so that a file cut anywhere keeps it */
+            if (idx == ZK__TOP_HASH && nkeys != 1)
+                return zk__perr(&ps, "hash must be the second key, right after format; key",
+                                a, kl);
+            nkeys++;
             switch (idx) {
             case 0:
                 if (!zk__is(v, (size_t)(b - v), "zednik-model-1"))
@@ -232,6 +287,10 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
                 break;
             case 5:
                 if ((st = zk__pose_value(&ps, v, b, &m.tool, "tool", a, kl))) return st;
+                break;
+            case ZK__TOP_HASH:
+                if ((st = zk__hash_value(&ps, v, b, &stated))) return st;
+                hash_line = ps.line;
                 break;
             default: { /* radius_base .. radius_forearm (SPEC 10.1) */
                 double *r = &m.link_radius[idx - 6];
@@ -273,6 +332,9 @@ zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out, char *ms
     }
     zk_status st = zk_model_validate(&m, msg, msglen);
     if (st) return st;
+    if (hash_line && zk_model_hash(&m) != stated)
+        return zk__hash_mismatch(&ps, hash_line, stated, zk_model_hash(&m));
+    if (hashed) *hashed = hash_line != 0;
     *out = m;
     return ZK_OK;
 }

@@ -178,7 +178,7 @@ static void test_defaults(void **st)
 static int load(const char *path, zk_job_t *j)
 {
     char msg[ZK_MSG_MAX];
-    if (zk_job_load(path, j, msg, sizeof msg)) fail_msg("%s: %s", path, msg);
+    if (zk_job_load(path, j, msg, sizeof msg)) fail_msg("%s", msg);
     return j->n_cycles;
 }
 

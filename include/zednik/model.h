@@ -84,6 +84,16 @@ int zk_model_ready(const zk_model_t *m);
 zk_status zk_model_parse(const char *text, size_t len, zk_model_t *out,
                          char *msg, size_t msglen);
 
+/* zk_model_parse, telling whether the text states its hash. The optional
+ * `hash = 16 hex digits` key, the second key (right after format; SPEC
+ * 6.6), must be zk_model_hash() of the parsed model: else ZK_EPARSE,
+ * "line 2: hash: the file states X but its numbers give Y: ..." (a file cut
+ * short or a number edited). *hashed (may be NULL) is 1 if the key was
+ * there (and matched), 0 if the text has none (an older or hand-written
+ * file: it loads, but a cut cannot be told; the tools warn). */
+zk_status zk_model_parse_hashed(const char *text, size_t len, zk_model_t *out, int *hashed,
+                                char *msg, size_t msglen);
+
 /* 64-bit FNV-1a over the defining fields (not prep): the model's identity
  * in logs and heartbeats. */
 uint64_t zk_model_hash(const zk_model_t *m);

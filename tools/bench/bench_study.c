@@ -123,7 +123,7 @@ static void zk__job_end_to_end(zk__bs_t *b, const char *path)
     char msg[256];
     double t0 = zk_clock_now();
     if (zk_job_load(path, &j, msg, sizeof msg)) {
-        fprintf(stderr, "zk-bench: %s: %s (skipped)\n", path, msg);
+        fprintf(stderr, "zk-bench: %s (skipped)\n", msg);
         return;
     }
     int fails = zk_job_check(&j, &b->m, NULL);

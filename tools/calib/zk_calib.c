@@ -223,11 +223,12 @@ int zk_cmd_calibrate(int argc, char **argv)
     unsigned long long hash = (unsigned long long)zk_model_hash(&back);
     char hex[17];
     snprintf(hex, sizeof hex, "%016llx", hash);
-    FILE *f = zk__open(&c, out);
+    zk_atomic_t at; /* zkd may reload the file at any time: never a part of it */
+    FILE *f = zk_open_atomic(c.name, out, &at);
     zk__provenance(f, &c, in, nin, r, &so, hash);
     fwrite(mtext, 1, mlen, f);
     free(mtext);
-    zk__close(&c, f, out);
+    zk_commit_atomic(c.name, f, &at);
     if (report) {
         char *js = zk_cal_report_json_full(r, &so, poses, &l, hex);
         if (!js) zk_cli_die(&c, "%s: out of memory building the report", report);
@@ -352,11 +353,7 @@ int zk_cmd_simulate(int argc, char **argv)
         json_decref(j);
         if (g != stdout) zk__close(&c, g, truth_json);
     }
-    if (truth_model) {
-        FILE *g = zk__open(&c, truth_model);
-        zk_tool_model_write(g, &tm);
-        if (g != stdout) zk__close(&c, g, truth_model);
-    }
+    if (truth_model) zk_tool_model_save(c.name, truth_model, &tm);
     free(outlier);
     zk_meas_free(&l);
     zk_cli_done(&c);

@@ -52,9 +52,10 @@ void zk_cli_model(zk_cli_t *c)
         zk_model_nominal(&c->model);
         return;
     }
-    char msg[512];
-    if (zk_tool_model_load(c->model_path, &c->model, msg, sizeof msg) != ZK_OK)
+    char msg[512], warn[1024];
+    if (zk_tool_model_load_warn(c->model_path, &c->model, msg, sizeof msg, warn, sizeof warn))
         zk_cli_die(c, "%s", msg);
+    if (warn[0]) fprintf(stderr, "%s: warning: %s\n", c->name, warn);
 }
 
 void zk_cli_numbers(const zk_cli_t *c, int from, int n, double *out,

@@ -3,35 +3,84 @@
 #include "common/opt.h"
 
 #include <errno.h>
+#include <limits.h>
+#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
-char *zk_read_file(const char *path, size_t *len, char *msg, size_t cap)
+static const char *zk__kind(mode_t m)
 {
-    FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
-    if (!f) {
+    return S_ISFIFO(m) ? "a FIFO" : S_ISCHR(m) ? "a character device" : S_ISBLK(m) ? "a block device"
+           : S_ISSOCK(m) ? "a socket" : "not a file";
+}
+
+/* Opens path for reading without blocking: opening a FIFO blocks until a
+ * writer comes (and reading a device may never end), so the file must be
+ * regular (a directory reads as EISDIR, as before). */
+static FILE *zk__open_regular(const char *path, size_t max, char *msg, size_t cap)
+{
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) {
         snprintf(msg, cap, "cannot open %s: %s", path, strerror(errno));
         return NULL;
     }
-    int big = 0, rerr = 0;
-    size_t n = 0, size = 1 << 16;
+    struct stat st;
+    const char *why = NULL;
+    char size[64];
+    if (fstat(fd, &st)) why = strerror(errno);
+    else if (S_ISDIR(st.st_mode)) why = strerror(EISDIR);
+    else if (!S_ISREG(st.st_mode)) {
+        snprintf(size, sizeof size, "not a regular file (%s)", zk__kind(st.st_mode));
+        why = size;
+    } else if ((unsigned long long)st.st_size > max) {
+        zk_read_too_big(path, max, msg, cap);
+        close(fd);
+        return NULL;
+    }
+    FILE *f = why ? NULL : fdopen(fd, "rb");
+    if (!f) {
+        snprintf(msg, cap, "cannot read %s: %s", path, why ? why : strerror(errno));
+        close(fd);
+        return NULL;
+    }
+    fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+    return f;
+}
+
+void zk_read_too_big(const char *path, size_t max, char *msg, size_t cap)
+{
+    if (max % (1u << 20) == 0) snprintf(msg, cap, "%s: larger than %zu MiB", path, max >> 20);
+    else snprintf(msg, cap, "%s: larger than %zu bytes", path, max);
+}
+
+char *zk_read_file_max(const char *path, size_t max, size_t *len, char *msg, size_t cap)
+{
+    FILE *f = strcmp(path, "-") == 0 ? stdin : zk__open_regular(path, max, msg, cap);
+    if (!f) return NULL;
+    int rerr = 0;
+    /* room for max + 1 bytes (one more than allowed tells "larger") and the NUL */
+    size_t n = 0, size = max + 2 < (1u << 16) ? max + 2 : (1u << 16);
     char *buf = malloc(size);
-    while (buf) {
+    while (buf && n <= max) {
+        if (n == size - 1) {
+            size_t ns = size > max + 2 - size ? max + 2 : size * 2;
+            char *nb = realloc(buf, ns);
+            if (!nb) { free(buf); buf = NULL; break; }
+            buf = nb;
+            size = ns;
+        }
         errno = 0;
-        size_t r = fread(buf + n, 1, size - n - 1, f);
-        if (ferror(f) && !rerr) rerr = errno ? errno : EIO; /* the reason, e.g. EISDIR */
+        size_t r = fread(buf + n, 1, size - 1 - n, f);
+        if (ferror(f) && !rerr) rerr = errno ? errno : EIO; /* the reason, e.g. EIO */
         n += r;
-        if (n < size - 1) break;
-        if (size >= (64u << 20)) { free(buf); buf = NULL; big = 1; break; }
-        char *nb = realloc(buf, size * 2);
-        if (!nb) { free(buf); buf = NULL; break; }
-        buf = nb;
-        size *= 2;
+        if (r == 0 || feof(f) || ferror(f)) break;
     }
     int err = ferror(f);
     if (f != stdin) fclose(f);
     if (!buf) {
-        snprintf(msg, cap, "%s: %s", path, big ? "larger than 64 MiB" : "out of memory");
+        snprintf(msg, cap, "%s: out of memory", path);
         return NULL;
     }
     if (err) {
@@ -39,9 +88,19 @@ char *zk_read_file(const char *path, size_t *len, char *msg, size_t cap)
         snprintf(msg, cap, "cannot read %s: %s", path, strerror(rerr ? rerr : EIO));
         return NULL;
     }
+    if (n > max) {
+        free(buf);
+        zk_read_too_big(path, max, msg, cap);
+        return NULL;
+    }
     buf[n] = '\0';
     *len = n;
     return buf;
+}
+
+char *zk_read_file(const char *path, size_t *len, char *msg, size_t cap)
+{
+    return zk_read_file_max(path, ZK_READ_MAX, len, msg, cap);
 }
 
 static void zk__close_fail(const char *name, const char *path, int err)
@@ -68,4 +127,67 @@ FILE *zk_open_or_die(const char *name, const char *path)
     FILE *f = fopen(path, "w");
     if (!f) zk_opt_die(name, "cannot write %s: %s", path, strerror(errno));
     return f;
+}
+
+/* The directory part of path ("." for none) into dir. */
+static void zk__dirname(const char *path, char *dir, size_t cap)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash) snprintf(dir, cap, ".");
+    else if (slash == path) snprintf(dir, cap, "/");
+    else snprintf(dir, cap, "%.*s", (int)(slash - path), path);
+}
+
+FILE *zk_open_atomic(const char *name, const char *path, zk_atomic_t *a)
+{
+    a->tmp[0] = '\0';
+    snprintf(a->dest, sizeof a->dest, "%s", path);
+    if (strcmp(path, "-") == 0) return stdout;
+    struct stat st;
+    /* /dev/null, /dev/full, a FIFO: written in place (never renamed over) */
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) return zk_open_or_die(name, path);
+    char real[PATH_MAX];
+    if (realpath(path, real)) snprintf(a->dest, sizeof a->dest, "%s", real); /* a symlink's file */
+    const char *slash = strrchr(a->dest, '/');
+    char dir[PATH_MAX];
+    zk__dirname(a->dest, dir, sizeof dir);
+    for (int k = 0; k < 100; k++) {
+        int w = snprintf(a->tmp, sizeof a->tmp, "%s/.%s.%ld.%d.tmp", dir,
+                         slash ? slash + 1 : a->dest, (long)getpid(), k);
+        if (w < 0 || (size_t)w >= sizeof a->tmp) zk_opt_die(name, "cannot write %s: path too long", path);
+        int fd = open(a->tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (fd < 0 && errno == EEXIST) continue;
+        FILE *f = fd < 0 ? NULL : fdopen(fd, "w");
+        if (f) return f;
+        int e = errno;
+        if (fd >= 0) { close(fd); unlink(a->tmp); }
+        zk_opt_die(name, "cannot write %s: %s", path, strerror(e));
+    }
+    zk_opt_die(name, "cannot write %s: no free temporary name like %s", path, a->tmp);
+    return NULL;
+}
+
+void zk_commit_atomic(const char *name, FILE *f, zk_atomic_t *a)
+{
+    if (!a->tmp[0]) { /* stdout or a device: a checked close */
+        zk_close_or_die(name, f, f == stdout ? "stdout" : a->dest);
+        return;
+    }
+    int failed = ferror(f) || fflush(f) != 0;
+    int e = failed ? errno : 0;
+    if (!failed && fsync(fileno(f)) != 0) failed = 1, e = errno;
+    if (fclose(f) != 0 && !failed) failed = 1, e = errno;
+    if (!failed && rename(a->tmp, a->dest) != 0) failed = 1, e = errno;
+    if (failed) {
+        unlink(a->tmp); /* the old file stays as it was */
+        zk__close_fail(name, a->dest, e);
+    }
+    /* the rename itself is durable once the directory is */
+    char dir[PATH_MAX];
+    zk__dirname(a->dest, dir, sizeof dir);
+    int dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) {
+        fsync(dfd);
+        close(dfd);
+    }
 }

@@ -10,21 +10,28 @@
 #define ZK_MODEL_FILE_MAX (1 << 20)
 #define ZK_DEG_PER_RAD 57.295779513082320876
 
-zk_status zk_tool_model_load(const char *path, zk_model_t *m, char *msg, size_t msglen)
+zk_status zk_tool_model_load_warn(const char *path, zk_model_t *m, char *msg, size_t msglen,
+                                  char *warn, size_t warnlen)
 {
     size_t n;
-    char *buf = zk_read_file(path, &n, msg, msglen); /* "-": standard input */
+    if (warn && warnlen) warn[0] = '\0';
+    char *buf = zk_read_file_max(path, ZK_MODEL_FILE_MAX, &n, msg, msglen); /* "-": stdin */
     if (!buf) return ZK_EINVAL;
-    if (n > ZK_MODEL_FILE_MAX) {
-        free(buf);
-        snprintf(msg, msglen, "model %s: file larger than 1 MiB", path);
-        return ZK_ESIZE;
-    }
     char inner[ZK_MSG_MAX];
-    zk_status st = zk_model_parse(buf, n, m, inner, sizeof inner);
+    int hashed = 0;
+    zk_status st = zk_model_parse_hashed(buf, n, m, &hashed, inner, sizeof inner);
     free(buf);
     if (st) snprintf(msg, msglen, "model %s: %s", path, inner);
+    else if (!hashed && warn && warnlen)
+        snprintf(warn, warnlen, "model %s: no hash line (written by hand or by a zednik before "
+                 "hash lines); it loads, but a cut or edited file cannot be told: rewrite it: "
+                 "zk model --model %s > %s.new && mv %s.new %s", path, path, path, path, path);
     return st;
+}
+
+zk_status zk_tool_model_load(const char *path, zk_model_t *m, char *msg, size_t msglen)
+{
+    return zk_tool_model_load_warn(path, m, msg, msglen, NULL, 0);
 }
 
 static void zk__pose_line(FILE *f, const char *key, const zk_tf_t *t)
@@ -47,15 +54,17 @@ static void zk__num_line(FILE *f, const char *key, double v, int angle)
         fprintf(f, "%s = %s\n", key, b);
 }
 
-int zk_tool_model_write(FILE *f, const zk_model_t *m)
+/* The text; with hashed, the hash line (hash is the model's as read back). */
+static void zk__model_text(FILE *f, const zk_model_t *m, int hashed, unsigned long long hash)
 {
     static const char *jn[ZK_NJ] = {"track", "S", "L", "U", "R", "B", "T"};
     fprintf(f, "# zednik kinematic model (SPEC 1.3). SI units: metres, radians.\n");
     fprintf(f, "# Row k: Rz(theta + dtheta [+ q]) Tz(d + dd [+ q]) Tx(a + da) "
                "Rx(alpha + dalpha) Ry(beta)\n");
-    fprintf(f, "# Poses: x y z qw qx qy qz. Hash %016llx.\n",
-            (unsigned long long)zk_model_hash(m));
+    fprintf(f, "# Poses: x y z qw qx qy qz. Hash %016llx.\n", hash);
     fprintf(f, "format = zednik-model-1\n");
+    /* right after format: a file cut anywhere keeps it and fails the check */
+    if (hashed) fprintf(f, "hash = %016llx\n", hash);
     fprintf(f, "name = %s\n", m->name);
     zk__num_line(f, "carriage_height", m->carriage_height, 0);
     zk__num_line(f, "cable_limit", m->cable_limit, 1);
@@ -83,5 +92,36 @@ int zk_tool_model_write(FILE *f, const zk_model_t *m)
         zk__num_line(f, "dalpha", j->dalpha, 1);
         zk__num_line(f, "beta", j->beta, 1);
     }
+}
+
+/* zk_model_hash of m as a reader gets it from the text: world_base and tool
+ * go through a quaternion, which need not give back R bit for bit. */
+static unsigned long long zk__hash_as_read(const zk_model_t *m)
+{
+    char *text = NULL;
+    size_t len = 0;
+    zk_model_t back;
+    unsigned long long h = (unsigned long long)zk_model_hash(m);
+    FILE *mem = open_memstream(&text, &len);
+    if (mem) {
+        zk__model_text(mem, m, 0, 0);
+        if (fclose(mem) == 0 && zk_model_parse(text, len, &back, NULL, 0) == ZK_OK)
+            h = (unsigned long long)zk_model_hash(&back);
+    }
+    free(text);
+    return h;
+}
+
+int zk_tool_model_write(FILE *f, const zk_model_t *m)
+{
+    zk__model_text(f, m, 1, zk__hash_as_read(m));
     return ferror(f) ? -1 : 0;
+}
+
+void zk_tool_model_save(const char *name, const char *path, const zk_model_t *m)
+{
+    zk_atomic_t a;
+    FILE *f = zk_open_atomic(name, path, &a);
+    zk_tool_model_write(f, m);
+    zk_commit_atomic(name, f, &a);
 }

@@ -97,8 +97,8 @@ void zk_job_defaults(zk_job_t *j);
  * nothing allocated). */
 int zk_job_parse(const char *text, size_t len, zk_job_t *j, char *msg, size_t cap);
 
-/* zk_job_parse of a file (PATH, or - for stdin). msg does not name the
- * path. */
+/* zk_job_parse of a file (PATH, or - for stdin). msg names the path once:
+ * "PATH: walls[0].start: ..." or zk_read_file's "cannot open PATH: ...". */
 int zk_job_load(const char *path, zk_job_t *j, char *msg, size_t cap);
 
 /* The shipped section-8 job (jobs/section8.json, embedded at build time). */

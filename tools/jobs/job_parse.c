@@ -367,8 +367,10 @@ int zk_job_load(const char *path, zk_job_t *j, char *msg, size_t cap)
         zk_job_defaults(j);
         return -1;
     }
-    int rc = zk_job_parse(text, len, j, msg, cap);
+    char inner[1024];
+    int rc = zk_job_parse(text, len, j, inner, sizeof inner);
     free(text);
+    if (rc) snprintf(msg, cap, "%s: %s", path, inner); /* the read errors name it already */
     return rc;
 }
 

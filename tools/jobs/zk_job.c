@@ -26,7 +26,7 @@ int zk_cmd_job(int argc, char **argv)
     zk_cli_model(&c);
     zk_job_t j;
     char msg[ZK_MSG_MAX];
-    if (zk_job_load(c.pos[1], &j, msg, sizeof msg)) zk_cli_die(&c, "%s: %s", c.pos[1], msg);
+    if (zk_job_load(c.pos[1], &j, msg, sizeof msg)) zk_cli_die(&c, "%s", msg);
     int fails = zk_job_check(&j, &c.model, stdout);
     printf("%s: %d cycles (%d pairs skipped at openings), %s\n", c.pos[1], j.n_cycles, j.n_skipped,
            fails ? "NOT reachable" : "every pose reachable");

@@ -692,7 +692,7 @@ int zk_cmd_wall(int argc, char **argv)
     zk_cli_model(&c);
     char msg[ZK_MSG_MAX];
     if (job ? zk_job_load(job, &s->job, msg, sizeof msg) : zk_job_section8(&s->job, msg, sizeof msg))
-        zk_cli_die(&c, "%s: %s", job ? job : "the section-8 job", msg);
+        zk_cli_die(&c, "%s%s", job ? "" : "the section-8 job: ", msg); /* a file's names it */
     zk_job_t *J = &s->job;
     /* the options over the job's request settings */
     if (nweights) {

@@ -120,7 +120,7 @@ int zk_serve_tick(zk_serve_t *s)
 
 int zk_serve_reload(zk_serve_t *s, const char *path, char *msg, size_t cap)
 {
-    char why[ZK_MSG_MAX + 64];
+    char why[ZK_MSG_MAX + 64], warn[1024] = "";
     zk_status st = ZK_OK;
     if (!path) {
         zk_model_nominal(&s->staged);
@@ -128,7 +128,7 @@ int zk_serve_reload(zk_serve_t *s, const char *path, char *msg, size_t cap)
         snprintf(why, sizeof why, "model -: standard input cannot be read again");
         st = ZK_EINVAL;
     } else {
-        st = zk_tool_model_load(path, &s->staged, why, sizeof why);
+        st = zk_tool_model_load_warn(path, &s->staged, why, sizeof why, warn, sizeof warn);
     }
     char line[ZK_MSG_MAX + 256];
     if (st) {
@@ -138,6 +138,7 @@ int zk_serve_reload(zk_serve_t *s, const char *path, char *msg, size_t cap)
         if (msg && cap) snprintf(msg, cap, "%s", line);
         return -1;
     }
+    if (warn[0]) zk_serve_log(s, ZK_LOG_WARN, "%s", warn);
     s->model = s->staged;
     snprintf(s->hash, sizeof s->hash, "%016llx", (unsigned long long)zk_model_hash(&s->model));
     /* the cached answers were computed on the old model */

@@ -110,8 +110,10 @@ int main(int argc, char **argv)
         d.level = k;
     }
     if (model_path) {
-        char msg[512];
-        if (zk_tool_model_load(model_path, &d.model, msg, sizeof msg) != ZK_OK) zkd_die("%s", msg);
+        char msg[512], warn[1024];
+        if (zk_tool_model_load_warn(model_path, &d.model, msg, sizeof msg, warn, sizeof warn))
+            zkd_die("%s", msg);
+        if (warn[0]) zk_serve_log(&d, ZK_LOG_WARN, "%s", warn);
     } else {
         zk_model_nominal(&d.model);
     }
