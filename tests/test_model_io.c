@@ -1,6 +1,7 @@
 /* tests/test_model_io.c - the tools' model writer (tools/common/model_io)
- * with the core's parser: exact round trip, and strict parsing errors that
- * name the line, on variants of the written nominal text. */
+ * with the core's parser: exact round trip, strict parsing errors that
+ * name the line, on variants of the written nominal text, and the hash
+ * line (a file cut anywhere or a number edited is refused). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -8,6 +9,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "common/model_io.h"
 #include "testutil.h"
@@ -44,8 +48,10 @@ static void test_round_trip(void **st)
         size_t len;
         char *text = model_text(&m, &len);
         char msg[ZK_MSG_MAX];
-        zk_status s = zk_model_parse(text, len, &back, msg, sizeof msg);
+        int hashed = 0;
+        zk_status s = zk_model_parse_hashed(text, len, &back, &hashed, msg, sizeof msg);
         if (s) fail_msg("parse: %s", msg);
+        assert_int_equal(hashed, 1); /* the stated hash is the one read back */
         free(text);
         assert_memory_equal(back.joint, m.joint, sizeof m.joint);
         assert_memory_equal(back.link_radius, m.link_radius, sizeof m.link_radius);
@@ -197,6 +203,189 @@ static void test_format_first(void **st)
                                    sizeof msg), ZK_OK);
 }
 
+
+/* The written text's hash line: right after format, the 16 hex digits of
+ * the header comment, the nominal's 5c33384c08ba09b2 (the key does not
+ * enter the hash). */
+static void test_hash_line(void **st)
+{
+    (void)st;
+    zk_model_t m, back;
+    zk_model_nominal(&m);
+    size_t len;
+    char *text = model_text(&m, &len);
+    assert_non_null(strstr(text, "# Poses: x y z qw qx qy qz. Hash 5c33384c08ba09b2.\n"
+                                 "format = zednik-model-1\nhash = 5c33384c08ba09b2\nname = "));
+    int hashed = 0;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(zk_model_parse_hashed(text, len, &back, &hashed, msg, sizeof msg), ZK_OK);
+    assert_int_equal(hashed, 1);
+    assert_true(zk_model_hash(&back) == 0x5c33384c08ba09b2ull);
+    /* without the line: the same model, told apart by the flag */
+    char *at = strstr(text, "hash = ");
+    memmove(at, at + 24, strlen(at + 24) + 1);
+    hashed = 1;
+    assert_int_equal(zk_model_parse_hashed(text, strlen(text), &back, &hashed, msg, sizeof msg),
+                     ZK_OK);
+    assert_int_equal(hashed, 0);
+    assert_true(zk_model_hash(&back) == 0x5c33384c08ba09b2ull);
+    free(text);
+}
+
+/* A number edited: refused at the hash line, both hashes named; a comment
+ * edited: loads. A hash key elsewhere or malformed: refused. */
+static void test_hash_mismatch(void **st)
+{
+    (void)st;
+    char msg[ZK_MSG_MAX], want[160];
+    zk_status s = parse_variant("vmax = ", "vmax = 0.5", msg, sizeof msg);
+    assert_int_equal(s, ZK_EPARSE);
+    snprintf(want, sizeof want, "line %d: hash: the file states 5c33384c08ba09b2 but its "
+             "numbers give ", line_of("hash = "));
+    if (strncmp(msg, want, strlen(want))) fail_msg("msg '%s' (want '%s')", msg, want);
+    assert_non_null(strstr(msg, "cut short or a number edited"));
+    assert_non_null(strstr(msg, "delete this line"));
+    assert_int_equal(parse_variant("name = ", "name = GP180-120 nominal # my notes", msg,
+                                   sizeof msg), ZK_OK);
+    assert_int_equal(parse_variant("name = ", "name = GP180-120 nomina", msg, sizeof msg),
+                     ZK_EPARSE); /* the name is part of the identity */
+    assert_int_equal(parse_variant("hash = ", "hash = 5C33384C08BA09B2", msg, sizeof msg), ZK_OK);
+    struct { const char *find, *repl, *expect; } cases[] = {
+        {"hash = ", "hash = 5c33384c08ba09b", "hash: want 16 hex digits"},
+        {"hash = ", "hash = 5c33384c08ba09b2a", "hash: want 16 hex digits"},
+        {"hash = ", "hash = 5c33384c08ba09bg", "hash: want 16 hex digits"},
+        {"hash = ", "hash =", "missing value for 'hash'"},
+        {"name = ", "name = x\nhash = 5c33384c08ba09b2", "duplicate key 'hash'"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        s = parse_variant(cases[i].find, cases[i].repl, msg, sizeof msg);
+        if (s != ZK_EPARSE || !strstr(msg, cases[i].expect))
+            fail_msg("case %zu: status %d msg '%s' (want '%s')", i, s, msg, cases[i].expect);
+    }
+    /* the key only right after format: where a cut file still has it */
+    s = parse_variant("hash = ", "", msg, sizeof msg);
+    assert_int_equal(s, ZK_OK);
+    s = parse_variant("hash = ", "name = GP180-120 nominal", msg, sizeof msg);
+    assert_int_equal(s, ZK_EPARSE); /* duplicate name */
+    zk_model_t m;
+    zk_model_nominal(&m);
+    size_t len;
+    char *text = model_text(&m, &len);
+    char *h = strstr(text, "hash = "), *n = strstr(text, "name = "), *e = strchr(n, '\n');
+    /* swap the hash and name lines */
+    char hl[25], nl[64];
+    memcpy(hl, h, 24);
+    hl[24] = '\0';
+    snprintf(nl, sizeof nl, "%.*s", (int)(e + 1 - n), n);
+    char *swapped = malloc(len + 1);
+    assert_non_null(swapped);
+    snprintf(swapped, len + 1, "%.*s%s%s%s", (int)(h - text), text, nl, hl, e + 1);
+    zk_model_t back;
+    assert_int_equal(zk_model_parse(swapped, strlen(swapped), &back, msg, sizeof msg), ZK_EPARSE);
+    free(swapped);
+    assert_non_null(strstr(msg, "hash must be the second key, right after format"));
+    free(text);
+}
+
+/* A calibrated-style model behind provenance comments, cut at every byte:
+ * none loads as another model (a cut inside the last section loaded with
+ * a new hash before the hash line). Without the line, some cuts do. */
+static void test_hash_cut_anywhere(void **st)
+{
+    (void)st;
+    zk_rng_t r;
+    zk_rng_seed(&r, 19);
+    zk_model_t m, back;
+    zk_perturbed_model(&r, &m);
+    snprintf(m.name, sizeof m.name, "cell 2 calibrated");
+    m.joint[6].beta = 2.5e-4; /* the last key of the last section: not a default */
+    m.joint[6].vmax = 4.65;
+    assert_int_equal(zk_model_validate(&m, NULL, 0), ZK_OK);
+    size_t len;
+    char *body = model_text(&m, &len);
+    char *text = malloc(len + 256);
+    assert_non_null(text);
+    int pre = snprintf(text, 256, "# calibrated by zk calibrate (zednik)\n# poses: 80 in\n");
+    memcpy(text + pre, body, len + 1);
+    len += (size_t)pre;
+    uint64_t full = zk_model_hash(&m);
+    char msg[ZK_MSG_MAX];
+    /* the end of the last number: only a cut in its comment or newline loads */
+    char *last = strstr(text, "beta = 0.00025");
+    assert_non_null(last);
+    assert_null(strstr(last + 1, "beta = "));
+    size_t last_end = (size_t)(last - text) + strlen("beta = 0.00025");
+    int loads = 0, other = 0;
+    for (size_t cut = 0; cut <= len; cut++) {
+        zk_status s = zk_model_parse(text, cut, &back, msg, sizeof msg);
+        if (s) continue;
+        loads++;
+        if (zk_model_hash(&back) != full || cut < last_end)
+            fail_msg("cut at %zu of %zu loads", cut, len);
+    }
+    assert_int_equal(loads, (int)(len - last_end + 1));
+    /* the same cuts without the hash line: some load as another model */
+    char *h = strstr(text, "hash = ");
+    memmove(h, h + 24, strlen(h + 24) + 1);
+    len -= 24;
+    for (size_t cut = 0; cut <= len; cut++)
+        if (zk_model_parse(text, cut, &back, msg, sizeof msg) == ZK_OK &&
+            zk_model_hash(&back) != full)
+            other++;
+    assert_true(other > 0);
+    free(text);
+    free(body);
+}
+
+/* The tools' loader: the warning for a file without the hash line, none
+ * for one with it; a FIFO refused at once (it would block until a writer
+ * came). */
+static void test_tool_load(void **st)
+{
+    (void)st;
+    char dir[] = "/tmp/zk_test_model_io_XXXXXX", path[64], fifo[64];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/a.model", dir);
+    snprintf(fifo, sizeof fifo, "%s/fifo.model", dir);
+    zk_model_t m;
+    zk_model_nominal(&m);
+    zk_tool_model_save("test", path, &m);
+    char msg[512], warn[1024];
+    assert_int_equal(zk_tool_model_load_warn(path, &m, msg, sizeof msg, warn, sizeof warn), ZK_OK);
+    assert_string_equal(warn, "");
+    size_t len;
+    char *text = model_text(&m, &len);
+    char *h = strstr(text, "hash = ");
+    memmove(h, h + 24, strlen(h + 24) + 1);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    assert_int_equal(fclose(f), 0);
+    free(text);
+    assert_int_equal(zk_tool_model_load_warn(path, &m, msg, sizeof msg, warn, sizeof warn), ZK_OK);
+    char want[160];
+    snprintf(want, sizeof want, "model %s: no hash line (", path);
+    if (strncmp(warn, want, strlen(want))) fail_msg("warn '%s'", warn);
+    assert_non_null(strstr(warn, "a cut or edited file cannot be told"));
+    assert_non_null(strstr(warn, "zk model --model"));
+    assert_int_equal(zk_tool_model_load(path, &m, msg, sizeof msg), ZK_OK); /* no warn buffer */
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    alarm(10); /* a blocking open would hang the suite: end it instead */
+    assert_int_equal(zk_tool_model_load(fifo, &m, msg, sizeof msg), ZK_EINVAL);
+    alarm(0);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    assert_true(t1.tv_sec - t0.tv_sec < 2);
+    snprintf(want, sizeof want, "cannot read %s: not a regular file (a FIFO)", fifo);
+    assert_string_equal(msg, want);
+    assert_int_equal(zk_tool_model_load("/dev/zero", &m, msg, sizeof msg), ZK_EINVAL);
+    assert_string_equal(msg, "cannot read /dev/zero: not a regular file (a character device)");
+    unlink(fifo);
+    unlink(path);
+    assert_int_equal(rmdir(dir), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -204,6 +393,10 @@ int main(void)
         cmocka_unit_test(test_parse_errors),
         cmocka_unit_test(test_parse_plausibility),
         cmocka_unit_test(test_format_first),
+        cmocka_unit_test(test_hash_line),
+        cmocka_unit_test(test_hash_mismatch),
+        cmocka_unit_test(test_hash_cut_anywhere),
+        cmocka_unit_test(test_tool_load),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

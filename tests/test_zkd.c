@@ -21,8 +21,11 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
+#include "common/io.h"
 #include "common/json_io.h"
 #include "common/model_io.h"
 #include "zkd/serve.h"
@@ -624,6 +627,68 @@ static void test_reload(void **st)
     assert_int_equal(S->reloads, 2);
 }
 
+/* A reload that reads a half-written file (cut inside its last section), a
+ * FIFO (it would block the loop until a writer came) or a file without the
+ * hash line: the first two keep the old model at once, the last loads with
+ * a warning in the log. */
+static void test_reload_cut_fifo(void **st)
+{
+    (void)st;
+    char path[] = "/tmp/zk_test_zkd_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    static zk_model_t cal;
+    write_calibrated(path, &cal);
+    char msg[512], want_hash[17];
+    assert_int_equal(zk_serve_reload(S, path, msg, sizeof msg), 0);
+    snprintf(want_hash, sizeof want_hash, "%016llx", (unsigned long long)zk_model_hash(&cal));
+    assert_string_equal(S->hash, want_hash);
+    /* the cut: `vmax = 4.6` in [joint6], the rest of the file gone */
+    size_t len;
+    char *text = zk_read_file(path, &len, msg, sizeof msg);
+    assert_non_null(text);
+    char *at = strstr(strstr(text, "[joint6]"), "vmax = 4.6");
+    assert_non_null(at);
+    assert_int_equal(truncate(path, (off_t)(at - text) + 10), 0);
+    free(text);
+    assert_int_equal(zk_serve_reload(S, path, msg, sizeof msg), -1);
+    assert_non_null(strstr(msg, "model reload failed, still serving"));
+    assert_non_null(strstr(msg, "hash: the file states"));
+    assert_string_equal(S->hash, want_hash);
+    assert_int_equal(unlink(path), 0);
+    assert_int_equal(mkfifo(path, 0600), 0);
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    alarm(10); /* a blocking open would hang the suite: end it instead */
+    assert_int_equal(zk_serve_reload(S, path, msg, sizeof msg), -1);
+    alarm(0);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    assert_true((t1.tv_sec - t0.tv_sec) + (t1.tv_nsec - t0.tv_nsec) * 1e-9 < 0.5);
+    assert_non_null(strstr(msg, "not a regular file (a FIFO)"));
+    assert_string_equal(S->hash, want_hash);
+    static zk_request_t r;
+    r = REQ;
+    r.start_from_joints = 1; /* the calibrated model refuses the nominal start pose */
+    send_req(&r, 61, "");
+    expect_answer(&cal, &r);
+    assert_int_equal(unlink(path), 0);
+    /* no hash line: served, and the log warns */
+    zk_model_t nom;
+    zk_model_nominal(&nom);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    assert_int_equal(zk_tool_model_write(f, &nom), 0);
+    assert_int_equal(fclose(f), 0);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "sed -i /^hash/d %s", path);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(zk_serve_reload(S, path, msg, sizeof msg), 0);
+    assert_non_null(strstr(log_text(), "zkd warn: model "));
+    assert_non_null(strstr(log_text(), ": no hash line ("));
+    assert_int_equal(unlink(path), 0);
+}
+
 static int WD;
 static void count_watchdog(void *ctx)
 {
@@ -754,6 +819,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_obstacles_over_lcm, setup, teardown),
         cmocka_unit_test_setup_teardown(test_obstacles_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(test_reload, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_reload_cut_fifo, setup, teardown),
         cmocka_unit_test_setup_teardown(test_watchdog, setup, teardown),
         cmocka_unit_test(test_status_packets),
         cmocka_unit_test(test_response_precheck),
