@@ -2,7 +2,8 @@
 # tests/check_model_cli.sh BUILD - model files through --model: the size
 # limit (a file of exactly 1 MiB is read, one byte more is refused), the
 # plausibility box and the format-first rule, each a one-line error naming
-# the line (exit 2).
+# the line (exit 2); the hash line (a file cut anywhere or a number edited
+# is refused; one without the line loads with one warning).
 set -u
 B=${1:-build}
 ZK=$B/bin/zk
@@ -23,10 +24,11 @@ pad "$tmp/exact.model" 1048576
     && ok "a model file of exactly 1 MiB is read" || no "1 MiB model: $(stat -c %s "$tmp/exact.model") bytes"
 pad "$tmp/big.model" 1048577
 bad() { expect_error "$1" 2 "$2" "${@:3}"; } # name, fragment, command...
-bad "a model file of 1 MiB + 1 byte" "file larger than 1 MiB" $ZK fk 0 0 0 0 0 0 0 --model "$tmp/big.model"
+bad "a model file of 1 MiB + 1 byte" "zk fk: $tmp/big.model: larger than 1 MiB" $ZK fk 0 0 0 0 0 0 0 --model "$tmp/big.model"
 
 sub() { sed "$1" "$tmp/nominal.model" > "$tmp/$2.model"; }
 line() { grep -n -m1 "$1" "$tmp/nominal.model" | cut -d: -f1; }
+line_in() { grep -n -m1 "$2" "$1" | cut -d: -f1; }
 sub 's/^carriage_height = .*/carriage_height = 1e300/' height
 bad "carriage_height 1e300" "line $(line '^carriage_height'): carriage_height: 1e+300 outside [0, 5] m" \
     $ZK fk 0 0 0 0 0 0 0 --model "$tmp/height.model"
@@ -43,3 +45,38 @@ bad "cable_limit 1e300" "line $(line '^cable_limit'): cable_limit: 1e+300 outsid
 sed '/^format = /d; /^name = /a format = zednik-model-1' "$tmp/nominal.model" > "$tmp/late.model"
 bad "format after name" "line $(line '^format'): the first key must be format = zednik-model-1" \
     $ZK fk 0 0 0 0 0 0 0 --model "$tmp/late.model"
+
+# the hash line: right after format, the nominal's hash, not part of it
+sed -n '/^format = /{n;p}' "$tmp/nominal.model" | grep -qx 'hash = 5c33384c08ba09b2' &&
+    ok "zk model writes hash = 5c33384c08ba09b2 right after format" || no "no hash line after format"
+# a calibrated-style model (written by zk model from a hand edit)
+sed '/^hash = /d; /^\[joint2\]/,/^beta/s/^dtheta = 0$/dtheta = 0.003/' \
+    "$tmp/nominal.model" > "$tmp/edited.model"
+"$ZK" model --model "$tmp/edited.model" > "$tmp/cal.model" 2> "$tmp/cal.err"
+[ "$(wc -l < "$tmp/cal.err")" -eq 1 ] &&
+    grep -qF "zk model: warning: model $tmp/edited.model: no hash line (" "$tmp/cal.err" &&
+    grep -qF "it loads, but a cut or edited file cannot be told" "$tmp/cal.err" &&
+    ok "a model without the hash line loads with one warning" || no "no-hash warning: $(cat "$tmp/cal.err")"
+hash_of() { "$ZK" model --model "$1" 2> /dev/null | sed -n 's/^# Poses: .* Hash \([0-9a-f]*\)\.$/\1/p'; }
+full=$(hash_of "$tmp/cal.model")
+[ -n "$full" ] && [ "$full" != 5c33384c08ba09b2 ] && grep -qx "hash = $full" "$tmp/cal.model" &&
+    ok "the calibrated-style model states its hash $full" || no "calibrated-style hash '$full'"
+# cut short (the issue: head -c inside the last section loaded as vmax = 4.6)
+size=$(stat -c %s "$tmp/cal.model")
+cut46=$(($(grep -bo 'vmax = 4.6' "$tmp/cal.model" | tail -n 1 | cut -d: -f1) + 10))
+other=""
+for n in $cut46 $(seq 150 37 $((size - 1))); do
+    head -c "$n" "$tmp/cal.model" > "$tmp/cut.model"
+    h=$(hash_of "$tmp/cut.model")
+    [ -z "$h" ] || [ "$h" = "$full" ] || other="$other $n:$h"
+done
+[ -z "$other" ] && ok "no cut of the file loads as another model" || no "cuts loading as another model:$other"
+head -c "$cut46" "$tmp/cal.model" > "$tmp/cut.model"
+bad "a file cut at 'vmax = 4.6'" "zk fk: model $tmp/cut.model: line $(line_in "$tmp/cal.model" '^hash'): hash: the file states $full but its numbers give" \
+    $ZK fk 0 0 0 0 0 0 0 --model "$tmp/cut.model"
+# a number edited: refused the same way; a comment edited: loads
+sed '0,/^vmax = .*/s//vmax = 0.5/' "$tmp/cal.model" > "$tmp/vmax5.model"
+bad "an edited number" "hash: the file states $full but its numbers give" \
+    $ZK fk 0 0 0 0 0 0 0 --model "$tmp/vmax5.model"
+sed 's/^name = .*/& # cell 2, my notes/' "$tmp/cal.model" > "$tmp/note.model"
+[ "$(hash_of "$tmp/note.model")" = "$full" ] && ok "an edited comment loads" || no "an edited comment"
