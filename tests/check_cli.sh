@@ -102,7 +102,9 @@ $ZK model > "$tmp/nominal.model"
 # a joint outside the model's limits: the pose as always, exit 0, and one
 # warning line naming the joint and its limits (it said nothing)
 $ZK fk 0 0 2 0 0 0 0 > "$tmp/fk.out" 2> "$tmp/fk.err"; rc=$?
-sed '/^\[joint2\]/,/^max/s/^max = .*/max = 2.5/' "$tmp/nominal.model" > "$tmp/wide.model"
+# (an edited number: the hash line goes, zk model writes the new one)
+sed '/^hash = /d; /^\[joint2\]/,/^max/s/^max = .*/max = 2.5/' "$tmp/nominal.model" |
+    $ZK model --model - 2> /dev/null > "$tmp/wide.model"
 $ZK fk 0 0 2 0 0 0 0 --model "$tmp/wide.model" > "$tmp/fk_wide.out" 2> "$tmp/fk_wide.err"
 [ "$rc" -eq 0 ] && [ "$(wc -l < "$tmp/fk.err")" -eq 1 ] && cmp -s "$tmp/fk.out" "$tmp/fk_wide.out" &&
     [ ! -s "$tmp/fk_wide.err" ] && grep -qF "zk fk: warning: q2 = 2 is outside its limits [-1.0472, 1.32645] rad" "$tmp/fk.err" \

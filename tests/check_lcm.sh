@@ -192,7 +192,8 @@ json.dump(dict(r, group_sizes=[3, 5, 2]), open(d + "/cls_size.json", "w"))
 t = dict(r); t["max_fevals"] = t.pop("max_feval")
 json.dump(t, open(d + "/cls_parse.json", "w"))
 PY
-"$ZK" model | sed '0,/^min = .*/s//min = 0.1454740894716009/' > "$tmp/short.model"
+"$ZK" model | sed '/^hash = /d; 0,/^min = .*/s//min = 0.1454740894716009/' |
+    "$ZK" model --model - 2> /dev/null > "$tmp/short.model" # an edited number: a new hash line
 ip netns exec "$NS" "$ZKD" --lcm-url "$URL" --model "$tmp/short.model" --request-channel ZK_SHORT_REQ \
     --status-channel ZK_SHORT_STATUS > /dev/null 2>> "$tmp/zkd_short.log" &
 SHORT_PID=$!

@@ -118,7 +118,8 @@ PY
 # a valid request where every loss is +inf: the lay group can only stand at
 # the end of its interval, made the track's lower limit (criterion 5 = 1/0);
 # it answered t = 0 (outside the box and the limits) with exit 0
-$ZK model | sed '0,/^min = .*/s//min = 0.1454740894716009/' > "$tmp/short.model"
+$ZK model | sed '/^hash = /d; 0,/^min = .*/s//min = 0.1454740894716009/' |
+    $ZK model --model - 2> /dev/null > "$tmp/short.model" # an edited number: a new hash line
 python3 - "$tmp/req.json" > "$tmp/edge_only.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
