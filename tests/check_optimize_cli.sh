@@ -147,7 +147,8 @@ $ZK optimize "$tmp/typo.json" 2>/dev/null | grep -qF '"loss":null,"criteria":[nu
 # 2's dtheta = 0.003) the nominal start pose misses the seed's FK by
 # millimetres and is refused with what to do; as joints it is the model's
 # FK of the seed, and the path starts at the seed
-$ZK model | awk '/^\[joint2\]/ { j = 1 } /^\[joint3\]/ { j = 0 } j && /^dtheta =/ { $0 = "dtheta = 0.003" } { print }' > "$tmp/cal.model"
+$ZK model | awk '/^hash = / { next } /^\[joint2\]/ { j = 1 } /^\[joint3\]/ { j = 0 } j && /^dtheta =/ { $0 = "dtheta = 0.003" } { print }' |
+    $ZK model --model - 2> /dev/null > "$tmp/cal.model" # an edited number: a new hash line
 expect_error "a calibrated model refuses the nominal start pose, saying what to do" 2 \
     "rad (needs 0.001 / 0.001); give the start as joints (poses[0] null, joint_state_seed, start_extaxis) or recompute poses[0] with \`zk fk --model\`" \
     $ZK optimize "$tmp/req.json" --model "$tmp/cal.model"

@@ -10,6 +10,19 @@
 #define ZK_MODEL_FILE_MAX (1 << 20)
 #define ZK_DEG_PER_RAD 57.295779513082320876
 
+/* What a file without the hash line risks, and the command that adds it. */
+static void zk__no_hash_warning(const char *path, char *warn, size_t cap)
+{
+    int n = snprintf(warn, cap, "model %s: no hash line (written by hand or by a zednik before "
+                     "hash lines); it loads, but a cut or edited file cannot be told: ", path);
+    if (n < 0 || (size_t)n >= cap) return;
+    if (strcmp(path, "-") == 0)
+        snprintf(warn + n, cap - (size_t)n, "write it with zk model --model FILE");
+    else
+        snprintf(warn + n, cap - (size_t)n, "rewrite it: zk model --model %s > %s.new && mv %s.new %s",
+                 path, path, path, path);
+}
+
 zk_status zk_tool_model_load_warn(const char *path, zk_model_t *m, char *msg, size_t msglen,
                                   char *warn, size_t warnlen)
 {
@@ -23,9 +36,7 @@ zk_status zk_tool_model_load_warn(const char *path, zk_model_t *m, char *msg, si
     free(buf);
     if (st) snprintf(msg, msglen, "model %s: %s", path, inner);
     else if (!hashed && warn && warnlen)
-        snprintf(warn, warnlen, "model %s: no hash line (written by hand or by a zednik before "
-                 "hash lines); it loads, but a cut or edited file cannot be told: rewrite it: "
-                 "zk model --model %s > %s.new && mv %s.new %s", path, path, path, path, path);
+        zk__no_hash_warning(path, warn, warnlen);
     return st;
 }
 
