@@ -172,8 +172,9 @@ PY
 send() { in_ns timeout 30 "$ZK" send --lcm-url "$URL" "$@"; }
 strip() { sed 's/"elapsed_s":[^,]*,//' "$1"; }
 "$ZK" optimize "$tmp/joints.json" --model "$tmp/cell.model" > "$tmp/opt_nom.json"
-"$ZK" model | awk '/^\[joint2\]/ { j = 1 } j && /^dtheta = / { $0 = "dtheta = 0.003"; j = 0 }
-    /^name = / { $0 = "name = cell 7, joint 2 +3 mrad" } { print }' > "$tmp/cal.model"
+"$ZK" model | awk '/^hash = / { next } /^\[joint2\]/ { j = 1 } j && /^dtheta = / { $0 = "dtheta = 0.003"; j = 0 }
+    /^name = / { $0 = "name = cell 7, joint 2 +3 mrad" } { print }' |
+    "$ZK" model --model - 2> /dev/null > "$tmp/cal.model" # edited numbers: a new hash line
 "$ZK" optimize "$tmp/joints.json" --model "$tmp/cal.model" > "$tmp/opt_cal.json"
 "$ZK" model --model "$tmp/cal.model" > "$tmp/cal.print"
 CAL_HASH=$(hash_of "$tmp/cal.print")
