@@ -225,8 +225,8 @@ kill -TERM "$SHORT_PID"; zk_wait_bounded "$SHORT_PID" 10 "zkd (short model) on S
 # --- a calibrated model in zkd (joint 2 off by 3 mrad): the nominal start
 # pose is refused with what to do, the start given as joints is answered
 # as zk optimize --model answers it
-"$ZK" model | awk '/^\[joint2\]/ { j = 1 } j && /^dtheta = / { $0 = "dtheta = 0.003"; j = 0 } { print }' \
-    > "$tmp/cal.model"
+"$ZK" model | awk '/^hash = / { next } /^\[joint2\]/ { j = 1 } j && /^dtheta = / { $0 = "dtheta = 0.003"; j = 0 } { print }' |
+    "$ZK" model --model - 2> /dev/null > "$tmp/cal.model" # an edited number: a new hash line
 ip netns exec "$NS" "$ZKD" --lcm-url "$URL" --model "$tmp/cal.model" --request-channel ZK_CAL_REQ \
     --status-channel ZK_CAL_STATUS > /dev/null 2>> "$tmp/zkd_cal.log" &
 CAL_PID=$!
