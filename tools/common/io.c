@@ -51,7 +51,7 @@ static FILE *zk__open_regular(const char *path, size_t max, char *msg, size_t ca
 
 void zk_read_too_big(const char *path, size_t max, char *msg, size_t cap)
 {
-    if (max % (1u << 20) == 0) snprintf(msg, cap, "%s: larger than %zu MiB", path, max >> 20);
+    if (max && max % (1u << 20) == 0) snprintf(msg, cap, "%s: larger than %zu MiB", path, max >> 20);
     else snprintf(msg, cap, "%s: larger than %zu bytes", path, max);
 }
 
