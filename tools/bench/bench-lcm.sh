@@ -4,7 +4,9 @@
 # of a brick-cycle request at 50 evaluations through zkd (p50, p99 over
 # 2000 sequential requests), and sustained throughput with 4 concurrent
 # clients x 1000 requests, every one answered; zkd's memory after the load
-# (VmRSS and its peak VmHWM from /proc). Needs root (ip netns). Every step
+# (VmRSS and its peak VmHWM from /proc); the flood figure (241 random 1 MiB
+# packets during a 6 s request, as tests/check_faults.sh: VmHWM before and
+# after against the bound of reference section 7). Needs root (ip netns). Every step
 # is bounded in time (timeout, zk_wait_bounded).
 set -u
 B=${1:-build}
@@ -35,4 +37,14 @@ awk -v n="$n" -v a="$t0" -v b="$t1" 'BEGIN { printf "  4 concurrent clients: %d 
 # what the README's memory figure is: resident now, and the peak
 awk '/^VmRSS|^VmHWM/ { v[$1] = $2 } END { printf "  zkd memory after the load: VmRSS %.1f MiB, VmHWM (peak) %.1f MiB\n", v["VmRSS:"] / 1024, v["VmHWM:"] / 1024 }' \
     "/proc/$zpid/status"
+kill -TERM "$zpid"; zk_wait_bounded "$zpid" 10 "zkd on SIGTERM"
+# the flood: zkd's socket with a 4 MiB receive buffer, so nearly every
+# fragment arrives (the kernel's default drops most of a 1 MiB message)
+ip netns exec "$NS" "$ZKD" --lcm-url "$URL&recv_buf_size=4194304" --log-level error 2>/dev/null &
+zpid=$!
+sleep 0.5
+ip netns exec "$NS" timeout 120 "$B/venv/bin/python" tests/lcm_tool.py flood "$URL" "$zpid" 241 1048576 6 24 \
+    > "$tmp/flood" 2>/dev/null
+sed -n 's/^flood-figure: packets=\([0-9]*\) size=\([0-9]*\) undecodable=\([0-9]*\) hwm_before_mib=\([0-9.]*\) hwm_after_mib=\([0-9.]*\)$/  flood during a 6 s request: \1 packets of \2 bytes, \3 reached zkd (dropped, undecodable): VmHWM \4 -> \5 MiB (bound 24 MiB)/p' "$tmp/flood"
+grep -q '^flood-figure' "$tmp/flood" || echo "  flood: did not run ($(grep FAIL "$tmp/flood" | head -2))"
 kill -TERM "$zpid"; zk_wait_bounded "$zpid" 10 "zkd on SIGTERM"
