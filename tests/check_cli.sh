@@ -164,7 +164,9 @@ else
     else
         ip netns exec "$NS" "$B/bin/zkd" --lcm-url "$ZK_LCM_URL" > /dev/null 2> "$tmp/zkd.log" &
         status() { ip netns exec "$NS" timeout 30 $ZK status --lcm-url "$ZK_LCM_URL" --timeout 10 "$@"; }
-        sed 's/^carriage_height = .*/carriage_height = 1.1/' "$tmp/nominal.model" > "$tmp/other.model"
+        # an edited number: the hash line goes, zk model writes the new one
+        sed '/^hash = /d; s/^carriage_height = .*/carriage_height = 1.1/' "$tmp/nominal.model" |
+            $ZK model --model - 2> /dev/null > "$tmp/other.model"
         nh=$(sed -n 's/^# Poses: .* Hash \([0-9a-f]\{16\}\)\.$/\1/p' "$tmp/nominal.model")
         oh=$($ZK model --model "$tmp/other.model" | sed -n 's/^# Poses: .* Hash \([0-9a-f]\{16\}\)\.$/\1/p')
         status --model "$tmp/nominal.model" > "$tmp/st.out" 2> "$tmp/st.err"; rc=$?

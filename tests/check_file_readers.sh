@@ -30,8 +30,8 @@ fifo "zkd --model FIFO" "$ZKD" --model "$tmp/fifo"
 printf 'format = zednik-model-1\nbogus = 1\n' > "$tmp/bogus.model"
 expect_error "zkd --model - reads standard input" 2 "model -: line 2: unknown key 'bogus'" \
     timeout 5 "$ZKD" --model - < "$tmp/bogus.model"
-# zkd warns at start of a model without the hash line (logged before LCM
-# is opened: a URL of no provider ends it there)
+# zkd warns at start of a model without the hash line (logged before the
+# LCM URL is checked: a URL of no provider ends it there, exit 2)
 $ZK model | sed '/^hash = /d' > "$tmp/nohash.model"
 timeout 5 "$ZKD" --model "$tmp/nohash.model" --lcm-url 'zk-no-such-provider://' > /dev/null 2> "$tmp/zkd.err"
 grep -qF "zkd warn: model $tmp/nohash.model: no hash line (" "$tmp/zkd.err" &&

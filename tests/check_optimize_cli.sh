@@ -106,8 +106,11 @@ same_answer "a JSON syntax error from stdin" -
 python3 -c "import json, sys; r = json.load(open(sys.argv[1])); r['poses'][0] = None; json.dump(r, open(sys.argv[2], 'w'))" \
     "$tmp/req.json" "$tmp/joints.json"
 $ZK model > "$tmp/nominal.model"
-sed 's/^carriage_height = .*/carriage_height = 1.1/' "$tmp/nominal.model" > "$tmp/high.model"
-sed '0,/^min = .*/s//min = 0.1454740894716009/' "$tmp/nominal.model" > "$tmp/short.model"
+# edited numbers: the hash line goes, zk model writes the new one
+sed '/^hash = /d; s/^carriage_height = .*/carriage_height = 1.1/' "$tmp/nominal.model" |
+    $ZK model --model - 2> /dev/null > "$tmp/high.model"
+sed '/^hash = /d; 0,/^min = .*/s//min = 0.1454740894716009/' "$tmp/nominal.model" |
+    $ZK model --model - 2> /dev/null > "$tmp/short.model"
 same_answer "--model with a pose out of its reach" "$tmp/joints.json" --model "$tmp/high.model"
 grep -qF '"status":"unreachable","status_message":"poses[10]: out of reach' "$tmp/s.json" \
     && ok "zk send --model: the unreachable pose named (status unreachable)" || no "zk send --model reach: $(head -c 200 "$tmp/s.json")"

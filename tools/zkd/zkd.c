@@ -202,10 +202,7 @@ int main(int argc, char **argv)
         if (k < 0) zkd_die("--log-level: '%s' is not error, warn, info or debug", level);
         d.level = k;
     }
-    const char *url_from;
-    url = zk_lcm_url_resolve(url, &url_from);
     char msg[512];
-    if (zk_lcm_url_check(url, msg, sizeof msg) != 0) zkd_die("%s: %s", url_from, msg);
     if (model_path) {
         char warn[1024];
         if (zk_tool_model_load_warn(model_path, &d.model, msg, sizeof msg, warn, sizeof warn))
@@ -214,6 +211,9 @@ int main(int argc, char **argv)
     } else {
         zk_model_nominal(&d.model);
     }
+    const char *url_from;
+    url = zk_lcm_url_resolve(url, &url_from);
+    if (zk_lcm_url_check(url, msg, sizeof msg) != 0) zkd_die("%s: %s", url_from, msg);
     /* a log reader that goes away must not kill the daemon: writes fail
      * with EPIPE instead, and serving goes on */
     signal(SIGPIPE, SIG_IGN);
