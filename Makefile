@@ -79,7 +79,7 @@ TEST_SRC := $(wildcard tests/test_*.c)
 TESTS := $(TEST_SRC:tests/%.c=$(B)/tests/%)
 ORACLE := $(B)/tests/oracle_eigen
 
-.PHONY: all lib tools tests test bench demo install clean deps fuzz sanitize
+.PHONY: all lib tools tests test test-deep bench demo install clean deps fuzz sanitize
 # keep the objects the pattern rules chain through
 .SECONDARY:
 all: lib tools
@@ -229,15 +229,24 @@ sanitize: $(SAN_TESTS)
 	  echo "sanitize: $(words $(SAN_TESTS)) test executables under clang ASan + UBSan, $$fail failed"; \
 	  [ $$fail -eq 0 ]
 
-# Every cmocka executable under valgrind, the shell checks (the bounded fuzz
-# run among them), the oracle; one closing line "N passed, N failed";
-# non-zero exit on any failure.
-# The set-up step runs for test, demo and deps only, before a recursive make
-# builds (a fresh machine has no compiler or libraries yet); plain builds
-# (all, lib, bench, ...) never call apt or pip.
+# make test: every suite once (each cmocka executable and the oracle under
+# valgrind and natively, the shell checks, the CLI checks' zk commands
+# under valgrind, the bounded fuzz run), two at a time per CPU pair; make
+# test-deep: the heavy reruns (tests/run-tests.sh says which). Each closes
+# with "N passed, N failed" and exits non-zero on any failure.
+# The set-up step runs for test, test-deep, demo and deps only, before a
+# recursive make builds (a fresh machine has no compiler or libraries yet);
+# plain builds (all, lib, bench, ...) never call apt or pip. One build for
+# every pass (make deb's pages and model too, so no check builds them while
+# another runs), one job per CPU unless the caller gave -j.
+TEST_BUILD = $(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(shell nproc)) \
+  all tests fuzz $(NOMINAL_MODEL) $(MANPAGES)
 test: deps
-	@$(MAKE) --no-print-directory all tests fuzz
+	@$(TEST_BUILD)
 	@tests/run-tests.sh $(B)
+test-deep: deps
+	@$(TEST_BUILD)
+	@tests/run-tests.sh $(B) deep
 
 bench: $(B)/bin/zk-bench $(B)/bin/zk $(B)/bin/zkd
 	$(B)/bin/zk-bench

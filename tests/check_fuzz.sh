@@ -7,14 +7,15 @@
 # halt_on_error, so any ASan or UBSan report ends the run with a failure
 # (not just a line in the log). Seeds: tests/fuzz_corpus* (committed;
 # tests/fuzz_corpus_lcm holds the n_groups = 0 packet that made LCM's
-# decoder run memcpy(NULL, buf, 0)).
+# decoder run memcpy(NULL, buf, 0)). ZK_FUZZ_TARGETS picks targets (default
+# "request lcm calib"; make test-deep runs each alone, in parallel, longer).
 set -u
 B=${1:-build}
 secs=${ZK_FUZZ_SECONDS:-15}
 export ASAN_OPTIONS=halt_on_error=1:abort_on_error=0:detect_leaks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 rc=0
-for t in request lcm calib; do
+for t in ${ZK_FUZZ_TARGETS:-request lcm calib}; do
     F=$B/fuzz/fuzz_$t
     if [ ! -x "$F" ]; then echo "FAIL: fuzz target not built ($F; run make fuzz)"; rc=1; continue; fi
     corpus=$B/fuzz/corpus_$t
