@@ -45,11 +45,15 @@ VG=(valgrind --quiet --error-exitcode=1 --leak-check=full
     --errors-for-leak-kinds=definite --suppressions=tests/valgrind.supp)
 # 165 = 0xa5: malloc fills with ~0xa5 = 0x5a, free with 0xa5
 PERTURB=165
-# checks whose zk commands run under valgrind in make test (check_lcm runs
-# zkd under valgrind itself, check_calib a capped run of its own)
-VG_TEST="check_cli check_optimize_cli check_calib check_job"
-# checks whose zk commands run under valgrind in make test-deep only
-VG_DEEP=""
+# checks whose zk commands run under valgrind in make test: many short
+# runs, each under 3 s under valgrind (check_lcm runs zkd under valgrind
+# itself, check_calib a capped run of its own)
+VG_TEST="check_cli check_optimize_cli"
+# checks whose zk commands run under valgrind in make test-deep only (and
+# natively in make test): calibrations and whole walls, up to 20 s a run
+# under valgrind (test_calib and test_job run that code under valgrind in
+# make test), and the option, write-error and doc checks (about 300 runs)
+VG_DEEP="check_calib check_job check_options check_write_errors check_model_cli check_doc_fields"
 DEEP_FUZZ=${ZK_FUZZ_DEEP_SECONDS:-300}
 
 in_list() { case " $2 " in *" $1 "*) return 0 ;; esac; return 1; }
@@ -185,7 +189,7 @@ est() {
         check_fuzz*) echo 45 ;;
         check_*) echo 20 ;;
         *"(MALLOC_PERTURB_)") echo 1 ;;
-        *) echo 10 ;;
+        *) echo 30 ;;
     esac
 }
 order=$(for ((i = 0; i < n; i++)); do printf '%s %d\n' "$(est "${labels[$i]}")" "$i"; done |
@@ -199,7 +203,9 @@ pids=()
 stop() {
     local p
     for p in "${pids[@]}"; do kill -TERM -- "-$p" 2>/dev/null; done
+    exec 2>/dev/null # no "Terminated" notice per suite
     wait
+    echo "interrupted"
     exit 130
 }
 trap stop INT TERM
