@@ -177,6 +177,7 @@ deep)
 *) echo "usage: tests/run-tests.sh BUILD [test|deep]" >&2; exit 2 ;;
 esac
 n=${#labels[@]}
+if [ "$n" -eq 0 ]; then echo "no suite to run (ZK_TEST_ONLY=${ZK_TEST_ONLY:-})"; echo "0 passed, 1 failed"; exit 1; fi
 
 # --- longest first: the last run's times, else a guess by kind
 est() {
@@ -235,12 +236,27 @@ flush() { # prints the finished suites that come next in the output's order
         printed=$((printed + 1))
     done
 }
-running() { local k=0 i; for i in "${started[@]}"; do [ -e "$RES/$i.done" ] || k=$((k + 1)); done; echo $k; }
+# running: how many suites are running; one whose process is gone without
+# its RES/I.done (killed) is a failure, so the pool never waits for it
+running() {
+    local k=0 i
+    for i in "${started[@]}"; do
+        [ -e "$RES/$i.done" ] && continue
+        if kill -0 "${pid_of[$i]}" 2>/dev/null; then k=$((k + 1)); continue; fi
+        [ -e "$RES/$i.done" ] && continue # it ended between the two looks
+        echo "0 1" > "$RES/$i.counts"
+        printf '%-40s ended without a result (killed?)\n' "${labels[$i]}" > "$RES/$i.out"
+        touch "$RES/$i.done"
+    done
+    echo $k
+}
 started=()
+pid_of=()
 for i in $order; do
     while [ "$(running)" -ge "$JOBS" ]; do sleep 0.2; flush; done
     run "$i" &
     pids+=($!)
+    pid_of[$i]=$!
     started+=("$i")
 done
 while [ "$(running)" -gt 0 ]; do sleep 0.2; flush; done
