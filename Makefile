@@ -231,7 +231,7 @@ sanitize: $(SAN_TESTS)
 
 # make test: every suite once (each cmocka executable and the oracle under
 # valgrind and natively, the shell checks, the CLI checks' zk commands
-# under valgrind, the bounded fuzz run), two at a time per CPU pair; make
+# under valgrind, the bounded fuzz run), one suite per CPU at a time; make
 # test-deep: the heavy reruns (tests/run-tests.sh says which). Each closes
 # with "N passed, N failed" and exits non-zero on any failure.
 # The set-up step runs for test, test-deep, demo and deps only, before a
