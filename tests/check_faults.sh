@@ -44,6 +44,11 @@ bad_url "zkd: an unknown provider is a bad option" "unknown provider 'udp'" 'udp
 bad_url "zkd: a misspelt URL option is a bad option" "unknown option 'tll'" 'udpm://239.255.76.67:7667?tll=0'
 bad_url "zkd: a ttl that is not a number is a bad option" "ttl 'x' is not 0-255" 'udpm://239.255.76.67:7667?ttl=x'
 bad_url "zkd: no :// is a bad option" "not PROVIDER://NETWORK" '239.255.76.67:7667'
+# (LCM says why on its own line first)
+in_ns timeout 5 "$ZKD" --lcm-url "file://$tmp/none/x.log?mode=r" > /dev/null 2> "$tmp/file.err"; rc=$?
+[ "$rc" -eq 2 ] && grep -qxF "zkd: cannot open LCM at 'file://$tmp/none/x.log?mode=r'" "$tmp/file.err" \
+    && ok "zkd: an LCM log file that does not open is a bad option (exit 2, not waited for)" \
+    || no "zkd with an unopenable file:// URL: exit $rc, $(head -c 300 "$tmp/file.err")"
 expect_error "zkd: a malformed LCM_DEFAULT_URL is a bad option, naming the variable" 2 \
     "LCM_DEFAULT_URL: LCM URL 'udpm://239.255.76.67:7667?ttl=one'" \
     in_ns timeout 5 env LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=one' "$ZKD"
@@ -97,6 +102,13 @@ grep -qF "cannot open LCM at $URL (try 1: no route to the group yet?); trying ag
     grep -qF "(try 2: no route to the group yet?); trying again in 1.0 s" "$tmp/late.log" &&
     grep -qF "(try 3: no route to the group yet?); trying again in 2.0 s" "$tmp/late.log" \
     && ok "zkd logs one line per try, the backoff doubling (0.5, 1, 2 s)" || no "retry lines: $(grep -v '^connect\|^ ' "$tmp/late.log" | tail -4)"
+# LCM's routing advice (a dozen lines) on the first try only: then one line a try
+n1=$(grep -c 'LCM requires a valid multicast route' "$tmp/late.log")
+tries=$(grep -c 'no route to the group yet' "$tmp/late.log")
+other=$(awk '/trying again in 2.0 s/ { on = 1; next } on' "$tmp/late.log" | grep -vc 'no route to the group yet\|opened on try\|serving ')
+[ "$n1" -eq 1 ] && [ "$tries" -ge 3 ] && [ "$other" -eq 0 ] \
+    && ok "the journal: LCM's routing advice once, then one line per try ($tries tries)" \
+    || no "log lines per try: LCM's advice $n1 times, $other other lines after try 3: $(tail -5 "$tmp/late.log")"
 grep -q "EXTEND_TIMEOUT_USEC=.*|STATUS=waiting for the network: cannot open LCM at $URL (try 1)" "$tmp/notify.log" &&
     ! grep -q "READY=1" "$tmp/notify.log" \
     && ok "while it waits: EXTEND_TIMEOUT_USEC and STATUS= to systemd, no READY=1" || no "notifications while waiting: $(head -3 "$tmp/notify.log")"

@@ -288,7 +288,12 @@ def longstop(url, pid, secs):
 
 def next_status(lc, seconds=3.0):
     box = []
-    sub = lc.subscribe("ZK_STATUS", lambda c, d: box.append(status_t.decode(d)))
+    def on(c, d):
+        try:
+            box.append(status_t.decode(d))
+        except ValueError:  # another fingerprint: no heartbeat of ours
+            pass
+    sub = lc.subscribe("ZK_STATUS", on)
     wait_for(lc, lambda: box, seconds)
     lc.unsubscribe(sub)
     return box[-1] if box else None
@@ -342,10 +347,10 @@ def vm(pid, key):
 def flood(url, pid, n, size, secs, mib=64.0):
     lc = lcm.LCM(url)
     w = Waiter(lc, "ZK_OPTIMIZE_RESPONSE")
+    # the heartbeat gives the counters; without one (another zkd's
+    # fingerprint) the flood still runs, so its memory is measured all the same
     before = next_status(lc)
     check(before is not None, "flood: a heartbeat before")
-    if before is None:
-        return
     hwm0 = vm(pid, "VmHWM")
     slow = long_request(8800001)
     slow.time_limit_s = secs
@@ -368,7 +373,7 @@ def flood(url, pid, n, size, secs, mib=64.0):
     ok = wait_for(lc, lambda: 8800001 in w.got and all(r in w.got for r in sent_valid), secs + 30)
     after = next_status(lc)
     answered = sum(1 for r in sent_valid if r in w.got)
-    dropped = after.dropped - before.dropped if after else -1
+    dropped = after.dropped - before.dropped if after and before else -1
     check(8800001 in w.got, "flood: the long request answered")
     # UDP may lose a valid request in the flood (the kernel's buffer), but
     # zkd itself answers or counts every one it got
@@ -380,7 +385,7 @@ def flood(url, pid, n, size, secs, mib=64.0):
     check(wait_for(lc, lambda: rid in w.got, 10) and w.got[rid].status in (0, 1),
           "flood: a valid request sent after it is answered")
     hwm1 = vm(pid, "VmHWM")
-    grew = after.undecodable - before.undecodable if after else -1
+    grew = after.undecodable - before.undecodable if after and before else -1
     check(0 < hwm1 < mib, "flood: %d packets of %d bytes in %.1f s (%d reached zkd, undecodable): VmHWM %.1f MiB "
           "before, %.1f MiB after (bound %.0f MiB)" % (n, size, dt, grew, hwm0, hwm1, mib))
     print("flood-figure: packets=%d size=%d undecodable=%d hwm_before_mib=%.1f hwm_after_mib=%.1f"

@@ -143,6 +143,7 @@ static void test_atomic_write(void **st)
     snprintf(path, sizeof path, "%s/out.model", DIR_);
     snprintf(link, sizeof link, "%s/link.model", DIR_);
     write_bytes(path, 1000);
+    assert_int_equal(chmod(path, 0604), 0); /* a mode the umask below would not give */
     struct stat a, b;
     assert_int_equal(stat(path, &a), 0);
     int n0 = count_entries();
@@ -157,8 +158,20 @@ static void test_atomic_write(void **st)
     umask(old);
     assert_int_equal(stat(path, &b), 0);
     assert_true(a.st_ino != b.st_ino);
-    assert_int_equal(b.st_mode & 0777, 0640);
+    assert_int_equal(b.st_mode & 0777, 0604); /* the replaced file's mode, not the umask's */
+    assert_int_equal(b.st_gid, a.st_gid);
     assert_int_equal(count_entries(), n0);
+    /* a new file: the umask's mode */
+    char fresh[128];
+    snprintf(fresh, sizeof fresh, "%s/fresh.model", DIR_);
+    old = umask(027);
+    f = zk_open_atomic("test", fresh, &at);
+    fputs("x\n", f);
+    zk_commit_atomic("test", f, &at);
+    umask(old);
+    assert_int_equal(stat(fresh, &b), 0);
+    assert_int_equal(b.st_mode & 0777, 0640);
+    assert_int_equal(unlink(fresh), 0);
     size_t len;
     char *t = zk_read_file(path, &len, msg, sizeof msg);
     assert_non_null(t);

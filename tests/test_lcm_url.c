@@ -37,6 +37,7 @@ static void test_well_formed(void **st)
         "udpm://224.0.0.1:1?ttl=255", "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304",
         "udpm://239.255.76.67:7667?ttl=1?recv_buf_size=1", "udpm://239.255.76.67:7667?", "mpudpm://239.255.76.67:7667",
         "memq://", "file:///tmp/x.log?mode=r", "tcpq://localhost:7700",
+        "mpudpm://239.255.76.67:7667?ttl=0&nports=8", "udpm://239.255.76.67:7667?transmit_only=true",
     };
     char msg[256];
     for (size_t i = 0; i < sizeof good / sizeof *good; i++)
@@ -64,7 +65,9 @@ static void test_malformed(void **st)
         {"udpm://239.255.76.67:7667?ttl=", "ttl '' is not 0-255"},
         {"udpm://239.255.76.67:7667?ttl", "ttl '' is not 0-255"},
         {"udpm://239.255.76.67:7667?ttl=0&recv_buf_size=-1", "recv_buf_size '-1' is not a positive integer"},
-        {"udpm://239.255.76.67:7667?transmit_only=true", "unknown option 'transmit_only'"},
+        {"udpm://239.255.76.67:7667?nports=4", "unknown option 'nports' (udpm takes ttl, recv_buf_size)"},
+        {"mpudpm://239.255.76.67:7667?nports=0", "nports '0' is not 1-65535"},
+        {"mpudpm://239.255.76.67:7667?port=1", "unknown option 'port' (mpudpm takes ttl, recv_buf_size, nports)"},
     };
     char msg[256];
     for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
@@ -76,12 +79,25 @@ static void test_malformed(void **st)
     assert_int_equal(zk_lcm_url_check(NULL, msg, sizeof msg), -1);
 }
 
+/* Which failures are waited for: a network may come, a log file that does
+ * not open will not. */
+static void test_waits(void **st)
+{
+    (void)st;
+    assert_int_equal(zk_lcm_url_waits(ZK_LCM_DEFAULT_URL), 1);
+    assert_int_equal(zk_lcm_url_waits("mpudpm://239.255.76.67:7667"), 1);
+    assert_int_equal(zk_lcm_url_waits("tcpq://localhost:7700"), 1);
+    assert_int_equal(zk_lcm_url_waits("file:///tmp/none.log?mode=r"), 0);
+    assert_int_equal(zk_lcm_url_waits("memq://"), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_resolve),
         cmocka_unit_test(test_well_formed),
         cmocka_unit_test(test_malformed),
+        cmocka_unit_test(test_waits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

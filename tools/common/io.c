@@ -145,7 +145,8 @@ FILE *zk_open_atomic(const char *name, const char *path, zk_atomic_t *a)
     if (strcmp(path, "-") == 0) return stdout;
     struct stat st;
     /* /dev/null, /dev/full, a FIFO: written in place (never renamed over) */
-    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) return zk_open_or_die(name, path);
+    int exists = stat(path, &st) == 0;
+    if (exists && !S_ISREG(st.st_mode)) return zk_open_or_die(name, path);
     char real[PATH_MAX];
     if (realpath(path, real)) snprintf(a->dest, sizeof a->dest, "%s", real); /* a symlink's file */
     const char *slash = strrchr(a->dest, '/');
@@ -157,11 +158,19 @@ FILE *zk_open_atomic(const char *name, const char *path, zk_atomic_t *a)
         if (w < 0 || (size_t)w >= sizeof a->tmp) zk_opt_die(name, "cannot write %s: path too long", path);
         int fd = open(a->tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
         if (fd < 0 && errno == EEXIST) continue;
+        if (fd >= 0 && exists) {
+            /* the file that replaces it keeps its mode and, where the
+             * writer may, its group (a cell's group-readable model stays
+             * readable to zkd's group) */
+            if (fchmod(fd, st.st_mode & 07777) != 0) { /* keeps the umask's mode */ }
+            if (fchown(fd, (uid_t)-1, st.st_gid) != 0) { /* not a member of it: the writer's group */ }
+        }
         FILE *f = fd < 0 ? NULL : fdopen(fd, "w");
         if (f) return f;
         int e = errno;
         if (fd >= 0) { close(fd); unlink(a->tmp); }
-        zk_opt_die(name, "cannot write %s: %s", path, strerror(e));
+        zk_opt_die(name, "cannot write %s: %s (the file is replaced atomically: a temporary file in its "
+                         "directory, then a rename, so the directory must be writable)", path, strerror(e));
     }
     zk_opt_die(name, "cannot write %s: no free temporary name like %s", path, a->tmp);
     return NULL;

@@ -65,8 +65,8 @@ static int zk__udpm_network(const char *net, size_t n, const char *url, char *ms
     return 0;
 }
 
-/* One KEY=VALUE of a udpm URL. */
-static int zk__udpm_arg(const char *kv, size_t n, const char *url, char *msg, size_t cap)
+/* One KEY=VALUE of a udpm (mpudpm: nports too) URL. */
+static int zk__udpm_arg(const char *kv, size_t n, int mp, const char *url, char *msg, size_t cap)
 {
     const char *eq = memchr(kv, '=', n);
     size_t klen = eq ? (size_t)(eq - kv) : n;
@@ -82,9 +82,21 @@ static int zk__udpm_arg(const char *kv, size_t n, const char *url, char *msg, si
         snprintf(msg, cap, "LCM URL '%s': recv_buf_size '%.*s' is not a positive integer", url, (int)vlen, v);
         return -1;
     }
-    snprintf(msg, cap, "LCM URL '%s': unknown option '%.*s' (udpm takes ttl and recv_buf_size)", url, (int)klen,
-             kv);
+    if (mp && klen == 6 && memcmp(kv, "nports", 6) == 0) {
+        if (zk__int(v, vlen, 1, 65535) == 0) return 0;
+        snprintf(msg, cap, "LCM URL '%s': nports '%.*s' is not 1-65535", url, (int)vlen, v);
+        return -1;
+    }
+    /* obsolete: LCM warns and ignores it */
+    if (klen == 13 && memcmp(kv, "transmit_only", 13) == 0) return 0;
+    snprintf(msg, cap, "LCM URL '%s': unknown option '%.*s' (%s takes ttl, recv_buf_size%s)", url, (int)klen, kv,
+             mp ? "mpudpm" : "udpm", mp ? ", nports" : "");
     return -1;
+}
+
+int zk_lcm_url_waits(const char *url)
+{
+    return strncmp(url, "udpm://", 7) == 0 || strncmp(url, "mpudpm://", 9) == 0 || strncmp(url, "tcpq://", 7) == 0;
 }
 
 int zk_lcm_url_check(const char *url, char *msg, size_t cap)
@@ -113,7 +125,7 @@ int zk_lcm_url_check(const char *url, char *msg, size_t cap)
     while (*p) {
         p++;
         size_t n = strcspn(p, "?&");
-        if (n && zk__udpm_arg(p, n, url, msg, cap) != 0) return -1;
+        if (n && zk__udpm_arg(p, n, k == 1, url, msg, cap) != 0) return -1;
         p += n;
     }
     return 0;

@@ -22,7 +22,13 @@ const char *zk_lcm_url_resolve(const char *url, const char **from);
  * msg naming the part: PROVIDER://NETWORK[?KEY=VALUE[&...]], providers
  * udpm, mpudpm, memq, file, tcpq; for udpm and mpudpm the network is empty
  * or a multicast IPv4 address (224.0.0.0/4) with an optional port 1-65535,
- * and the keys are ttl (0-255) and recv_buf_size (a positive integer). */
+ * and the keys are ttl (0-255), recv_buf_size (a positive integer), for
+ * mpudpm nports (1-65535), and the obsolete transmit_only (LCM ignores it). */
 int zk_lcm_url_check(const char *url, char *msg, size_t cap);
+
+/* 1 when a well-formed url that does not open yet may open later (a
+ * network: udpm, mpudpm, tcpq), 0 when its failure is final (memq, file:
+ * a log file that does not open is a bad option). */
+int zk_lcm_url_waits(const char *url);
 
 #endif

@@ -19,6 +19,7 @@
 #include "lcm/lcm_url.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <lcm/lcm.h>
 #include <pthread.h>
 #include <signal.h>
@@ -28,6 +29,7 @@
 #include <string.h>
 #include <systemd/sd-daemon.h>
 #include <time.h>
+#include <unistd.h>
 
 static volatile sig_atomic_t zkd_stop, zkd_hup;
 
@@ -144,25 +146,53 @@ static void zkd_wait(zk_serve_t *d, double secs)
     }
 }
 
+/* LCM prints a dozen lines of routing advice on stderr each time it cannot
+ * open udpm: kept for the first try, sent to /dev/null for the others, so
+ * the journal gets one line per try (ours). -1: nothing to restore. */
+static int zkd_mute_stderr(void)
+{
+    fflush(stderr);
+    int saved = dup(2), nul = open("/dev/null", O_WRONLY);
+    if (saved < 0 || nul < 0 || dup2(nul, 2) < 0) {
+        if (saved >= 0) close(saved);
+        saved = -1;
+    }
+    if (nul >= 0) close(nul);
+    return saved;
+}
+
+static void zkd_unmute_stderr(int saved)
+{
+    if (saved < 0) return;
+    fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+}
+
 /* Opens LCM at url and subscribes, again and again with a capped backoff
  * (0.5 s doubling to 30 s) while the network is not there: at boot the
  * cell interface's multicast route may come after zkd. Each try logs one
  * line and extends systemd's start timeout past the next one. NULL only
- * on a stop signal. */
+ * on a stop signal; a URL whose failure is final (file://, memq://) is a
+ * bad option: exit 2. */
 static lcm_t *zkd_open(zk_serve_t *d, const char *url)
 {
     double delay = 0.5;
     for (long tries = 1; !zkd_stop; tries++) {
+        int muted = tries > 1 ? zkd_mute_stderr() : -1;
         lcm_t *lcm = lcm_create(url);
         const char *what = "cannot open LCM";
+        int subscribed = lcm && zk_serve_subscribe(d, lcm) == 0;
+        zkd_unmute_stderr(muted);
+        if (subscribed) {
+            if (tries > 1) zk_serve_log(d, ZK_LOG_INFO, "LCM at %s opened on try %ld", url, tries);
+            return lcm;
+        }
         if (lcm) {
-            if (zk_serve_subscribe(d, lcm) == 0) {
-                if (tries > 1) zk_serve_log(d, ZK_LOG_INFO, "LCM at %s opened on try %ld", url, tries);
-                return lcm;
-            }
             what = "cannot subscribe (join the multicast group)";
             lcm_destroy(lcm);
         }
+        if (!zk_lcm_url_waits(url)) zkd_die("%s at '%s'", what, url);
         zk_serve_log(d, ZK_LOG_WARN, "%s at %s (try %ld: no route to the group yet?); trying again in %.1f s",
                      what, url, tries, delay);
         sd_notifyf(0, "EXTEND_TIMEOUT_USEC=%llu\nSTATUS=waiting for the network: %s at %s (try %ld)",
