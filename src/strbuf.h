@@ -18,7 +18,8 @@ void zk__sb_str(zk__sb_t *sb, const char *s);
 void zk__sb_strn(zk__sb_t *sb, const char *s, size_t n);
 void zk__sb_int(zk__sb_t *sb, long v);
 void zk__sb_num(zk__sb_t *sb, double v); /* like %.6g */
-/* The shortest of %.15g, %.16g, %.17g that reads back to v (-0 as 0): a
+/* The shortest of %.15g, %.16g, %.17g that reads back to v (zero, the
+ * infinities and NaN as zk__sb_num prints them): a
  * value named beside a bound it fails, so it is visibly on its wrong side. */
 void zk__sb_exact(zk__sb_t *sb, double v);
 
