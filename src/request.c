@@ -76,26 +76,43 @@ static void zk__range_exact(zk__sb_t *sb, double lo, double hi)
     zk__sb_str(sb, "]");
 }
 
+/* The settings' field names, by zk_setting_field. */
+static const char *const zk__setting_name[ZK_SETTING_NFIELDS] = {
+    "", "extaxis_bounds", "criteria_coefficients", "max_feval", "interpolation_points",
+    "time_limit_s", "cond_mode", "exact_intervals", "clearance_margin"};
+
+/* zk__bad for a setting, recording where it failed in *f (f may be NULL:
+ * validation). The field names are ASCII, so a later cut of the message
+ * never goes below f->rule. */
+static zk_status zk__bad_setting(zk__sb_t *sb, zk_setting_fault_t *f, zk_status st, zk_setting_field field,
+                                 int idx)
+{
+    zk__bad(sb, st, zk__setting_name[field], idx);
+    if (f) *f = (zk_setting_fault_t){field, idx, sb->len};
+    return st;
+}
+
 /* extaxis_bounds; m NULL: without the track limits. */
-static zk_status zk__check_bounds(zk__sb_t *sb, const zk_request_t *r, const zk_model_t *m)
+static zk_status zk__check_bounds(zk__sb_t *sb, zk_setting_fault_t *f, const zk_request_t *r,
+                                  const zk_model_t *m)
 {
     zk_status st;
     if (!r->has_bounds) return ZK_OK;
     double lo = r->bounds[0], hi = r->bounds[1];
     if (!isfinite(lo) || !isfinite(hi)) {
-        st = zk__bad(sb, ZK_ENONFINITE, "extaxis_bounds", -1);
+        st = zk__bad_setting(sb, f, ZK_ENONFINITE, ZK_SETTING_BOUNDS, -1);
         zk__sb_str(sb, "non-finite number");
         return st;
     }
     if (!(lo < hi)) {
-        st = zk__bad(sb, ZK_ERANGE, "extaxis_bounds", -1);
+        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_BOUNDS, -1);
         zk__range_exact(sb, lo, hi);
         zk__sb_str(sb, lo == hi ? " is empty" : " is inverted");
         return st;
     }
     const zk_joint_t *tr = m ? &m->joint[0] : NULL;
     if (tr && (lo < tr->min || hi > tr->max)) {
-        st = zk__bad(sb, ZK_ERANGE, "extaxis_bounds", -1);
+        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_BOUNDS, -1);
         zk__range_exact(sb, lo, hi);
         zk__sb_str(sb, " outside the track limits ");
         zk__range(sb, tr->min, tr->max);
@@ -106,19 +123,19 @@ static zk_status zk__check_bounds(zk__sb_t *sb, const zk_request_t *r, const zk_
 
 /* criteria_coefficients: each in [0, ZK_MAX_WEIGHT], not all zero (the
  * sixth counts with obstacles only, SPEC 10.3). */
-static zk_status zk__check_weights(zk__sb_t *sb, const zk_request_t *r)
+static zk_status zk__check_weights(zk__sb_t *sb, zk_setting_fault_t *f, const zk_request_t *r)
 {
     zk_status st;
     double wsum = 0;
     for (int j = 0; j < ZK_NCRIT; j++) {
         double w = r->weights[j];
         if (!isfinite(w)) {
-            st = zk__bad(sb, ZK_ENONFINITE, "criteria_coefficients", j);
+            st = zk__bad_setting(sb, f, ZK_ENONFINITE, ZK_SETTING_WEIGHTS, j);
             zk__sb_str(sb, "non-finite number");
             return st;
         }
         if (!(w >= 0 && w <= ZK_MAX_WEIGHT)) {
-            st = zk__bad(sb, ZK_ERANGE, "criteria_coefficients", j);
+            st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_WEIGHTS, j);
             zk__sb_exact(sb, w);
             zk__sb_str(sb, " outside ");
             zk__range(sb, 0, ZK_MAX_WEIGHT);
@@ -127,8 +144,11 @@ static zk_status zk__check_weights(zk__sb_t *sb, const zk_request_t *r)
         if (j != ZK_CRIT_CLEARANCE || r->n_obstacles > 0) wsum += w;
     }
     if (!(wsum > 0)) {
-        st = zk__bad(sb, ZK_ERANGE, "criteria_coefficients", -1);
+        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_WEIGHTS, -1);
         zk__sb_str(sb, "all zero");
+        /* a sixth weight given alone: say why it is not enough */
+        if (r->n_obstacles == 0 && r->weights[ZK_CRIT_CLEARANCE] > 0)
+            zk__sb_str(sb, " (the sixth counts only with obstacles)");
         return st;
     }
     return ZK_OK;
@@ -136,18 +156,18 @@ static zk_status zk__check_weights(zk__sb_t *sb, const zk_request_t *r)
 
 /* max_feval, interpolation_points, time_limit_s, cond_mode,
  * exact_intervals. */
-static zk_status zk__check_budgets(zk__sb_t *sb, const zk_request_t *r)
+static zk_status zk__check_budgets(zk__sb_t *sb, zk_setting_fault_t *f, const zk_request_t *r)
 {
     zk_status st;
     if (r->max_feval < 1 || r->max_feval > ZK_MAX_FEVAL) {
-        st = zk__bad(sb, ZK_ERANGE, "max_feval", -1);
+        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_MAX_FEVAL, -1);
         zk__sb_int(sb, r->max_feval);
         zk__sb_str(sb, r->max_feval < 1 ? " must be >= 1" : " exceeds the maximum ");
         if (r->max_feval >= 1) zk__sb_int(sb, ZK_MAX_FEVAL);
         return st;
     }
     if (r->interpolation_points < 0 || r->interpolation_points > ZK_MAX_INTERP) {
-        st = zk__bad(sb, ZK_ERANGE, "interpolation_points", -1);
+        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_INTERP, -1);
         zk__sb_int(sb, r->interpolation_points);
         zk__sb_str(sb, " outside [0, ");
         zk__sb_int(sb, ZK_MAX_INTERP);
@@ -155,12 +175,12 @@ static zk_status zk__check_budgets(zk__sb_t *sb, const zk_request_t *r)
         return st;
     }
     if (!isfinite(r->time_limit_s)) {
-        st = zk__bad(sb, ZK_ENONFINITE, "time_limit_s", -1);
+        st = zk__bad_setting(sb, f, ZK_ENONFINITE, ZK_SETTING_TIME_LIMIT, -1);
         zk__sb_str(sb, "non-finite number");
         return st;
     }
     if (!(r->time_limit_s > 0) || r->time_limit_s > ZK_MAX_TIME_S) {
-        st = zk__bad(sb, ZK_ERANGE, "time_limit_s", -1);
+        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_TIME_LIMIT, -1);
         zk__sb_exact(sb, r->time_limit_s);
         zk__sb_str(sb, " outside (0, ");
         zk__sb_num(sb, ZK_MAX_TIME_S);
@@ -168,13 +188,13 @@ static zk_status zk__check_budgets(zk__sb_t *sb, const zk_request_t *r)
         return st;
     }
     if (r->cond_mode != ZK_COND_ROWS && r->cond_mode != ZK_COND_WRIST) {
-        st = zk__bad(sb, ZK_ERANGE, "cond_mode", -1);
+        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_COND_MODE, -1);
         zk__sb_int(sb, (int)r->cond_mode);
         zk__sb_str(sb, " is not rows (0) or wrist (1)");
         return st;
     }
     if (r->exact_intervals != 0 && r->exact_intervals != 1) {
-        st = zk__bad(sb, ZK_ERANGE, "exact_intervals", -1);
+        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_EXACT, -1);
         zk__sb_int(sb, r->exact_intervals);
         zk__sb_str(sb, " is not true (1) or false (0)");
         return st;
@@ -182,16 +202,16 @@ static zk_status zk__check_budgets(zk__sb_t *sb, const zk_request_t *r)
     return ZK_OK;
 }
 
-static zk_status zk__check_margin(zk__sb_t *sb, const zk_request_t *r)
+static zk_status zk__check_margin(zk__sb_t *sb, zk_setting_fault_t *f, const zk_request_t *r)
 {
     zk_status st;
     if (!isfinite(r->clearance_margin)) {
-        st = zk__bad(sb, ZK_ENONFINITE, "clearance_margin", -1);
+        st = zk__bad_setting(sb, f, ZK_ENONFINITE, ZK_SETTING_MARGIN, -1);
         zk__sb_str(sb, "non-finite number");
         return st;
     }
     if (!(r->clearance_margin >= 0 && r->clearance_margin <= ZK_MAX_CLEARANCE_MARGIN)) {
-        st = zk__bad(sb, ZK_ERANGE, "clearance_margin", -1);
+        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_MARGIN, -1);
         zk__sb_exact(sb, r->clearance_margin);
         zk__sb_str(sb, " m outside ");
         zk__range(sb, 0, ZK_MAX_CLEARANCE_MARGIN);
@@ -200,19 +220,26 @@ static zk_status zk__check_margin(zk__sb_t *sb, const zk_request_t *r)
     return ZK_OK;
 }
 
-zk_status zk_request_check_settings(const zk_request_t *r, const zk_model_t *m, char *msg, size_t msglen)
+zk_status zk_request_check_settings_at(const zk_request_t *r, const zk_model_t *m, zk_setting_fault_t *fault,
+                                       char *msg, size_t msglen)
 {
     zk__sb_t sb;
     zk__sb_init(&sb, msg, msglen);
+    if (fault) *fault = (zk_setting_fault_t){ZK_SETTING_NONE, -1, 0};
     if (!r || (m && !zk_model_ready(m))) {
         zk__sb_str(&sb, "request: NULL or model not validated");
         return ZK_EINVAL;
     }
-    zk_status st = zk__check_bounds(&sb, r, m);
-    if (!st) st = zk__check_weights(&sb, r);
-    if (!st) st = zk__check_budgets(&sb, r);
-    if (!st) st = zk__check_margin(&sb, r);
+    zk_status st = zk__check_bounds(&sb, fault, r, m);
+    if (!st) st = zk__check_weights(&sb, fault, r);
+    if (!st) st = zk__check_budgets(&sb, fault, r);
+    if (!st) st = zk__check_margin(&sb, fault, r);
     return st;
+}
+
+zk_status zk_request_check_settings(const zk_request_t *r, const zk_model_t *m, char *msg, size_t msglen)
+{
+    return zk_request_check_settings_at(r, m, NULL, msg, msglen);
 }
 
 zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
@@ -336,7 +363,7 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         zk__range(&sb, tr->min, tr->max);
         return st;
     }
-    st = zk__check_bounds(&sb, r, m);
+    st = zk__check_bounds(&sb, NULL, r, m);
     if (st) return st;
     /* the seed */
     if (r->start_from_joints && !r->has_seed) {
@@ -372,7 +399,7 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         }
     }
     /* weights and speeds */
-    st = zk__check_weights(&sb, r);
+    st = zk__check_weights(&sb, NULL, r);
     if (st) return st;
     for (int i = 0; i < ZK_NJ; i++) {
         if (!isfinite(r->speeds[i])) {
@@ -389,7 +416,7 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         }
     }
     /* budgets */
-    st = zk__check_budgets(&sb, r);
+    st = zk__check_budgets(&sb, NULL, r);
     if (st) return st;
     /* obstacles and the margin (SPEC 10.2-10.3) */
     if (r->n_obstacles < 0 || r->n_obstacles > ZK_MAX_OBSTACLES) {
@@ -413,7 +440,7 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
         for (int i = 0; i < 4; i++) q[i] /= n;
     }
-    st = zk__check_margin(&sb, r);
+    st = zk__check_margin(&sb, NULL, r);
     if (st) return st;
     /* the start must have joints (checks the seed's reproduction) */
     double q7[ZK_NJ];

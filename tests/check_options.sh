@@ -105,12 +105,21 @@ badnum "wall --step ' 0.1' (no blanks)" "--step: ' 0.1'" $ZK wall --step " 0.1"
 # printed one "criteria_coefficients: all zero" line per cycle, then
 # blamed reach)
 opt_refused() { ZK_EXPECT_QUIET=1 expect_error "refused as an option: $1" 2 "zk wall: $2" "${@:3}"; }
-opt_refused "wall --weights 0,0,0,0,0" "--weights: all zero" $ZK wall --weights 0,0,0,0,0 --rows 1-1
+# five weights: the sixth is 1 (the default), so the library says why
+opt_refused "wall --weights 0,0,0,0,0" "--weights: all zero (the sixth counts only with obstacles)" \
+    $ZK wall --weights 0,0,0,0,0 --rows 1-1
 opt_refused "wall --weights 1e7,1,1,1,1" "--weights: w1: 10000000 outside [0, 1e+06]" $ZK wall --weights 1e7,1,1,1,1 --rows 1-1
-opt_refused "wall --weights 0,0,0,0,0,1 (no obstacles: the sixth weighs nothing)" "--weights: all zero" \
-    $ZK wall --weights 0,0,0,0,0,1 --rows 1-1
+# the sixth alone without obstacles: the message says why it is not enough
+opt_refused "wall --weights 0,0,0,0,0,1 (no obstacles: the sixth weighs nothing)" \
+    "--weights: all zero (the sixth counts only with obstacles)" $ZK wall --weights 0,0,0,0,0,1 --rows 1-1
 opt_refused "wall --obstacles --weights 0,0,0,0,0,1 (run a has no obstacles)" \
-    "--weights: all zero (run a, without obstacles)" $ZK wall --obstacles --weights 0,0,0,0,0,1 --rows 1-1
+    "--weights: all zero (the sixth counts only with obstacles) (run a, without obstacles)" \
+    $ZK wall --obstacles --weights 0,0,0,0,0,1 --rows 1-1
+# six zero weights: nothing to explain, the line is just "all zero"
+$ZK wall --weights 0,0,0,0,0,0 --rows 1-1 > /dev/null 2> "$tmp/e"
+[ $? -eq 2 ] && [ "$(cat "$tmp/e")" = "zk wall: --weights: all zero" ] &&
+    ok "wall --weights 0,0,0,0,0,0: exactly 'all zero'" ||
+    no "wall --weights 0,0,0,0,0,0: exactly 'all zero' (stderr: $(head -c 300 "$tmp/e"))"
 opt_refused "wall --bounds 1,-1" "--bounds: [1, -1] is inverted" $ZK wall --bounds 1,-1 --rows 1-1
 opt_refused "wall --bounds -5,5 (beyond the track limits)" "--bounds: [-5, 5] outside the track limits [" \
     $ZK wall --bounds -5,5 --rows 1-1

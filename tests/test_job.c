@@ -110,7 +110,7 @@ static void test_errors(void **st)
          * weight counts only with obstacles; values past a bound visibly
          * past it */
         {"{}", P2, ", \"request\": {\"criteria_coefficients\": [0, 0, 0, 0, 0, 1], \"obstacles\": false}",
-         "request.criteria_coefficients: all zero"},
+         "request.criteria_coefficients: all zero (the sixth counts only with obstacles)"},
         {"{}", P2, ", \"request\": {\"criteria_coefficients\": [1e7, 1, 1, 1, 1]}",
          "request.criteria_coefficients[0]: 10000000 outside [0, 1e+06]"},
         {"{}", P2, ", \"request\": {\"clearance_margin\": 1.0000001}",

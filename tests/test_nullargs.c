@@ -101,6 +101,15 @@ static void test_model_request_optimize(void **st)
     assert_int_equal(zk_request_validate(&r, NULL, msg, sizeof msg), ZK_EINVAL);
     assert_int_equal(zk_request_check_settings(NULL, &M, msg, sizeof msg), ZK_EINVAL);
     assert_int_equal(zk_request_check_settings(&r, NULL, NULL, 0), ZK_OK); /* defaults; NULL msg */
+    zk_setting_fault_t fault;
+    assert_int_equal(zk_request_check_settings_at(NULL, &M, &fault, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(fault.field, ZK_SETTING_NONE);
+    assert_int_equal(zk_request_check_settings_at(&r, NULL, NULL, NULL, 0), ZK_OK); /* NULL fault, NULL msg */
+    r.max_feval = 0;
+    assert_int_equal(zk_request_check_settings_at(&r, NULL, &fault, NULL, 0), ZK_ERANGE);
+    assert_int_equal(fault.field, ZK_SETTING_MAX_FEVAL);
+    assert_int_equal(fault.rule, 0); /* no message: the rule at its start */
+    r.max_feval = 50;
     assert_int_equal(zk_request_start(NULL, &M, q7, msg, sizeof msg), ZK_EINVAL);
     assert_int_equal(zk_request_start(&r, NULL, q7, msg, sizeof msg), ZK_EINVAL);
     assert_int_equal(zk_request_start(&r, &M, NULL, msg, sizeof msg), ZK_EINVAL);

@@ -265,7 +265,7 @@ static void test_obstacles(void **st)
     b.weights[5] = 1;
     assert_int_equal(zk_request_validate(&b, &M, msg, sizeof msg), ZK_OK);
     b.n_obstacles = 0;
-    expect_msg(&b, ZK_ERANGE, "criteria_coefficients: all zero");
+    expect_msg(&b, ZK_ERANGE, "criteria_coefficients: all zero (the sixth counts only with obstacles)");
 }
 
 /* printf's shortest round trip (tools/common/fmt.c's rule) */
@@ -361,7 +361,7 @@ static void test_check_settings(void **st)
     assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_OK);
     for (int j = 0; j < 5; j++) r.weights[j] = 0;
     assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_ERANGE);
-    assert_string_equal(msg, "criteria_coefficients: all zero");
+    assert_string_equal(msg, "criteria_coefficients: all zero (the sixth counts only with obstacles)");
     r.n_obstacles = 1; /* the sixth counts with obstacles */
     assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_OK);
     r.weights[0] = 1e7;
@@ -384,6 +384,91 @@ static void test_check_settings(void **st)
     r.clearance_margin = 2;
     assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_ERANGE);
     assert_string_equal(msg, "clearance_margin: 2 m outside [0, 1]");
+}
+
+/* issue 19: "all zero" says why when only the sixth weight is set and
+ * there are no obstacles; not when the sixth is zero too. */
+static void test_all_zero_sixth(void **st)
+{
+    (void)st;
+    char msg[ZK_MSG_MAX];
+    zk_request_t r;
+    zk_request_defaults(&r, NULL);
+    for (int j = 0; j < 5; j++) r.weights[j] = 0;
+    r.weights[5] = 2;
+    assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_ERANGE);
+    assert_string_equal(msg, "criteria_coefficients: all zero (the sixth counts only with obstacles)");
+    r.weights[5] = 0;
+    assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_ERANGE);
+    assert_string_equal(msg, "criteria_coefficients: all zero");
+    r.n_obstacles = 1; /* the sixth counts, but is zero */
+    assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_ERANGE);
+    assert_string_equal(msg, "criteria_coefficients: all zero");
+    r.weights[5] = 2;
+    assert_int_equal(zk_request_check_settings(&r, NULL, msg, sizeof msg), ZK_OK);
+}
+
+/* issue 19: where a settings check failed, as data (tools name their
+ * options from it, never from the message's text). */
+static void test_setting_fault(void **st)
+{
+    (void)st;
+    char msg[ZK_MSG_MAX];
+    zk_setting_fault_t f = {ZK_SETTING_MARGIN, 7, 9};
+    zk_request_t r;
+    zk_request_defaults(&r, NULL);
+    assert_int_equal(zk_request_check_settings_at(&r, NULL, &f, msg, sizeof msg), ZK_OK);
+    assert_int_equal(f.field, ZK_SETTING_NONE);
+    assert_int_equal(f.index, -1);
+    assert_int_equal(f.rule, 0);
+    r.weights[3] = 1e7;
+    assert_int_equal(zk_request_check_settings_at(&r, NULL, &f, msg, sizeof msg), ZK_ERANGE);
+    assert_int_equal(f.field, ZK_SETTING_WEIGHTS);
+    assert_int_equal(f.index, 3);
+    assert_string_equal(msg + f.rule, "10000000 outside [0, 1e+06]");
+    for (int j = 0; j < ZK_NCRIT; j++) r.weights[j] = 0;
+    assert_int_equal(zk_request_check_settings_at(&r, NULL, &f, msg, sizeof msg), ZK_ERANGE);
+    assert_int_equal(f.field, ZK_SETTING_WEIGHTS);
+    assert_int_equal(f.index, -1);
+    assert_string_equal(msg + f.rule, "all zero");
+    zk_request_defaults(&r, NULL);
+    r.has_bounds = 1, r.bounds[0] = -5, r.bounds[1] = 5;
+    assert_int_equal(zk_request_check_settings_at(&r, &M, &f, msg, sizeof msg), ZK_ERANGE);
+    assert_int_equal(f.field, ZK_SETTING_BOUNDS);
+    assert_int_equal(f.index, -1);
+    assert_int_equal(strncmp(msg + f.rule, "[-5, 5] outside the track limits", 32), 0);
+    /* one field per rule, in the order they are checked */
+    const struct {
+        zk_setting_field field;
+        const char *rule;
+    } want[] = {{ZK_SETTING_MAX_FEVAL, "0 must be >= 1"},
+                {ZK_SETTING_INTERP, "33 outside [0, 32]"},
+                {ZK_SETTING_TIME_LIMIT, "non-finite number"},
+                {ZK_SETTING_COND_MODE, "7 is not rows (0) or wrist (1)"},
+                {ZK_SETTING_EXACT, "2 is not true (1) or false (0)"},
+                {ZK_SETTING_MARGIN, "2 m outside [0, 1]"}};
+    for (int k = 0; k < 6; k++) {
+        zk_request_defaults(&r, NULL);
+        r.max_feval = k == 0 ? 0 : 50;
+        r.interpolation_points = k == 1 ? 33 : 5;
+        r.time_limit_s = k == 2 ? NAN : 15;
+        r.cond_mode = k == 3 ? (zk_cond_mode)7 : ZK_COND_ROWS;
+        r.exact_intervals = k == 4 ? 2 : 0;
+        r.clearance_margin = k == 5 ? 2 : 0;
+        assert_int_not_equal(zk_request_check_settings_at(&r, NULL, &f, msg, sizeof msg), ZK_OK);
+        assert_int_equal(f.field, want[k].field);
+        assert_int_equal(f.index, -1);
+        assert_string_equal(msg + f.rule, want[k].rule);
+    }
+    /* a message cut short: the rule's offset stays within it */
+    char small[20];
+    assert_int_equal(zk_request_check_settings_at(&r, NULL, &f, small, sizeof small), ZK_ERANGE);
+    assert_int_equal(f.field, ZK_SETTING_MARGIN);
+    assert_true(f.rule <= strlen(small));
+    /* NULL request: no field */
+    f.field = ZK_SETTING_MARGIN;
+    assert_int_equal(zk_request_check_settings_at(NULL, NULL, &f, msg, sizeof msg), ZK_EINVAL);
+    assert_int_equal(f.field, ZK_SETTING_NONE);
 }
 
 /* NULL arguments are ZK_EINVAL with a message, never a crash. */
@@ -490,6 +575,8 @@ int main(void)
         cmocka_unit_test(test_value_past_bound),
         cmocka_unit_test(test_exact_numbers),
         cmocka_unit_test(test_check_settings),
+        cmocka_unit_test(test_all_zero_sixth),
+        cmocka_unit_test(test_setting_fault),
         cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_start_from_joints),
     };

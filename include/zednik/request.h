@@ -111,9 +111,38 @@ zk_status zk_request_validate(zk_request_t *req, const zk_model_t *m, char *msg,
  * exact_intervals and clearance_margin. Tools check their options and job
  * settings with it once, before building any request from them. msg
  * names the field as validation does ("criteria_coefficients: all
- * zero"). */
+ * zero"; with weights 1-5 zero, the sixth > 0 and no obstacles
+ * "criteria_coefficients: all zero (the sixth counts only with
+ * obstacles)"). */
 zk_status zk_request_check_settings(const zk_request_t *req, const zk_model_t *m, char *msg,
                                     size_t msglen);
+
+/* The setting a check failed on, so a tool can name its own option for it
+ * without reading the message. */
+typedef enum zk_setting_field {
+    ZK_SETTING_NONE = 0,    /* passed, or req NULL / m not validated */
+    ZK_SETTING_BOUNDS,      /* extaxis_bounds */
+    ZK_SETTING_WEIGHTS,     /* criteria_coefficients */
+    ZK_SETTING_MAX_FEVAL,   /* max_feval */
+    ZK_SETTING_INTERP,      /* interpolation_points */
+    ZK_SETTING_TIME_LIMIT,  /* time_limit_s */
+    ZK_SETTING_COND_MODE,   /* cond_mode */
+    ZK_SETTING_EXACT,       /* exact_intervals */
+    ZK_SETTING_MARGIN,      /* clearance_margin */
+    ZK_SETTING_NFIELDS
+} zk_setting_field;
+
+typedef struct zk_setting_fault_t {
+    zk_setting_field field;
+    int index;  /* the entry (criteria_coefficients[index]); -1: the field as a whole */
+    size_t rule; /* msg + rule is the rule without "field[index]: " ("all zero");
+                  * at most strlen(msg), also when msg was truncated */
+} zk_setting_fault_t;
+
+/* zk_request_check_settings, and where it failed into *fault (may be
+ * NULL; {ZK_SETTING_NONE, -1, 0} on success). The message is the same. */
+zk_status zk_request_check_settings_at(const zk_request_t *req, const zk_model_t *m,
+                                       zk_setting_fault_t *fault, char *msg, size_t msglen);
 
 /* The start joints (SPEC 5.1): the seed when the start is given as
  * joints (start_from_joints), else the seed when given (it must reproduce
