@@ -118,11 +118,13 @@ int zk_job_plan(zk_job_t *j, char *msg, size_t cap);
  * interpolation points, time limit, bounds, margin) into r. */
 void zk_job_settings(const zk_job_t *j, zk_request_t *r);
 
-/* Those settings checked by the library's rule (zk_request_check_settings;
+/* Those settings checked by the library's rule (zk_request_check_settings_at;
  * m NULL: the bounds not against the track limits; with_obstacles: the
  * sixth weight counts). 0, or -1 with msg naming the request's field
- * ("criteria_coefficients: all zero"). */
-int zk_job_check_settings(const zk_job_t *j, const zk_model_t *m, int with_obstacles, char *msg, size_t cap);
+ * ("criteria_coefficients: all zero") and *fault (may be NULL) saying
+ * which field and entry, for a caller that names its own option. */
+int zk_job_check_settings(const zk_job_t *j, const zk_model_t *m, int with_obstacles, zk_setting_fault_t *fault,
+                          char *msg, size_t cap);
 
 /* Releases the plan; j may be parsed again. */
 void zk_job_free(zk_job_t *j);

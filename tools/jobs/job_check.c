@@ -117,7 +117,7 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
     /* settings every request would refuse (bounds beyond the model's track
      * limits): said once, naming the key, by the library's rule */
     char msg[ZK_MSG_MAX];
-    if (zk_job_check_settings(j, m, j->obstacles, msg, sizeof msg)) {
+    if (zk_job_check_settings(j, m, j->obstacles, NULL, msg, sizeof msg)) {
         if (out) fprintf(out, "request.%s\n", msg);
         return 1;
     }

@@ -323,7 +323,7 @@ static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
     /* the request settings by the library's rule (the track limits wait
      * for a model: zk_job_check), refused here naming the key, not once
      * per cycle by validation */
-    if (zk_job_check_settings(j, NULL, j->obstacles, p->msg, p->cap)) {
+    if (zk_job_check_settings(j, NULL, j->obstacles, NULL, p->msg, p->cap)) {
         char why[ZK_MSG_MAX];
         snprintf(why, sizeof why, "%s", p->msg);
         return zk_fail_msg(p->msg, p->cap, "request.%s", why);
@@ -371,14 +371,16 @@ void zk_job_settings(const zk_job_t *j, zk_request_t *r)
     r->clearance_margin = j->clearance_margin;
 }
 
-int zk_job_check_settings(const zk_job_t *j, const zk_model_t *m, int with_obstacles, char *msg, size_t cap)
+int zk_job_check_settings(const zk_job_t *j, const zk_model_t *m, int with_obstacles, zk_setting_fault_t *fault,
+                          char *msg, size_t cap)
 {
+    if (fault) *fault = (zk_setting_fault_t){ZK_SETTING_NONE, -1, 0};
     zk_request_t *r = malloc(sizeof *r);
     if (!r) return zk_fail_msg(msg, cap, "out of memory");
     zk_request_defaults(r, m);
     zk_job_settings(j, r);
     r->n_obstacles = with_obstacles != 0; /* only whether there are any counts */
-    zk_status st = zk_request_check_settings(r, m, msg, cap);
+    zk_status st = zk_request_check_settings_at(r, m, fault, msg, cap);
     free(r);
     return st == ZK_OK ? 0 : -1;
 }

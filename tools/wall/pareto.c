@@ -16,30 +16,24 @@ static const char *const zk__dim_name[ZK_PARETO_DIMS] = {"time", "conditioning",
                                                           "clearance"};
 
 /* Weight v of dimension d by the library's rule for a request's
- * coefficients (zk_request_check_settings), the others 1. */
-static int zk__weight_ok(double v, int d, char *err, size_t errlen)
+ * coefficients (zk_request_check_settings_at), the others 1; r is the
+ * one request the grid's values are checked in (only its weights are
+ * set here). */
+static int zk__weight_ok(zk_request_t *r, double v, int d, char *err, size_t errlen)
 {
-    zk_request_t *r = malloc(sizeof *r);
-    if (!r) {
-        snprintf(err, errlen, "out of memory");
-        return -1;
-    }
-    zk_request_defaults(r, NULL);
     double w[ZK_PARETO_DIMS] = {1, 1, 1, 1};
     w[d] = v;
     zk_pareto_coefficients(w, r->weights);
-    r->n_obstacles = 1; /* the sixth is checked too */
     char msg[ZK_MSG_MAX];
-    zk_status st = zk_request_check_settings(r, NULL, msg, sizeof msg);
-    free(r);
-    if (st == ZK_OK) return 0;
-    const char *rest = strstr(msg, ": ");
-    snprintf(err, errlen, "%s weights: %s", zk__dim_name[d], rest ? rest + 2 : msg);
+    zk_setting_fault_t f;
+    if (zk_request_check_settings_at(r, NULL, &f, msg, sizeof msg) == ZK_OK) return 0;
+    snprintf(err, errlen, "%s weights: %s", zk__dim_name[d], msg + f.rule);
     return -1;
 }
 
 /* One comma list [s, e) into g->v[d]. */
-static int zk__list(const char *s, const char *e, zk_pareto_grid_t *g, int d, char *err, size_t errlen)
+static int zk__list(const char *s, const char *e, zk_pareto_grid_t *g, int d, zk_request_t *r, char *err,
+                    size_t errlen)
 {
     g->n[d] = 0;
     while (s < e) {
@@ -59,7 +53,7 @@ static int zk__list(const char *s, const char *e, zk_pareto_grid_t *g, int d, ch
             snprintf(err, errlen, "%s weights: '%s' is not a number", zk__dim_name[d], tok);
             return -1;
         }
-        if (zk__weight_ok(v, d, err, errlen)) return -1;
+        if (zk__weight_ok(r, v, d, err, errlen)) return -1;
         if (g->n[d] == ZK_PARETO_MAX_VALUES) {
             snprintf(err, errlen, "%s weights: more than %d values", zk__dim_name[d], ZK_PARETO_MAX_VALUES);
             return -1;
@@ -78,15 +72,15 @@ static int zk__list(const char *s, const char *e, zk_pareto_grid_t *g, int d, ch
     return 0;
 }
 
-int zk_pareto_grid_parse(const char *s, zk_pareto_grid_t *g, char *err, size_t errlen)
+/* The grid's lists into g, each value checked in r. */
+static int zk__grid_lists(const char *s, zk_pareto_grid_t *g, zk_request_t *r, char *err, size_t errlen)
 {
-    memset(g, 0, sizeof *g);
     const char *sl = strchr(s, '/');
     if (!sl) { /* one list for the three non-time dimensions */
         g->n[0] = 1;
         g->v[0][0] = 1;
         for (int d = 1; d < ZK_PARETO_DIMS; d++)
-            if (zk__list(s, s + strlen(s), g, d, err, errlen)) return -1;
+            if (zk__list(s, s + strlen(s), g, d, r, err, errlen)) return -1;
         return 0;
     }
     for (int d = 0; d < ZK_PARETO_DIMS; d++) {
@@ -96,10 +90,25 @@ int zk_pareto_grid_parse(const char *s, zk_pareto_grid_t *g, char *err, size_t e
             return -1;
         }
         /* the last list ends the string: a fifth '/' fails as its number */
-        if (zk__list(s, e, g, d, err, errlen)) return -1;
+        if (zk__list(s, e, g, d, r, err, errlen)) return -1;
         s = e + 1;
     }
     return 0;
+}
+
+int zk_pareto_grid_parse(const char *s, zk_pareto_grid_t *g, char *err, size_t errlen)
+{
+    memset(g, 0, sizeof *g);
+    zk_request_t *r = malloc(sizeof *r); /* one for every value */
+    if (!r) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    zk_request_defaults(r, NULL);
+    r->n_obstacles = 1; /* the sixth is checked too */
+    int rc = zk__grid_lists(s, g, r, err, errlen);
+    free(r);
+    return rc;
 }
 
 int zk_pareto_grid_points(const zk_pareto_grid_t *g, int obstacles, double (*w)[ZK_PARETO_DIMS], int max,

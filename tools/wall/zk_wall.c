@@ -589,15 +589,16 @@ static void zk__clearance_study(zk_cli_t *c, zk__study_t *s, const char *json)
     for (int r = 0; r < ZK_CLR_RUNS; r++) free(cs.run[r]);
 }
 
-/* Which options set the request's fields (NULL: the job's key). */
+/* Which option set each request field the library checks (NULL: the
+ * job's key), by zk_setting_field. */
 typedef struct zk__setting_src_t {
-    const char *weights, *max_feval, *interp, *bounds;
+    const char *opt[ZK_SETTING_NFIELDS];
     const char *job; /* the job's name for its own keys */
-    int one_weight;  /* weights is an option for the first weight only */
+    int one_weight;  /* opt[ZK_SETTING_WEIGHTS] sets the first weight only */
 } zk__setting_src_t;
 
 /* The runs' request settings checked once by the library's rule
- * (zk_request_check_settings), before any cycle: weights as the runs
+ * (zk_request_check_settings_at), before any cycle: weights as the runs
  * send them (with_obstacles: the sixth counts). A failure is one line
  * naming the option that set the field ("--weights: all zero",
  * "--weights: w1: 10000000 outside [0, 1e+06]"), else the job's key. */
@@ -605,20 +606,13 @@ static void zk__check_settings(zk_cli_t *c, const zk_job_t *J, int with_obstacle
                                const char *what)
 {
     char msg[ZK_MSG_MAX];
-    if (!zk_job_check_settings(J, &c->model, with_obstacles, msg, sizeof msg)) return;
-    static const char *const field[] = {"criteria_coefficients", "max_feval", "interpolation_points",
-                                        "extaxis_bounds"};
-    const char *opt[] = {src->weights, src->max_feval, src->interp, src->bounds};
-    const char *colon = strstr(msg, ": ");
-    const char *rest = colon ? colon + 2 : msg;
-    for (int f = 0; f < 4; f++) {
-        size_t n = strlen(field[f]);
-        if (!opt[f] || strncmp(msg, field[f], n) || (msg[n] != ':' && msg[n] != '[')) continue;
-        if (msg[n] == '[' && !src->one_weight) /* criteria_coefficients[k]: the option's wK+1 */
-            zk_cli_die(c, "%s: w%d: %s%s", opt[f], atoi(msg + n + 1) + 1, rest, what);
-        zk_cli_die(c, "%s: %s%s", opt[f], rest, what);
-    }
-    zk_cli_die(c, "%s: request.%s%s", src->job, msg, what);
+    zk_setting_fault_t f;
+    if (!zk_job_check_settings(J, &c->model, with_obstacles, &f, msg, sizeof msg)) return;
+    const char *opt = f.field != ZK_SETTING_NONE ? src->opt[f.field] : NULL;
+    if (!opt) zk_cli_die(c, "%s: request.%s%s", src->job, msg, what);
+    if (f.field == ZK_SETTING_WEIGHTS && f.index >= 0 && !src->one_weight) /* entry k: the option's wK+1 */
+        zk_cli_die(c, "%s: w%d: %s%s", opt, f.index + 1, msg + f.rule, what);
+    zk_cli_die(c, "%s: %s%s", opt, msg + f.rule, what);
 }
 
 /* --pareto: one study per weight vector of the grid (tools/wall/pareto.c). */
@@ -660,43 +654,160 @@ static void zk__pareto(zk_cli_t *c, zk__study_t *s, const zk_pareto_grid_t *g, i
     if (csv) zk_close_or_die(c->name, csv, path);
 }
 
+/* zk wall's options (the ones the study itself takes are in zk__study_t). */
+typedef struct zk__wall_opt_t {
+    double weights[ZK_JOB_MAX_WEIGHTS], bounds[2], sweep[16], step;
+    int nweights, max_feval, interp, seen_feval, seen_interp, nbounds, nsweep, prog_c, pareto, obstacles;
+    const char *job, *rows, *json, *slice, *grid;
+    char slice_buf[64];
+} zk__wall_opt_t;
+
+/* The options over the job's request settings. */
+static void zk__apply_options(zk__study_t *s, const zk__wall_opt_t *o)
+{
+    zk_job_t *J = &s->job;
+    if (o->nweights) {
+        memcpy(J->weights, o->weights, sizeof o->weights);
+        J->n_weights = o->nweights;
+    }
+    if (o->seen_feval) J->max_feval = o->max_feval;
+    if (o->seen_interp) J->interpolation_points = o->interp;
+    if (o->nbounds) {
+        J->bounds[0] = o->bounds[0];
+        J->bounds[1] = o->bounds[1];
+    }
+    s->obstacles = o->obstacles || J->obstacles;
+    J->obstacles = s->obstacles; /* the check below counts the obstacles the runs send */
+}
+
+/* The options as options: once, before the job check and any cycle, as
+ * each run sends them (--pareto: the grid into *pgrid, its vectors
+ * replacing the weights; --sweep-time-weight: its values the first). */
+static void zk__check_options(zk_cli_t *c, zk__study_t *s, const zk__wall_opt_t *o, zk_pareto_grid_t *pgrid)
+{
+    zk_job_t *J = &s->job;
+    zk__setting_src_t src = {.opt = {[ZK_SETTING_WEIGHTS] = o->nweights ? "--weights" : NULL,
+                                     [ZK_SETTING_MAX_FEVAL] = o->seen_feval ? "--max-feval" : NULL,
+                                     [ZK_SETTING_INTERP] = o->seen_interp ? "--interp" : NULL,
+                                     [ZK_SETTING_BOUNDS] = o->nbounds ? "--bounds" : NULL},
+                             .job = o->job ? o->job : "the section-8 job"};
+    if (o->pareto) {
+        char err[200];
+        const char *grid = o->grid ? o->grid : ZK_PARETO_DEFAULT_GRID;
+        if (zk_pareto_grid_parse(grid, pgrid, err, sizeof err)) zk_cli_die(c, "--pareto: '%s': %s", grid, err);
+        zk_job_t one = *J;
+        for (int k = 0; k < ZK_JOB_MAX_WEIGHTS; k++) one.weights[k] = 1;
+        zk__check_settings(c, &one, s->obstacles, &src, "");
+        memcpy(J->weights, one.weights, sizeof J->weights); /* for the job check: each run sets its own */
+    } else if (o->nsweep) {
+        /* the others first, then each value with them */
+        zk_job_t one = *J;
+        one.weights[0] = 1;
+        zk__check_settings(c, &one, s->obstacles, &src, "");
+        src.opt[ZK_SETTING_WEIGHTS] = "--sweep-time-weight";
+        src.one_weight = 1;
+        for (int i = 0; i < o->nsweep; i++) {
+            one.weights[0] = o->sweep[i];
+            zk__check_settings(c, &one, s->obstacles, &src, "");
+        }
+        J->weights[0] = o->sweep[0]; /* for the job check: each run sets its own */
+    } else if (o->obstacles) {
+        /* run a without obstacles, b with, c with the sixth weight 0 */
+        zk__check_settings(c, J, 0, &src, " (run a, without obstacles)");
+        zk__check_settings(c, J, 1, &src, "");
+    } else {
+        zk__check_settings(c, J, s->obstacles, &src, "");
+    }
+}
+
+/* --rows into s->row_lo .. row_hi, --slice into sl, and the cycles
+ * --slice and --progress name within those run. */
+static void zk__check_cycles(zk_cli_t *c, zk__study_t *s, const zk__wall_opt_t *o, int sl[3])
+{
+    const zk_job_t *J = &s->job;
+    s->row_lo = 1;
+    s->row_hi = J->rows;
+    if (o->rows) {
+        int ab[2];
+        if (zk__ints(o->rows, '-', 2, 1, J->rows, ab) || ab[0] > ab[1])
+            zk_cli_die(c, "--rows: '%s': want A-B within 1-%d", o->rows, J->rows);
+        s->row_lo = ab[0];
+        s->row_hi = ab[1];
+    }
+    if (o->slice) {
+        if (zk__ints(o->slice, ',', 3, 0, 1000, sl) || sl[0] < 1 || sl[0] > J->n_cycles)
+            zk_cli_die(c, "--slice: '%s': want CYCLE G1 G2 (cycle 1 .. %d, groups from 0)", o->slice, J->n_cycles);
+        if (!s->out_dir) zk_cli_die(c, "--slice needs --out DIR");
+    }
+    if (o->prog_c > J->n_cycles)
+        zk_cli_die(c, "--progress: cycle %d: the job has cycles 1 .. %d", o->prog_c, J->n_cycles);
+    if (o->prog_c && !s->out_dir) zk_cli_die(c, "--progress needs --out DIR");
+    int last = zk__last_cycle(J, s->row_hi);
+    if (sl[0] > last || o->prog_c > last)
+        zk_cli_die(c, "cycle %d is beyond the cycles run (1 .. %d; see --rows)", sl[0] > last ? sl[0] : o->prog_c,
+                   last);
+}
+
+/* --sweep-time-weight: one study per time weight, a table of the totals. */
+static void zk__sweep(zk_cli_t *c, zk__study_t *s, const zk__wall_opt_t *o)
+{
+    zk__sum_t tot;
+    printf("%-8s %9s %9s %8s %8s %8s %10s\n", "w_time", "time_b", "time_o", "change", "cond_t", "cond_r", "loss_o");
+    for (int i = 0; i < o->nsweep; i++) {
+        s->job.weights[0] = o->sweep[i];
+        zk__run(c, s);
+        zk__summary(s, &tot, NULL);
+        printf("%-8g %9.2f %9.2f %+7.1f%% %8.2f %8.2f %10.2f\n", o->sweep[i], tot.time_b, tot.time_o,
+               100 * (tot.time_o - tot.time_b) / tot.time_b, tot.ct, tot.cr, tot.loss_o);
+    }
+}
+
+/* The per-cycle results of the job's cycles, and the output directories. */
+static void zk__study_alloc(zk_cli_t *c, zk__study_t *s)
+{
+    size_t n = (size_t)s->job.n_cycles;
+    s->cyc = calloc(n, sizeof *s->cyc);
+    s->path_opt = calloc(n, sizeof *s->path_opt);
+    s->path_base = calloc(n, sizeof *s->path_base);
+    if (!s->cyc || !s->path_opt || !s->path_base) zk_cli_die(c, "out of memory");
+    if (s->write_dir && mkdir(s->write_dir, 0777) && errno != EEXIST)
+        zk_cli_die(c, "%s: %s", s->write_dir, strerror(errno));
+    if (s->out_dir && mkdir(s->out_dir, 0777) && errno != EEXIST)
+        zk_cli_die(c, "%s: %s", s->out_dir, strerror(errno));
+}
+
 int zk_cmd_wall(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "wall"};
     zk__study_t *s = calloc(1, sizeof *s);
     if (!s) zk_cli_die(&c, "out of memory");
-    double weights[ZK_JOB_MAX_WEIGHTS] = {1, 1, 1, 1, 1, 1}, bounds[2];
-    int nweights = 0, max_feval = 0, interp = 0, seen_feval = 0, seen_interp = 0, nbounds = 0;
-    const char *job = NULL, *rows = NULL, *json = NULL, *slice = NULL;
-    double sweep[16], step = 0.05;
-    int nsweep = 0, prog_c = 0, pareto = 0, obstacles = 0;
-    const char *grid = NULL;
+    zk__wall_opt_t o = {.weights = {1, 1, 1, 1, 1, 1}, .step = 0.05};
     const zk_opt_t opts[] = {
-        ZK_O_STR("--job", &job, "FILE", "the job file (SPEC 11); default the shipped section-8 job"),
-        ZK_O_FLAG("--obstacles", &obstacles, "the cell's obstacles (SPEC 10.4, 11.2): three runs (a: none, b: with "
+        ZK_O_STR("--job", &o.job, "FILE", "the job file (SPEC 11); default the shipped section-8 job"),
+        ZK_O_FLAG("--obstacles", &o.obstacles, "the cell's obstacles (SPEC 10.4, 11.2): three runs (a: none, b: with "
                   "criterion 6, c: it weighted 0) and the clearance report; with --pareto: the grid with them"),
         ZK_O_STR("--lcm-url", &s->lcm_url, "URL", "run the optimizer in a zkd at URL (default: in-process)",
                  .alias = "--lcm"),
-        ZK_O_LIST("--weights", weights, "w1,..,w5[,w6]", "the criteria coefficients (SPEC 5, 10.3); default the job's",
-                  0, 0, 5, ZK_JOB_MAX_WEIGHTS, .count = &nweights),
-        ZK_O_INT("--max-feval", &max_feval, "N", "the optimizer's budget per cycle; default the job's (50)", 1,
-                 ZK_MAX_FEVAL, .seen = &seen_feval),
-        ZK_O_INT("--interp", &interp, "N", "interpolation points per segment; default the job's (5)", 0, ZK_MAX_INTERP,
-                 .seen = &seen_interp),
-        ZK_O_LIST("--bounds", bounds, "lo,hi", "the track bounds; default the job's (-1,1)", 0, 0, 2, 2,
-                  .count = &nbounds),
-        ZK_O_STR("--rows", &rows, "A-B", "report rows A .. B of the job's (the chain runs from 1); default all"),
-        ZK_O_STR("--json", &json, "FILE", "the per-cycle results and the totals as JSON (- for stdout)"),
+        ZK_O_LIST("--weights", o.weights, "w1,..,w5[,w6]", "the criteria coefficients (SPEC 5, 10.3); default the job's",
+                  0, 0, 5, ZK_JOB_MAX_WEIGHTS, .count = &o.nweights),
+        ZK_O_INT("--max-feval", &o.max_feval, "N", "the optimizer's budget per cycle; default the job's (50)", 1,
+                 ZK_MAX_FEVAL, .seen = &o.seen_feval),
+        ZK_O_INT("--interp", &o.interp, "N", "interpolation points per segment; default the job's (5)", 0,
+                 ZK_MAX_INTERP, .seen = &o.seen_interp),
+        ZK_O_LIST("--bounds", o.bounds, "lo,hi", "the track bounds; default the job's (-1,1)", 0, 0, 2, 2,
+                  .count = &o.nbounds),
+        ZK_O_STR("--rows", &o.rows, "A-B", "report rows A .. B of the job's (the chain runs from 1); default all"),
+        ZK_O_STR("--json", &o.json, "FILE", "the per-cycle results and the totals as JSON (- for stdout)"),
         ZK_O_STR("--out", &s->out_dir, "DIR", "cycles.csv and path.csv (and the --slice, --progress files) in DIR"),
         ZK_O_STR("--write-requests", &s->write_dir, "DIR", "each cycle's request as DIR/cycle_NN.json"),
-        ZK_O_LIST("--sweep-time-weight", sweep, "w,w,..", "one study per time weight (up to 16): a table of the totals",
-                  0, ZK_MAX_WEIGHT, 1, 16, .count = &nsweep),
-        ZK_O_STR("--slice", &slice, "CYCLE,G1,G2", "DIR/slice.csv: the loss over two groups' track values (or CYCLE G1 G2)"),
-        ZK_O_DBL("--step", &step, "S", "the --slice grid step; default 0.05", 0.001, 1),
-        ZK_O_INT("--progress", &prog_c, "CYCLE", "DIR/progress.csv: the optimizer's trace for one cycle", 1, 1000000),
-        ZK_O_FLAG("--pareto", &pareto, "one study per weight vector of a grid (--grid, or GRID after --pareto): "
+        ZK_O_LIST("--sweep-time-weight", o.sweep, "w,w,..", "one study per time weight (up to 16): a table of the totals",
+                  0, ZK_MAX_WEIGHT, 1, 16, .count = &o.nsweep),
+        ZK_O_STR("--slice", &o.slice, "CYCLE,G1,G2", "DIR/slice.csv: the loss over two groups' track values (or CYCLE G1 G2)"),
+        ZK_O_DBL("--step", &o.step, "S", "the --slice grid step; default 0.05", 0.001, 1),
+        ZK_O_INT("--progress", &o.prog_c, "CYCLE", "DIR/progress.csv: the optimizer's trace for one cycle", 1, 1000000),
+        ZK_O_FLAG("--pareto", &o.pareto, "one study per weight vector of a grid (--grid, or GRID after --pareto): "
                   "the non-dominated set; DIR/pareto.csv"),
-        ZK_O_STR("--grid", &grid, "T/C/L/K", "the --pareto grid: weight lists for time/conditioning/limit "
+        ZK_O_STR("--grid", &o.grid, "T/C/L/K", "the --pareto grid: weight lists for time/conditioning/limit "
                  "distance/clearance; default " ZK_PARETO_DEFAULT_GRID),
         ZK_O_END};
     zk_cli_parse(&c, argc, argv, NULL,
@@ -706,140 +817,58 @@ int zk_cmd_wall(int argc, char **argv)
                  "baseline rule, per row and in total (a table on stdout). Options override\n"
                  "the job's request settings. --lcm is the old name of --lcm-url.\n", opts);
     /* --slice CYCLE G1 G2 (spaces, as the study was first asked for) or CYCLE,G1,G2 */
-    char slice_buf[64];
-    if (slice && !strchr(slice, ',') && c.npos == 2) {
-        snprintf(slice_buf, sizeof slice_buf, "%s,%s,%s", slice, c.pos[0], c.pos[1]);
-        slice = slice_buf;
+    if (o.slice && !strchr(o.slice, ',') && c.npos == 2) {
+        snprintf(o.slice_buf, sizeof o.slice_buf, "%s,%s,%s", o.slice, c.pos[0], c.pos[1]);
+        o.slice = o.slice_buf;
         c.npos = 0;
     }
     /* --pareto GRID: the grid as the one positional */
-    if (pareto && !grid && c.npos == 1) {
-        grid = c.pos[0];
+    if (o.pareto && !o.grid && c.npos == 1) {
+        o.grid = c.pos[0];
         c.npos = 0;
     }
     if (c.npos) zk_cli_die(&c, "takes no positional arguments (see zk wall --help)");
-    if (grid && !pareto) zk_cli_die(&c, "--grid needs --pareto");
+    if (o.grid && !o.pareto) zk_cli_die(&c, "--grid needs --pareto");
     zk_cli_model(&c);
     char msg[ZK_MSG_MAX];
-    if (job ? zk_job_load(job, &s->job, msg, sizeof msg) : zk_job_section8(&s->job, msg, sizeof msg))
-        zk_cli_die(&c, "%s%s", job ? "" : "the section-8 job: ", msg); /* a file's names it */
+    if (o.job ? zk_job_load(o.job, &s->job, msg, sizeof msg) : zk_job_section8(&s->job, msg, sizeof msg))
+        zk_cli_die(&c, "%s%s", o.job ? "" : "the section-8 job: ", msg); /* a file's names it */
     zk_job_t *J = &s->job;
-    /* the options over the job's request settings */
-    if (nweights) {
-        memcpy(J->weights, weights, sizeof weights);
-        J->n_weights = nweights;
-    }
-    if (seen_feval) J->max_feval = max_feval;
-    if (seen_interp) J->interpolation_points = interp;
-    if (nbounds) {
-        J->bounds[0] = bounds[0];
-        J->bounds[1] = bounds[1];
-    }
-    s->obstacles = obstacles || J->obstacles;
-    J->obstacles = s->obstacles; /* the check below counts the obstacles the runs send */
-    /* the options as options: once, before the job check and any cycle */
-    zk__setting_src_t src = {nweights ? "--weights" : NULL, seen_feval ? "--max-feval" : NULL,
-                             seen_interp ? "--interp" : NULL, nbounds ? "--bounds" : NULL,
-                             job ? job : "the section-8 job", 0};
+    zk__apply_options(s, &o);
     zk_pareto_grid_t pgrid;
-    if (pareto) {
-        char err[200];
-        if (zk_pareto_grid_parse(grid ? grid : ZK_PARETO_DEFAULT_GRID, &pgrid, err, sizeof err))
-            zk_cli_die(&c, "--pareto: '%s': %s", grid ? grid : ZK_PARETO_DEFAULT_GRID, err);
-        /* the grid's vectors replace the weights */
-        zk_job_t one = *J;
-        for (int k = 0; k < ZK_JOB_MAX_WEIGHTS; k++) one.weights[k] = 1;
-        zk__check_settings(&c, &one, s->obstacles, &src, "");
-        memcpy(J->weights, one.weights, sizeof J->weights); /* for the job check: each run sets its own */
-    } else if (nsweep) {
-        /* the sweep's values replace the first weight: the others first,
-         * then each value with them */
-        zk_job_t one = *J;
-        one.weights[0] = 1;
-        zk__check_settings(&c, &one, s->obstacles, &src, "");
-        src.weights = "--sweep-time-weight";
-        src.one_weight = 1;
-        for (int i = 0; i < nsweep; i++) {
-            one.weights[0] = sweep[i];
-            zk__check_settings(&c, &one, s->obstacles, &src, "");
-        }
-        J->weights[0] = sweep[0]; /* for the job check: each run sets its own */
-    } else if (obstacles) {
-        /* run a without obstacles, b with, c with the sixth weight 0 */
-        zk__check_settings(&c, J, 0, &src, " (run a, without obstacles)");
-        zk__check_settings(&c, J, 1, &src, "");
-    } else {
-        zk__check_settings(&c, J, s->obstacles, &src, "");
-    }
-    s->row_lo = 1;
-    s->row_hi = J->rows;
-    if (rows) {
-        int ab[2];
-        if (zk__ints(rows, '-', 2, 1, J->rows, ab) || ab[0] > ab[1])
-            zk_cli_die(&c, "--rows: '%s': want A-B within 1-%d", rows, J->rows);
-        s->row_lo = ab[0];
-        s->row_hi = ab[1];
-    }
+    zk__check_options(&c, s, &o, &pgrid);
     int sl[3] = {0, 0, 0};
-    if (slice) {
-        if (zk__ints(slice, ',', 3, 0, 1000, sl) || sl[0] < 1 || sl[0] > J->n_cycles)
-            zk_cli_die(&c, "--slice: '%s': want CYCLE G1 G2 (cycle 1 .. %d, groups from 0)", slice, J->n_cycles);
-        if (!s->out_dir) zk_cli_die(&c, "--slice needs --out DIR");
-    }
-    if (prog_c > J->n_cycles) zk_cli_die(&c, "--progress: cycle %d: the job has cycles 1 .. %d", prog_c, J->n_cycles);
-    if (prog_c && !s->out_dir) zk_cli_die(&c, "--progress needs --out DIR");
-    int last = zk__last_cycle(J, s->row_hi);
-    if (sl[0] > last || prog_c > last)
-        zk_cli_die(&c, "cycle %d is beyond the cycles run (1 .. %d; see --rows)", sl[0] > last ? sl[0] : prog_c, last);
+    zk__check_cycles(&c, s, &o, sl);
     /* SPEC 11.3 before anything is optimized */
     int bad = zk_job_check(J, &c.model, stderr);
     if (bad) zk_cli_die(&c, "%s: %d poses or groups out of reach (listed above; see zk job check)",
-                        job ? job : "the section-8 job", bad);
-    s->cyc = calloc((size_t)J->n_cycles, sizeof *s->cyc);
-    s->path_opt = calloc((size_t)J->n_cycles, sizeof *s->path_opt);
-    s->path_base = calloc((size_t)J->n_cycles, sizeof *s->path_base);
-    if (!s->cyc || !s->path_opt || !s->path_base) zk_cli_die(&c, "out of memory");
-    if (s->write_dir && mkdir(s->write_dir, 0777) && errno != EEXIST)
-        zk_cli_die(&c, "%s: %s", s->write_dir, strerror(errno));
-    if (s->out_dir && mkdir(s->out_dir, 0777) && errno != EEXIST)
-        zk_cli_die(&c, "%s: %s", s->out_dir, strerror(errno));
-    zk__sum_t tot;
-    if (pareto) {
-        if (nsweep || slice || prog_c || json || s->write_dir)
+                        o.job ? o.job : "the section-8 job", bad);
+    zk__study_alloc(&c, s);
+    if (o.pareto) {
+        if (o.nsweep || o.slice || o.prog_c || o.json || s->write_dir)
             zk_cli_die(&c, "--pareto runs alone (not with --sweep-time-weight, --slice, --progress, --json, --write-requests)");
         zk__pareto(&c, s, &pgrid, s->obstacles);
-        zk__study_free(s);
-        zk_cli_done(&c);
-        return 0;
-    }
-    if (nsweep && obstacles) zk_cli_die(&c, "--obstacles does not go with --sweep-time-weight");
-    if (nsweep) {
-        printf("%-8s %9s %9s %8s %8s %8s %10s\n", "w_time", "time_b", "time_o", "change", "cond_t", "cond_r", "loss_o");
-        for (int i = 0; i < nsweep; i++) {
-            J->weights[0] = sweep[i];
-            zk__run(&c, s);
-            zk__summary(s, &tot, NULL);
-            printf("%-8g %9.2f %9.2f %+7.1f%% %8.2f %8.2f %10.2f\n", sweep[i], tot.time_b, tot.time_o,
-                   100 * (tot.time_o - tot.time_b) / tot.time_b, tot.ct, tot.cr, tot.loss_o);
-        }
-        zk__study_free(s);
-        zk_cli_done(&c);
-        return 0;
-    }
-    if (obstacles) {
-        zk__clearance_study(&c, s, json);
+    } else if (o.nsweep && o.obstacles) {
+        zk_cli_die(&c, "--obstacles does not go with --sweep-time-weight");
+    } else if (o.nsweep) {
+        zk__sweep(&c, s, &o);
     } else {
-        zk__run(&c, s);
-        zk__summary(s, &tot, stdout);
-        /* a job that asks for its obstacles says so under its table */
-        if (s->obstacles)
-            printf("obstacles: each cycle's (SPEC 11.2); least clearance %.4f m baseline, %.4f m optimized\n",
-                   tot.clr_b, tot.clr_o);
-        if (json) zk__write_json(&c, s, &tot, json);
-        if (s->out_dir) zk__write_csv(&c, s);
+        if (o.obstacles) {
+            zk__clearance_study(&c, s, o.json);
+        } else {
+            zk__sum_t tot;
+            zk__run(&c, s);
+            zk__summary(s, &tot, stdout);
+            /* a job that asks for its obstacles says so under its table */
+            if (s->obstacles)
+                printf("obstacles: each cycle's (SPEC 11.2); least clearance %.4f m baseline, %.4f m optimized\n",
+                       tot.clr_b, tot.clr_o);
+            if (o.json) zk__write_json(&c, s, &tot, o.json);
+            if (s->out_dir) zk__write_csv(&c, s);
+        }
+        if (sl[0]) zk__slice(&c, s, sl[0], sl[1], sl[2], o.step);
+        if (o.prog_c) zk__progress_csv(&c, s, o.prog_c);
     }
-    if (sl[0]) zk__slice(&c, s, sl[0], sl[1], sl[2], step);
-    if (prog_c) zk__progress_csv(&c, s, prog_c);
     zk__study_free(s);
     zk_cli_done(&c);
     return 0;
