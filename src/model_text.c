@@ -176,8 +176,8 @@ static zk_status zk__hash_mismatch(zk__parser_t *ps, int line, uint64_t stated, 
     zk__sb_str(&ps->sb, " but its numbers give ");
     zk__sb_hex(&ps->sb, got);
     zk__sb_str(&ps->sb, ": the file was cut short or a number edited; if its numbers are "
-                        "right, delete this line (zk model --model FILE then writes the "
-                        "file with its hash), else write the file again");
+                        "right, delete this line and rewrite it: zk model --model FILE > NEW "
+                        "&& mv NEW FILE; else restore the file (zk calibrate --out writes it again)");
     return ZK_EPARSE;
 }
 

@@ -167,16 +167,32 @@ $ZK genposes --setup="$SETUP" --val-every=0 --out="$tmp/p.csv" 2> /dev/null && [
 badnum "wall --max-feval=5x names the option" "--max-feval: '5x'" $ZK wall --max-feval=5x
 badnum "zkd --model=FILE reaches the loader" "cannot open $tmp/nope.model" $ZKD --model="$tmp/nope.model"
 badnum "zkd --log-level=loud" "--log-level: 'loud'" $ZKD --log-level=loud
-# an LCM provider that does not exist: the URL reached the client, no network
+# an LCM provider that does not exist: the URL reached the URL check (as
+# zkd's, tools/lcm/lcm_url.c), no network
 for form in "--lcm-url=bogus://x" "--lcm bogus://x" "--lcm=bogus://x"; do
     # shellcheck disable=SC2086
     $ZK wall --rows 1-1 $form > /dev/null 2> "$tmp/e"; rc=$?
-    [ "$rc" -eq 2 ] && grep -q "cannot open LCM at 'bogus://x'" "$tmp/e" \
-        && ok "zk wall $form reaches LCM" || no "zk wall $form (exit $rc)"
+    [ "$rc" -eq 2 ] && grep -q "zk wall: --lcm-url: LCM URL 'bogus://x': unknown provider 'bogus'" "$tmp/e" \
+        && ok "zk wall $form reaches the URL check" || no "zk wall $form (exit $rc): $(cat "$tmp/e")"
 done
 $ZK send "$tmp/req.json" --lcm-url=bogus://y > /dev/null 2> "$tmp/e"; rc=$?
-[ "$rc" -eq 2 ] && grep -q "cannot open LCM at 'bogus://y'" "$tmp/e" \
-    && ok "zk send --lcm-url=URL reaches LCM" || no "zk send --lcm-url= (exit $rc)"
+[ "$rc" -eq 2 ] && grep -q "zk send: --lcm-url: LCM URL 'bogus://y': unknown provider 'bogus'" "$tmp/e" \
+    && ok "zk send --lcm-url=URL reaches the URL check" || no "zk send --lcm-url= (exit $rc)"
+# the clients refuse what zkd refuses: a misspelt option would silently
+# send at ttl 0 (LCM only warns), an empty URL would silently be the default
+# (each in a network namespace of its own, no interface up: a check that
+# let one through sends nothing anywhere)
+expect_error "zk send: a misspelt LCM URL option is refused" 2 \
+    "zk send: --lcm-url: LCM URL 'udpm://239.255.76.67:7667?tll=1': unknown option 'tll'" \
+    unshare -n $ZK send "$tmp/req.json" --lcm-url 'udpm://239.255.76.67:7667?tll=1'
+expect_error "zk status: an empty --lcm-url is refused" 2 "zk status: --lcm-url: empty" unshare -n $ZK status --lcm-url ''
+expect_error "zk status: a malformed LCM_DEFAULT_URL is refused, naming it" 2 \
+    "zk status: LCM_DEFAULT_URL: LCM URL 'udpm://1.2.3.4:7667': 1.2.3.4 is not a multicast address" \
+    unshare -n env LCM_DEFAULT_URL='udpm://1.2.3.4:7667' $ZK status
+expect_error "zkd: an empty --lcm-url is refused" 2 "zkd: --lcm-url: empty" unshare -n $ZKD --lcm-url ''
+expect_error "zk wall: a malformed --lcm-url is refused before any cycle" 2 \
+    "zk wall: --lcm-url: LCM URL 'udpm://239.255.76.67:0': port '0' is not 1-65535" \
+    unshare -n $ZK wall --lcm-url 'udpm://239.255.76.67:0'
 
 # ---- positionals -------------------------------------------------------------
 a=$($ZK fk -0.5 0 0 0 0 0 0) && [ -n "$a" ] && ok "a negative positional (-0.5)" || no "fk -0.5"

@@ -130,3 +130,19 @@ int zk_lcm_url_check(const char *url, char *msg, size_t cap)
     }
     return 0;
 }
+
+int zk_lcm_url_option(const char *url, const char **used, const char **from, char *msg, size_t cap)
+{
+    if (url && !url[0]) {
+        snprintf(msg, cap, "--lcm-url: empty (leave the option out for LCM_DEFAULT_URL or LCM's default)");
+        return -1;
+    }
+    const char *f;
+    const char *u = zk_lcm_url_resolve(url, &f);
+    if (used) *used = u;
+    if (from) *from = f;
+    char inner[512];
+    if (zk_lcm_url_check(u, inner, sizeof inner) == 0) return 0;
+    snprintf(msg, cap, "%s: %s", f, inner);
+    return -1;
+}

@@ -26,6 +26,14 @@ const char *zk_lcm_url_resolve(const char *url, const char **from);
  * mpudpm nports (1-65535), and the obsolete transmit_only (LCM ignores it). */
 int zk_lcm_url_check(const char *url, char *msg, size_t cap);
 
+/* The check of an --lcm-url option as every program makes it: url (NULL:
+ * not given) resolved as zk_lcm_url_resolve does and checked; an empty
+ * option is refused (it would silently mean the default). 0, or -1 with
+ * msg naming where the URL came from ("--lcm-url: LCM URL 'X': ...",
+ * "LCM_DEFAULT_URL: ..."). *used (may be NULL) is the URL in use, *from
+ * where it came from. */
+int zk_lcm_url_option(const char *url, const char **used, const char **from, char *msg, size_t cap);
+
 /* 1 when a well-formed url that does not open yet may open later (a
  * network: udpm, mpudpm, tcpq), 0 when its failure is final (memq, file:
  * a log file that does not open is a bad option). */

@@ -17,6 +17,7 @@
 #include "common/json_io.h"
 #include "common/stats.h"
 #include "lcm/lcm_client.h"
+#include "lcm/lcm_url.h"
 
 #include <lcm/lcm.h>
 #include <stdint.h>
@@ -137,6 +138,8 @@ int zk_cmd_send(int argc, char **argv)
                  "defaults (max_joint_speeds) come from FILE, else from the nominal model.\n",
                  opts);
     if (c.npos != 1) zk_cli_die(&c, "want REQUEST.json");
+    char umsg[600];
+    if (zk_lcm_url_option(o.url, NULL, NULL, umsg, sizeof umsg) != 0) zk_cli_die(&c, "%s", umsg);
     if (!id_set) o.id = zk__fresh_id();
     /* request ids id .. id + repeat - 1 must not overflow; LCM channels
      * have at most 63 characters (zkd would answer elsewhere) */

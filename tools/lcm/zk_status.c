@@ -7,6 +7,7 @@
 #include "common/cli.h"
 #include "common/clock.h"
 #include "lcm/lcm_conv.h"
+#include "lcm/lcm_url.h"
 #include "zk/commands.h"
 
 #include <lcm/lcm.h>
@@ -65,7 +66,7 @@ static void zk__print(const zednik_status_t *s, const char *channel)
     printf("  errors:       %lld\n", (long long)s->errors);
     printf("  undecodable:  %lld\n", (long long)s->undecodable);
     printf("  cached:       %lld\n", (long long)s->cached);
-    printf("  dropped:      %lld (the receive queue was full)\n", (long long)s->dropped);
+    printf("  dropped:      %lld (requests that found the receive queue full)\n", (long long)s->dropped);
     printf("  last latency: %.3f ms\n", s->last_latency_s * 1e3);
     printf("  p99 latency:  %.3f ms\n", s->p99_latency_s * 1e3);
     printf("  model:        '%s'\n", s->model_name);
@@ -131,6 +132,8 @@ int zk_cmd_status(int argc, char **argv)
     if (c.npos) zk_cli_die(&c, "takes no positional arguments ('%s')", c.pos[0]);
     if (count_set && !watch) zk_cli_die(&c, "--count: only with --watch");
     if (strlen(channel) > 63) zk_cli_die(&c, "--channel: longer than LCM's 63 characters");
+    char umsg[600];
+    if (zk_lcm_url_option(url, NULL, NULL, umsg, sizeof umsg) != 0) zk_cli_die(&c, "%s", umsg);
     if (c.model_path) zk_cli_model(&c); /* a bad file: exit 2 before waiting */
     lcm_t *lcm = lcm_create(url);
     if (!lcm) zk_cli_die(&c, "cannot open LCM at '%s'", url ? url : "(default)");

@@ -12,6 +12,7 @@
 #include "common/fmt.h"
 #include "common/json_io.h"
 #include "lcm/lcm_client.h"
+#include "lcm/lcm_url.h"
 #include "jobs/job.h"
 #include "wall/pareto.h"
 #include "wall/study_clearance.h"
@@ -685,6 +686,8 @@ static void zk__apply_options(zk__study_t *s, const zk__wall_opt_t *o)
  * replacing the weights; --sweep-time-weight: its values the first). */
 static void zk__check_options(zk_cli_t *c, zk__study_t *s, const zk__wall_opt_t *o, zk_pareto_grid_t *pgrid)
 {
+    char umsg[600];
+    if (s->lcm_url && zk_lcm_url_option(s->lcm_url, NULL, NULL, umsg, sizeof umsg) != 0) zk_cli_die(c, "%s", umsg);
     zk_job_t *J = &s->job;
     zk__setting_src_t src = {.opt = {[ZK_SETTING_WEIGHTS] = o->nweights ? "--weights" : NULL,
                                      [ZK_SETTING_MAX_FEVAL] = o->seen_feval ? "--max-feval" : NULL,

@@ -242,8 +242,7 @@ int main(int argc, char **argv)
         zk_model_nominal(&d.model);
     }
     const char *url_from;
-    url = zk_lcm_url_resolve(url, &url_from);
-    if (zk_lcm_url_check(url, msg, sizeof msg) != 0) zkd_die("%s: %s", url_from, msg);
+    if (zk_lcm_url_option(url, &url, &url_from, msg, sizeof msg) != 0) zkd_die("%s", msg);
     /* a log reader that goes away must not kill the daemon: writes fail
      * with EPIPE instead, and serving goes on */
     signal(SIGPIPE, SIG_IGN);
