@@ -195,6 +195,9 @@ static lcm_t *zkd_open(zk_serve_t *d, const char *url)
         if (!zk_lcm_url_waits(url)) zkd_die("%s at '%s'", what, url);
         zk_serve_log(d, ZK_LOG_WARN, "%s at %s (try %ld: no route to the group yet?); trying again in %.1f s",
                      what, url, tries, delay);
+        if (tries == 1) /* LCM's advice is for a desk (lo); the cell's is the interface's route */
+            zk_serve_log(d, ZK_LOG_WARN, "on a cell the multicast route goes on its interface: ip route add "
+                         "224.0.0.0/4 dev IFACE (ip route get ADDRESS shows the one in use)");
         sd_notifyf(0, "EXTEND_TIMEOUT_USEC=%llu\nSTATUS=waiting for the network: %s at %s (try %ld)",
                    (unsigned long long)((delay + 30) * 1e6), what, url, tries);
         zkd_wait(d, delay);
