@@ -1,10 +1,13 @@
 /* src/intervals.c - track intervals of poses and groups (SPEC 4).
  *
- * For a pose, P's height z = Pz - carriage_height is fixed; the region is a
- * condition on P's horizontal distance r from the S axis only, an interval
- * [r_lo, r_hi] (intersection of the circle bands and the inner boundary).
- * r(t) = sqrt((Px - t)^2 + Py^2) in [r_lo, r_hi] solves for t in closed
- * form: one piece, or two mirrored about Px when r_lo > |Py|. */
+ * Everything is in the track's frame T (origin: frame 0 at q0 = 0, where
+ * the arm's base column stands; x along track_dir; z the S axis): P_T =
+ * (x, y, z), and P in R at track value t is (x - t, y, z - carriage_height).
+ * For a pose, P's height z is fixed; the region is a condition on P's
+ * distance r from the S axis only, an interval [r_lo, r_hi] (intersection
+ * of the circle bands and the inner boundary). r(t) = sqrt((x - t)^2 + y^2)
+ * in [r_lo, r_hi] solves for t in closed form: one piece, or two mirrored
+ * about x when r_lo > |y|. */
 #include "zednik/intervals.h"
 #include "zednik/ik.h"
 #include "request_priv.h"
@@ -33,11 +36,40 @@ static void zk__wrist_of(const zk_model_t *m, const zk_pose_t *pose, double P[3]
     for (int i = 0; i < 3; i++) P[i] = t0.p[i] + m->prep.d6 * t0.R[i][2];
 }
 
+static double zk__dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* A point of W in the track's frame T. T's z is frame 0's z (the S axis)
+ * less its lean along the track (row 0's error terms; zk_model_validate
+ * keeps row 0's alpha at +-90 deg, so it is within the 0.1 rad box), which
+ * the closed form cannot follow; y = z x track_dir. For the nominal model
+ * T is W and every product below is by an exact 0 or 1: P_T == P. */
+static void zk__in_track_frame(const zk_model_t *m, const double P[3], double out[3])
+{
+    const zk_model_prep_t *g = &m->prep;
+    const double *u = g->track_dir;
+    double f[3] = {g->frame0.R[0][2], g->frame0.R[1][2], g->frame0.R[2][2]};
+    double lean = zk__dot3(f, u);
+    for (int i = 0; i < 3; i++) f[i] -= lean * u[i];
+    double n = sqrt(zk__dot3(f, f));
+    for (int i = 0; i < 3; i++) f[i] /= n;
+    double y[3] = {f[1] * u[2] - f[2] * u[1], f[2] * u[0] - f[0] * u[2],
+                   f[0] * u[1] - f[1] * u[0]};
+    double d[3];
+    for (int i = 0; i < 3; i++) d[i] = P[i] - g->frame0.p[i];
+    out[0] = zk__dot3(u, d);
+    out[1] = zk__dot3(y, d);
+    out[2] = zk__dot3(f, d);
+}
+
 int zk_pose_track_set(const zk_model_t *m, const zk_pose_t *pose, double lo, double hi,
                       zk_interval_t out[2])
 {
-    double P[3];
-    zk__wrist_of(m, pose, P);
+    double W[3], P[3];
+    zk__wrist_of(m, pose, W);
+    zk__in_track_frame(m, W, P);
     double z = P[2] - m->carriage_height;
     /* r band from the circles */
     double du = z - ZK__UP_Z, ru2 = ZK__UP_RR - du * du;
@@ -55,7 +87,7 @@ int zk_pose_track_set(const zk_model_t *m, const zk_pose_t *pose, double lo, dou
     double rin = ZK__IN_R - (z >= ZK__IN_Z ? ZK__IN_K_HI : ZK__IN_K_LO) * dz * dz;
     rlo = fmax(rlo, rin);
     if (!(rlo <= rhi)) return 0;
-    /* (Px - t)^2 in [rlo^2 - Py^2, rhi^2 - Py^2] */
+    /* (x - t)^2 in [rlo^2 - y^2, rhi^2 - y^2] */
     double py2 = P[1] * P[1];
     double A = rhi * rhi - py2;
     if (A < 0) return 0;

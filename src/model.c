@@ -248,7 +248,13 @@ zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen)
             const char *f = (i == 9 || i == 10) ? "min/max" : names[i];
             if (zk__model_check(&sb, k, f, vals[i])) return ZK_ERANGE;
         }
-        if (k == 0) continue; /* row 0 enters the IK exactly, any values */
+        /* row 0 enters the IK exactly, any values, but SPEC 4's intervals
+         * need the S axis square to the track (its lean by row 0's error
+         * terms aside) */
+        if (k == 0 && !(fabs(cos(j->alpha)) <= 1e-9))
+            return zk__fail(&sb, ZK_EMODEL, 0, "alpha",
+                            "must be +-pi/2 (the S axis perpendicular to the track, SPEC 4)");
+        if (k == 0) continue;
         if (fabs(zk__wrap(j->theta - zk__pat_theta[k])) > ZK__STRUCT_ANGLE_TOL)
             return zk__fail(&sb, ZK_EMODEL, k, "theta", "not the GP180 structure");
         if (fabs(zk__wrap(j->alpha - zk__pat_alpha[k])) > ZK__STRUCT_ANGLE_TOL)

@@ -1,7 +1,10 @@
 /* tests/test_intervals.c - SPEC 4 track intervals: hand-computed cases for
  * each curve (upper circle, lower circle, inner boundary), an empty
  * intersection, a two-piece pose, bounds narrower than the limits, the
- * exact (IK) refinement, an unreachable pose named as such. */
+ * exact (IK) refinement, an unreachable pose named as such; the track's
+ * frame (SPEC 12.3): world_base shifted or turned about z_W moves or turns
+ * the intervals with it, and exact mode agrees with them as on the nominal
+ * model. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -206,6 +209,217 @@ static void test_unreachable_pose(void **st)
     assert_non_null(strstr(msg, "group_sizes[0]: the group can stand nowhere"));
 }
 
+/* tests/data/brick_cycle.json's poses 1..11 and groups (3, 5, 3) */
+static const double brick_poses[11][7] = {
+    {0.7, -1.0, 1.9, 0, 0.7071067811865476, -0.7071067811865476, 0},
+    {0.95, -1.15, 1.45, 0, 0.7071067811865476, -0.7071067811865476, 0},
+    {1.3, -1.0, 1.9, 0, 0.7071067811865476, -0.7071067811865476, 0},
+    {2.2, -0.4, 1.35, 0, 1, 0, 0}, {2.2, 0.4, 1.35, 0, 1, 0, 0},
+    {2.2, -0.4, 1.35, 0, 1, 0, 0}, {2.2, 0.4, 1.35, 0, 1, 0, 0},
+    {1.6, 1.0, 1.8, 0, 0.7071067811865476, 0.7071067811865476, 0},
+    {-1.4, 1.65, 0.5, 0, 0.7071067811865476, 0.7071067811865476, 0},
+    {-1.75, 2.0, 0.3, 0, 0.7071067811865476, 0.7071067811865476, 0},
+    {-1.75, 1.65, 0.3, 0, 0.7071067811865476, 0.7071067811865476, 0}};
+
+/* The brick cycle on model m, its poses turned by 90 deg about z_W when
+ * turn (x -> y), bounds [-1, 1]. */
+static void brick_request(zk_request_t *r, const zk_model_t *m, int turn)
+{
+    zk_test_start_at_zero(r, m);
+    r->n_poses = 12;
+    for (int i = 0; i < 11; i++) {
+        const double *b = brick_poses[i];
+        zk_pose_t *p = &r->poses[1 + i];
+        *p = (zk_pose_t){{b[0], b[1], b[2]}, {b[3], b[4], b[5], b[6]}};
+        if (turn) { /* Rz(90): (x, y) -> (-y, x); q <- (c, 0, 0, c) * q */
+            const double c = 0.7071067811865476, *q = b + 3;
+            *p = (zk_pose_t){{-b[1], b[0], b[2]},
+                             {c * (q[0] - q[3]), c * (q[1] - q[2]), c * (q[2] + q[1]),
+                              c * (q[3] + q[0])}};
+        }
+    }
+    r->n_groups = 3;
+    r->group_sizes[0] = 3;
+    r->group_sizes[1] = 5;
+    r->group_sizes[2] = 3;
+    r->n_lin = 3;
+    r->lin_interpolation[0] = 0;
+    r->lin_interpolation[1] = r->lin_interpolation[2] = 1;
+    r->has_bounds = 1;
+    r->bounds[0] = -1.0;
+    r->bounds[1] = 1.0;
+}
+
+static void shifted_model(zk_model_t *m, double dx)
+{
+    zk_model_nominal(m);
+    m->world_base.p[0] += dx;
+    assert_int_equal(zk_model_validate(m, NULL, 0), ZK_OK);
+}
+
+/* A group's interval with the bounds lifted: the intersection of its
+ * poses' unclipped pieces. */
+static zk_interval_t group_unclipped(const zk_model_t *m, const zk_request_t *r, int g)
+{
+    int i = 1;
+    for (int h = 0; h < g; h++) i += r->group_sizes[h];
+    zk_interval_t acc = {-100, 100};
+    for (int k = 0; k < r->group_sizes[g]; k++, i++) {
+        zk_interval_t piece[2];
+        int n = zk_pose_track_set(m, &r->poses[i], -100, 100, piece), j = 0;
+        if (n == 2 && piece[1].lo <= 1.5) j = 1; /* the piece near the bounds */
+        assert_true(n >= 1 && piece[j].lo <= 1.5 && piece[j].hi >= -1.5);
+        acc.lo = fmax(acc.lo, piece[j].lo);
+        acc.hi = fmin(acc.hi, piece[j].hi);
+    }
+    return acc;
+}
+
+static void test_shifted_track(void **st)
+{
+    (void)st;
+    zk_model_t S;
+    shifted_model(&S, 0.5);
+    zk_request_t r;
+    char msg[ZK_MSG_MAX];
+    zk_interval_t a[ZK_MAX_GROUPS], b[ZK_MAX_GROUPS];
+    brick_request(&r, &M, 0);
+    assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_OK);
+    assert_int_equal(zk_intervals(&M, &r, a, msg, sizeof msg), ZK_OK);
+    assert_int_equal(zk_intervals(&S, &r, b, msg, sizeof msg), ZK_OK);
+    /* every pose's unclipped piece moves by exactly -0.5 */
+    for (int i = 1; i < r.n_poses; i++) {
+        zk_interval_t pa[2], pb[2];
+        int n = zk_pose_track_set(&M, &r.poses[i], -100, 100, pa);
+        assert_true(n >= 1);
+        assert_int_equal(zk_pose_track_set(&S, &r.poses[i], -100, 100, pb), n);
+        for (int j = 0; j < n; j++) {
+            near(pb[j].lo, pa[j].lo - 0.5);
+            near(pb[j].hi, pa[j].hi - 0.5);
+        }
+    }
+    /* each group end: moved by -0.5 where that stays inside [-1, 1], else
+     * clipped there; the request's group 2 gets [-1, 0.145 - 0.5] */
+    int moved = 0, stayed = 0;
+    for (int g = 0; g < r.n_groups; g++) {
+        zk_interval_t u = group_unclipped(&M, &r, g);
+        double lo = u.lo - 0.5, hi = u.hi - 0.5;
+        near(b[g].lo, fmax(-1.0, lo));
+        near(b[g].hi, fmin(1.0, hi));
+        if (a[g].lo > -1.0 && lo > -1.0) { near(b[g].lo, a[g].lo - 0.5); moved++; }
+        if (a[g].hi < 1.0 && hi < 1.0) { near(b[g].hi, a[g].hi - 0.5); moved++; }
+        if (a[g].lo == -1.0) { assert_true(b[g].lo == -1.0); stayed++; }
+    }
+    assert_true(moved >= 1 && stayed >= 1);
+    zk_assert_near(a[2].hi, 0.1454740894716009, 1e-12, "nominal group 2");
+    zk_assert_near(b[2].hi, 0.1454740894716009 - 0.5, 1e-12, "shifted group 2");
+}
+
+static void test_turned_track(void **st)
+{
+    (void)st;
+    /* world_base and the poses turned by 90 deg about z_W: x -> y */
+    zk_model_t T;
+    zk_model_nominal(&T);
+    const double Rz[3][3] = {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}};
+    double R[3][3];
+    zk_rot_mul(Rz, T.world_base.R, R);
+    memcpy(T.world_base.R, R, sizeof R);
+    assert_int_equal(zk_model_validate(&T, NULL, 0), ZK_OK);
+    zk_request_t r, rt;
+    char msg[ZK_MSG_MAX];
+    zk_interval_t a[ZK_MAX_GROUPS], b[ZK_MAX_GROUPS];
+    brick_request(&r, &M, 0);
+    brick_request(&rt, &T, 1);
+    assert_int_equal(zk_request_validate(&rt, &T, msg, sizeof msg), ZK_OK);
+    assert_int_equal(zk_intervals(&M, &r, a, msg, sizeof msg), ZK_OK);
+    assert_int_equal(zk_intervals(&T, &rt, b, msg, sizeof msg), ZK_OK);
+    for (int g = 0; g < r.n_groups; g++) {
+        near(b[g].lo, a[g].lo);
+        near(b[g].hi, a[g].hi);
+    }
+    for (int i = 1; i < r.n_poses; i++) {
+        zk_interval_t pa[2], pb[2];
+        int n = zk_pose_track_set(&M, &r.poses[i], -100, 100, pa);
+        assert_true(n >= 1);
+        assert_int_equal(zk_pose_track_set(&T, &rt.poses[i], -100, 100, pb), n);
+        for (int j = 0; j < n; j++) {
+            near(pb[j].lo, pa[j].lo);
+            near(pb[j].hi, pa[j].hi);
+        }
+    }
+    /* the unturned poses on the turned track are somewhere else entirely */
+    assert_true(zk_intervals(&T, &r, b, msg, sizeof msg) != ZK_OK || b[2].hi != a[2].hi);
+}
+
+/* The longest admissible run of a group over the whole bounds (exact mode
+ * not held inside the circles' pieces). */
+static zk_interval_t group_admissible(const zk_model_t *m, const zk_request_t *r, int g)
+{
+    int i = 1;
+    for (int h = 0; h < g; h++) i += r->group_sizes[h];
+    zk_interval_t acc = {r->bounds[0], r->bounds[1]};
+    for (int k = 0; k < r->group_sizes[g]; k++, i++) {
+        zk_interval_t run;
+        assert_true(zk_pose_track_exact(m, &r->poses[i], ZK_CONFIG_ANY, acc, &run));
+        acc = run;
+    }
+    return acc;
+}
+
+static void test_shifted_exact(void **st)
+{
+    (void)st;
+    zk_model_t S;
+    shifted_model(&S, 0.5);
+    zk_request_t r;
+    char msg[ZK_MSG_MAX];
+    zk_interval_t ap[ZK_MAX_GROUPS], ex[ZK_MAX_GROUPS], exn[ZK_MAX_GROUPS];
+    brick_request(&r, &M, 0);
+    assert_int_equal(zk_intervals(&S, &r, ap, msg, sizeof msg), ZK_OK);
+    r.exact_intervals = 1;
+    assert_int_equal(zk_intervals(&S, &r, ex, msg, sizeof msg), ZK_OK);
+    assert_int_equal(zk_intervals(&M, &r, exn, msg, sizeof msg), ZK_OK);
+    /* exact mode refines inside the approximation, on the shifted track as
+     * on the nominal one (the old code let it run to -0.273 in group 2,
+     * past the shifted circles' -0.355) */
+    for (int g = 0; g < r.n_groups; g++) {
+        assert_true(ex[g].lo >= ap[g].lo && ex[g].hi <= ap[g].hi);
+        assert_true(ex[g].lo <= ex[g].hi);
+    }
+    zk_assert_near(ex[2].hi, exn[2].hi - 0.5, 1e-12, "exact group 2, shifted");
+    /* SPEC 12.4: the circles are not a necessary condition. Over the whole
+     * bounds group 2 is admissible to -0.273 on the shifted track, past the
+     * circles' end, by the same margin as on the nominal one (0.227) */
+    zk_interval_t fs = group_admissible(&S, &r, 2), fn = group_admissible(&M, &r, 2);
+    zk_assert_near(fs.hi, -0.2734147, 1e-6, "admissible end, shifted");
+    zk_assert_near(fs.hi, fn.hi - 0.5, 1e-8, "admissible end, shifted vs nominal");
+    assert_true(fs.hi > ap[2].hi + 0.05);
+}
+
+static void test_track_frame_rule(void **st)
+{
+    (void)st;
+    /* row 0's alpha keeps the S axis square to the track; its error terms
+     * (a calibrated lean) stay free */
+    zk_model_t m;
+    char msg[ZK_MSG_MAX];
+    zk_model_nominal(&m);
+    m.joint[0].alpha = 0.0;
+    assert_int_equal(zk_model_validate(&m, msg, sizeof msg), ZK_EMODEL);
+    assert_string_equal(msg, "joint 0 alpha: must be +-pi/2 (the S axis perpendicular to the "
+                             "track, SPEC 4)");
+    zk_model_nominal(&m);
+    m.joint[0].alpha = -M_PI / 2;
+    assert_int_equal(zk_model_validate(&m, msg, sizeof msg), ZK_OK);
+    zk_model_nominal(&m);
+    m.joint[0].dalpha = 1e-3;
+    assert_int_equal(zk_model_validate(&m, msg, sizeof msg), ZK_OK);
+    zk_interval_t iv[2];
+    zk_pose_t p = pose_with_wrist(0.5, 1.2, 1.6);
+    assert_int_equal(zk_pose_track_set(&m, &p, -1.132, 1.203, iv), 1);
+}
+
 int main(void)
 {
     zk_model_nominal(&M);
@@ -215,6 +429,10 @@ int main(void)
         cmocka_unit_test(test_groups_and_errors),
         cmocka_unit_test(test_unreachable_pose),
         cmocka_unit_test(test_exact_mode),
+        cmocka_unit_test(test_shifted_track),
+        cmocka_unit_test(test_turned_track),
+        cmocka_unit_test(test_shifted_exact),
+        cmocka_unit_test(test_track_frame_rule),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
