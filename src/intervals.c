@@ -41,35 +41,56 @@ static double zk__dot3(const double a[3], const double b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-/* A point of W in the track's frame T. T's z is frame 0's z (the S axis)
- * less its lean along the track (row 0's error terms; zk_model_validate
- * keeps row 0's alpha at +-90 deg, so it is within the 0.1 rad box), which
- * the closed form cannot follow; y = z x track_dir. For the nominal model
- * T is W and every product below is by an exact 0 or 1: P_T == P. */
-static void zk__in_track_frame(const zk_model_t *m, const double P[3], double out[3])
+/* The track's frame T in W. Its z is frame 0's z (the S axis) less its
+ * lean along the track (row 0's error terms; zk_model_validate keeps row
+ * 0's alpha at +-90 deg, so the lean is within the 0.1 rad box), which the
+ * closed form cannot follow; y = z x track_dir. For the nominal model T is
+ * W (`same`: P_T is P, bit for bit, and costs nothing). Computed once per
+ * zk_intervals call. */
+typedef struct zk__track_t {
+    double o[3], x[3], y[3], z[3];
+    int same;
+} zk__track_t;
+
+static void zk__track_frame(const zk_model_t *m, zk__track_t *T)
 {
     const zk_model_prep_t *g = &m->prep;
-    const double *u = g->track_dir;
+    const double *u = g->track_dir, *o = g->frame0.p;
     double f[3] = {g->frame0.R[0][2], g->frame0.R[1][2], g->frame0.R[2][2]};
+    T->same = o[0] == 0 && o[1] == 0 && o[2] == 0 && u[0] == 1 && u[1] == 0 && u[2] == 0 &&
+              f[0] == 0 && f[1] == 0 && f[2] == 1;
+    if (T->same) return;
     double lean = zk__dot3(f, u);
     for (int i = 0; i < 3; i++) f[i] -= lean * u[i];
     double n = sqrt(zk__dot3(f, f));
-    for (int i = 0; i < 3; i++) f[i] /= n;
-    double y[3] = {f[1] * u[2] - f[2] * u[1], f[2] * u[0] - f[0] * u[2],
-                   f[0] * u[1] - f[1] * u[0]};
-    double d[3];
-    for (int i = 0; i < 3; i++) d[i] = P[i] - g->frame0.p[i];
-    out[0] = zk__dot3(u, d);
-    out[1] = zk__dot3(y, d);
-    out[2] = zk__dot3(f, d);
+    for (int i = 0; i < 3; i++) {
+        T->o[i] = o[i];
+        T->x[i] = u[i];
+        T->z[i] = f[i] / n;
+    }
+    T->y[0] = T->z[1] * u[2] - T->z[2] * u[1];
+    T->y[1] = T->z[2] * u[0] - T->z[0] * u[2];
+    T->y[2] = T->z[0] * u[1] - T->z[1] * u[0];
 }
 
-int zk_pose_track_set(const zk_model_t *m, const zk_pose_t *pose, double lo, double hi,
-                      zk_interval_t out[2])
+static void zk__in_track(const zk__track_t *T, const double P[3], double out[3])
 {
-    double W[3], P[3];
+    double d[3] = {P[0] - T->o[0], P[1] - T->o[1], P[2] - T->o[2]};
+    out[0] = zk__dot3(T->x, d);
+    out[1] = zk__dot3(T->y, d);
+    out[2] = zk__dot3(T->z, d);
+}
+
+static int zk__track_set(const zk_model_t *m, const zk__track_t *T, const zk_pose_t *pose,
+                         double lo, double hi, zk_interval_t out[2])
+{
+    double W[3], PT[3];
     zk__wrist_of(m, pose, W);
-    zk__in_track_frame(m, W, P);
+    const double *P = W;
+    if (!T->same) {
+        zk__in_track(T, W, PT);
+        P = PT;
+    }
     double z = P[2] - m->carriage_height;
     /* r band from the circles */
     double du = z - ZK__UP_Z, ru2 = ZK__UP_RR - du * du;
@@ -107,6 +128,14 @@ int zk_pose_track_set(const zk_model_t *m, const zk_pose_t *pose, double lo, dou
         if (a <= b) out[n++] = (zk_interval_t){a, b};
     }
     return n;
+}
+
+int zk_pose_track_set(const zk_model_t *m, const zk_pose_t *pose, double lo, double hi,
+                      zk_interval_t out[2])
+{
+    zk__track_t T;
+    zk__track_frame(m, &T);
+    return zk__track_set(m, &T, pose, lo, hi, out);
 }
 
 static int zk__admissible_at(const zk_model_t *m, const zk_tf_t *t, zk_config cfg, double x)
@@ -210,13 +239,15 @@ zk_status zk_intervals(const zk_model_t *m, const zk_request_t *r,
     }
     double lo = r->has_bounds ? r->bounds[0] : m->joint[0].min;
     double hi = r->has_bounds ? r->bounds[1] : m->joint[0].max;
+    zk__track_t T;
+    zk__track_frame(m, &T);
     int i = 1;
     for (int g = 0; g < r->n_groups; g++) {
         zk_interval_t acc = {lo, hi};
         int empty_at = -1;
         for (int k = 0; k < r->group_sizes[g]; k++, i++) {
             zk_interval_t piece[2];
-            int np = zk_pose_track_set(m, &r->poses[i], lo, hi, piece);
+            int np = zk__track_set(m, &T, &r->poses[i], lo, hi, piece);
             if (np == 2) {
                 zk__sb_str(&sb, "poses[");
                 zk__sb_int(&sb, i);
