@@ -2,7 +2,7 @@
  * each curve (upper circle, lower circle, inner boundary), an empty
  * intersection, a two-piece pose, bounds narrower than the limits, the
  * exact (IK) refinement, an unreachable pose named as such; the track's
- * frame (SPEC 12.3): world_base shifted or turned about z_W moves or turns
+ * frame (section 4 of docs/reference.md): world_base shifted or turned about z_W moves or turns
  * the intervals with it, and exact mode agrees with them as on the nominal
  * model. */
 #include <stdarg.h>
@@ -388,7 +388,7 @@ static void test_shifted_exact(void **st)
         assert_true(ex[g].lo <= ex[g].hi);
     }
     zk_assert_near(ex[2].hi, exn[2].hi - 0.5, 1e-12, "exact group 2, shifted");
-    /* SPEC 12.4: the circles are not a necessary condition. Over the whole
+    /* the circles are not a necessary condition (section 4). Over the whole
      * bounds group 2 is admissible to -0.273 on the shifted track, past the
      * circles' end, by the same margin as on the nominal one (0.227) */
     zk_interval_t fs = group_admissible(&S, &r, 2), fn = group_admissible(&M, &r, 2);
