@@ -22,12 +22,6 @@ zk_netns_check faults "zk-late-$$"
 if [ "$(id -u)" -ne 0 ]; then no "the LCM tests need root for a private network namespace"; exit 1; fi
 zk_netns_up "$NS" || { no "a private network namespace with a multicast lo"; exit 1; }
 in_ns() { ip netns exec "$NS" "$@"; }
-# wait_line PATTERN SECS FILE: until a line of FILE matches (grep -E)
-wait_line() {
-    local end=$((SECONDS + $2))
-    while [ "$SECONDS" -le "$end" ]; do grep -qE -- "$1" "$3" 2>/dev/null && return 0; sleep 0.1; done
-    return 1
-}
 cp tests/data/brick_cycle.json "$tmp/req.json"
 
 # --- malformed URLs: exit 2 at once, one line naming the URL's fault (run
@@ -54,44 +48,27 @@ expect_error "zkd: a malformed LCM_DEFAULT_URL is a bad option, naming the varia
     in_ns timeout 5 env LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=one' "$ZKD"
 
 # --- the URL in use is logged, from LCM_DEFAULT_URL as from --lcm-url
-ip netns exec "$NS" env LCM_DEFAULT_URL="$URL" "$ZKD" > /dev/null 2> "$tmp/env.log" &
-p=$!
-pids+=("$p")
-wait_line "serving ZK_OPTIMIZE_REQUEST on " 10 "$tmp/env.log"
-grep -qF "serving ZK_OPTIMIZE_REQUEST on $URL (LCM_DEFAULT_URL; model" "$tmp/env.log" \
-    && ok "zkd logs the URL in use when it comes from LCM_DEFAULT_URL" || no "URL log line: $(grep serving "$tmp/env.log")"
-kill -TERM "$p"; zk_wait_bounded "$p" 10 "zkd after SIGTERM"
-ip netns exec "$NS" "$ZKD" --lcm-url "$URL" > /dev/null 2> "$tmp/opt.log" &
-p=$!
-pids+=("$p")
-wait_line "serving ZK_OPTIMIZE_REQUEST on " 10 "$tmp/opt.log"
-grep -qF "serving ZK_OPTIMIZE_REQUEST on $URL (--lcm-url; model" "$tmp/opt.log" \
-    && ok "zkd logs the URL in use (and that it came from --lcm-url)" || no "URL log line: $(grep serving "$tmp/opt.log")"
-kill -TERM "$p"; zk_wait_bounded "$p" 10 "zkd after SIGTERM"
+url_logged() { # NAME FROM ARGS...: zkd started with ARGS logs the URL and FROM
+    local name=$1 from=$2 p
+    shift 2
+    ip netns exec "$NS" "$@" > /dev/null 2> "$tmp/url.log" &
+    p=$!
+    pids+=("$p")
+    wait_line "serving ZK_OPTIMIZE_REQUEST on " 10 "$tmp/url.log"
+    grep -qF "serving ZK_OPTIMIZE_REQUEST on $URL ($from; model" "$tmp/url.log" \
+        && ok "$name" || no "$name: $(grep serving "$tmp/url.log")"
+    kill -TERM "$p"; zk_wait_bounded "$p" 10 "zkd after SIGTERM"
+}
+url_logged "zkd logs the URL in use when it comes from LCM_DEFAULT_URL" LCM_DEFAULT_URL \
+    env LCM_DEFAULT_URL="$URL" "$ZKD"
+url_logged "zkd logs the URL in use (and that it came from --lcm-url)" --lcm-url "$ZKD" --lcm-url "$URL"
 
 # --- a late network: a namespace whose lo is up without the multicast route
 LATE=zk-late-$$
 ip netns add "$LATE" && ip netns exec "$LATE" ip link set lo up && ip netns exec "$LATE" ip link set lo multicast on \
     || { no "a second namespace"; exit 1; }
 SOCK=$tmp/notify.sock
-python3 - "$SOCK" "$tmp/notify.log" 60 <<'PY' &
-import socket, sys, time
-path, out, life = sys.argv[1], sys.argv[2], float(sys.argv[3])
-s = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
-s.bind(path)
-end = time.time() + life
-with open(out, "a", buffering=1) as f:
-    while time.time() < end:
-        s.settimeout(max(0.01, end - time.time()))
-        try:
-            d = s.recv(4096)
-        except socket.timeout:
-            break
-        f.write("%.3f %s\n" % (time.time(), d.decode(errors="replace").replace("\n", "|")))
-PY
-pids+=($!)
-disown $!
-for _ in $(seq 50); do [ -S "$SOCK" ] && break; sleep 0.1; done
+zk_notify_listen "$SOCK" "$tmp/notify.log" 60
 ip netns exec "$LATE" env NOTIFY_SOCKET="$SOCK" "$ZKD" --lcm-url "$URL" > /dev/null 2> "$tmp/late.log" &
 LP=$!
 pids+=("$LP")

@@ -93,31 +93,7 @@ zk_wait_bounded "$OLD" 15 "the old heartbeat's sender"
 # --- systemd's side: a unix datagram socket of the test's own, each
 # notification one line "TIME MESSAGE" (newlines as |), bounded lifetime
 SOCK=$tmp/notify.sock
-python3 - "$SOCK" "$tmp/notify.log" 240 <<'PY' &
-import socket, sys, time
-path, out, life = sys.argv[1], sys.argv[2], float(sys.argv[3])
-s = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
-s.bind(path)
-end = time.time() + life
-with open(out, "a", buffering=1) as f:
-    while time.time() < end:
-        s.settimeout(max(0.01, end - time.time()))
-        try:
-            d = s.recv(4096)
-        except socket.timeout:
-            break
-        f.write("%.3f %s\n" % (time.time(), d.decode(errors="replace").replace("\n", "|")))
-PY
-pids+=($!)
-disown $! # no job notice when the cleanup kills it
-for _ in $(seq 50); do [ -S "$SOCK" ] && break; sleep 0.1; done
-: >> "$tmp/notify.log"
-# wait_line PATTERN SECS FILE: until a line of FILE matches (grep -E)
-wait_line() {
-    local end=$((SECONDS + $2))
-    while [ "$SECONDS" -le "$end" ]; do grep -qE -- "$1" "$3" && return 0; sleep 0.1; done
-    return 1
-}
+zk_notify_listen "$SOCK" "$tmp/notify.log" 240
 nlines() { grep -cE -- "$1" "$tmp/notify.log"; }
 
 # --- zkd under the test's NOTIFY_SOCKET, WatchdogSec=1 s (WATCHDOG_USEC)

@@ -41,6 +41,40 @@ if [ -n "${ZK_VALGRIND:-}" ] && [ -n "${ZK:-}" ]; then
     ZK=$zk__wrap
 fi
 
+# wait_line PATTERN SECS FILE: until a line of FILE matches (grep -E); 1
+# after SECS seconds without one
+wait_line() {
+    local end=$((SECONDS + $2))
+    while [ "$SECONDS" -le "$end" ]; do grep -qE -- "$1" "$3" 2>/dev/null && return 0; sleep 0.1; done
+    return 1
+}
+
+# zk_notify_listen SOCK LOG SECS: systemd's side for the service checks: a
+# unix datagram socket of the check's own at SOCK (for NOTIFY_SOCKET), each
+# notification one line "TIME MESSAGE" of LOG (newlines as |), for at most
+# SECS seconds; its pid joins the caller's pids (killed by the cleanup)
+zk_notify_listen() {
+    python3 - "$1" "$2" "$3" <<'PY' &
+import socket, sys, time
+path, out, life = sys.argv[1], sys.argv[2], float(sys.argv[3])
+s = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+s.bind(path)
+end = time.time() + life
+with open(out, "a", buffering=1) as f:
+    while time.time() < end:
+        s.settimeout(max(0.01, end - time.time()))
+        try:
+            d = s.recv(4096)
+        except socket.timeout:
+            break
+        f.write("%.3f %s\n" % (time.time(), d.decode(errors="replace").replace("\n", "|")))
+PY
+    pids+=($!)
+    disown $! # no job notice when the cleanup kills it
+    for _ in $(seq 50); do [ -S "$1" ] && break; sleep 0.1; done
+    : >> "$2"
+}
+
 # zk_slow_request FILE: a request that runs until its 3 s time limit (16
 # groups of 15 poses, long entry lines: about 0.5 ms per evaluation, far
 # from converging; its start is the nominal FK at q = 0), for the checks

@@ -182,13 +182,7 @@ int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const doub
     const zk_job_cycle_t *c = &j->cycles[cycle - 1];
     const zk_job_wall_t *w = &j->walls[c->wall];
     zk_request_defaults(r, m);
-    for (int k = 0; k < ZK_NCRIT; k++) r->weights[k] = k < j->n_weights ? j->weights[k] : 1.0;
-    r->max_feval = j->max_feval;
-    r->interpolation_points = j->interpolation_points;
-    r->time_limit_s = j->time_limit_s;
-    r->has_bounds = 1;
-    r->bounds[0] = j->bounds[0];
-    r->bounds[1] = j->bounds[1];
+    zk_job_settings(j, r); /* the request section's settings, as the settings check sees them */
     r->has_seed = 1;
     /* the start: q = 0 for cycle 1, else the previous cycle's wall depart */
     if (!prev_q7 || cycle == 1) {
@@ -245,7 +239,6 @@ int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const doub
     zk__pose(r, pp[0], pp[1], pp[2], w->q_place);
     zk__pose(r, pp[0] - j->depart * n[0], pp[1] - j->depart * n[1], pp[2], w->q_place);
     zk__group(r, 3, 1);
-    r->clearance_margin = j->clearance_margin;
     if (with_obstacles) {
         int nb = zk_job_obstacles(j, cycle, r->obstacles, ZK_MAX_OBSTACLES);
         if (nb > ZK_MAX_OBSTACLES)
