@@ -94,30 +94,51 @@ static int zk__udpm_arg(const char *kv, size_t n, int mp, const char *url, char 
     return -1;
 }
 
+/* LCM 1.3.1's providers; those that reach a network wait for it */
+typedef struct zk__provider_t {
+    const char *name;
+    int udpm;  /* 1 udpm, 2 mpudpm: the network and keys checked here */
+    int waits; /* a failure to open may pass: the network may come */
+} zk__provider_t;
+
+static const zk__provider_t zk__providers[] = {
+    {"udpm", 1, 1}, {"mpudpm", 2, 1}, {"memq", 0, 0}, {"file", 0, 0}, {"tcpq", 0, 1},
+};
+
+/* The provider of url (NULL: no "://" or none of them); *net after "://". */
+static const zk__provider_t *zk__provider(const char *url, const char **net)
+{
+    const char *sep = url ? strstr(url, "://") : NULL;
+    if (!sep) return NULL;
+    size_t plen = (size_t)(sep - url);
+    *net = sep + 3;
+    for (size_t i = 0; i < sizeof zk__providers / sizeof *zk__providers; i++)
+        if (strlen(zk__providers[i].name) == plen && memcmp(url, zk__providers[i].name, plen) == 0)
+            return &zk__providers[i];
+    return NULL;
+}
+
 int zk_lcm_url_waits(const char *url)
 {
-    return strncmp(url, "udpm://", 7) == 0 || strncmp(url, "mpudpm://", 9) == 0 || strncmp(url, "tcpq://", 7) == 0;
+    const char *net;
+    const zk__provider_t *p = zk__provider(url, &net);
+    return p && p->waits;
 }
 
 int zk_lcm_url_check(const char *url, char *msg, size_t cap)
 {
-    static const char *providers[] = {"udpm", "mpudpm", "memq", "file", "tcpq"};
-    const char *sep = url ? strstr(url, "://") : NULL;
-    if (!sep) {
+    const char *net = NULL;
+    const zk__provider_t *prov = zk__provider(url, &net);
+    if (!net) {
         snprintf(msg, cap, "LCM URL '%s': not PROVIDER://NETWORK (e.g. %s)", url ? url : "", ZK_LCM_DEFAULT_URL);
         return -1;
     }
-    size_t plen = (size_t)(sep - url);
-    int k = -1;
-    for (int i = 0; i < 5; i++)
-        if (strlen(providers[i]) == plen && memcmp(url, providers[i], plen) == 0) k = i;
-    if (k < 0) {
-        snprintf(msg, cap, "LCM URL '%s': unknown provider '%.*s' (udpm, mpudpm, memq, file, tcpq)", url, (int)plen,
-                 url);
+    if (!prov) {
+        snprintf(msg, cap, "LCM URL '%s': unknown provider '%.*s' (udpm, mpudpm, memq, file, tcpq)", url,
+                 (int)(net - 3 - url), url);
         return -1;
     }
-    if (k > 1) return 0; /* memq, file, tcpq: LCM checks their networks */
-    const char *net = sep + 3;
+    if (!prov->udpm) return 0; /* memq, file, tcpq: LCM checks their networks */
     size_t nlen = strcspn(net, "?");
     if (zk__udpm_network(net, nlen, url, msg, cap) != 0) return -1;
     /* LCM splits the rest at every '?' and '&'; empty pieces are ignored */
@@ -125,7 +146,7 @@ int zk_lcm_url_check(const char *url, char *msg, size_t cap)
     while (*p) {
         p++;
         size_t n = strcspn(p, "?&");
-        if (n && zk__udpm_arg(p, n, k == 1, url, msg, cap) != 0) return -1;
+        if (n && zk__udpm_arg(p, n, prov->udpm == 2, url, msg, cap) != 0) return -1;
         p += n;
     }
     return 0;

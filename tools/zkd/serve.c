@@ -8,6 +8,7 @@
 #include "common/model_io.h"
 #include "common/stats.h"
 
+#include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -111,16 +112,20 @@ int zk_serve_tick(zk_serve_t *s)
         s->next_beat += 1.0;
         if (s->next_beat < now) s->next_beat = now + 1.0; /* after a stall: no burst */
     }
-    double next = s->next_beat;
-    if (s->watchdog && s->watchdog_s > 0) {
-        if (now >= s->next_wd) {
-            s->watchdog(s->watchdog_ctx);
-            s->watchdog_beats++;
-            s->next_wd = now + s->watchdog_s;
-        }
-        if (s->next_wd < next) next = s->next_wd;
-    }
+    double next = s->next_beat, wd = zk_serve_watchdog(s, now);
+    if (wd < next) next = wd;
     return (int)((next - now) * 1e3) + 1;
+}
+
+double zk_serve_watchdog(zk_serve_t *s, double now)
+{
+    if (!s->watchdog || !(s->watchdog_s > 0)) return INFINITY;
+    if (now >= s->next_wd) {
+        s->watchdog(s->watchdog_ctx);
+        s->watchdog_beats++;
+        s->next_wd = now + s->watchdog_s;
+    }
+    return s->next_wd;
 }
 
 int zk_serve_reload(zk_serve_t *s, const char *path, char *msg, size_t cap)
@@ -346,7 +351,7 @@ int zk_serve_subscribe(zk_serve_t *s, lcm_t *lcm)
     if (!s->sub) return -1;
     s->lcm = lcm;
     lcm_subscription_set_queue_capacity(s->sub, ZK_SERVE_LCM_QUEUE);
-    s->next_beat = s->next_wd = zk_clock_now();
+    s->next_beat = zk_clock_now(); /* the first heartbeat at once */
     zk_serve_tick(s);
     return 0;
 }

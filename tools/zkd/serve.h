@@ -138,6 +138,11 @@ int zk_serve_reload(zk_serve_t *s, const char *path, char *msg, size_t cap);
  * the milliseconds until the next of them. */
 int zk_serve_tick(zk_serve_t *s);
 
+/* Calls the watchdog when its beat is due at now (zk_clock_now()); the
+ * time of the next beat, INFINITY without a watchdog. zk_serve_tick uses
+ * it, and zkd while it waits for the network (no heartbeat yet). */
+double zk_serve_watchdog(zk_serve_t *s, double now);
+
 /* The heartbeat as it would be published now; the strings point into s. */
 void zk_serve_status(zk_serve_t *s, zednik_status_t *out);
 

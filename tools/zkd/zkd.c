@@ -137,10 +137,7 @@ static void zkd_wait(zk_serve_t *d, double secs)
     while (!zkd_stop) {
         double left = end - zk_clock_now();
         if (left <= 0) break;
-        if (d->watchdog && zk_clock_now() >= d->next_wd) {
-            d->watchdog(d->watchdog_ctx);
-            d->next_wd = zk_clock_now() + d->watchdog_s;
-        }
+        zk_serve_watchdog(d, zk_clock_now());
         struct timespec ts = {0, (long)((left < 0.1 ? left : 0.1) * 1e9)};
         nanosleep(&ts, NULL);
     }
