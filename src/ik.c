@@ -89,9 +89,24 @@ void zk__ik_map_prep(zk_model_prep_t *g)
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
             mp->R0[i][j] = g->flip0 && j ? -g->frame0.R[i][j] : g->frame0.R[i][j];
+    /* an axis-aligned base: each column of R0 one signed unit vector */
+    mp->perm = 1;
+    for (int i = 0; i < 3; i++) {
+        int nz = 0;
+        for (int k = 0; k < 3; k++) {
+            double v = mp->R0[k][i];
+            if (v == 1 || v == -1) { mp->pk[i] = k; mp->psg[i] = v; nz++; }
+            else if (v != 0) nz = 9;
+        }
+        if (nz != 1) mp->perm = 0;
+    }
 }
 
-/* Target tool frame in W -> tool0 in frame B. */
+/* Target tool frame in W -> tool0 in frame B. Every arm other than the
+ * GP180-120's rows (gen) gets R6's columns 1 and 2 negated, [x6, -y6, -z6],
+ * the matrix its wrist works on (the same doubles as negating later), and
+ * an axis-aligned base takes R0's signed permutation instead of the
+ * product (exact: the product's other terms are zeros). */
 void zk__ik_target(const zk_model_t *m, const zk_tf_t *tool_w, double q0, zk__target_t *t)
 {
     const zk_model_prep_t *g = &m->prep;
@@ -100,20 +115,40 @@ void zk__ik_target(const zk_model_t *m, const zk_tf_t *tool_w, double q0, zk__ta
     const zk_tf_t *T0 = g->tool_identity ? tool_w : &tool0_buf;
     /* canonical frame 0 at q0: R = ikmap.R0 (flip0 folded in),
      * p = frame0.p + q0 * track_dir */
-    const double (*F)[3] = g->ikmap.R0;
+    const zk__map_t *mp = &g->ikmap;
+    const double (*F)[3] = mp->R0;
     double d[3];
     for (int i = 0; i < 3; i++) d[i] = T0->p[i] - g->frame0.p[i] - q0 * g->track_dir[i];
+    int gen = !g->canon_identity;
+    if (gen && mp->perm) {
+        for (int i = 0; i < 3; i++) {
+            const double *r = T0->R[mp->pk[i]];
+            double sg = mp->psg[i];
+            t->R6[i][0] = sg * r[0];
+            t->R6[i][1] = -sg * r[1];
+            t->R6[i][2] = -sg * r[2];
+            t->P[i] = sg * d[mp->pk[i]] + g->d6 * (sg * r[2]);
+            t->wz[i] = F[2][i];
+        }
+        return;
+    }
     /* F^T [tool0.R | d] in one pass (zk_rot_tmul and zk_rot_tapply would
      * add an alias-safe copy on the IK path) */
-    for (int i = 0; i < 3; i++) {
-        for (int j = 0; j < 3; j++)
-            t->R6[i][j] = F[0][i] * T0->R[0][j] + F[1][i] * T0->R[1][j] +
-                          F[2][i] * T0->R[2][j];
-        double pi = F[0][i] * d[0] + F[1][i] * d[1] + F[2][i] * d[2];
-        t->P[i] = pi; /* tool0 origin for now */
-        t->wz[i] = F[2][i]; /* world z in B: row 2 of R_W^B */
+    const double (*R)[3] = T0->R;
+    for (int i = 0; i < 3; i++) { /* the j loop unrolled */
+        double f0 = F[0][i], f1 = F[1][i], f2 = F[2][i];
+        t->R6[i][0] = f0 * R[0][0] + f1 * R[1][0] + f2 * R[2][0];
+        t->R6[i][1] = f0 * R[0][1] + f1 * R[1][1] + f2 * R[2][1];
+        t->R6[i][2] = f0 * R[0][2] + f1 * R[1][2] + f2 * R[2][2];
+        /* tool0's origin, then the wrist centre */
+        t->P[i] = (f0 * d[0] + f1 * d[1] + f2 * d[2]) + g->d6 * t->R6[i][2];
+        t->wz[i] = f2; /* world z in B: row 2 of R_W^B */
     }
-    for (int i = 0; i < 3; i++) t->P[i] += g->d6 * t->R6[i][2];
+    if (gen)
+        for (int i = 0; i < 3; i++) {
+            t->R6[i][1] = -t->R6[i][1];
+            t->R6[i][2] = -t->R6[i][2];
+        }
 }
 
 /* Writes the two wrist solutions for one arm configuration: frame 3's axes
@@ -129,13 +164,16 @@ zk__wrist(const zk__map_t *mp, const double x3[3], const double y3[3], const dou
     double Ml[3][3];
     const double (*M)[3] = gen ? Mg : (const double (*)[3])Ml;
     if (!gen) {
-        const double *ax[3] = {x3, y3, z3};
-        for (int i = 0; i < 3; i++) {
-            const double *r = ax[i];
-            Ml[i][0] = r[0] * t->R6[0][0] + r[1] * t->R6[1][0] + r[2] * t->R6[2][0];
-            Ml[i][1] = -(r[0] * t->R6[0][1] + r[1] * t->R6[1][1] + r[2] * t->R6[2][1]);
-            Ml[i][2] = -(r[0] * t->R6[0][2] + r[1] * t->R6[1][2] + r[2] * t->R6[2][2]);
-        }
+        /* row by row, unrolled (a loop over the three axes keeps its
+         * counter and pointer table at -O2); row 2 only at column 2 */
+        const double (*R)[3] = t->R6;
+        Ml[0][0] = x3[0] * R[0][0] + x3[1] * R[1][0] + x3[2] * R[2][0];
+        Ml[0][1] = -(x3[0] * R[0][1] + x3[1] * R[1][1] + x3[2] * R[2][1]);
+        Ml[0][2] = -(x3[0] * R[0][2] + x3[1] * R[1][2] + x3[2] * R[2][2]);
+        Ml[1][0] = y3[0] * R[0][0] + y3[1] * R[1][0] + y3[2] * R[2][0];
+        Ml[1][1] = -(y3[0] * R[0][1] + y3[1] * R[1][1] + y3[2] * R[2][1]);
+        Ml[1][2] = -(y3[0] * R[0][2] + y3[1] * R[1][2] + y3[2] * R[2][2]);
+        Ml[2][2] = -(z3[0] * R[0][2] + z3[1] * R[1][2] + z3[2] * R[2][2]);
     }
     double sb = sqrt(M[0][2] * M[0][2] + M[1][2] * M[1][2]);
     double b = zk__ik_atan2(gen, sb, M[2][2]);
@@ -294,31 +332,38 @@ typedef struct zk__side_t {
     double in2;           /* gen: 1 / |(ys, xs)| of its elbows */
 } zk__side_t;
 
-/* The side's projections (gen; above). */
+/* The side's projections (gen; above; t->R6 holds [x6, -y6, -z6]). */
 static inline __attribute__((always_inline)) void
 zk__side_proj(const zk__target_t *t, zk__side_t *e)
 {
-    for (int j = 0; j < 3; j++) {
-        double sg = j ? -1.0 : 1.0; /* exact */
-        e->U[j] = sg * (e->bux * t->R6[0][j] + e->buy * t->R6[1][j]);
-        e->Y[j] = sg * (e->bux * t->R6[1][j] - e->buy * t->R6[0][j]);
-    }
-    e->U[3] = e->bux * t->wz[0] + e->buy * t->wz[1];
-    e->Y[3] = e->bux * t->wz[1] - e->buy * t->wz[0];
+    const double (*N)[3] = t->R6;
+    double bx = e->bux, by = e->buy;
+    e->U[0] = bx * N[0][0] + by * N[1][0];
+    e->U[1] = bx * N[0][1] + by * N[1][1];
+    e->U[2] = bx * N[0][2] + by * N[1][2];
+    e->U[3] = bx * t->wz[0] + by * t->wz[1];
+    e->Y[0] = bx * N[1][0] - by * N[0][0];
+    e->Y[1] = bx * N[1][1] - by * N[0][1];
+    e->Y[2] = bx * N[1][2] - by * N[0][2];
+    e->Y[3] = bx * t->wz[1] - by * t->wz[0];
 }
 
-/* M = (R_B^3)^T [x6, -y6, -z6] and w = (R_B^3)^T wz of an elbow (sp, cp: sin, cos of q2 - q3) of side
- * e from its projections (gen). */
+/* What the wrist reads of M = (R_B^3)^T [x6, -y6, -z6] and w = (R_B^3)^T wz
+ * for an elbow (sp, cp: sin, cos of q2 - q3) of side e, from its
+ * projections (gen): M's row 2 only at column 2, w[2] only for a bulge4
+ * other than x. */
 static inline __attribute__((always_inline)) void
 zk__wrist_in_gen(const zk__side_t *e, const zk__target_t *t, double sp, double cp,
                  double M[3][3], double w[3])
 {
-    for (int j = 0; j < 3; j++) {
-        double z = j ? -t->R6[2][j] : t->R6[2][j];
-        M[0][j] = sp * e->U[j] + cp * z;
-        M[1][j] = e->Y[j];
-        M[2][j] = sp * z - cp * e->U[j];
-    }
+    const double *z = t->R6[2];
+    M[0][0] = sp * e->U[0] + cp * z[0];
+    M[0][1] = sp * e->U[1] + cp * z[1];
+    M[0][2] = sp * e->U[2] + cp * z[2];
+    M[1][0] = e->Y[0];
+    M[1][1] = e->Y[1];
+    M[1][2] = e->Y[2];
+    M[2][2] = sp * z[2] - cp * e->U[2];
     w[0] = sp * e->U[3] + cp * t->wz[2];
     w[1] = e->Y[3];
     w[2] = sp * t->wz[2] - cp * e->U[3];
@@ -455,9 +500,7 @@ int zk__ik_branches(const zk_model_t *m, const zk__target_t *t, const double *re
 zk_status zk__ik_check_in(const zk_model_t *m, const zk_tf_t *tool_w, double q0)
 {
     if (!zk_model_ready(m) || !tool_w) return ZK_EINVAL;
-    if (!isfinite(q0) || !zk__all_finite(&tool_w->R[0][0], 9) ||
-        !zk__all_finite(tool_w->p, 3))
-        return ZK_ENONFINITE;
+    if (!isfinite(q0) || !zk__tf_finite(tool_w)) return ZK_ENONFINITE;
     return ZK_OK;
 }
 

@@ -10,7 +10,8 @@
 
 /* Everything about the target that the branches share. */
 typedef struct zk__target_t {
-    double R6[3][3]; /* tool0 rotation in B */
+    double R6[3][3]; /* tool0 rotation in B; any arm other than the
+                        GP180-120's rows: [x6, -y6, -z6] (ik.c) */
     double P[3];     /* wrist centre in B */
     double wz[3];    /* world z axis expressed in B (for the bulge) */
 } zk__target_t;

@@ -180,11 +180,6 @@ static int zk__rot_ok(const double R[3][3])
     return det > 0;
 }
 
-static int zk__tf_finite(const zk_tf_t *t)
-{
-    return zk__all_finite(&t->R[0][0], 9) && zk__all_finite(t->p, 3);
-}
-
 zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen)
 {
     zk__sb_t sb;

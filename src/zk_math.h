@@ -57,8 +57,6 @@ static inline double zk__wrap_near(double a)
     return a - ZK__2PI * k;
 }
 
-/* 1 if v[0..n) are all finite: v - v is 0 for a finite v, NaN for inf and
- * NaN, so one compare on the sum (no branch per element). */
 /* cos and sin, exact for the structural angles 0, +-pi/2, pi (the DH rows'
  * alphas and offsets: FK's fast row kinds need exact 0 and +-1). */
 static inline void zk__cs_exact(double ang, double *c, double *s)
@@ -70,11 +68,25 @@ static inline void zk__cs_exact(double ang, double *c, double *s)
     else { *c = cos(ang); *s = sin(ang); }
 }
 
+/* 1 if v[0..n) are all finite: v - v is 0 for a finite v, NaN for inf and
+ * NaN, so one compare on the sum (no branch per element). */
 static inline int zk__all_finite(const double *v, int n)
 {
     double z = 0;
     for (int i = 0; i < n; i++) z += v[i] - v[i];
     return z == 0;
+}
+
+/* zk__all_finite of a transform's 12 numbers, unrolled into four
+ * independent sums (the IK's entry check: no loop, no long chain). */
+static inline int zk__tf_finite(const zk_tf_t *t)
+{
+    const double *r = &t->R[0][0], *p = t->p;
+    double z0 = (r[0] - r[0]) + (r[1] - r[1]) + (r[2] - r[2]);
+    double z1 = (r[3] - r[3]) + (r[4] - r[4]) + (r[5] - r[5]);
+    double z2 = (r[6] - r[6]) + (r[7] - r[7]) + (r[8] - r[8]);
+    double z3 = (p[0] - p[0]) + (p[1] - p[1]) + (p[2] - p[2]);
+    return (z0 + z1) + (z2 + z3) == 0;
 }
 
 /* Rotation angle of R_a^T R_b, robust for small and large angles. */

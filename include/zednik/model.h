@@ -53,6 +53,11 @@ typedef struct zk_model_ikmap_t {
     int id[6];             /* joint k + 1: sigma 1 and delta 0 (no map) */
     double R0[3][3];       /* canonical frame 0's rotation at q0 = 0:
                               frame0.R, times Rx(pi) when flip0 (every model) */
+    int perm;              /* R0 is a signed permutation (an axis-aligned
+                              base, the usual cell): column i of R0 is
+                              psg[i] e_pk[i] */
+    int pk[3];
+    double psg[3];
 } zk_model_ikmap_t;
 
 /* Derived data, filled by zk_model_validate(); never edit by hand. */
