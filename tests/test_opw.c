@@ -417,6 +417,78 @@ static void test_ik_roundtrip(void **st)
     }
 }
 
+/* The IK's target on any base rotation: axis-aligned ones (the usual
+ * cell) take the signed-permutation path of ik.c, any other the product;
+ * both round trip on every arm (100 configurations per base and arm). */
+static void test_ik_bases(void **st)
+{
+    (void)st;
+    const double G = 0.3; /* a generic rotation: Rz(G) Ry(G / 2) Rx(G / 3) */
+    double Rg[3][3], X[3][3];
+    rz(G, Rg);
+    ry(G / 2, X); mul(Rg, X);
+    double cx = cos(G / 3), sx = sin(G / 3);
+    double Rx[3][3] = {{1, 0, 0}, {0, cx, -sx}, {0, sx, cx}};
+    mul(Rg, Rx);
+    const struct { const char *name; double R[3][3]; int perm; } B[] = {
+        {"identity", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, 1},
+        {"Rz(90)", {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}, 1},
+        {"Rx(180)", {{1, 0, 0}, {0, -1, 0}, {0, 0, -1}}, 1},
+        {"cyclic", {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}}, 1},
+        {"generic", {{Rg[0][0], Rg[0][1], Rg[0][2]}, {Rg[1][0], Rg[1][1], Rg[1][2]},
+                     {Rg[2][0], Rg[2][1], Rg[2][2]}}, 0},
+    };
+    zk_rng_t r;
+    zk_rng_seed(&r, 1223);
+    for (int a = 0; a < NARMS; a++) {
+        for (size_t b = 0; b < sizeof B / sizeof B[0]; b++) {
+            zk_model_t m;
+            build(&ARMS[a], &m);
+            memcpy(m.world_base.R, B[b].R, sizeof B[b].R);
+            char msg[ZK_MSG_MAX];
+            if (zk_model_validate(&m, msg, sizeof msg) != ZK_OK)
+                fail_msg("%s on %s: %s", ARMS[a].name, B[b].name, msg);
+            if (!m.prep.canon_identity && m.prep.ikmap.perm != B[b].perm)
+                fail_msg("%s on %s: perm %d, want %d", ARMS[a].name, B[b].name,
+                         m.prep.ikmap.perm, B[b].perm);
+            int checked = 0;
+            for (int n = 0; n < 100; n++) {
+                double q[ZK_NJ];
+                int back, down;
+                zk_rand_config(&r, &m, 1e-3, q);
+                if (singular_margin(&ARMS[a].o, q, &back, &down) < 1e-6) continue;
+                zk_tf_t pose;
+                zk_fk_tool(&m, q, &pose);
+                zk_ik_sol_t sol[ZK_IK_MAX_BRANCHES];
+                int ns = 0, found = 0;
+                assert_int_equal(zk_ik_branches(&m, &pose, q[0], NULL, sol, &ns), ZK_OK);
+                for (int i = 0; i < ns; i++) {
+                    double x[ZK_NJ] = {q[0]};
+                    memcpy(x + 1, sol[i].q, sizeof sol[i].q);
+                    zk_tf_t back_pose;
+                    zk_fk_tool(&m, x, &back_pose);
+                    zk_assert_near(zk_tf_pos_err(&back_pose, &pose), 0, 1e-12,
+                                   "%s on %s case %d branch %u pos", ARMS[a].name, B[b].name, n,
+                                   sol[i].branch);
+                    zk_assert_near(zk_tf_rot_err(&back_pose, &pose), 0, 1e-12,
+                                   "%s on %s case %d branch %u rot", ARMS[a].name, B[b].name, n,
+                                   sol[i].branch);
+                    double bz;
+                    zk_ik_bulge_z(&m, x, &bz);
+                    zk_assert_near(sol[i].bulge_z, bz, 1e-9, "%s on %s case %d bulge",
+                                   ARMS[a].name, B[b].name, n);
+                    found |= same_q(sol[i].q, q + 1, 1e-8);
+                }
+                if (!found)
+                    fail_msg("%s on %s case %d: the configuration is not among %d solutions",
+                             ARMS[a].name, B[b].name, n, ns);
+                checked++;
+            }
+            assert_true(checked > 80);
+        }
+    }
+}
+
 /* The same on every shipped model file (every .model in models/, the source tree's:
  * the tests run there), inside each file's own limits. */
 static void test_ik_roundtrip_shipped(void **st)
@@ -561,6 +633,7 @@ int main(void)
         cmocka_unit_test(test_dh_variants),
         cmocka_unit_test(test_cable_none),
         cmocka_unit_test(test_ik_roundtrip),
+        cmocka_unit_test(test_ik_bases),
         cmocka_unit_test(test_ik_roundtrip_shipped),
         cmocka_unit_test(test_gp180_ik_forms),
         cmocka_unit_test(test_calibrated_arms),
