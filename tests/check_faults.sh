@@ -54,9 +54,10 @@ url_logged() { # NAME FROM ARGS...: zkd started with ARGS logs the URL and FROM
     ip netns exec "$NS" "$@" > /dev/null 2> "$tmp/url.log" &
     p=$!
     pids+=("$p")
-    wait_line "serving ZK_OPTIMIZE_REQUEST on " 10 "$tmp/url.log"
+    # 20 s: a loaded machine (the bound only matters when it fails)
+    wait_line "serving ZK_OPTIMIZE_REQUEST on " 20 "$tmp/url.log"
     grep -qF "serving ZK_OPTIMIZE_REQUEST on $URL ($from; model" "$tmp/url.log" \
-        && ok "$name" || no "$name: $(grep serving "$tmp/url.log")"
+        && ok "$name" || no "$name: $(grep serving "$tmp/url.log" || tail -5 "$tmp/url.log")"
     kill -TERM "$p"; zk_wait_bounded "$p" 10 "zkd after SIGTERM"
 }
 url_logged "zkd logs the URL in use when it comes from LCM_DEFAULT_URL" LCM_DEFAULT_URL \
@@ -123,7 +124,12 @@ cat "$tmp/flood.out" | grep -v '^flood-figure'
 grep -q '^flood-figure' "$tmp/flood.out" || no "the flood did not run: $(tail -3 "$tmp/flood.out")"
 kill -0 "$FP" 2>/dev/null && ok "zkd survived the flood" || no "zkd died in the flood"
 lines=$(grep -c 'undecodable packet' "$tmp/flood.log")
-[ "$lines" -le 60 ] && ok "the flood's log: $lines undecodable lines (at most 10 a second)" || no "flood log: $lines lines"
+# zkd logs at most 10 such lines a second: over the flood's own seconds
+# (6 on a quiet machine, more on a loaded one)
+secs=$(sed -n 's/^flood-figure:.* seconds=\([0-9]*\).*/\1/p' "$tmp/flood.out")
+bound=$((10 * (${secs:-6} + 1)))
+[ "$lines" -le "$bound" ] && ok "the flood's log: $lines undecodable lines in ${secs:-?} s (at most 10 a second)" \
+    || no "flood log: $lines lines in ${secs:-?} s (bound $bound)"
 kill -TERM "$FP"; zk_wait_bounded "$FP" 10 "zkd after the flood"
 
 [ "$fails" -eq 0 ]

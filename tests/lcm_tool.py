@@ -34,6 +34,7 @@ our wire format.
 
 Every check prints PASS: or FAIL: lines; the exit status is 1 on any FAIL.
 """
+import math
 import os
 import random
 import signal
@@ -345,7 +346,11 @@ def vm(pid, key):
 
 
 def flood(url, pid, n, size, secs, mib=64.0):
-    lc = lcm.LCM(url)
+    # this client's own socket gets every multicast packet too, the flood
+    # included: the receive buffer zkd gets (4 MiB), or on a loaded machine
+    # the long request's answer is lost behind the client's own flood
+    lc = lcm.LCM(url if "recv_buf_size" in url else
+                 url + ("&" if "?" in url else "?") + "recv_buf_size=4194304")
     w = Waiter(lc, "ZK_OPTIMIZE_RESPONSE")
     # the heartbeat gives the counters; without one (another zkd's
     # fingerprint) the flood still runs, so its memory is measured all the same
@@ -388,8 +393,8 @@ def flood(url, pid, n, size, secs, mib=64.0):
     grew = after.undecodable - before.undecodable if after and before else -1
     check(0 < hwm1 < mib, "flood: %d packets of %d bytes in %.1f s (%d reached zkd, undecodable): VmHWM %.1f MiB "
           "before, %.1f MiB after (bound %.0f MiB)" % (n, size, dt, grew, hwm0, hwm1, mib))
-    print("flood-figure: packets=%d size=%d undecodable=%d hwm_before_mib=%.1f hwm_after_mib=%.1f"
-          % (n, size, grew, hwm0, hwm1))
+    print("flood-figure: packets=%d size=%d undecodable=%d hwm_before_mib=%.1f hwm_after_mib=%.1f seconds=%d"
+          % (n, size, grew, hwm0, hwm1, int(math.ceil(time.time() - t0))))
 
 
 def status(url):

@@ -45,6 +45,6 @@ zpid=$!
 sleep 0.5
 ip netns exec "$NS" timeout 120 "$B/venv/bin/python" tests/lcm_tool.py flood "$URL" "$zpid" 241 1048576 6 24 \
     > "$tmp/flood" 2>/dev/null
-sed -n 's/^flood-figure: packets=\([0-9]*\) size=\([0-9]*\) undecodable=\([0-9]*\) hwm_before_mib=\([0-9.]*\) hwm_after_mib=\([0-9.]*\)$/  flood during a 6 s request: \1 packets of \2 bytes, \3 reached zkd (dropped, undecodable): VmHWM \4 -> \5 MiB (bound 24 MiB)/p' "$tmp/flood"
+sed -n 's/^flood-figure: packets=\([0-9]*\) size=\([0-9]*\) undecodable=\([0-9]*\) hwm_before_mib=\([0-9.]*\) hwm_after_mib=\([0-9.]*\) seconds=\([0-9]*\)$/  flood during a 6 s request: \1 packets of \2 bytes in \6 s, \3 reached zkd (dropped, undecodable): VmHWM \4 -> \5 MiB (bound 24 MiB)/p' "$tmp/flood"
 grep -q '^flood-figure' "$tmp/flood" || echo "  flood: did not run ($(grep FAIL "$tmp/flood" | head -2))"
 kill -TERM "$zpid"; zk_wait_bounded "$zpid" 10 "zkd on SIGTERM"
