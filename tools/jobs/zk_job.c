@@ -3,6 +3,7 @@
  * anything is optimized. */
 #include "common/cli.h"
 #include "jobs/job.h"
+#include "jobs/job_draw.h"
 #include "zk/commands.h"
 
 #include <stdio.h>
@@ -10,6 +11,7 @@
 
 int zk_cmd_job(int argc, char **argv)
 {
+    if (argc > 0 && !strcmp(argv[0], "draw")) return zk_cmd_job_draw(argc - 1, argv + 1);
     zk_cli_t c = {.cmd = "job"};
     const zk_opt_t opts[] = {ZK_O_END};
     zk_cli_parse(&c, argc, argv, "check JOB.json",

@@ -1,0 +1,73 @@
+/* tools/jobs/zk_job_draw.c - `zk job draw JOB.json --out DIR` (SPEC 11.4):
+ * the job read strictly, its drawing's data and gnuplot script written
+ * into DIR, then gnuplot run on them (plan.png, wall_1.png ..), before
+ * anything is checked or optimized. */
+#include "common/cli.h"
+#include "jobs/job_draw.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+int zk_cmd_job_draw(int argc, char **argv)
+{
+    zk_cli_t c = {.cmd = "job draw"};
+    const char *out = NULL;
+    const zk_opt_t opts[] = {
+        ZK_O_STR("--out", &out, "DIR", "the folder of the pictures, their data and draw.gp (made if missing)"),
+        ZK_O_END};
+    zk_cli_parse(&c, argc, argv, "JOB.json --out DIR",
+                 "Draws a job file (SPEC 11.4) before anything runs, with gnuplot (PNG):\n"
+                 "DIR/plan.png, the plan view in the job's frame (the track's: x along it):\n"
+                 "the track between joint 0's limits and the job's extaxis_bounds, the\n"
+                 "arm's reach from both track ends at the bottom and top rows' place\n"
+                 "heights (where tool0 pointing down has its wrist centre in the model's\n"
+                 "region, SPEC 4 / 12.4: the check's first test), every wall with its\n"
+                 "bottom row's pairs, the pairs skipped at openings, the openings, the\n"
+                 "working face and the laying direction, the pallets' bases and stacks\n"
+                 "and the nozzle stand (the obstacle boxes of cycle 1); DIR/wall_N.png,\n"
+                 "walls[N-1] in elevation as the robot sees it: every row's pairs with the\n"
+                 "cycle laying them, the even rows' shift, the skipped pairs, the\n"
+                 "openings. DIR also keeps the data and draw.gp (`gnuplot draw.gp` there\n"
+                 "draws them again). gnuplot: $ZK_GNUPLOT, else gnuplot on PATH. The\n"
+                 "model: --model, else the job's `model` (SPEC 12.3), else the nominal\n"
+                 "one. Exit 0: drawn; 1: gnuplot missing or failed; 2: a bad file or\n"
+                 "option, DIR not writable.\n",
+                 opts);
+    if (c.npos != 1) zk_cli_die(&c, "usage: zk job draw JOB.json --out DIR");
+    if (!out || !*out) zk_cli_die(&c, "--out DIR is required (the folder of the pictures)");
+    zk_job_t j;
+    char msg[ZK_MSG_MAX];
+    if (zk_job_load(c.pos[0], &j, msg, sizeof msg)) zk_cli_die(&c, "%s", msg);
+    /* SPEC 12.3: the job's model unless --model says otherwise */
+    if (!c.model_path && j.model_path[0]) c.model_path = j.model_path;
+    zk_cli_model(&c);
+    if (mkdir(out, 0777) && errno != EEXIST) zk_cli_die(&c, "--out: cannot make %s: %s", out, strerror(errno));
+    const char *base = strrchr(c.pos[0], '/');
+    if (zk_job_draw_write(&j, &c.model, out, base ? base + 1 : c.pos[0], msg, sizeof msg)) {
+        zk_job_free(&j);
+        zk_cli_die(&c, "%s", msg);
+    }
+    const char *gnuplot = zk_job_gnuplot();
+    int rc = 0;
+    if (!gnuplot) {
+        fprintf(stderr, "zk job draw: %s is not on PATH: install gnuplot (Debian: apt-get install gnuplot-nox; "
+                        "or set ZK_GNUPLOT to its path); the data and %s are in %s\n",
+                getenv("ZK_GNUPLOT") && *getenv("ZK_GNUPLOT") ? getenv("ZK_GNUPLOT") : "gnuplot",
+                ZK_JOB_DRAW_SCRIPT, out);
+        rc = 1;
+    } else if (zk_job_draw_run(gnuplot, out, &j, ZK_JOB_DRAW_TIMEOUT_S, msg, sizeof msg)) {
+        fprintf(stderr, "zk job draw: %s\n", msg);
+        rc = 1;
+    } else {
+        printf("%s/plan.png", out);
+        for (int w = 0; w < j.n_walls; w++) printf(" %s/wall_%d.png", out, w + 1);
+        printf(": %s drawn (%d walls, %d cycles, %d pairs skipped at openings)\n", c.pos[0], j.n_walls, j.n_cycles,
+               j.n_skipped);
+    }
+    zk_job_free(&j);
+    zk_cli_done(&c);
+    return rc;
+}
