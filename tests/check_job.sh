@@ -192,4 +192,100 @@ grep -q '^cycle 1: nozzle before at (1.8000, -0.4000, 1.2500): in reach for t in
     ok "zk job check: a pose never admissible names the rule (here the cable limit)" || no "the rule of an inadmissible pose: $(head -1 "$tmp/cable.txt")"
 expect_error "a job's model that is nowhere is named" 2 "s8_nowhere.json: model: 'no-such-arm' is no file next to the job nor a shipped model" \
     "$ZK" job check "$tmp/s8_nowhere.json"
+# SPEC 11.4: zk job draw on every shipped job and an L-shaped one (a window,
+# a wall at -60 deg, two unequal pallets): a PNG per picture, none blank
+# (more than two colours, counted in the decoded pixels); the error cases
+png_colours() { # FILE: the number of distinct pixel values (0: not a PNG)
+    python3 - "$1" <<'PY'
+import struct, sys, zlib
+d = open(sys.argv[1], "rb").read()
+if d[:8] != b"\x89PNG\r\n\x1a\n":
+    print(0); sys.exit()
+i, idat, hdr = 8, b"", None
+while i < len(d):
+    n, t = struct.unpack(">I4s", d[i:i + 8])
+    if t == b"IHDR": hdr = struct.unpack(">IIBBBBB", d[i + 8:i + 21])
+    if t == b"IDAT": idat += d[i + 8:i + 8 + n]
+    i += 12 + n
+w, h, depth, ctype = hdr[:4]
+bpp = {0: 1, 2: 3, 3: 1, 4: 2, 6: 4}[ctype] * max(depth // 8, 1)
+raw, stride, prev, seen, at = zlib.decompress(idat), w * bpp, bytearray(w * bpp), set(), 0
+for y in range(h):
+    f, row = raw[at], bytearray(raw[at + 1:at + 1 + stride]); at += 1 + stride
+    for x in range(stride):
+        a = row[x - bpp] if x >= bpp else 0; b = prev[x]; c = prev[x - bpp] if x >= bpp else 0
+        if f == 1: row[x] = (row[x] + a) & 255
+        elif f == 2: row[x] = (row[x] + b) & 255
+        elif f == 3: row[x] = (row[x] + (a + b) // 2) & 255
+        elif f == 4:
+            p = a + b - c; pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+            row[x] = (row[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+    seen.update(bytes(row[k:k + bpp]) for k in range(0, stride, bpp)); prev = row
+print(len(seen))
+PY
+}
+cat > "$tmp/l_shape.json" <<'JOB'
+{"format": "zednik-job-1",
+ "walls": [{"start": [-2.0, 2.0], "direction_deg": 0.0, "pairs": 6, "rows": 6,
+            "openings": [[1.0, 2.0, 0.75, 1.25]]},
+           {"start": [1.0, 2.0], "direction_deg": -60.0, "pairs": 2, "rows": 6}],
+ "pallets": [{"centre_x": 0.7, "depth_rows": 4, "layers": 5},
+             {"centre_x": -0.8, "depth_rows": 2, "layers": 6, "base": 0.3}],
+ "request": {"obstacles": true}}
+JOB
+for f in jobs/*.json "$tmp/l_shape.json"; do
+    b=$(basename "$f" .json)
+    nw=$(python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['walls']))" "$f")
+    out=$("$ZK" job draw "$f" --out "$tmp/draw_$b" 2>&1)
+    rc=$?
+    bad=""
+    pics="plan.png"
+    for w in $(seq 1 "$nw"); do pics="$pics wall_$w.png"; done
+    for p in $pics; do
+        n=$([ -s "$tmp/draw_$b/$p" ] && png_colours "$tmp/draw_$b/$p" || echo 0)
+        [ "$n" -gt 2 ] || bad="$bad $p($n colours)"
+    done
+    [ "$rc" -eq 0 ] && [ -z "$bad" ] && [ -s "$tmp/draw_$b/draw.gp" ] && [ ! -e "$tmp/draw_$b/wall_$((nw + 1)).png" ] &&
+        echo "$out" | grep -q ": $f drawn ($nw walls, " && ok "zk job draw $f: $pics, none blank" ||
+        no "zk job draw $f (exit $rc):$bad $out"
+done
+# the drawing follows the job's data: the -60 deg wall's row-1 pairs and its
+# working face (toward the track: -n) where u and n put them
+python3 - "$tmp/draw_l_shape" <<'PY' && ok "zk job draw: the -60 deg wall's pairs along u, its working face on the track's side" || no "the -60 deg wall's drawing"
+import math, sys
+d = sys.argv[1]
+blocks = [b for b in open(d + "/plan_pairs.dat").read().split("\n\n") if b.strip()]
+u = (math.cos(math.radians(-60)), math.sin(math.radians(-60))); n = (-u[1], u[0])
+mids = [tuple(sum(float(l.split()[i]) for l in b.split("\n")[:4]) / 4 for i in (0, 1)) for b in blocks]
+want = [(1.0 + c * u[0], 2.0 + c * u[1]) for c in (0.25, 0.75)]
+assert len(mids) == 6 + 2, mids      # row 1: 6 + 2 pairs, none skipped (the window is above)
+for w in want:
+    assert any(abs(m[0] - w[0]) < 1e-4 and abs(m[1] - w[1]) < 1e-4 for m in mids), (w, mids)
+face = [b for b in open(d + "/plan_face.dat").read().split("\n\n") if b.strip()][1].split("\n")
+p = [tuple(map(float, l.split())) for l in face]
+for q, c in zip(p, (-0.125, 1.0)):   # the face over both rows (even rows shifted -0.125): the centre line less D/2 n
+    assert abs(q[0] - (1.0 + c * u[0] - 0.15 * n[0])) < 1e-4 and abs(q[1] - (2.0 + c * u[1] - 0.15 * n[1])) < 1e-4, p
+PY
+grep -q '^set label "skip"' "$tmp/draw_door_window/draw.gp" && [ "$(grep -c '^set label "skip"' "$tmp/draw_door_window/draw.gp")" -eq 27 ] &&
+    ok "zk job draw: door_window's 27 skipped pairs marked in its elevation" || no "door_window's skipped pairs"
+expect_error "zk job draw without --out" 2 "--out DIR is required" "$ZK" job draw jobs/corner.json
+expect_error "zk job draw: a bad job names the key" 2 "walls[0]: unknown key 'opening'" "$ZK" job draw "$tmp/key.json" --out "$tmp/d_bad"
+touch "$tmp/plainfile"
+expect_error "zk job draw: --out under a file" 2 "--out: cannot make $tmp/plainfile/sub: Not a directory" \
+    "$ZK" job draw jobs/corner.json --out "$tmp/plainfile/sub"
+expect_error "zk job draw: --out a file" 2 "--out: cannot write $tmp/plainfile/draw.gp" \
+    "$ZK" job draw jobs/corner.json --out "$tmp/plainfile"
+ZK_GNUPLOT=/nonexistent/gnuplot expect_error "zk job draw: ZK_GNUPLOT not an executable" 1 \
+    "/nonexistent/gnuplot (ZK_GNUPLOT) is not an executable: install gnuplot (Debian: apt-get install gnuplot-nox)" \
+    "$ZK" job draw jobs/corner.json --out "$tmp/d_nognu"
+[ -s "$tmp/d_nognu/draw.gp" ] && [ ! -e "$tmp/d_nognu/plan.png" ] && ok "zk job draw without gnuplot: the data and script stay" ||
+    no "zk job draw without gnuplot: no script"
+# no gnuplot on PATH (the binary itself: a valgrind wrapper needs PATH)
+env -u ZK_GNUPLOT PATH=/nonexistent "$ZK_BIN" job draw jobs/corner.json --out "$tmp/d_nopath" > /dev/null 2> "$tmp/nopath.err"
+rc=$?
+[ "$rc" -eq 1 ] && grep -q "gnuplot is not on PATH: install it (Debian: apt-get install gnuplot-nox)" "$tmp/nopath.err" &&
+    ok "zk job draw: gnuplot not on PATH, exit 1 saying how to install it" || no "no gnuplot on PATH (exit $rc): $(cat "$tmp/nopath.err")"
+ZK_GNUPLOT=/bin/false expect_error "zk job draw: gnuplot failing is exit 1" 1 "/bin/false $tmp/d_false/draw.gp failed (exit 1)" \
+    "$ZK" job draw jobs/corner.json --out "$tmp/d_false"
+
 [ "$fails" -eq 0 ]

@@ -60,6 +60,11 @@ for c in $cmds; do
     version_ok "zk $c" $ZK $c --version
     listed "zk $c" "$tmp/h.out" $ZK $c
 done
+# a command's own subcommand with its own options: zk job draw (SPEC 11.4)
+help_ok "zk job draw" $ZK job draw --help
+version_ok "zk job draw" $ZK job draw --version
+listed "zk job draw" "$tmp/h.out" $ZK job draw
+$ZK job --help | grep -q 'zk job draw --help' && ok "zk job --help points at zk job draw --help" || no "zk job --help: no word of draw"
 help_ok zkd $ZKD --help
 listed zkd "$tmp/h.out" $ZKD
 version_ok zkd $ZKD --version
@@ -78,6 +83,7 @@ $ZK wall --help | grep -q -- '--lcm-url URL' && ! $ZK wall --help | grep -q -- '
 # ---- unknown options ---------------------------------------------------------
 unknown() { ZK_EXPECT_QUIET=1 expect_error "$1: unknown option" 2 "unknown option --bogus" "${@:2}"; }
 for c in $cmds; do unknown "zk $c" $ZK $c --bogus; done
+unknown "zk job draw" $ZK job draw --bogus
 unknown zkd $ZKD --bogus
 unknown zk-bench $BENCH --bogus
 unknown "zk (--bogus=1)" $ZK fk $q --bogus=1

@@ -56,6 +56,12 @@ if [ -n "$cmds" ]; then
             "$prog" "$c" --help > "$tmp/help" || die "$prog $c --help failed"
             head -1 "$tmp/help" | grep -q "^usage: ${prog##*/} $c" || die "$prog $c --help: no usage line"
             awk "$help_roff" "$tmp/help"
+            # a subcommand with options of its own, named in the command's
+            # help as "zk COMMAND SUB --help" (zk job draw)
+            for s in $(grep -o "${prog##*/} $c [a-z]* --help" "$tmp/help" | awk '{print $3}' | sort -u); do
+                "$prog" "$c" "$s" --help > "$tmp/help_sub" || die "$prog $c $s --help failed"
+                awk "$help_roff" "$tmp/help_sub"
+            done
         done
     } > "$tmp/commands.h2m"
 fi

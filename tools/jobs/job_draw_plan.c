@@ -54,7 +54,7 @@ static int zk__walls(zk__draw_t *d)
                     s[0] + a * u[0] + back * n[0], s[1] + a * u[1] + back * n[1],
                     s[0] + (a + len) * u[0] + back * n[0], s[1] + (a + len) * u[1] + back * n[1]);
             fprintf(d->gp, "set label \"walls[%d] (%d x %d rows)\" at %.4f,%.4f center font \",10\" tc rgb '#000000'\n",
-                    w, wl->pairs, wl->rows, mid[0] + (back + 0.22) * n[0], mid[1] + (back + 0.22) * n[1]);
+                    w, wl->pairs, wl->rows, mid[0] + (back + 0.3) * n[0], mid[1] + (back + 0.3) * n[1]);
         }
         if (zk__dr_close(d)) return -1;
     }

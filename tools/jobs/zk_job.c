@@ -22,7 +22,9 @@ int zk_cmd_job(int argc, char **argv)
                  "pair (or pallet, layer, depth row, side; helpers and nozzle poses by\n"
                  "name) and why. The model: --model, else the job's `model` (SPEC 12.3),\n"
                  "else the nominal one. Exit 0: every pose in reach; 2: a bad file or a\n"
-                 "pose out of reach.\n",
+                 "pose out of reach.\n"
+                 "`zk job draw JOB.json --out DIR`: the job drawn (plan and walls, PNG;\n"
+                 "zk job draw --help).\n",
                  opts);
     if (c.npos != 2 || strcmp(c.pos[0], "check"))
         zk_cli_die(&c, "usage: zk job check JOB.json");

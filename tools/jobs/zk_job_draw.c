@@ -52,11 +52,16 @@ int zk_cmd_job_draw(int argc, char **argv)
     }
     const char *gnuplot = zk_job_gnuplot();
     int rc = 0;
+    const char *env = getenv("ZK_GNUPLOT");
     if (!gnuplot) {
-        fprintf(stderr, "zk job draw: %s is not on PATH: install gnuplot (Debian: apt-get install gnuplot-nox; "
-                        "or set ZK_GNUPLOT to its path); the data and %s are in %s\n",
-                getenv("ZK_GNUPLOT") && *getenv("ZK_GNUPLOT") ? getenv("ZK_GNUPLOT") : "gnuplot",
-                ZK_JOB_DRAW_SCRIPT, out);
+        if (env && *env)
+            fprintf(stderr, "zk job draw: %s (ZK_GNUPLOT) is not an executable: install gnuplot (Debian: apt-get "
+                            "install gnuplot-nox) or fix ZK_GNUPLOT; the data and %s are in %s\n",
+                    env, ZK_JOB_DRAW_SCRIPT, out);
+        else
+            fprintf(stderr, "zk job draw: gnuplot is not on PATH: install it (Debian: apt-get install gnuplot-nox) "
+                            "or set ZK_GNUPLOT to its path; the data and %s are in %s\n",
+                    ZK_JOB_DRAW_SCRIPT, out);
         rc = 1;
     } else if (zk_job_draw_run(gnuplot, out, &j, ZK_JOB_DRAW_TIMEOUT_S, msg, sizeof msg)) {
         fprintf(stderr, "zk job draw: %s\n", msg);
