@@ -192,7 +192,7 @@ grep -q '^cycle 1: nozzle before at (1.8000, -0.4000, 1.2500): in reach for t in
     ok "zk job check: a pose never admissible names the rule (here the cable limit)" || no "the rule of an inadmissible pose: $(head -1 "$tmp/cable.txt")"
 expect_error "a job's model that is nowhere is named" 2 "s8_nowhere.json: model: 'no-such-arm' is no file next to the job nor a shipped model" \
     "$ZK" job check "$tmp/s8_nowhere.json"
-# SPEC 11.4: zk job draw on every shipped job and an L-shaped one (a window,
+# SPEC 11.5: zk job draw on every shipped job and an L-shaped one (a window,
 # a wall at -60 deg, two unequal pallets): a PNG per picture, none blank
 # (more than two colours, counted in the decoded pixels); the error cases
 png_colours() { # FILE: the number of distinct pixel values (0: not a PNG)

@@ -60,7 +60,7 @@ for c in $cmds; do
     version_ok "zk $c" $ZK $c --version
     listed "zk $c" "$tmp/h.out" $ZK $c
 done
-# a command's own subcommand with its own options: zk job draw (SPEC 11.4)
+# a command's own subcommand with its own options: zk job draw (SPEC 11.5)
 help_ok "zk job draw" $ZK job draw --help
 version_ok "zk job draw" $ZK job draw --version
 listed "zk job draw" "$tmp/h.out" $ZK job draw

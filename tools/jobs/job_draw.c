@@ -1,4 +1,4 @@
-/* tools/jobs/job_draw.c - the drawing of a job (SPEC 11.4, `zk job draw`):
+/* tools/jobs/job_draw.c - the drawing of a job (SPEC 11.5, `zk job draw`):
  * the data of a plan view (the track with its limits and bounds, the
  * arm's reach at both ends, the walls with their bottom row's pairs,
  * openings and working face, the pallets' bases and stacks, the nozzle)

@@ -1,4 +1,4 @@
-/* tools/jobs/job_draw.h - `zk job draw JOB.json --out DIR` (SPEC 11.4): a
+/* tools/jobs/job_draw.h - `zk job draw JOB.json --out DIR` (SPEC 11.5): a
  * drawing of a job before anything runs, from the job's own data (the
  * walls' u and n, the plan's cycles, the obstacle boxes of
  * zk_job_obstacles) and the model (the track's limits, the reach): the

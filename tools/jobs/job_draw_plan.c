@@ -199,7 +199,7 @@ int zk__dr_plan(zk__draw_t *d)
                "title \"request.extaxis_bounds\"");
     zk__clause(d, &first, "plan_outline.dat", 0, "with lines lw 1 lc rgb '#000000' title \"wall outline\"");
     zk__clause(d, &first, "plan_pairs.dat", 0, "with filledcurves closed lc rgb '#c0602a' title \"pairs of row 1\"");
-    zk__clause(d, &first, "plan_skipped.dat", 0, "with filledcurves closed lc rgb '#d00000' fs pattern 4 border "
+    zk__clause(d, &first, "plan_skipped.dat", 0, "with filledcurves closed fc rgb '#d00000' fs pattern 4 border lc rgb '#d00000' "
                "title \"  skipped (opening)\"");
     zk__clause(d, &first, "plan_open.dat", 0, "with filledcurves closed lc rgb '#ff9900' "
                "fs transparent solid 0.35 border title \"openings (heights: wall_N.png)\"");

@@ -72,7 +72,7 @@ int zk__dr_wall(zk__draw_t *d, int w)
             wl->even_row_shift, count[0], cyc[0], cyc[1], count[1]);
     fprintf(g, "set xlabel \"along the wall from its start [m] (u = (%.3f, %.3f)%s)\"\nset ylabel \"height z [m]\"\n",
             u[0], u[1], right ? "" : "; increasing to the left, as the robot sees it");
-    fprintf(g, "set size ratio -1; set grid lc rgb '#e0e0e0'\nset key at screen 0.5,screen 0.01 center bottom horizontal box\n"
+    fprintf(g, "set size ratio -1; set grid lc rgb '#e0e0e0'\nset bmargin at screen 0.11\nset key at screen 0.5,screen 0.005 center bottom horizontal box\n"
                "set style fill solid 0.6 border\nset style textbox opaque noborder\nset xrange [%.3f:%.3f] %s; set yrange [-0.3:%.3f]\n",
             x0, x1, right ? "noreverse" : "reverse", y1);
     fprintf(g, "set arrow from %.4f,0 to %.4f,0 nohead lw 3 lc rgb '#505050' back\n", x0, x1);
@@ -87,7 +87,7 @@ int zk__dr_wall(zk__draw_t *d, int w)
         sep = ", \\\n     ";
     }
     if (count[1]) {
-        fprintf(g, "%s\"wall_%d_skipped.dat\" with filledcurves closed fs pattern 4 border lc rgb '#d00000' "
+        fprintf(g, "%s\"wall_%d_skipped.dat\" with filledcurves closed fc rgb '#d00000' fs pattern 4 border lc rgb '#d00000' "
                    "title \"pair skipped at an opening\"", sep, w + 1);
         sep = ", \\\n     ";
     }

@@ -1,4 +1,4 @@
-/* tools/jobs/zk_job_draw.c - `zk job draw JOB.json --out DIR` (SPEC 11.4):
+/* tools/jobs/zk_job_draw.c - `zk job draw JOB.json --out DIR` (SPEC 11.5):
  * the job read strictly, its drawing's data and gnuplot script written
  * into DIR, then gnuplot run on them (plan.png, wall_1.png ..), before
  * anything is checked or optimized. */
@@ -19,7 +19,7 @@ int zk_cmd_job_draw(int argc, char **argv)
         ZK_O_STR("--out", &out, "DIR", "the folder of the pictures, their data and draw.gp (made if missing)"),
         ZK_O_END};
     zk_cli_parse(&c, argc, argv, "JOB.json --out DIR",
-                 "Draws a job file (SPEC 11.4) before anything runs, with gnuplot (PNG):\n"
+                 "Draws a job file (SPEC 11.5) before anything runs, with gnuplot (PNG):\n"
                  "DIR/plan.png, the plan view in the job's frame (the track's: x along it):\n"
                  "the track between joint 0's limits and the job's extaxis_bounds, the\n"
                  "arm's reach from both track ends at the bottom and top rows' place\n"
