@@ -224,6 +224,14 @@ for y in range(h):
 print(len(seen))
 PY
 }
+# the counter can fail: a one-colour PNG (as a blank picture) counts 1
+python3 -c "
+import struct, sys, zlib
+def chunk(t, d): return struct.pack('>I', len(d)) + t + d + struct.pack('>I', zlib.crc32(t + d))
+raw = b''.join(b'\\0' + b'\\xff' * 30 for _ in range(10))
+open(sys.argv[1], 'wb').write(b'\\x89PNG\\r\\n\\x1a\\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', 10, 10, 8, 2, 0, 0, 0))
+                              + chunk(b'IDAT', zlib.compress(raw)) + chunk(b'IEND', b''))" "$tmp/blank.png"
+[ "$(png_colours "$tmp/blank.png")" -eq 1 ] && ok "the PNG colour count sees a blank picture (1 colour)" || no "PNG colour count of a blank"
 cat > "$tmp/l_shape.json" <<'JOB'
 {"format": "zednik-job-1",
  "walls": [{"start": [-2.0, 2.0], "direction_deg": 0.0, "pairs": 6, "rows": 6,
