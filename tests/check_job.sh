@@ -254,7 +254,7 @@ for f in jobs/*.json "$tmp/l_shape.json"; do
         [ "$n" -gt 2 ] || bad="$bad $p($n colours)"
     done
     [ "$rc" -eq 0 ] && [ -z "$bad" ] && [ -s "$tmp/draw_$b/draw.gp" ] && [ ! -e "$tmp/draw_$b/wall_$((nw + 1)).png" ] &&
-        echo "$out" | grep -q ": $f drawn ($nw walls, " && ok "zk job draw $f: $pics, none blank" ||
+        echo "$out" | grep -qE ": $f drawn \($nw walls?, " && ok "zk job draw $f: $pics, none blank" ||
         no "zk job draw $f (exit $rc):$bad $out"
 done
 # the drawing follows the job's data: the -60 deg wall's row-1 pairs and its

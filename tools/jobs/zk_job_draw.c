@@ -11,6 +11,27 @@
 #include <string.h>
 #include <sys/stat.h>
 
+/* mkdir -p: DIR and its missing parents (a commissioner's
+ * `--out drawings/house` works in a fresh folder). 0, or -1 with errno. */
+static int zk__mkdirs(const char *dir)
+{
+    char p[4096];
+    size_t n = strlen(dir);
+    if (n == 0 || n >= sizeof p) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    memcpy(p, dir, n + 1);
+    for (size_t i = 1; i <= n; i++) {
+        if (p[i] != '/' && p[i] != 0) continue;
+        char keep = p[i];
+        p[i] = 0;
+        if (mkdir(p, 0777) && errno != EEXIST) return -1;
+        p[i] = keep;
+    }
+    return 0;
+}
+
 int zk_cmd_job_draw(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "job draw"};
@@ -44,7 +65,7 @@ int zk_cmd_job_draw(int argc, char **argv)
     /* SPEC 12.3: the job's model unless --model says otherwise */
     if (!c.model_path && j.model_path[0]) c.model_path = j.model_path;
     zk_cli_model(&c);
-    if (mkdir(out, 0777) && errno != EEXIST) zk_cli_die(&c, "--out: cannot make %s: %s", out, strerror(errno));
+    if (zk__mkdirs(out)) zk_cli_die(&c, "--out: cannot make %s: %s", out, strerror(errno));
     const char *base = strrchr(c.pos[0], '/');
     if (zk_job_draw_write(&j, &c.model, out, base ? base + 1 : c.pos[0], msg, sizeof msg)) {
         zk_job_free(&j);
@@ -69,7 +90,8 @@ int zk_cmd_job_draw(int argc, char **argv)
     } else {
         printf("%s/plan.png", out);
         for (int w = 0; w < j.n_walls; w++) printf(" %s/wall_%d.png", out, w + 1);
-        printf(": %s drawn (%d walls, %d cycles, %d pairs skipped at openings)\n", c.pos[0], j.n_walls, j.n_cycles,
+        printf(": %s drawn (%d wall%s, %d cycles, %d pairs skipped at openings)\n", c.pos[0], j.n_walls,
+               j.n_walls == 1 ? "" : "s", j.n_cycles,
                j.n_skipped);
     }
     zk_job_free(&j);
