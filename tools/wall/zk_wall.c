@@ -360,6 +360,33 @@ static void zk__jlist(FILE *f, const double *v, int n)
     }
 }
 
+/* The rows whose |t - x| the summary counts: after follow_from_row, within
+ * the rows studied (section 8: 6 .. 10). 0 when there is none. */
+static int zk__dist_rows(const zk__study_t *s, int *from, int *to)
+{
+    *from = s->job.follow_from_row + 1 > s->row_lo ? s->job.follow_from_row + 1 : s->row_lo;
+    *to = s->row_hi;
+    return *from <= *to;
+}
+
+/* `distance_rows_F_L_min` and `_mean`, named from the rows they cover
+ * (section 8's distance_rows_6_10_*); distance_rows_none_* null when no
+ * studied row comes after follow_from_row. */
+static void zk__jdist(FILE *f, const zk__study_t *s, const zk__sum_t *tot)
+{
+    int from, to;
+    char k[2][64];
+    if (zk__dist_rows(s, &from, &to)) {
+        snprintf(k[0], sizeof k[0], "distance_rows_%d_%d_min", from, to);
+        snprintf(k[1], sizeof k[1], "distance_rows_%d_%d_mean", from, to);
+        zk__jkey(f, k[0], tot->dmin);
+        zk__jkey(f, k[1], tot->dn ? tot->dsum / tot->dn : 0);
+    } else {
+        zk__jkey(f, "distance_rows_none_min", NAN);
+        zk__jkey(f, "distance_rows_none_mean", NAN);
+    }
+}
+
 /* The members "cycles" and "total" of the study's JSON object. */
 static void zk__json_body(FILE *f, const zk__study_t *s, const zk__sum_t *tot)
 {
@@ -399,8 +426,7 @@ static void zk__json_body(FILE *f, const zk__study_t *s, const zk__sum_t *tot)
     zk__jkey(f, "loss_optimized", tot->loss_o);
     zk__jkey(f, "worst_cond_t", tot->ct);
     zk__jkey(f, "worst_cond_r", tot->cr);
-    zk__jkey(f, "distance_rows_6_10_min", tot->dmin);
-    zk__jkey(f, "distance_rows_6_10_mean", tot->dn ? tot->dsum / tot->dn : 0);
+    zk__jdist(f, s, tot);
     zk__jkey(f, "track_travel_baseline", tot->travel_b);
     zk__jkey(f, "track_travel_optimized", tot->travel_o);
     fprintf(f, ", \"fevals\": %d", tot->fevals);
@@ -452,6 +478,23 @@ static void zk__write_csv(zk_cli_t *c, const zk__study_t *s)
                         b ? "optimized" : "baseline", p, q[0], q[1], q[2], q[3], q[4], q[5], q[6]);
             }
         }
+    zk_close_or_die(c->name, f, path);
+}
+
+/* study.csv (key,value): what the plots (wall-plots.sh) take from the
+ * job and the options rather than from the data: the rows studied, the
+ * follow-from row, the budget, the --slice and --progress cycles (0: none). */
+static void zk__write_study(zk_cli_t *c, const zk__study_t *s, int slice_c, int prog_c)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/study.csv", s->out_dir);
+    FILE *f = zk_open_or_die(c->name, path);
+    int from, to, any = zk__dist_rows(s, &from, &to);
+    fprintf(f, "key,value\ncycles,%d\nrow_first,%d\nrow_last,%d\nfollow_from_row,%d\n",
+            zk__last_cycle(&s->job, s->row_hi), s->row_lo, s->row_hi, s->job.follow_from_row);
+    fprintf(f, "distance_row_first,%d\ndistance_row_last,%d\nmax_feval,%d\n", any ? from : 0, any ? to : 0,
+            s->job.max_feval);
+    fprintf(f, "slice_cycle,%d\nprogress_cycle,%d\n", slice_c, prog_c);
     zk_close_or_die(c->name, f, path);
 }
 
@@ -943,6 +986,7 @@ int zk_cmd_wall(int argc, char **argv)
         if (sl[0]) zk__slice(&c, s, sl[0], sl[1], sl[2], o.step);
         if (o.prog_c) zk__progress_csv(&c, s, o.prog_c);
     }
+    if (s->out_dir && !o.nsweep) zk__write_study(&c, s, sl[0], o.prog_c);
     zk__study_free(s);
     zk_cli_done(&c);
     return 0;
