@@ -16,6 +16,44 @@ tmp=$(mktemp -d)
 cleanup() { zk_netns_down "$NS"; rm -rf "$tmp"; }
 trap cleanup EXIT
 
+# The plots' pictures (tools/wall/wall-plots.sh). png_colours FILE: its
+# colours and how many pixels of each (every 2nd pixel each way), read
+# back by gnuplot (libgd: the plots' own dependency), into FILE.colours;
+# prints the count of distinct colours
+png_colours() {
+    gnuplot -e "set table '$1.px'; plot '$1' binary filetype=png every 2:2 with rgbalpha" 2> /dev/null
+    awk 'NF >= 6 && $1 !~ /^#/ {c[$3 " " $4 " " $5]++} END {for (k in c) print k, c[k]}' "$1.px" 2> /dev/null \
+        > "$1.colours"
+    rm -f "$1.px"
+    wc -l < "$1.colours"
+}
+# has_area FILE "R G B": at least 1000 sampled pixels of that colour (a
+# shaded region, not a line's antialiasing); after png_colours
+has_area() { awk -v c="$2" '$1 " " $2 " " $3 == c && $4 >= 1000 {f = 1} END {exit !f}' "$1.colours" 2> /dev/null; }
+INFEASIBLE_SHADE="248 224 224" # cycles.png: an infeasible cycle's column
+NEGATIVE_SHADE="244 200 200"   # clearance.png: below 0 m
+SLICE_GREY="160 160 160"       # slice.png: no admissible path
+# plots_drawn NAME DIR PNG...: wall-plots.sh DIR exits 0 and draws exactly
+# these PNGs, none empty, none blank (one or two colours)
+plots_drawn() {
+    local name=$1 d=$2 bad="" f n got want
+    shift 2
+    got=$(tools/wall/wall-plots.sh "$d" 2> "$d/plots.err") || bad="exit $?: $(tail -2 "$d/plots.err" | tr '\n' ' ')"
+    got=$(echo "$got" | sed 's|.*/||' | sort | tr '\n' ' ')
+    want=$(printf '%s\n' "$@" | sort | tr '\n' ' ')
+    [ "$got" = "$want" ] || bad="$bad drew [$got] want [$want]"
+    for f in "$@"; do
+        if [ ! -s "$d/$f" ]; then bad="$bad $f empty or missing"; continue; fi
+        n=$(png_colours "$d/$f")
+        [ "$n" -gt 2 ] || bad="$bad $f blank ($n colours)"
+    done
+    [ -z "$bad" ] && ok "$name: $* drawn, none empty or blank" || no "$name: plots:$bad"
+}
+# the blank check can fail: a picture of one colour
+gnuplot -e "set terminal pngcairo size 200,100; set output '$tmp/blank.png'; unset border; unset tics; unset key; plot [0:1] [0:1] 2" &&
+    [ -s "$tmp/blank.png" ] && [ "$(png_colours "$tmp/blank.png")" -le 2 ] &&
+    ok "a blank PNG counts as one or two colours" || no "the blank check: $(png_colours "$tmp/blank.png") colours"
+
 "$ZK" wall --json "$tmp/in.json" --out "$tmp/out" --write-requests "$tmp/req" --slice 37 0 2 --step 0.1 \
     --progress 37 > "$tmp/in.txt" 2>/dev/null || no "zk wall in-process"
 grep -q '^wall ' "$tmp/in.txt" && [ "$(grep -c '^[0-9]' "$tmp/in.txt")" -eq 10 ] \
@@ -48,11 +86,10 @@ PY
 
 for f in cycles.csv path.csv slice.csv progress.csv; do [ -s "$tmp/out/$f" ] || no "missing $f"; done
 [ "$(wc -l < "$tmp/out/progress.csv")" -eq 51 ] && ok "--progress: 50 evaluations traced" || no "progress.csv"
-if tools/wall/wall-plots.sh "$tmp/out" > "$tmp/plots.txt" 2>&1 && [ "$(grep -c png "$tmp/plots.txt")" -eq 5 ]; then
-    ok "the five plots are drawn"
-else
-    no "plots: $(cat "$tmp/plots.txt")"
-fi
+plots_drawn "section 8" "$tmp/out" track_hist.png distance_hist.png cycles.png slice.png progress.png
+grep -qx 'distance_row_first,6' "$tmp/out/study.csv" && grep -qx 'distance_row_last,10' "$tmp/out/study.csv" &&
+    grep -q '"distance_rows_6_10_min": [0-9]' "$tmp/in.json" && ok "section 8: |t - x| over rows 6-10, its JSON key as it was" ||
+    no "section 8's distance rows: $(grep distance "$tmp/out/study.csv")"
 
 out=$("$ZK" wall --rows 5-5 --sweep-time-weight 1,5 2>/dev/null)
 [ "$(echo "$out" | grep -c '^[15] ')" -eq 2 ] && ok "--sweep-time-weight: one row per weight" || no "sweep: $out"
@@ -187,12 +224,12 @@ b = {int(r["cycle"]): r for r in rows if r["run"] == "b"}
 for c in d["clearance_cycles"]:  # the CSV's numbers are the JSON's
     assert abs(float(b[c["cycle"]]["clearance_optimized"]) - c["b"]["clearance_optimized"]) < 1e-8
 PY
-if tools/wall/wall-plots.sh "$tmp/obs" > "$tmp/plots2.txt" 2>&1 && grep -q clearance.png "$tmp/plots2.txt" &&
-   tools/wall/wall-plots.sh "$tmp/par" 2>&1 | grep -q pareto.png; then
-    ok "clearance.png and pareto.png are drawn"
-else
-    no "plots: $(cat "$tmp/plots2.txt")"
-fi
+plots_drawn "section 8 --obstacles" "$tmp/obs" track_hist.png distance_hist.png cycles.png clearance.png
+plots_drawn "section 8 --pareto" "$tmp/par" pareto.png
+# nothing infeasible, nothing inside an obstacle: neither is marked
+has_area "$tmp/out/cycles.png" "$INFEASIBLE_SHADE" || has_area "$tmp/obs/clearance.png" "$NEGATIVE_SHADE" &&
+    no "section 8: an infeasible or negative-clearance mark where there is none" ||
+    ok "section 8: no infeasible cycle and no negative clearance marked"
 bad --obstacles --sweep-time-weight 1,2
 
 # --pareto through zkd (fresh request ids per weight vector): the same set
@@ -248,3 +285,56 @@ d = json.load(open(sys.argv[1]))
 assert d["total"]["loss_baseline"] is None
 assert any(c["loss_baseline"] is None for c in d["cycles"])
 PY
+
+# Every plot of every shipped job, of a 5-row job (no row after
+# follow_from_row: no distance_hist.png, the JSON's distance_rows_none_*
+# null), an 85-cycle job (follow_from_row 3: rows 4-10) and a job with
+# infeasible cycles and negative clearance (10-layer stacks above the
+# helpers): zk wall --obstacles with a slice and a trace, and --pareto.
+# Small budgets here; make test-deep (ZK_WALL_DEEP=1): the jobs' own
+# budgets and the default grid.
+if [ "${ZK_WALL_DEEP:-0}" = 1 ]; then budget=(); grid=(--pareto); else budget=(--max-feval 5); grid=(--pareto 1/0,1/1/1); fi
+# a job that collides or has infeasible cycles needs zk wall's --allow-* options where it has them
+read -r -a allow <<< "$("$ZK" wall --help 2>&1 | grep -o -- '--allow-[a-z-]*' | sort -u | tr '\n' ' ')"
+plots_job() { # NAME JOB SLICE_CYCLE [nopareto]
+    local n=$1 j=$2 k=$3 d=$tmp/plots_$1 want
+    "$ZK" wall --job "$j" --obstacles "${budget[@]}" "${allow[@]}" --out "$d" --json "$d/wall.json" \
+        --slice "$k,0,2" --step 0.1 --progress "$k" > "$d.txt" 2>&1 || no "$n: zk wall --obstacles: $(tail -1 "$d.txt")"
+    want=(track_hist.png cycles.png slice.png progress.png clearance.png)
+    grep -qx 'distance_row_first,0' "$d/study.csv" 2> /dev/null || want+=(distance_hist.png)
+    plots_drawn "$n" "$d" "${want[@]}"
+    [ -z "${4:-}" ] || return 0
+    "$ZK" wall --job "$j" --obstacles "${budget[@]}" "${allow[@]}" "${grid[@]}" --out "$d/par" > "$d.par.txt" 2>&1 ||
+        no "$n: zk wall --pareto: $(tail -1 "$d.par.txt")"
+    plots_drawn "$n --pareto" "$d/par" pareto.png
+}
+for j in jobs/*.json; do plots_job "$(basename "$j" .json)" "$j" 1; done
+plots_job rows5 tests/data/job_5_rows.json 1
+m="5 rows: no row after follow_from_row 5: distance_rows_none_* null, distance_hist.png not drawn and said so"
+python3 - "$tmp/plots_rows5/wall.json" <<'PY' && grep -q '^wall-plots: distance_hist.png not drawn: no row after follow_from_row 5' "$tmp/plots_rows5/plots.err" && ok "$m" || no "$m: $(cat "$tmp/plots_rows5/plots.err")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+for r in d["runs"].values():
+    t = r["total"]
+    assert t["distance_rows_none_min"] is None and t["distance_rows_none_mean"] is None, t
+    assert not [k for k in t if k.startswith("distance_rows_") and "none" not in k], t
+assert len(d["runs"]["a"]["cycles"]) == 40
+PY
+plots_job cycles85 tests/data/job_85_cycles.json 81
+m="85 cycles: the plots' extent is 85 cycles, |t - x| over rows 4-10 (distance_rows_4_10_*)"
+python3 - "$tmp/plots_cycles85/wall.json" "$tmp/plots_cycles85/cycles.csv" "$tmp/plots_cycles85/study.csv" <<'PY' && ok "$m" || no "$m"
+import csv, json, sys
+d = json.load(open(sys.argv[1]))
+t = d["runs"]["b"]["total"]
+assert t["distance_rows_4_10_min"] >= 0 and t["distance_rows_4_10_mean"] > 0, t
+assert max(int(r["cycle"]) for r in csv.DictReader(open(sys.argv[2]))) == 85
+s = dict(l.strip().split(",") for l in open(sys.argv[3]))
+assert (s["cycles"], s["follow_from_row"], s["distance_row_first"], s["distance_row_last"]) == ("85", "3", "4", "10"), s
+PY
+plots_job infeasible tests/data/job_infeasible.json 12 nopareto
+f=$tmp/plots_infeasible
+has_area "$f/cycles.png" "$INFEASIBLE_SHADE" && has_area "$f/clearance.png" "$NEGATIVE_SHADE" && has_area "$f/slice.png" "$SLICE_GREY" &&
+    grep -q 'cycles without a feasible optimized path' "$f.txt" &&
+    ok "infeasible cycles shaded in cycles.png, negative clearance in clearance.png, infeasible cells grey in slice.png" ||
+    no "infeasible job: the marks are missing"
+

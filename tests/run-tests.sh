@@ -25,6 +25,8 @@
 #  - the checks of VG_TEST again, natively with MALLOC_PERTURB_;
 #  - the checks of VG_DEEP (natively in make test: too slow under valgrind
 #    for its budget) with every zk command under valgrind;
+#  - check_wall.sh with ZK_WALL_DEEP=1 (every job's plots at the jobs' own
+#    budgets and --pareto's default grid)
 #  - check_fuzz.sh for ZK_FUZZ_DEEP_SECONDS per target (default 300, 20
 #    times make test's), each target a suite of its own.
 # The times of each target are in README.md ("Tests and benchmarks"); make
@@ -176,6 +178,8 @@ deep)
         elif in_list "$n" "$VG_DEEP"; then
             add "$n (zk under valgrind)" check "$n (zk under valgrind)" "$LOGS/$n.valgrind.log" \
                 "tests/$n.sh" "$LOGS/$n.valgrind"
+        elif [ "$n" = check_wall ]; then # every job's plots at its own budget, the default grid
+            add "$n (ZK_WALL_DEEP)" ZK_WALL_DEEP=1 check "$n (ZK_WALL_DEEP)" "$LOGS/$n.deep.log" "tests/$n.sh"
         elif [ "$n" = check_fuzz ]; then
             for t in request lcm calib; do
                 add "$n $t (${DEEP_FUZZ} s)" ZK_FUZZ_TARGETS=$t ZK_FUZZ_SECONDS=$DEEP_FUZZ \

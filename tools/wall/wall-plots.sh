@@ -165,7 +165,7 @@ if [ -f "$D/clearance.csv" ]; then
              END {for (k = 1; k <= n; k++) if (k in ob) print k, bb[k], ob[k], oc[k], oa[k]}' "$D/clearance.csv" > "$D/.clr"
     NC=$(awk '$1 > n {n = $1} END {print n + 0}' "$D/.clr")
     # the range holds 0 and every value; below 0 the arm is inside an obstacle
-    read -r LO HI NN <<< "$(awk '{for (j = 2; j <= 5; j++) if ($j == $j + 0) {v = $j + 0; if (!s++ || v < lo) lo = v; if (s == 1 || v > hi) hi = v}
+    read -r LO HI NN <<< "$(awk '{for (j = 2; j <= 5; j++) if ($j ~ /^-?[0-9]/) {v = $j + 0; if (!s++ || v < lo) lo = v; if (s == 1 || v > hi) hi = v}
         if ($2 + 0 <= 0 || $3 + 0 <= 0) c++}
         END {if (lo > 0) lo = 0; if (hi < 0) hi = 0; p = (hi - lo) * 0.06 + 1e-3; print lo - (lo < 0 ? p : 0), hi + p, c + 0}' "$D/.clr")"
     draw clearance.png <<GP
@@ -187,7 +187,7 @@ fi
 
 if [ -f "$D/pareto.csv" ]; then
     P=$D/pareto.csv
-    read -r NP NK NI CL DW <<< "$(awk -F, 'NR > 1 {n++; k += $10; i += $12; if ($9 == $9 + 0) c = 1; if ($11) d = $1 "/" $2 "/" $3 "/" $4}
+    read -r NP NK NI CL DW <<< "$(awk -F, 'NR > 1 {n++; k += $10; i += $12; if ($9 ~ /^-?[0-9]/) c = 1; if ($11) d = $1 "/" $2 "/" $3 "/" $4}
         END {print n + 0, k + 0, i + 0, c + 0, d == "" ? "-" : d}' "$P")"
     NC=$(sv cycles); E=$(sv max_feval)
     m=5; what="clearance"; [ "$CL" = 1 ] || { m=4; what="limit distance"; }
@@ -236,7 +236,7 @@ if [ -f "$D/pareto.csv" ]; then
     draw pareto.png <<GP
 set terminal pngcairo size 1100,860 font ",11" noenhanced
 set output "$D/pareto.png"
-set multiplot title "zk wall --pareto: $NP weight vectors (time/cond/limits/clearance)${NC:+ x $NC cycles}${E:+, at most $E evaluations each}\n$NK non-dominated over all $m objectives$([ "$NI" -gt 0 ] && echo "; $NI left out: a cycle without a feasible path")"
+set multiplot title "zk wall --pareto: $NP weight vectors (time/cond/limits/clearance)${NC:+ x $NC cycles}${E:+, at most $E evaluations each}\n$NK non-dominated over all $m objectives$([ "$CL" = 1 ] || echo " (no obstacles: clearance not measured)")$([ "$NI" -gt 0 ] && echo "; $NI left out: a cycle without a feasible path")"
 set origin 0, 0.44; set size 1, 0.5
 set title "every objective of every weight vector, one line each (every axis: its best value at the bottom)"
 set lmargin 10; set bmargin 4
@@ -248,7 +248,7 @@ plot $par
 reset
 set origin 0, 0; set size 0.5, 0.44
 set title "time against conditioning"; set xlabel "total time, optimized [s] (less is better)"; set ylabel "worst cond_t (less is better)"
-set key top right
+set key below horizontal
 plot "$D/.par_pts" using 1:(\$6 == 0 ? \$2 : 1/0) with points pt 6 ps 0.9 lc rgb "#b0b0b0" title "dominated", \
      "" using 1:(\$6 == 1 ? \$2 : 1/0) with points pt 7 ps 0.9 lc rgb "#3060a0" title "non-dominated", \
      "" using 1:(\$7 == 1 ? \$2 : 1/0) with points pt 6 ps 2.6 lw 3 lc rgb "#d02020" title "default weights"
