@@ -294,14 +294,14 @@ INSTALLED = $(BINDIR)/zk $(BINDIR)/zkd $(LIBDIR)/libzednik.a $(PKGCONFIGDIR)/zed
   $(addprefix $(INCLUDEDIR)/zednik/,$(notdir $(wildcard include/zednik/*.h))) \
   $(addprefix $(DATADIR)/lcmtypes/,$(notdir $(LCM_TYPES))) \
   $(addprefix $(DATADIR)/c/,$(LCMGEN_CH)) $(addprefix $(DATADIR)/python/zednik/,$(LCMGEN_PY)) \
-  $(DATADIR)/nominal.model $(DATADIR)/examples/brick_cycle.json \
-  $(addprefix $(DATADIR)/jobs/,$(notdir $(JOBS))) $(addprefix $(DATADIR)/models/,$(notdir $(MODELS))) \
+  $(DATADIR)/nominal.model $(DATADIR)/examples/brick_cycle.json $(DATADIR)/examples/calib_setup.json \
+  $(DATADIR)/scripts/wall-plots.sh $(addprefix $(DATADIR)/jobs/,$(notdir $(JOBS))) $(addprefix $(DATADIR)/models/,$(notdir $(MODELS))) \
   $(UNITDIR)/zkd.service $(PYTHONDIR)/zednik_client.py $(addprefix $(PYTHONDIR)/zednik/,$(LCMGEN_PY)) \
   $(addprefix $(DOCDIR)/,$(foreach d,$(INSTALL_DOCS),$(lastword $(subst :, ,$(d))))) \
   $(addprefix $(MANDIR)/man1/,$(notdir $(MANPAGES)))
 # zednik's own directories, innermost first (uninstall removes them when empty)
 INSTALLED_DIRS = $(INCLUDEDIR)/zednik $(DATADIR)/lcmtypes $(DATADIR)/c $(DATADIR)/python/zednik \
-  $(DATADIR)/python $(DATADIR)/examples $(DATADIR)/jobs $(DATADIR)/models $(DATADIR) $(PYTHONDIR)/zednik $(DOCDIR) $(SYSCONFDIR)/zednik
+  $(DATADIR)/python $(DATADIR)/examples $(DATADIR)/scripts $(DATADIR)/jobs $(DATADIR)/models $(DATADIR) $(PYTHONDIR)/zednik $(DOCDIR) $(SYSCONFDIR)/zednik
 
 # the nominal model as `zk model` writes it
 $(NOMINAL_MODEL): $(B)/bin/zk
@@ -320,7 +320,7 @@ MAN_NAME_zkd := the zednik daemon: optimize requests over LCM
 install: all $(NOMINAL_MODEL) $(MANPAGES)
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(PKGCONFIGDIR) \
 	  $(DESTDIR)$(INCLUDEDIR)/zednik $(DESTDIR)$(DATADIR)/lcmtypes $(DESTDIR)$(DATADIR)/c \
-	  $(DESTDIR)$(DATADIR)/python/zednik $(DESTDIR)$(DATADIR)/examples $(DESTDIR)$(UNITDIR) $(DESTDIR)$(PYTHONDIR)/zednik \
+	  $(DESTDIR)$(DATADIR)/python/zednik $(DESTDIR)$(DATADIR)/examples $(DESTDIR)$(DATADIR)/scripts $(DESTDIR)$(UNITDIR) $(DESTDIR)$(PYTHONDIR)/zednik \
 	  $(DESTDIR)$(DOCDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(SYSCONFDIR)/zednik \
 	  $(if $(JOBS),$(DESTDIR)$(DATADIR)/jobs) $(DESTDIR)$(DATADIR)/models
 	install -m 644 $(MANPAGES) $(DESTDIR)$(MANDIR)/man1/
@@ -336,7 +336,8 @@ install: all $(NOMINAL_MODEL) $(MANPAGES)
 	install -m 644 $(addprefix $(B)/lcmgen/python/zednik/,$(LCMGEN_PY)) $(DESTDIR)$(PYTHONDIR)/zednik/
 	install -m 644 tools/python/zednik_client.py $(DESTDIR)$(PYTHONDIR)/
 	install -m 644 $(NOMINAL_MODEL) $(DESTDIR)$(DATADIR)/nominal.model
-	install -m 644 tests/data/brick_cycle.json $(DESTDIR)$(DATADIR)/examples/
+	install -m 644 tests/data/brick_cycle.json tests/data/calib_setup.json $(DESTDIR)$(DATADIR)/examples/
+	install -m 755 tools/wall/wall-plots.sh $(DESTDIR)$(DATADIR)/scripts/
 	$(if $(JOBS),install -m 644 $(JOBS) $(DESTDIR)$(DATADIR)/jobs/)
 	install -m 644 $(MODELS) $(DESTDIR)$(DATADIR)/models/
 	sed -e 's|^ExecStart=[^ ]*/zkd |ExecStart=$(BINDIR)/zkd |' -e 's|/etc/zednik/|$(SYSCONFDIR)/zednik/|g' \

@@ -191,6 +191,19 @@ ex=$x/usr/share/zednik/examples/brick_cycle.json
       "$("$ZK" optimize tests/data/brick_cycle.json | strip_t)" ] &&
     ok "the packaged zk optimize of the packaged example on the packaged model answers as the build's" ||
     no "the packaged zk optimize of $ex"
+# the wall study's plots: the packaged script (gnuplot recommended: dpkg-shlibdeps cannot see it)
+field Recommends | grep -q '^gnuplot-nox | gnuplot$' && ok "Recommends: gnuplot-nox | gnuplot (wall-plots.sh)" ||
+    no "Recommends: '$(field Recommends)'"
+ws=$x/usr/share/zednik/scripts/wall-plots.sh
+"$x/usr/bin/zk" wall --model "$x/etc/zednik/cell.model" --rows 6-6 --max-feval 5 --out "$tmp/wp" > /dev/null 2>&1 &&
+    [ -x "$ws" ] && (cd / && "$ws" "$tmp/wp") > "$tmp/wp.txt" 2>&1 && [ -s "$tmp/wp/cycles.png" ] &&
+    [ "$(grep -c '\.png$' "$tmp/wp.txt")" -eq 3 ] &&
+    ok "the packaged wall-plots.sh draws the packaged zk wall's plots" || no "the packaged wall-plots.sh: $(tail -2 "$tmp/wp.txt")"
+# the calibration's example setup, as the README's commands use it
+cs=$x/usr/share/zednik/examples/calib_setup.json
+cmp -s "$cs" tests/data/calib_setup.json && "$x/usr/bin/zk" genposes --setup "$cs" --out "$tmp/poses.csv" 2> /dev/null &&
+    [ "$(wc -l < "$tmp/poses.csv")" -gt 100 ] && ok "the packaged example setup plans poses (zk genposes --setup $cs)" ||
+    no "the packaged calib_setup.json"
 grep -q "^ExecStart=/usr/bin/zkd .*/etc/zednik/cell.model" "$x/lib/systemd/system/zkd.service" &&
     ok "the unit runs /usr/bin/zkd on /etc/zednik/cell.model" ||
     no "the unit's ExecStart: $(grep ExecStart "$x/lib/systemd/system/zkd.service")"
