@@ -94,9 +94,10 @@ GP
 fi
 # infeasible cycles: a shaded column and an x at the foot (y2 0..1), their
 # loss and time left out (a path without an admissible point has neither)
-mark='"" using 1:($7 > 0 ? 1 : 1/0) axes x1y2 with boxes fs solid 0.25 noborder lc rgb "#e08080" notitle, '
+mark=', "" using 1:($7 > 0 ? 1 : 1/0) axes x1y2 with boxes fs solid 0.25 noborder lc rgb "#e08080" notitle, '
 mark+='"" using 1:($6 > 0 ? 0.03 : 1/0) axes x1y2 with points pt 2 ps 1.2 lw 2 lc rgb "#a03030" title "baseline infeasible", '
 mark+='"" using 1:($7 > 0 ? 0.08 : 1/0) axes x1y2 with points pt 2 ps 1.2 lw 2 lc rgb "#3060a0" title "optimized infeasible"'
+[ $((NB + NO)) -gt 0 ] || mark="" # the key names only what is drawn
 nofeas=""; [ "$NV" -gt 0 ] || nofeas='set yrange [0:1]; set label 1 "no cycle with a feasible path" at graph 0.5, 0.5 center'
 draw cycles.png <<GP
 set terminal pngcairo size 1000,480 font ",11" noenhanced
@@ -108,10 +109,10 @@ set y2range [0:1]; unset y2tics; set boxwidth 1
 $nofeas
 set title "loss"; set ylabel "loss"
 plot "$D/.cycles" using 1:2 with linespoints pt 7 ps 0.5 lc rgb "#a03030" title "baseline", \
-     "" using 1:3 with linespoints pt 7 ps 0.5 lc rgb "#3060a0" title "optimized", $mark
+     "" using 1:3 with linespoints pt 7 ps 0.5 lc rgb "#3060a0" title "optimized"$mark
 set title "time criterion"; set ylabel "time [s]"
 plot "$D/.cycles" using 1:4 with linespoints pt 7 ps 0.5 lc rgb "#a03030" title "baseline", \
-     "" using 1:5 with linespoints pt 7 ps 0.5 lc rgb "#3060a0" title "optimized", $mark
+     "" using 1:5 with linespoints pt 7 ps 0.5 lc rgb "#3060a0" title "optimized"$mark
 unset multiplot
 GP
 fi
