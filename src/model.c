@@ -27,6 +27,8 @@ static const double zk__gp_a[ZK_NJ] = {0, 0.325, 1.150, 0.300, 0, 0, 0};
 #define ZK__LEN_MAX 10.0
 #define ZK__HEIGHT_MAX 5.0
 #define ZK__VMAX_MAX 100.0
+/* no axis accelerates faster than 1000 rad/s^2 or m/s^2 (SPEC 13) */
+#define ZK__AMAX_MAX 1000.0
 /* A link's capsule is thinner than a metre (the GP180's are 0.12-0.30). */
 #define ZK__RADIUS_MAX 1.0
 
@@ -80,6 +82,10 @@ static int zk__field_range(int joint, const char *f, zk__range_t *r)
         static const zk__range_t v = {0, ZK__VMAX_MAX, 1, "(0, 100]", " rad/s"};
         static const zk__range_t v0 = {0, ZK__VMAX_MAX, 1, "(0, 100]", " m/s"};
         *r = joint == 0 ? v0 : v;
+    } else if (zk__is_key(f, "amax")) {
+        static const zk__range_t a = {0, ZK__AMAX_MAX, 1, "(0, 1000]", " rad/s^2"};
+        static const zk__range_t a0 = {0, ZK__AMAX_MAX, 1, "(0, 1000]", " m/s^2"};
+        *r = joint == 0 ? a0 : a;
     } else if (zk__is_key(f, "min") || zk__is_key(f, "max") || zk__is_key(f, "min/max")) {
         /* Variants are generated for R and T only (SPEC 2): the other
          * joints may not reach past +-pi, R and T not past +-3 pi (the
@@ -230,6 +236,10 @@ zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen)
                             k == 0 ? "must be prismatic" : "must be revolute");
         if (!(j->min < j->max)) return zk__fail(&sb, ZK_ERANGE, k, "min", "must be < max");
         if (!(j->vmax > 0)) return zk__fail(&sb, ZK_ERANGE, k, "vmax", "must be > 0");
+        /* amax (SPEC 13): 0 is "none given", else within its box */
+        if (!isfinite(j->amax))
+            return zk__fail(&sb, ZK_ENONFINITE, k, "amax", "non-finite number");
+        if (j->amax != 0 && zk__model_check(&sb, k, "amax", j->amax)) return ZK_ERANGE;
         /* the plausibility box, in the order of the file's keys */
         for (int i = 0; i < 12; i++) {
             const char *f = (i == 9 || i == 10) ? "min/max" : names[i];
@@ -375,6 +385,13 @@ uint64_t zk_model_hash(const zk_model_t *m)
         if (m->link_radius[l] != zk__default_radius[l]) dflt = 0;
     if (!dflt)
         for (int l = 0; l < ZK_NLINKS; l++) h = zk__fnv_d(h, m->link_radius[l]);
+    /* the acceleration limits (SPEC 13) only when some joint has one */
+    int accel = 0;
+    for (int k = 0; k < ZK_NJ; k++) accel |= m->joint[k].amax != 0;
+    if (accel) {
+        h = zk__fnv(h, "amax", 4);
+        for (int k = 0; k < ZK_NJ; k++) h = zk__fnv_d(h, m->joint[k].amax);
+    }
     /* likewise the workspace key (SPEC 12.4) only when a file states it */
     if (m->workspace != ZK_WORKSPACE_AUTO) {
         unsigned char w = (unsigned char)m->workspace;

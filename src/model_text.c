@@ -87,7 +87,9 @@ static const char zk__top_keys[][20] = {"format", "name", "carriage_height",
 #define ZK__TOP_TRACK_KEYS 0x14u /* carriage_height, world_base: [track] gives them */
 static const char zk__joint_keys[][8] = {"type", "theta", "d", "a", "alpha",
                                              "min", "max", "vmax", "dtheta", "dd",
-                                             "da", "dalpha", "beta"};
+                                             "da", "dalpha", "beta", "amax"};
+#define ZK__JOINT_NKEYS 14
+#define ZK__JOINT_AMAX 13
 #define ZK__JOINT_REQUIRED 0xffu /* type .. vmax; the error terms default to 0 */
 #define ZK__JOINT_DH 0x1eu       /* theta d a alpha: what [opw] / [track] give */
 #define ZK__SEEN_SECTION 0x80000000u
@@ -131,9 +133,17 @@ static zk_status zk__joint_value(zk__parser_t *ps, zk_joint_t *j, int joint, int
         return ZK_OK;
     }
     double *dst[] = {NULL, &j->theta, &j->d, &j->a, &j->alpha, &j->min, &j->max,
-                     &j->vmax, &j->dtheta, &j->dd, &j->da, &j->dalpha, &j->beta};
+                     &j->vmax, &j->dtheta, &j->dd, &j->da, &j->dalpha, &j->beta, &j->amax};
     zk_status st = zk__numbers(ps, v, e, dst[idx], 1, key, keylen);
     if (st) return st;
+    /* 0 is how the library says none; a file says none by leaving it out */
+    if (idx == ZK__JOINT_AMAX && j->amax == 0) {
+        zk__sb_str(&ps->sb, "line ");
+        zk__sb_int(&ps->sb, ps->line);
+        zk__sb_str(&ps->sb, ": amax: 0 is no bound; leave the key out for a joint without an "
+                            "acceleration limit");
+        return ZK_ERANGE;
+    }
     return zk__plausible(ps, joint, zk__joint_keys[idx], *dst[idx]);
 }
 
@@ -290,7 +300,7 @@ static zk_status zk__row_key(zk__parser_t *ps, zk__text_t *t, const char *a, siz
                              const char *v, const char *b)
 {
     int k = t->section;
-    int idx = zk__find(&zk__joint_keys[0][0], sizeof zk__joint_keys[0], 13, a, kl);
+    int idx = zk__find(&zk__joint_keys[0][0], sizeof zk__joint_keys[0], ZK__JOINT_NKEYS, a, kl);
     if (idx < 0) return zk__perr(ps, "unknown key", a, kl);
     if (t->joint_seen[k] & (1u << idx)) return zk__perr(ps, "duplicate key", a, kl);
     t->joint_seen[k] |= 1u << idx;
@@ -345,7 +355,7 @@ static zk_status zk__missing(zk__parser_t *ps, const zk__text_t *t)
             return zk__perr(ps, "end of file: missing section", sec, 6);
         int form = k == 0 ? t->track_line != 0 : t->opw_line != 0;
         unsigned req = form ? ZK__JOINT_REQUIRED & ~(ZK__JOINT_DH | 1u) : ZK__JOINT_REQUIRED;
-        for (int i = 0; i < 13; i++)
+        for (int i = 0; i < ZK__JOINT_NKEYS; i++)
             if ((req & (1u << i)) && !(t->joint_seen[k] & (1u << i))) {
                 zk__perr(ps, "end of file: missing key", zk__joint_keys[i],
                          strlen(zk__joint_keys[i]));

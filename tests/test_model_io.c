@@ -46,6 +46,11 @@ static void test_round_trip(void **st)
             m.link_radius[3] = 0.1 + 1e-9;
             zk_model_validate(&m, NULL, 0);
         }
+        if (it == 6 || it == 7) { /* SPEC 13's amax: some joints, or every one */
+            for (int k = 0; k < ZK_NJ; k++)
+                if (it == 7 || k % 3 == 0) m.joint[k].amax = 0.1 * (k + 1) + 1e-9 * k;
+            assert_int_equal(zk_model_validate(&m, NULL, 0), ZK_OK);
+        }
         size_t len;
         char *text = model_text(&m, &len);
         char msg[ZK_MSG_MAX];

@@ -34,6 +34,8 @@ typedef struct zk_joint_t {
     double dtheta, dd, da, dalpha, beta;/* error terms, 0 in the nominal model */
     double min, max;                    /* limits (rad or m) */
     double vmax;                        /* max speed (rad/s or m/s), > 0 */
+    double amax;                        /* max acceleration (rad/s^2 or m/s^2) for
+                                           SPEC 13's executed time; 0: none given */
 } zk_joint_t;
 
 /* The closed-form IK's constants for an arm other than the GP180-120's rows
@@ -156,7 +158,9 @@ zk_status zk_model_parse_hashed(const char *text, size_t len, zk_model_t *out, i
 int zk_model_cable_ok(const zk_model_t *m, double q4, double q6);
 
 /* 64-bit FNV-1a over the defining fields (not prep): the model's identity
- * in logs and heartbeats. */
+ * in logs and heartbeats. The acceleration limits (amax, SPEC 13) count
+ * only when some joint has one, so every model without them keeps the hash
+ * it had before they existed. */
 uint64_t zk_model_hash(const zk_model_t *m);
 
 #ifdef __cplusplus

@@ -19,5 +19,6 @@
 #include "zednik/loss.h"
 #include "zednik/nm.h"
 #include "zednik/optimize.h"
+#include "zednik/exec.h"
 
 #endif

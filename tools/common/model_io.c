@@ -209,6 +209,7 @@ static void zk__row(FILE *f, const zk_joint_t *j, int dh)
     zk__num_line(f, "da", j->da, 0);
     zk__num_line(f, "dalpha", j->dalpha, 1);
     zk__num_line(f, "beta", j->beta, 1);
+    if (j->amax != 0) zk__num_line(f, "amax", j->amax, 0); /* SPEC 13; absent: none */
 }
 
 /* The text; with hashed, the hash line (hash is the model's as read back). */
@@ -276,7 +277,7 @@ static int zk__same(const zk_model_t *a, const zk_model_t *b)
         if (x->type != y->type || x->theta != y->theta || x->d != y->d || x->a != y->a ||
             x->alpha != y->alpha || x->dtheta != y->dtheta || x->dd != y->dd ||
             x->da != y->da || x->dalpha != y->dalpha || x->beta != y->beta ||
-            x->min != y->min || x->max != y->max || x->vmax != y->vmax)
+            x->min != y->min || x->max != y->max || x->vmax != y->vmax || x->amax != y->amax)
             return 0;
     }
     for (int l = 0; l < ZK_NLINKS; l++)
