@@ -16,6 +16,7 @@
 #include "jobs/job.h"
 #include "wall/pareto.h"
 #include "wall/study_clearance.h"
+#include "wall/study_exec.h"
 
 #include <errno.h>
 #include <math.h>
@@ -41,6 +42,7 @@ typedef struct zk__cycle_t {
     int clr_link, clr_obstacle;        /* where the optimized path's is (-1: none) */
     double spread;                     /* --obstacles: the track spread of it (NaN: not measured) */
     int n_spread;
+    double exec_base, exec_opt;        /* --accel: SPEC 13's executed time (NaN: none) */
 } zk__cycle_t;
 
 typedef struct zk__study_t {
@@ -64,6 +66,7 @@ typedef struct zk__study_t {
     zk_workspace_t ws;
     zk_response_t resp;
     double (**path_opt)[ZK_NJ], (**path_base)[ZK_NJ]; /* per cycle, n_path points */
+    double accel;                   /* --accel K (SPEC 13; 0: not given) */
 } zk__study_t;
 
 static double zk__travel(const zk_response_t *r)
@@ -143,6 +146,17 @@ static void zk__clearance_extras(zk_cli_t *c, zk__study_t *s, int k, zk__cycle_t
     }
 }
 
+/* --accel: the executed time of cycle k's path for request r (NaN without). */
+static double zk__exec(zk_cli_t *c, const zk__study_t *s, int k, const zk_request_t *r, const double (*path)[ZK_NJ],
+                       int n)
+{
+    char msg[ZK_MSG_MAX];
+    double t = NAN;
+    if (s->accel > 0 && zk_exec_cycle(&c->model, r, path, n, s->accel, &t, msg, sizeof msg))
+        zk_cli_die(c, "--accel: cycle %d: %s", k, msg);
+    return t;
+}
+
 /* Runs the study: both chains over cycles 1 .. last (the chain needs every
  * cycle before the row range; only the range is reported). */
 static void zk__run(zk_cli_t *c, zk__study_t *s)
@@ -206,6 +220,7 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
         cy->clr_link = s->resp.has_clearance ? s->resp.clearance_link : -1;
         cy->clr_obstacle = s->resp.has_clearance ? s->resp.clearance_obstacle : -1;
         s->path_opt[k - 1] = zk__keep_path(c, &s->resp);
+        cy->exec_opt = zk__exec(c, s, k, &s->req, (const double(*)[ZK_NJ])s->path_opt[k - 1], cy->n_path_opt);
         memcpy(prev_opt, s->path_opt[k - 1][cy->n_path_opt - 1], sizeof prev_opt);
         s->n = k;
         /* baseline chain, the same loss; after a cycle without a feasible
@@ -224,6 +239,7 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
             s->path_base[k - 1] = NULL;
             base_broken = 1;
             cy->clr_base = NAN;
+            cy->exec_base = NAN;
             zk__clearance_extras(c, s, k, cy);
             if (!s->quiet) zk__progress(k, last, t0);
             continue;
@@ -237,6 +253,7 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
         cy->n_path_base = s->resp.n_path;
         cy->clr_base = s->resp.has_clearance ? s->resp.clearance : NAN;
         s->path_base[k - 1] = zk__keep_path(c, &s->resp);
+        cy->exec_base = zk__exec(c, s, k, &s->req2, (const double(*)[ZK_NJ])s->path_base[k - 1], cy->n_path_base);
         memcpy(prev_base, s->path_base[k - 1][cy->n_path_base - 1], sizeof prev_base);
         base_broken = cy->infeasible_base != 0;
         zk__clearance_extras(c, s, k, cy);
@@ -251,6 +268,7 @@ typedef struct zk__sum_t {
     double dmin, dsum;
     int dn, fevals, infeasible, infeasible_base;
     double lim, clr_b, clr_o; /* least limit distance, least clearances (NaN: none) */
+    double exec_b, exec_o;    /* --accel: executed times (SPEC 13) */
 } zk__sum_t;
 
 /* A cycle without a feasible baseline path is counted and left out of
@@ -267,6 +285,8 @@ static void zk__add(zk__sum_t *a, const zk__cycle_t *cy, int dist_from)
     }
     a->time_b += cy->crit_base[ZK_CRIT_TIME];
     a->time_o += cy->crit_opt[ZK_CRIT_TIME];
+    a->exec_b += cy->exec_base;
+    a->exec_o += cy->exec_opt;
     a->loss_b += cy->loss_base;
     a->loss_o += cy->loss_opt;
     a->ct = fmax(a->ct, cy->crit_opt[ZK_CRIT_COND_T]);
@@ -289,7 +309,7 @@ static void zk__add(zk__sum_t *a, const zk__cycle_t *cy, int dist_from)
     }
 }
 
-static void zk__row_line(FILE *out, const char *name, const zk__sum_t *a)
+static void zk__row_line(FILE *out, const char *name, const zk__sum_t *a, double accel)
 {
     if (!out) return;
     char dist[32] = "     -       -";
@@ -302,17 +322,21 @@ static void zk__row_line(FILE *out, const char *name, const zk__sum_t *a)
     if (!isfinite(dt)) snprintf(tch, sizeof tch, "%8s", "-");
     snprintf(lch, sizeof lch, "%+7.1f%%", dl);
     if (!isfinite(dl)) snprintf(lch, sizeof lch, "%8s", "-");
-    fprintf(out, "%-6s %8.2f %8.2f %s %9.2f %9.2f %s %7.2f %7.2f %s %7.2f %7.2f %6d %7.1f\n", name,
+    fprintf(out, "%-6s %8.2f %8.2f %s %9.2f %9.2f %s %7.2f %7.2f %s %7.2f %7.2f %6d %7.1f", name,
            a->time_b, a->time_o, tch, a->loss_b, a->loss_o, lch, a->ct, a->cr, dist, a->travel_b,
            a->travel_o, a->fevals, 1e3 * a->opt_s);
+    if (accel > 0) zk_exec_row(out, a->exec_b, a->exec_o);
+    fputc('\n', out);
 }
 
 /* Sums per row and for the wall; prints the table on out (NULL: silent). */
 static void zk__summary(const zk__study_t *s, zk__sum_t *tot, FILE *out)
 {
-    if (out) fprintf(out, "%-6s %8s %8s %8s %9s %9s %8s %7s %7s %6s  %6s %7s %7s %6s %7s\n", "row", "time_b", "time_o",
+    if (out) fprintf(out, "%-6s %8s %8s %8s %9s %9s %8s %7s %7s %6s  %6s %7s %7s %6s %7s", "row", "time_b", "time_o",
            "change", "loss_b", "loss_o", "change", "cond_t", "cond_r", "|t-x|", "mean", "trk_b",
            "trk_o", "fevals", "opt_ms");
+    if (out && s->accel > 0) zk_exec_header(out);
+    if (out) fputc('\n', out);
     memset(tot, 0, sizeof *tot);
     int dist_from = s->job.follow_from_row + 1;
     for (int row = s->row_lo; row <= s->row_hi; row++) {
@@ -326,9 +350,9 @@ static void zk__summary(const zk__study_t *s, zk__sum_t *tot, FILE *out)
         if (!a.n) continue; /* every pair of the row at an opening */
         char name[16];
         snprintf(name, sizeof name, "%d", row);
-        zk__row_line(out, name, &a);
+        zk__row_line(out, name, &a, s->accel);
     }
-    zk__row_line(out, "wall", tot);
+    zk__row_line(out, "wall", tot, s->accel);
     if (out && tot->infeasible) fprintf(out, "(%d cycles without a feasible optimized path)\n", tot->infeasible);
     if (out && tot->infeasible_base)
         fprintf(out, "(%d cycles without a feasible baseline path: left out of the time and loss totals)\n",
@@ -390,11 +414,13 @@ static void zk__json_body(FILE *f, const zk__study_t *s, const zk__sum_t *tot)
         zk__jkey(f, "loss_optimized", cy->loss_opt);
         zk__jkey(f, "time_baseline", cy->crit_base[0]);
         zk__jkey(f, "time_optimized", cy->crit_opt[0]);
+        if (s->accel > 0) zk_exec_json_cycle(f, cy->exec_base, cy->exec_opt);
         fprintf(f, ", \"fevals\": %d, \"status\": \"%s\"}", cy->fevals, zk_result_name(cy->status));
     }
     fprintf(f, "],\n \"total\": {\"time_baseline\": ");
     zk__jnum(f, tot->time_b);
     zk__jkey(f, "time_optimized", tot->time_o);
+    if (s->accel > 0) zk_exec_json_total(f, s->accel, tot->exec_b, tot->exec_o);
     zk__jkey(f, "loss_baseline", tot->loss_b);
     zk__jkey(f, "loss_optimized", tot->loss_o);
     zk__jkey(f, "worst_cond_t", tot->ct);
@@ -877,6 +903,8 @@ int zk_cmd_wall(int argc, char **argv)
                   "the non-dominated set; DIR/pareto.csv"),
         ZK_O_STR("--workspace", &o.workspace, "thesis|derived", "the wrist centre's region of the intervals "
                  "(SPEC 4's circles or 12.4's derived one); default the model's choice"),
+        ZK_O_DBL("--accel", &s->accel, "K", "SPEC 13's executed time beside criterion 1, a_i = K v_i (1/s) on every "
+                 "axis without the model's amax: per row, for the wall, in --json", 0.001, ZK_ACCEL_K_MAX),
         ZK_O_STR("--grid", &o.grid, "T/C/L/K", "the --pareto grid: weight lists for time/conditioning/limit "
                  "distance/clearance; default " ZK_PARETO_DEFAULT_GRID),
         ZK_O_END};
