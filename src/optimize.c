@@ -12,6 +12,7 @@
  * spacing. On the wall study this halves the 50-evaluation gap to a long
  * multi-start run against seeding Nelder-Mead with a space-filling set. */
 #include "zednik/optimize.h"
+#include "zednik/exec.h"
 #include "request_priv.h"
 #include "strbuf.h"
 #include "zk_math.h"
@@ -73,6 +74,14 @@ double zk_loss_at(zk_workspace_t *ws, const double *t, double crit[ZK_NCRIT], in
     int bad = zk_path_solve_clear(ws->model, p, t, ws->q, ws->feasible, p->n_boxes ? ws->clr : NULL);
     zk_criteria_parts(ws->model, (const double(*)[ZK_NJ])ws->q, ws->feasible, p->group, p->n,
                       p->speeds, ws->req->cond_mode, ws->parts, G);
+    if (p->time_model == ZK_TIME_ACCEL) { /* SPEC 13: criterion 1 as executed */
+        double tg[ZK_MAX_GROUPS];
+        if (zk_exec_parts((const double(*)[ZK_NJ])ws->q, ws->feasible, p->group, p->pose, p->n, p->speeds,
+                          p->accel, tg, G) == ZK_OK)
+            for (int g = 0; g < G; g++) ws->parts[g].c[ZK_CRIT_TIME] = tg[g];
+        else
+            for (int g = 0; g < G; g++) ws->parts[g].c[ZK_CRIT_TIME] = NAN;
+    }
     if (p->n_boxes) zk_clearance_parts(p, ws->clr, ws->parts);
     zk_criteria_reduce(ws->parts, G, crit);
     if (infeasible) *infeasible = bad;
@@ -117,6 +126,7 @@ void zk_response_at(zk_workspace_t *ws, const double *t, zk_response_t *resp)
     if (!ws || !t || !resp) return;
     resp->loss = zk_loss_at(ws, t, resp->criteria, &resp->infeasible);
     resp->n_groups = ws->req->n_groups;
+    resp->time_model = ws->req->time_model;
     for (int g = 0; g < resp->n_groups; g++) resp->solutions[g] = t[g];
     resp->n_path = ws->plan.n;
     memcpy(resp->path, ws->q, (size_t)ws->plan.n * sizeof ws->q[0]);

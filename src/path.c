@@ -1,6 +1,7 @@
 /* src/path.c - the path plan and its IK solution (SPEC 5.1), with the
  * clearance checks of SPEC 10.3 when the request has obstacles. */
 #include "zednik/path.h"
+#include "zednik/exec.h"
 #include "request_priv.h"
 #include "zk_math.h"
 
@@ -36,6 +37,10 @@ zk_status zk_path_plan(const zk_model_t *m, const zk_request_t *r, zk_path_plan_
     zk_status st = zk_request_start(r, m, p->q_start, msg, msglen);
     if (st) return st;
     memcpy(p->speeds, r->speeds, sizeof p->speeds);
+    p->time_model = r->time_model;
+    if (r->time_model == ZK_TIME_ACCEL &&
+        (st = zk_exec_accel(m, r->speeds, r->accel_factor, p->accel, msg, msglen)))
+        return st;
     p->n_groups = r->n_groups;
     /* the obstacles, prepared once (validation has checked them) */
     p->n_boxes = 0;

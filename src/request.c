@@ -3,6 +3,7 @@
 #include "zednik/request.h"
 #include "zednik/fk.h"
 #include "zednik/ik.h"
+#include "zednik/exec.h"
 #include "zednik/loss.h"
 #include "request_priv.h"
 #include "strbuf.h"
@@ -79,7 +80,7 @@ static void zk__range_exact(zk__sb_t *sb, double lo, double hi)
 /* The settings' field names, by zk_setting_field. */
 static const char *const zk__setting_name[ZK_SETTING_NFIELDS] = {
     "", "extaxis_bounds", "criteria_coefficients", "max_feval", "interpolation_points",
-    "time_limit_s", "cond_mode", "exact_intervals", "clearance_margin"};
+    "time_limit_s", "cond_mode", "exact_intervals", "clearance_margin", "time_model", "accel_factor"};
 
 /* zk__bad for a setting, recording where it failed in *f (f may be NULL:
  * validation). The field names are ASCII, so a later cut of the message
@@ -220,6 +221,37 @@ static zk_status zk__check_margin(zk__sb_t *sb, zk_setting_fault_t *f, const zk_
     return ZK_OK;
 }
 
+/* time_model and accel_factor (SPEC 13); with m, "accel" needs each
+ * joint's amax or the factor. */
+static zk_status zk__check_time_model(zk__sb_t *sb, zk_setting_fault_t *f, const zk_request_t *r,
+                                      const zk_model_t *m)
+{
+    zk_status st;
+    if (r->time_model != ZK_TIME_VELOCITY && r->time_model != ZK_TIME_ACCEL) {
+        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_TIME_MODEL, -1);
+        zk__sb_int(sb, r->time_model);
+        zk__sb_str(sb, " is not velocity (0) or accel (1)");
+        return st;
+    }
+    double k = r->accel_factor;
+    if (!isfinite(k) || !(k >= 0 && k <= ZK_ACCEL_K_MAX)) {
+        st = zk__bad_setting(sb, f, isfinite(k) ? ZK_ERANGE : ZK_ENONFINITE, ZK_SETTING_ACCEL_FACTOR, -1);
+        if (!isfinite(k)) zk__sb_str(sb, "non-finite number");
+        else zk__sb_exact(sb, k);
+        if (isfinite(k)) zk__sb_str(sb, " 1/s outside [0, 1000] (0: the model's amax only)");
+        return st;
+    }
+    for (int i = 0; m && r->time_model == ZK_TIME_ACCEL && i < ZK_NJ; i++)
+        if (m->joint[i].amax == 0 && k == 0) {
+            st = zk__bad_setting(sb, f, ZK_EMODEL, ZK_SETTING_TIME_MODEL, -1);
+            zk__sb_str(sb, "\"accel\" needs acceleration limits: joint ");
+            zk__sb_int(sb, i);
+            zk__sb_str(sb, " has no amax in the model and the request no accel_factor");
+            return st;
+        }
+    return ZK_OK;
+}
+
 zk_status zk_request_check_settings_at(const zk_request_t *r, const zk_model_t *m, zk_setting_fault_t *fault,
                                        char *msg, size_t msglen)
 {
@@ -234,6 +266,7 @@ zk_status zk_request_check_settings_at(const zk_request_t *r, const zk_model_t *
     if (!st) st = zk__check_weights(&sb, fault, r);
     if (!st) st = zk__check_budgets(&sb, fault, r);
     if (!st) st = zk__check_margin(&sb, fault, r);
+    if (!st) st = zk__check_time_model(&sb, fault, r, m);
     return st;
 }
 
@@ -441,6 +474,8 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
         for (int i = 0; i < 4; i++) q[i] /= n;
     }
     st = zk__check_margin(&sb, NULL, r);
+    if (st) return st;
+    st = zk__check_time_model(&sb, NULL, r, m);
     if (st) return st;
     /* the start must have joints (checks the seed's reproduction) */
     double q7[ZK_NJ];

@@ -99,4 +99,39 @@ PY
 for bad in 0 -1 nan 2000 x; do
     expect_error "--accel $bad refused" 2 "--accel" $ZK wall --accel "$bad"
 done
+# time_model "accel" in a request (SPEC 13): criterion 1 is the executed time
+mk() { python3 -c 'import json, sys; r = json.load(open("tests/data/brick_cycle.json")); r.update(json.loads(sys.argv[1])); print(json.dumps(r))' "$1"; }
+mk '{"time_model": "accel"}' > "$tmp/acc0.json"
+mk '{"time_model": "accel", "accel_factor": 2}' > "$tmp/acc2.json"
+expect_error "accel without amax or accel_factor refused naming time_model" 2 \
+    'time_model: "accel" needs acceleration limits: joint 0 has no amax' $ZK optimize "$tmp/acc0.json"
+mk '{"time_model": "fast"}' > "$tmp/bad.json"
+expect_error "time_model \"fast\" refused" 2 'time_model: not "velocity" or "accel"' $ZK optimize "$tmp/bad.json"
+mk '{"time_model": "accel", "accel_factor": -1}' > "$tmp/bad.json"
+expect_error "accel_factor -1 refused" 2 "accel_factor: -1 1/s outside [0, 1000]" $ZK optimize "$tmp/bad.json"
+$ZK optimize "$tmp/acc2.json" > "$tmp/acc2.out" && ok "optimize, accel_factor 2: exit 0" || no "optimize accel"
+# zk loss at the velocity optimum of cycle 1 gives the wall's executed time
+t=$(python3 -c 'import json, sys; print(*json.load(open(sys.argv[1]))["cycles"][0]["t_optimized"])' "$tmp/a.json")
+$ZK loss "$tmp/acc2.json" $t > "$tmp/loss.out"
+python3 - "$tmp/a.json" "$tmp/loss.out" "$tmp/acc2.out" <<'PY' && ok "accel: zk loss = zk wall --accel 2's cycle 1; the response says time_model" || no "accel loss"
+import json, sys
+c = json.load(open(sys.argv[1]))["cycles"][0]
+l = [float(x) for x in open(sys.argv[2]).read().split()]
+assert abs(l[1] - c["exec_time_optimized"]) < 1e-12, (l, c)
+r = json.load(open(sys.argv[3]))
+assert r["time_model"] == "accel" and r["criteria"][0] > 0
+PY
+# the model's amax instead of the factor
+$ZK optimize --model "$tmp/amax.model" "$tmp/acc0.json" > "$tmp/accm.out" 2>/dev/null
+cmp -s <(sed 's/"elapsed_s":[^,]*,//' "$tmp/accm.out") <(sed 's/"elapsed_s":[^,]*,//' "$tmp/acc2.out") \
+    && ok "accel with amax = 2 vmax in the model: the answer of accel_factor 2" || no "model amax request"
+# a job's request section; written requests carry the keys
+python3 -c 'import json; j = json.load(open("jobs/section8.json")); j.setdefault("request", {}).update({"time_model": "accel", "accel_factor": 2}); print(json.dumps(j))' > "$tmp/job.json"
+$ZK wall --job "$tmp/job.json" --rows 1-1 --write-requests "$tmp/jreq" > "$tmp/job.out" 2>/dev/null \
+    && grep -q '"time_model": "accel"' "$tmp/jreq/cycle_01.json" && grep -q '"accel_factor": 2' "$tmp/jreq/cycle_01.json" \
+    && ok "job request.time_model accel: the requests carry it" || no "job time_model"
+python3 -c 'import json; j = json.load(open("jobs/section8.json")); j.setdefault("request", {})["time_model"] = "x"; print(json.dumps(j))' > "$tmp/job.json"
+expect_error "job request.time_model bad" 2 'request.time_model: want "velocity" or "accel"' $ZK job check "$tmp/job.json"
+python3 -c 'import json; j = json.load(open("jobs/section8.json")); j.setdefault("request", {})["time_model"] = "accel"; print(json.dumps(j))' > "$tmp/job.json"
+expect_error "job accel without limits refused" 2 'time_model: "accel" needs acceleration limits' $ZK wall --job "$tmp/job.json"
 [ "$fails" -eq 0 ]

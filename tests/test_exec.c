@@ -238,13 +238,57 @@ static void test_model_text_amax(void **state)
     assert_true(h[0] != h[1]);
 }
 
+/* time_model and accel_factor in a request's settings (SPEC 13). */
+static void test_request_time_model(void **state)
+{
+    (void)state;
+    zk_model_t m;
+    zk_model_nominal(&m);
+    zk_request_t *r = test_malloc(sizeof *r);
+    zk_request_defaults(r, &m);
+    char msg[ZK_MSG_MAX];
+    zk_setting_fault_t f;
+    assert_int_equal(r->time_model, ZK_TIME_VELOCITY);
+    assert_true(r->accel_factor == 0);
+    assert_int_equal(zk_request_check_settings_at(r, &m, &f, msg, sizeof msg), ZK_OK);
+    r->time_model = ZK_TIME_ACCEL; /* the nominal model has no amax */
+    assert_int_equal(zk_request_check_settings_at(r, &m, &f, msg, sizeof msg), ZK_EMODEL);
+    assert_int_equal(f.field, ZK_SETTING_TIME_MODEL);
+    assert_string_equal(msg, "time_model: \"accel\" needs acceleration limits: joint 0 has no amax in the "
+                             "model and the request no accel_factor");
+    /* without a model (a job's parse) it waits for one */
+    assert_int_equal(zk_request_check_settings_at(r, NULL, &f, msg, sizeof msg), ZK_OK);
+    r->accel_factor = 2;
+    assert_int_equal(zk_request_check_settings_at(r, &m, &f, msg, sizeof msg), ZK_OK);
+    r->accel_factor = 0;
+    for (int i = 0; i < ZK_NJ; i++) m.joint[i].amax = 3;
+    assert_int_equal(zk_model_validate(&m, NULL, 0), ZK_OK);
+    assert_int_equal(zk_request_check_settings_at(r, &m, &f, msg, sizeof msg), ZK_OK);
+    m.joint[5].amax = 0;
+    assert_int_equal(zk_model_validate(&m, NULL, 0), ZK_OK);
+    assert_int_equal(zk_request_check_settings_at(r, &m, &f, msg, sizeof msg), ZK_EMODEL);
+    assert_non_null(strstr(msg, "joint 5 has no amax"));
+    r->accel_factor = -1;
+    assert_int_equal(zk_request_check_settings_at(r, &m, &f, msg, sizeof msg), ZK_ERANGE);
+    assert_int_equal(f.field, ZK_SETTING_ACCEL_FACTOR);
+    assert_string_equal(msg, "accel_factor: -1 1/s outside [0, 1000] (0: the model's amax only)");
+    r->accel_factor = NAN;
+    assert_int_equal(zk_request_check_settings_at(r, &m, &f, msg, sizeof msg), ZK_ENONFINITE);
+    assert_string_equal(msg, "accel_factor: non-finite number");
+    r->accel_factor = 0;
+    r->time_model = 2;
+    assert_int_equal(zk_request_check_settings_at(r, &m, &f, msg, sizeof msg), ZK_ERANGE);
+    assert_string_equal(msg, "time_model: 2 is not velocity (0) or accel (1)");
+    test_free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_axis_time),   cmocka_unit_test(test_joint_move),
         cmocka_unit_test(test_linear_move), cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_accel_rule),  cmocka_unit_test(test_model_amax),
-        cmocka_unit_test(test_model_text_amax),
+        cmocka_unit_test(test_model_text_amax), cmocka_unit_test(test_request_time_model),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -32,6 +32,8 @@ typedef struct zk_path_plan_t {
     double frac[ZK_MAX_PATH];        /* along the entry line; 1 at group poses */
     double q_start[ZK_NJ];           /* the start joints, start_extaxis first */
     double speeds[ZK_NJ];
+    int time_model;                  /* ZK_TIME_VELOCITY or ZK_TIME_ACCEL (SPEC 13) */
+    double accel[ZK_NJ];             /* with ZK_TIME_ACCEL: the axes' accelerations */
     /* clearance (SPEC 10.3); n_boxes = 0: nothing is checked */
     int n_boxes;
     int n_move;                      /* joint-move configurations per move (interpolation_points) */

@@ -45,7 +45,15 @@ typedef struct zk_request_t {
     int n_obstacles;                    /* 0 .. ZK_MAX_OBSTACLES */
     zk_obstacle_t obstacles[ZK_MAX_OBSTACLES];
     double clearance_margin;            /* 0: touching is infeasible */
+    /* Criterion 1's time (SPEC 13): ZK_TIME_VELOCITY (the default, SPEC 3)
+     * or ZK_TIME_ACCEL, the executed time with a_i = the model's amax,
+     * else accel_factor * speeds[i] (accel_factor 0: the model's only). */
+    int time_model;
+    double accel_factor;                /* 1/s, 0 or (0, ZK_ACCEL_K_MAX] */
 } zk_request_t;
+
+#define ZK_TIME_VELOCITY 0
+#define ZK_TIME_ACCEL 1
 
 /* Result kinds of an optimization: >= 0 usable, < 0 a zk_status error. */
 #define ZK_RESULT_CONVERGED 0 /* simplex spread under tolerance */
@@ -84,6 +92,7 @@ typedef struct zk_response_t {
     int has_clearance;
     double clearance;
     int clearance_point, clearance_joint_move, clearance_link, clearance_obstacle;
+    int time_model;                     /* the request's: what criteria[0] is (SPEC 13) */
 } zk_response_t;
 
 /* Empties resp into an error answer: status st (a negative zk_status),
@@ -108,7 +117,8 @@ zk_status zk_request_validate(zk_request_t *req, const zk_model_t *m, char *msg,
  * extaxis_bounds (with m NULL not against the track limits),
  * criteria_coefficients (the sixth counts only when n_obstacles > 0),
  * max_feval, interpolation_points, time_limit_s, cond_mode,
- * exact_intervals and clearance_margin. Tools check their options and job
+ * exact_intervals, clearance_margin, time_model and accel_factor ("accel"
+ * with m: every joint needs the model's amax or accel_factor > 0). Tools check their options and job
  * settings with it once, before building any request from them. msg
  * names the field as validation does ("criteria_coefficients: all
  * zero"; with weights 1-5 zero, the sixth > 0 and no obstacles
@@ -129,6 +139,8 @@ typedef enum zk_setting_field {
     ZK_SETTING_COND_MODE,   /* cond_mode */
     ZK_SETTING_EXACT,       /* exact_intervals */
     ZK_SETTING_MARGIN,      /* clearance_margin */
+    ZK_SETTING_TIME_MODEL,  /* time_model (SPEC 13) */
+    ZK_SETTING_ACCEL_FACTOR,/* accel_factor */
     ZK_SETTING_NFIELDS
 } zk_setting_field;
 

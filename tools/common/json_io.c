@@ -202,6 +202,13 @@ zk_status zk_json_read_request(const char *text, size_t len, const zk_model_t *m
         } else if (strcmp(key, "exact_intervals") == 0) {
             if (!json_is_boolean(v)) { st = zk__err(msg, cap, ZK_EPARSE, "exact_intervals: not true or false"); goto done; }
             req->exact_intervals = json_is_true(v);
+        } else if (strcmp(key, "time_model") == 0) { /* SPEC 13 */
+            const char *s = json_string_value(v);
+            if (s && strcmp(s, "velocity") == 0) req->time_model = ZK_TIME_VELOCITY;
+            else if (s && strcmp(s, "accel") == 0) req->time_model = ZK_TIME_ACCEL;
+            else { st = zk__err(msg, cap, ZK_EPARSE, "time_model: not \"velocity\" or \"accel\""); goto done; }
+        } else if (strcmp(key, "accel_factor") == 0) {
+            if ((st = zk__real(v, key, &req->accel_factor, msg, cap))) goto done;
         } else {
             snprintf(msg, cap, "unknown field '%s'", key);
             st = ZK_EPARSE;
@@ -288,6 +295,8 @@ char *zk_json_response(const zk_response_t *r)
         at = json_pack("{sisisssi}", "point", r->clearance_point, "joint_move", r->clearance_joint_move,
                        "link", zk_link_name(r->clearance_link), "obstacle", r->clearance_obstacle);
     json_object_set_new(o, "clearance_at", at);
+    /* SPEC 13: criteria[0] is the executed time; absent: velocity-only */
+    if (r->time_model == ZK_TIME_ACCEL) json_object_set_new(o, "time_model", json_string("accel"));
     char *s = json_dumps(o, JSON_COMPACT | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
     json_decref(o);
     return s;
@@ -341,6 +350,9 @@ char *zk_json_request(const zk_request_t *r)
         json_object_set_new(o, "obstacles", ob);
     }
     if (r->clearance_margin != 0) json_object_set_new(o, "clearance_margin", json_real(r->clearance_margin));
+    /* SPEC 13's keys only when not the default: every earlier file stays */
+    if (r->time_model == ZK_TIME_ACCEL) json_object_set_new(o, "time_model", json_string("accel"));
+    if (r->accel_factor != 0) json_object_set_new(o, "accel_factor", json_real(r->accel_factor));
     char *s = json_dumps(o, JSON_INDENT(1) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
     json_decref(o);
     return s;

@@ -89,6 +89,8 @@ typedef struct zk_job_t {
     double bounds[2];        /* extaxis_bounds */
     int obstacles;           /* request.obstacles */
     double clearance_margin;
+    int time_model;             /* request.time_model (SPEC 13): ZK_TIME_VELOCITY or ZK_TIME_ACCEL */
+    double accel_factor;        /* request.accel_factor, 1/s (0: the model's amax only) */
     /* baseline */
     double base_track;
     int follow_from_row;

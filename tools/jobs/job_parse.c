@@ -177,7 +177,7 @@ static const char *const zk__helper_keys[] = {"y", "z", "depart_dx", NULL};
 static const char *const zk__nozzle_keys[] = {"position", "pass_z", "pass_half", "depart", NULL};
 static const char *const zk__request_keys[] = {"criteria_coefficients", "max_feval", "interpolation_points",
                                                "time_limit_s", "extaxis_bounds", "obstacles",
-                                               "clearance_margin", NULL};
+                                               "clearance_margin", "time_model", "accel_factor", NULL};
 static const char *const zk__baseline_keys[] = {"track", "follow_from_row", "follow_offset", NULL};
 
 static int zk__wall(zk__jp_t *p, json_t *v, int i, const zk_job_t *j, zk_job_wall_t *w)
@@ -320,8 +320,16 @@ static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
             zk__int(p, rq, "interpolation_points", P, 0, ZK_MAX_INTERP, &j->interpolation_points) ||
             zk__num(p, rq, "time_limit_s", P, ZK__RANGE_GT0, &j->time_limit_s) ||
             zk__nums(p, rq, "extaxis_bounds", P, 2, 2, ZK__RANGE_ANY, j->bounds, NULL) ||
-            zk__num(p, rq, "clearance_margin", P, ZK__RANGE_GE0, &j->clearance_margin))
+            zk__num(p, rq, "clearance_margin", P, ZK__RANGE_GE0, &j->clearance_margin) ||
+            zk__num(p, rq, "accel_factor", P, ZK__RANGE_GE0, &j->accel_factor))
             return -1;
+        json_t *tm = json_object_get(rq, "time_model"); /* SPEC 13 */
+        if (tm) {
+            const char *s = json_string_value(tm);
+            if (!s || (strcmp(s, "velocity") && strcmp(s, "accel")))
+                return zk_fail_msg(p->msg, p->cap, "request.time_model: want \"velocity\" or \"accel\"");
+            j->time_model = strcmp(s, "accel") == 0 ? ZK_TIME_ACCEL : ZK_TIME_VELOCITY;
+        }
         json_t *ob = json_object_get(rq, "obstacles");
         if (ob) {
             if (!json_is_boolean(ob)) return zk_fail_msg(p->msg, p->cap, "request.obstacles: want true or false");
@@ -377,6 +385,8 @@ void zk_job_settings(const zk_job_t *j, zk_request_t *r)
     r->bounds[0] = j->bounds[0];
     r->bounds[1] = j->bounds[1];
     r->clearance_margin = j->clearance_margin;
+    r->time_model = j->time_model;
+    r->accel_factor = j->accel_factor;
 }
 
 int zk_job_check_settings(const zk_job_t *j, const zk_model_t *m, int with_obstacles, zk_setting_fault_t *fault,
