@@ -126,7 +126,6 @@ void zk_response_at(zk_workspace_t *ws, const double *t, zk_response_t *resp)
     if (!ws || !t || !resp) return;
     resp->loss = zk_loss_at(ws, t, resp->criteria, &resp->infeasible);
     resp->n_groups = ws->req->n_groups;
-    resp->time_model = ws->req->time_model;
     for (int g = 0; g < resp->n_groups; g++) resp->solutions[g] = t[g];
     resp->n_path = ws->plan.n;
     memcpy(resp->path, ws->q, (size_t)ws->plan.n * sizeof ws->q[0]);

@@ -113,13 +113,22 @@ $ZK optimize "$tmp/acc2.json" > "$tmp/acc2.out" && ok "optimize, accel_factor 2:
 # zk loss at the velocity optimum of cycle 1 gives the wall's executed time
 t=$(python3 -c 'import json, sys; print(*json.load(open(sys.argv[1]))["cycles"][0]["t_optimized"])' "$tmp/a.json")
 $ZK loss "$tmp/acc2.json" $t > "$tmp/loss.out"
-python3 - "$tmp/a.json" "$tmp/loss.out" "$tmp/acc2.out" <<'PY' && ok "accel: zk loss = zk wall --accel 2's cycle 1; the response says time_model" || no "accel loss"
+python3 - "$tmp/a.json" "$tmp/loss.out" "$tmp/acc2.out" <<'PY' && ok "accel: zk loss = zk wall --accel 2's cycle 1" || no "accel loss"
 import json, sys
 c = json.load(open(sys.argv[1]))["cycles"][0]
 l = [float(x) for x in open(sys.argv[2]).read().split()]
 assert abs(l[1] - c["exec_time_optimized"]) < 1e-12, (l, c)
-r = json.load(open(sys.argv[3]))
-assert r["time_model"] == "accel" and r["criteria"][0] > 0
+PY
+t=$(python3 -c 'import json, sys; print(*json.load(open(sys.argv[1]))["solutions"])' "$tmp/acc2.out")
+$ZK loss "$tmp/acc2.json" $t > "$tmp/loss2.out"
+python3 - "$tmp/acc2.out" "$tmp/loss2.out" "$tmp/a.json" <<'PY' && ok "accel: the answer's criterion 1 is the executed time at its optimum" || no "accel optimum"
+import json, sys
+r = json.load(open(sys.argv[1]))
+l = [float(x) for x in open(sys.argv[2]).read().split()]
+c = json.load(open(sys.argv[3]))["cycles"][0]
+assert abs(r["criteria"][0] - l[1]) < 1e-12 and abs(r["loss"] - l[0]) < 1e-12, (r["criteria"], l)
+# more than the velocity-only time, as every executed time is
+assert r["criteria"][0] > c["time_optimized"] + 1
 PY
 # the model's amax instead of the factor
 $ZK optimize --model "$tmp/amax.model" "$tmp/acc0.json" > "$tmp/accm.out" 2>/dev/null

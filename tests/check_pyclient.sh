@@ -91,6 +91,10 @@ bad("linshort", edit(lin_interpolation=[True, True]))
 bad("seedbool", edit(joint_state_seed=[0, 0, 0, 0, 0, True]))
 bad("condmode", edit(cond_mode="cols"))
 bad("weights4", edit(criteria_coefficients=[1, 1, 1, 1]))
+# SPEC 13: the executed time as criterion 1; without amax or a factor refused
+put("accel", edit(time_model="accel", accel_factor=2))
+put("accelnone", edit(time_model="accel"))
+bad("timemodel", edit(time_model="fast"))
 PY
 for f in "$d"/*.json; do
     case $f in

@@ -101,6 +101,8 @@ def brick_cycle(rid, reply=""):
     r.n_obstacles = 0
     r.obstacles = []
     r.clearance_margin = 0.0
+    r.time_model = 0
+    r.accel_factor = 0.0
     return r
 
 

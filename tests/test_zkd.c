@@ -851,8 +851,40 @@ static void test_request_max_size(void **st)
     assert_int_equal(zednik_optimize_request_t_encoded_size(&m), n + 1);
     assert_int_equal(zednik_optimize_request_t_encode(b, 0, n + 1, &m), n + 1);
     assert_int_equal(zk_lcm_request_precheck(b, (size_t)n + 1, &id, msg, sizeof msg), -1);
-    assert_non_null(strstr(msg, "longer than the largest request (21379 bytes)"));
+    assert_non_null(strstr(msg, "longer than the largest request (21388 bytes)"));
     free(b);
+}
+
+/* SPEC 13's fields on the wire: time_model and accel_factor travel; a
+ * packet of the type before them is refused naming its fingerprint. */
+static void test_time_model_wire(void **st)
+{
+    (void)st;
+    static unsigned char b[1 << 16];
+    zk_request_t r = REQ;
+    r.time_model = ZK_TIME_ACCEL;
+    r.accel_factor = 2.5;
+    int n = encode(&r, 61, "", b, sizeof b);
+    int64_t id = 0;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(zk_lcm_request_precheck(b, (size_t)n, &id, msg, sizeof msg), 0);
+    zednik_optimize_request_t m;
+    assert_true(zednik_optimize_request_t_decode(b, 0, n, &m) >= 0);
+    static zk_request_t back;
+    zk_model_t nom;
+    zk_model_nominal(&nom);
+    assert_int_equal(zk_lcm_to_request(&m, &nom, &back, msg, sizeof msg), ZK_OK);
+    zednik_optimize_request_t_decode_cleanup(&m);
+    assert_int_equal(back.time_model, ZK_TIME_ACCEL);
+    assert_true(back.accel_factor == 2.5);
+    /* the old layout: 9 bytes shorter, the old fingerprint */
+    for (int i = 0; i < 8; i++) b[i] = (unsigned char)(ZK_LCM_REQUEST_FP_BEFORE_TIME_MODEL >> (56 - 8 * i));
+    assert_int_equal(zk_lcm_request_precheck(b, (size_t)n - 9, &id, msg, sizeof msg), -1);
+    assert_string_equal(msg, "fingerprint 0x7c9f35ed944a3990 is zednik.optimize_request_t before time_model "
+                             "(SPEC 13): regenerate the client's types from lcmtypes/");
+    /* cut inside the new fields: undecodable */
+    n = encode(&r, 62, "", b, sizeof b);
+    assert_int_equal(zk_lcm_request_precheck(b, (size_t)n - 4, &id, msg, sizeof msg), -1);
 }
 
 /* A packet longer than any request is dropped by the receive side before
@@ -957,6 +989,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_too_long_not_kept, setup, teardown),
         cmocka_unit_test_setup_teardown(test_queue_full_dropped, setup, teardown),
         cmocka_unit_test(test_request_max_size),
+        cmocka_unit_test(test_time_model_wire),
         cmocka_unit_test(test_status_packets),
         cmocka_unit_test(test_response_precheck),
     };

@@ -92,7 +92,6 @@ typedef struct zk_response_t {
     int has_clearance;
     double clearance;
     int clearance_point, clearance_joint_move, clearance_link, clearance_obstacle;
-    int time_model;                     /* the request's: what criteria[0] is (SPEC 13) */
 } zk_response_t;
 
 /* Empties resp into an error answer: status st (a negative zk_status),

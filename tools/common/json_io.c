@@ -295,8 +295,6 @@ char *zk_json_response(const zk_response_t *r)
         at = json_pack("{sisisssi}", "point", r->clearance_point, "joint_move", r->clearance_joint_move,
                        "link", zk_link_name(r->clearance_link), "obstacle", r->clearance_obstacle);
     json_object_set_new(o, "clearance_at", at);
-    /* SPEC 13: criteria[0] is the executed time; absent: velocity-only */
-    if (r->time_model == ZK_TIME_ACCEL) json_object_set_new(o, "time_model", json_string("accel"));
     char *s = json_dumps(o, JSON_COMPACT | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
     json_decref(o);
     return s;

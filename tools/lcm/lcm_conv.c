@@ -54,7 +54,13 @@ int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg,
     int64_t fp = 0;
     for (int i = 0; i < 8; i++) fp = (int64_t)(((uint64_t)fp << 8) | p[i]);
     if (fp != (int64_t)__zednik_optimize_request_t_get_hash()) {
-        snprintf(msg, cap, "wrong fingerprint (not a zednik.optimize_request_t)");
+        /* the types of before SPEC 13's time_model: say what to do */
+        if ((uint64_t)fp == ZK_LCM_REQUEST_FP_BEFORE_TIME_MODEL)
+            snprintf(msg, cap, "fingerprint 0x%016llx is zednik.optimize_request_t before time_model "
+                     "(SPEC 13): regenerate the client's types from lcmtypes/",
+                     (unsigned long long)ZK_LCM_REQUEST_FP_BEFORE_TIME_MODEL);
+        else
+            snprintf(msg, cap, "wrong fingerprint (not a zednik.optimize_request_t)");
         return -1;
     }
     uint64_t u = 0;
@@ -71,8 +77,9 @@ int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg,
               || zk__take(&w, (size_t)ng * 5);    /* group_sizes, lin_interpolation */
     for (int i = 0; !bad && i < nc; i++) bad = zk__string(&w);
     /* start_extaxis .. start_from_joints: 8+1+48+1+48+1+56+4+4+8+1+16+1+1+1,
-     * then the obstacles (10 doubles each) and clearance_margin */
-    if (!bad) bad = zk__take(&w, 199) || zk__take(&w, (size_t)no * 80) || zk__take(&w, 8);
+     * then the obstacles (10 doubles each), clearance_margin, time_model
+     * and accel_factor (SPEC 13) */
+    if (!bad) bad = zk__take(&w, 199) || zk__take(&w, (size_t)no * 80) || zk__take(&w, 8) || zk__take(&w, 1 + 8);
     if (bad) {
         snprintf(msg, cap, "truncated or malformed (%zu bytes, id %lld)", len, (long long)*id);
         return -1;
@@ -200,6 +207,8 @@ zk_status zk_lcm_to_request(const zednik_optimize_request_t *in, const zk_model_
         memcpy(o->q, v + 6, sizeof o->q);
     }
     out->clearance_margin = in->clearance_margin;
+    out->time_model = in->time_model; /* 0 velocity, 1 accel; others fail validation */
+    out->accel_factor = in->accel_factor;
     return ZK_OK;
 }
 
@@ -247,6 +256,8 @@ void zk_lcm_from_request(const zk_request_t *r, int64_t id, const char *reply,
         obst[i] = (double *)&r->obstacles[i]; /* c, h, q: 10 doubles (asserted above) */
     o->obstacles = obst;
     o->clearance_margin = r->clearance_margin;
+    o->time_model = (int8_t)r->time_model;
+    o->accel_factor = r->accel_factor;
 }
 
 void zk_lcm_from_response(const zk_response_t *r, int64_t id, zednik_optimize_response_t *o,

@@ -28,16 +28,21 @@
 
 /* Largest request a client can encode that zkd decodes (SPEC 6.5, 7):
  * every array at its maximum, a reply_channel of LCM's 63 characters and
- * one-character configuration strings ("U", "D" or "-"), so 21379 bytes.
+ * one-character configuration strings ("U", "D" or "-"), so 21388 bytes.
  * The precheck refuses anything longer as undecodable, and zkd's receive
  * thread drops it before it is kept. The fingerprint and id, the four
  * counts, reply_channel, poses, group_sizes and lin_interpolation,
  * configuration, the fixed fields start_extaxis .. start_from_joints
- * (199 bytes), the obstacles, clearance_margin. */
+ * (199 bytes), the obstacles, clearance_margin, time_model and
+ * accel_factor (SPEC 13, 9 bytes). */
 #define ZK_LCM_CHANNEL_MAX 63 /* LCM_MAX_CHANNEL_NAME_LENGTH */
 #define ZK_LCM_REQUEST_MAX (16 + 16 + (4 + ZK_LCM_CHANNEL_MAX + 1) + ZK_MAX_POSES * 56 + \
                             ZK_MAX_GROUPS * 5 + ZK_MAX_POSES * (4 + 2) + 199 + \
-                            ZK_MAX_OBSTACLES * 80 + 8)
+                            ZK_MAX_OBSTACLES * 80 + 8 + 9)
+
+/* The request type's fingerprint before time_model and accel_factor
+ * (SPEC 13): such a packet is refused naming it. */
+#define ZK_LCM_REQUEST_FP_BEFORE_TIME_MODEL 0x7c9f35ed944a3990ull
 
 /* Checks an encoded request before it is decoded: the fingerprint, the
  * counts against the maxima (the generated decoder would allocate what

@@ -139,6 +139,7 @@ def request_message(request, request_id, reply_channel=""):
     m.max_feval, m.interpolation_points, m.time_limit_s = 50, 5, 15.0
     m.has_bounds, m.extaxis_bounds = False, [0.0, 0.0]
     m.cond_mode, m.exact_intervals, m.start_from_joints = 0, False, False
+    m.time_model, m.accel_factor = 0, 0.0  # SPEC 13: velocity-only, no factor
     margin = 0.0
     for key, v in request.items():
         v = _plain(v)
@@ -196,6 +197,12 @@ def request_message(request, request_id, reply_channel=""):
                          for i, e in enumerate(_array(v, key, MAX_OBSTACLES, "obstacles"))]
         elif key == "clearance_margin":
             margin = _real(v, key)
+        elif key == "time_model":
+            if not isinstance(v, str) or v not in ("velocity", "accel"):
+                raise ValueError('time_model: not "velocity" or "accel"')
+            m.time_model = 0 if v == "velocity" else 1
+        elif key == "accel_factor":
+            m.accel_factor = _real(v, key)
         else:
             raise ValueError("unknown field '%s'" % key)
     if poses is None:
