@@ -113,7 +113,7 @@ cp src/model_text.c "$bad/src/"
 cp tools/calib/calib_setup.c tools/calib/poses_gen.c "$bad/tools/calib/"
 cp lcmtypes/*.lcm "$bad/lcmtypes/"
 # a key added to the joint table, a set key, an LCM field; `vmax` dropped from the docs
-sed -i 's/"da", "dalpha", "beta"}/"da", "dalpha", "beta", "planted_joint_key"}/' "$bad/src/model_text.c"
+sed -i 's/"beta", "amax"}/"beta", "amax", "planted_joint_key"}/' "$bad/src/model_text.c"
 sed -i 's/"y", "z", NULL}/"y", "z", "planted_set_key", NULL}/' "$bad/tools/calib/poses_gen.c"
 sed -i 's/^    boolean exact_intervals;/&\n    int32_t planted_lcm_field[n_groups];  \/\/ a comment; with brackets/' \
     "$bad/lcmtypes/zednik_optimize_request_t.lcm"
