@@ -161,6 +161,26 @@ int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const doub
  * how many there are, or max + 1 when there are more than max. */
 int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max);
 
+/* What a box of zk_job_obstacles is, in the job's words (SPEC 11.4: a
+ * collision names its obstacle so). */
+enum { ZK_JOB_BOX_WALL, ZK_JOB_BOX_PALLET_BASE, ZK_JOB_BOX_STACK, ZK_JOB_BOX_NOZZLE };
+typedef struct zk_job_box_label_t {
+    int kind;             /* ZK_JOB_BOX_* */
+    int index;            /* the wall's or pallet's index from 0 (walls[w], pallets[p]) */
+    int row;              /* a wall run's row (1 = bottom); a stack's depth row (1 = nearest the track) */
+    int side;             /* a stack's side: 0 right, 1 left; else -1 */
+    int pair_lo, pair_hi; /* a wall run's pairs k (from 0) */
+} zk_job_box_label_t;
+
+/* The names of zk_job_obstacles' boxes, index for index (the same
+ * generator writes both); the same count and max rule; out NULL: only
+ * counts (a max above every count: the full count). */
+int zk_job_obstacle_labels(const zk_job_t *j, int cycle, zk_job_box_label_t *out, int max);
+
+/* "walls[0] row 3 pairs 0-7", "pallets[1] base", "pallets[0] depth row 2
+ * left stack", "the nozzle stand". */
+void zk_job_box_name(const zk_job_box_label_t *l, char *buf, size_t cap);
+
 /* SPEC 12.3: job coordinates are in the track's frame (x along the track,
  * z up, origin at t = 0 on the floor: the model's frame 0 at q0 = 0 and its
  * track direction, both put on the floor plane). identity: the frame is W
@@ -198,8 +218,26 @@ int zk_job_baseline(const zk_job_t *j, int cycle, const zk_interval_t *box,
  * and every group for a common interval. One line per failure on out
  * (NULL: silent) naming the wall, row, pair (or pallet, layer, depth row,
  * side; helper and nozzle poses by name) and why; with j->obstacles also
- * a cycle with more obstacles than a request takes (SPEC 11.2, 10.2).
+ * more obstacles in a cycle than a request takes (zk_job_obstacle_overflow:
+ * one failure, said once; the poses are then checked without the boxes).
  * Returns the number of failures (0: all reachable). */
 int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out);
+
+/* SPEC 11.4: does any cycle need more obstacle boxes than a request holds
+ * (ZK_MAX_OBSTACLES)? Then one line on out (NULL: silent) naming the
+ * cycles, the worst one's count and the pallets' boxes, and 1; else 0.
+ * The job is refused: boxes are never merged (reference 11.4). */
+int zk_job_obstacle_overflow(const zk_job_t *j, FILE *out);
+
+/* SPEC 11.4: the baseline chain evaluated with the cycles' obstacles
+ * (nothing optimized), chained as the study chains it: each cycle's
+ * zk_job_request from the previous baseline path's end (from its own start
+ * after an infeasible one), zk_job_baseline clamped into the intervals,
+ * zk_response_at. One line on out (NULL: silent) per cycle whose clearance
+ * is at or below request.clearance_margin (10.3): the cycle, its clearance,
+ * the link, the obstacle by its job name and the path point. *least (may be
+ * NULL): the least clearance over the evaluated cycles (NaN: none).
+ * Returns the number of colliding cycles, or -1 (out of memory, said). */
+int zk_job_check_collisions(const zk_job_t *j, const zk_model_t *m, FILE *out, double *least);
 
 #endif

@@ -1,8 +1,11 @@
 /* tools/jobs/job_check.c - SPEC 11.3: is every pose of every cycle in reach
  * somewhere on the track, with an admissible IK solution, and can every
- * group stand somewhere? Each failure named by what the pose is. */
+ * group stand somewhere? Each failure named by what the pose is. SPEC 11.4:
+ * do the cycles' obstacles fit a request, and does the baseline chain
+ * collide with them (each collision named by cycle, link and obstacle)? */
 #include "jobs/job.h"
 
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -162,7 +165,10 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
         if (out) fprintf(out, "out of memory\n");
         return 1;
     }
-    int fails = 0;
+    /* more boxes than a request holds: said once; the poses are then
+     * checked without them (the per-cycle requests would refuse each) */
+    int with_obstacles = j->obstacles && !zk_job_obstacle_overflow(j, out);
+    int fails = j->obstacles && !with_obstacles;
     char name[160], why[400];
     zk_job_frame_t jf;
     if (zk_job_frame(m, &jf, msg, sizeof msg)) {
@@ -175,10 +181,8 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
     for (int ci = 1; ci <= j->n_cycles; ci++) {
         const zk_job_cycle_t *c = &j->cycles[ci - 1];
         /* every cycle from q = 0: the start is the previous cycle's
-         * depart, checked there, and no group's interval depends on it;
-         * with the job's obstacles, so a cycle beyond the request's 64
-         * boxes is refused here, not after a study has run up to it */
-        if (zk_job_request(j, m, ci, NULL, j->obstacles, r, msg, sizeof msg)) {
+         * depart, checked there, and no group's interval depends on it */
+        if (zk_job_request(j, m, ci, NULL, with_obstacles, r, msg, sizeof msg)) {
             if (out) fprintf(out, "%s\n", msg); /* "cycle N: ..." */
             fails++;
             continue;
@@ -225,4 +229,120 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
     free(set.slot);
     free(r);
     return fails;
+}
+
+/* The cycles' box counts against a request's maximum: the worst cycle's
+ * count by what gives it (walls, each pallet, the nozzle). */
+int zk_job_obstacle_overflow(const zk_job_t *j, FILE *out)
+{
+    /* room for every box of a cycle: its runs (at most the cycles before
+     * it), each pallet's base and stacks, the nozzle stand */
+    int cap = j->n_cycles + 1;
+    for (int p = 0; p < j->n_pallets; p++) cap += 1 + 2 * j->pallets[p].depth_rows;
+    int over = 0, first = 0, last = 0, worst = 0, wn = 0;
+    for (int k = 1; k <= j->n_cycles; k++) {
+        int n = zk_job_obstacle_labels(j, k, NULL, cap); /* counted in full */
+        if (n <= ZK_MAX_OBSTACLES) continue;
+        if (!over++) first = k;
+        last = k;
+        if (n > wn) wn = n, worst = k;
+    }
+    if (!over || !out) return over > 0;
+    zk_job_box_label_t *lab = malloc((size_t)cap * sizeof *lab);
+    if (!lab) {
+        fprintf(out, "request.obstacles: cycles %d .. %d need more than %d obstacle boxes (a request's maximum)\n",
+                first, last, ZK_MAX_OBSTACLES);
+        return 1;
+    }
+    int n = zk_job_obstacle_labels(j, worst, lab, cap), walls = 0, per[ZK_JOB_MAX_PALLETS] = {0};
+    for (int i = 0; i < n; i++) {
+        if (lab[i].kind == ZK_JOB_BOX_WALL) walls++;
+        else if (lab[i].kind != ZK_JOB_BOX_NOZZLE) per[lab[i].index]++;
+    }
+    free(lab);
+    fprintf(out, "request.obstacles: %d cycle%s (%d .. %d) need more obstacle boxes than a request holds (%d); "
+                 "cycle %d needs %d: %d laid-wall run%s, the nozzle stand, and the pallets' bases and stacks:",
+            over, over == 1 ? "" : "s", first, last, ZK_MAX_OBSTACLES, worst, n, walls, walls == 1 ? "" : "s");
+    for (int p = 0, k = 0; p < j->n_pallets; p++)
+        if (per[p]) fprintf(out, "%s pallets[%d] %d", k++ ? "," : "", p, per[p]);
+    fprintf(out, "; fewer pallets or depth rows, or \"obstacles\": false (reference 11.4)\n");
+    return 1;
+}
+
+/* Where path point k of cycle c's request is: a pose by its name, or a
+ * point of a group's entry line toward the group's first pose. */
+static void zk__point_name(const zk_job_t *j, const zk_job_cycle_t *c, const zk_request_t *r,
+                           const zk_response_t *resp, int k, char *buf, size_t cap)
+{
+    char name[160];
+    int pi = resp->path_pose[k];
+    if (pi >= 1) {
+        zk__pose_name(j, c, pi, &r->poses[pi], name, sizeof name);
+        snprintf(buf, cap, "the %s", name);
+        return;
+    }
+    int g = resp->path_group[k], first = 1;
+    for (int e = 0; e < g; e++) first += r->group_sizes[e];
+    zk__pose_name(j, c, first, &r->poses[first], name, sizeof name);
+    snprintf(buf, cap, "entry point %d of %d toward the %s", -pi, r->interpolation_points, name);
+}
+
+/* One line for a colliding cycle: its clearance, link, obstacle, point. */
+static void zk__collision_line(FILE *out, const zk_job_t *j, int k, const zk_request_t *r,
+                               const zk_response_t *resp)
+{
+    const zk_job_cycle_t *c = &j->cycles[k - 1];
+    zk_job_box_label_t lab[ZK_MAX_OBSTACLES];
+    char box[96] = "an obstacle", at[240];
+    int ob = resp->clearance_obstacle;
+    if (ob >= 0 && ob < zk_job_obstacle_labels(j, k, lab, ZK_MAX_OBSTACLES)) zk_job_box_name(&lab[ob], box, sizeof box);
+    zk__point_name(j, c, r, resp, resp->clearance_point, at, sizeof at);
+    fprintf(out, "cycle %d (walls[%d] row %d pair %d): baseline clearance %.4f m (at or below the margin %g m): "
+                 "%s against %s, %s %s\n",
+            k, c->wall, c->row, c->pair, resp->clearance, j->clearance_margin,
+            zk_link_name(resp->clearance_link), box, resp->clearance_joint_move ? "in the joint move to" : "at", at);
+}
+
+int zk_job_check_collisions(const zk_job_t *j, const zk_model_t *m, FILE *out, double *least)
+{
+    zk_request_t *r = malloc(sizeof *r);
+    zk_workspace_t *ws = malloc(sizeof *ws);
+    zk_response_t *resp = malloc(sizeof *resp);
+    if (least) *least = NAN;
+    if (!r || !ws || !resp) {
+        free(r), free(ws), free(resp);
+        if (out) fprintf(out, "out of memory\n");
+        return -1;
+    }
+    /* the study's baseline chain (tools/wall/zk_wall.c zk__run): from the
+     * previous path's end; after a cycle without a feasible path from its
+     * request's own start (no seed); a cycle that cannot be prepared
+     * (the reach check names it) leaves the previous end */
+    double prev[ZK_NJ] = {0}, t[ZK_MAX_GROUPS];
+    int broken = 0, n = 0;
+    char msg[ZK_MSG_MAX];
+    for (int k = 1; k <= j->n_cycles; k++) {
+        if (zk_job_request(j, m, k, k == 1 ? NULL : prev, 1, r, msg, sizeof msg)) {
+            if (out) fprintf(out, "%s\n", msg);
+            broken = 1;
+            continue;
+        }
+        if (broken) r->has_seed = 0;
+        broken = 0;
+        if (zk_optimize_prepare(m, r, ws, resp) != ZK_OK) {
+            broken = 1;
+            continue;
+        }
+        zk_job_baseline(j, k, ws->box, t);
+        zk_response_at(ws, t, resp);
+        memcpy(prev, resp->path[resp->n_path - 1], sizeof prev);
+        broken = resp->infeasible != 0;
+        if (!resp->has_clearance) continue;
+        if (least && !(resp->clearance >= *least)) *least = resp->clearance; /* NaN: the first */
+        if (resp->clearance > j->clearance_margin) continue;
+        n++;
+        if (out) zk__collision_line(out, j, k, r, resp);
+    }
+    free(r), free(ws), free(resp);
+    return n;
 }

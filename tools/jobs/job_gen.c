@@ -253,33 +253,44 @@ int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const doub
     return 0;
 }
 
-/* Appends box b (written only while n < max; *n counts on). */
-static void zk__box(zk_obstacle_t *out, int max, int *n, const double c[3], const double h[3],
-                    const double q[4])
+/* Where the boxes go: the boxes themselves and/or their names (either
+ * NULL), at most max; n counts on past max. One generator writes both, so
+ * a name always belongs to the box of its index. */
+typedef struct zk__boxes_t {
+    zk_obstacle_t *out;
+    zk_job_box_label_t *lab;
+    int max, n;
+} zk__boxes_t;
+
+/* Appends box b and its name (written only while n < max). */
+static void zk__box(zk__boxes_t *b, const double c[3], const double h[3], const double q[4],
+                    zk_job_box_label_t l)
 {
-    if (*n < max) {
-        zk_obstacle_t *o = &out[*n];
-        memcpy(o->c, c, sizeof o->c);
-        memcpy(o->h, h, sizeof o->h);
-        memcpy(o->q, q, sizeof o->q);
+    if (b->n < b->max) {
+        if (b->out) {
+            zk_obstacle_t *o = &b->out[b->n];
+            memcpy(o->c, c, sizeof o->c);
+            memcpy(o->h, h, sizeof o->h);
+            memcpy(o->q, q, sizeof o->q);
+        }
+        if (b->lab) b->lab[b->n] = l;
     }
-    (*n)++;
+    b->n++;
 }
 
-static void zk__aabb(zk_obstacle_t *out, int max, int *n, const double lo[3], const double hi[3])
+static void zk__aabb(zk__boxes_t *b, const double lo[3], const double hi[3], zk_job_box_label_t l)
 {
     double c[3], h[3];
     for (int i = 0; i < 3; i++) {
         c[i] = (lo[i] + hi[i]) / 2;
         h[i] = (hi[i] - lo[i]) / 2;
     }
-    zk__box(out, max, n, c, h, zk__q_id);
+    zk__box(b, c, h, zk__q_id, l);
 }
 
 /* A run of laid pairs (along-wall [a, b], row r) of wall w as one box,
  * oriented with the wall: x along u, y along n, z up. */
-static void zk__run(const zk_job_t *j, int w, int r, double a, double b, zk_obstacle_t *out, int max,
-                    int *n)
+static void zk__run(const zk_job_t *j, int w, int r, double a, double b, int k0, int k1, zk__boxes_t *bx)
 {
     const zk_job_wall_t *wl = &j->walls[w];
     double D = j->brick[1], H = j->brick[2];
@@ -288,12 +299,12 @@ static void zk__run(const zk_job_t *j, int w, int r, double a, double b, zk_obst
     double h[3] = {(b - a) / 2, D / 2, H / 2};
     double half = wl->direction_deg * (3.14159265358979323846 / 360.0);
     double q[4] = {cos(half), 0, 0, sin(half)};
-    zk__box(out, max, n, c, h, q);
+    zk__box(bx, c, h, q, (zk_job_box_label_t){ZK_JOB_BOX_WALL, w, r, -1, k0, k1});
 }
 
-int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max)
+static int zk__obstacles(const zk_job_t *j, int cycle, zk__boxes_t *bx)
 {
-    int n = 0;
+    int max = bx->max;
     double L = j->brick[0], D = j->brick[1], H = j->brick[2];
     /* the walls: the cycles before this one are in row, wall, pair order,
      * so a run is a stretch of them with one wall and row and k + 1 */
@@ -302,8 +313,8 @@ int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max)
         const zk_job_cycle_t *a = &j->cycles[i - 1], *b = i < cycle - 1 ? &j->cycles[i] : NULL;
         if (b && b->wall == a->wall && b->row == a->row && b->pair == a->pair + 1) continue;
         const zk_job_cycle_t *f = &j->cycles[s];
-        zk__run(j, a->wall, a->row, f->c - L, a->c + L, out, max, &n);
-        if (n > max) return max + 1; /* too many: no need to count them all */
+        zk__run(j, a->wall, a->row, f->c - L, a->c + L, f->pair, a->pair, bx);
+        if (bx->n > max) return max + 1; /* too many: no need to count them all */
         s = i;
     }
     /* the pallets: base, then stacks per depth row (from the track) and
@@ -314,7 +325,7 @@ int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max)
         const zk_job_pallet_t *pl = &j->pallets[p];
         double lo[3] = {pl->centre_x - 2 * L, pl->near_edge_y - D * pl->depth_rows, 0};
         double hi[3] = {pl->centre_x + 2 * L, pl->near_edge_y, pl->base};
-        zk__aabb(out, max, &n, lo, hi);
+        zk__aabb(bx, lo, hi, (zk_job_box_label_t){ZK_JOB_BOX_PALLET_BASE, p, 0, -1, 0, 0});
         for (int d = 1; d <= pl->depth_rows; d++)
             for (int side = 0; side < 2; side++) {
                 /* a depth row is taken from the top down (its positions
@@ -330,16 +341,44 @@ int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max)
                 double yd = pl->near_edge_y - D / 2 - D * (d - 1);
                 double blo[3] = {side ? pl->centre_x - 2 * L : pl->centre_x, yd - D / 2, pl->base};
                 double bhi[3] = {side ? pl->centre_x : pl->centre_x + 2 * L, yd + D / 2, pl->base + H * top};
-                zk__aabb(out, max, &n, blo, bhi);
+                zk__aabb(bx, blo, bhi, (zk_job_box_label_t){ZK_JOB_BOX_STACK, p, d, side, 0, 0});
             }
-        if (n > max) return max + 1;
+        if (bx->n > max) return max + 1;
         first += zk__pallet_pairs(pl);
     }
     /* the nozzle's stand */
     double lo[3] = {j->nozzle[0] - 0.05, j->nozzle[1] - 0.05, 0};
     double hi[3] = {j->nozzle[0] + 0.05, j->nozzle[1] + 0.05, j->nozzle[2]};
-    zk__aabb(out, max, &n, lo, hi);
-    return n > max ? max + 1 : n;
+    zk__aabb(bx, lo, hi, (zk_job_box_label_t){ZK_JOB_BOX_NOZZLE, 0, 0, -1, 0, 0});
+    return bx->n > max ? max + 1 : bx->n;
+}
+
+int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max)
+{
+    zk__boxes_t bx = {out, NULL, max, 0};
+    return zk__obstacles(j, cycle, &bx);
+}
+
+int zk_job_obstacle_labels(const zk_job_t *j, int cycle, zk_job_box_label_t *out, int max)
+{
+    zk__boxes_t bx = {NULL, out, max, 0}; /* out may be NULL: zk__box writes only what it has */
+    return zk__obstacles(j, cycle, &bx);
+}
+
+void zk_job_box_name(const zk_job_box_label_t *l, char *buf, size_t cap)
+{
+    static const char *const side[] = {"right", "left"};
+    switch (l->kind) {
+    case ZK_JOB_BOX_WALL:
+        if (l->pair_lo == l->pair_hi) snprintf(buf, cap, "walls[%d] row %d pair %d", l->index, l->row, l->pair_lo);
+        else snprintf(buf, cap, "walls[%d] row %d pairs %d-%d", l->index, l->row, l->pair_lo, l->pair_hi);
+        break;
+    case ZK_JOB_BOX_PALLET_BASE: snprintf(buf, cap, "pallets[%d] base", l->index); break;
+    case ZK_JOB_BOX_STACK:
+        snprintf(buf, cap, "pallets[%d] depth row %d %s stack", l->index, l->row, side[l->side != 0]);
+        break;
+    default: snprintf(buf, cap, "the nozzle stand"); break;
+    }
 }
 
 int zk_job_baseline(const zk_job_t *j, int cycle, const zk_interval_t *box, double t[ZK_MAX_GROUPS])

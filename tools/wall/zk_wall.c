@@ -58,6 +58,7 @@ typedef struct zk__study_t {
      * against them afterwards; spread: the track spread of each optimized
      * request's least clearance */
     int measure, spread;
+    int n_infeasible, n_runs;       /* optimized cycles without a feasible path, over the runs reported */
     zk_request_t req3;
     /* scratch */
     zk_request_t req, req2;
@@ -250,6 +251,7 @@ typedef struct zk__sum_t {
     double time_b, time_o, loss_b, loss_o, ct, cr, travel_b, travel_o, opt_s;
     double dmin, dsum;
     int dn, fevals, infeasible, infeasible_base;
+    int nf;                   /* cycles with a feasible baseline path (those in the totals) */
     double lim, clr_b, clr_o; /* least limit distance, least clearances (NaN: none) */
 } zk__sum_t;
 
@@ -260,6 +262,10 @@ typedef struct zk__sum_t {
 static void zk__add(zk__sum_t *a, const zk__cycle_t *cy, int dist_from)
 {
     a->n++;
+    /* the least clearance over every cycle, the infeasible ones too: as it
+     * is (negative inside a box, SPEC 10.2); fmin skips a NaN (no path) */
+    a->clr_b = a->n == 1 ? cy->clr_base : fmin(a->clr_b, cy->clr_base);
+    a->clr_o = a->n == 1 ? cy->clr_opt : fmin(a->clr_o, cy->clr_opt);
     if (cy->infeasible_base) {
         a->infeasible_base++;
         a->infeasible += cy->infeasible_opt > 0;
@@ -278,15 +284,28 @@ static void zk__add(zk__sum_t *a, const zk__cycle_t *cy, int dist_from)
     a->infeasible += cy->infeasible_opt > 0;
     /* criteria 4 and 5 are 1 / the least normalized limit distance */
     double lim = 1 / fmax(cy->crit_opt[ZK_CRIT_LIMITS], cy->crit_opt[ZK_CRIT_TRACK]);
-    a->lim = a->n == 1 ? lim : fmin(a->lim, lim);
-    a->clr_b = a->n == 1 ? cy->clr_base : fmin(a->clr_b, cy->clr_base);
-    a->clr_o = a->n == 1 ? cy->clr_opt : fmin(a->clr_o, cy->clr_opt);
+    a->lim = ++a->nf == 1 ? lim : fmin(a->lim, lim);
     if (cy->info.row >= dist_from) {
         double d = fabs(cy->t_opt[cy->info.g_lay] - cy->info.place[0]);
         a->dmin = a->dn ? fmin(a->dmin, d) : d;
         a->dsum += d;
         a->dn++;
     }
+}
+
+/* A change in per cent, "%+7.1f%%", or "-" where it is no number (an
+ * infinite loss, or a row with nothing feasible: 0 / 0), never -nan%. */
+static void zk__pct(char *buf, size_t cap, double v)
+{
+    if (isfinite(v)) snprintf(buf, cap, "%+7.1f%%", v);
+    else snprintf(buf, cap, "%8s", "-");
+}
+
+/* A length in m, "%.4f" (negative as it is), or "-" where there is none. */
+static void zk__len(char *buf, size_t cap, double v)
+{
+    if (isfinite(v)) snprintf(buf, cap, "%.4f m", v);
+    else snprintf(buf, cap, "-");
 }
 
 static void zk__row_line(FILE *out, const char *name, const zk__sum_t *a)
@@ -297,11 +316,8 @@ static void zk__row_line(FILE *out, const char *name, const zk__sum_t *a)
     /* a change against an infinite loss (a baseline on a track limit,
      * criterion 5) is no number: "-" */
     char tch[16], lch[16];
-    double dt = 100 * (a->time_o - a->time_b) / a->time_b, dl = 100 * (a->loss_o - a->loss_b) / a->loss_b;
-    snprintf(tch, sizeof tch, "%+7.1f%%", dt);
-    if (!isfinite(dt)) snprintf(tch, sizeof tch, "%8s", "-");
-    snprintf(lch, sizeof lch, "%+7.1f%%", dl);
-    if (!isfinite(dl)) snprintf(lch, sizeof lch, "%8s", "-");
+    zk__pct(tch, sizeof tch, 100 * (a->time_o - a->time_b) / a->time_b);
+    zk__pct(lch, sizeof lch, 100 * (a->loss_o - a->loss_b) / a->loss_b);
     fprintf(out, "%-6s %8.2f %8.2f %s %9.2f %9.2f %s %7.2f %7.2f %s %7.2f %7.2f %6d %7.1f\n", name,
            a->time_b, a->time_o, tch, a->loss_b, a->loss_o, lch, a->ct, a->cr, dist, a->travel_b,
            a->travel_o, a->fevals, 1e3 * a->opt_s);
@@ -600,6 +616,7 @@ static void zk__clearance_study(zk_cli_t *c, zk__study_t *s, const char *json)
         fputc('\n', t);
         zk__sum_t tot;
         zk__summary(s, &tot, t);
+        s->n_infeasible += tot.infeasible, s->n_runs++;
         fclose(t);
         if (jf) {
             fprintf(jf, "%s\"%s\": {", i ? ",\n" : "", name[r]);
@@ -678,6 +695,7 @@ static int zk__pareto_run(void *ctx, const double coef[6], double obj[ZK_PARETO_
     zk__run(p->c, p->s);
     zk__sum_t tot;
     zk__summary(p->s, &tot, NULL);
+    p->s->n_infeasible += tot.infeasible, p->s->n_runs++;
     obj[ZK_PARETO_OBJ_TIME] = tot.time_o;
     obj[ZK_PARETO_OBJ_COND_T] = tot.ct;
     obj[ZK_PARETO_OBJ_COND_R] = tot.cr;
@@ -707,6 +725,7 @@ static void zk__pareto(zk_cli_t *c, zk__study_t *s, const zk_pareto_grid_t *g, i
 typedef struct zk__wall_opt_t {
     double weights[ZK_JOB_MAX_WEIGHTS], bounds[2], sweep[16], step;
     int nweights, max_feval, interp, seen_feval, seen_interp, nbounds, nsweep, prog_c, pareto, obstacles;
+    int allow_collisions, allow_infeasible;
     const char *job, *rows, *json, *slice, *grid, *workspace;
     char slice_buf[64];
 } zk__wall_opt_t;
@@ -816,6 +835,26 @@ static void zk__check_cycles(zk_cli_t *c, zk__study_t *s, const zk__wall_opt_t *
                    last);
 }
 
+/* The job check (SPEC 11.3: reach; 11.4: the obstacles fit a request and
+ * the baseline chain does not collide with them; its lines on stderr), as
+ * zk job check refuses: exit 2 naming what failed. */
+static void zk__job_check(zk_cli_t *c, const zk_job_t *J, const char *name, int allow_collisions)
+{
+    int over = J->obstacles && zk_job_obstacle_overflow(J, NULL);
+    int bad = zk_job_check(J, &c->model, stderr);
+    if (bad > over) zk_cli_die(c, "%s: %d poses or groups out of reach (listed above; see zk job check)", name,
+                               bad - over);
+    if (over) zk_cli_die(c, "%s: more obstacles in a cycle than a request holds (above; see zk job check)", name);
+    if (!J->obstacles) return;
+    int n = zk_job_check_collisions(J, &c->model, allow_collisions ? NULL : stderr, NULL);
+    if (n < 0) zk_cli_die(c, "out of memory");
+    if (n && !allow_collisions)
+        zk_cli_die(c, "%s: %d of %d baseline cycles collide with the obstacles (listed above; see zk job check; "
+                      "--allow-collisions runs it)", name, n, J->n_cycles);
+    if (n) fprintf(stderr, "zk wall: %s: %d of %d baseline cycles collide with the obstacles (--allow-collisions)\n",
+                   name, n, J->n_cycles);
+}
+
 /* --sweep-time-weight: one study per time weight, a table of the totals. */
 static void zk__sweep(zk_cli_t *c, zk__study_t *s, const zk__wall_opt_t *o)
 {
@@ -825,8 +864,11 @@ static void zk__sweep(zk_cli_t *c, zk__study_t *s, const zk__wall_opt_t *o)
         s->job.weights[0] = o->sweep[i];
         zk__run(c, s);
         zk__summary(s, &tot, NULL);
-        printf("%-8g %9.2f %9.2f %+7.1f%% %8.2f %8.2f %10.2f\n", o->sweep[i], tot.time_b, tot.time_o,
-               100 * (tot.time_o - tot.time_b) / tot.time_b, tot.ct, tot.cr, tot.loss_o);
+        s->n_infeasible += tot.infeasible, s->n_runs++;
+        char ch[16];
+        zk__pct(ch, sizeof ch, 100 * (tot.time_o - tot.time_b) / tot.time_b);
+        printf("%-8g %9.2f %9.2f %s %8.2f %8.2f %10.2f\n", o->sweep[i], tot.time_b, tot.time_o, ch, tot.ct, tot.cr,
+               tot.loss_o);
     }
 }
 
@@ -877,6 +919,10 @@ int zk_cmd_wall(int argc, char **argv)
                   "the non-dominated set; DIR/pareto.csv"),
         ZK_O_STR("--workspace", &o.workspace, "thesis|derived", "the wrist centre's region of the intervals "
                  "(SPEC 4's circles or 12.4's derived one); default the model's choice"),
+        ZK_O_FLAG("--allow-collisions", &o.allow_collisions, "run a job whose baseline chain collides with its "
+                  "obstacles (SPEC 11.4; refused by default, as zk job check refuses it)"),
+        ZK_O_FLAG("--allow-infeasible", &o.allow_infeasible, "exit 0 although an optimized cycle has no feasible "
+                  "path (default: exit 1, as zk optimize)"),
         ZK_O_STR("--grid", &o.grid, "T/C/L/K", "the --pareto grid: weight lists for time/conditioning/limit "
                  "distance/clearance; default " ZK_PARETO_DEFAULT_GRID),
         ZK_O_END};
@@ -913,10 +959,8 @@ int zk_cmd_wall(int argc, char **argv)
     zk__check_options(&c, s, &o, &pgrid);
     int sl[3] = {0, 0, 0};
     zk__check_cycles(&c, s, &o, sl);
-    /* SPEC 11.3 before anything is optimized */
-    int bad = zk_job_check(J, &c.model, stderr);
-    if (bad) zk_cli_die(&c, "%s: %d poses or groups out of reach (listed above; see zk job check)",
-                        o.job ? o.job : "the section-8 job", bad);
+    /* SPEC 11.3, 11.4 before anything is optimized */
+    zk__job_check(&c, J, o.job ? o.job : "the section-8 job", o.allow_collisions);
     zk__study_alloc(&c, s);
     if (o.pareto) {
         if (o.nsweep || o.slice || o.prog_c || o.json || s->write_dir)
@@ -933,17 +977,30 @@ int zk_cmd_wall(int argc, char **argv)
             zk__sum_t tot;
             zk__run(&c, s);
             zk__summary(s, &tot, stdout);
+            s->n_infeasible += tot.infeasible, s->n_runs++;
             /* a job that asks for its obstacles says so under its table */
-            if (s->obstacles)
-                printf("obstacles: each cycle's (SPEC 11.2); least clearance %.4f m baseline, %.4f m optimized\n",
-                       tot.clr_b, tot.clr_o);
+            if (s->obstacles) {
+                char cb[32], co[32];
+                zk__len(cb, sizeof cb, tot.clr_b);
+                zk__len(co, sizeof co, tot.clr_o);
+                printf("obstacles: each cycle's (SPEC 11.2); least clearance %s baseline, %s optimized\n", cb, co);
+            }
             if (o.json) zk__write_json(&c, s, &tot, o.json);
             if (s->out_dir) zk__write_csv(&c, s);
         }
         if (sl[0]) zk__slice(&c, s, sl[0], sl[1], sl[2], o.step);
         if (o.prog_c) zk__progress_csv(&c, s, o.prog_c);
     }
+    int infeasible = s->n_infeasible, runs = s->n_runs;
     zk__study_free(s);
+    /* as zk optimize: no usable path is exit 1, said once */
+    if (infeasible && !o.allow_infeasible)
+    {
+        char over[40] = "";
+        if (runs > 1) snprintf(over, sizeof over, ", in sum over the %d runs", runs);
+        fprintf(stderr, "zk wall: %d optimized cycle%s without a feasible path%s (see the table; --allow-infeasible "
+                        "accepts them)\n", infeasible, infeasible == 1 ? "" : "s", over);
+    }
     zk_cli_done(&c);
-    return 0;
+    return infeasible && !o.allow_infeasible ? 1 : 0;
 }
