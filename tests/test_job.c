@@ -369,11 +369,80 @@ static void test_check_counts_obstacles(void **st)
     assert_non_null(out);
     int fails = zk_job_check(&j, &M, out);
     fclose(out);
-    assert_int_equal(fails, j.n_cycles - first + 1);
-    assert_memory_equal(buf, "cycle 73: more than 64 obstacles (the request's maximum)\ncycle 74: ", 67);
+    /* SPEC 11.4: refused once, naming the cycles and what gives the boxes */
+    assert_int_equal(fails, 1);
+    assert_int_equal(zk_job_obstacle_overflow(&j, NULL), 1);
+    const char *want = "request.obstacles: 8 cycles (73 .. 80) need more obstacle boxes than a request holds (64); "
+                       "cycle 78 needs 67: 62 laid-wall runs, the nozzle stand, and the pallets' bases and stacks: "
+                       "pallets[0] 1, pallets[1] 3; ";
+    assert_memory_equal(buf, want, strlen(want));
+    assert_non_null(strchr(buf, '\n'));
+    assert_true(strchr(buf, '\n') == buf + len - 1); /* one line */
     free(buf);
     j.obstacles = 0;
     assert_int_equal(zk_job_check(&j, &M, NULL), 0);
+    zk_job_free(&j);
+}
+
+/* SPEC 11.4: every box has its name, index for index, from the one
+ * generator: walls' runs first (their pairs), each pallet's base then its
+ * stacks (depth row, side), the nozzle stand last; the names' boxes are
+ * where the names say (section 8 with three pallets, every cycle). */
+static void test_obstacle_labels(void **st)
+{
+    (void)st;
+    zk_job_t j;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(parse("{}", P2 ", {\"centre_x\": -2.0}", "", &j, msg, sizeof msg), 0);
+    zk_obstacle_t ob[ZK_MAX_OBSTACLES];
+    zk_job_box_label_t lab[ZK_MAX_OBSTACLES];
+    double L = j.brick[0], D = j.brick[1];
+    for (int k = 1; k <= j.n_cycles; k++) {
+        int n = zk_job_obstacles(&j, k, ob, ZK_MAX_OBSTACLES);
+        assert_int_equal(zk_job_obstacle_labels(&j, k, lab, ZK_MAX_OBSTACLES), n);
+        assert_int_equal(zk_job_obstacle_labels(&j, k, NULL, ZK_MAX_OBSTACLES), n);
+        assert_int_equal(lab[n - 1].kind, ZK_JOB_BOX_NOZZLE);
+        int kind = ZK_JOB_BOX_WALL, pallet = -1;
+        for (int i = 0; i < n - 1; i++) {
+            const zk_job_box_label_t *l = &lab[i];
+            assert_true(l->kind >= kind && l->kind != ZK_JOB_BOX_NOZZLE); /* walls, then pallets */
+            kind = l->kind == ZK_JOB_BOX_WALL ? ZK_JOB_BOX_WALL : ZK_JOB_BOX_PALLET_BASE;
+            if (l->kind == ZK_JOB_BOX_WALL) {
+                /* the run of pairs pair_lo .. pair_hi of its row, along x */
+                double a = -2.0 + (l->row % 2 ? 0 : -0.125) + 2 * L * l->pair_lo;
+                double b = -2.0 + (l->row % 2 ? 0 : -0.125) + 2 * L * (l->pair_hi + 1);
+                zk_assert_near(ob[i].c[0] - ob[i].h[0], a, 1e-12, "cycle %d box %d from", k, i);
+                zk_assert_near(ob[i].c[0] + ob[i].h[0], b, 1e-12, "cycle %d box %d to", k, i);
+                zk_assert_near(ob[i].c[2], (l->row - 0.5) * j.brick[2], 1e-12, "cycle %d box %d row", k, i);
+                continue;
+            }
+            const zk_job_pallet_t *p = &j.pallets[l->index];
+            if (l->kind == ZK_JOB_BOX_PALLET_BASE) {
+                assert_int_equal(l->index, pallet + 1); /* in list order, each once */
+                pallet = l->index;
+                zk_assert_near(ob[i].c[2] + ob[i].h[2], p->base, 1e-12, "cycle %d base %d top", k, i);
+                continue;
+            }
+            assert_int_equal(l->kind, ZK_JOB_BOX_STACK);
+            assert_int_equal(l->index, pallet);
+            zk_assert_near(ob[i].c[1], p->near_edge_y - D / 2 - D * (l->row - 1), 1e-12, "cycle %d stack %d y", k, i);
+            zk_assert_near(ob[i].c[0], p->centre_x + (l->side ? -L : L), 1e-12, "cycle %d stack %d side", k, i);
+        }
+        assert_int_equal(pallet, 2);
+    }
+    char name[96];
+    zk_job_obstacle_labels(&j, 12, lab, ZK_MAX_OBSTACLES);
+    zk_job_box_name(&lab[0], name, sizeof name);
+    assert_string_equal(name, "walls[0] row 1 pairs 0-7");
+    zk_job_box_name(&lab[1], name, sizeof name);
+    assert_string_equal(name, "walls[0] row 2 pairs 0-2");
+    zk_job_box_name(&lab[2], name, sizeof name);
+    assert_string_equal(name, "pallets[0] base");
+    zk_job_box_name(&lab[4], name, sizeof name);
+    assert_string_equal(name, "pallets[0] depth row 1 left stack");
+    int n = zk_job_obstacle_labels(&j, 12, lab, ZK_MAX_OBSTACLES);
+    zk_job_box_name(&lab[n - 1], name, sizeof name);
+    assert_string_equal(name, "the nozzle stand");
     zk_job_free(&j);
 }
 
@@ -643,6 +712,7 @@ int main(void)
         cmocka_unit_test(test_staircase_2x4),   cmocka_unit_test(test_corner),
         cmocka_unit_test(test_check),          cmocka_unit_test(test_too_many_obstacles),
         cmocka_unit_test(test_check_counts_obstacles), cmocka_unit_test(test_check_bounds_beyond_limits),
+        cmocka_unit_test(test_obstacle_labels),
         cmocka_unit_test(test_model_key),       cmocka_unit_test(test_track_frame),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -265,7 +265,8 @@ int zk_job_obstacle_overflow(const zk_job_t *j, FILE *out)
             over, over == 1 ? "" : "s", first, last, ZK_MAX_OBSTACLES, worst, n, walls, walls == 1 ? "" : "s");
     for (int p = 0, k = 0; p < j->n_pallets; p++)
         if (per[p]) fprintf(out, "%s pallets[%d] %d", k++ ? "," : "", p, per[p]);
-    fprintf(out, "; fewer pallets or depth rows, or \"obstacles\": false (reference 11.4)\n");
+    fprintf(out, "; a job is refused, never merged: fewer pallets, depth rows or openings, or request.obstacles "
+                 "false\n");
     return 1;
 }
 
