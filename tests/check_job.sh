@@ -58,6 +58,68 @@ rc=$?
     tail -1 "$tmp/wall.err" | grep -q "out of reach" && ok "zk wall --job checks first and refuses the unreachable job" ||
     no "zk wall --job on an unreachable job (exit $rc): $(tail -2 "$tmp/wall.err")"
 
+# SPEC 11.4: a job stacked too high (10-layer pallets: 2.65 m, above the
+# helpers' z = 1.9) collides on its baseline; the check names the cycle,
+# link, pallet stack and clearance, counts the cycles and refuses it (2)
+# unless --allow-collisions; zk wall --job does the same, then exits 1 for
+# its infeasible optimized cycles unless --allow-infeasible; no nan anywhere
+printf '{"format": "zednik-job-1", "walls": [{}], "pallets": [{"layers": 10}, {"centre_x": -0.7, "layers": 10}]}' \
+    > "$tmp/tall.json"
+"$ZK" job check "$tmp/tall.json" > "$tmp/tall.out" 2> "$tmp/tall.err"
+rc=$?
+nb=$(sed -n 's/.*: \([0-9]*\) of 80 baseline cycles collide (clearance at or below request.clearance_margin 0 m, SPEC 10.3)$/\1/p' "$tmp/tall.out")
+[ "$rc" -eq 2 ] && [ "${nb:-0}" -gt 0 ] && [ "$(grep -c '^cycle [0-9]* (walls\[0\] row 1 pair [0-9]): baseline clearance -0.1200 m (at or below the margin 0 m): forearm against pallets\[0\] depth row 1 \(right\|left\) stack, at the pallets\[0\] approach helper$' "$tmp/tall.out")" -eq "$nb" ] &&
+    [ "$(wc -l < "$tmp/tall.err")" -eq 1 ] && grep -q "collide (--allow-collisions accepts them)" "$tmp/tall.err" &&
+    ok "a job stacked too high: refused, $nb colliding baseline cycles named (link, pallet stack, clearance)" ||
+    no "stacked too high (exit $rc): $(head -2 "$tmp/tall.out"; cat "$tmp/tall.err")"
+"$ZK" job check --allow-collisions "$tmp/tall.json" > "$tmp/tall2.out" 2> "$tmp/tall2.err"
+rc=$?
+[ "$rc" -eq 0 ] && [ ! -s "$tmp/tall2.err" ] && cmp -s "$tmp/tall.out" "$tmp/tall2.out" &&
+    ok "zk job check --allow-collisions: the same list, exit 0" || no "--allow-collisions (exit $rc): $(cat "$tmp/tall2.err")"
+"$ZKN" wall --job "$tmp/tall.json" > "$tmp/tw.out" 2> "$tmp/tw.err"
+rc=$?
+[ "$rc" -eq 2 ] && [ ! -s "$tmp/tw.out" ] && [ "$(grep -c '^cycle .*: baseline clearance' "$tmp/tw.err")" -eq "$nb" ] &&
+    tail -1 "$tmp/tw.err" | grep -q "$nb of 80 baseline cycles collide .*--allow-collisions runs it" &&
+    ok "zk wall --job refuses the colliding job before any cycle (exit 2)" || no "zk wall --job tall (exit $rc): $(tail -1 "$tmp/tw.err")"
+"$ZKN" wall --job "$tmp/tall.json" --allow-collisions > "$tmp/tw.out" 2> "$tmp/tw.err"
+rc=$?
+ni=$(sed -n 's/^(\([0-9]*\) cycles without a feasible optimized path)$/\1/p' "$tmp/tw.out")
+[ "$rc" -eq 1 ] && [ "${ni:-0}" -gt 0 ] && grep -q "^zk wall: $ni optimized cycles without a feasible path (see the table; --allow-infeasible accepts them)$" "$tmp/tw.err" &&
+    grep -q "^obstacles: each cycle's (SPEC 11.2); least clearance -0.1200 m baseline, -0.1200 m optimized$" "$tmp/tw.out" &&
+    ! grep -qi nan "$tmp/tw.out" "$tmp/tw.err" && grep -q '^wall ' "$tmp/tw.out" &&
+    ok "--allow-collisions: the study runs, exit 1 for its $ni infeasible optimized cycles, negative clearance as it is, no nan" ||
+    no "zk wall --allow-collisions (exit $rc): $(tail -2 "$tmp/tw.out"; tail -1 "$tmp/tw.err")"
+"$ZKN" wall --job "$tmp/tall.json" --allow-collisions --allow-infeasible --obstacles --json "$tmp/tw.json" > "$tmp/tw.out" 2> "$tmp/tw.err"
+rc=$?
+[ "$rc" -eq 0 ] && ! grep -qi nan "$tmp/tw.out" "$tmp/tw.err" "$tmp/tw.json" && grep -q '^wall .*-0.1200' "$tmp/tw.out" &&
+    python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$tmp/tw.json" &&
+    ok "--obstacles --allow-infeasible on it: exit 0, the clearance table negative as it is, no nan, JSON parses" ||
+    no "zk wall --obstacles tall (exit $rc): $(grep -i nan "$tmp/tw.out" | head -2; tail -1 "$tmp/tw.err")"
+# a row with nothing feasible: its changes are "-" (0 / 0), never -nan%, in
+# the table and the sweep's
+printf '{"format": "zednik-job-1", "walls": [{"pairs": 7, "rows": 1}], "pallets": [{"layers": 10}]}' > "$tmp/row1.json"
+"$ZKN" wall --job "$tmp/row1.json" --allow-collisions --allow-infeasible > "$tmp/r1.out" 2>&1 && 
+    "$ZKN" wall --job "$tmp/row1.json" --allow-collisions --allow-infeasible --sweep-time-weight 1,2 >> "$tmp/r1.out" 2>&1 &&
+    grep -q '^1 .* 0.00     0.00        -      0.00      0.00        -  ' "$tmp/r1.out" && grep -q '^2 .* 0.00        -  ' "$tmp/r1.out" &&
+    ! grep -qi nan "$tmp/r1.out" && ok "a row with nothing feasible: '-' for its changes, no nan" ||
+    no "nothing feasible: $(grep -i nan "$tmp/r1.out" | head -2)"
+# eight default pallets: more boxes than a request holds, refused once
+# naming the pallets (never merged: reference 11.4), not one line per cycle
+printf '{"format": "zednik-job-1", "walls": [{}], "pallets": [{}, {}, {}, {}, {}, {}, {}, {}]}' > "$tmp/eight.json"
+"$ZK" job check "$tmp/eight.json" > "$tmp/eight.out" 2> "$tmp/eight.err"
+rc=$?
+[ "$rc" -eq 2 ] && [ "$(grep -c '^request.obstacles: 80 cycles (1 .. 80) need more obstacle boxes than a request holds (64); .*: pallets\[0\] 9, .* pallets\[7\] 9; ' "$tmp/eight.out")" -eq 1 ] &&
+    [ "$(wc -l < "$tmp/eight.out")" -eq 2 ] && ! grep -q "out of reach" "$tmp/eight.err" && [ "$(wc -l < "$tmp/eight.err")" -eq 1 ] &&
+    ok "eight default pallets: refused once naming the pallets" || no "eight pallets (exit $rc): $(head -c 400 "$tmp/eight.out"; cat "$tmp/eight.err")"
+"$ZK" wall --job "$tmp/eight.json" > /dev/null 2> "$tmp/eight.err"
+rc=$?
+[ "$rc" -eq 2 ] && [ "$(wc -l < "$tmp/eight.err")" -eq 2 ] && tail -1 "$tmp/eight.err" | grep -q "more obstacles in a cycle than a request holds" &&
+    ok "zk wall --job refuses the eight pallets once" || no "zk wall eight pallets (exit $rc): $(cat "$tmp/eight.err")"
+sed 's/"pallets"/"request": {"obstacles": false}, "pallets"/' "$tmp/eight.json" > "$tmp/eight_off.json"
+"$ZK" job check "$tmp/eight_off.json" > /dev/null 2>&1 && ! "$ZK" job check --obstacles "$tmp/eight_off.json" > /dev/null 2>&1 &&
+    ok "without obstacles the eight pallets pass; zk job check --obstacles checks them as zk wall --obstacles would" ||
+    no "eight pallets without obstacles / --obstacles"
+
 # the section-8 job is today's study, bit for bit; the embedded copy needs
 # no file (run from another directory)
 (cd "$tmp" && "$ZKN" wall --json "$tmp/a.json" --write-requests "$tmp/ra" > "$tmp/a.txt" 2>/dev/null) || no "zk wall"
@@ -106,9 +168,14 @@ PY
 # a margin the pick poses cannot keep: baseline cycles without a feasible
 # path are counted, left out of the totals, and the chain goes on
 printf '{"format": "zednik-job-1", "walls": [{"rows": 4}], "pallets": [{}], "request": {"clearance_margin": 0.05}}' > "$tmp/margin.json"
-"$ZKN" wall --job "$tmp/margin.json" --json "$tmp/margin_out.json" > "$tmp/margin.txt" 2>/dev/null
+# (SPEC 11.4: the check finds them first, the same count, so the run needs
+# --allow-collisions, and --allow-infeasible for the optimized ones: exit 0)
+"$ZKN" wall --job "$tmp/margin.json" --allow-collisions --allow-infeasible --json "$tmp/margin_out.json" > "$tmp/margin.txt" 2>/dev/null
 rc=$?
 n=$(sed -n 's/^(\([0-9]*\) cycles without a feasible baseline path: left out of the time and loss totals)$/\1/p' "$tmp/margin.txt")
+nc=$("$ZK" job check "$tmp/margin.json" 2>/dev/null | sed -n 's/.*: \([0-9]*\) of 32 baseline cycles collide .*/\1/p')
+[ "${nc:-x}" = "${n:-y}" ] && ok "zk job check finds the study's infeasible baseline cycles ($nc)" ||
+    no "zk job check's collisions ($nc) vs the study's infeasible baseline cycles ($n)"
 python3 - "$tmp/margin_out.json" "${n:-0}" <<'PY' && [ "$rc" -eq 0 ] && ok "infeasible baseline cycles counted ($n of 32), left out, never a crash" || no "infeasible baseline (exit $rc): $(tail -2 "$tmp/margin.txt")"
 import json, sys
 d = json.load(open(sys.argv[1]))
