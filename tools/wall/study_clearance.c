@@ -55,10 +55,18 @@ static int zk__in_rows(const zk_clr_study_t *s, int k)
     return s->run[0][k].row >= s->row_lo && s->run[0][k].row <= s->row_hi;
 }
 
+/* " %8.4f" (a negative clearance as it is), or "-" where there is none
+ * (no path in any cycle), never nan. */
+static void zk__clr(FILE *out, double v)
+{
+    if (isfinite(v)) fprintf(out, " %8.4f", v);
+    else fprintf(out, " %8s", "-");
+}
+
 static void zk__agg_line(FILE *out, const char *name, const zk__agg_t *a)
 {
     fprintf(out, "%-6s", name);
-    for (int r = 0; r < ZK_CLR_RUNS; r++) fprintf(out, " %8.4f %8.4f", a->clr_b[r], a->clr_o[r]);
+    for (int r = 0; r < ZK_CLR_RUNS; r++) zk__clr(out, a->clr_b[r]), zk__clr(out, a->clr_o[r]);
     fprintf(out, " %9.2f %9.2f %+8.2f\n", a->time_o[1], a->time_o[2], a->time_o[1] - a->time_o[2]);
 }
 
@@ -105,7 +113,7 @@ void zk_clr_report(FILE *out, const zk_clr_study_t *s)
                 double v = o ? s->run[r][k].clr_o : s->run[r][k].clr_b;
                 if (zk__in_rows(s, k) && !isnan(v)) sum += v, n++;
             }
-            fprintf(out, " %8.4f", n ? sum / n : NAN);
+            zk__clr(out, n ? sum / n : NAN);
         }
     fprintf(out, "   (of the cycles' least clearance)\n");
     /* collisions: cycles whose least clearance is at or below 0 */
