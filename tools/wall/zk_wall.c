@@ -4,7 +4,8 @@
  * through the optimizer (in-process, or through a running zkd with
  * --lcm-url URL) and, as its own chain, through the job's baseline rule and
  * the same loss; prints the summary per row and for the wall, optionally as
- * JSON, CSVs and request files. */
+ * JSON, CSVs and request files. Exit 1 when an optimized cycle has no
+ * feasible path (--allow-infeasible: 0). */
 #define _GNU_SOURCE
 #include "common/clock.h"
 #include "common/cli.h"
@@ -855,6 +856,19 @@ static void zk__job_check(zk_cli_t *c, const zk_job_t *J, const char *name, int 
                    name, n, J->n_cycles);
 }
 
+/* As zk optimize: an optimized cycle without a feasible path in a run
+ * reported is exit 1, said once (allow: 0). */
+static int zk__exit_status(const zk__study_t *s, int allow)
+{
+    int n = s->n_infeasible;
+    if (!n || allow) return 0;
+    char over[40] = "";
+    if (s->n_runs > 1) snprintf(over, sizeof over, ", in sum over the %d runs", s->n_runs);
+    fprintf(stderr, "zk wall: %d optimized cycle%s without a feasible path%s (see the table; --allow-infeasible "
+                    "accepts them)\n", n, n == 1 ? "" : "s", over);
+    return 1;
+}
+
 /* --sweep-time-weight: one study per time weight, a table of the totals. */
 static void zk__sweep(zk_cli_t *c, zk__study_t *s, const zk__wall_opt_t *o)
 {
@@ -991,16 +1005,8 @@ int zk_cmd_wall(int argc, char **argv)
         if (sl[0]) zk__slice(&c, s, sl[0], sl[1], sl[2], o.step);
         if (o.prog_c) zk__progress_csv(&c, s, o.prog_c);
     }
-    int infeasible = s->n_infeasible, runs = s->n_runs;
+    int rc = zk__exit_status(s, o.allow_infeasible);
     zk__study_free(s);
-    /* as zk optimize: no usable path is exit 1, said once */
-    if (infeasible && !o.allow_infeasible)
-    {
-        char over[40] = "";
-        if (runs > 1) snprintf(over, sizeof over, ", in sum over the %d runs", runs);
-        fprintf(stderr, "zk wall: %d optimized cycle%s without a feasible path%s (see the table; --allow-infeasible "
-                        "accepts them)\n", infeasible, infeasible == 1 ? "" : "s", over);
-    }
     zk_cli_done(&c);
-    return infeasible && !o.allow_infeasible ? 1 : 0;
+    return rc;
 }
