@@ -70,17 +70,6 @@ static void zk__footprint(zk__draw_t *d, const zk_obstacle_t *o)
     zk__dr_rect(d, o->c, e, o->h[0], g, o->h[1]);
 }
 
-/* Which pallet box k (after the previous box's pallet *p) belongs to: a
- * base (1) starts pallet *p + 1 (floor to its `base`, about its centre_x),
- * else a stack of *p (0). */
-static int zk__is_base(const zk_job_t *j, const zk_obstacle_t *o, int p)
-{
-    if (p + 1 >= j->n_pallets) return 0;
-    const zk_job_pallet_t *pl = &j->pallets[p + 1];
-    return fabs(o->c[2] - o->h[2]) < 1e-9 && fabs(o->c[2] + o->h[2] - pl->base) < 1e-9 &&
-           fabs(o->c[0] - pl->centre_x) < 1e-9;
-}
-
 /* The pallets' bases and stacks and the nozzle stand: the obstacles of
  * cycle 1 (nothing laid yet, every stack full), in the job frame. */
 static int zk__pallets(zk__draw_t *d)
@@ -89,11 +78,10 @@ static int zk__pallets(zk__draw_t *d)
     int max = 1 + ZK_JOB_MAX_PALLETS * (1 + 2 * ZK_JOB_MAX_STACK);
     zk_obstacle_t *ob = malloc((size_t)max * sizeof *ob);
     if (!ob) return zk_fail_msg(d->msg, d->cap, "out of memory");
+    zk_job_box_label_t lab[1 + ZK_JOB_MAX_PALLETS * (1 + 2 * ZK_JOB_MAX_STACK)];
     int n = zk_job_obstacles(j, 1, ob, max), rc = 0;
     if (n > max) n = max; /* not reached: cycle 1 has no wall boxes */
-    int owner[1 + ZK_JOB_MAX_PALLETS * (1 + 2 * ZK_JOB_MAX_STACK)], p = -1;
-    for (int k = 0; k < n - 1; k++) owner[k] = zk__is_base(j, &ob[k], p) ? ++p : -1 - (p < 0 ? 0 : p);
-    /* owner: p >= 0 base of pallet p; -1 - p a stack of pallet p */
+    zk_job_obstacle_labels(j, 1, lab, max); /* what each box is: the generator's own names */
     static const char *const files[3] = {"plan_bases.dat", "plan_stacks.dat", "plan_nozzle.dat"};
     for (int f = 0; f < 3 && !rc; f++) {
         if (zk__dr_open(d, files[f], 0)) {
@@ -101,7 +89,8 @@ static int zk__pallets(zk__draw_t *d)
             break;
         }
         for (int k = 0; k < n; k++)
-            if (f == 2 ? k == n - 1 : k < n - 1 && (owner[k] >= 0) == (f == 0)) zk__footprint(d, &ob[k]);
+            if (lab[k].kind == (f == 0 ? ZK_JOB_BOX_PALLET_BASE : f == 1 ? ZK_JOB_BOX_STACK : ZK_JOB_BOX_NOZZLE))
+                zk__footprint(d, &ob[k]);
         if (f == 2) { /* the foam pass over the nozzle */
             zk__dr_pt(d, j->nozzle[0], j->nozzle[1] - j->pass_half);
             zk__dr_pt(d, j->nozzle[0], j->nozzle[1] + j->pass_half);
@@ -111,11 +100,11 @@ static int zk__pallets(zk__draw_t *d)
     /* one label per pallet beyond its far edge (away from the track) */
     for (int q = 0; q < j->n_pallets && !rc; q++) {
         double top = 0, ylo = INFINITY, yhi = -INFINITY, x = 0;
-        for (int k = 0; k < n - 1; k++) {
-            int own = owner[k] >= 0 ? owner[k] : -1 - owner[k];
-            if (own != q) continue;
+        for (int k = 0; k < n; k++) {
+            int base = lab[k].kind == ZK_JOB_BOX_PALLET_BASE;
+            if ((!base && lab[k].kind != ZK_JOB_BOX_STACK) || lab[k].index != q) continue;
             top = fmax(top, ob[k].c[2] + ob[k].h[2]);
-            if (owner[k] >= 0) x = ob[k].c[0], ylo = ob[k].c[1] - ob[k].h[1], yhi = ob[k].c[1] + ob[k].h[1];
+            if (base) x = ob[k].c[0], ylo = ob[k].c[1] - ob[k].h[1], yhi = ob[k].c[1] + ob[k].h[1];
         }
         const zk_job_pallet_t *pl = &j->pallets[q];
         int far_low = (ylo + yhi) / 2 < 0;
