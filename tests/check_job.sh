@@ -22,8 +22,8 @@ for j in section8 door_window corner; do
 done
 
 # bad files: one line naming the key, exit 2
-printf '{"format": "zednik-job-1", "walls": [{}, {"direction_deg": 95}], "pallets": [{}, {"centre_x": -0.7}]}' > "$tmp/angle.json"
-expect_error "a wall at 95 deg is named" 2 "walls[1].direction_deg: 95 must be within (-90, 90)" \
+printf '{"format": "zednik-job-1", "walls": [{}, {"direction_deg": 195}], "pallets": [{}, {"centre_x": -0.7}]}' > "$tmp/angle.json"
+expect_error "a wall at 195 deg is named" 2 "walls[1].direction_deg: 195 must be within (-180, 180]" \
     "$ZK" job check "$tmp/angle.json"
 printf '{"format": "zednik-job-1", "walls": [{}], "pallets": [{}]}' > "$tmp/few.json"
 expect_error "too few pallet pairs" 2 "pallets: 40 pairs for the walls' 80 laid pairs" "$ZK" job check "$tmp/few.json"

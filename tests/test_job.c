@@ -41,11 +41,11 @@ static void test_errors(void **st)
          "model: want a shipped model's name or a path relative to the job file (a string of 1 to 255 bytes)"},
         {"{}", P2, ", \"model\": \"\"",
          "model: want a shipped model's name or a path relative to the job file (a string of 1 to 255 bytes)"},
-        {"{}", P2, ", \"format\": 1", "line 1: duplicate object key near '\"format\"'"},
+        {"{}", P2, ", \"format\": 1", "JSON line 1 column 87: duplicate object key near '\"format\"'"},
         {"{}", P2, ", \"brick\": [0.25, 0.3]", "brick: want an array of 3 numbers"},
         {"{}", P2, ", \"brick\": [0.25, -0.3, 0.25]", "brick[1]: -0.3 must be > 0"},
         {"{}", P2, ", \"brick\": [0.25, \"0.3\", 0.25]", "brick[1]: want a finite number"},
-        {"{}", P2, ", \"brick\": [1e999, 0.3, 0.25]", "line 1: real number overflow near '1e999'"},
+        {"{}", P2, ", \"brick\": [1e999, 0.3, 0.25]", "JSON line 1 column 94: real number overflow near '1e999'"},
         {"{}", P2, ", \"flange_above_top\": -0.01", "flange_above_top: -0.01 must be >= 0"},
         {"{}", P2, ", \"approach\": [0.35, 0.35]", "approach: want an array of 3 numbers"},
         {"{}", P2, ", \"depart\": -0.35", "depart: -0.35 must be >= 0"},
@@ -53,13 +53,21 @@ static void test_errors(void **st)
         {"", P2, "", "walls: want an array of 1 to 16 walls"},
         {"{}, 3", P2, "", "walls[1]: want an object"},
         {"{\"lenght\": 4}", P2, "", "walls[0]: unknown key 'lenght'"},
-        {"{}, {\"direction_deg\": 95}", P2, "", "walls[1].direction_deg: 95 must be within (-90, 90)"},
-        {"{\"direction_deg\": -90}", P2, "", "walls[0].direction_deg: -90 must be within (-90, 90)"},
+        {"{}, {\"direction_deg\": 195}", P2, "", "walls[1].direction_deg: 195 must be within (-180, 180]"},
+        {"{\"direction_deg\": -180}", P2, "", "walls[0].direction_deg: -180 must be within (-180, 180]"},
+        /* SPEC 11.4: within 10 deg of perpendicular the face is the user's */
+        {"{\"direction_deg\": -90}", P2, "",
+         "walls[0].face: required: direction_deg -90 is within 10 deg of perpendicular to the track, so no face is "
+         "toward its axis; say \"left\" or \"right\" of the laying direction (the face the robot works from)"},
+        {"{\"direction_deg\": 80.5}", P2, "",
+         "walls[0].face: required: direction_deg 80.5 is within 10 deg of perpendicular to the track, so no face is "
+         "toward its axis; say \"left\" or \"right\" of the laying direction (the face the robot works from)"},
+        {"{\"face\": \"inside\"}", P2, "", "walls[0].face: want \"left\" or \"right\" (of the laying direction)"},
+        {"{\"face\": 1}", P2, "", "walls[0].face: want \"left\" or \"right\" (of the laying direction)"},
+        {"{\"start\": [3.0, 0.0], \"pairs\": 2}", P2, "",
+         "walls[0].face: required: the wall's midpoint is on the track axis, so no face is toward it; say \"left\" "
+         "or \"right\" of the laying direction"},
         {"{\"start\": [-2.0]}", P2, "", "walls[0].start: want an array of 2 numbers"},
-        {"{\"start\": [-2.0, -0.5]}", P2, "",
-         "walls[0].start: pair 0 of row 1 has its centre at y = -0.5; walls stand at y > 0"},
-        {"{\"start\": [-2.0, 0.5], \"direction_deg\": -30}", P2, "",
-         "walls[0].start: pair 7 of row 1 has its centre at y = -1.375; walls stand at y > 0"},
         {"{\"pairs\": 0}", P2, "", "walls[0].pairs: 0 must be within [1, 100]"},
         {"{\"pairs\": 8.5}", P2, "", "walls[0].pairs: want an integer"},
         {"{\"rows\": 0}", P2, "", "walls[0].rows: 0 must be within [1, 100]"},
@@ -70,6 +78,23 @@ static void test_errors(void **st)
         {"{\"openings\": [[1, 2, 0, 1], [2, 2, 0, 1]]}", P2, "", "walls[0].openings[1]: u0 2 must be < u1 2"},
         {"{\"openings\": [[1, 2, 1, 0.5]]}", P2, "", "walls[0].openings[0]: z0 1 must be < z1 0.5"},
         {"{\"openings\": [[0, 4, 0, 2.5]]}", P2, "", "walls: every pair overlaps an opening: nothing to lay"},
+        /* SPEC 11.4: an opening (partly) outside its wall is refused, not
+         * ignored: millimetres for metres, beyond the ends, the top, the floor */
+        {"{\"openings\": [[2250, 3250, 0, 1500]]}", P2, "",
+         "walls[0].openings[0]: [2250, 3250, 0, 1500] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
+         "the wall from its start within [0, 4] (pairs x 2 L), z from the floor within [0, 2.5] (rows x H)"},
+        {"{\"openings\": [[-0.1, 1, 0, 1]]}", P2, "",
+         "walls[0].openings[0]: [-0.1, 1, 0, 1] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
+         "the wall from its start within [0, 4] (pairs x 2 L), z from the floor within [0, 2.5] (rows x H)"},
+        {"{\"pairs\": 4, \"openings\": [[1, 2.01, 0, 1]]}", P2, "",
+         "walls[0].openings[0]: [1, 2.01, 0, 1] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
+         "the wall from its start within [0, 2] (pairs x 2 L), z from the floor within [0, 2.5] (rows x H)"},
+        {"{\"rows\": 4, \"openings\": [[1, 2, 0.5, 1.25]]}", P2, "",
+         "walls[0].openings[0]: [1, 2, 0.5, 1.25] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
+         "the wall from its start within [0, 4] (pairs x 2 L), z from the floor within [0, 1] (rows x H)"},
+        {"{\"openings\": [[1, 2, -0.5, 1]]}", P2, "",
+         "walls[0].openings[0]: [1, 2, -0.5, 1] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
+         "the wall from its start within [0, 4] (pairs x 2 L), z from the floor within [0, 2.5] (rows x H)"},
         {"{}", "", "", "pallets: want an array of 1 to 12 pallets"},
         {"{}", "{}", "", "pallets: 40 pairs for the walls' 80 laid pairs"},
         {"{}", "{}, {\"size\": 3}", "", "pallets[1]: unknown key 'size'"},
@@ -78,7 +103,20 @@ static void test_errors(void **st)
         {"{}", "{}, {\"base\": -0.15}", "", "pallets[1].base: -0.15 must be >= 0"},
         {"{}", "{}, {\"centre_x\": \"left\"}", "", "pallets[1].centre_x: want a finite number"},
         {"{}", "{}, {\"near_edge_y\": 0.5}", "",
-         "pallets[1].near_edge_y: 0.5 must be < 0 (pallets stand on the -y side)"},
+         "pallets[1].near_edge_y: 0.5 must be < 0 (a pallet on the -y side; \"side\": \"+y\" stands it on the other)"},
+        {"{}", "{}, {\"side\": \"+y\"}", "", "pallets[1].near_edge_y: -1 must be > 0 (a pallet on the +y side)"},
+        {"{}", "{}, {\"side\": \"y\"}", "", "pallets[1].side: want \"-y\" or \"+y\" (of the track axis)"},
+        {"{}", "{}, {\"side\": -1}", "", "pallets[1].side: want \"-y\" or \"+y\" (of the track axis)"},
+        /* SPEC 11.4: values that would make an invalid obstacle, by key */
+        {"{}", "{}, {\"base\": 0}", "",
+         "pallets[1].base: 0 m is below 0.001 m (1 mm) with obstacles on: the pallet's base is an obstacle box"},
+        {"{}", "{}, {\"base\": 1e-300}", "",
+         "pallets[1].base: 1e-300 m is below 0.001 m (1 mm) with obstacles on: the pallet's base is an obstacle box"},
+        {"{}", P2, ", \"brick\": [0.25, 1e-9, 0.25]", "brick[1]: 1e-09 m is below 0.001 m (1 mm): want metres"},
+        {"{}", P2, ", \"brick\": [0.25, 0.3, 0.0009]", "brick[2]: 0.0009 m is below 0.001 m (1 mm): want metres"},
+        {"{}", P2, ", \"nozzle\": {\"position\": [2.2, 0, -1]}", "nozzle.position[2]: -1 must be > 0 (above the floor)"},
+        {"{}", P2, ", \"nozzle\": {\"position\": [2.2, 0, 1e-9]}",
+         "nozzle.position[2]: 1e-09 m is below 0.001 m (1 mm; its stand is an obstacle)"},
         {"{}", "{}, {\"centre_x\": 1.8}", "",
          "nozzle.position[0]: 2.2 must be larger than pallets[1].centre_x + 2 L = 2.3"},
         {"{}", P2, ", \"nozzle\": {\"position\": [1.0, 0, 1.0]}",
@@ -155,7 +193,9 @@ static void test_errors(void **st)
         {"{\"format\": \"zednik-job-1\", \"pallets\": [{}, {}]}", "walls: missing (want an array of 1 to 16 walls)"},
         {"{\"format\": \"zednik-job-1\", \"walls\": [{}]}", "pallets: missing (want an array of 1 to 12 pallets)"},
         {"[1]", "not a JSON object"},
-        {"{\"format\": ", "line 1: unexpected token near end of file"},
+        {"{\"format\": ", "JSON line 1 column 11: unexpected token near end of file"},
+        {"{\"format\": \"zednik-job-1\",\n \"walls\": [{}],\n \"pallets\": [{}, {}],,}",
+         "JSON line 3 column 22: string or '}' expected near ','"},
     };
     for (size_t i = 0; i < sizeof whole / sizeof whole[0]; i++) {
         assert_int_equal(zk_job_parse(whole[i].text, strlen(whole[i].text), &j, msg, sizeof msg), -1);
@@ -308,11 +348,13 @@ static void test_small_wall_openings(void **st)
     assert_int_equal(zk_job_obstacles(&j, 6, ob, ZK_MAX_OBSTACLES), 2 + 1 + 8 + 1);
     zk_job_free(&j);
     /* an opening's edge is not its interior: a pair touching it is laid */
-    assert_int_equal(parse("{\"pairs\": 4, \"rows\": 1, \"openings\": [[0.5, 1.5, 0.25, 1]]}", "{}", "", &j, msg,
+    assert_int_equal(parse("{\"pairs\": 4, \"rows\": 4, \"openings\": [[0.5, 1.5, 0.25, 1]]}", "{}", "", &j, msg,
                            sizeof msg), 0);
-    assert_int_equal(j.n_skipped, 0);
+    /* rows 2 and 4 (shifted) lose pairs 1-3, row 3 pairs 1-2; row 1 only touches it */
+    assert_int_equal(j.n_skipped, 8);
+    assert_true(j.cycles[3].row == 1 && j.cycles[4].row == 2 && j.cycles[4].pair == 0 && j.cycles[6].pair == 3);
     zk_job_free(&j);
-    assert_int_equal(parse("{\"pairs\": 4, \"rows\": 1, \"openings\": [[0.5, 1.5, 0.2, 1]]}", "{}", "", &j, msg,
+    assert_int_equal(parse("{\"pairs\": 4, \"rows\": 1, \"openings\": [[0.5, 1.5, 0.2, 0.25]]}", "{}", "", &j, msg,
                            sizeof msg), 0);
     assert_int_equal(j.n_skipped, 2); /* [0.5, 1] and [1, 1.5] */
     assert_true(j.cycles[0].pair == 0 && j.cycles[1].pair == 3);
@@ -350,7 +392,7 @@ static void test_too_many_obstacles(void **st)
 static void test_check_counts_obstacles(void **st)
 {
     (void)st;
-#define OPN "\"openings\": [[0.6, 0.85, 0, 2.5], [1.6, 1.85, 0, 2.5], [2.6, 2.85, 0, 2.5]]"
+#define OPN "\"openings\": [[0.6, 0.85, 0, 2], [1.6, 1.85, 0, 2], [2.6, 2.85, 0, 2]]"
     zk_job_t j;
     char msg[ZK_MSG_MAX];
     assert_int_equal(parse("{\"rows\": 8, " OPN "}, {\"start\": [-2.0, 2.35], \"rows\": 8, " OPN "}", P2, "", &j, msg,

@@ -70,7 +70,8 @@ json_t *zk_jload(const char *text, size_t len, char *msg, size_t cap)
     json_error_t je;
     json_t *root = json_loadb(text, len, JSON_REJECT_DUPLICATES, &je);
     if (!root) {
-        zk_fail_msg(msg, cap, "line %d: %s", je.line, je.text);
+        /* as the requests' reader says it (json_io.c): line and column */
+        zk_fail_msg(msg, cap, "JSON line %d column %d: %s", je.line, je.column, je.text);
         return NULL;
     }
     if (!json_is_object(root)) {

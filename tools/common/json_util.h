@@ -17,7 +17,8 @@ int zk_jreal(json_t *v, const char *name, double lo, double hi, double *out, cha
 int zk_jint(json_t *v, const char *name, int lo, int hi, int *out, char *msg, size_t cap);
 /* Every key of object o is in the NULL-terminated list known. */
 int zk_jknown(json_t *o, const char *where, const char *const *known, char *msg, size_t cap);
-/* Parses text as a JSON object (duplicates refused); NULL with msg. */
+/* Parses text as a JSON object (duplicates refused); NULL with msg (a
+ * syntax error as "JSON line L column C: ...", as requests give it). */
 json_t *zk_jload(const char *text, size_t len, char *msg, size_t cap);
 
 #endif

@@ -30,18 +30,27 @@
  * the request's 1000 m (SPEC 10.2), and a bad value is blamed on its key. */
 #define ZK_JOB_MAX_COORD 100.0
 #define ZK_JOB_MAX_BRICK 2.0
+/* SPEC 11.4: a brick's sizes, the nozzle's height and (with obstacles) a
+ * pallet's base at least 1 mm: every obstacle box they make has extents a
+ * request takes, and a value in millimetres' place is caught. */
+#define ZK_JOB_MIN_SIZE 0.001
 #define ZK_JOB_MODEL_MAX 256   /* the `model` key's text */
 #define ZK_JOB_PATH_MAX 4096   /* its resolved file */
 
 typedef struct zk_job_wall_t {
     double start[2];          /* x, y of the centre line's start, on the floor */
-    double direction_deg;     /* laying direction from +x_W, within (-90, 90) */
+    double direction_deg;     /* laying direction from the track axis (+x), within (-180, 180] */
     int pairs, rows;
     double even_row_shift;
     int n_openings;
     double openings[ZK_JOB_MAX_OPENINGS][4]; /* u0, u1, z0, z1 */
-    /* derived by the reader: u = (cos a, sin a, 0), n = z_W x u, and the
-     * place orientation (tool0 x = n, y = u, z = -z_W) */
+    /* SPEC 11.4: the face the robot works from, +1 the right of u (n =
+     * z_W x u, section 8), -1 the left (n = -(z_W x u)); the key `face`,
+     * else the face toward the track axis */
+    int face;
+    /* derived by the reader: u = (cos a, sin a, 0), n (above), and the
+     * place orientation (tool0 x = n, y = -z_W x n: u from the right face,
+     * -u from the left, z = -z_W) */
     double u[3], n[3], q_place[4];
 } zk_job_wall_t;
 
@@ -49,6 +58,7 @@ typedef struct zk_job_pallet_t {
     double centre_x, near_edge_y;
     int depth_rows, layers;
     double base;
+    int side;                 /* SPEC 11.4: -1 the -y side (11.2), +1 "+y" (its mirror image) */
 } zk_job_pallet_t;
 
 /* One cycle = one laid pair (SPEC 11.2). */
@@ -103,9 +113,10 @@ typedef struct zk_job_t {
 /* Every default of SPEC 11.1, no walls or pallets, no plan. */
 void zk_job_defaults(zk_job_t *j);
 
-/* Reads a job file's text: strict JSON (unknown keys, wrong types, bad
- * values are errors naming the key path: "walls[1].direction_deg: 95
- * must be within (-90, 90)"), then plans it. 0, or -1 with msg (and
+/* Reads a job file's text: strict JSON (a syntax error as the requests
+ * give it: "JSON line 3 column 7: ..."; unknown keys, wrong types, bad
+ * values are errors naming the key path: "walls[1].direction_deg: 200
+ * must be within (-180, 180]"), then plans it. 0, or -1 with msg (and
  * nothing allocated). */
 int zk_job_parse(const char *text, size_t len, zk_job_t *j, char *msg, size_t cap);
 
@@ -121,6 +132,21 @@ int zk_job_load(const char *path, zk_job_t *j, char *msg, size_t cap);
  * then PREFIX/share/zednik/models (a program in PREFIX/bin). 0, or -1 with
  * "model: ..." in msg. */
 int zk_job_model_resolve(zk_job_t *j, const char *dir, char *msg, size_t cap);
+
+/* SPEC 11.4: the job values that would make an invalid obstacle when the
+ * cycles carry obstacles (a pallet base below ZK_JOB_MIN_SIZE), named by
+ * the job key; the reader calls it when request.obstacles is on, the check
+ * (zk_job_check_layout) for `zk wall --obstacles` too. 0, or -1 with msg. */
+int zk_job_obstacle_values(const zk_job_t *j, char *msg, size_t cap);
+
+/* SPEC 11.4 (tools/jobs/job_strip.c): what needs the model's track: a wall
+ * whose footprint (its centre line over the pairs' extent, D deep) crosses
+ * the track's strip (the carriage's path from the track's min to max, 0.5 m
+ * either side of the axis), and with j->obstacles the obstacle values. One
+ * line per failure on out (NULL: silent) naming the wall or the key;
+ * returns their number. zk_job_check calls it first. */
+int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out);
+#define ZK_JOB_STRIP_HALF 0.5  /* the track's strip: 0.5 m either side of the axis */
 
 /* The shipped section-8 job (jobs/section8.json, embedded at build time). */
 extern const char zk_job_section8_json[];

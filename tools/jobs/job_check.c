@@ -153,6 +153,8 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
         if (out) fprintf(out, "request.%s\n", msg);
         return 1;
     }
+    int layout = zk_job_check_layout(j, m, out); /* SPEC 11.4: the track's strip, the obstacle values */
+    if (layout) return layout;
     zk_request_t *r = malloc(sizeof *r);
     zk__set_t set = {0};
     if (!r || zk__grow(&set)) {

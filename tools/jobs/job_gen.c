@@ -10,8 +10,10 @@
 #include <string.h>
 
 #define ZK__SQRT1_2 0.70710678118654752440
-/* tool0 z = -z_W; x = -y_W at the pallets, +x_W at the nozzle */
+/* tool0 z = -z_W; x = -y_W at the pallets (+y_W at a "+y" pallet, the
+ * mirror image: y = +x_W), +x_W at the nozzle */
 static const double zk__q_pallet[4] = {0, ZK__SQRT1_2, -ZK__SQRT1_2, 0};
+static const double zk__q_pallet_plus[4] = {0, ZK__SQRT1_2, ZK__SQRT1_2, 0};
 static const double zk__q_nozzle[4] = {0, 1, 0, 0};
 static const double zk__q_id[4] = {1, 0, 0, 0};
 
@@ -130,7 +132,9 @@ int zk_job_plan(zk_job_t *j, char *msg, size_t cap)
         cy->depth = dj + 1;
         int ne = 0;
         for (int q = 0; q < j->n_pallets; q++)
-            if (q != p && j->pallets[q].centre_x > pl->centre_x && j->pallets[q].centre_x < j->nozzle[0]) ne++;
+            if (q != p && j->pallets[q].side == pl->side && j->pallets[q].centre_x > pl->centre_x &&
+                j->pallets[q].centre_x < j->nozzle[0])
+                ne++;
         cy->g_pick = 0;
         cy->n_extra = ne;
         cy->g_extra = ne ? 1 : -1;
@@ -141,14 +145,15 @@ int zk_job_plan(zk_job_t *j, char *msg, size_t cap)
     return 0;
 }
 
-/* The extra pallets of pallet p toward the nozzle, in that order. */
+/* The extra pallets of pallet p toward the nozzle, in that order: those
+ * on its side of the track (a pallet across the track is not passed). */
 static int zk__extras(const zk_job_t *j, int p, int out[ZK_JOB_MAX_PALLETS])
 {
     int n = 0;
     double x0 = j->pallets[p].centre_x;
     for (int q = 0; q < j->n_pallets; q++) {
         double x = j->pallets[q].centre_x;
-        if (q == p || !(x > x0 && x < j->nozzle[0])) continue;
+        if (q == p || j->pallets[q].side != j->pallets[p].side || !(x > x0 && x < j->nozzle[0])) continue;
         int at = n++;
         while (at > 0 && j->pallets[out[at - 1]].centre_x > x) {
             out[at] = out[at - 1];
@@ -209,22 +214,24 @@ int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const doub
      * right depart too) */
     const zk_job_pallet_t *pl = &j->pallets[c->pallet];
     double L = j->brick[0], D = j->brick[1], H = j->brick[2];
-    double xc = pl->centre_x;
+    double xc = pl->centre_x, sy = pl->side; /* a "+y" pallet: 11.2 mirrored, y -> -y */
     double px = xc + (c->left_pair ? -L : L);
-    double py = pl->near_edge_y - D / 2 - D * (c->depth - 1);
+    double py = pl->near_edge_y + sy * (D / 2) + sy * D * (c->depth - 1);
     double pz = pl->base + H * c->layer + j->flange_above_top;
-    zk__pose(r, f, xc, j->helper_y, j->helper_z, zk__q_pallet);
-    zk__pose(r, f, px, py, pz, zk__q_pallet);
+    double hy = pl->side < 0 ? j->helper_y : 0.0 - j->helper_y;
+    const double *qp = pl->side < 0 ? zk__q_pallet : zk__q_pallet_plus;
+    zk__pose(r, f, xc, hy, j->helper_z, qp);
+    zk__pose(r, f, px, py, pz, qp);
     double right_depart = xc + j->helper_dx, left_depart = xc - j->helper_dx;
-    zk__pose(r, f, c->left_pair ? left_depart : right_depart, j->helper_y, j->helper_z, zk__q_pallet);
-    if (c->left_pair) zk__pose(r, f, right_depart, j->helper_y, j->helper_z, zk__q_pallet);
+    zk__pose(r, f, c->left_pair ? left_depart : right_depart, hy, j->helper_z, qp);
+    if (c->left_pair) zk__pose(r, f, right_depart, hy, j->helper_z, qp);
     zk__group(r, c->left_pair ? 4 : 3, 0);
     /* extras: the right depart of every pallet between this one and the
      * nozzle, toward the nozzle */
     int ex[ZK_JOB_MAX_PALLETS];
     int ne = zk__extras(j, c->pallet, ex);
     for (int e = 0; e < ne; e++) {
-        zk__pose(r, f, j->pallets[ex[e]].centre_x + j->helper_dx, j->helper_y, j->helper_z, zk__q_pallet);
+        zk__pose(r, f, j->pallets[ex[e]].centre_x + j->helper_dx, hy, j->helper_z, qp);
         zk__group(r, 1, 1);
     }
     /* foam: over the nozzle along y twice, then away */
@@ -312,8 +319,10 @@ int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max)
     int first = 0;
     for (int p = 0; p < j->n_pallets; p++) {
         const zk_job_pallet_t *pl = &j->pallets[p];
-        double lo[3] = {pl->centre_x - 2 * L, pl->near_edge_y - D * pl->depth_rows, 0};
-        double hi[3] = {pl->centre_x + 2 * L, pl->near_edge_y, pl->base};
+        double sy = pl->side; /* SPEC 11.4: a "+y" pallet is 11.2's mirrored */
+        double lo[3] = {pl->centre_x - 2 * L, fmin(pl->near_edge_y, pl->near_edge_y + sy * (D * pl->depth_rows)), 0};
+        double hi[3] = {pl->centre_x + 2 * L, fmax(pl->near_edge_y, pl->near_edge_y + sy * (D * pl->depth_rows)),
+                        pl->base};
         zk__aabb(out, max, &n, lo, hi);
         for (int d = 1; d <= pl->depth_rows; d++)
             for (int side = 0; side < 2; side++) {
@@ -327,7 +336,7 @@ int zk_job_obstacles(const zk_job_t *j, int cycle, zk_obstacle_t *out, int max)
                     if (g >= cycle) top = pl->layers - i;
                 }
                 if (!top) continue;
-                double yd = pl->near_edge_y - D / 2 - D * (d - 1);
+                double yd = pl->near_edge_y + sy * (D / 2) + sy * D * (d - 1);
                 double blo[3] = {side ? pl->centre_x - 2 * L : pl->centre_x, yd - D / 2, pl->base};
                 double bhi[3] = {side ? pl->centre_x : pl->centre_x + 2 * L, yd + D / 2, pl->base + H * top};
                 zk__aabb(out, max, &n, blo, bhi);

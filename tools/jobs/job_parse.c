@@ -66,6 +66,7 @@ static void zk__pallet_defaults(zk_job_pallet_t *p)
     p->depth_rows = 4;
     p->layers = 5;
     p->base = 0.15;
+    p->side = -1;
 }
 
 /* The parse context: the message buffer. */
@@ -170,15 +171,76 @@ static const char *const zk__top_keys[] = {"format", "brick", "flange_above_top"
                                            "depart", "pallets", "pallet_helpers", "nozzle", "request",
                                            "baseline", "model", NULL};
 static const char *const zk__wall_keys[] = {"start", "direction_deg", "pairs", "rows",
-                                            "even_row_shift", "openings", NULL};
+                                            "even_row_shift", "openings", "face", NULL};
 static const char *const zk__pallet_keys[] = {"centre_x", "near_edge_y", "depth_rows", "layers", "base",
-                                              NULL};
+                                              "side", NULL};
 static const char *const zk__helper_keys[] = {"y", "z", "depart_dx", NULL};
 static const char *const zk__nozzle_keys[] = {"position", "pass_z", "pass_half", "depart", NULL};
 static const char *const zk__request_keys[] = {"criteria_coefficients", "max_feval", "interpolation_points",
                                                "time_limit_s", "extaxis_bounds", "obstacles",
                                                "clearance_margin", NULL};
 static const char *const zk__baseline_keys[] = {"track", "follow_from_row", "follow_offset", NULL};
+
+/* A wall's openings: [u0, u1, z0, z1] in metres, along the wall from its
+ * start and up from the floor, inside the wall (SPEC 11.4: an opening
+ * partly outside it is an error, not silently clipped). */
+static int zk__openings(zk__jp_t *p, json_t *v, const char *path, const zk_job_t *j, zk_job_wall_t *w)
+{
+    json_t *op = json_object_get(v, "openings");
+    if (!op) return 0;
+    if (!json_is_array(op) || json_array_size(op) > ZK_JOB_MAX_OPENINGS)
+        return zk_fail_msg(p->msg, p->cap, "%sopenings: want an array of at most %d [u0, u1, z0, z1]", path,
+                           ZK_JOB_MAX_OPENINGS);
+    double len = 2 * j->brick[0] * w->pairs, top = j->brick[2] * w->rows;
+    w->n_openings = (int)json_array_size(op);
+    for (int k = 0; k < w->n_openings; k++) {
+        json_t *e = json_array_get(op, (size_t)k);
+        char name[96];
+        snprintf(name, sizeof name, "%sopenings[%d]", path, k);
+        if (zk_jnums(e, name, w->openings[k], 4, p->msg, p->cap)) return -1;
+        const double *o = w->openings[k];
+        if (!(o[0] < o[1]))
+            return zk_fail_msg(p->msg, p->cap, "%s: u0 %g must be < u1 %g", name, o[0], o[1]);
+        if (!(o[2] < o[3]))
+            return zk_fail_msg(p->msg, p->cap, "%s: z0 %g must be < z1 %g", name, o[2], o[3]);
+        if (!(o[0] >= 0 && o[1] <= len && o[2] >= 0 && o[3] <= top))
+            return zk_fail_msg(p->msg, p->cap,
+                               "%s: [%g, %g, %g, %g] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
+                               "the wall from its start within [0, %g] (pairs x 2 L), z from the floor within "
+                               "[0, %g] (rows x H)", name, o[0], o[1], o[2], o[3], len, top);
+    }
+    return 0;
+}
+
+/* SPEC 11.4: the face the robot works from, into w->face (+1 right of u,
+ * -1 left): the key, else the face toward the track axis (the side of the
+ * wall's line holding the axis point straight across from the wall's
+ * midpoint); required within 10 deg of perpendicular to the track and for a
+ * midpoint on the axis, where no face is toward it. */
+static int zk__face(zk__jp_t *p, json_t *v, const char *path, const zk_job_t *j, zk_job_wall_t *w)
+{
+    json_t *f = json_object_get(v, "face");
+    if (f) {
+        const char *t = json_is_string(f) ? json_string_value(f) : "";
+        if (strcmp(t, "left") && strcmp(t, "right"))
+            return zk_fail_msg(p->msg, p->cap, "%sface: want \"left\" or \"right\" (of the laying direction)", path);
+        w->face = strcmp(t, "left") ? 1 : -1;
+        return 0;
+    }
+    if (fabs(w->u[1]) > cos(10 * (ZK__PI / 180.0)))
+        return zk_fail_msg(p->msg, p->cap,
+                           "%sface: required: direction_deg %g is within 10 deg of perpendicular to the track, so "
+                           "no face is toward its axis; say \"left\" or \"right\" of the laying direction (the face "
+                           "the robot works from)", path, w->direction_deg);
+    double my = w->start[1] + j->brick[0] * w->pairs * w->u[1]; /* the midpoint's y */
+    if (my == 0)
+        return zk_fail_msg(p->msg, p->cap,
+                           "%sface: required: the wall's midpoint is on the track axis, so no face is toward it; "
+                           "say \"left\" or \"right\" of the laying direction", path);
+    /* the axis point (mx, 0) lies left of u when u x (0, -my) > 0 */
+    w->face = -w->u[0] * my > 0 ? -1 : 1;
+    return 0;
+}
 
 static int zk__wall(zk__jp_t *p, json_t *v, int i, const zk_job_t *j, zk_job_wall_t *w)
 {
@@ -194,53 +256,31 @@ static int zk__wall(zk__jp_t *p, json_t *v, int i, const zk_job_t *j, zk_job_wal
         zk__int(p, v, "rows", path, 1, ZK_JOB_MAX_ROWS, &w->rows) ||
         zk__num(p, v, "even_row_shift", path, ZK__RANGE_M, &w->even_row_shift))
         return -1;
-    if (!(fabs(w->direction_deg) < 90))
-        return zk_fail_msg(p->msg, p->cap, "%sdirection_deg: %g must be within (-90, 90)", path,
-                           w->direction_deg);
-    json_t *op = json_object_get(v, "openings");
-    if (op) {
-        if (!json_is_array(op) || json_array_size(op) > ZK_JOB_MAX_OPENINGS)
-            return zk_fail_msg(p->msg, p->cap, "%sopenings: want an array of at most %d [u0, u1, z0, z1]",
-                               path, ZK_JOB_MAX_OPENINGS);
-        w->n_openings = (int)json_array_size(op);
-        for (int k = 0; k < w->n_openings; k++) {
-            json_t *e = json_array_get(op, (size_t)k);
-            char name[96];
-            snprintf(name, sizeof name, "%sopenings[%d]", path, k);
-            if (zk_jnums(e, name, w->openings[k], 4, p->msg, p->cap)) return -1;
-            const double *o = w->openings[k];
-            if (!(o[0] < o[1]))
-                return zk_fail_msg(p->msg, p->cap, "%s: u0 %g must be < u1 %g", name, o[0], o[1]);
-            if (!(o[2] < o[3]))
-                return zk_fail_msg(p->msg, p->cap, "%s: z0 %g must be < z1 %g", name, o[2], o[3]);
-        }
-    }
-    /* derived: the direction, the normal (z_W x u) and the place
-     * orientation Rz(a) (0, 1/sqrt2, 1/sqrt2, 0) (tool0 x = n, y = u);
-     * a = 0 gives SPEC 8's numbers exactly */
+    if (!(w->direction_deg > -180 && w->direction_deg <= 180))
+        return zk_fail_msg(p->msg, p->cap, "%sdirection_deg: %g must be within (-180, 180]", path, w->direction_deg);
+    if (zk__openings(p, v, path, j, w)) return -1;
+    /* derived: the direction; the face, the normal n pointing away from it
+     * and the place orientation (tool0 x = n, z = -z_W): from the right
+     * face Rz(a) (0, 1/sqrt2, 1/sqrt2, 0) (y = u; a = 0 gives SPEC 8's
+     * numbers exactly), from the left the same turned by 180 deg (y = -u) */
     double a = w->direction_deg * (ZK__PI / 180.0);
     w->u[0] = cos(a);
     w->u[1] = sin(a);
-    w->n[0] = 0.0 - w->u[1];
-    w->n[1] = w->u[0];
+    if (zk__face(p, v, path, j, w)) return -1;
     double c = cos(a / 2), s = sin(a / 2);
+    if (w->face > 0) {
+        w->n[0] = 0.0 - w->u[1];
+        w->n[1] = w->u[0];
+        w->q_place[1] = ZK__SQRT1_2 * c - ZK__SQRT1_2 * s;
+        w->q_place[2] = ZK__SQRT1_2 * c + ZK__SQRT1_2 * s;
+    } else { /* half-angle a/2 + 90 deg: cos -> -sin, sin -> cos */
+        w->n[0] = w->u[1];
+        w->n[1] = 0.0 - w->u[0];
+        w->q_place[1] = 0.0 - ZK__SQRT1_2 * s - ZK__SQRT1_2 * c;
+        w->q_place[2] = ZK__SQRT1_2 * c - ZK__SQRT1_2 * s;
+    }
     w->q_place[0] = 0.0;
-    w->q_place[1] = ZK__SQRT1_2 * c - ZK__SQRT1_2 * s;
-    w->q_place[2] = ZK__SQRT1_2 * c + ZK__SQRT1_2 * s;
     w->q_place[3] = 0.0;
-    /* every pair's centre at y > 0: the centre line is straight, so its
-     * extreme pairs (first and last of an odd and an even row) decide */
-    double L = j->brick[0];
-    for (int r = 1; r <= (w->rows > 1 ? 2 : 1); r++)
-        for (int e = 0; e < 2; e++) {
-            int k = e ? w->pairs - 1 : 0;
-            double cc = L + 2 * L * k + (r % 2 == 0 ? w->even_row_shift : 0.0);
-            double y = w->start[1] + cc * w->u[1];
-            if (!(y > 0))
-                return zk_fail_msg(p->msg, p->cap,
-                                   "%sstart: pair %d of row %d has its centre at y = %g; walls stand at y > 0",
-                                   path, k, r, y);
-        }
     return 0;
 }
 
@@ -258,8 +298,19 @@ static int zk__pallet(zk__jp_t *p, json_t *v, int i, zk_job_pallet_t *q)
         zk__int(p, v, "layers", path, 1, ZK_JOB_MAX_STACK, &q->layers) ||
         zk__num(p, v, "base", path, ZK__RANGE_GE0 | ZK__RANGE_M, &q->base))
         return -1;
-    if (!(q->near_edge_y < 0))
-        return zk_fail_msg(p->msg, p->cap, "%snear_edge_y: %g must be < 0 (pallets stand on the -y side)", path,
+    json_t *sd = json_object_get(v, "side");
+    if (sd) {
+        const char *t = json_is_string(sd) ? json_string_value(sd) : "";
+        if (strcmp(t, "-y") && strcmp(t, "+y"))
+            return zk_fail_msg(p->msg, p->cap, "%sside: want \"-y\" or \"+y\" (of the track axis)", path);
+        q->side = t[0] == '+' ? 1 : -1;
+    }
+    if (q->side < 0 && !(q->near_edge_y < 0))
+        return zk_fail_msg(p->msg, p->cap,
+                           "%snear_edge_y: %g must be < 0 (a pallet on the -y side; \"side\": \"+y\" stands it on "
+                           "the other)", path, q->near_edge_y);
+    if (q->side > 0 && !(q->near_edge_y > 0))
+        return zk_fail_msg(p->msg, p->cap, "%snear_edge_y: %g must be > 0 (a pallet on the +y side)", path,
                            q->near_edge_y);
     return 0;
 }
@@ -287,12 +338,15 @@ static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
         return -1;
     /* the brick sizes every position and box of the plan: bounded, so none
      * is blamed on a wall or an obstacle it derives */
-    for (int k = 0; k < 3; k++)
-        if (!(j->brick[k] <= ZK_JOB_MAX_BRICK)) {
-            char v[32];
-            zk_fmt_double(v, sizeof v, j->brick[k]);
+    for (int k = 0; k < 3; k++) {
+        char v[32];
+        zk_fmt_double(v, sizeof v, j->brick[k]);
+        if (!(j->brick[k] <= ZK_JOB_MAX_BRICK))
             return zk_fail_msg(p->msg, p->cap, "brick[%d]: %s m is beyond %g m", k, v, ZK_JOB_MAX_BRICK);
-        }
+        if (!(j->brick[k] >= ZK_JOB_MIN_SIZE)) /* SPEC 11.4: a degenerate brick makes degenerate boxes */
+            return zk_fail_msg(p->msg, p->cap, "brick[%d]: %s m is below %g m (1 mm): want metres", k, v,
+                               ZK_JOB_MIN_SIZE);
+    }
     json_t *ph = zk__obj(p, root, "pallet_helpers", "", zk__helper_keys, &bad);
     if (bad) return -1;
     if (ph && (zk__num(p, ph, "y", "pallet_helpers.", ZK__RANGE_M, &j->helper_y) ||
@@ -306,10 +360,13 @@ static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
                zk__num(p, nz, "pass_half", "nozzle.", ZK__RANGE_GE0 | ZK__RANGE_M, &j->pass_half) ||
                zk__nums(p, nz, "depart", "nozzle.", 3, 3, ZK__RANGE_M, j->nozzle_depart, NULL)))
         return -1;
-    if (!(j->nozzle[2] > 0)) { /* its stand (an obstacle) reaches from the floor to it */
+    if (!(j->nozzle[2] >= ZK_JOB_MIN_SIZE)) { /* its stand (an obstacle) reaches from the floor to it */
         char v[32];
         zk_fmt_double(v, sizeof v, j->nozzle[2]);
-        return zk_fail_msg(p->msg, p->cap, "nozzle.position[2]: %s must be > 0 (above the floor)", v);
+        if (!(j->nozzle[2] > 0))
+            return zk_fail_msg(p->msg, p->cap, "nozzle.position[2]: %s must be > 0 (above the floor)", v);
+        return zk_fail_msg(p->msg, p->cap, "nozzle.position[2]: %s m is below %g m (1 mm; its stand is an obstacle)",
+                           v, ZK_JOB_MIN_SIZE);
     }
     json_t *rq = zk__obj(p, root, "request", "", zk__request_keys, &bad);
     if (bad) return -1;
@@ -364,6 +421,19 @@ static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
                                "nozzle.position[0]: %g must be larger than pallets[%d].centre_x + 2 L = %g", j->nozzle[0],
                                i, edge);
     }
+    return j->obstacles ? zk_job_obstacle_values(j, p->msg, p->cap) : 0;
+}
+
+int zk_job_obstacle_values(const zk_job_t *j, char *msg, size_t cap)
+{
+    for (int i = 0; i < j->n_pallets; i++)
+        if (!(j->pallets[i].base >= ZK_JOB_MIN_SIZE)) {
+            char v[32];
+            zk_fmt_double(v, sizeof v, j->pallets[i].base);
+            return zk_fail_msg(msg, cap,
+                               "pallets[%d].base: %s m is below %g m (1 mm) with obstacles on: the pallet's base is "
+                               "an obstacle box", i, v, ZK_JOB_MIN_SIZE);
+        }
     return 0;
 }
 
