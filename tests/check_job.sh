@@ -14,7 +14,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 ZKN=$(realpath "$B/bin/zk") # native: the whole-wall runs (too slow under valgrind)
 
-for j in section8 door_window corner; do
+for j in section8 door_window corner house; do
     out=$("$ZK" job check "jobs/$j.json" 2>&1)
     rc=$?
     [ "$rc" -eq 0 ] && echo "$out" | grep -q "every pose reachable" && ok "zk job check jobs/$j.json: $out" ||
@@ -39,6 +39,51 @@ expect_error "a wall 1e300 m away is named, in few digits" 2 "walls[0].start[1]:
 printf '{"format": "zednik-job-1", "walls": [{}], "pallets": [{}, {}], "request": {"clearance_margin": 1.0000001}}' > "$tmp/margin.json"
 expect_error "a margin just past 1 m shows it" 2 "request.clearance_margin: 1.0000001 m outside [0, 1]" \
     "$ZK" job check "$tmp/margin.json"
+# SPEC 11.4: values that would make invalid obstacles and openings outside
+# their wall are one line naming the job key, never blamed on reach; a job's
+# syntax error has its line and column, as a request's has
+job() { printf '{"format": "zednik-job-1", "walls": [%s], "pallets": [%s]%s}' "$1" "$2" "${3:-}" > "$tmp/$4.json"; }
+job '{}' '{"base": 0}, {"centre_x": -0.7}' '' base0
+expect_error "pallet base 0 with obstacles on is named" 2 \
+    "base0.json: pallets[0].base: 0 m is below 0.001 m (1 mm) with obstacles on: the pallet's base is an obstacle box" \
+    "$ZK" job check "$tmp/base0.json"
+job '{}' '{"base": 0}, {"centre_x": -0.7}' ', "request": {"obstacles": false}' base0n
+"$ZK" wall --job "$tmp/base0n.json" --obstacles > /dev/null 2> "$tmp/base0n.err"
+[ $? -eq 2 ] && [ "$(head -1 "$tmp/base0n.err")" = "pallets[0].base: 0 m is below 0.001 m (1 mm) with obstacles on: the pallet's base is an obstacle box" ] &&
+    ! grep -q "half_extents" "$tmp/base0n.err" && ok "zk wall --obstacles refuses base 0 of a job without obstacles, by key" ||
+    no "base 0 with --obstacles: $(head -2 "$tmp/base0n.err")"
+job '{"pairs": 8, "rows": 8, "openings": [[2250, 3250, 0, 1500]]}' '{}, {"centre_x": -0.7}' '' mm
+expect_error "openings in millimetres are refused, the order and units named" 2 \
+    "mm.json: walls[0].openings[0]: [2250, 3250, 0, 1500] lies outside the wall: want [u0, u1, z0, z1] in metres" \
+    "$ZK" job check "$tmp/mm.json"
+job '{}' '{}, {"centre_x": -0.7}' ', "nozzle": {"position": [2.2, 0, -0.5]}' nozzle
+expect_error "a nozzle below the floor is named" 2 "nozzle.position[2]: -0.5 must be > 0 (above the floor)" \
+    "$ZK" job check "$tmp/nozzle.json"
+job '{}' '{}, {"centre_x": -0.7}' ', "brick": [0.25, 0.0003, 0.25]' brick0
+expect_error "a degenerate brick is named" 2 "brick[1]: 0.0003 m is below 0.001 m (1 mm): want metres" \
+    "$ZK" job check "$tmp/brick0.json"
+job '{"direction_deg": -90}' '{}, {"centre_x": -0.7}' '' face
+expect_error "a perpendicular wall without its face is named" 2 "face.json: walls[0].face: required" \
+    "$ZK" job check "$tmp/face.json"
+printf '{"format": "zednik-job-1",\n "walls": [{}]\n "pallets": [{}, {}]}\n' > "$tmp/syntax.json"
+expect_error "a job's syntax error has its line and column" 2 "syntax.json: JSON line 3 column 10: '}' expected near '\"pallets\"'" \
+    "$ZK" job check "$tmp/syntax.json"
+# a wall across the track's strip: named, exit 2, before any pose; zk wall too
+job '{"rows": 8}, {"start": [-0.5, -1.0], "direction_deg": 90, "face": "right", "pairs": 4, "rows": 1}' '{}, {"centre_x": -0.7}' '' strip
+"$ZK" job check "$tmp/strip.json" > "$tmp/strip.out" 2> /dev/null
+rc=$?
+[ "$rc" -eq 2 ] && grep -q "^walls\[1\]: its footprint (from (-0.5000, -1.0000) to (-0.5000, 1.0000), 0.3 m deep) crosses the track's strip" "$tmp/strip.out" &&
+    [ "$(grep -c '^cycle' "$tmp/strip.out")" -eq 0 ] && ok "a wall across the track's strip is refused by name" ||
+    no "the strip (exit $rc): $(head -2 "$tmp/strip.out")"
+"$ZK" wall --job "$tmp/strip.json" > /dev/null 2> "$tmp/strip.err"
+[ $? -eq 2 ] && grep -q "^walls\[1\]: its footprint" "$tmp/strip.err" && ok "zk wall --job refuses it too" ||
+    no "zk wall --job on the strip job: $(head -2 "$tmp/strip.err")"
+# the issue's L-shaped job: a window, a wall at -60 deg, two unequal pallets, obstacles on
+job '{"start": [-2.0, 2.0], "pairs": 5, "rows": 6, "openings": [[0.75, 1.75, 0.5, 1.0]]}, {"start": [0.7, 2.0], "direction_deg": -60, "pairs": 2, "rows": 6}' \
+    '{"centre_x": 0.6, "depth_rows": 3, "layers": 6}, {"centre_x": -0.8, "depth_rows": 2, "layers": 4}' ', "request": {"obstacles": true}' ell
+out=$("$ZK" job check "$tmp/ell.json" 2>&1)
+[ $? -eq 0 ] && [ "$out" = "$tmp/ell.json: 36 cycles (6 pairs skipped at openings), every pose reachable" ] &&
+    ok "the L-shaped job (window, -60 deg, unequal pallets, obstacles) passes the check" || no "the L-shaped job: $out"
 expect_error "zk wall refuses a bad job" 2 "$tmp/key.json: walls[0]: unknown key 'opening'" "$ZK" wall --job "$tmp/key.json"
 expect_error "a missing job file" 2 "cannot open" "$ZK" job check "$tmp/none.json"
 expect_error "zk job wants check" 2 "usage: zk job check JOB.json" "$ZK" job verify jobs/corner.json
@@ -78,16 +123,16 @@ for k, s in enumerate(stored, 1):
 PY
 
 # the examples: obstacles in every request, a replay equals the study
-for j in door_window corner; do
+for j in door_window corner house; do
     "$ZKN" wall --job "jobs/$j.json" --json "$tmp/$j.json" --write-requests "$tmp/r_$j" > "$tmp/$j.txt" 2>/dev/null ||
         no "zk wall --job jobs/$j.json"
     python3 - "$tmp/$j.json" "$tmp/r_$j" "$j" <<'PY' && ok "jobs/$j.json: every cycle feasible, obstacles in each request, better in sum" || no "jobs/$j.json study"
 import json, os, sys
 d = json.load(open(sys.argv[1]))
-n = {"door_window": 37, "corner": 54}[sys.argv[3]]
+n = {"door_window": 37, "corner": 54, "house": 60}[sys.argv[3]]
 assert len(d["cycles"]) == n and len(os.listdir(sys.argv[2])) == n
 for c in d["cycles"]:
-    assert c["infeasible"] == 0, c["cycle"]
+    assert c["infeasible"] == 0 and "infeasible_baseline" not in c, c["cycle"]
     r = json.load(open("%s/cycle_%02d.json" % (sys.argv[2], c["cycle"])))
     assert len(r["obstacles"]) >= 3, c["cycle"]
 assert d["total"]["loss_optimized"] < d["total"]["loss_baseline"]

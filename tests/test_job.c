@@ -519,8 +519,9 @@ static void test_check(void **st)
     zk_job_t j;
     char msg[ZK_MSG_MAX];
     /* the shipped jobs are in reach */
-    static const char *const shipped[] = {"jobs/section8.json", "jobs/door_window.json", "jobs/corner.json"};
-    for (int i = 0; i < 3; i++) {
+    static const char *const shipped[] = {"jobs/section8.json", "jobs/door_window.json", "jobs/corner.json",
+                                          "jobs/house.json"};
+    for (int i = 0; i < 4; i++) {
         load(shipped[i], &j);
         assert_int_equal(zk_job_check(&j, &M, NULL), 0);
         zk_job_free(&j);
@@ -551,6 +552,256 @@ static void test_check(void **st)
     fclose(f);
     assert_non_null(strstr(buf, "cycle 1: pallets[0] layer 5 depth row 1 right pair at (0.9500, -3.1500, 1.4500)"));
     free(buf);
+    zk_job_free(&j);
+}
+
+/* SPEC 11.4: the lay group of cycle k: tool0 x = n (away from the face the
+ * robot works from), y = -z_W x n, z down; place, approach (+a0 u - a1 n
+ * + a2 z) and depart (-d n); the depart nearer the track than the place
+ * (toward the robot, wherever the wall stands). */
+static void check_lay(const zk_job_t *j, int k, const double n[3])
+{
+    zk_request_t *r = calloc(1, sizeof *r);
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(zk_job_request(j, &M, k, NULL, 1, r, msg, sizeof msg), 0);
+    const zk_job_cycle_t *c = &j->cycles[k - 1];
+    const zk_job_wall_t *w = &j->walls[c->wall];
+    const zk_pose_t *ap = &r->poses[r->n_poses - 3], *pl = &r->poses[r->n_poses - 2], *dp = &r->poses[r->n_poses - 1];
+    double R[3][3], y[3] = {n[1], -n[0], 0};
+    rot(pl->q, R);
+    for (int i = 0; i < 3; i++) {
+        zk_assert_near(w->n[i], n[i], 1e-15, "cycle %d: n[%d]", k, i);
+        zk_assert_near(R[i][0], n[i], 1e-15, "cycle %d: tool0 x = n, component %d", k, i);
+        zk_assert_near(R[i][1], y[i], 1e-15, "cycle %d: tool0 y = -z_W x n, component %d", k, i);
+        zk_assert_near(R[i][2], i == 2 ? -1 : 0, 1e-15, "cycle %d: tool0 z down, component %d", k, i);
+    }
+    double want[3] = {w->start[0] + c->c * w->u[0], w->start[1] + c->c * w->u[1], 0.25 * c->row + 0.05};
+    for (int i = 0; i < 3; i++) {
+        zk_assert_near(pl->p[i], want[i], 1e-12, "cycle %d: place %d", k, i);
+        zk_assert_near(ap->p[i], want[i] + 0.35 * w->u[i] - 0.35 * n[i] + (i == 2 ? 0.2 : 0), 1e-12, "approach %d", i);
+        zk_assert_near(dp->p[i], want[i] - 0.35 * n[i], 1e-12, "cycle %d: depart %d", k, i);
+    }
+    /* toward the robot: the depart nearer the carriage's path than the place */
+    double d[2];
+    for (int e = 0; e < 2; e++) {
+        const double *p = e ? dp->p : pl->p;
+        double x = fmin(fmax(p[0], M.joint[0].min), M.joint[0].max);
+        d[e] = hypot(p[0] - x, p[1]);
+    }
+    if (!(d[1] < d[0])) fail_msg("cycle %d: depart %g from the track, place %g", k, d[1], d[0]);
+    assert_memory_equal(ap->q, pl->q, sizeof pl->q);
+    assert_memory_equal(dp->q, pl->q, sizeof pl->q);
+    assert_int_equal(zk_request_validate(r, &M, msg, sizeof msg), ZK_OK);
+    free(r);
+}
+
+/* SPEC 11.4: walls in any direction and on either side: at 180 deg on the
+ * +y side (worked from its left face: n = +y, section 8's orientation), on
+ * the -y side along +x (left face, n = -y), end walls beyond the track's
+ * ends at -90 and 90 deg (their `face`, n = +x and -x), crossing the axis
+ * line; each plans, checks in reach and passes the strip. */
+static void test_any_direction(void **st)
+{
+    (void)st;
+    static const struct {
+        const char *wall;
+        double n[3];
+        int face;
+    } cases[] = {
+        {"{\"start\": [2.0, 2.0], \"direction_deg\": 180, \"pairs\": 8, \"rows\": 2}", {0, 1, 0}, -1},
+        {"{\"start\": [-2.0, -2.0], \"direction_deg\": 0, \"pairs\": 8, \"rows\": 2}", {0, -1, 0}, -1},
+        {"{\"start\": [2.3, 1.0], \"direction_deg\": -90, \"face\": \"right\", \"pairs\": 4, \"rows\": 2}", {1, 0, 0}, 1},
+        {"{\"start\": [-2.3, -1.0], \"direction_deg\": 90, \"face\": \"right\", \"pairs\": 4, \"rows\": 2}", {-1, 0, 0}, 1},
+        {"{\"start\": [-2.3, 1.0], \"direction_deg\": -90, \"face\": \"left\", \"pairs\": 4, \"rows\": 2}", {-1, 0, 0}, -1},
+    };
+    zk_job_t j, s8;
+    char msg[ZK_MSG_MAX];
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        if (parse(cases[i].wall, "{}", "", &j, msg, sizeof msg)) fail_msg("case %zu: %s", i, msg);
+        assert_int_equal(j.walls[0].face, cases[i].face);
+        for (int k = 1; k <= j.n_cycles; k++) check_lay(&j, k, cases[i].n);
+        assert_int_equal(zk_job_check(&j, &M, NULL), 0);
+        zk_job_free(&j);
+    }
+    /* the wall at 180 deg is section 8's wall laid the other way: the same
+     * place orientation (up to the quaternion's sign), the pairs mirrored */
+    assert_int_equal(parse(cases[0].wall, "{}", "", &j, msg, sizeof msg), 0);
+    assert_int_equal(zk_job_section8(&s8, msg, sizeof msg), 0);
+    double Ra[3][3], Rb[3][3];
+    rot(j.walls[0].q_place, Ra);
+    rot(s8.walls[0].q_place, Rb);
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) zk_assert_near(Ra[a][b], Rb[a][b], 1e-15, "R[%d][%d]", a, b);
+    zk_assert_near(j.cycles[0].place[0], 1.75, 1e-15, "the first pair from x = 2 toward -x");
+    zk_job_free(&s8);
+    zk_job_free(&j);
+}
+
+/* SPEC 11.4: a wall whose footprint crosses the track's strip (the
+ * carriage's path x in [min, max], |y| <= 0.5 m) is refused by name, before
+ * any pose is checked; beside it or beyond the track's ends it is not. */
+static char *check_text(zk_job_t *j, int *fails)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    assert_non_null(f);
+    *fails = zk_job_check(j, &M, f);
+    fclose(f);
+    return buf;
+}
+
+static void test_strip(void **st)
+{
+    (void)st;
+    zk_job_t j;
+    char msg[ZK_MSG_MAX];
+    int fails;
+    assert_int_equal(parse("{\"rows\": 2}, {\"start\": [-0.5, -1.0], \"direction_deg\": 90, \"face\": \"right\", "
+                           "\"pairs\": 4, \"rows\": 1}",
+                           P2, "", &j, msg, sizeof msg), 0);
+    char *out = check_text(&j, &fails);
+    assert_int_equal(fails, 1);
+    assert_string_equal(out, "walls[1]: its footprint (from (-0.5000, -1.0000) to (-0.5000, 1.0000), 0.3 m deep) crosses "
+                             "the track's strip (the carriage's path: x in [-1.1320, 1.2030], |y| <= 0.5 m); move the "
+                             "wall off it (beyond the track's ends a wall may cross the axis)\n");
+    free(out);
+    zk_job_free(&j);
+    /* along the track: its near face at y = 0.45 crosses, at 0.5 touches */
+    static const struct {
+        const char *wall;
+        int fails;
+    } cases[] = {
+        {"{\"start\": [-2.0, 0.6], \"rows\": 1}", 1},
+        {"{\"start\": [-2.0, 0.65], \"rows\": 1}", 0},
+        {"{\"start\": [-2.0, -0.6], \"rows\": 1}", 1},
+        /* the carriage's path ends at the track's max, 1.203 */
+        {"{\"start\": [1.35, 1.0], \"direction_deg\": -90, \"face\": \"right\", \"pairs\": 4, \"rows\": 1}", 1},
+        {"{\"start\": [1.36, 1.0], \"direction_deg\": -90, \"face\": \"right\", \"pairs\": 4, \"rows\": 1}", 0},
+        /* along the axis beyond the end; the even rows' shift counts (0.25
+         * toward the track: x from 1.65 down to 1.15 in row 2) */
+        {"{\"start\": [1.9, 0.0], \"direction_deg\": 180, \"face\": \"left\", \"pairs\": 1, \"rows\": 1, "
+         "\"even_row_shift\": 0.25}", 0},
+        {"{\"start\": [1.9, 0.0], \"direction_deg\": 180, \"face\": \"left\", \"pairs\": 1, \"rows\": 2, "
+         "\"even_row_shift\": 0.25}", 1},
+        /* an end wall across the axis beyond either end */
+        {"{\"start\": [1.4, 1.0], \"direction_deg\": -90, \"face\": \"right\", \"pairs\": 4, \"rows\": 1}", 0},
+        {"{\"start\": [-1.3, 1.0], \"direction_deg\": -90, \"face\": \"left\", \"pairs\": 4, \"rows\": 1}", 0},
+        {"{\"start\": [-1.2, 1.0], \"direction_deg\": -90, \"face\": \"left\", \"pairs\": 4, \"rows\": 1}", 1},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        if (parse(cases[i].wall, "{}", "", &j, msg, sizeof msg)) fail_msg("case %zu: %s", i, msg);
+        out = NULL;
+        size_t len = 0;
+        FILE *f = open_memstream(&out, &len);
+        int n = zk_job_check_layout(&j, &M, f);
+        fclose(f);
+        if (n != cases[i].fails) fail_msg("case %zu: %d failures, want %d: %s", i, n, cases[i].fails, out);
+        if (n) assert_non_null(strstr(out, "walls[0]: its footprint"));
+        free(out);
+        zk_job_free(&j);
+    }
+    /* `zk wall --obstacles` on a job without them: its base 0 is refused by
+     * the check, naming the key, before any cycle's boxes are made */
+    assert_int_equal(parse("{\"rows\": 1}", "{\"base\": 0}", ", \"request\": {\"obstacles\": false}", &j, msg, sizeof msg),
+                     0);
+    assert_int_equal(zk_job_check(&j, &M, NULL), 0);
+    j.obstacles = 1;
+    out = check_text(&j, &fails);
+    assert_int_equal(fails, 1);
+    assert_string_equal(out, "pallets[0].base: 0 m is below 0.001 m (1 mm) with obstacles on: the pallet's base is an "
+                             "obstacle box\n");
+    free(out);
+    zk_job_free(&j);
+}
+
+/* SPEC 11.4: a "+y" pallet is the mirror image of a "-y" one across the
+ * track axis: every pick and extra pose at (x, -y, z) with the mirrored
+ * orientation (tool0 x = +y_W), its base and stacks mirrored, the rest of
+ * each request the same, bit for bit. */
+static void test_pallet_side(void **st)
+{
+    (void)st;
+    zk_job_t a, b;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(parse("{\"rows\": 4}", "{\"depth_rows\": 3}, {\"centre_x\": -0.7, \"layers\": 3}", "", &a, msg,
+                           sizeof msg), 0);
+    assert_int_equal(parse("{\"rows\": 4}",
+                           "{\"depth_rows\": 3, \"side\": \"+y\", \"near_edge_y\": 1.0}, "
+                           "{\"centre_x\": -0.7, \"layers\": 3, \"side\": \"+y\", \"near_edge_y\": 1.0}",
+                           "", &b, msg, sizeof msg), 0);
+    assert_int_equal(a.n_cycles, 32);
+    assert_int_equal(b.n_cycles, 32);
+    zk_request_t *ra = calloc(1, sizeof *ra), *rb = calloc(1, sizeof *rb);
+    for (int k = 1; k <= a.n_cycles; k++) {
+        assert_int_equal(zk_job_request(&a, &M, k, NULL, 1, ra, msg, sizeof msg), 0);
+        assert_int_equal(zk_job_request(&b, &M, k, NULL, 1, rb, msg, sizeof msg), 0);
+        assert_int_equal(ra->n_poses, rb->n_poses);
+        int npick = ra->group_sizes[0];
+        for (int i = 0; i < ra->n_poses; i++) {
+            const zk_pose_t *p = &ra->poses[i], *q = &rb->poses[i];
+            int mirrored = i >= 1 && i <= npick + a.cycles[k - 1].n_extra; /* pick and extra groups */
+            assert_true(q->p[0] == p->p[0] && q->p[2] == p->p[2]);
+            assert_true(q->p[1] == (mirrored ? -p->p[1] : p->p[1]));
+            double Ra[3][3], Rb[3][3];
+            rot(p->q, Ra);
+            rot(q->q, Rb);
+            for (int r = 0; r < 3; r++)
+                for (int c = 0; c < 3; c++) /* M R M, M = diag(1, -1, 1) */
+                    zk_assert_near(Rb[r][c], mirrored && (r == 1) != (c == 1) ? -Ra[r][c] : Ra[r][c], 1e-15,
+                                   "cycle %d pose %d R[%d][%d]", k, i, r, c);
+            if (mirrored) zk_assert_near(Rb[1][0], 1, 1e-15, "cycle %d pose %d: tool0 x = +y_W", k, i);
+        }
+        assert_int_equal(ra->n_obstacles, rb->n_obstacles);
+        int runs = (k - 1) / 8 + ((k - 1) % 8 != 0); /* one wall of 8 pairs: a run per row begun */
+        for (int o = 0; o < ra->n_obstacles; o++) {
+            const zk_obstacle_t *p = &ra->obstacles[o], *q = &rb->obstacles[o];
+            int same = o < runs || o == ra->n_obstacles - 1; /* the wall's runs, the nozzle stand */
+            assert_true(q->c[0] == p->c[0] && q->c[2] == p->c[2]);
+            assert_true(q->c[1] == (same ? p->c[1] : -p->c[1]));
+            assert_memory_equal(q->q, p->q, sizeof p->q);
+            assert_memory_equal(q->h, p->h, sizeof p->h);
+        }
+    }
+    /* the first pallet's base: y from 1.0 to 1.9 */
+    zk_obstacle_t ob[ZK_MAX_OBSTACLES];
+    zk_job_obstacles(&b, 1, ob, ZK_MAX_OBSTACLES);
+    zk_assert_near(ob[0].c[1] - ob[0].h[1], 1.0, 1e-15, "the +y base's near edge");
+    zk_assert_near(ob[0].c[1] + ob[0].h[1], 1.9, 1e-15, "its far edge");
+    free(ra);
+    free(rb);
+    zk_job_free(&a);
+    zk_job_free(&b);
+    /* extra groups pass the pallets on the picked pallet's side only */
+    assert_int_equal(parse("{\"rows\": 2}",
+                           "{\"centre_x\": -1.2, \"side\": \"+y\", \"near_edge_y\": 1}, {\"centre_x\": 0}, "
+                           "{\"centre_x\": 0.9, \"side\": \"+y\", \"near_edge_y\": 1}",
+                           "", &a, msg, sizeof msg), 0);
+    assert_int_equal(a.cycles[0].n_extra, 1);
+    ra = calloc(1, sizeof *ra);
+    assert_int_equal(zk_job_request(&a, &M, 1, NULL, 0, ra, msg, sizeof msg), 0);
+    assert_true(ra->poses[4].p[0] == 0.9 + 0.6 && ra->poses[4].p[1] == 1.0);
+    free(ra);
+    zk_job_free(&a);
+}
+
+/* The issue's L-shaped job: a window, a second wall at -60 deg, two unequal
+ * pallets, obstacles on: every pose in reach. */
+static void test_l_shaped(void **st)
+{
+    (void)st;
+    zk_job_t j;
+    char msg[ZK_MSG_MAX];
+    assert_int_equal(parse("{\"start\": [-2.0, 2.0], \"pairs\": 5, \"rows\": 6, \"openings\": [[0.75, 1.75, 0.5, 1.0]]}, "
+                           "{\"start\": [0.7, 2.0], \"direction_deg\": -60, \"pairs\": 2, \"rows\": 6}",
+                           "{\"centre_x\": 0.6, \"depth_rows\": 3, \"layers\": 6}, "
+                           "{\"centre_x\": -0.8, \"depth_rows\": 2, \"layers\": 4}",
+                           "", &j, msg, sizeof msg), 0);
+    assert_int_equal(j.obstacles, 1);
+    assert_int_equal(j.n_cycles, 36);
+    assert_int_equal(j.n_skipped, 6);
+    assert_int_equal(j.walls[1].face, 1); /* toward the axis: its right, n = z_W x u */
+    assert_int_equal(zk_job_check(&j, &M, NULL), 0);
     zk_job_free(&j);
 }
 
@@ -686,6 +937,8 @@ int main(void)
         cmocka_unit_test(test_check),          cmocka_unit_test(test_too_many_obstacles),
         cmocka_unit_test(test_check_counts_obstacles), cmocka_unit_test(test_check_bounds_beyond_limits),
         cmocka_unit_test(test_model_key),       cmocka_unit_test(test_track_frame),
+        cmocka_unit_test(test_any_direction),   cmocka_unit_test(test_strip),
+        cmocka_unit_test(test_pallet_side),     cmocka_unit_test(test_l_shaped),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -266,6 +266,11 @@ static int zk__wall(zk__jp_t *p, json_t *v, int i, const zk_job_t *j, zk_job_wal
     double a = w->direction_deg * (ZK__PI / 180.0);
     w->u[0] = cos(a);
     w->u[1] = sin(a);
+    if (fmod(w->direction_deg, 90.0) == 0) { /* along an axis exactly (0: as computed, SPEC 8's numbers) */
+        int q = (int)(w->direction_deg / 90.0);
+        w->u[0] = q == 0 ? 1.0 : q == 2 ? -1.0 : 0.0;
+        w->u[1] = q == 1 ? 1.0 : q == -1 ? -1.0 : 0.0;
+    }
     if (zk__face(p, v, path, j, w)) return -1;
     double c = cos(a / 2), s = sin(a / 2);
     if (w->face > 0) {

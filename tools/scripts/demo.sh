@@ -4,7 +4,8 @@
 # afterwards), `zk wall` sends it the 80 brick cycles over LCM, prints the
 # summary against the baseline rule, and the plots land in BUILD/demo/;
 # then the clearance study against the cell's obstacles (BUILD/demo/obstacles/)
-# and a second cell, another arm on its track (BUILD/demo/cell2/).
+# and a second cell, another arm on its track (BUILD/demo/cell2/), and a
+# building of four walls (jobs/house.json, BUILD/demo/house/).
 # Without root (no namespace) the study runs in-process instead. Then the
 # calibration: genposes, simulated tracker data, zk calibrate with its
 # plots (BUILD/demo/calib/).
@@ -58,6 +59,17 @@ mkdir -p "$D/cell2"
 "$ZK" job check "$J" | sed 's/^/  /'
 "$ZK" wall --job "$J" --out "$D/cell2" --json "$D/cell2/wall.json" 2>/dev/null
 tools/wall/wall-plots.sh "$D/cell2" | sed 's/^/  /'
+
+# A commissioner's own building (SPEC 11.4): four walls at right angles
+# (directions 0, 90, 180, -90; the end walls with their face), a door and two
+# windows, on the +y side of the track; checked, then studied; in-process.
+J=jobs/house.json
+echo
+echo "a building: $J (four walls at right angles, a door and two windows, obstacles on)"
+mkdir -p "$D/house"
+"$ZK" job check "$J" | sed 's/^/  /'
+"$ZK" wall --job "$J" --out "$D/house" --json "$D/house/wall.json" 2>/dev/null | sed 's/^/  /'
+tools/wall/wall-plots.sh "$D/house" | sed 's/^/  /'
 
 # The commissioning side (SPEC 9): measurable poses of the cell, simulated
 # laser-tracker data with outliers and an unmodelled sag, the calibration
