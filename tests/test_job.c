@@ -519,9 +519,8 @@ static void test_check(void **st)
     zk_job_t j;
     char msg[ZK_MSG_MAX];
     /* the shipped jobs are in reach */
-    static const char *const shipped[] = {"jobs/section8.json", "jobs/door_window.json", "jobs/corner.json",
-                                          "jobs/house.json"};
-    for (int i = 0; i < 4; i++) {
+    static const char *const shipped[] = {"jobs/section8.json", "jobs/door_window.json", "jobs/corner.json"};
+    for (int i = 0; i < 3; i++) { /* jobs/house.json: tests/check_job.sh, natively */
         load(shipped[i], &j);
         assert_int_equal(zk_job_check(&j, &M, NULL), 0);
         zk_job_free(&j);
@@ -786,7 +785,9 @@ static void test_pallet_side(void **st)
 }
 
 /* The issue's L-shaped job: a window, a second wall at -60 deg, two unequal
- * pallets, obstacles on: every pose in reach. */
+ * pallets, obstacles on: its plan here, every pose in reach in
+ * tests/check_job.sh (natively: the check of 36 cycles is slow under
+ * valgrind); the -60 deg wall's lay poses. */
 static void test_l_shaped(void **st)
 {
     (void)st;
@@ -801,7 +802,10 @@ static void test_l_shaped(void **st)
     assert_int_equal(j.n_cycles, 36);
     assert_int_equal(j.n_skipped, 6);
     assert_int_equal(j.walls[1].face, 1); /* toward the axis: its right, n = z_W x u */
-    assert_int_equal(zk_job_check(&j, &M, NULL), 0);
+    double a = -60 * 3.14159265358979323846 / 180, n[3] = {-sin(a), cos(a), 0};
+    check_lay(&j, 6, n); /* row 1, wall 1, pair 0 */
+    assert_int_equal(j.cycles[5].wall, 1);
+    assert_int_equal(zk_job_check_layout(&j, &M, NULL), 0);
     zk_job_free(&j);
 }
 
