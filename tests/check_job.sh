@@ -14,11 +14,16 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 ZKN=$(realpath "$B/bin/zk") # native: the whole-wall runs (too slow under valgrind)
 
-for j in section8 door_window corner house; do
-    out=$("$ZK" job check "jobs/$j.json" 2>&1)
-    rc=$?
-    [ "$rc" -eq 0 ] && echo "$out" | grep -q "every pose reachable" && ok "zk job check jobs/$j.json: $out" ||
-        no "zk job check jobs/$j.json (exit $rc): $out"
+# (every shipped job's baseline chain feasible, with and without obstacles:
+# reference 11.5 evaluates it either way)
+for j in section8 door_window corner house irb4600_wall; do
+    for o in "" --obstacles; do
+        out=$("$ZK" job check $o "jobs/$j.json" 2>&1)
+        rc=$?
+        [ "$rc" -eq 0 ] && [ "$(echo "$out" | wc -l)" -eq 2 ] && echo "$out" | head -1 | grep -q "every pose reachable$" &&
+            echo "$out" | tail -1 | grep -q "^jobs/$j.json: every baseline cycle has a feasible path (" &&
+            ok "zk job check $o jobs/$j.json: $(echo "$out" | tail -1 | sed 's/^[^:]*: //')" || no "zk job check $o jobs/$j.json (exit $rc): $out"
+    done
 done
 
 # bad files: one line naming the key, exit 2
@@ -78,11 +83,43 @@ rc=$?
 "$ZK" wall --job "$tmp/strip.json" > /dev/null 2> "$tmp/strip.err"
 [ $? -eq 2 ] && grep -q "^walls\[1\]: its footprint" "$tmp/strip.err" && ok "zk wall --job refuses it too" ||
     no "zk wall --job on the strip job: $(head -2 "$tmp/strip.err")"
+# refusals before the reach check are said as what they are, never as reach
+# (the issue: "NOT reachable", "1 poses or groups out of reach"): a wall
+# into the strip, a pallet base 0 with --obstacles, a settings refusal
+summary() { # NAME WHAT FILE CYCLES WALL [ARGS..]: zk job check's summary lines, exit 2; zk wall's last
+    # line (WALL "same": the same phrase; else a pattern it must match), exit 2; no "reach" in either
+    local n=$1 what=$2 f=$3 nc=$4 wall=$5; shift 5
+    "$ZK" job check "$@" "$tmp/$f.json" > "$tmp/$f.s.out" 2> "$tmp/$f.s.err"
+    local rc=$?
+    "$ZK" wall --job "$tmp/$f.json" "$@" > /dev/null 2> "$tmp/$f.w.err"
+    local rcw=$?
+    [ "$wall" = same ] && wall="^zk wall: $tmp/$f.json: $what (listed above; see zk job check)\$"
+    [ "$rc" -eq 2 ] && [ "$rcw" -eq 2 ] &&
+        [ "$(tail -1 "$tmp/$f.s.out")" = "$tmp/$f.json: $nc cycles (0 pairs skipped at openings), refused before the reach check (above)" ] &&
+        [ "$(cat "$tmp/$f.s.err")" = "zk job: $tmp/$f.json: $what" ] && tail -1 "$tmp/$f.w.err" | grep -q "$wall" &&
+        ! grep -q "reach" "$tmp/$f.s.err" "$tmp/$f.w.err" && ok "$n: '$what', never reach" ||
+        no "$n (exit $rc, $rcw): $(tail -1 "$tmp/$f.s.out"; cat "$tmp/$f.s.err"; tail -1 "$tmp/$f.w.err")"
+}
+job '{"start": [-2, 0.6499]}' '{}, {"centre_x": -0.7}' '' strip1
+summary "a wall into the strip" "1 wall crosses the track's strip" strip1 80 same
+job '{"start": [-2, 0.6499], "rows": 2}, {"start": [2, -0.6499], "direction_deg": 180, "rows": 2}' '{}, {"centre_x": -0.7}' '' strip2
+summary "two walls into the strip" "2 walls cross the track's strip" strip2 32 same
+summary "pallet base 0 with --obstacles on a job without them" "1 job value refused" base0n 80 same --obstacles
+python3 - "$tmp/accel.json" <<'PY' || no "writing the accel job"
+import json, sys
+j = json.load(open("jobs/section8.json"))
+j.setdefault("request", {})["time_model"] = "accel"
+json.dump(j, open(sys.argv[1], "w"))
+PY
+# (zk wall refuses the setting first, naming the key: its own line)
+summary "section 8 with time_model accel (a settings refusal)" "1 job value refused" accel 80 \
+    '^zk wall: .*request.time_model: "accel" needs acceleration limits'
 # the issue's L-shaped job: a window, a wall at -60 deg, two unequal pallets, obstacles on
 job '{"start": [-2.0, 2.0], "pairs": 5, "rows": 6, "openings": [[0.75, 1.75, 0.5, 1.0]]}, {"start": [0.7, 2.0], "direction_deg": -60, "pairs": 2, "rows": 6}' \
     '{"centre_x": 0.6, "depth_rows": 3, "layers": 6}, {"centre_x": -0.8, "depth_rows": 2, "layers": 4}' ', "request": {"obstacles": true}' ell
 out=$("$ZK" job check "$tmp/ell.json" 2>&1)
-[ $? -eq 0 ] && [ "$out" = "$tmp/ell.json: 36 cycles (6 pairs skipped at openings), every pose reachable" ] &&
+[ $? -eq 0 ] && [ "$out" = "$tmp/ell.json: 36 cycles (6 pairs skipped at openings), every pose reachable
+$tmp/ell.json: every baseline cycle has a feasible path (least clearance 0.0321 m)" ] &&
     ok "the L-shaped job (window, -60 deg, unequal pallets, obstacles) passes the check" || no "the L-shaped job: $out"
 expect_error "zk wall refuses a bad job" 2 "$tmp/key.json: walls[0]: unknown key 'opening'" "$ZK" wall --job "$tmp/key.json"
 expect_error "a missing job file" 2 "cannot open" "$ZK" job check "$tmp/none.json"
@@ -94,7 +131,8 @@ printf '{"format": "zednik-job-1", "walls": [{"rows": 11}], "pallets": [{}, {"ce
 "$ZK" job check "$tmp/high.json" > "$tmp/high.out" 2> "$tmp/high.err"
 rc=$?
 [ "$rc" -eq 2 ] && grep -q '^cycle 81: walls\[0\] row 11 pair 0 place at (-1.7500, 2.0000, 2.8000): no track position' "$tmp/high.out" &&
-    ! grep -q 'row 10 ' "$tmp/high.out" && grep -q 'NOT reachable' "$tmp/high.out" && [ "$(wc -l < "$tmp/high.err")" -eq 1 ] &&
+    ! grep -q 'row 10 ' "$tmp/high.out" && grep -q 'NOT reachable' "$tmp/high.out" &&
+    [ "$(cat "$tmp/high.err")" = "zk job: $tmp/high.json: $(grep -c '^cycle' "$tmp/high.out") poses or groups out of reach" ] &&
     ok "an unreachable row: refused with its pairs named ($(grep -c '^cycle' "$tmp/high.out") poses)" ||
     no "unreachable row (exit $rc): $(head -3 "$tmp/high.out")"
 "$ZK" wall --job "$tmp/high.json" > "$tmp/wall.out" 2> "$tmp/wall.err"
@@ -112,27 +150,29 @@ printf '{"format": "zednik-job-1", "walls": [{}], "pallets": [{"layers": 10}, {"
     > "$tmp/tall.json"
 "$ZK" job check "$tmp/tall.json" > "$tmp/tall.out" 2> "$tmp/tall.err"
 rc=$?
-nb=$(sed -n 's/.*: \([0-9]*\) of 80 baseline cycles collide (clearance at or below request.clearance_margin 0 m, SPEC 10.3)$/\1/p' "$tmp/tall.out")
+nb=$(sed -n 's/.*: \([0-9]*\) of 80 baseline cycles without a feasible path: \1 collide (clearance at or below request.clearance_margin 0 m, SPEC 10.3)$/\1/p' "$tmp/tall.out")
 [ "$rc" -eq 2 ] && [ "${nb:-0}" -gt 0 ] && [ "$(grep -c '^cycle [0-9]* (walls\[0\] row 1 pair [0-9]): baseline clearance -0.1200 m (at or below the margin 0 m): forearm against pallets\[0\] depth row 1 \(right\|left\) stack, at the pallets\[0\] approach helper$' "$tmp/tall.out")" -eq "$nb" ] &&
-    [ "$(wc -l < "$tmp/tall.err")" -eq 1 ] && grep -q "collide (--allow-collisions accepts them)" "$tmp/tall.err" &&
+    [ "$(wc -l < "$tmp/tall.err")" -eq 1 ] && grep -q "$nb of 80 baseline cycles without a feasible path (--allow-infeasible-baseline accepts them)" "$tmp/tall.err" &&
     ok "a job stacked too high: refused, $nb colliding baseline cycles named (link, pallet stack, clearance)" ||
     no "stacked too high (exit $rc): $(head -2 "$tmp/tall.out"; cat "$tmp/tall.err")"
-"$ZK" job check --allow-collisions "$tmp/tall.json" > "$tmp/tall2.out" 2> "$tmp/tall2.err"
-rc=$?
-[ "$rc" -eq 0 ] && [ ! -s "$tmp/tall2.err" ] && cmp -s "$tmp/tall.out" "$tmp/tall2.out" &&
-    ok "zk job check --allow-collisions: the same list, exit 0" || no "--allow-collisions (exit $rc): $(cat "$tmp/tall2.err")"
+for flag in --allow-infeasible-baseline --allow-collisions; do # (the old name stays)
+    "$ZK" job check $flag "$tmp/tall.json" > "$tmp/tall2.out" 2> "$tmp/tall2.err"
+    rc=$?
+    [ "$rc" -eq 0 ] && [ ! -s "$tmp/tall2.err" ] && cmp -s "$tmp/tall.out" "$tmp/tall2.out" &&
+        ok "zk job check $flag: the same list, exit 0" || no "$flag (exit $rc): $(cat "$tmp/tall2.err")"
+done
 "$ZKN" wall --job "$tmp/tall.json" > "$tmp/tw.out" 2> "$tmp/tw.err"
 rc=$?
 [ "$rc" -eq 2 ] && [ ! -s "$tmp/tw.out" ] && [ "$(grep -c '^cycle .*: baseline clearance' "$tmp/tw.err")" -eq "$nb" ] &&
-    tail -1 "$tmp/tw.err" | grep -q "$nb of 80 baseline cycles collide .*--allow-collisions runs it" &&
+    tail -1 "$tmp/tw.err" | grep -q "$nb of 80 baseline cycles without a feasible path .*--allow-infeasible-baseline runs it" &&
     ok "zk wall --job refuses the colliding job before any cycle (exit 2)" || no "zk wall --job tall (exit $rc): $(tail -1 "$tmp/tw.err")"
-"$ZKN" wall --job "$tmp/tall.json" --allow-collisions > "$tmp/tw.out" 2> "$tmp/tw.err"
+"$ZKN" wall --job "$tmp/tall.json" --allow-infeasible-baseline > "$tmp/tw.out" 2> "$tmp/tw.err"
 rc=$?
 ni=$(sed -n 's/^(\([0-9]*\) cycles without a feasible optimized path)$/\1/p' "$tmp/tw.out")
 [ "$rc" -eq 1 ] && [ "${ni:-0}" -gt 0 ] && grep -q "^zk wall: $ni optimized cycles without a feasible path (see the table; --allow-infeasible accepts them)$" "$tmp/tw.err" &&
     grep -q "^obstacles: each cycle's (SPEC 11.2); least clearance -0.1200 m baseline, -0.1200 m optimized$" "$tmp/tw.out" &&
     ! grep -qi nan "$tmp/tw.out" "$tmp/tw.err" && grep -q '^wall ' "$tmp/tw.out" &&
-    ok "--allow-collisions: the study runs, exit 1 for its $ni infeasible optimized cycles, negative clearance as it is, no nan" ||
+    ok "--allow-infeasible-baseline: the study runs, exit 1 for its $ni infeasible optimized cycles, negative clearance as it is, no nan" ||
     no "zk wall --allow-collisions (exit $rc): $(tail -2 "$tmp/tw.out"; tail -1 "$tmp/tw.err")"
 "$ZKN" wall --job "$tmp/tall.json" --allow-collisions --allow-infeasible --obstacles --json "$tmp/tw.json" > "$tmp/tw.out" 2> "$tmp/tw.err"
 rc=$?
@@ -140,6 +180,52 @@ rc=$?
     python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$tmp/tw.json" &&
     ok "--obstacles --allow-infeasible on it: exit 0, the clearance table negative as it is, no nan, JSON parses" ||
     no "zk wall --obstacles tall (exit $rc): $(grep -i nan "$tmp/tw.out" | head -2; tail -1 "$tmp/tw.err")"
+# reference 11.5: the check's count is the study's "N cycles without a
+# feasible baseline path", every such cycle named with its reason (a
+# collision, path points without IK, a request that cannot be prepared):
+# (A) the house without its nozzle key, (B) a wall perpendicular to the
+# track on its right, (C) a wall at 180 deg behind it; each with obstacles
+# (the job's default) and without
+python3 - "$tmp" <<'PY' || no "writing the jobs A, B, C"
+import json, sys
+h = json.load(open("jobs/house.json"))
+del h["nozzle"]
+P = [{}, {"centre_x": -0.7}]
+jobs = {"A": h, "B": {"format": "zednik-job-1", "pallets": P,
+                      "walls": [{"start": [1, -1], "direction_deg": -90, "pairs": 2, "face": "left"}]},
+        "C": {"format": "zednik-job-1", "pallets": P, "walls": [{"start": [2, -2], "direction_deg": 180}]}}
+for k, j in jobs.items():
+    json.dump(j, open("%s/feas%s.json" % (sys.argv[1], k), "w"))
+    j.setdefault("request", {})["obstacles"] = False
+    json.dump(j, open("%s/feas%s0.json" % (sys.argv[1], k), "w"))
+PY
+for f in feasA feasB feasC feasA0 feasB0 feasC0; do
+    "$ZK" job check "$tmp/$f.json" > "$tmp/$f.out" 2> "$tmp/$f.err"
+    rc=$?
+    nc=$(sed -n 's/^.*: \([0-9]*\) of [0-9]* baseline cycles without a feasible path: .*/\1/p' "$tmp/$f.out")
+    "$ZKN" wall --job "$tmp/$f.json" --allow-infeasible-baseline --allow-infeasible > "$tmp/$f.w" 2> /dev/null
+    ns=$(sed -n 's/^(\([0-9]*\) cycles without a feasible baseline path: .*/\1/p' "$tmp/$f.w")
+    [ "$rc" -eq 2 ] && [ -n "$nc" ] && [ "$nc" = "${ns:-x}" ] && [ "$(grep -c '^cycle [0-9]* (walls\[[0-9]\] row [0-9]* pair [0-9]*): baseline ' "$tmp/$f.out")" -eq "$nc" ] &&
+        grep -q "^zk job: $tmp/$f.json: $nc of [0-9]* baseline cycles without a feasible path (--allow-infeasible-baseline accepts them)$" "$tmp/$f.err" &&
+        ok "$f: zk job check counts and names the study's $ns cycles without a feasible baseline path" ||
+        no "$f (exit $rc): the check's $nc against the study's $ns: $(tail -1 "$tmp/$f.out")"
+done
+# their reasons: B has all three (cycles 2, 4, 6, 8: the start has no IK)
+grep -q "^$tmp/feasB.json: 20 of 20 baseline cycles without a feasible path: 11 collide (clearance at or below request.clearance_margin 0 m, SPEC 10.3), 5 with path points without an admissible IK solution, 4 whose request cannot be prepared$" "$tmp/feasB.out" &&
+    [ "$(grep -c '^cycle [2468] (walls\[0\] row [1-4] pair 1): baseline request cannot be prepared: poses\[0\]: start pose: no admissible IK solution at start_extaxis .*(poses\[0\]: the start, cycle [1357].s walls\[0\] row [1-4] pair 0 depart, at t = ' "$tmp/feasB.out")" -eq 4 ] &&
+    grep -q '^cycle 1[0-6] (walls\[0\] row [5-8] pair [01]): baseline path: [0-9]* path points\? without an admissible IK solution at the baseline track values: the ' "$tmp/feasB.out" &&
+    ok "B: collisions, points without IK and unprepared requests, each named" || no "B's reasons: $(grep -v '^cycle' "$tmp/feasB.out")"
+grep -q '^cycle 17 (walls\[3\] row 1 pair 0): baseline path: 2 path points without an admissible IK solution at the baseline track values: the nozzle depart (walls\[3\] orientation) (t = 0.0000), entry point 1 of 5 toward the walls\[3\] row 1 pair 0 approach (t = -1.0000)$' "$tmp/feasA.out" &&
+    ok "A: the house's default nozzle depart has no IK at the baseline's t, named" || no "A's reason: $(grep '^cycle 17' "$tmp/feasA.out")"
+"$ZK" job check --allow-infeasible-baseline "$tmp/feasC.json" > "$tmp/feasC2.out" 2> "$tmp/feasC2.err"
+rc=$?
+"$ZKN" wall --job "$tmp/feasC.json" > /dev/null 2> "$tmp/feasC.werr"
+rcw=$?
+[ "$rc" -eq 0 ] && [ ! -s "$tmp/feasC2.err" ] && cmp -s "$tmp/feasC.out" "$tmp/feasC2.out" && [ "$rcw" -eq 2 ] &&
+    [ "$(grep -c '^cycle .*: baseline ' "$tmp/feasC.werr")" -eq 69 ] &&
+    tail -1 "$tmp/feasC.werr" | grep -q "^zk wall: $tmp/feasC.json: 69 of 80 baseline cycles without a feasible path (listed above; see zk job check; --allow-infeasible-baseline runs it)$" &&
+    ok "C: --allow-infeasible-baseline accepts it (exit 0); zk wall --job refuses it first (exit 2)" ||
+    no "C accepted / refused (exit $rc, $rcw): $(tail -1 "$tmp/feasC.werr")"
 # a row with nothing feasible: its changes are "-" (0 / 0), never -nan%, in
 # the table and the sweep's
 printf '{"format": "zednik-job-1", "walls": [{"pairs": 7, "rows": 1}], "pallets": [{"layers": 10}]}' > "$tmp/row1.json"
@@ -218,7 +304,7 @@ printf '{"format": "zednik-job-1", "walls": [{"rows": 4}], "pallets": [{}], "req
 "$ZKN" wall --job "$tmp/margin.json" --allow-collisions --allow-infeasible --json "$tmp/margin_out.json" > "$tmp/margin.txt" 2>/dev/null
 rc=$?
 n=$(sed -n 's/^(\([0-9]*\) cycles without a feasible baseline path: left out of the time and loss totals)$/\1/p' "$tmp/margin.txt")
-nc=$("$ZK" job check "$tmp/margin.json" 2>/dev/null | sed -n 's/.*: \([0-9]*\) of 32 baseline cycles collide .*/\1/p')
+nc=$("$ZK" job check "$tmp/margin.json" 2>/dev/null | sed -n 's/.*: \([0-9]*\) of 32 baseline cycles without a feasible path: .*/\1/p')
 [ "${nc:-x}" = "${n:-y}" ] && ok "zk job check finds the study's infeasible baseline cycles ($nc)" ||
     no "zk job check's collisions ($nc) vs the study's infeasible baseline cycles ($n)"
 python3 - "$tmp/margin_out.json" "${n:-0}" <<'PY' && [ "$rc" -eq 0 ] && ok "infeasible baseline cycles counted ($n of 32), left out, never a crash" || no "infeasible baseline (exit $rc): $(tail -2 "$tmp/margin.txt")"

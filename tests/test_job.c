@@ -762,7 +762,7 @@ static void test_strip(void **st)
         out = NULL;
         size_t len = 0;
         FILE *f = open_memstream(&out, &len);
-        int n = zk_job_check_layout(&j, &M, f);
+        int n = zk_job_check_layout(&j, &M, f, NULL);
         fclose(f);
         if (n != cases[i].fails) fail_msg("case %zu: %d failures, want %d: %s", i, n, cases[i].fails, out);
         if (n) assert_non_null(strstr(out, "walls[0]: its footprint"));
@@ -874,7 +874,7 @@ static void test_l_shaped(void **st)
     double a = -60 * 3.14159265358979323846 / 180, n[3] = {-sin(a), cos(a), 0};
     check_lay(&j, 6, n); /* row 1, wall 1, pair 0 */
     assert_int_equal(j.cycles[5].wall, 1);
-    assert_int_equal(zk_job_check_layout(&j, &M, NULL), 0);
+    assert_int_equal(zk_job_check_layout(&j, &M, NULL, NULL), 0);
     zk_job_free(&j);
 }
 

@@ -146,8 +146,9 @@ int zk_job_obstacle_values(const zk_job_t *j, char *msg, size_t cap);
  * the track's strip (the carriage's path from the track's min to max, 0.5 m
  * either side of the axis), and with j->obstacles the obstacle values. One
  * line per failure on out (NULL: silent) naming the wall or the key;
- * returns their number. zk_job_check calls it first. */
-int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out);
+ * returns their number, of which *n_strip (may be NULL) are walls across
+ * the strip. zk_job_check calls it first. */
+int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out, int *n_strip);
 #define ZK_JOB_STRIP_HALF 0.5  /* the track's strip: 0.5 m either side of the axis */
 
 /* The shipped section-8 job (jobs/section8.json, embedded at build time). */
@@ -251,21 +252,60 @@ int zk_job_baseline(const zk_job_t *j, int cycle, const zk_interval_t *box,
  * Returns the number of failures (0: all reachable). */
 int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out);
 
+/* What zk_job_check_sum found, by kind, so a tool says what failed (a wall
+ * across the strip is no pose out of reach). Settings, obstacle values and
+ * the strip are checked first: any of them and no pose is checked. */
+typedef struct zk_job_check_sum_t {
+    int values;   /* job values refused: request settings, obstacle values */
+    int strip;    /* walls across the track's strip */
+    int other;    /* could not check: the model's frame, out of memory */
+    int overflow; /* 1: more obstacle boxes in a cycle than a request holds */
+    int reach;    /* poses or groups out of reach (11.3) */
+} zk_job_check_sum_t;
+
+/* zk_job_check, its failures by kind into *sum (may be NULL). */
+int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_check_sum_t *sum);
+
+/* One phrase for what *s counts ("1 wall crosses the track's strip; 2
+ * poses or groups out of reach"), kinds joined by "; "; "" when nothing. */
+void zk_job_check_what(const zk_job_check_sum_t *s, char *buf, size_t cap);
+
+/* What pose `pi` (1-based, in the request's order) of cycle c is
+ * ("walls[0] row 1 pair 0 place", "pallets[1] approach helper"). */
+void zk_job_pose_name(const zk_job_t *j, const zk_job_cycle_t *c, int pi, const zk_pose_t *pose, char *buf,
+                      size_t cap);
+
 /* SPEC 11.4: does any cycle need more obstacle boxes than a request holds
  * (ZK_MAX_OBSTACLES)? Then one line on out (NULL: silent) naming the
  * cycles, the worst one's count and the pallets' boxes, and 1; else 0.
  * The job is refused: boxes are never merged (reference 11.4). */
 int zk_job_obstacle_overflow(const zk_job_t *j, FILE *out);
 
-/* SPEC 11.4: the baseline chain evaluated with the cycles' obstacles
- * (nothing optimized), chained as the study chains it: each cycle's
- * zk_job_request from the previous baseline path's end (from its own start
- * after an infeasible one), zk_job_baseline clamped into the intervals,
- * zk_response_at. One line on out (NULL: silent) per cycle whose clearance
- * is at or below request.clearance_margin (10.3): the cycle, its clearance,
- * the link, the obstacle by its job name and the path point. *least (may be
- * NULL): the least clearance over the evaluated cycles (NaN: none).
- * Returns the number of colliding cycles, or -1 (out of memory, said). */
-int zk_job_check_collisions(const zk_job_t *j, const zk_model_t *m, FILE *out, double *least);
+/* SPEC 11.5: the baseline chain evaluated as the study runs it (nothing
+ * optimized; tools/jobs/job_check_base.c): each cycle's zk_job_request
+ * with j->obstacles from the previous baseline path's end (from its own
+ * start after a cycle without a feasible path), zk_job_baseline clamped
+ * into the intervals, zk_response_at. Every cycle without a feasible path
+ * is one line on out (NULL: silent) with its reason: a collision (clearance
+ * at or below request.clearance_margin, 10.3: the link, the obstacle by its
+ * job name, the path point), path points without an admissible IK
+ * solution (named as the check names poses), or a request that cannot be
+ * prepared (the library's message). */
+typedef struct zk_job_base_sum_t {
+    int infeasible; /* cycles without a feasible baseline path: the three below */
+    int collide;    /* a clearance at or below the margin (maybe points without IK too) */
+    int no_ik;      /* path points without an admissible IK solution, no collision */
+    int unprepared; /* a request that cannot be made or prepared */
+    double least;   /* the least clearance over the evaluated cycles (NaN: none, or no obstacles) */
+} zk_job_base_sum_t;
+
+/* Returns sum->infeasible (sum may be NULL), or -1 (out of memory, said). */
+int zk_job_check_baseline(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_base_sum_t *sum);
+
+/* One phrase for what *s counts of n cycles ("3 of 20 baseline cycles
+ * without a feasible path: 1 collides (...), 2 with path points without
+ * an admissible IK solution"), or "every baseline cycle has a feasible
+ * path (least clearance X m)". */
+void zk_job_baseline_what(const zk_job_t *j, const zk_job_base_sum_t *s, char *buf, size_t cap);
 
 #endif

@@ -1,8 +1,8 @@
 /* tools/jobs/job_check.c - SPEC 11.3: is every pose of every cycle in reach
  * somewhere on the track, with an admissible IK solution, and can every
- * group stand somewhere? Each failure named by what the pose is. SPEC 11.4:
- * do the cycles' obstacles fit a request, and does the baseline chain
- * collide with them (each collision named by cycle, link and obstacle)? */
+ * group stand somewhere? Each failure named by what the pose is, and
+ * counted by kind (settings, layout, reach). SPEC 11.4: do the cycles'
+ * obstacles fit a request? (The baseline chain: job_check_base.c.) */
 #include "jobs/job.h"
 
 #include <math.h>
@@ -10,9 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* What pose `pi` (1-based, in the request's order) of cycle c is. */
-static void zk__pose_name(const zk_job_t *j, const zk_job_cycle_t *c, int pi, const zk_pose_t *pose, char *buf,
-                          size_t cap)
+void zk_job_pose_name(const zk_job_t *j, const zk_job_cycle_t *c, int pi, const zk_pose_t *pose, char *buf,
+                      size_t cap)
 {
     static const char *const side[] = {"right", "left"};
     int pick = c->left_pair ? 4 : 3;
@@ -146,17 +145,44 @@ static int zk__pose_ok(const zk_model_t *m, const zk_pose_t *p, double lo, doubl
     return 1;
 }
 
-int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
+int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out) { return zk_job_check_sum(j, m, out, NULL); }
+
+/* Counts n of a kind into buf at *at: "N singular|plural", "; " between. */
+static void zk__what(char *buf, size_t cap, size_t *at, int n, const char *one, const char *many)
 {
+    if (n <= 0 || *at >= cap) return;
+    int w = snprintf(buf + *at, cap - *at, "%s%d %s", *at ? "; " : "", n, n == 1 ? one : many);
+    if (w > 0) *at += (size_t)w;
+}
+
+void zk_job_check_what(const zk_job_check_sum_t *s, char *buf, size_t cap)
+{
+    size_t at = 0;
+    buf[0] = 0;
+    zk__what(buf, cap, &at, s->values, "job value refused", "job values refused");
+    zk__what(buf, cap, &at, s->strip, "wall crosses the track's strip", "walls cross the track's strip");
+    zk__what(buf, cap, &at, s->reach, "pose or group out of reach", "poses or groups out of reach");
+    if (s->overflow && at < cap)
+        at += (size_t)snprintf(buf + at, cap - at, "%smore obstacles in a cycle than a request holds", at ? "; " : "");
+    if (s->other && at < cap) snprintf(buf + at, cap - at, "%sthe job could not be checked", at ? "; " : "");
+}
+
+int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_check_sum_t *sum)
+{
+    zk_job_check_sum_t none;
+    if (!sum) sum = &none;
+    memset(sum, 0, sizeof *sum);
     double lo = j->bounds[0], hi = j->bounds[1];
     /* settings every request would refuse (bounds beyond the model's track
      * limits): said once, naming the key, by the library's rule */
     char msg[ZK_MSG_MAX];
     if (zk_job_check_settings(j, m, j->obstacles, NULL, msg, sizeof msg)) {
         if (out) fprintf(out, "request.%s\n", msg);
-        return 1;
+        return sum->values = 1;
     }
-    int layout = zk_job_check_layout(j, m, out); /* SPEC 11.4: the track's strip, the obstacle values */
+    /* SPEC 11.4: the track's strip, the obstacle values; then no pose */
+    int layout = zk_job_check_layout(j, m, out, &sum->strip);
+    sum->values = layout - sum->strip;
     if (layout) return layout;
     zk_request_t *r = malloc(sizeof *r);
     zk__set_t set = {0};
@@ -165,12 +191,12 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
         free(set.v);
         free(set.slot);
         if (out) fprintf(out, "out of memory\n");
-        return 1;
+        return sum->other = 1;
     }
     /* more boxes than a request holds: said once; the poses are then
      * checked without them (the per-cycle requests would refuse each) */
     int with_obstacles = j->obstacles && !zk_job_obstacle_overflow(j, out);
-    int fails = j->obstacles && !with_obstacles;
+    sum->overflow = j->obstacles && !with_obstacles;
     char name[160], why[400];
     zk_job_frame_t jf;
     if (zk_job_frame(m, &jf, msg, sizeof msg)) {
@@ -178,15 +204,16 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
         free(set.v);
         free(set.slot);
         free(r);
-        return 1;
+        sum->other = 1;
+        return 1 + sum->overflow;
     }
     for (int ci = 1; ci <= j->n_cycles; ci++) {
         const zk_job_cycle_t *c = &j->cycles[ci - 1];
         /* every cycle from q = 0: the start is the previous cycle's
          * depart, checked there, and no group's interval depends on it */
         if (zk_job_request(j, m, ci, NULL, with_obstacles, r, msg, sizeof msg)) {
-            if (out) fprintf(out, "%s\n", msg); /* "cycle N: ..." */
-            fails++;
+            if (out) fprintf(out, "%s\n", msg); /* "cycle N: ...": a request of the job's values refused */
+            sum->values++;
             continue;
         }
         int bad_here = 0;
@@ -199,7 +226,7 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
             }
             if (zk__grow(&set)) {
                 if (out) fprintf(out, "out of memory\n");
-                fails++;
+                sum->other++;
                 break;
             }
             at = zk__find(&set, p); /* the slots may have moved */
@@ -208,11 +235,11 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
             e->pose = *p;
             e->bad = zk__pose_ok(m, p, lo, hi, why, sizeof why);
             if (e->bad) {
-                zk__pose_name(j, c, pi, p, name, sizeof name);
+                zk_job_pose_name(j, c, pi, p, name, sizeof name);
                 double jp[3]; /* the job's own coordinates (SPEC 12.3: the track's frame) */
                 zk_job_frame_point_inv(&jf, p->p, jp);
                 if (out) fprintf(out, "cycle %d: %s at (%.4f, %.4f, %.4f): %s\n", ci, name, jp[0], jp[1], jp[2], why);
-                fails++;
+                sum->reach++;
                 bad_here = 1;
             }
         }
@@ -224,13 +251,13 @@ int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out)
         if (st != ZK_OK) {
             if (out)
                 fprintf(out, "cycle %d (walls[%d] row %d pair %d): %s\n", ci, c->wall, c->row, c->pair, msg);
-            fails++;
+            sum->reach++;
         }
     }
     free(set.v);
     free(set.slot);
     free(r);
-    return fails;
+    return sum->values + sum->strip + sum->other + sum->overflow + sum->reach;
 }
 
 /* The cycles' box counts against a request's maximum: the worst cycle's
@@ -270,82 +297,4 @@ int zk_job_obstacle_overflow(const zk_job_t *j, FILE *out)
     fprintf(out, "; a job is refused, never merged: fewer pallets, depth rows or openings, or request.obstacles "
                  "false\n");
     return 1;
-}
-
-/* Where path point k of cycle c's request is: a pose by its name, or a
- * point of a group's entry line toward the group's first pose. */
-static void zk__point_name(const zk_job_t *j, const zk_job_cycle_t *c, const zk_request_t *r,
-                           const zk_response_t *resp, int k, char *buf, size_t cap)
-{
-    char name[160];
-    int pi = resp->path_pose[k];
-    if (pi >= 1) {
-        zk__pose_name(j, c, pi, &r->poses[pi], name, sizeof name);
-        snprintf(buf, cap, "the %s", name);
-        return;
-    }
-    int g = resp->path_group[k], first = 1;
-    for (int e = 0; e < g; e++) first += r->group_sizes[e];
-    zk__pose_name(j, c, first, &r->poses[first], name, sizeof name);
-    snprintf(buf, cap, "entry point %d of %d toward the %s", -pi, r->interpolation_points, name);
-}
-
-/* One line for a colliding cycle: its clearance, link, obstacle, point. */
-static void zk__collision_line(FILE *out, const zk_job_t *j, int k, const zk_request_t *r,
-                               const zk_response_t *resp)
-{
-    const zk_job_cycle_t *c = &j->cycles[k - 1];
-    zk_job_box_label_t lab[ZK_MAX_OBSTACLES];
-    char box[96] = "an obstacle", at[240];
-    int ob = resp->clearance_obstacle;
-    if (ob >= 0 && ob < zk_job_obstacle_labels(j, k, lab, ZK_MAX_OBSTACLES)) zk_job_box_name(&lab[ob], box, sizeof box);
-    zk__point_name(j, c, r, resp, resp->clearance_point, at, sizeof at);
-    fprintf(out, "cycle %d (walls[%d] row %d pair %d): baseline clearance %.4f m (at or below the margin %g m): "
-                 "%s against %s, %s %s\n",
-            k, c->wall, c->row, c->pair, resp->clearance, j->clearance_margin,
-            zk_link_name(resp->clearance_link), box, resp->clearance_joint_move ? "in the joint move to" : "at", at);
-}
-
-int zk_job_check_collisions(const zk_job_t *j, const zk_model_t *m, FILE *out, double *least)
-{
-    zk_request_t *r = malloc(sizeof *r);
-    zk_workspace_t *ws = malloc(sizeof *ws);
-    zk_response_t *resp = malloc(sizeof *resp);
-    if (least) *least = NAN;
-    if (!r || !ws || !resp) {
-        free(r), free(ws), free(resp);
-        if (out) fprintf(out, "out of memory\n");
-        return -1;
-    }
-    /* the study's baseline chain (tools/wall/zk_wall.c zk__run): from the
-     * previous path's end; after a cycle without a feasible path from its
-     * request's own start (no seed); a cycle that cannot be prepared
-     * (the reach check names it) leaves the previous end */
-    double prev[ZK_NJ] = {0}, t[ZK_MAX_GROUPS];
-    int broken = 0, n = 0;
-    char msg[ZK_MSG_MAX];
-    for (int k = 1; k <= j->n_cycles; k++) {
-        if (zk_job_request(j, m, k, k == 1 ? NULL : prev, 1, r, msg, sizeof msg)) {
-            if (out) fprintf(out, "%s\n", msg);
-            broken = 1;
-            continue;
-        }
-        if (broken) r->has_seed = 0;
-        broken = 0;
-        if (zk_optimize_prepare(m, r, ws, resp) != ZK_OK) {
-            broken = 1;
-            continue;
-        }
-        zk_job_baseline(j, k, ws->box, t);
-        zk_response_at(ws, t, resp);
-        memcpy(prev, resp->path[resp->n_path - 1], sizeof prev);
-        broken = resp->infeasible != 0;
-        if (!resp->has_clearance) continue;
-        if (least && !(resp->clearance >= *least)) *least = resp->clearance; /* NaN: the first */
-        if (resp->clearance > j->clearance_margin) continue;
-        n++;
-        if (out) zk__collision_line(out, j, k, r, resp);
-    }
-    free(r), free(ws), free(resp);
-    return n;
 }

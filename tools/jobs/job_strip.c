@@ -34,9 +34,10 @@ static int zk__crosses(const double c[2], const double u[2], double hu, double h
     return 1;
 }
 
-int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out)
+int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out, int *n_strip)
 {
     int fails = 0;
+    if (n_strip) *n_strip = 0;
     char msg[ZK_MSG_MAX];
     if (j->obstacles && zk_job_obstacle_values(j, msg, sizeof msg)) {
         if (out) fprintf(out, "%s\n", msg);
@@ -69,6 +70,7 @@ int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out)
                     i, w->start[0] + s0 * w->u[0], w->start[1] + s0 * w->u[1], w->start[0] + s1 * w->u[0],
                     w->start[1] + s1 * w->u[1], j->brick[1], xlo, xhi, ZK_JOB_STRIP_HALF);
         fails++;
+        if (n_strip) ++*n_strip;
     }
     return fails;
 }

@@ -1,7 +1,7 @@
-/* tools/jobs/zk_job.c - `zk job check JOB.json` (SPEC 11.3, 11.4): the job
+/* tools/jobs/zk_job.c - `zk job check JOB.json` (SPEC 11.3, 11.5): the job
  * file read strictly, then every pose of every cycle checked for reach
- * before anything is optimized, and with obstacles the baseline chain
- * checked for collisions. */
+ * before anything is optimized, and the baseline chain checked for cycles
+ * without a feasible path (collisions, points without IK). */
 #include "common/cli.h"
 #include "jobs/job.h"
 #include "jobs/job_draw.h"
@@ -10,17 +10,30 @@
 #include <stdio.h>
 #include <string.h>
 
-/* SPEC 11.4: the baseline chain against the obstacles; one line saying how
- * many of its cycles collide. Returns that count (-1: could not run). */
-static int zk__collisions(const zk_job_t *j, const zk_model_t *m, const char *path)
+/* SPEC 11.5: the baseline chain as the study runs it; one line saying how
+ * many of its cycles have no feasible path, and why. Returns that count
+ * (-1: could not run). */
+static int zk__baseline(const zk_job_t *j, const zk_model_t *m, const char *path)
 {
-    double least;
-    int n = zk_job_check_collisions(j, m, stdout, &least);
+    zk_job_base_sum_t sum;
+    char what[400];
+    int n = zk_job_check_baseline(j, m, stdout, &sum);
     if (n < 0) return n;
-    if (n) printf("%s: %d of %d baseline cycles collide (clearance at or below request.clearance_margin %g m, "
-                  "SPEC 10.3)\n", path, n, j->n_cycles, j->clearance_margin);
-    else printf("%s: no baseline cycle collides (least clearance %.4f m)\n", path, least);
+    zk_job_baseline_what(j, &sum, what, sizeof what);
+    printf("%s: %s\n", path, what);
     return n;
+}
+
+/* The summary of zk_job_check_sum's failures: the cycles line on stdout
+ * (reach only when the poses were checked), what failed on stderr. */
+static void zk__summary(const zk_job_t *j, const zk_job_check_sum_t *s, const char *path)
+{
+    int early = s->values || s->strip || s->other; /* refused before the poses */
+    printf("%s: %d cycles (%d pairs skipped at openings), %s\n", path, j->n_cycles, j->n_skipped,
+           early ? "refused before the reach check (above)" : s->reach ? "NOT reachable" : "every pose reachable");
+    char what[400];
+    zk_job_check_what(s, what, sizeof what);
+    if (what[0]) fprintf(stderr, "zk job: %s: %s\n", path, what);
 }
 
 int zk_cmd_job(int argc, char **argv)
@@ -31,8 +44,8 @@ int zk_cmd_job(int argc, char **argv)
     const zk_opt_t opts[] = {
         ZK_O_FLAG("--obstacles", &obstacles, "check with the cycles' obstacles although the job's "
                   "request.obstacles is false (as zk wall --obstacles runs it)"),
-        ZK_O_FLAG("--allow-collisions", &allow, "accept a job whose baseline chain collides (exit 0; "
-                  "the collisions are still listed)"),
+        ZK_O_FLAG("--allow-infeasible-baseline", &allow, "accept a job with baseline cycles without a feasible "
+                  "path (exit 0; they are still listed)", .alias = "--allow-collisions"),
         ZK_O_END};
     zk_cli_parse(&c, argc, argv, "check JOB.json",
                  "Checks a job file (SPEC 11): the file strictly, then every pose of every\n"
@@ -40,14 +53,18 @@ int zk_cmd_job(int argc, char **argv)
                  "2 mm along the SPEC 4 interval, ends bisected) and every group for a\n"
                  "common interval. Prints the cycle count and what fails, by wall, row,\n"
                  "pair (or pallet, layer, depth row, side; helpers and nozzle poses by\n"
-                 "name) and why. With obstacles (the job's request.obstacles, or\n"
-                 "--obstacles) also a cycle needing more boxes than a request holds, and\n"
-                 "the baseline chain evaluated against them (nothing optimized): each\n"
-                 "cycle whose clearance is at or below the margin, with the link and the\n"
-                 "obstacle by its job name, and how many collide. The model: --model,\n"
-                 "else the job's `model` (SPEC 12.3), else the nominal one. Exit 0: every\n"
-                 "pose in reach and no collision (or --allow-collisions); 2: a bad file, a\n"
-                 "pose out of reach, too many obstacles or a baseline collision.\n"
+                 "name) and why. Then the baseline chain evaluated as zk wall runs it\n"
+                 "(nothing optimized; with obstacles: the job's request.obstacles, or\n"
+                 "--obstacles, which also refuses a cycle needing more boxes than a request\n"
+                 "holds): each cycle without a feasible path, with why (a collision: the\n"
+                 "clearance, the link and the obstacle by its job name; path points\n"
+                 "without an admissible IK solution; a request that cannot be prepared),\n"
+                 "and how many. The model: --model, else the job's `model` (SPEC 12.3),\n"
+                 "else the nominal one. Exit 0: every pose in reach and every baseline\n"
+                 "cycle feasible (or --allow-infeasible-baseline, old name\n"
+                 "--allow-collisions); 2: a bad file or job value, a wall across the\n"
+                 "track's strip, a pose out of reach, too many obstacles or a baseline\n"
+                 "cycle without a feasible path.\n"
                  "`zk job draw JOB.json --out DIR`: the job drawn (plan and walls, PNG;\n"
                  "zk job draw --help).\n",
                  opts);
@@ -60,19 +77,15 @@ int zk_cmd_job(int argc, char **argv)
     if (!c.model_path && j.model_path[0]) c.model_path = j.model_path;
     zk_cli_model(&c);
     j.obstacles |= obstacles;
-    int over = j.obstacles && zk_job_obstacle_overflow(&j, NULL);
-    int fails = zk_job_check(&j, &c.model, stdout);
-    printf("%s: %d cycles (%d pairs skipped at openings), %s\n", c.pos[1], j.n_cycles, j.n_skipped,
-           fails > over ? "NOT reachable" : "every pose reachable");
+    zk_job_check_sum_t sum;
+    int fails = zk_job_check_sum(&j, &c.model, stdout, &sum);
+    zk__summary(&j, &sum, c.pos[1]);
     /* the baseline chain only when every cycle can be run as the study would */
-    int coll = !fails && j.obstacles ? zk__collisions(&j, &c.model, c.pos[1]) : 0;
-    int n_cycles = j.n_cycles;
+    int base = !fails ? zk__baseline(&j, &c.model, c.pos[1]) : 0;
+    if (base > 0 && !allow)
+        fprintf(stderr, "zk job: %s: %d of %d baseline cycles without a feasible path (--allow-infeasible-baseline "
+                "accepts them)\n", c.pos[1], base, j.n_cycles);
     zk_job_free(&j);
-    if (fails > over) fprintf(stderr, "zk job: %s: %d poses or groups out of reach\n", c.pos[1], fails - over);
-    if (over) fprintf(stderr, "zk job: %s: more obstacles in a cycle than a request holds\n", c.pos[1]);
-    if (coll > 0 && !allow)
-        fprintf(stderr, "zk job: %s: %d of %d baseline cycles collide (--allow-collisions accepts them)\n", c.pos[1],
-                coll, n_cycles);
     zk_cli_done(&c); /* frees c.pos */
-    return fails || coll < 0 || (coll > 0 && !allow) ? 2 : 0;
+    return fails || base < 0 || (base > 0 && !allow) ? 2 : 0;
 }

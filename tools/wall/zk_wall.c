@@ -795,7 +795,7 @@ static void zk__pareto(zk_cli_t *c, zk__study_t *s, const zk_pareto_grid_t *g, i
 typedef struct zk__wall_opt_t {
     double weights[ZK_JOB_MAX_WEIGHTS], bounds[2], sweep[16], step;
     int nweights, max_feval, interp, seen_feval, seen_interp, nbounds, nsweep, prog_c, pareto, obstacles;
-    int allow_collisions, allow_infeasible;
+    int allow_base, allow_infeasible; /* --allow-infeasible-baseline (old: --allow-collisions) */
     const char *job, *rows, *json, *slice, *grid, *workspace;
     char slice_buf[64];
 } zk__wall_opt_t;
@@ -905,24 +905,25 @@ static void zk__check_cycles(zk_cli_t *c, zk__study_t *s, const zk__wall_opt_t *
                    last);
 }
 
-/* The job check (SPEC 11.3: reach; 11.4: the obstacles fit a request and
- * the baseline chain does not collide with them; its lines on stderr), as
- * zk job check refuses: exit 2 naming what failed. */
-static void zk__job_check(zk_cli_t *c, const zk_job_t *J, const char *name, int allow_collisions)
+/* The job check (SPEC 11.3: reach; 11.4: the layout, the obstacles fit a
+ * request; 11.5: every baseline cycle has a feasible path; its lines on
+ * stderr), as zk job check refuses: exit 2 naming what failed. */
+static void zk__job_check(zk_cli_t *c, const zk_job_t *J, const char *name, int allow_base)
 {
-    int over = J->obstacles && zk_job_obstacle_overflow(J, NULL);
-    int bad = zk_job_check(J, &c->model, stderr);
-    if (bad > over) zk_cli_die(c, "%s: %d poses or groups out of reach (listed above; see zk job check)", name,
-                               bad - over);
-    if (over) zk_cli_die(c, "%s: more obstacles in a cycle than a request holds (above; see zk job check)", name);
-    if (!J->obstacles) return;
-    int n = zk_job_check_collisions(J, &c->model, allow_collisions ? NULL : stderr, NULL);
+    zk_job_check_sum_t sum;
+    char what[400];
+    if (zk_job_check_sum(J, &c->model, stderr, &sum)) {
+        zk_job_check_what(&sum, what, sizeof what);
+        zk_cli_die(c, "%s: %s (listed above; see zk job check)", name, what);
+    }
+    zk_job_base_sum_t bs;
+    int n = zk_job_check_baseline(J, &c->model, allow_base ? NULL : stderr, &bs);
     if (n < 0) zk_cli_die(c, "out of memory");
-    if (n && !allow_collisions)
-        zk_cli_die(c, "%s: %d of %d baseline cycles collide with the obstacles (listed above; see zk job check; "
-                      "--allow-collisions runs it)", name, n, J->n_cycles);
-    if (n) fprintf(stderr, "zk wall: %s: %d of %d baseline cycles collide with the obstacles (--allow-collisions)\n",
-                   name, n, J->n_cycles);
+    if (n && !allow_base)
+        zk_cli_die(c, "%s: %d of %d baseline cycles without a feasible path (listed above; see zk job check; "
+                      "--allow-infeasible-baseline runs it)", name, n, J->n_cycles);
+    if (n) fprintf(stderr, "zk wall: %s: %d of %d baseline cycles without a feasible path "
+                   "(--allow-infeasible-baseline)\n", name, n, J->n_cycles);
 }
 
 /* As zk optimize: an optimized cycle without a feasible path in a run
@@ -1004,8 +1005,9 @@ int zk_cmd_wall(int argc, char **argv)
                  "(SPEC 4's circles or 12.4's derived one); default the model's choice"),
         ZK_O_DBL("--accel", &s->accel, "K", "SPEC 13's executed time beside criterion 1, a_i = K v_i (1/s) on every "
                  "axis without the model's amax: per row, for the wall, in --json", 0.001, ZK_ACCEL_K_MAX),
-        ZK_O_FLAG("--allow-collisions", &o.allow_collisions, "run a job whose baseline chain collides with its "
-                  "obstacles (SPEC 11.4; refused by default, as zk job check refuses it)"),
+        ZK_O_FLAG("--allow-infeasible-baseline", &o.allow_base, "run a job whose baseline chain has cycles without "
+                  "a feasible path (SPEC 11.5: collisions, points without IK; refused by default, as zk job check "
+                  "refuses it)", .alias = "--allow-collisions"),
         ZK_O_FLAG("--allow-infeasible", &o.allow_infeasible, "exit 0 although an optimized cycle has no feasible "
                   "path (default: exit 1, as zk optimize)"),
         ZK_O_STR("--grid", &o.grid, "T/C/L/K", "the --pareto grid: weight lists for time/conditioning/limit "
@@ -1045,7 +1047,7 @@ int zk_cmd_wall(int argc, char **argv)
     int sl[3] = {0, 0, 0};
     zk__check_cycles(&c, s, &o, sl);
     /* SPEC 11.3, 11.4 before anything is optimized */
-    zk__job_check(&c, J, o.job ? o.job : "the section-8 job", o.allow_collisions);
+    zk__job_check(&c, J, o.job ? o.job : "the section-8 job", o.allow_base);
     zk__study_alloc(&c, s);
     if (o.pareto) {
         if (o.nsweep || o.slice || o.prog_c || o.json || s->write_dir)
