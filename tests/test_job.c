@@ -4,7 +4,8 @@
  * staircase, three pallets' extra groups, an angled wall's orientation),
  * openings skipped and the wall's obstacles as runs around an opening by
  * hand on a small wall, and the check (SPEC 11.3) naming an unreachable
- * row's pairs. */
+ * row's pairs; the check's failures by kind and the baseline chain's
+ * cycles without a feasible path by reason (SPEC 11.5). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -783,6 +784,62 @@ static void test_strip(void **st)
     zk_job_free(&j);
 }
 
+/* SPEC 11.4, 11.5: the check's failures by kind (a wall across the strip,
+ * a job value, reach), each said as what it is; the baseline chain's cycles
+ * without a feasible path counted by reason (B of reference 11.5: a wall
+ * perpendicular to the track on its right: collisions, points without IK,
+ * starts without IK), with obstacles and without. */
+static void test_check_kinds(void **st)
+{
+    (void)st;
+    zk_job_t j;
+    char msg[ZK_MSG_MAX], what[400];
+    zk_job_check_sum_t s;
+    static const struct {
+        const char *walls, *pallets, *extra, *what;
+        int values, strip, reach;
+    } cases[] = {
+        {"{\"start\": [-2, 0.6499], \"rows\": 1}", P2, "", "1 wall crosses the track's strip", 0, 1, 0},
+        {"{\"rows\": 1}", "{\"base\": 0}, {\"centre_x\": -0.7}", ", \"request\": {\"obstacles\": false}",
+         "1 job value refused", 1, 0, 0},
+        {"{\"rows\": 1}", P2, ", \"request\": {\"extaxis_bounds\": [-100, 100]}", "1 job value refused", 1, 0, 0},
+        {"{\"start\": [-2.0, 3.6], \"rows\": 1, \"pairs\": 2}", P2, "", "6 poses or groups out of reach", 0, 0, 6},
+        {"{\"rows\": 1}", P2, "", "", 0, 0, 0},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        if (parse(cases[i].walls, cases[i].pallets, cases[i].extra, &j, msg, sizeof msg))
+            fail_msg("case %zu: %s", i, msg);
+        j.obstacles = 1; /* as zk job check --obstacles */
+        int n = zk_job_check_sum(&j, &M, NULL, &s);
+        zk_job_check_what(&s, what, sizeof what);
+        if (s.values != cases[i].values || s.strip != cases[i].strip || s.reach != cases[i].reach ||
+            s.other || s.overflow || n != s.values + s.strip + s.reach || strcmp(what, cases[i].what))
+            fail_msg("case %zu: %d values, %d strip, %d reach, %d other: '%s'", i, s.values, s.strip, s.reach,
+                     s.other, what);
+        zk_job_free(&j);
+    }
+    assert_int_equal(parse("{\"start\": [1, -1], \"direction_deg\": -90, \"pairs\": 2, \"face\": \"left\"}", P2, "",
+                           &j, msg, sizeof msg), 0);
+    zk_job_base_sum_t b;
+    assert_int_equal(zk_job_check(&j, &M, NULL), 0); /* every pose is in reach ... */
+    assert_int_equal(zk_job_check_baseline(&j, &M, NULL, &b), 20); /* ... but no baseline cycle is feasible */
+    assert_int_equal(b.collide, 11);
+    assert_int_equal(b.no_ik, 5);
+    assert_int_equal(b.unprepared, 4);
+    assert_true(fabs(b.least + 0.12) < 1e-9);
+    zk_job_baseline_what(&j, &b, what, sizeof what);
+    assert_string_equal(what, "20 of 20 baseline cycles without a feasible path: 11 collide (clearance at or below "
+                              "request.clearance_margin 0 m, SPEC 10.3), 5 with path points without an admissible IK "
+                              "solution, 4 whose request cannot be prepared");
+    zk_job_free(&j); /* (without obstacles: 16 without IK, 4 not prepared; check_job.sh, natively) */
+    /* a feasible chain, without obstacles: said so */
+    assert_int_equal(parse("{\"rows\": 2}", P2, ", \"request\": {\"obstacles\": false}", &j, msg, sizeof msg), 0);
+    assert_int_equal(zk_job_check_baseline(&j, &M, NULL, &b), 0);
+    zk_job_baseline_what(&j, &b, what, sizeof what);
+    assert_string_equal(what, "every baseline cycle has a feasible path (no obstacles)");
+    zk_job_free(&j);
+}
+
 /* SPEC 11.4: a "+y" pallet is the mirror image of a "-y" one across the
  * track axis: every pick and extra pose at (x, -y, z) with the mirrored
  * orientation (tool0 x = +y_W), its base and stacks mirrored, the rest of
@@ -1013,6 +1070,7 @@ int main(void)
         cmocka_unit_test(test_model_key),       cmocka_unit_test(test_track_frame),
         cmocka_unit_test(test_any_direction),   cmocka_unit_test(test_strip),
         cmocka_unit_test(test_pallet_side),     cmocka_unit_test(test_l_shaped),
+        cmocka_unit_test(test_check_kinds),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
