@@ -1005,9 +1005,8 @@ int zk_cmd_wall(int argc, char **argv)
                  "(SPEC 4's circles or 12.4's derived one); default the model's choice"),
         ZK_O_DBL("--accel", &s->accel, "K", "SPEC 13's executed time beside criterion 1, a_i = K v_i (1/s) on every "
                  "axis without the model's amax: per row, for the wall, in --json", 0.001, ZK_ACCEL_K_MAX),
-        ZK_O_FLAG("--allow-infeasible-baseline", &o.allow_base, "run a job whose baseline chain has cycles without "
-                  "a feasible path (SPEC 11.5: collisions, points without IK; refused by default, as zk job check "
-                  "refuses it)", .alias = "--allow-collisions"),
+        ZK_O_FLAG("--allow-infeasible-baseline", &o.allow_base, "run a job with baseline cycles without a feasible "
+                  "path (SPEC 11.5: refused by default, as zk job check does)", .alias = "--allow-collisions"),
         ZK_O_FLAG("--allow-infeasible", &o.allow_infeasible, "exit 0 although an optimized cycle has no feasible "
                   "path (default: exit 1, as zk optimize)"),
         ZK_O_STR("--grid", &o.grid, "T/C/L/K", "the --pareto grid: weight lists for time/conditioning/limit "
