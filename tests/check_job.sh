@@ -388,6 +388,13 @@ for q, c in zip(p, (-0.125, 1.0)):   # the face over both rows (even rows shifte
 PY
 grep -q '^set label "skip"' "$tmp/draw_door_window/draw.gp" && [ "$(grep -c '^set label "skip"' "$tmp/draw_door_window/draw.gp")" -eq 27 ] &&
     ok "zk job draw: door_window's 27 skipped pairs marked in its elevation" || no "door_window's skipped pairs"
+# the elevation as the robot sees it: u to the right from a right face, to
+# the left from a left face (house.json: walls[0] right, walls[1..3] left),
+# the x range itself in that order (gnuplot ignores `reverse` on a range)
+order=$(awk '/^# ---- wall_/ { w = $3 } /^set xrange/ && w { s = $3; gsub(/[\[\];]/, "", s); split(s, r, ":"); print w, (r[1] + 0 < r[2] + 0 ? "up" : "down") }' \
+    "$tmp/draw_house/draw.gp" | tr '\n' ' ')
+[ "$order" = "wall_1.png: up wall_2.png: down wall_3.png: down wall_4.png: down " ] &&
+    ok "zk job draw: a left-face wall's elevation runs right to left" || no "elevation directions: $order"
 expect_error "zk job draw without --out" 2 "--out DIR is required" "$ZK" job draw jobs/corner.json
 expect_error "zk job draw: a bad job names the key" 2 "walls[0]: unknown key 'opening'" "$ZK" job draw "$tmp/key.json" --out "$tmp/d_bad"
 touch "$tmp/plainfile"

@@ -73,8 +73,10 @@ int zk__dr_wall(zk__draw_t *d, int w)
     fprintf(g, "set xlabel \"along the wall from its start [m] (u = (%.3f, %.3f)%s)\"\nset ylabel \"height z [m]\"\n",
             u[0], u[1], right ? "" : "; increasing to the left, as the robot sees it");
     fprintf(g, "set size ratio -1; set grid lc rgb '#e0e0e0'\nset bmargin at screen 0.11\nset key at screen 0.5,screen 0.005 center bottom horizontal box\n"
-               "set style fill solid 0.6 border\nset style textbox opaque noborder\nset xrange [%.3f:%.3f] %s; set yrange [-0.3:%.3f]\n",
-            x0, x1, right ? "noreverse" : "reverse", y1);
+               "set style fill solid 0.6 border\nset style textbox opaque noborder\nset xrange [%.3f:%.3f]; set yrange [-0.3:%.3f]\n",
+            right ? x0 : x1, right ? x1 : x0, y1); /* from the left face u runs right to left: the range
+                                                    itself reversed (gnuplot ignores `reverse` on an
+                                                    explicit range) */
     fprintf(g, "set arrow from %.4f,0 to %.4f,0 nohead lw 3 lc rgb '#505050' back\n", x0, x1);
     fprintf(g, "set label \"start\" at 0,-0.15 center font \",10\"\nset arrow from 0,-0.08 to 0,0 lw 2\n");
     fputs("set link y2; set y2label \"row\"; set y2tics (", g);
