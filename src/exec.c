@@ -65,10 +65,10 @@ zk_status zk_exec_accel(const zk_model_t *m, const double speeds[ZK_NJ], double 
         zk__sb_str(&sb, !m ? "model: NULL" : !speeds ? "speeds: NULL" : "accel: NULL");
         return ZK_EINVAL;
     }
-    if (!isfinite(k) || !(k >= 0 && k <= ZK_ACCEL_K_MAX)) {
+    if (!isfinite(k) || !(k == 0 || (k >= ZK_ACCEL_K_MIN && k <= ZK_ACCEL_K_MAX))) {
         zk__sb_str(&sb, "acceleration factor: ");
         zk__sb_num(&sb, k);
-        zk__sb_str(&sb, " outside [0, 1000] 1/s (0: the model's amax only)");
+        zk__sb_str(&sb, " 1/s: want 0 (the model's amax only) or within [0.001, 1000]");
         return isfinite(k) ? ZK_ERANGE : ZK_ENONFINITE;
     }
     for (int i = 0; i < ZK_NJ; i++) {

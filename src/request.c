@@ -234,11 +234,11 @@ static zk_status zk__check_time_model(zk__sb_t *sb, zk_setting_fault_t *f, const
         return st;
     }
     double k = r->accel_factor;
-    if (!isfinite(k) || !(k >= 0 && k <= ZK_ACCEL_K_MAX)) {
+    if (!isfinite(k) || !(k == 0 || (k >= ZK_ACCEL_K_MIN && k <= ZK_ACCEL_K_MAX))) {
         st = zk__bad_setting(sb, f, isfinite(k) ? ZK_ERANGE : ZK_ENONFINITE, ZK_SETTING_ACCEL_FACTOR, -1);
         if (!isfinite(k)) zk__sb_str(sb, "non-finite number");
         else zk__sb_exact(sb, k);
-        if (isfinite(k)) zk__sb_str(sb, " 1/s outside [0, 1000] (0: the model's amax only)");
+        if (isfinite(k)) zk__sb_str(sb, " 1/s: want 0 (the model's amax only) or within [0.001, 1000]");
         return st;
     }
     for (int i = 0; m && r->time_model == ZK_TIME_ACCEL && i < ZK_NJ; i++)

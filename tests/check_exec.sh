@@ -99,6 +99,10 @@ PY
 for bad in 0 -1 nan 2000 x; do
     expect_error "--accel $bad refused" 2 "--accel" $ZK wall --accel "$bad"
 done
+# the runs without a place for its columns refuse it (never silently dropped)
+expect_error "--accel with --pareto refused" 2 "--pareto runs alone (not with" $ZK wall --accel 2 --pareto
+expect_error "--accel with --sweep-time-weight refused" 2 "--accel does not go with --sweep-time-weight" \
+    $ZK wall --accel 2 --sweep-time-weight 1,2
 # time_model "accel" in a request (SPEC 13): criterion 1 is the executed time
 mk() { python3 -c 'import json, sys; r = json.load(open("tests/data/brick_cycle.json")); r.update(json.loads(sys.argv[1])); print(json.dumps(r))' "$1"; }
 mk '{"time_model": "accel"}' > "$tmp/acc0.json"
@@ -108,7 +112,9 @@ expect_error "accel without amax or accel_factor refused naming time_model" 2 \
 mk '{"time_model": "fast"}' > "$tmp/bad.json"
 expect_error "time_model \"fast\" refused" 2 'time_model: not "velocity" or "accel"' $ZK optimize "$tmp/bad.json"
 mk '{"time_model": "accel", "accel_factor": -1}' > "$tmp/bad.json"
-expect_error "accel_factor -1 refused" 2 "accel_factor: -1 1/s outside [0, 1000]" $ZK optimize "$tmp/bad.json"
+expect_error "accel_factor -1 refused" 2 "accel_factor: -1 1/s: want 0 (the model's amax only) or within [0.001, 1000]" $ZK optimize "$tmp/bad.json"
+mk '{"time_model": "accel", "accel_factor": 1e-300}' > "$tmp/bad.json"
+expect_error "accel_factor 1e-300 refused (as --accel below 0.001)" 2 "accel_factor: 1e-300 1/s: want 0" $ZK optimize "$tmp/bad.json"
 $ZK optimize "$tmp/acc2.json" > "$tmp/acc2.out" && ok "optimize, accel_factor 2: exit 0" || no "optimize accel"
 # zk loss at the velocity optimum of cycle 1 gives the wall's executed time
 t=$(python3 -c 'import json, sys; print(*json.load(open(sys.argv[1]))["cycles"][0]["t_optimized"])' "$tmp/a.json")

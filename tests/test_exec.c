@@ -166,7 +166,8 @@ static void test_accel_rule(void **state)
     assert_int_equal(zk_exec_accel(&m, V, 0, acc, msg, sizeof msg), ZK_OK);
     for (int i = 0; i < ZK_NJ; i++) assert_true(acc[i] == 1 + i);
     assert_int_equal(zk_exec_accel(&m, V, -1, acc, msg, sizeof msg), ZK_ERANGE);
-    assert_non_null(strstr(msg, "acceleration factor: -1 outside [0, 1000]"));
+    assert_non_null(strstr(msg, "acceleration factor: -1 1/s: want 0 (the model's amax only) or within [0.001, 1000]"));
+    assert_int_equal(zk_exec_accel(&m, V, 1e-300, acc, msg, sizeof msg), ZK_ERANGE);
     assert_int_equal(zk_exec_accel(&m, V, NAN, acc, msg, sizeof msg), ZK_ENONFINITE);
     assert_int_equal(zk_exec_accel(NULL, V, 2, acc, msg, sizeof msg), ZK_EINVAL);
 }
@@ -271,7 +272,10 @@ static void test_request_time_model(void **state)
     r->accel_factor = -1;
     assert_int_equal(zk_request_check_settings_at(r, &m, &f, msg, sizeof msg), ZK_ERANGE);
     assert_int_equal(f.field, ZK_SETTING_ACCEL_FACTOR);
-    assert_string_equal(msg, "accel_factor: -1 1/s outside [0, 1000] (0: the model's amax only)");
+    assert_string_equal(msg, "accel_factor: -1 1/s: want 0 (the model's amax only) or within [0.001, 1000]");
+    r->accel_factor = 1e-300; /* below 0.001: a path's time of 1e151 s is no answer */
+    assert_int_equal(zk_request_check_settings_at(r, &m, &f, msg, sizeof msg), ZK_ERANGE);
+    assert_int_equal(f.field, ZK_SETTING_ACCEL_FACTOR);
     r->accel_factor = NAN;
     assert_int_equal(zk_request_check_settings_at(r, &m, &f, msg, sizeof msg), ZK_ENONFINITE);
     assert_string_equal(msg, "accel_factor: non-finite number");

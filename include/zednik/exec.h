@@ -20,7 +20,10 @@
 extern "C" {
 #endif
 
-/* The largest acceleration factor K (a_i = K v_i), per second. */
+/* The acceleration factor K (a_i = K v_i), per second: 0 (none), or
+ * within [ZK_ACCEL_K_MIN, ZK_ACCEL_K_MAX] (below, a_i is so small that a
+ * path's time is no number worth a request: 1e-300 gave 1e151 s). */
+#define ZK_ACCEL_K_MIN 0.001
 #define ZK_ACCEL_K_MAX 1000.0
 
 /* T(d) of SPEC 13 for one axis: d / v + v / a when d >= v^2 / a (a

@@ -1003,7 +1003,7 @@ int zk_cmd_wall(int argc, char **argv)
         ZK_O_STR("--workspace", &o.workspace, "thesis|derived", "the wrist centre's region of the intervals "
                  "(SPEC 4's circles or 12.4's derived one); default the model's choice"),
         ZK_O_DBL("--accel", &s->accel, "K", "SPEC 13's executed time beside criterion 1, a_i = K v_i (1/s) on every "
-                 "axis without the model's amax: per row, for the wall, in --json", 0.001, ZK_ACCEL_K_MAX),
+                 "axis without the model's amax: per row, for the wall, in --json", ZK_ACCEL_K_MIN, ZK_ACCEL_K_MAX),
         ZK_O_FLAG("--allow-collisions", &o.allow_collisions, "run a job whose baseline chain collides with its "
                   "obstacles (SPEC 11.4; refused by default, as zk job check refuses it)"),
         ZK_O_FLAG("--allow-infeasible", &o.allow_infeasible, "exit 0 although an optimized cycle has no feasible "
@@ -1048,11 +1048,12 @@ int zk_cmd_wall(int argc, char **argv)
     zk__job_check(&c, J, o.job ? o.job : "the section-8 job", o.allow_collisions);
     zk__study_alloc(&c, s);
     if (o.pareto) {
-        if (o.nsweep || o.slice || o.prog_c || o.json || s->write_dir)
-            zk_cli_die(&c, "--pareto runs alone (not with --sweep-time-weight, --slice, --progress, --json, --write-requests)");
+        if (o.nsweep || o.slice || o.prog_c || o.json || s->write_dir || s->accel > 0)
+            zk_cli_die(&c, "--pareto runs alone (not with --sweep-time-weight, --slice, --progress, --json, --write-requests, "
+                           "--accel)");
         zk__pareto(&c, s, &pgrid, s->obstacles);
-    } else if (o.nsweep && o.obstacles) {
-        zk_cli_die(&c, "--obstacles does not go with --sweep-time-weight");
+    } else if (o.nsweep && (o.obstacles || s->accel > 0)) {
+        zk_cli_die(&c, "%s does not go with --sweep-time-weight", o.obstacles ? "--obstacles" : "--accel");
     } else if (o.nsweep) {
         zk__sweep(&c, s, &o);
     } else {
