@@ -113,6 +113,8 @@ zk_status zk_exec_parts(const double q[][ZK_NJ], const unsigned char *feasible,
     zk_status st = zk_exec_check(speeds, accel, NULL, 0);
     if (st) return st;
     if (!q || !feasible || !pose || !times || n < 1 || n_groups < 1) return ZK_EINVAL;
+    for (int k = 1; group && k < n; k++) /* first, so that times stay untouched on failure */
+        if (feasible[k] && (group[k] < 0 || group[k] >= n_groups)) return ZK_EINVAL;
     for (int g = 0; g < n_groups; g++) times[g] = 0;
     zk__move_t mv;
     memset(&mv, 0, sizeof mv);
@@ -121,7 +123,6 @@ zk_status zk_exec_parts(const double q[][ZK_NJ], const unsigned char *feasible,
     for (int k = 1; k < n; k++) {
         if (!feasible[k]) continue;
         int g = group ? group[k] : 0;
-        if (g < 0 || g >= n_groups) return ZK_EINVAL;
         double seg = 0;
         for (int i = 0; i < ZK_NJ; i++) {
             double d = fabs(q[k][i] - prev[i]);

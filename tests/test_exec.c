@@ -142,8 +142,9 @@ static void test_bad_input(void **state)
     assert_int_equal(zk_exec_time((const double(*)[ZK_NJ])q, ok, NULL, 2, V, A, &t), ZK_EINVAL);
     assert_int_equal(zk_exec_time((const double(*)[ZK_NJ])q, ok, pose, 0, V, A, &t), ZK_EINVAL);
     short grp[2] = {-1, 3};
-    double tg[2];
+    double tg[2] = {7, 7};
     assert_int_equal(zk_exec_parts((const double(*)[ZK_NJ])q, ok, grp, pose, 2, V, A, tg, 2), ZK_EINVAL);
+    assert_true(tg[0] == 7 && tg[1] == 7); /* untouched, as the header says */
 }
 
 /* The accelerations: the model's amax where given, else K v_i. */

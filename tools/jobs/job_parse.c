@@ -199,15 +199,17 @@ static int zk__openings(zk__jp_t *p, json_t *v, const char *path, const zk_job_t
         snprintf(name, sizeof name, "%sopenings[%d]", path, k);
         if (zk_jnums(e, name, w->openings[k], 4, p->msg, p->cap)) return -1;
         const double *o = w->openings[k];
-        if (!(o[0] < o[1]))
-            return zk_fail_msg(p->msg, p->cap, "%s: u0 %g must be < u1 %g", name, o[0], o[1]);
-        if (!(o[2] < o[3]))
-            return zk_fail_msg(p->msg, p->cap, "%s: z0 %g must be < z1 %g", name, o[2], o[3]);
+        char v[4][32], b[2][32]; /* shortest round-trip forms: 2.50000001 is not 2.5 */
+        for (int i = 0; i < 4; i++) zk_fmt_double(v[i], sizeof v[i], o[i]);
+        zk_fmt_double(b[0], sizeof b[0], len);
+        zk_fmt_double(b[1], sizeof b[1], top);
+        if (!(o[0] < o[1])) return zk_fail_msg(p->msg, p->cap, "%s: u0 %s must be < u1 %s", name, v[0], v[1]);
+        if (!(o[2] < o[3])) return zk_fail_msg(p->msg, p->cap, "%s: z0 %s must be < z1 %s", name, v[2], v[3]);
         if (!(o[0] >= 0 && o[1] <= len && o[2] >= 0 && o[3] <= top))
             return zk_fail_msg(p->msg, p->cap,
-                               "%s: [%g, %g, %g, %g] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
-                               "the wall from its start within [0, %g] (pairs x 2 L), z from the floor within "
-                               "[0, %g] (rows x H)", name, o[0], o[1], o[2], o[3], len, top);
+                               "%s: [%s, %s, %s, %s] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
+                               "the wall from its start within [0, %s] (pairs x 2 L), z from the floor within "
+                               "[0, %s] (rows x H)", name, v[0], v[1], v[2], v[3], b[0], b[1]);
     }
     return 0;
 }

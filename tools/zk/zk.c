@@ -22,7 +22,7 @@ static const struct zk__cmd_t {
     {"send", zk_cmd_send, "the same through a running zkd over LCM"},
     {"status", zk_cmd_status, "the next heartbeat of a running zkd (exit 3: none)"},
     {"wall", zk_cmd_wall, "the wall study of SPEC 8"},
-    {"job", zk_cmd_job, "check a job file (SPEC 11.3)"},
+    {"job", zk_cmd_job, "check or draw a job file (reference 11)"},
     {"genposes", zk_cmd_genposes, "measurable calibration poses (SPEC 9)"},
     {"simulate-measurements", zk_cmd_simulate, "synthetic tracker data with a known truth"},
     {"calibrate", zk_cmd_calibrate, "the two-stage calibration (SPEC 9)"},
