@@ -78,6 +78,18 @@ rc=$?
 "$ZK" wall --job "$tmp/strip.json" > /dev/null 2> "$tmp/strip.err"
 [ $? -eq 2 ] && grep -q "^walls\[1\]: its footprint" "$tmp/strip.err" && ok "zk wall --job refuses it too" ||
     no "zk wall --job on the strip job: $(head -2 "$tmp/strip.err")"
+# walls laid through each other are refused, naming both and the row;
+# walls that touch (one's pairs ending where the next one's begin, its even
+# rows too) and a corner's interleaved rows (jobs/corner.json) are not
+job '{"start": [-2.0, 2.0], "pairs": 6, "rows": 3}, {"start": [-0.5, 1.0], "direction_deg": 90, "face": "left", "pairs": 3, "rows": 2}' \
+    '{}, {"centre_x": -0.7}' '' crossing
+out=$("$ZK" job check "$tmp/crossing.json" 2>/dev/null)
+[ $? -eq 2 ] && echo "$out" | grep -qx "walls\[0\] and walls\[1\]: their pairs of row 1 overlap (the walls would be laid through each other); move one: walls may touch, as at a corner, not cross" &&
+    ok "walls laid through each other are refused, naming both and the row" || no "crossing walls: $out"
+job '{"start": [-2.0, 2.0], "pairs": 2, "rows": 4}, {"start": [-1.0, 2.0], "pairs": 2, "rows": 4}' '{}, {"centre_x": -0.7}' '' touching
+out=$("$ZK" job check "$tmp/touching.json" 2>/dev/null)
+[ $? -eq 0 ] && ! echo "$out" | grep -q "overlap" && "$ZK" job check jobs/corner.json > /dev/null 2>&1 &&
+    ok "walls that touch, and a corner's interleaved rows, are not refused" || no "touching walls: $out"
 # the issue's L-shaped job: a window, a wall at -60 deg, two unequal pallets, obstacles on
 job '{"start": [-2.0, 2.0], "pairs": 5, "rows": 6, "openings": [[0.75, 1.75, 0.5, 1.0]]}, {"start": [0.7, 2.0], "direction_deg": -60, "pairs": 2, "rows": 6}' \
     '{"centre_x": 0.6, "depth_rows": 3, "layers": 6}, {"centre_x": -0.8, "depth_rows": 2, "layers": 4}' ', "request": {"obstacles": true}' ell

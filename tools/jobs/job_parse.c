@@ -91,7 +91,8 @@ static int zk__range(zk__jp_t *p, const char *path, const char *key, int idx, in
     if ((range & 3) == ZK__RANGE_GE0 && !(x >= 0)) return zk_fail_msg(p->msg, p->cap, "%s: %s must be >= 0", where, v);
     if ((range & 3) == ZK__RANGE_GT0 && !(x > 0)) return zk_fail_msg(p->msg, p->cap, "%s: %s must be > 0", where, v);
     if ((range & ZK__RANGE_M) && !(fabs(x) <= ZK_JOB_MAX_COORD))
-        return zk_fail_msg(p->msg, p->cap, "%s: %s m is beyond %g m (the cell's size)", where, v, ZK_JOB_MAX_COORD);
+        return zk_fail_msg(p->msg, p->cap, "%s: %s m is beyond %g m (the cell's size): want metres", where, v,
+                           ZK_JOB_MAX_COORD);
     return 0;
 }
 
@@ -349,7 +350,7 @@ static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
         char v[32];
         zk_fmt_double(v, sizeof v, j->brick[k]);
         if (!(j->brick[k] <= ZK_JOB_MAX_BRICK))
-            return zk_fail_msg(p->msg, p->cap, "brick[%d]: %s m is beyond %g m", k, v, ZK_JOB_MAX_BRICK);
+            return zk_fail_msg(p->msg, p->cap, "brick[%d]: %s m is beyond %g m: want metres", k, v, ZK_JOB_MAX_BRICK);
         if (!(j->brick[k] >= ZK_JOB_MIN_SIZE)) /* SPEC 11.4: a degenerate brick makes degenerate boxes */
             return zk_fail_msg(p->msg, p->cap, "brick[%d]: %s m is below %g m (1 mm): want metres", k, v,
                                ZK_JOB_MIN_SIZE);

@@ -1,7 +1,7 @@
 /* tools/jobs/job_strip.c - SPEC 11.4: what a job's layout must keep clear of
  * once the model (its track) is known: the track's own strip, which no wall
- * may cross, and (with obstacles) the values that would make an invalid
- * obstacle box. zk_job_check runs it first (so `zk job check` and `zk wall
+ * may cross, the other walls (no two walls laid through each other), and
+ * (with obstacles) the values that would make an invalid obstacle box. zk_job_check runs it first (so `zk job check` and `zk wall
  * --job` both do). */
 #include "jobs/job.h"
 
@@ -16,22 +16,70 @@ static void zk__extent(const zk_job_t *j, const zk_job_wall_t *w, double *s0, do
     *s1 = 2 * j->brick[0] * w->pairs + fmax(0.0, shift);
 }
 
-/* Does the wall's footprint (a rectangle: centre c, half-lengths hu along u
- * and hn along n) overlap the strip (centre (sx, 0), half-lengths hx, hy)
- * with a positive area? Separating axes: x, y, u, n. */
-static int zk__crosses(const double c[2], const double u[2], double hu, double hn, double sx, double hx,
-                       double hy)
+/* A rectangle in the floor plane: centre c, unit direction u, half-lengths
+ * hu along u and hn across it. */
+typedef struct zk__rect_t {
+    double c[2], u[2], hu, hn;
+} zk__rect_t;
+
+/* Do a and b overlap deeper than slack on every separating axis (their
+ * edges' directions)? slack 0: any positive area. */
+static int zk__overlap(const zk__rect_t *a, const zk__rect_t *b, double slack)
 {
-    const double n[2] = {-u[1], u[0]};
-    const double axes[4][2] = {{1, 0}, {0, 1}, {u[0], u[1]}, {n[0], n[1]}};
+    const zk__rect_t *r[2] = {a, b};
     for (int k = 0; k < 4; k++) {
-        const double *e = axes[k];
-        double d = fabs((c[0] - sx) * e[0] + c[1] * e[1]);
-        double rw = hu * fabs(u[0] * e[0] + u[1] * e[1]) + hn * fabs(n[0] * e[0] + n[1] * e[1]);
-        double rs = hx * fabs(e[0]) + hy * fabs(e[1]);
-        if (d >= rw + rs) return 0;
+        const double *u = r[k / 2]->u, e[2] = {k % 2 ? -u[1] : u[0], k % 2 ? u[0] : u[1]};
+        double d = fabs((a->c[0] - b->c[0]) * e[0] + (a->c[1] - b->c[1]) * e[1]), ra = 0;
+        for (int i = 0; i < 2; i++) {
+            const zk__rect_t *q = r[i];
+            ra += q->hu * fabs(q->u[0] * e[0] + q->u[1] * e[1]) + q->hn * fabs(-q->u[1] * e[0] + q->u[0] * e[1]);
+        }
+        if (d >= ra - slack) return 0;
     }
     return 1;
+}
+
+/* Wall w's footprint: its pairs' extent along u, D deep about its line. */
+static zk__rect_t zk__footprint(const zk_job_t *j, const zk_job_wall_t *w)
+{
+    double s0, s1;
+    zk__extent(j, w, &s0, &s1);
+    double sm = (s0 + s1) / 2;
+    return (zk__rect_t){{w->start[0] + sm * w->u[0], w->start[1] + sm * w->u[1]}, {w->u[0], w->u[1]},
+                        (s1 - s0) / 2, j->brick[1] / 2};
+}
+
+/* Row r's pairs of wall w: from the start (odd rows) or the shift (even
+ * rows) over pairs x 2 L, D deep about the wall's line. */
+static zk__rect_t zk__row_rect(const zk_job_t *j, const zk_job_wall_t *w, int r)
+{
+    double s0 = r % 2 ? 0.0 : w->even_row_shift, sm = s0 + j->brick[0] * w->pairs;
+    return (zk__rect_t){{w->start[0] + sm * w->u[0], w->start[1] + sm * w->u[1]}, {w->u[0], w->u[1]},
+                        j->brick[0] * w->pairs, j->brick[1] / 2};
+}
+
+/* Walls laid through each other: in a row both have, pairs overlapping by
+ * more than 1 mm (walls may touch, and at a corner the rows interleave:
+ * the walls' footprints over all rows may overlap there, a row's may not).
+ * One line per pair of walls, naming the first such row. */
+static int zk__walls_cross(const zk_job_t *j, FILE *out)
+{
+    int fails = 0;
+    for (int a = 0; a < j->n_walls; a++)
+        for (int b = a + 1; b < j->n_walls; b++) {
+            const zk_job_wall_t *wa = &j->walls[a], *wb = &j->walls[b];
+            int rows = wa->rows < wb->rows ? wa->rows : wb->rows, r = 1;
+            for (; r <= rows; r++) {
+                zk__rect_t ra = zk__row_rect(j, wa, r), rb = zk__row_rect(j, wb, r);
+                if (zk__overlap(&ra, &rb, ZK_JOB_MIN_SIZE)) break;
+            }
+            if (r > rows) continue;
+            if (out)
+                fprintf(out, "walls[%d] and walls[%d]: their pairs of row %d overlap (the walls would be laid "
+                             "through each other); move one: walls may touch, as at a corner, not cross\n", a, b, r);
+            fails++;
+        }
+    return fails;
 }
 
 int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out)
@@ -57,10 +105,8 @@ int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out)
         const zk_job_wall_t *w = &j->walls[i];
         double s0, s1;
         zk__extent(j, w, &s0, &s1);
-        double sm = (s0 + s1) / 2, c[2] = {w->start[0] + sm * w->u[0], w->start[1] + sm * w->u[1]};
-        if (!zk__crosses(c, w->u, (s1 - s0) / 2, j->brick[1] / 2, (xlo + xhi) / 2, (xhi - xlo) / 2,
-                         ZK_JOB_STRIP_HALF))
-            continue;
+        zk__rect_t fp = zk__footprint(j, w), strip = {{(xlo + xhi) / 2, 0}, {1, 0}, (xhi - xlo) / 2, ZK_JOB_STRIP_HALF};
+        if (!zk__overlap(&fp, &strip, 0)) continue;
         if (out)
             fprintf(out,
                     "walls[%d]: its footprint (from (%.4f, %.4f) to (%.4f, %.4f), %g m deep) crosses the track's "
@@ -70,5 +116,5 @@ int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out)
                     w->start[1] + s1 * w->u[1], j->brick[1], xlo, xhi, ZK_JOB_STRIP_HALF);
         fails++;
     }
-    return fails;
+    return fails + zk__walls_cross(j, out);
 }

@@ -68,6 +68,7 @@ echo
 echo "a building: $J (four walls at right angles, a door and two windows, obstacles on)"
 mkdir -p "$D/house"
 "$ZK" job check "$J" | sed 's/^/  /'
+"$ZK" job draw "$J" --out "$D/house/drawing" | sed 's/^/  /'
 "$ZK" wall --job "$J" --out "$D/house" --json "$D/house/wall.json" 2>/dev/null | sed 's/^/  /'
 tools/wall/wall-plots.sh "$D/house" | sed 's/^/  /'
 
