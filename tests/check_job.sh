@@ -83,6 +83,18 @@ rc=$?
 "$ZK" wall --job "$tmp/strip.json" > /dev/null 2> "$tmp/strip.err"
 [ $? -eq 2 ] && grep -q "^walls\[1\]: its footprint" "$tmp/strip.err" && ok "zk wall --job refuses it too" ||
     no "zk wall --job on the strip job: $(head -2 "$tmp/strip.err")"
+# walls laid through each other are refused, naming both and the row;
+# walls that touch (one's pairs ending where the next one's begin, its even
+# rows too) and a corner's interleaved rows (jobs/corner.json) are not
+job '{"start": [-2.0, 2.0], "pairs": 6, "rows": 3}, {"start": [-0.5, 1.0], "direction_deg": 90, "face": "left", "pairs": 3, "rows": 2}' \
+    '{}, {"centre_x": -0.7}' '' crossing
+out=$("$ZK" job check "$tmp/crossing.json" 2>/dev/null)
+[ $? -eq 2 ] && echo "$out" | grep -qx "walls\[0\] and walls\[1\]: their pairs of row 1 overlap (the walls would be laid through each other); move one: walls may touch, as at a corner, not cross" &&
+    ok "walls laid through each other are refused, naming both and the row" || no "crossing walls: $out"
+job '{"start": [-2.0, 2.0], "pairs": 2, "rows": 4}, {"start": [-1.0, 2.0], "pairs": 2, "rows": 4}' '{}, {"centre_x": -0.7}' '' touching
+out=$("$ZK" job check "$tmp/touching.json" 2>/dev/null)
+[ $? -eq 0 ] && ! echo "$out" | grep -q "overlap" && "$ZK" job check jobs/corner.json > /dev/null 2>&1 &&
+    ok "walls that touch, and a corner's interleaved rows, are not refused" || no "touching walls: $out"
 # refusals before the reach check are said as what they are, never as reach
 # (the issue: "NOT reachable", "1 poses or groups out of reach"): a wall
 # into the strip, a pallet base 0 with --obstacles, a settings refusal
@@ -105,6 +117,7 @@ summary "a wall into the strip" "1 wall crosses the track's strip" strip1 80 sam
 job '{"start": [-2, 0.6499], "rows": 2}, {"start": [2, -0.6499], "direction_deg": 180, "rows": 2}' '{}, {"centre_x": -0.7}' '' strip2
 summary "two walls into the strip" "2 walls cross the track's strip" strip2 32 same
 summary "pallet base 0 with --obstacles on a job without them" "1 job value refused" base0n 80 same --obstacles
+summary "walls laid through each other" "1 pair of walls laid through each other" crossing 24 same
 python3 - "$tmp/accel.json" <<'PY' || no "writing the accel job"
 import json, sys
 j = json.load(open("jobs/section8.json"))
@@ -474,6 +487,13 @@ for q, c in zip(p, (-0.125, 1.0)):   # the face over both rows (even rows shifte
 PY
 grep -q '^set label "skip"' "$tmp/draw_door_window/draw.gp" && [ "$(grep -c '^set label "skip"' "$tmp/draw_door_window/draw.gp")" -eq 27 ] &&
     ok "zk job draw: door_window's 27 skipped pairs marked in its elevation" || no "door_window's skipped pairs"
+# the elevation as the robot sees it: u to the right from a right face, to
+# the left from a left face (house.json: walls[0] right, walls[1..3] left),
+# the x range itself in that order (gnuplot ignores `reverse` on a range)
+order=$(awk '/^# ---- wall_/ { w = $3 } /^set xrange/ && w { s = $3; gsub(/[\[\];]/, "", s); split(s, r, ":"); print w, (r[1] + 0 < r[2] + 0 ? "up" : "down") }' \
+    "$tmp/draw_house/draw.gp" | tr '\n' ' ')
+[ "$order" = "wall_1.png: up wall_2.png: down wall_3.png: down wall_4.png: down " ] &&
+    ok "zk job draw: a left-face wall's elevation runs right to left" || no "elevation directions: $order"
 expect_error "zk job draw without --out" 2 "--out DIR is required" "$ZK" job draw jobs/corner.json
 expect_error "zk job draw: a bad job names the key" 2 "walls[0]: unknown key 'opening'" "$ZK" job draw "$tmp/key.json" --out "$tmp/d_bad"
 touch "$tmp/plainfile"

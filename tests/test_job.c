@@ -162,15 +162,15 @@ static void test_errors(void **st)
          "request.time_limit_s: 3600.0000000000005 outside (0, 3600]"},
         /* a brick or coordinate that would make every derived position or
          * obstacle invalid is blamed on its key, not on a wall's y = -nan */
-        {"{}", P2, ", \"brick\": [1e308, 0.3, 0.25]", "brick[0]: 1e+308 m is beyond 2 m"},
-        {"{}", P2, ", \"brick\": [0.25, 2.0000000000000004, 0.25]", "brick[1]: 2.0000000000000004 m is beyond 2 m"},
-        {"{\"start\": [-2, 1e300]}", P2, "", "walls[0].start[1]: 1e+300 m is beyond 100 m (the cell's size)"},
-        {"{}", "{}, {\"centre_x\": -1e200}", "", "pallets[1].centre_x: -1e+200 m is beyond 100 m (the cell's size)"},
+        {"{}", P2, ", \"brick\": [1e308, 0.3, 0.25]", "brick[0]: 1e+308 m is beyond 2 m: want metres"},
+        {"{}", P2, ", \"brick\": [0.25, 2.0000000000000004, 0.25]", "brick[1]: 2.0000000000000004 m is beyond 2 m: want metres"},
+        {"{\"start\": [-2, 1e300]}", P2, "", "walls[0].start[1]: 1e+300 m is beyond 100 m (the cell's size): want metres"},
+        {"{}", "{}, {\"centre_x\": -1e200}", "", "pallets[1].centre_x: -1e+200 m is beyond 100 m (the cell's size): want metres"},
         {"{}", P2, ", \"nozzle\": {\"position\": [2.2, 0, 0]}", "nozzle.position[2]: 0 must be > 0 (above the floor)"},
         {"{}", P2, ", \"nozzle\": {\"position\": [1e300, 0, 1]}",
-         "nozzle.position[0]: 1e+300 m is beyond 100 m (the cell's size)"},
+         "nozzle.position[0]: 1e+300 m is beyond 100 m (the cell's size): want metres"},
         {"{}", P2, ", \"pallet_helpers\": {\"z\": 100.00000000000001}",
-         "pallet_helpers.z: 100.00000000000001 m is beyond 100 m (the cell's size)"},
+         "pallet_helpers.z: 100.00000000000001 m is beyond 100 m (the cell's size): want metres"},
         {"{}", P2, ", \"baseline\": {\"follow_from_row\": 0}", "baseline.follow_from_row: 0 must be within [1, 101]"},
         {"{}", P2, ", \"baseline\": {\"track\": \"0\"}", "baseline.track: want a finite number"},
         {"{}", P2, ", \"baseline\": {\"follow_offset\": -0.7}", "baseline.follow_offset: -0.7 must be >= 0"},
@@ -804,6 +804,8 @@ static void test_check_kinds(void **st)
          "1 job value refused", 1, 0, 0},
         {"{\"rows\": 1}", P2, ", \"request\": {\"extaxis_bounds\": [-100, 100]}", "1 job value refused", 1, 0, 0},
         {"{\"start\": [-2.0, 3.6], \"rows\": 1, \"pairs\": 2}", P2, "", "6 poses or groups out of reach", 0, 0, 6},
+        {"{\"start\": [-2.0, 2.0], \"pairs\": 6, \"rows\": 1}, {\"start\": [-0.5, 1.0], \"direction_deg\": 90, "
+         "\"face\": \"left\", \"pairs\": 3, \"rows\": 1}", P2, "", "1 pair of walls laid through each other", 0, 0, 0},
         {"{\"rows\": 1}", P2, "", "", 0, 0, 0},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
@@ -813,7 +815,7 @@ static void test_check_kinds(void **st)
         int n = zk_job_check_sum(&j, &M, NULL, &s);
         zk_job_check_what(&s, what, sizeof what);
         if (s.values != cases[i].values || s.strip != cases[i].strip || s.reach != cases[i].reach ||
-            s.other || s.overflow || n != s.values + s.strip + s.reach || strcmp(what, cases[i].what))
+            s.other || s.overflow || n != s.values + s.strip + s.cross + s.reach || strcmp(what, cases[i].what))
             fail_msg("case %zu: %d values, %d strip, %d reach, %d other: '%s'", i, s.values, s.strip, s.reach,
                      s.other, what);
         zk_job_free(&j);

@@ -141,14 +141,27 @@ int zk_job_model_resolve(zk_job_t *j, const char *dir, char *msg, size_t cap);
  * (zk_job_check_layout) for `zk wall --obstacles` too. 0, or -1 with msg. */
 int zk_job_obstacle_values(const zk_job_t *j, char *msg, size_t cap);
 
+/* What zk_job_check_sum found, by kind, so a tool says what failed (a wall
+ * across the strip is no pose out of reach). Settings, obstacle values and
+ * the layout are checked first: any of them and no pose is checked. */
+typedef struct zk_job_check_sum_t {
+    int values;   /* job values refused: request settings, obstacle values */
+    int strip;    /* walls across the track's strip */
+    int cross;    /* pairs of walls laid through each other */
+    int other;    /* could not check: the model's frame, out of memory */
+    int overflow; /* 1: more obstacle boxes in a cycle than a request holds */
+    int reach;    /* poses or groups out of reach (11.3) */
+} zk_job_check_sum_t;
+
 /* SPEC 11.4 (tools/jobs/job_strip.c): what needs the model's track: a wall
  * whose footprint (its centre line over the pairs' extent, D deep) crosses
  * the track's strip (the carriage's path from the track's min to max, 0.5 m
- * either side of the axis), and with j->obstacles the obstacle values. One
- * line per failure on out (NULL: silent) naming the wall or the key;
- * returns their number, of which *n_strip (may be NULL) are walls across
- * the strip. zk_job_check calls it first. */
-int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out, int *n_strip);
+ * either side of the axis), walls laid through each other (a row's pairs
+ * overlapping), and with j->obstacles the obstacle values. One line per
+ * failure on out (NULL: silent) naming the wall or the key; returns their
+ * number, added by kind into *sum (may be NULL: values, strip, cross).
+ * zk_job_check calls it first. */
+int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_check_sum_t *sum);
 #define ZK_JOB_STRIP_HALF 0.5  /* the track's strip: 0.5 m either side of the axis */
 
 /* The shipped section-8 job (jobs/section8.json, embedded at build time). */
@@ -251,17 +264,6 @@ int zk_job_baseline(const zk_job_t *j, int cycle, const zk_interval_t *box,
  * one failure, said once; the poses are then checked without the boxes).
  * Returns the number of failures (0: all reachable). */
 int zk_job_check(const zk_job_t *j, const zk_model_t *m, FILE *out);
-
-/* What zk_job_check_sum found, by kind, so a tool says what failed (a wall
- * across the strip is no pose out of reach). Settings, obstacle values and
- * the strip are checked first: any of them and no pose is checked. */
-typedef struct zk_job_check_sum_t {
-    int values;   /* job values refused: request settings, obstacle values */
-    int strip;    /* walls across the track's strip */
-    int other;    /* could not check: the model's frame, out of memory */
-    int overflow; /* 1: more obstacle boxes in a cycle than a request holds */
-    int reach;    /* poses or groups out of reach (11.3) */
-} zk_job_check_sum_t;
 
 /* zk_job_check, its failures by kind into *sum (may be NULL). */
 int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_check_sum_t *sum);

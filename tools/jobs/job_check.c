@@ -161,6 +161,8 @@ void zk_job_check_what(const zk_job_check_sum_t *s, char *buf, size_t cap)
     buf[0] = 0;
     zk__what(buf, cap, &at, s->values, "job value refused", "job values refused");
     zk__what(buf, cap, &at, s->strip, "wall crosses the track's strip", "walls cross the track's strip");
+    zk__what(buf, cap, &at, s->cross, "pair of walls laid through each other",
+             "pairs of walls laid through each other");
     zk__what(buf, cap, &at, s->reach, "pose or group out of reach", "poses or groups out of reach");
     if (s->overflow && at < cap)
         at += (size_t)snprintf(buf + at, cap - at, "%smore obstacles in a cycle than a request holds", at ? "; " : "");
@@ -180,9 +182,9 @@ int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_c
         if (out) fprintf(out, "request.%s\n", msg);
         return sum->values = 1;
     }
-    /* SPEC 11.4: the track's strip, the obstacle values; then no pose */
-    int layout = zk_job_check_layout(j, m, out, &sum->strip);
-    sum->values = layout - sum->strip;
+    /* SPEC 11.4: the track's strip, walls through each other, the obstacle
+     * values; then no pose */
+    int layout = zk_job_check_layout(j, m, out, sum);
     if (layout) return layout;
     zk_request_t *r = malloc(sizeof *r);
     zk__set_t set = {0};
@@ -257,7 +259,7 @@ int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_c
     free(set.v);
     free(set.slot);
     free(r);
-    return sum->values + sum->strip + sum->other + sum->overflow + sum->reach;
+    return sum->values + sum->strip + sum->cross + sum->other + sum->overflow + sum->reach;
 }
 
 /* The cycles' box counts against a request's maximum: the worst cycle's
