@@ -3,6 +3,7 @@
  * 4), the model file with its provenance lines and hash, report and plots. */
 #include "calib/calib.h"
 #include "common/cli.h"
+#include "common/gnuplot.h"
 #include "zk/commands.h"
 #include "common/fmt.h"
 #include "common/json_io.h"
@@ -83,24 +84,10 @@ static void zk__progress(void *ctx, int stage, int iter, double rms, double lamb
  * calibration runs: a path is checked as it is, a name on PATH. */
 static const char *zk__gnuplot(zk_cli_t *c)
 {
-    const char *g = getenv("ZK_GNUPLOT");
-    if (!g || !*g) g = "gnuplot";
-    if (strchr(g, '/')) {
-        if (access(g, X_OK) == 0) return g;
-        zk_cli_die(c, "--plots: %s (ZK_GNUPLOT) is not an executable", g);
-    }
-    const char *path = getenv("PATH");
-    char buf[4096];
-    for (const char *p = path ? path : "/usr/bin:/bin"; *p;) {
-        size_t n = strcspn(p, ":");
-        if (n > 0 && n + strlen(g) + 2 < sizeof buf) {
-            snprintf(buf, sizeof buf, "%.*s/%s", (int)n, p, g);
-            if (access(buf, X_OK) == 0) return g;
-        }
-        p += n;
-        if (*p == ':') p++;
-    }
-    zk_cli_die(c, "--plots: %s is not on PATH (Debian: apt-get install gnuplot-nox)", g);
+    const char *g = zk_gnuplot_find(), *name = zk_gnuplot_name();
+    if (g) return g;
+    if (strchr(name, '/')) zk_cli_die(c, "--plots: %s (ZK_GNUPLOT) is not an executable", name);
+    zk_cli_die(c, "--plots: %s is not on PATH (Debian: apt-get install gnuplot-nox)", name);
 }
 
 /* The time of the calibration, UTC (SOURCE_DATE_EPOCH when set: reproducible). */

@@ -39,10 +39,6 @@ int zk_job_reach(const zk_model_t *m, double z, zk_job_reach_t *out, char *msg, 
 int zk_job_draw_write(const zk_job_t *j, const zk_model_t *m, const char *dir, const char *name, char *msg,
                       size_t cap);
 
-/* The gnuplot to run: $ZK_GNUPLOT (a path, checked as it is) else
- * "gnuplot" found on PATH; NULL when there is none. */
-const char *zk_job_gnuplot(void);
-
 /* Runs gnuplot on DIR/draw.gp in DIR (stdout discarded, stderr passed on),
  * stopped after timeout_s seconds; then every picture must exist and be
  * non-empty. 0, or -1 with msg. */

@@ -16,25 +16,6 @@
 #include <time.h>
 #include <unistd.h>
 
-const char *zk_job_gnuplot(void)
-{
-    const char *g = getenv("ZK_GNUPLOT");
-    if (!g || !*g) g = "gnuplot";
-    if (strchr(g, '/')) return access(g, X_OK) == 0 ? g : NULL;
-    const char *path = getenv("PATH");
-    char buf[4096];
-    for (const char *p = path ? path : "/usr/bin:/bin"; *p;) {
-        size_t n = strcspn(p, ":");
-        if (n > 0 && n + strlen(g) + 2 < sizeof buf) {
-            snprintf(buf, sizeof buf, "%.*s/%s", (int)n, p, g);
-            if (access(buf, X_OK) == 0) return g;
-        }
-        p += n;
-        if (*p == ':') p++;
-    }
-    return NULL;
-}
-
 /* Waits for pid at most timeout_s seconds (then kills it): its wait
  * status, or -1 (msg says why). */
 static int zk__wait(pid_t pid, const char *gnuplot, int timeout_s, char *msg, size_t cap)

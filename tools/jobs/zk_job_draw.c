@@ -3,6 +3,7 @@
  * into DIR, then gnuplot run on them (plan.png, wall_1.png ..), before
  * anything is checked or optimized. */
 #include "common/cli.h"
+#include "common/gnuplot.h"
 #include "jobs/job_draw.h"
 
 #include <errno.h>
@@ -71,7 +72,7 @@ int zk_cmd_job_draw(int argc, char **argv)
         zk_job_free(&j);
         zk_cli_die(&c, "%s", msg);
     }
-    const char *gnuplot = zk_job_gnuplot();
+    const char *gnuplot = zk_gnuplot_find();
     int rc = 0;
     const char *env = getenv("ZK_GNUPLOT");
     if (!gnuplot) {
