@@ -95,6 +95,17 @@ job '{"start": [-2.0, 2.0], "pairs": 2, "rows": 4}, {"start": [-1.0, 2.0], "pair
 out=$("$ZK" job check "$tmp/touching.json" 2>/dev/null)
 [ $? -eq 0 ] && ! echo "$out" | grep -q "overlap" && "$ZK" job check jobs/corner.json > /dev/null 2>&1 &&
     ok "walls that touch, and a corner's interleaved rows, are not refused" || no "touching walls: $out"
+# a wall standing on a pallet or on the nozzle's stand: named, summed up as what it is
+job '{"start": [0.0, -1.5], "pairs": 2, "rows": 2}' '{}, {"centre_x": -0.7}' '' onpallet
+out=$("$ZK" job check "$tmp/onpallet.json" 2> "$tmp/onpallet.err")
+[ $? -eq 2 ] && echo "$out" | grep -qx "walls\[0\] and pallets\[0\]: the wall's bottom row stands on the pallet's footprint; move one of them" &&
+    grep -qx "zk job: $tmp/onpallet.json: 1 wall on a pallet or the nozzle's stand" "$tmp/onpallet.err" &&
+    ok "a wall on a pallet is refused, naming both" || no "a wall on a pallet: $out $(cat "$tmp/onpallet.err")"
+job '{"start": [2.2, 1.0], "direction_deg": 90, "face": "right", "pairs": 2, "rows": 2}' '{}, {"centre_x": -0.7}' \
+    ', "nozzle": {"position": [2.2, 1.5, 1.0]}' onnozzle
+out=$("$ZK" job check "$tmp/onnozzle.json" 2>/dev/null)
+[ $? -eq 2 ] && echo "$out" | grep -q "^walls\[0\] and nozzle.position: the wall's bottom row stands on the nozzle's stand" &&
+    ok "a wall on the nozzle's stand is refused" || no "a wall on the nozzle: $out"
 # refusals before the reach check are said as what they are, never as reach
 # (the issue: "NOT reachable", "1 poses or groups out of reach"): a wall
 # into the strip, a pallet base 0 with --obstacles, a settings refusal
@@ -197,16 +208,17 @@ rc=$?
 # feasible baseline path", every such cycle named with its reason (a
 # collision, path points without IK, a request that cannot be prepared):
 # (A) the house without its nozzle key, (B) a wall perpendicular to the
-# track on its right, (C) a wall at 180 deg behind it; each with obstacles
-# (the job's default) and without
+# track on its right, the pallets moved off its footprint, (C) a wall at 180
+# deg behind the pallets (6 rows); each with obstacles (the job's default)
+# and without
 python3 - "$tmp" <<'PY' || no "writing the jobs A, B, C"
 import json, sys
 h = json.load(open("jobs/house.json"))
 del h["nozzle"]
 P = [{}, {"centre_x": -0.7}]
-jobs = {"A": h, "B": {"format": "zednik-job-1", "pallets": P,
+jobs = {"A": h, "B": {"format": "zednik-job-1", "pallets": [{"centre_x": -0.7}, {"centre_x": -1.9}],
                       "walls": [{"start": [1, -1], "direction_deg": -90, "pairs": 2, "face": "left"}]},
-        "C": {"format": "zednik-job-1", "pallets": P, "walls": [{"start": [2, -2], "direction_deg": 180}]}}
+        "C": {"format": "zednik-job-1", "pallets": P, "walls": [{"start": [2, -2.5], "direction_deg": 180, "rows": 6}]}}
 for k, j in jobs.items():
     json.dump(j, open("%s/feas%s.json" % (sys.argv[1], k), "w"))
     j.setdefault("request", {})["obstacles"] = False
@@ -224,7 +236,7 @@ for f in feasA feasB feasC feasA0 feasB0 feasC0; do
         no "$f (exit $rc): the check's $nc against the study's $ns: $(tail -1 "$tmp/$f.out")"
 done
 # their reasons: B has all three (cycles 2, 4, 6, 8: the start has no IK)
-grep -q "^$tmp/feasB.json: 20 of 20 baseline cycles without a feasible path: 11 collide (clearance at or below request.clearance_margin 0 m, SPEC 10.3), 5 with path points without an admissible IK solution, 4 whose request cannot be prepared$" "$tmp/feasB.out" &&
+grep -q "^$tmp/feasB.json: 20 of 20 baseline cycles without a feasible path: 1 collides (clearance at or below request.clearance_margin 0 m, SPEC 10.3), 15 with path points without an admissible IK solution, 4 whose request cannot be prepared$" "$tmp/feasB.out" &&
     [ "$(grep -c '^cycle [2468] (walls\[0\] row [1-4] pair 1): baseline request cannot be prepared: poses\[0\]: start pose: no admissible IK solution at start_extaxis .*(poses\[0\]: the start, cycle [1357].s walls\[0\] row [1-4] pair 0 depart, at t = ' "$tmp/feasB.out")" -eq 4 ] &&
     grep -q '^cycle 1[0-6] (walls\[0\] row [5-8] pair [01]): baseline path: [0-9]* path points\? without an admissible IK solution at the baseline track values: the ' "$tmp/feasB.out" &&
     ok "B: collisions, points without IK and unprepared requests, each named" || no "B's reasons: $(grep -v '^cycle' "$tmp/feasB.out")"
@@ -235,8 +247,8 @@ rc=$?
 "$ZKN" wall --job "$tmp/feasC.json" > /dev/null 2> "$tmp/feasC.werr"
 rcw=$?
 [ "$rc" -eq 0 ] && [ ! -s "$tmp/feasC2.err" ] && cmp -s "$tmp/feasC.out" "$tmp/feasC2.out" && [ "$rcw" -eq 2 ] &&
-    [ "$(grep -c '^cycle .*: baseline ' "$tmp/feasC.werr")" -eq 69 ] &&
-    tail -1 "$tmp/feasC.werr" | grep -q "^zk wall: $tmp/feasC.json: 69 of 80 baseline cycles without a feasible path (listed above; see zk job check; --allow-infeasible-baseline runs it)$" &&
+    [ "$(grep -c '^cycle .*: baseline ' "$tmp/feasC.werr")" -eq 37 ] &&
+    tail -1 "$tmp/feasC.werr" | grep -q "^zk wall: $tmp/feasC.json: 37 of 48 baseline cycles without a feasible path (listed above; see zk job check; --allow-infeasible-baseline runs it)$" &&
     ok "C: --allow-infeasible-baseline accepts it (exit 0); zk wall --job refuses it first (exit 2)" ||
     no "C accepted / refused (exit $rc, $rcw): $(tail -1 "$tmp/feasC.werr")"
 # a row with nothing feasible: its changes are "-" (0 / 0), never -nan%, in

@@ -678,8 +678,8 @@ static void test_any_direction(void **st)
         int face;
     } cases[] = {
         {"{\"start\": [2.0, 2.0], \"direction_deg\": 180, \"pairs\": 8, \"rows\": 2}", {0, 1, 0}, -1},
-        {"{\"start\": [-2.0, -2.0], \"direction_deg\": 0, \"pairs\": 8, \"rows\": 2}", {0, -1, 0}, -1},
-        {"{\"start\": [2.3, 1.0], \"direction_deg\": -90, \"face\": \"right\", \"pairs\": 4, \"rows\": 2}", {1, 0, 0}, 1},
+        {"{\"start\": [-2.0, -2.5], \"direction_deg\": 0, \"pairs\": 8, \"rows\": 2}", {0, -1, 0}, -1},
+        {"{\"start\": [2.45, 1.0], \"direction_deg\": -90, \"face\": \"right\", \"pairs\": 4, \"rows\": 2}", {1, 0, 0}, 1},
         {"{\"start\": [-2.3, -1.0], \"direction_deg\": 90, \"face\": \"right\", \"pairs\": 4, \"rows\": 2}", {-1, 0, 0}, 1},
         {"{\"start\": [-2.3, 1.0], \"direction_deg\": -90, \"face\": \"left\", \"pairs\": 4, \"rows\": 2}", {-1, 0, 0}, -1},
     };
@@ -806,6 +806,7 @@ static void test_check_kinds(void **st)
         {"{\"start\": [-2.0, 3.6], \"rows\": 1, \"pairs\": 2}", P2, "", "6 poses or groups out of reach", 0, 0, 6},
         {"{\"start\": [-2.0, 2.0], \"pairs\": 6, \"rows\": 1}, {\"start\": [-0.5, 1.0], \"direction_deg\": 90, "
          "\"face\": \"left\", \"pairs\": 3, \"rows\": 1}", P2, "", "1 pair of walls laid through each other", 0, 0, 0},
+        {"{\"start\": [0.0, -1.5], \"pairs\": 2, \"rows\": 1}", P2, "", "1 wall on a pallet or the nozzle's stand", 0, 0, 0},
         {"{\"rows\": 1}", P2, "", "", 0, 0, 0},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
@@ -815,23 +816,24 @@ static void test_check_kinds(void **st)
         int n = zk_job_check_sum(&j, &M, NULL, &s);
         zk_job_check_what(&s, what, sizeof what);
         if (s.values != cases[i].values || s.strip != cases[i].strip || s.reach != cases[i].reach ||
-            s.other || s.overflow || n != s.values + s.strip + s.cross + s.reach || strcmp(what, cases[i].what))
+            s.other || s.overflow || n != s.values + s.strip + s.cross + s.stand + s.reach || strcmp(what, cases[i].what))
             fail_msg("case %zu: %d values, %d strip, %d reach, %d other: '%s'", i, s.values, s.strip, s.reach,
                      s.other, what);
         zk_job_free(&j);
     }
-    assert_int_equal(parse("{\"start\": [1, -1], \"direction_deg\": -90, \"pairs\": 2, \"face\": \"left\"}", P2, "",
-                           &j, msg, sizeof msg), 0);
+    /* (the pallets off the wall's footprint: on it, the layout is refused) */
+    assert_int_equal(parse("{\"start\": [1, -1], \"direction_deg\": -90, \"pairs\": 2, \"face\": \"left\"}",
+                           "{\"centre_x\": -0.7}, {\"centre_x\": -1.9}", "", &j, msg, sizeof msg), 0);
     zk_job_base_sum_t b;
     assert_int_equal(zk_job_check(&j, &M, NULL), 0); /* every pose is in reach ... */
     assert_int_equal(zk_job_check_baseline(&j, &M, NULL, &b), 20); /* ... but no baseline cycle is feasible */
-    assert_int_equal(b.collide, 11);
-    assert_int_equal(b.no_ik, 5);
+    assert_int_equal(b.collide, 1);
+    assert_int_equal(b.no_ik, 15);
     assert_int_equal(b.unprepared, 4);
-    assert_true(fabs(b.least + 0.12) < 1e-9);
+    assert_true(fabs(b.least + 0.051) < 5e-5);
     zk_job_baseline_what(&j, &b, what, sizeof what);
-    assert_string_equal(what, "20 of 20 baseline cycles without a feasible path: 11 collide (clearance at or below "
-                              "request.clearance_margin 0 m, SPEC 10.3), 5 with path points without an admissible IK "
+    assert_string_equal(what, "20 of 20 baseline cycles without a feasible path: 1 collides (clearance at or below "
+                              "request.clearance_margin 0 m, SPEC 10.3), 15 with path points without an admissible IK "
                               "solution, 4 whose request cannot be prepared");
     zk_job_free(&j); /* (without obstacles: 16 without IK, 4 not prepared; check_job.sh, natively) */
     /* a feasible chain, without obstacles: said so */

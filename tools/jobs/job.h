@@ -148,6 +148,7 @@ typedef struct zk_job_check_sum_t {
     int values;   /* job values refused: request settings, obstacle values */
     int strip;    /* walls across the track's strip */
     int cross;    /* pairs of walls laid through each other */
+    int stand;    /* walls standing on a pallet or the nozzle's stand */
     int other;    /* could not check: the model's frame, out of memory */
     int overflow; /* 1: more obstacle boxes in a cycle than a request holds */
     int reach;    /* poses or groups out of reach (11.3) */
@@ -157,7 +158,8 @@ typedef struct zk_job_check_sum_t {
  * whose footprint (its centre line over the pairs' extent, D deep) crosses
  * the track's strip (the carriage's path from the track's min to max, 0.5 m
  * either side of the axis), walls laid through each other (a row's pairs
- * overlapping), and with j->obstacles the obstacle values. One line per
+ * overlapping), a wall standing on a pallet or the nozzle's stand, and with
+ * j->obstacles the obstacle values. One line per
  * failure on out (NULL: silent) naming the wall or the key; returns their
  * number, added by kind into *sum (may be NULL: values, strip, cross).
  * zk_job_check calls it first. */

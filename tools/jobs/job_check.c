@@ -163,6 +163,8 @@ void zk_job_check_what(const zk_job_check_sum_t *s, char *buf, size_t cap)
     zk__what(buf, cap, &at, s->strip, "wall crosses the track's strip", "walls cross the track's strip");
     zk__what(buf, cap, &at, s->cross, "pair of walls laid through each other",
              "pairs of walls laid through each other");
+    zk__what(buf, cap, &at, s->stand, "wall on a pallet or the nozzle's stand",
+             "walls on pallets or the nozzle's stand");
     zk__what(buf, cap, &at, s->reach, "pose or group out of reach", "poses or groups out of reach");
     if (s->overflow && at < cap)
         at += (size_t)snprintf(buf + at, cap - at, "%smore obstacles in a cycle than a request holds", at ? "; " : "");
@@ -259,7 +261,7 @@ int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_c
     free(set.v);
     free(set.slot);
     free(r);
-    return sum->values + sum->strip + sum->cross + sum->other + sum->overflow + sum->reach;
+    return sum->values + sum->strip + sum->cross + sum->stand + sum->other + sum->overflow + sum->reach;
 }
 
 /* The cycles' box counts against a request's maximum: the worst cycle's

@@ -82,6 +82,36 @@ static int zk__walls_cross(const zk_job_t *j, FILE *out)
     return fails;
 }
 
+/* A wall standing on a pallet or on the nozzle's stand: its bottom row's
+ * pairs overlapping (by more than 1 mm) the pallet's footprint (its base:
+ * 4 L wide, its depth rows deep, on its side) or the stand's 0.1 m square.
+ * One line per wall and thing. */
+static int zk__walls_stand(const zk_job_t *j, FILE *out)
+{
+    int fails = 0;
+    double L = j->brick[0], D = j->brick[1];
+    for (int w = 0; w < j->n_walls; w++) {
+        zk__rect_t row1 = zk__row_rect(j, &j->walls[w], 1);
+        for (int p = 0; p <= j->n_pallets; p++) {
+            zk__rect_t b = {{j->nozzle[0], j->nozzle[1]}, {1, 0}, 0.05, 0.05}; /* p == n_pallets: the stand */
+            if (p < j->n_pallets) {
+                const zk_job_pallet_t *pl = &j->pallets[p];
+                b = (zk__rect_t){{pl->centre_x, pl->near_edge_y + pl->side * D * pl->depth_rows / 2}, {1, 0},
+                                 2 * L, D * pl->depth_rows / 2};
+            }
+            if (!zk__overlap(&row1, &b, ZK_JOB_MIN_SIZE)) continue;
+            if (out && p < j->n_pallets)
+                fprintf(out, "walls[%d] and pallets[%d]: the wall's bottom row stands on the pallet's footprint; move "
+                             "one of them\n", w, p);
+            else if (out)
+                fprintf(out, "walls[%d] and nozzle.position: the wall's bottom row stands on the nozzle's stand (0.1 m "
+                             "square); move one of them\n", w);
+            fails++;
+        }
+    }
+    return fails;
+}
+
 int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_check_sum_t *sum)
 {
     zk_job_check_sum_t none = {0};
@@ -120,7 +150,8 @@ int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_jo
         fails++;
         sum->strip++;
     }
-    int cross = zk__walls_cross(j, out);
+    int cross = zk__walls_cross(j, out), stand = zk__walls_stand(j, out);
     sum->cross += cross;
-    return fails + cross;
+    sum->stand += stand;
+    return fails + cross + stand;
 }

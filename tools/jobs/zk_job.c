@@ -28,7 +28,7 @@ static int zk__baseline(const zk_job_t *j, const zk_model_t *m, const char *path
  * (reach only when the poses were checked), what failed on stderr. */
 static void zk__summary(const zk_job_t *j, const zk_job_check_sum_t *s, const char *path)
 {
-    int early = s->values || s->strip || s->cross || s->other; /* refused before the poses */
+    int early = s->values || s->strip || s->cross || s->stand || s->other; /* refused before the poses */
     printf("%s: %d cycles (%d pairs skipped at openings), %s\n", path, j->n_cycles, j->n_skipped,
            early ? "refused before the reach check (above)" : s->reach ? "NOT reachable" : "every pose reachable");
     char what[400];
