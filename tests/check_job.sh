@@ -95,6 +95,13 @@ job '{"start": [-2.0, 2.0], "pairs": 2, "rows": 4}, {"start": [-1.0, 2.0], "pair
 out=$("$ZK" job check "$tmp/touching.json" 2>/dev/null)
 [ $? -eq 0 ] && ! echo "$out" | grep -q "overlap" && "$ZK" job check jobs/corner.json > /dev/null 2>&1 &&
     ok "walls that touch, and a corner's interleaved rows, are not refused" || no "touching walls: $out"
+# an explicit face away from the track axis fails as reach: the check adds a
+# hint naming the key (once, after the poses; the default face gets none)
+job '{"face": "left"}' '{}, {"centre_x": -0.7}' '' faceaway
+out=$("$ZK" job check "$tmp/faceaway.json" 2>/dev/null)
+[ $? -eq 2 ] && [ "$(echo "$out" | grep -c '^walls\[0\].face: "left" is the face away from the track axis, so the robot would reach over the wall; its poses above may want "right"')" -eq 1 ] &&
+    ! "$ZK" job check jobs/corner.json 2>&1 | grep -q 'face away' &&
+    ok "an explicit face away from the track gets a hint naming walls[0].face" || no "the face hint: $(echo "$out" | tail -2)"
 # a wall standing on a pallet or on the nozzle's stand: named, summed up as what it is
 job '{"start": [0.0, -1.5], "pairs": 2, "rows": 2}' '{}, {"centre_x": -0.7}' '' onpallet
 out=$("$ZK" job check "$tmp/onpallet.json" 2> "$tmp/onpallet.err")

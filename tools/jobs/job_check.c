@@ -171,6 +171,25 @@ void zk_job_check_what(const zk_job_check_sum_t *s, char *buf, size_t cap)
     if (s->other && at < cap) snprintf(buf + at, cap - at, "%sthe job could not be checked", at ? "; " : "");
 }
 
+/* A hint, not a failure: walls with poses out of reach that the robot works
+ * from the face away from the track axis (the side without the axis point
+ * straight across from the midpoint; never for a wall near perpendicular,
+ * where no face is toward the axis): an explicit `face` on the wrong side
+ * fails as reach alone. */
+static void zk__face_hints(const zk_job_t *j, const unsigned char *bad_wall, FILE *out)
+{
+    for (int w = 0; out && w < j->n_walls; w++) {
+        const zk_job_wall_t *wl = &j->walls[w];
+        double my = wl->start[1] + j->brick[0] * wl->pairs * wl->u[1];
+        if (!bad_wall[w] || fabs(wl->u[1]) > cos(10 * (M_PI / 180)) || my == 0) continue;
+        int toward = -wl->u[0] * my > 0 ? -1 : 1; /* as the reader's default */
+        if (wl->face != toward)
+            fprintf(out, "walls[%d].face: \"%s\" is the face away from the track axis, so the robot would reach "
+                         "over the wall; its poses above may want \"%s\" (or no face: the one toward the axis)\n",
+                    w, wl->face > 0 ? "right" : "left", wl->face > 0 ? "left" : "right");
+    }
+}
+
 int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_check_sum_t *sum)
 {
     zk_job_check_sum_t none;
@@ -202,6 +221,7 @@ int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_c
     int with_obstacles = j->obstacles && !zk_job_obstacle_overflow(j, out);
     sum->overflow = j->obstacles && !with_obstacles;
     char name[160], why[400];
+    unsigned char bad_wall[ZK_JOB_MAX_WALLS] = {0};
     zk_job_frame_t jf;
     if (zk_job_frame(m, &jf, msg, sizeof msg)) {
         if (out) fprintf(out, "%s\n", msg);
@@ -247,7 +267,10 @@ int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_c
                 bad_here = 1;
             }
         }
-        if (bad_here) continue;
+        if (bad_here) {
+            bad_wall[c->wall] = 1;
+            continue;
+        }
         /* every pose in reach: can each group stand somewhere? */
         zk_interval_t box[ZK_MAX_GROUPS];
         zk_status st = zk_request_validate(r, m, msg, sizeof msg);
@@ -258,6 +281,7 @@ int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_c
             sum->reach++;
         }
     }
+    zk__face_hints(j, bad_wall, out);
     free(set.v);
     free(set.slot);
     free(r);
