@@ -908,20 +908,23 @@ static void zk__check_cycles(zk_cli_t *c, zk__study_t *s, const zk__wall_opt_t *
 /* The job check (SPEC 11.3: reach; 11.4: the layout, the obstacles fit a
  * request; 11.5: every baseline cycle has a feasible path; its lines on
  * stderr), as zk job check refuses: exit 2 naming what failed. */
-static void zk__job_check(zk_cli_t *c, const zk_job_t *J, const char *name, int allow_base)
+static void zk__job_check(zk_cli_t *c, zk__study_t *s, const char *name, int allow_base)
 {
+    const zk_job_t *J = &s->job;
     zk_job_check_sum_t sum;
     char what[400];
     if (zk_job_check_sum(J, &c->model, stderr, &sum)) {
         zk_job_check_what(&sum, what, sizeof what);
+        zk__study_free(s); /* the refusals are the usual exit: nothing left for valgrind to find */
         zk_cli_die(c, "%s: %s (listed above; see zk job check)", name, what);
     }
     zk_job_base_sum_t bs;
-    int n = zk_job_check_baseline(J, &c->model, allow_base ? NULL : stderr, &bs);
+    int n = zk_job_check_baseline(J, &c->model, allow_base ? NULL : stderr, &bs), cycles = J->n_cycles;
+    if (n < 0 || (n && !allow_base)) zk__study_free(s);
     if (n < 0) zk_cli_die(c, "out of memory");
     if (n && !allow_base)
         zk_cli_die(c, "%s: %d of %d baseline cycles without a feasible path (listed above; see zk job check; "
-                      "--allow-infeasible-baseline runs it)", name, n, J->n_cycles);
+                      "--allow-infeasible-baseline runs it)", name, n, cycles);
     if (n) fprintf(stderr, "zk wall: %s: %d of %d baseline cycles without a feasible path "
                    "(--allow-infeasible-baseline)\n", name, n, J->n_cycles);
 }
@@ -1046,7 +1049,7 @@ int zk_cmd_wall(int argc, char **argv)
     int sl[3] = {0, 0, 0};
     zk__check_cycles(&c, s, &o, sl);
     /* SPEC 11.3, 11.4 before anything is optimized */
-    zk__job_check(&c, J, o.job ? o.job : "the section-8 job", o.allow_base);
+    zk__job_check(&c, s, o.job ? o.job : "the section-8 job", o.allow_base);
     zk__study_alloc(&c, s);
     if (o.pareto) {
         if (o.nsweep || o.slice || o.prog_c || o.json || s->write_dir || s->accel > 0)
