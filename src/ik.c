@@ -143,12 +143,11 @@ void zk__ik_target(const zk_model_t *m, const zk_tf_t *tool_w, double q0, zk__ta
         /* tool0's origin, then the wrist centre */
         t->P[i] = (f0 * d[0] + f1 * d[1] + f2 * d[2]) + g->d6 * t->R6[i][2];
         t->wz[i] = f2; /* world z in B: row 2 of R_W^B */
-    }
-    if (gen)
-        for (int i = 0; i < 3; i++) {
+        if (gen) { /* [x6, -y6, -z6] (negation is exact) */
             t->R6[i][1] = -t->R6[i][1];
             t->R6[i][2] = -t->R6[i][2];
         }
+    }
 }
 
 /* Writes the two wrist solutions for one arm configuration: frame 3's axes

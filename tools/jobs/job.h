@@ -141,6 +141,13 @@ int zk_job_model_resolve(zk_job_t *j, const char *dir, char *msg, size_t cap);
  * (zk_job_check_layout) for `zk wall --obstacles` too. 0, or -1 with msg. */
 int zk_job_obstacle_values(const zk_job_t *j, char *msg, size_t cap);
 
+/* SPEC 11.4: the face of wall w toward the track axis (the side of its line
+ * holding the axis point straight across from its midpoint): +1 right of
+ * u, -1 left; 0 when the wall is within 10 deg of perpendicular, 2 when its
+ * midpoint is on the axis (no face is toward it). The reader's default for
+ * `face`, and the check's hint when an explicit face is the other one. */
+int zk_job_face_toward(const zk_job_t *j, const zk_job_wall_t *w);
+
 /* What zk_job_check_sum found, by kind, so a tool says what failed (a wall
  * across the strip is no pose out of reach). Settings, obstacle values and
  * the layout are checked first: any of them and no pose is checked. */

@@ -180,10 +180,8 @@ static void zk__face_hints(const zk_job_t *j, const unsigned char *bad_wall, FIL
 {
     for (int w = 0; out && w < j->n_walls; w++) {
         const zk_job_wall_t *wl = &j->walls[w];
-        double my = wl->start[1] + j->brick[0] * wl->pairs * wl->u[1];
-        if (!bad_wall[w] || fabs(wl->u[1]) > cos(10 * (M_PI / 180)) || my == 0) continue;
-        int toward = -wl->u[0] * my > 0 ? -1 : 1; /* as the reader's default */
-        if (wl->face != toward)
+        int toward = zk_job_face_toward(j, wl); /* the reader's default */
+        if (bad_wall[w] && (toward == 1 || toward == -1) && wl->face != toward)
             fprintf(out, "walls[%d].face: \"%s\" is the face away from the track axis, so the robot would reach "
                          "over the wall; its poses above may want \"%s\" (or no face: the one toward the axis)\n",
                     w, wl->face > 0 ? "right" : "left", wl->face > 0 ? "left" : "right");

@@ -220,6 +220,15 @@ static int zk__openings(zk__jp_t *p, json_t *v, const char *path, const zk_job_t
  * wall's line holding the axis point straight across from the wall's
  * midpoint); required within 10 deg of perpendicular to the track and for a
  * midpoint on the axis, where no face is toward it. */
+int zk_job_face_toward(const zk_job_t *j, const zk_job_wall_t *w)
+{
+    if (fabs(w->u[1]) > cos(10 * (ZK__PI / 180.0))) return 0;
+    double my = w->start[1] + j->brick[0] * w->pairs * w->u[1]; /* the midpoint's y */
+    if (my == 0) return 2;
+    /* the axis point (mx, 0) lies left of u when u x (0, -my) > 0 */
+    return -w->u[0] * my > 0 ? -1 : 1;
+}
+
 static int zk__face(zk__jp_t *p, json_t *v, const char *path, const zk_job_t *j, zk_job_wall_t *w)
 {
     json_t *f = json_object_get(v, "face");
@@ -230,18 +239,17 @@ static int zk__face(zk__jp_t *p, json_t *v, const char *path, const zk_job_t *j,
         w->face = strcmp(t, "left") ? 1 : -1;
         return 0;
     }
-    if (fabs(w->u[1]) > cos(10 * (ZK__PI / 180.0)))
+    int toward = zk_job_face_toward(j, w);
+    if (toward == 0)
         return zk_fail_msg(p->msg, p->cap,
                            "%sface: required: direction_deg %g is within 10 deg of perpendicular to the track, so "
                            "no face is toward its axis; say \"left\" or \"right\" of the laying direction (the face "
                            "the robot works from)", path, w->direction_deg);
-    double my = w->start[1] + j->brick[0] * w->pairs * w->u[1]; /* the midpoint's y */
-    if (my == 0)
+    if (toward == 2)
         return zk_fail_msg(p->msg, p->cap,
                            "%sface: required: the wall's midpoint is on the track axis, so no face is toward it; "
                            "say \"left\" or \"right\" of the laying direction", path);
-    /* the axis point (mx, 0) lies left of u when u x (0, -my) > 0 */
-    w->face = -w->u[0] * my > 0 ? -1 : 1;
+    w->face = toward;
     return 0;
 }
 
