@@ -281,10 +281,51 @@ int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_c
  * poses or groups out of reach"), kinds joined by "; "; "" when nothing. */
 void zk_job_check_what(const zk_job_check_sum_t *s, char *buf, size_t cap);
 
-/* What pose `pi` (1-based, in the request's order) of cycle c is
- * ("walls[0] row 1 pair 0 place", "pallets[1] approach helper"). */
-void zk_job_pose_name(const zk_job_t *j, const zk_job_cycle_t *c, int pi, const zk_pose_t *pose, char *buf,
-                      size_t cap);
+/* What a pose of zk_job_request is, in the job's words (SPEC 11.3: a pose
+ * out of reach is named so), written by the generator that makes the pose
+ * (as zk_job_box_label_t for the boxes). */
+enum {
+    ZK_JOB_POSE_START,          /* poses[0]: q = 0 (cycle 1), else the previous cycle's wall depart */
+    ZK_JOB_POSE_PICK_APPROACH,  /* the pallet's approach helper */
+    ZK_JOB_POSE_PICK,           /* the pair on the pallet */
+    ZK_JOB_POSE_PICK_DEPART,    /* a depart helper of the pallet (its side's, then the right one) */
+    ZK_JOB_POSE_EXTRA,          /* an extra group: the right depart helper of a pallet passed */
+    ZK_JOB_POSE_NOZZLE_BEFORE,  /* the foam pass: before the nozzle (-y) */
+    ZK_JOB_POSE_NOZZLE_BEHIND,  /* behind it (+y) */
+    ZK_JOB_POSE_NOZZLE_DEPART,  /* away from the nozzle, in the wall's orientation */
+    ZK_JOB_POSE_LAY_APPROACH,
+    ZK_JOB_POSE_PLACE,
+    ZK_JOB_POSE_LAY_DEPART
+};
+typedef struct zk_job_pose_label_t {
+    int kind;                   /* ZK_JOB_POSE_* */
+    int wall, row, pair;        /* the lay poses' pair (the start: the previous cycle's; -1 at q = 0); the
+                                 * nozzle depart's wall (row, pair -1); else -1 */
+    int pallet;                 /* pick and extra poses: the pallet's index from 0; else -1 */
+    int layer, depth;           /* the pick pose: layer 1 (bottom) .., depth row 1 (nearest the track) ..; else 0 */
+    int side;                   /* the pick pose and a depart helper: 0 right, 1 left; else -1 */
+} zk_job_pose_label_t;
+
+/* The labels of cycle `cycle`'s request poses, index for index with
+ * zk_job_request's poses (the same generator writes both, poses[0] the
+ * start included): their number, or -1 for a cycle out of range. */
+int zk_job_pose_labels(const zk_job_t *j, int cycle, zk_job_pose_label_t out[ZK_MAX_POSES]);
+
+/* "walls[0] row 1 pair 0 place", "pallets[1] approach helper",
+ * "pallets[0] layer 5 depth row 1 left pair", "nozzle before", "the start
+ * (walls[0] row 1 pair 2 depart)". */
+void zk_job_pose_name(const zk_job_pose_label_t *l, char *buf, size_t cap);
+
+/* SPEC 11.2: the centre along wall w of pair k of row r (laid or skipped):
+ * pairs 2 L apart from L, the even rows shifted. */
+double zk_job_pair_c(const zk_job_t *j, const zk_job_wall_t *w, int r, int k);
+
+/* SPEC 11.1: a wall's direction_deg as its unit direction u (x, y; exact
+ * along the axes) and the turn by it about z_W as a quaternion (w, x, y, z;
+ * the obstacle runs' orientation, the place orientation's half angle). */
+void zk_job_direction(double deg, double u[2], double q[4]);
+/* The turn by angle a (rad) about z_W: (cos a/2, 0, 0, sin a/2). */
+void zk_job_turn_z(double a, double q[4]);
 
 /* SPEC 11.4: does any cycle need more obstacle boxes than a request holds
  * (ZK_MAX_OBSTACLES)? Then one line on out (NULL: silent) naming the

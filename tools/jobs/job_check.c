@@ -10,43 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-void zk_job_pose_name(const zk_job_t *j, const zk_job_cycle_t *c, int pi, const zk_pose_t *pose, char *buf,
-                      size_t cap)
-{
-    static const char *const side[] = {"right", "left"};
-    int pick = c->left_pair ? 4 : 3;
-    int k = pi - 1;
-    if (k < pick) {
-        int p = c->pallet;
-        if (k == 0) snprintf(buf, cap, "pallets[%d] approach helper", p);
-        else if (k == 1)
-            snprintf(buf, cap, "pallets[%d] layer %d depth row %d %s pair", p, c->layer, c->depth,
-                     side[c->left_pair]);
-        else snprintf(buf, cap, "pallets[%d] %s depart helper", p, side[k == 2 ? c->left_pair : 0]);
-        return;
-    }
-    k -= pick;
-    if (k < c->n_extra) {
-        /* the extra group's pallet: the one whose right depart this is */
-        int q = 0;
-        while (q + 1 < j->n_pallets && j->pallets[q].centre_x + j->helper_dx != pose->p[0]) q++;
-        snprintf(buf, cap, "pallets[%d] right depart helper (extra group)", q);
-        return;
-    }
-    k -= c->n_extra;
-    static const char *const foam[] = {"nozzle before", "nozzle behind", "nozzle before", "nozzle behind"};
-    if (k < 4) {
-        snprintf(buf, cap, "%s", foam[k]);
-        return;
-    }
-    if (k == 4) {
-        snprintf(buf, cap, "nozzle depart (walls[%d] orientation)", c->wall);
-        return;
-    }
-    static const char *const lay[] = {"approach", "place", "depart"};
-    snprintf(buf, cap, "walls[%d] row %d pair %d %s", c->wall, c->row, c->pair, lay[(k - 5) % 3]);
-}
-
 typedef struct zk__seen_t {
     zk_pose_t pose;
     int bad;
@@ -219,6 +182,7 @@ int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_c
     int with_obstacles = j->obstacles && !zk_job_obstacle_overflow(j, out);
     sum->overflow = j->obstacles && !with_obstacles;
     char name[160], why[400];
+    zk_job_pose_label_t lab[ZK_MAX_POSES];
     unsigned char bad_wall[ZK_JOB_MAX_WALLS] = {0};
     zk_job_frame_t jf;
     if (zk_job_frame(m, &jf, msg, sizeof msg)) {
@@ -238,7 +202,7 @@ int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_c
             sum->values++;
             continue;
         }
-        int bad_here = 0;
+        int bad_here = 0, n_lab = 0;
         for (int pi = 1; pi < r->n_poses; pi++) {
             const zk_pose_t *p = &r->poses[pi];
             size_t *at = zk__find(&set, p);
@@ -257,7 +221,8 @@ int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_c
             e->pose = *p;
             e->bad = zk__pose_ok(m, p, lo, hi, why, sizeof why);
             if (e->bad) {
-                zk_job_pose_name(j, c, pi, p, name, sizeof name);
+                if (!n_lab) n_lab = zk_job_pose_labels(j, ci, lab); /* what the generator made it */
+                zk_job_pose_name(&lab[pi], name, sizeof name);
                 double jp[3]; /* the job's own coordinates (SPEC 12.3: the track's frame) */
                 zk_job_frame_point_inv(&jf, p->p, jp);
                 if (out) fprintf(out, "cycle %d: %s at (%.4f, %.4f, %.4f): %s\n", ci, name, jp[0], jp[1], jp[2], why);

@@ -12,21 +12,22 @@
 /* Path points named in a cycle's line; the rest are counted. */
 #define ZK__NAMED_MAX 3
 
-/* Where path point k of cycle c's request is: a pose by its name, or a
- * point of a group's entry line toward the group's first pose. */
-static void zk__point_name(const zk_job_t *j, const zk_job_cycle_t *c, const zk_request_t *r,
-                           const zk_response_t *resp, int k, char *buf, size_t cap)
+/* Where path point k of a cycle's request is (lab: its poses' labels): a
+ * pose by its name, or a point of a group's entry line toward the group's
+ * first pose. */
+static void zk__point_name(const zk_job_pose_label_t *lab, const zk_request_t *r, const zk_response_t *resp, int k,
+                           char *buf, size_t cap)
 {
     char name[160];
     int pi = resp->path_pose[k];
     if (pi >= 1) {
-        zk_job_pose_name(j, c, pi, &r->poses[pi], name, sizeof name);
+        zk_job_pose_name(&lab[pi], name, sizeof name);
         snprintf(buf, cap, "the %s", name);
         return;
     }
     int g = resp->path_group[k], first = 1;
     for (int e = 0; e < g; e++) first += r->group_sizes[e];
-    zk_job_pose_name(j, c, first, &r->poses[first], name, sizeof name);
+    zk_job_pose_name(&lab[first], name, sizeof name);
     snprintf(buf, cap, "entry point %d of %d toward the %s", -pi, r->interpolation_points, name);
 }
 
@@ -47,8 +48,8 @@ static int zk__n_no_ik(const zk_workspace_t *ws, const zk_response_t *resp)
 
 /* "N path points without an admissible IK solution at the baseline track
  * values: the NAME (t = T), ..., and M more" (n of them). */
-static void zk__ik_part(FILE *out, const zk_job_t *j, const zk_job_cycle_t *c, const zk_request_t *r,
-                        const zk_workspace_t *ws, const zk_response_t *resp, const double *t, int n)
+static void zk__ik_part(FILE *out, const zk_job_pose_label_t *lab, const zk_request_t *r, const zk_workspace_t *ws,
+                        const zk_response_t *resp, const double *t, int n)
 {
     fprintf(out, "%d path point%s without an admissible IK solution at the baseline track values", n,
             n == 1 ? "" : "s");
@@ -56,7 +57,7 @@ static void zk__ik_part(FILE *out, const zk_job_t *j, const zk_job_cycle_t *c, c
     char at[240];
     for (int k = 1; k < resp->n_path && named < ZK__NAMED_MAX; k++) {
         if (!zk__no_ik(ws, k)) continue;
-        zk__point_name(j, c, r, resp, k, at, sizeof at);
+        zk__point_name(lab, r, resp, k, at, sizeof at);
         fprintf(out, "%s%s (t = %.4f)", named++ ? ", " : ": ", at, t[resp->path_group[k]]);
     }
     if (n > named) fprintf(out, ", and %d more", n - named);
@@ -73,20 +74,22 @@ static int zk__cycle_line(FILE *out, const zk_job_t *j, int k, const zk_request_
     int n_ik = zk__n_no_ik(ws, resp);
     if (!out) return collides;
     fprintf(out, "cycle %d (walls[%d] row %d pair %d): baseline ", k, c->wall, c->row, c->pair);
+    zk_job_pose_label_t lab[ZK_MAX_POSES];
+    zk_job_pose_labels(j, k, lab); /* what each pose is: the generator's own labels */
     if (collides) {
-        zk_job_box_label_t lab[ZK_MAX_OBSTACLES];
+        zk_job_box_label_t boxes[ZK_MAX_OBSTACLES];
         char box[96] = "an obstacle", at[240];
         int ob = resp->clearance_obstacle;
-        if (ob >= 0 && ob < zk_job_obstacle_labels(j, k, lab, ZK_MAX_OBSTACLES))
-            zk_job_box_name(&lab[ob], box, sizeof box);
-        zk__point_name(j, c, r, resp, resp->clearance_point, at, sizeof at);
+        if (ob >= 0 && ob < zk_job_obstacle_labels(j, k, boxes, ZK_MAX_OBSTACLES))
+            zk_job_box_name(&boxes[ob], box, sizeof box);
+        zk__point_name(lab, r, resp, resp->clearance_point, at, sizeof at);
         fprintf(out, "clearance %.4f m (at or below the margin %g m): %s against %s, %s %s", resp->clearance,
                 j->clearance_margin, zk_link_name(resp->clearance_link), box,
                 resp->clearance_joint_move ? "in the joint move to" : "at", at);
     }
     if (n_ik) {
         fprintf(out, "%s", collides ? "; and " : "path: ");
-        zk__ik_part(out, j, c, r, ws, resp, t, n_ik);
+        zk__ik_part(out, lab, r, ws, resp, t, n_ik);
     } else if (!collides) {
         fprintf(out, "path: %d infeasible configurations", resp->infeasible); /* neither: as the library counts */
     }
@@ -104,12 +107,14 @@ static void zk__unprepared_line(FILE *out, const zk_job_t *j, int k, const zk_re
     const zk_job_cycle_t *c = &j->cycles[k - 1];
     char name[160] = "";
     int pi = -1;
-    if (sscanf(msg, "poses[%d]", &pi) == 1 && pi >= 1 && pi < r->n_poses) {
+    zk_job_pose_label_t lab[ZK_MAX_POSES];
+    int n = zk_job_pose_labels(j, k, lab); /* poses[0]: chained from cycle k - 1, as this chain runs */
+    if (sscanf(msg, "poses[%d]", &pi) == 1 && pi >= 1 && pi < r->n_poses && pi < n) {
         char pn[140];
-        zk_job_pose_name(j, c, pi, &r->poses[pi], pn, sizeof pn);
+        zk_job_pose_name(&lab[pi], pn, sizeof pn);
         snprintf(name, sizeof name, " (poses[%d]: the %s)", pi, pn);
-    } else if (pi == 0 && k > 1) {
-        const zk_job_cycle_t *b = &j->cycles[k - 2];
+    } else if (pi == 0 && lab[0].wall >= 0) {
+        const zk_job_pose_label_t *b = &lab[0]; /* the previous cycle's depart */
         snprintf(name, sizeof name, " (poses[0]: the start, cycle %d's walls[%d] row %d pair %d depart, at t = %.4f "
                  "where its baseline path ended)", k - 1, b->wall, b->row, b->pair, prev[0]);
     }

@@ -164,13 +164,6 @@ const zk_job_cycle_t *zk__dr_laid(const zk_job_t *j, int w, int r, int k)
     return NULL;
 }
 
-/* A skipped pair's centre along the wall (SPEC 11.2's rule; a laid pair's
- * is its cycle's c). */
-double zk__dr_skipped_c(const zk_job_t *j, const zk_job_wall_t *w, int r, int k)
-{
-    return j->brick[0] * (1 + 2 * k) + (r % 2 == 0 ? w->even_row_shift : 0.0);
-}
-
 /* The wall's extent along u over every row (laid and skipped pairs). */
 void zk__dr_wall_span(const zk_job_t *j, int w, double *a, double *b)
 {
@@ -181,7 +174,7 @@ void zk__dr_wall_span(const zk_job_t *j, int w, double *a, double *b)
     for (int r = 1; r <= wl->rows && r <= 2; r++)
         for (int k = 0; k < wl->pairs; k += wl->pairs - 1 > 0 ? wl->pairs - 1 : 1) {
             const zk_job_cycle_t *c = zk__dr_laid(j, w, r, k);
-            double cc = c ? c->c : zk__dr_skipped_c(j, wl, r, k);
+            double cc = c ? c->c : zk_job_pair_c(j, wl, r, k);
             *a = fmin(*a, cc - L);
             *b = fmax(*b, cc + L);
         }

@@ -30,7 +30,7 @@ static int zk__walls(zk__draw_t *d)
             for (int k = 0; f < 2 && k < wl->pairs; k++) {
                 const zk_job_cycle_t *c = zk__dr_laid(j, w, 1, k);
                 if ((f == 0) != (c != NULL)) continue;
-                double cc = c ? c->c : zk__dr_skipped_c(j, wl, 1, k);
+                double cc = c ? c->c : zk_job_pair_c(j, wl, 1, k);
                 double p[2] = {c ? c->place[0] : s[0] + cc * u[0], c ? c->place[1] : s[1] + cc * u[1]};
                 zk__dr_rect(d, p, u, L, n, D / 2);
             }

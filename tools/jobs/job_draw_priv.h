@@ -34,9 +34,9 @@ void zk__dr_axis_at(const zk_model_t *m, const zk_job_frame_t *f, double t, doub
 /* The track, its bounds and the reach at nh heights (plan_track.dat,
  * plan_reach_H.dat, plan_reach_H_in.dat). */
 int zk__dr_plan_track(zk__draw_t *d, const zk_job_reach_t *rc, int nh);
-/* Pair k of row r of wall w: its cycle, or NULL (skipped at an opening). */
+/* Pair k of row r of wall w: its cycle, or NULL (skipped at an opening;
+ * its centre: zk_job_pair_c). */
 const zk_job_cycle_t *zk__dr_laid(const zk_job_t *j, int w, int r, int k);
-double zk__dr_skipped_c(const zk_job_t *j, const zk_job_wall_t *w, int r, int k);
 /* The wall's extent along u over its pairs, laid and skipped. */
 void zk__dr_wall_span(const zk_job_t *j, int w, double *a, double *b);
 /* A file of dir exists and is non-empty. */

@@ -27,7 +27,7 @@ static int zk__wall_data(zk__draw_t *d, int w, int count[2], int cyc[2])
             for (int k = 0; k < wl->pairs; k++) {
                 const zk_job_cycle_t *c = zk__dr_laid(j, w, r, k);
                 if ((f == 0) != (c != NULL)) continue;
-                double p[2] = {c ? c->c : zk__dr_skipped_c(j, wl, r, k), (r - 0.5) * H};
+                double p[2] = {c ? c->c : zk_job_pair_c(j, wl, r, k), (r - 0.5) * H};
                 zk__dr_rect(d, p, e, L, g, H / 2);
                 count[f]++;
                 if (c && (!cyc[0] || c->cycle < cyc[0])) cyc[0] = c->cycle;

@@ -2,7 +2,9 @@
  * frame (x along the track, z up, origin at t = 0 on the floor); this file
  * turns them into world coordinates through the model's track: poses and
  * obstacle boxes. For the GP180-120 on its nominal track the frame is W
- * itself, and nothing is computed (the published numbers stay bit for bit). */
+ * itself, and nothing is computed (the published numbers stay bit for bit).
+ * Also the one turn about z_W as a quaternion (zk_job_turn_z) and a wall's
+ * direction as u and that turn (zk_job_direction). */
 #include "jobs/job.h"
 #include "common/fmt.h"
 
@@ -27,10 +29,33 @@ int zk_job_frame(const zk_model_t *m, zk_job_frame_t *f, char *msg, size_t cap)
                                      "(SPEC 12.3)");
     f->c = u[0] / n;
     f->s = u[1] / n;
-    double half = 0.5 * atan2(f->s, f->c);
-    f->qw = cos(half);
-    f->qz = sin(half);
+    double q[4];
+    zk_job_turn_z(atan2(f->s, f->c), q);
+    f->qw = q[0];
+    f->qz = q[3];
     return 0;
+}
+
+void zk_job_turn_z(double a, double q[4])
+{
+    double half = 0.5 * a; /* = a / 2 to the bit (a scaling by 2) */
+    q[0] = cos(half);
+    q[1] = 0;
+    q[2] = 0;
+    q[3] = sin(half);
+}
+
+void zk_job_direction(double deg, double u[2], double q[4])
+{
+    double a = deg * (M_PI / 180.0);
+    u[0] = cos(a);
+    u[1] = sin(a);
+    if (fmod(deg, 90.0) == 0) { /* along an axis exactly (0: as computed, SPEC 8's numbers) */
+        int k = (int)(deg / 90.0);
+        u[0] = k == 0 ? 1.0 : k == 2 ? -1.0 : 0.0;
+        u[1] = k == 1 ? 1.0 : k == -1 ? -1.0 : 0.0;
+    }
+    zk_job_turn_z(a, q);
 }
 
 void zk_job_frame_point(const zk_job_frame_t *f, const double in[3], double out[3])

@@ -64,10 +64,29 @@ static int zk__in_opening(const zk_job_t *j, const zk_job_wall_t *w, double c, i
     return 0;
 }
 
-static double zk__pair_c(const zk_job_t *j, const zk_job_wall_t *w, int r, int k)
+double zk_job_pair_c(const zk_job_t *j, const zk_job_wall_t *w, int r, int k)
 {
     double L = j->brick[0];
     return L + 2 * L * k + (r % 2 == 0 ? w->even_row_shift : 0.0);
+}
+
+/* The extra pallets of pallet p toward the nozzle, in that order: those
+ * on its side of the track (a pallet across the track is not passed). */
+static int zk__extras(const zk_job_t *j, int p, int out[ZK_JOB_MAX_PALLETS])
+{
+    int n = 0;
+    double x0 = j->pallets[p].centre_x;
+    for (int q = 0; q < j->n_pallets; q++) {
+        double x = j->pallets[q].centre_x;
+        if (q == p || j->pallets[q].side != j->pallets[p].side || !(x > x0 && x < j->nozzle[0])) continue;
+        int at = n++;
+        while (at > 0 && j->pallets[out[at - 1]].centre_x > x) {
+            out[at] = out[at - 1];
+            at--;
+        }
+        out[at] = q;
+    }
+    return n;
 }
 
 int zk_job_plan(zk_job_t *j, char *msg, size_t cap)
@@ -92,7 +111,7 @@ int zk_job_plan(zk_job_t *j, char *msg, size_t cap)
             const zk_job_wall_t *wl = &j->walls[w];
             if (r > wl->rows) continue;
             for (int k = 0; k < wl->pairs; k++) {
-                double c = zk__pair_c(j, wl, r, k);
+                double c = zk_job_pair_c(j, wl, r, k);
                 if (zk__in_opening(j, wl, c, r)) {
                     j->n_skipped++;
                     continue;
@@ -130,11 +149,7 @@ int zk_job_plan(zk_job_t *j, char *msg, size_t cap)
         zk__stair(pl->layers, pl->depth_rows, jj / 2, &li, &dj);
         cy->layer = pl->layers - li;
         cy->depth = dj + 1;
-        int ne = 0;
-        for (int q = 0; q < j->n_pallets; q++)
-            if (q != p && j->pallets[q].side == pl->side && j->pallets[q].centre_x > pl->centre_x &&
-                j->pallets[q].centre_x < j->nozzle[0])
-                ne++;
+        int ex[ZK_JOB_MAX_PALLETS], ne = zk__extras(j, p, ex);
         cy->g_pick = 0;
         cy->n_extra = ne;
         cy->g_extra = ne ? 1 : -1;
@@ -145,55 +160,70 @@ int zk_job_plan(zk_job_t *j, char *msg, size_t cap)
     return 0;
 }
 
-/* The extra pallets of pallet p toward the nozzle, in that order: those
- * on its side of the track (a pallet across the track is not passed). */
-static int zk__extras(const zk_job_t *j, int p, int out[ZK_JOB_MAX_PALLETS])
+/* Where a cycle's poses go: the request (its poses in W through the job's
+ * frame f, its groups) and/or their labels (either NULL). One generator
+ * writes both, so a label always belongs to the pose of its index. */
+typedef struct zk__poses_t {
+    zk_request_t *r;
+    const zk_job_frame_t *f;
+    zk_job_pose_label_t *lab;
+    int n;
+} zk__poses_t;
+
+/* The labels of a pallet's pose (side 0 right, 1 left, -1 none), of a
+ * cycle's pair on its wall, of a pose at the nozzle (wall: the
+ * orientation's, or -1). */
+static zk_job_pose_label_t zk__at_pallet(int kind, int p, int side)
 {
-    int n = 0;
-    double x0 = j->pallets[p].centre_x;
-    for (int q = 0; q < j->n_pallets; q++) {
-        double x = j->pallets[q].centre_x;
-        if (q == p || j->pallets[q].side != j->pallets[p].side || !(x > x0 && x < j->nozzle[0])) continue;
-        int at = n++;
-        while (at > 0 && j->pallets[out[at - 1]].centre_x > x) {
-            out[at] = out[at - 1];
-            at--;
-        }
-        out[at] = q;
+    return (zk_job_pose_label_t){kind, -1, -1, -1, p, 0, 0, side};
+}
+
+static zk_job_pose_label_t zk__at_pair(int kind, const zk_job_cycle_t *c)
+{
+    return (zk_job_pose_label_t){kind, c->wall, c->row, c->pair, -1, 0, 0, -1};
+}
+
+static zk_job_pose_label_t zk__at_nozzle(int kind, int wall)
+{
+    return (zk_job_pose_label_t){kind, wall, -1, -1, -1, 0, 0, -1};
+}
+
+/* The label of the next pose (its pose is written by the caller). */
+static void zk__label(zk__poses_t *s, zk_job_pose_label_t l)
+{
+    if (s->lab) s->lab[s->n] = l;
+    s->n++;
+}
+
+/* Appends a pose given in the job's frame (in W: zk_job_frame) and its label. */
+static void zk__pose(zk__poses_t *s, double x, double y, double z, const double q[4], zk_job_pose_label_t l)
+{
+    if (s->r) {
+        zk_pose_t *p = &s->r->poses[s->r->n_poses++];
+        const double in[3] = {x, y, z};
+        zk_job_frame_point(s->f, in, p->p);
+        zk_job_frame_quat(s->f, q, p->q);
     }
-    return n;
+    zk__label(s, l);
 }
 
-/* Appends a pose given in the job's frame f, in W (zk_job_frame). */
-static void zk__pose(zk_request_t *r, const zk_job_frame_t *f, double x, double y, double z, const double q[4])
+static void zk__group(zk__poses_t *s, int size, int lin)
 {
-    zk_pose_t *p = &r->poses[r->n_poses++];
-    const double in[3] = {x, y, z};
-    zk_job_frame_point(f, in, p->p);
-    zk_job_frame_quat(f, q, p->q);
-}
-
-static void zk__group(zk_request_t *r, int size, int lin)
-{
+    zk_request_t *r = s->r;
+    if (!r) return;
     r->group_sizes[r->n_groups++] = size;
     r->lin_interpolation[r->n_lin++] = lin;
 }
 
-int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const double *prev_q7,
-                   int with_obstacles, zk_request_t *r, char *msg, size_t cap)
+/* poses[0], the start: q = 0 (track 0, seed zeros), or chained: the
+ * previous cycle's wall depart, from its last path point prev_q7. */
+static void zk__start(const zk_job_t *j, const zk_model_t *m, const zk_job_cycle_t *c, const double *prev_q7,
+                      zk__poses_t *s)
 {
-    if (cycle < 1 || cycle > j->n_cycles)
-        return zk_fail_msg(msg, cap, "cycle %d: the job has cycles 1 .. %d", cycle, j->n_cycles);
-    const zk_job_cycle_t *c = &j->cycles[cycle - 1];
-    const zk_job_wall_t *w = &j->walls[c->wall];
-    zk_job_frame_t frame;
-    const zk_job_frame_t *f = &frame;
-    if (zk_job_frame(m, &frame, msg, cap)) return -1;
-    zk_request_defaults(r, m);
-    zk_job_settings(j, r); /* the request section's settings, as the settings check sees them */
-    r->has_seed = 1;
-    /* the start: q = 0 for cycle 1, else the previous cycle's wall depart */
-    if (!prev_q7 || cycle == 1) {
+    zk_request_t *r = s->r;
+    if (!prev_q7) {
+        zk__label(s, (zk_job_pose_label_t){ZK_JOB_POSE_START, -1, -1, -1, -1, 0, 0, -1});
+        if (!r) return;
         double q0[ZK_NJ] = {0};
         zk_tf_t t;
         zk_pose_t p;
@@ -202,53 +232,114 @@ int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const doub
         r->poses[r->n_poses++] = p;
         r->start_extaxis = 0;
         memset(r->seed, 0, sizeof r->seed);
-    } else {
-        const zk_job_cycle_t *pc = &j->cycles[cycle - 2];
-        const zk_job_wall_t *pw = &j->walls[pc->wall];
-        zk__pose(r, f, pc->place[0] - j->depart * pw->n[0], pc->place[1] - j->depart * pw->n[1], pc->place[2],
-                 pw->q_place);
-        r->start_extaxis = prev_q7[0];
-        memcpy(r->seed, prev_q7 + 1, sizeof r->seed);
+        return;
     }
-    /* pick: approach, the pair, its side's depart (a left pair: then the
-     * right depart too) */
+    const zk_job_cycle_t *pc = c - 1;
+    const zk_job_wall_t *pw = &j->walls[pc->wall];
+    zk__pose(s, pc->place[0] - j->depart * pw->n[0], pc->place[1] - j->depart * pw->n[1], pc->place[2], pw->q_place,
+             zk__at_pair(ZK_JOB_POSE_START, pc));
+    if (!r) return;
+    r->start_extaxis = prev_q7[0];
+    memcpy(r->seed, prev_q7 + 1, sizeof r->seed);
+}
+
+/* A pallet's helper poses: their y (a "+y" pallet: 11.2 mirrored, y -> -y)
+ * and orientation. */
+static double zk__helper_y(const zk_job_t *j, const zk_job_pallet_t *pl)
+{
+    return pl->side < 0 ? j->helper_y : 0.0 - j->helper_y;
+}
+
+static const double *zk__q_at(const zk_job_pallet_t *pl)
+{
+    return pl->side < 0 ? zk__q_pallet : zk__q_pallet_plus;
+}
+
+/* pick: approach, the pair, its side's depart (a left pair: then the
+ * right depart too) */
+static void zk__pick(const zk_job_t *j, const zk_job_cycle_t *c, zk__poses_t *s)
+{
     const zk_job_pallet_t *pl = &j->pallets[c->pallet];
+    int p = c->pallet, side = c->left_pair;
     double L = j->brick[0], D = j->brick[1], H = j->brick[2];
     double xc = pl->centre_x, sy = pl->side; /* a "+y" pallet: 11.2 mirrored, y -> -y */
-    double px = xc + (c->left_pair ? -L : L);
+    double px = xc + (side ? -L : L);
     double py = pl->near_edge_y + sy * (D / 2) + sy * D * (c->depth - 1);
     double pz = pl->base + H * c->layer + j->flange_above_top;
-    double hy = pl->side < 0 ? j->helper_y : 0.0 - j->helper_y;
-    const double *qp = pl->side < 0 ? zk__q_pallet : zk__q_pallet_plus;
-    zk__pose(r, f, xc, hy, j->helper_z, qp);
-    zk__pose(r, f, px, py, pz, qp);
+    double hy = zk__helper_y(j, pl);
+    const double *qp = zk__q_at(pl);
+    zk__pose(s, xc, hy, j->helper_z, qp, zk__at_pallet(ZK_JOB_POSE_PICK_APPROACH, p, -1));
+    zk__pose(s, px, py, pz, qp, (zk_job_pose_label_t){ZK_JOB_POSE_PICK, -1, -1, -1, p, c->layer, c->depth, side});
     double right_depart = xc + j->helper_dx, left_depart = xc - j->helper_dx;
-    zk__pose(r, f, c->left_pair ? left_depart : right_depart, hy, j->helper_z, qp);
-    if (c->left_pair) zk__pose(r, f, right_depart, hy, j->helper_z, qp);
-    zk__group(r, c->left_pair ? 4 : 3, 0);
-    /* extras: the right depart of every pallet between this one and the
-     * nozzle, toward the nozzle */
+    zk__pose(s, side ? left_depart : right_depart, hy, j->helper_z, qp, zk__at_pallet(ZK_JOB_POSE_PICK_DEPART, p, side));
+    if (side) zk__pose(s, right_depart, hy, j->helper_z, qp, zk__at_pallet(ZK_JOB_POSE_PICK_DEPART, p, 0));
+    zk__group(s, side ? 4 : 3, 0);
+}
+
+/* extras: the right depart of every pallet between this one and the
+ * nozzle, toward the nozzle, one group each */
+static void zk__extra_groups(const zk_job_t *j, const zk_job_cycle_t *c, zk__poses_t *s)
+{
+    const zk_job_pallet_t *pl = &j->pallets[c->pallet];
     int ex[ZK_JOB_MAX_PALLETS];
     int ne = zk__extras(j, c->pallet, ex);
     for (int e = 0; e < ne; e++) {
-        zk__pose(r, f, j->pallets[ex[e]].centre_x + j->helper_dx, hy, j->helper_z, qp);
-        zk__group(r, 1, 1);
+        zk__pose(s, j->pallets[ex[e]].centre_x + j->helper_dx, zk__helper_y(j, pl), j->helper_z, zk__q_at(pl),
+                 zk__at_pallet(ZK_JOB_POSE_EXTRA, ex[e], 0));
+        zk__group(s, 1, 1);
     }
-    /* foam: over the nozzle along y twice, then away */
+}
+
+/* foam: over the nozzle along y twice, then away (in the wall's orientation) */
+static void zk__foam(const zk_job_t *j, const zk_job_cycle_t *c, zk__poses_t *s)
+{
     const double *nz = j->nozzle;
     for (int k = 0; k < 2; k++) {
-        zk__pose(r, f, nz[0], nz[1] - j->pass_half, j->pass_z, zk__q_nozzle);
-        zk__pose(r, f, nz[0], nz[1] + j->pass_half, j->pass_z, zk__q_nozzle);
+        zk__pose(s, nz[0], nz[1] - j->pass_half, j->pass_z, zk__q_nozzle, zk__at_nozzle(ZK_JOB_POSE_NOZZLE_BEFORE, -1));
+        zk__pose(s, nz[0], nz[1] + j->pass_half, j->pass_z, zk__q_nozzle, zk__at_nozzle(ZK_JOB_POSE_NOZZLE_BEHIND, -1));
     }
-    zk__pose(r, f, j->nozzle_depart[0], j->nozzle_depart[1], j->nozzle_depart[2], w->q_place);
-    zk__group(r, 5, 1);
-    /* lay: approach, place, depart */
-    const double *pp = c->place, *u = w->u, *n = w->n;
-    const double *a = j->approach;
-    zk__pose(r, f, pp[0] + a[0] * u[0] - a[1] * n[0], pp[1] + a[0] * u[1] - a[1] * n[1], pp[2] + a[2], w->q_place);
-    zk__pose(r, f, pp[0], pp[1], pp[2], w->q_place);
-    zk__pose(r, f, pp[0] - j->depart * n[0], pp[1] - j->depart * n[1], pp[2], w->q_place);
-    zk__group(r, 3, 1);
+    zk__pose(s, j->nozzle_depart[0], j->nozzle_depart[1], j->nozzle_depart[2], j->walls[c->wall].q_place,
+             zk__at_nozzle(ZK_JOB_POSE_NOZZLE_DEPART, c->wall));
+    zk__group(s, 5, 1);
+}
+
+/* lay: approach, place, depart */
+static void zk__lay(const zk_job_t *j, const zk_job_cycle_t *c, zk__poses_t *s)
+{
+    const zk_job_wall_t *w = &j->walls[c->wall];
+    const double *pp = c->place, *u = w->u, *n = w->n, *a = j->approach;
+    zk__pose(s, pp[0] + a[0] * u[0] - a[1] * n[0], pp[1] + a[0] * u[1] - a[1] * n[1], pp[2] + a[2], w->q_place,
+             zk__at_pair(ZK_JOB_POSE_LAY_APPROACH, c));
+    zk__pose(s, pp[0], pp[1], pp[2], w->q_place, zk__at_pair(ZK_JOB_POSE_PLACE, c));
+    zk__pose(s, pp[0] - j->depart * n[0], pp[1] - j->depart * n[1], pp[2], w->q_place,
+             zk__at_pair(ZK_JOB_POSE_LAY_DEPART, c));
+    zk__group(s, 3, 1);
+}
+
+/* Every pose of cycle c in the request's order (SPEC 11.2): the start,
+ * groups pick, extras, foam, lay. prev_q7 NULL: from q = 0. */
+static void zk__cycle_poses(const zk_job_t *j, const zk_model_t *m, const zk_job_cycle_t *c, const double *prev_q7,
+                            zk__poses_t *s)
+{
+    zk__start(j, m, c, prev_q7, s);
+    zk__pick(j, c, s);
+    zk__extra_groups(j, c, s);
+    zk__foam(j, c, s);
+    zk__lay(j, c, s);
+}
+
+int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const double *prev_q7,
+                   int with_obstacles, zk_request_t *r, char *msg, size_t cap)
+{
+    if (cycle < 1 || cycle > j->n_cycles)
+        return zk_fail_msg(msg, cap, "cycle %d: the job has cycles 1 .. %d", cycle, j->n_cycles);
+    zk_job_frame_t frame;
+    if (zk_job_frame(m, &frame, msg, cap)) return -1;
+    zk_request_defaults(r, m);
+    zk_job_settings(j, r); /* the request section's settings, as the settings check sees them */
+    r->has_seed = 1;
+    zk__poses_t s = {r, &frame, NULL, 0};
+    zk__cycle_poses(j, m, &j->cycles[cycle - 1], cycle == 1 ? NULL : prev_q7, &s);
     if (with_obstacles) {
         int nb = zk_job_obstacles(j, cycle, r->obstacles, ZK_MAX_OBSTACLES);
         if (nb > ZK_MAX_OBSTACLES)
@@ -258,6 +349,46 @@ int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const doub
         r->n_obstacles = nb;
     }
     return 0;
+}
+
+int zk_job_pose_labels(const zk_job_t *j, int cycle, zk_job_pose_label_t out[ZK_MAX_POSES])
+{
+    if (cycle < 1 || cycle > j->n_cycles) return -1;
+    /* chained as the study runs it: cycle 1 from q = 0, the others from
+     * the previous cycle's depart (any prev_q7 but NULL: only its labels) */
+    static const double chained[ZK_NJ + 1] = {0};
+    zk__poses_t s = {NULL, NULL, out, 0};
+    zk__cycle_poses(j, NULL, &j->cycles[cycle - 1], cycle == 1 ? NULL : chained, &s);
+    return s.n;
+}
+
+static const char *const zk__side[] = {"right", "left"};
+
+void zk_job_pose_name(const zk_job_pose_label_t *l, char *buf, size_t cap)
+{
+    static const char *const lay[] = {"approach", "place", "depart"};
+    switch (l->kind) {
+    case ZK_JOB_POSE_START:
+        if (l->wall < 0) snprintf(buf, cap, "the start (q = 0)");
+        else snprintf(buf, cap, "the start (walls[%d] row %d pair %d depart)", l->wall, l->row, l->pair);
+        break;
+    case ZK_JOB_POSE_PICK_APPROACH: snprintf(buf, cap, "pallets[%d] approach helper", l->pallet); break;
+    case ZK_JOB_POSE_PICK:
+        snprintf(buf, cap, "pallets[%d] layer %d depth row %d %s pair", l->pallet, l->layer, l->depth,
+                 zk__side[l->side != 0]);
+        break;
+    case ZK_JOB_POSE_PICK_DEPART:
+        snprintf(buf, cap, "pallets[%d] %s depart helper", l->pallet, zk__side[l->side != 0]);
+        break;
+    case ZK_JOB_POSE_EXTRA: snprintf(buf, cap, "pallets[%d] right depart helper (extra group)", l->pallet); break;
+    case ZK_JOB_POSE_NOZZLE_BEFORE: snprintf(buf, cap, "nozzle before"); break;
+    case ZK_JOB_POSE_NOZZLE_BEHIND: snprintf(buf, cap, "nozzle behind"); break;
+    case ZK_JOB_POSE_NOZZLE_DEPART: snprintf(buf, cap, "nozzle depart (walls[%d] orientation)", l->wall); break;
+    default:
+        snprintf(buf, cap, "walls[%d] row %d pair %d %s", l->wall, l->row, l->pair,
+                 lay[l->kind - ZK_JOB_POSE_LAY_APPROACH]);
+        break;
+    }
 }
 
 /* Where the boxes go: the boxes themselves and/or their names (either
@@ -304,8 +435,8 @@ static void zk__run(const zk_job_t *j, int w, int r, double a, double b, int k0,
     double m = (a + b) / 2, zm = ((r - 1) * H + r * H) / 2;
     double c[3] = {wl->start[0] + m * wl->u[0], wl->start[1] + m * wl->u[1], zm};
     double h[3] = {(b - a) / 2, D / 2, H / 2};
-    double half = wl->direction_deg * (3.14159265358979323846 / 360.0);
-    double q[4] = {cos(half), 0, 0, sin(half)};
+    double u[2], q[4];
+    zk_job_direction(wl->direction_deg, u, q);
     zk__box(bx, c, h, q, (zk_job_box_label_t){ZK_JOB_BOX_WALL, w, r, -1, k0, k1});
 }
 
@@ -376,7 +507,7 @@ int zk_job_obstacle_labels(const zk_job_t *j, int cycle, zk_job_box_label_t *out
 
 void zk_job_box_name(const zk_job_box_label_t *l, char *buf, size_t cap)
 {
-    static const char *const side[] = {"right", "left"};
+    const char *const *side = zk__side;
     switch (l->kind) {
     case ZK_JOB_BOX_WALL:
         if (l->pair_lo == l->pair_hi) snprintf(buf, cap, "walls[%d] row %d pair %d", l->index, l->row, l->pair_lo);

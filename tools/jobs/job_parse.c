@@ -10,7 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define ZK__PI 3.14159265358979323846
 #define ZK__SQRT1_2 0.70710678118654752440
 
 void zk_job_defaults(zk_job_t *j)
@@ -222,7 +221,7 @@ static int zk__openings(zk__jp_t *p, json_t *v, const char *path, const zk_job_t
  * midpoint on the axis, where no face is toward it. */
 int zk_job_face_toward(const zk_job_t *j, const zk_job_wall_t *w)
 {
-    if (fabs(w->u[1]) > cos(10 * (ZK__PI / 180.0))) return 0;
+    if (fabs(w->u[1]) > cos(10 * (M_PI / 180.0))) return 0;
     double my = w->start[1] + j->brick[0] * w->pairs * w->u[1]; /* the midpoint's y */
     if (my == 0) return 2;
     /* the axis point (mx, 0) lies left of u when u x (0, -my) > 0 */
@@ -274,16 +273,10 @@ static int zk__wall(zk__jp_t *p, json_t *v, int i, const zk_job_t *j, zk_job_wal
      * and the place orientation (tool0 x = n, z = -z_W): from the right
      * face Rz(a) (0, 1/sqrt2, 1/sqrt2, 0) (y = u; a = 0 gives SPEC 8's
      * numbers exactly), from the left the same turned by 180 deg (y = -u) */
-    double a = w->direction_deg * (ZK__PI / 180.0);
-    w->u[0] = cos(a);
-    w->u[1] = sin(a);
-    if (fmod(w->direction_deg, 90.0) == 0) { /* along an axis exactly (0: as computed, SPEC 8's numbers) */
-        int q = (int)(w->direction_deg / 90.0);
-        w->u[0] = q == 0 ? 1.0 : q == 2 ? -1.0 : 0.0;
-        w->u[1] = q == 1 ? 1.0 : q == -1 ? -1.0 : 0.0;
-    }
+    double turn[4];
+    zk_job_direction(w->direction_deg, w->u, turn);
     if (zk__face(p, v, path, j, w)) return -1;
-    double c = cos(a / 2), s = sin(a / 2);
+    double c = turn[0], s = turn[3];
     if (w->face > 0) {
         w->n[0] = 0.0 - w->u[1];
         w->n[1] = w->u[0];
