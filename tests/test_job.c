@@ -5,7 +5,8 @@
  * openings skipped and the wall's obstacles as runs around an opening by
  * hand on a small wall, and the check (SPEC 11.3) naming an unreachable
  * row's pairs; the check's failures by kind and the baseline chain's
- * cycles without a feasible path by reason (SPEC 11.5). */
+ * cycles without a feasible path by reason (SPEC 11.5); the generator's
+ * pose labels (every message's names) against where the poses are. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -1061,6 +1062,135 @@ static void test_track_frame(void **st)
     assert_true(f.identity);
 }
 
+/* The name of pose pi of cycle k's labels. */
+static const char *pose_name(const zk_job_t *j, int k, int pi, char *buf, size_t cap)
+{
+    zk_job_pose_label_t lab[ZK_MAX_POSES];
+    assert_true(pi < zk_job_pose_labels(j, k, lab));
+    zk_job_pose_name(&lab[pi], buf, cap);
+    return buf;
+}
+
+/* The generator's pose labels (zk_job_pose_labels) on jobs/house.json:
+ * index for index with the request's poses, each agreeing with where its
+ * pose is (the pair from its wall, row and pair, the pallet pair from its
+ * pallet, layer, depth row and side, an extra group's helper from its
+ * pallet) and with the plan; chosen poses by their known names. */
+static void test_pose_labels(void **st)
+{
+    (void)st;
+    zk_job_t j;
+    char msg[ZK_MSG_MAX], name[160];
+    assert_int_equal(load("jobs/house.json", &j), 60);
+    zk_request_t *r = malloc(sizeof *r);
+    assert_non_null(r);
+    double L = j.brick[0], D = j.brick[1], H = j.brick[2], prev[ZK_NJ] = {0};
+    int extras = 0;
+    for (int k = 1; k <= j.n_cycles; k++) {
+        const zk_job_cycle_t *c = &j.cycles[k - 1];
+        assert_int_equal(zk_job_request(&j, &M, k, prev, 1, r, msg, sizeof msg), 0);
+        zk_job_pose_label_t lab[ZK_MAX_POSES];
+        assert_int_equal(zk_job_pose_labels(&j, k, lab), r->n_poses);
+        assert_int_equal(lab[0].kind, ZK_JOB_POSE_START);
+        assert_int_equal(lab[0].wall, k == 1 ? -1 : c[-1].wall); /* chained: the previous cycle's depart */
+        for (int pi = 1; pi < r->n_poses; pi++) {
+            const zk_job_pose_label_t *l = &lab[pi];
+            const double *p = r->poses[pi].p; /* the nominal track: the job's frame is W */
+            if (l->kind >= ZK_JOB_POSE_LAY_APPROACH) {
+                assert_int_equal(l->wall, c->wall), assert_int_equal(l->row, c->row);
+                assert_int_equal(l->pair, c->pair);
+            }
+            if (l->kind == ZK_JOB_POSE_PLACE) {
+                const zk_job_wall_t *w = &j.walls[l->wall];
+                double u = L + 2 * L * l->pair + (l->row % 2 ? 0.0 : w->even_row_shift);
+                zk_assert_near(p[0], w->start[0] + u * w->u[0], 1e-12, "cycle %d place x", k);
+                zk_assert_near(p[1], w->start[1] + u * w->u[1], 1e-12, "cycle %d place y", k);
+                zk_assert_near(p[2], H * l->row + j.flange_above_top, 1e-12, "cycle %d place z", k);
+            } else if (l->kind == ZK_JOB_POSE_PICK) {
+                const zk_job_pallet_t *q = &j.pallets[l->pallet];
+                assert_int_equal(l->pallet, c->pallet);
+                zk_assert_near(p[0], q->centre_x + (l->side ? -L : L), 1e-12, "cycle %d pick x", k);
+                zk_assert_near(p[1], q->near_edge_y - D / 2 - D * (l->depth - 1), 1e-12, "cycle %d pick y", k);
+                zk_assert_near(p[2], q->base + H * l->layer + j.flange_above_top, 1e-12, "cycle %d pick z", k);
+            } else if (l->kind == ZK_JOB_POSE_EXTRA) {
+                zk_assert_near(p[0], j.pallets[l->pallet].centre_x + j.helper_dx, 1e-12, "cycle %d extra", k);
+                assert_true(l->pallet != c->pallet);
+                extras++;
+            }
+        }
+        memcpy(prev, r->poses[0].p, sizeof prev); /* any chained start */
+    }
+    assert_int_equal(extras, 20); /* pallets[1]'s 20 cycles pass pallets[0] */
+    /* known poses: cycle 1 lays walls[0]'s first pair from pallets[0]'s top
+     * layer, nearest depth row, right pair; cycle 2 its left pair; cycle 41
+     * (pallets[0]'s 40 pairs gone) takes pallets[1]'s first, passing
+     * pallets[0]'s right depart helper (an extra group) */
+    assert_string_equal(pose_name(&j, 1, 1, name, sizeof name), "pallets[0] approach helper");
+    assert_string_equal(pose_name(&j, 1, 2, name, sizeof name), "pallets[0] layer 5 depth row 1 right pair");
+    assert_string_equal(pose_name(&j, 1, 3, name, sizeof name), "pallets[0] right depart helper");
+    assert_string_equal(pose_name(&j, 1, 4, name, sizeof name), "nozzle before");
+    assert_string_equal(pose_name(&j, 1, 5, name, sizeof name), "nozzle behind");
+    assert_string_equal(pose_name(&j, 1, 8, name, sizeof name), "nozzle depart (walls[0] orientation)");
+    assert_string_equal(pose_name(&j, 1, 10, name, sizeof name), "walls[0] row 1 pair 0 place");
+    assert_string_equal(pose_name(&j, 2, 2, name, sizeof name), "pallets[0] layer 5 depth row 1 left pair");
+    assert_string_equal(pose_name(&j, 2, 3, name, sizeof name), "pallets[0] left depart helper");
+    assert_string_equal(pose_name(&j, 2, 4, name, sizeof name), "pallets[0] right depart helper");
+    assert_string_equal(pose_name(&j, 2, 0, name, sizeof name), "the start (walls[0] row 1 pair 0 depart)");
+    assert_string_equal(pose_name(&j, 3, 2, name, sizeof name), "pallets[0] layer 4 depth row 1 right pair");
+    assert_string_equal(pose_name(&j, 4, 11, name, sizeof name), "walls[0] row 1 pair 5 place"); /* 3, 4: the opening */
+    assert_string_equal(pose_name(&j, 41, 2, name, sizeof name), "pallets[1] layer 5 depth row 1 right pair");
+    assert_string_equal(pose_name(&j, 41, 4, name, sizeof name), "pallets[0] right depart helper (extra group)");
+    assert_string_equal(pose_name(&j, 1, 0, name, sizeof name), "the start (q = 0)");
+    assert_int_equal(zk_job_pose_labels(&j, 61, NULL), -1);
+    free(r);
+    zk_job_free(&j);
+}
+
+/* On a turned track the poses are in W, their labels the job's: an extra
+ * group's helper names the pallet it passes (the check once looked it up
+ * by its W x coordinate, and named the list's last pallet). */
+static void test_pose_labels_frame(void **st)
+{
+    (void)st;
+    zk_model_t T;
+    zk_model_nominal(&T);
+    const double Rz[3][3] = {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}};
+    double R[3][3];
+    zk_rot_mul(Rz, T.world_base.R, R);
+    memcpy(T.world_base.R, R, sizeof R);
+    assert_int_equal(zk_model_validate(&T, NULL, 0), ZK_OK);
+    zk_job_t j;
+    char msg[ZK_MSG_MAX], name[160];
+    assert_int_equal(parse("{\"pairs\": 2, \"rows\": 1}",
+                           "{\"centre_x\": -1.5}, {\"centre_x\": 1.2}, {\"centre_x\": 0.0}, "
+                           "{\"centre_x\": 0.0, \"near_edge_y\": 1.0, \"side\": \"+y\"}",
+                           "", &j, msg, sizeof msg), 0);
+    zk_request_t *r = malloc(sizeof *r);
+    assert_non_null(r);
+    assert_int_equal(zk_job_request(&j, &T, 1, NULL, 0, r, msg, sizeof msg), 0);
+    zk_job_pose_label_t lab[ZK_MAX_POSES];
+    assert_int_equal(zk_job_pose_labels(&j, 1, lab), r->n_poses);
+    zk_job_frame_t f;
+    assert_int_equal(zk_job_frame(&T, &f, msg, sizeof msg), 0);
+    int want[2] = {2, 1}, n = 0; /* toward the nozzle: pallets[2] (x 0), then pallets[1] (x 1.2) */
+    for (int pi = 1; pi < r->n_poses; pi++) {
+        if (lab[pi].kind != ZK_JOB_POSE_EXTRA) continue;
+        assert_true(n < 2);
+        assert_int_equal(lab[pi].pallet, want[n++]);
+        double jp[3];
+        zk_job_frame_point_inv(&f, r->poses[pi].p, jp);
+        zk_assert_near(jp[0], j.pallets[lab[pi].pallet].centre_x + j.helper_dx, 1e-12, "pose %d", pi);
+        zk_job_pose_name(&lab[pi], name, sizeof name);
+        char want_name[64];
+        snprintf(want_name, sizeof want_name, "pallets[%d] right depart helper (extra group)", lab[pi].pallet);
+        assert_string_equal(name, want_name);
+    }
+    assert_int_equal(n, 2);
+    assert_int_equal(j.cycles[0].n_extra, 2); /* the plan counts the same extras */
+    free(r);
+    zk_job_free(&j);
+}
+
 int main(void)
 {
     zk_model_nominal(&M);
@@ -1075,6 +1205,7 @@ int main(void)
         cmocka_unit_test(test_any_direction),   cmocka_unit_test(test_strip),
         cmocka_unit_test(test_pallet_side),     cmocka_unit_test(test_l_shaped),
         cmocka_unit_test(test_check_kinds),
+        cmocka_unit_test(test_pose_labels),     cmocka_unit_test(test_pose_labels_frame),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
