@@ -2,10 +2,12 @@
  * once the model (its track) is known: the track's own strip, which no wall
  * may cross, the other walls (no two walls laid through each other), and
  * (with obstacles) the values that would make an invalid obstacle box. zk_job_check runs it first (so `zk job check` and `zk wall
- * --job` both do). */
+ * --job` both do). The pallets' and the stand's footprints are the
+ * generator's own boxes (zk_job_obstacles, named by their labels). */
 #include "jobs/job.h"
 
 #include <math.h>
+#include <stdlib.h>
 
 /* The extent [*s0, *s1] along u of every pair of wall w: pairs x 2 L from
  * the start, and the even rows' shift when there are even rows. */
@@ -83,32 +85,38 @@ static int zk__walls_cross(const zk_job_t *j, FILE *out)
 }
 
 /* A wall standing on a pallet or on the nozzle's stand: its bottom row's
- * pairs overlapping (by more than 1 mm) the pallet's footprint (its base:
- * 4 L wide, its depth rows deep, on its side) or the stand's 0.1 m square.
- * One line per wall and thing. */
+ * pairs overlapping (by more than 1 mm) the floor footprint of a pallet's
+ * base (4 L wide, its depth rows deep, on its side) or of the stand (0.1 m
+ * square): the generator's boxes of cycle 1, named by their labels. One
+ * line per wall and thing; -1 when out of memory (said). */
 static int zk__walls_stand(const zk_job_t *j, FILE *out)
 {
-    int fails = 0;
-    double L = j->brick[0], D = j->brick[1];
+    int max = 1 + ZK_JOB_MAX_PALLETS * (1 + 2 * ZK_JOB_MAX_STACK); /* cycle 1: no wall runs */
+    zk_obstacle_t *ob = malloc((size_t)max * sizeof *ob);
+    zk_job_box_label_t *lab = malloc((size_t)max * sizeof *lab);
+    if (!ob || !lab) {
+        free(ob), free(lab);
+        if (out) fprintf(out, "out of memory\n");
+        return -1;
+    }
+    int n = zk_job_obstacles(j, 1, ob, max), fails = 0;
+    zk_job_obstacle_labels(j, 1, lab, max);
     for (int w = 0; w < j->n_walls; w++) {
         zk__rect_t row1 = zk__row_rect(j, &j->walls[w], 1);
-        for (int p = 0; p <= j->n_pallets; p++) {
-            zk__rect_t b = {{j->nozzle[0], j->nozzle[1]}, {1, 0}, 0.05, 0.05}; /* p == n_pallets: the stand */
-            if (p < j->n_pallets) {
-                const zk_job_pallet_t *pl = &j->pallets[p];
-                b = (zk__rect_t){{pl->centre_x, pl->near_edge_y + pl->side * D * pl->depth_rows / 2}, {1, 0},
-                                 2 * L, D * pl->depth_rows / 2};
-            }
+        for (int k = 0; k < n; k++) {
+            if (lab[k].kind != ZK_JOB_BOX_PALLET_BASE && lab[k].kind != ZK_JOB_BOX_NOZZLE) continue;
+            zk__rect_t b = {{ob[k].c[0], ob[k].c[1]}, {1, 0}, ob[k].h[0], ob[k].h[1]}; /* boxes along x */
             if (!zk__overlap(&row1, &b, ZK_JOB_MIN_SIZE)) continue;
-            if (out && p < j->n_pallets)
+            if (out && lab[k].kind == ZK_JOB_BOX_PALLET_BASE)
                 fprintf(out, "walls[%d] and pallets[%d]: the wall's bottom row stands on the pallet's footprint; move "
-                             "one of them\n", w, p);
+                             "one of them\n", w, lab[k].index);
             else if (out)
                 fprintf(out, "walls[%d] and nozzle.position: the wall's bottom row stands on the nozzle's stand (0.1 m "
                              "square); move one of them\n", w);
             fails++;
         }
     }
+    free(ob), free(lab);
     return fails;
 }
 
@@ -151,7 +159,12 @@ int zk_job_check_layout(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_jo
         sum->strip++;
     }
     int cross = zk__walls_cross(j, out), stand = zk__walls_stand(j, out);
+    if (stand < 0) {
+        sum->other++;
+        stand = 1;
+    } else {
+        sum->stand += stand;
+    }
     sum->cross += cross;
-    sum->stand += stand;
     return fails + cross + stand;
 }
