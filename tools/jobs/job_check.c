@@ -151,12 +151,51 @@ static void zk__face_hints(const zk_job_t *j, const unsigned char *bad_wall, FIL
     }
 }
 
+/* Cycle ci's poses (request r) not checked before (set: those checked),
+ * each for a track interval within the bounds and an admissible IK
+ * solution; each one out of reach is a line naming it by its label, in
+ * the job's coordinates (jf: the track's frame). 1 when any of them (seen
+ * now or before) is out of reach. */
+static int zk__cycle_poses(const zk_job_t *j, const zk_model_t *m, int ci, const zk_request_t *r, zk__set_t *set,
+                           const zk_job_frame_t *jf, FILE *out, zk_job_check_sum_t *sum)
+{
+    char name[160], why[400];
+    zk_job_pose_label_t lab[ZK_MAX_POSES];
+    int bad_here = 0, n_lab = 0;
+    for (int pi = 1; pi < r->n_poses; pi++) {
+        const zk_pose_t *p = &r->poses[pi];
+        size_t *at = zk__find(set, p);
+        if (*at) {
+            bad_here |= set->v[*at - 1].bad;
+            continue; /* the same pose once */
+        }
+        if (zk__grow(set)) {
+            if (out) fprintf(out, "out of memory\n");
+            sum->other++;
+            break;
+        }
+        at = zk__find(set, p); /* the slots may have moved */
+        zk__seen_t *e = &set->v[set->n];
+        *at = ++set->n;
+        e->pose = *p;
+        e->bad = zk__pose_ok(m, p, j->bounds[0], j->bounds[1], why, sizeof why);
+        if (!e->bad) continue;
+        if (!n_lab) n_lab = zk_job_pose_labels(j, ci, lab); /* what the generator made it */
+        zk_job_pose_name(&lab[pi], name, sizeof name);
+        double jp[3]; /* the job's own coordinates (SPEC 12.3: the track's frame) */
+        zk_job_frame_point_inv(jf, p->p, jp);
+        if (out) fprintf(out, "cycle %d: %s at (%.4f, %.4f, %.4f): %s\n", ci, name, jp[0], jp[1], jp[2], why);
+        sum->reach++;
+        bad_here = 1;
+    }
+    return bad_here;
+}
+
 int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_check_sum_t *sum)
 {
     zk_job_check_sum_t none;
     if (!sum) sum = &none;
     memset(sum, 0, sizeof *sum);
-    double lo = j->bounds[0], hi = j->bounds[1];
     /* settings every request would refuse (bounds beyond the model's track
      * limits): said once, naming the key, by the library's rule */
     char msg[ZK_MSG_MAX];
@@ -181,8 +220,6 @@ int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_c
      * checked without them (the per-cycle requests would refuse each) */
     int with_obstacles = j->obstacles && !zk_job_obstacle_overflow(j, out);
     sum->overflow = j->obstacles && !with_obstacles;
-    char name[160], why[400];
-    zk_job_pose_label_t lab[ZK_MAX_POSES];
     unsigned char bad_wall[ZK_JOB_MAX_WALLS] = {0};
     zk_job_frame_t jf;
     if (zk_job_frame(m, &jf, msg, sizeof msg)) {
@@ -202,35 +239,7 @@ int zk_job_check_sum(const zk_job_t *j, const zk_model_t *m, FILE *out, zk_job_c
             sum->values++;
             continue;
         }
-        int bad_here = 0, n_lab = 0;
-        for (int pi = 1; pi < r->n_poses; pi++) {
-            const zk_pose_t *p = &r->poses[pi];
-            size_t *at = zk__find(&set, p);
-            if (*at) {
-                bad_here |= set.v[*at - 1].bad;
-                continue; /* the same pose once */
-            }
-            if (zk__grow(&set)) {
-                if (out) fprintf(out, "out of memory\n");
-                sum->other++;
-                break;
-            }
-            at = zk__find(&set, p); /* the slots may have moved */
-            zk__seen_t *e = &set.v[set.n];
-            *at = ++set.n;
-            e->pose = *p;
-            e->bad = zk__pose_ok(m, p, lo, hi, why, sizeof why);
-            if (e->bad) {
-                if (!n_lab) n_lab = zk_job_pose_labels(j, ci, lab); /* what the generator made it */
-                zk_job_pose_name(&lab[pi], name, sizeof name);
-                double jp[3]; /* the job's own coordinates (SPEC 12.3: the track's frame) */
-                zk_job_frame_point_inv(&jf, p->p, jp);
-                if (out) fprintf(out, "cycle %d: %s at (%.4f, %.4f, %.4f): %s\n", ci, name, jp[0], jp[1], jp[2], why);
-                sum->reach++;
-                bad_here = 1;
-            }
-        }
-        if (bad_here) {
+        if (zk__cycle_poses(j, m, ci, r, &set, &jf, out, sum)) {
             bad_wall[c->wall] = 1;
             continue;
         }
