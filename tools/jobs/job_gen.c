@@ -216,12 +216,13 @@ static void zk__group(zk__poses_t *s, int size, int lin)
 }
 
 /* poses[0], the start: q = 0 (track 0, seed zeros), or chained: the
- * previous cycle's wall depart, from its last path point prev_q7. */
-static void zk__start(const zk_job_t *j, const zk_model_t *m, const zk_job_cycle_t *c, const double *prev_q7,
-                      zk__poses_t *s)
+ * previous cycle's wall depart, from its last path point prev_q7 (read
+ * only for a request). */
+static void zk__start(const zk_job_t *j, const zk_model_t *m, const zk_job_cycle_t *c, int chained,
+                      const double *prev_q7, zk__poses_t *s)
 {
     zk_request_t *r = s->r;
-    if (!prev_q7) {
+    if (!chained) {
         zk__label(s, (zk_job_pose_label_t){ZK_JOB_POSE_START, -1, -1, -1, -1, 0, 0, -1});
         if (!r) return;
         double q0[ZK_NJ] = {0};
@@ -243,6 +244,14 @@ static void zk__start(const zk_job_t *j, const zk_model_t *m, const zk_job_cycle
     memcpy(r->seed, prev_q7 + 1, sizeof r->seed);
 }
 
+/* The y of a pallet's depth row d (1 nearest the track): its pairs and
+ * its stack (a "+y" pallet: 11.2 mirrored, y -> -y). */
+static double zk__depth_y(const zk_job_t *j, const zk_job_pallet_t *pl, int d)
+{
+    double D = j->brick[1], sy = pl->side;
+    return pl->near_edge_y + sy * (D / 2) + sy * D * (d - 1);
+}
+
 /* A pallet's helper poses: their y (a "+y" pallet: 11.2 mirrored, y -> -y)
  * and orientation. */
 static double zk__helper_y(const zk_job_t *j, const zk_job_pallet_t *pl)
@@ -261,10 +270,10 @@ static void zk__pick(const zk_job_t *j, const zk_job_cycle_t *c, zk__poses_t *s)
 {
     const zk_job_pallet_t *pl = &j->pallets[c->pallet];
     int p = c->pallet, side = c->left_pair;
-    double L = j->brick[0], D = j->brick[1], H = j->brick[2];
-    double xc = pl->centre_x, sy = pl->side; /* a "+y" pallet: 11.2 mirrored, y -> -y */
+    double L = j->brick[0], H = j->brick[2];
+    double xc = pl->centre_x;
     double px = xc + (side ? -L : L);
-    double py = pl->near_edge_y + sy * (D / 2) + sy * D * (c->depth - 1);
+    double py = zk__depth_y(j, pl, c->depth);
     double pz = pl->base + H * c->layer + j->flange_above_top;
     double hy = zk__helper_y(j, pl);
     const double *qp = zk__q_at(pl);
@@ -316,12 +325,12 @@ static void zk__lay(const zk_job_t *j, const zk_job_cycle_t *c, zk__poses_t *s)
     zk__group(s, 3, 1);
 }
 
-/* Every pose of cycle c in the request's order (SPEC 11.2): the start,
- * groups pick, extras, foam, lay. prev_q7 NULL: from q = 0. */
-static void zk__cycle_poses(const zk_job_t *j, const zk_model_t *m, const zk_job_cycle_t *c, const double *prev_q7,
-                            zk__poses_t *s)
+/* Every pose of cycle c in the request's order (SPEC 11.2): the start
+ * (chained or from q = 0), groups pick, extras, foam, lay. */
+static void zk__cycle_poses(const zk_job_t *j, const zk_model_t *m, const zk_job_cycle_t *c, int chained,
+                            const double *prev_q7, zk__poses_t *s)
 {
-    zk__start(j, m, c, prev_q7, s);
+    zk__start(j, m, c, chained, prev_q7, s);
     zk__pick(j, c, s);
     zk__extra_groups(j, c, s);
     zk__foam(j, c, s);
@@ -339,7 +348,7 @@ int zk_job_request(const zk_job_t *j, const zk_model_t *m, int cycle, const doub
     zk_job_settings(j, r); /* the request section's settings, as the settings check sees them */
     r->has_seed = 1;
     zk__poses_t s = {r, &frame, NULL, 0};
-    zk__cycle_poses(j, m, &j->cycles[cycle - 1], cycle == 1 ? NULL : prev_q7, &s);
+    zk__cycle_poses(j, m, &j->cycles[cycle - 1], prev_q7 && cycle != 1, prev_q7, &s);
     if (with_obstacles) {
         int nb = zk_job_obstacles(j, cycle, r->obstacles, ZK_MAX_OBSTACLES);
         if (nb > ZK_MAX_OBSTACLES)
@@ -355,10 +364,9 @@ int zk_job_pose_labels(const zk_job_t *j, int cycle, zk_job_pose_label_t out[ZK_
 {
     if (cycle < 1 || cycle > j->n_cycles) return -1;
     /* chained as the study runs it: cycle 1 from q = 0, the others from
-     * the previous cycle's depart (any prev_q7 but NULL: only its labels) */
-    static const double chained[ZK_NJ + 1] = {0};
+     * the previous cycle's depart */
     zk__poses_t s = {NULL, NULL, out, 0};
-    zk__cycle_poses(j, NULL, &j->cycles[cycle - 1], cycle == 1 ? NULL : chained, &s);
+    zk__cycle_poses(j, NULL, &j->cycles[cycle - 1], cycle != 1, NULL, &s);
     return s.n;
 }
 
@@ -478,7 +486,7 @@ static int zk__obstacles(const zk_job_t *j, int cycle, zk__boxes_t *bx)
                     if (g >= cycle) top = pl->layers - i;
                 }
                 if (!top) continue;
-                double yd = pl->near_edge_y + sy * (D / 2) + sy * D * (d - 1);
+                double yd = zk__depth_y(j, pl, d);
                 double blo[3] = {side ? pl->centre_x - 2 * L : pl->centre_x, yd - D / 2, pl->base};
                 double bhi[3] = {side ? pl->centre_x : pl->centre_x + 2 * L, yd + D / 2, pl->base + H * top};
                 zk__aabb(bx, blo, bhi, (zk_job_box_label_t){ZK_JOB_BOX_STACK, p, d, side, 0, 0});
