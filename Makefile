@@ -5,18 +5,35 @@
 PREFIX ?= /usr/local
 CC ?= cc
 CXX ?= g++
-OPT ?= -O2
+# the build folder: `make B=DIR` builds elsewhere (a second compiler, a
+# scratch build)
 B := build
 # `make` alone builds everything (rules defined by the component loops
 # below come before `all:`)
 .DEFAULT_GOAL := all
 
-CPPFLAGS += -Iinclude -D_DEFAULT_SOURCE
+# Flags. The project's required ones are the ZK_* variables, on every
+# line before the user's CPPFLAGS, CFLAGS, CXXFLAGS, LDFLAGS and LDLIBS
+# (GNU's and Debian's convention: `make CFLAGS=-O0` or `make CPPFLAGS=-DX`
+# adds to them, never replaces them). The user's CFLAGS and CXXFLAGS
+# default to $(OPT) -g, OPT to -O2 (`make OPT=-O3` changes only that).
+# Every build a user gets (make, make install, make deb, make bench) has
+# -DNDEBUG: the library's assert()s are compiled out there; the tests link
+# $(LIB_CHECK), the same sources without it (the fuzz and sanitizer builds
+# have no NDEBUG either).
+OPT ?= -O2
 CFLAGS ?= $(OPT) -g
-CFLAGS += -std=c11 -Wall -Wextra -Werror -MMD -MP
 CXXFLAGS ?= $(OPT) -g
-CXXFLAGS += -std=c++14 -Wall -Wextra -Werror -MMD -MP -isystem /usr/include/eigen3
-LDLIBS += -lm
+ZK_CPPFLAGS = -Iinclude -D_DEFAULT_SOURCE -I$(LCMGEN_C)
+ZK_NDEBUG := -DNDEBUG
+ZK_CFLAGS := -std=c11 -Wall -Wextra -Werror -MMD -MP
+ZK_CXXFLAGS := -std=c++14 -Wall -Wextra -Werror -MMD -MP -isystem /usr/include/eigen3
+ZK_LDLIBS := -lm
+# a C object of ours: the required flags, then the user's (so `make
+# CPPFLAGS=-UNDEBUG` is a user build with the asserts); the tests' objects
+# and $(LIB_CHECK)'s have no NDEBUG
+ZK_COMPILE = $(CC) $(ZK_CPPFLAGS) $(ZK_NDEBUG) $(CPPFLAGS) $(ZK_CFLAGS) $(CFLAGS)
+ZK_COMPILE_CHECK = $(CC) $(ZK_CPPFLAGS) $(CPPFLAGS) $(ZK_CFLAGS) $(CFLAGS)
 
 # LCM message types: C and Python generated at build time by Debian's
 # lcm-gen (the one matching liblcm; PyPI's lcm wheel brings a newer one).
@@ -24,22 +41,33 @@ LCM_GEN := /usr/bin/lcm-gen
 LCM_TYPES := $(wildcard lcmtypes/*.lcm)
 LCMGEN_C := $(B)/lcmgen/c
 LCMGEN_SRC := $(LCM_TYPES:lcmtypes/%.lcm=$(LCMGEN_C)/%.c)
+LCMGEN_HDR := $(LCMGEN_SRC:.c=.h)
 LCMGEN_OBJ := $(LCM_TYPES:lcmtypes/%.lcm=$(B)/obj/lcmgen/%.o)
-CPPFLAGS += -I$(LCMGEN_C)
+# the sources that include lcm-gen's headers, directly or through ours:
+# only their objects wait for lcm-gen (order-only; once built, their .d
+# files name the headers, which the stamp rule below remakes)
+LCM_USERS := $(shell tools/scripts/lcm-users.sh)
 
 LIB_SRC := $(wildcard src/*.c)
 LIB_OBJ := $(LIB_SRC:src/%.c=$(B)/obj/src/%.o)
 LIB := $(B)/lib/libzednik.a
+# the tests' library: the same sources without NDEBUG, so the asserts run
+LIB_CHECK_OBJ := $(LIB_SRC:src/%.c=$(B)/obj-check/src/%.o)
+LIB_CHECK := $(B)/lib/libzednik-check.a
 
 # tools/ has one folder per component (each with a README). A component's
 # code is a static archive, so a program pulls in only the objects it uses;
 # files named zk_*.c are `zk` subcommands and go into the zk binary. Each
 # program names the libraries of the components it links, no more (zkd has
-# no SuiteSparse, LAPACK or libccd).
+# no SuiteSparse, LAPACK or libccd). The components are the folders with C
+# code but the programs' own (zk, bench; zkd's archive is below); programs
+# link their archives as one group (-Wl,--start-group), so no link order
+# is kept by hand.
 TOOLS_INC := -iquote tools
 comp_src = $(filter-out tools/$(1)/zk_%.c,$(wildcard tools/$(1)/*.c))
 comp_lib = $(B)/lib/libzk_$(1).a
-COMPONENTS := common lcm calib jobs wall
+PROGRAM_DIRS := zk bench zkd
+COMPONENTS := $(filter-out $(PROGRAM_DIRS),$(patsubst tools/%/,%,$(sort $(dir $(wildcard tools/*/*.c)))))
 $(foreach c,$(COMPONENTS),$(eval $(call comp_lib,$(c)): \
   $(patsubst tools/%.c,$(B)/obj/tools/%.o,$(call comp_src,$(c)))))
 COMMON_A := $(call comp_lib,common)
@@ -63,7 +91,7 @@ $(JOB_EMBED): jobs/section8.json
 	  sed -e 's/\\/\\\\/g' -e 's/"/\\"/g' -e 's/^/"/' -e 's/$$/\\n"/' $<; echo ';'; } > $@
 $(B)/obj/gen/%.o: $(B)/gen/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(TOOLS_INC) $(CFLAGS) -c $< -o $@
+	$(ZK_COMPILE) $(TOOLS_INC) -c $< -o $@
 JSON_LIBS := -ljansson
 LCM_LIBS := -llcm
 CALIB_LIBS := -lspqr -lcholmod -lsuitesparseconfig -lccd
@@ -95,7 +123,10 @@ tests: $(TESTS) $(ORACLE)
 
 $(B)/obj/src/%.o: src/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+	$(ZK_COMPILE) -c $< -o $@
+$(B)/obj-check/src/%.o: src/%.c
+	@mkdir -p $(@D)
+	$(ZK_COMPILE_CHECK) -c $< -o $@
 
 $(LCMGEN_C)/.stamp: $(LCM_TYPES)
 	@mkdir -p $(LCMGEN_C) $(B)/lcmgen/python
@@ -104,25 +135,36 @@ $(LCMGEN_C)/.stamp: $(LCM_TYPES)
 	$(LCM_GEN) -p --ppath $(B)/lcmgen/python $(LCM_TYPES)
 	@touch $@
 # the empty recipe makes make look at the regenerated files again (without
-# it a changed .lcm left the old objects in place)
-$(LCMGEN_SRC): $(LCMGEN_C)/.stamp ;
+# it a changed .lcm left the old objects in place); the headers too, as the
+# objects' .d files name them
+$(LCMGEN_SRC) $(LCMGEN_HDR): $(LCMGEN_C)/.stamp ;
+# lcm-gen's C is not ours: no warnings, and the user's CFLAGS (default
+# -O2 -g) without -Werror's company
 $(B)/obj/lcmgen/%.o: $(LCMGEN_C)/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) -std=c11 -O2 -g -w -c $< -o $@
+	$(CC) $(ZK_CPPFLAGS) $(ZK_NDEBUG) $(CPPFLAGS) -std=c11 $(CFLAGS) -w -c $< -o $@
 
-$(B)/obj/tools/%.o: tools/%.c $(LCMGEN_C)/.stamp
+$(B)/obj/tools/%.o: tools/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(TOOLS_INC) $(CFLAGS) -c $< -o $@
+	$(ZK_COMPILE) $(TOOLS_INC) -c $< -o $@
 
-$(B)/obj/tests/%.o: tests/%.c $(LCMGEN_C)/.stamp
+# the tests' own objects: no NDEBUG (test builds)
+$(B)/obj/tests/%.o: tests/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(TOOLS_INC) $(CFLAGS) -c $< -o $@
+	$(ZK_COMPILE_CHECK) $(TOOLS_INC) -c $< -o $@
 
 $(B)/obj/tests/%.o: tests/%.cpp
 	@mkdir -p $(@D)
-	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
+	$(CXX) $(ZK_CPPFLAGS) $(CPPFLAGS) $(ZK_CXXFLAGS) $(CXXFLAGS) -c $< -o $@
+
+# only the objects of sources that include lcm-gen's headers wait for it
+$(patsubst %.c,$(B)/obj/%.o,$(LCM_USERS)): | $(LCMGEN_C)/.stamp
 
 $(LIB): $(LIB_OBJ)
+	@mkdir -p $(@D)
+	rm -f $@
+	ar rcs $@ $^
+$(LIB_CHECK): $(LIB_CHECK_OBJ)
 	@mkdir -p $(@D)
 	rm -f $@
 	ar rcs $@ $^
@@ -132,36 +174,45 @@ $(B)/lib/libzk_%.a:
 	rm -f $@
 	ar rcs $@ $^
 
-ALL_A := $(ZKD_A) $(WALL_A) $(JOBS_A) $(CALIB_A) $(LCM_A) $(COMMON_A) $(LIB)
+ALL_A := $(foreach c,$(COMPONENTS),$(call comp_lib,$(c))) $(LCMGEN_OBJ) $(ZKD_A) $(LIB)
 ALL_LIBS := $(JSON_LIBS) $(LCM_LIBS) $(CALIB_LIBS)
+# a link: the objects, then the archives as one group (any order)
+ZK_LINK = $(CC) $(LDFLAGS) $(filter %.o,$^) -Wl,--start-group $(filter %.a,$^) -Wl,--end-group
 $(B)/bin/zk: $(ZK_OBJ) $(ALL_A)
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) $^ $(ALL_LIBS) $(LDLIBS) -o $@
+	$(ZK_LINK) $(ALL_LIBS) $(LDLIBS) $(ZK_LDLIBS) -o $@
 
 $(B)/bin/zkd: $(ZKD_OBJ) $(ZKD_A) $(LCM_A) $(COMMON_A) $(LIB)
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) $^ $(LCM_LIBS) $(ZKD_LIBS) $(LDLIBS) -o $@
+	$(ZK_LINK) $(LCM_LIBS) $(ZKD_LIBS) $(LDLIBS) $(ZK_LDLIBS) -o $@
 
 $(B)/bin/zk-bench: $(BENCH_OBJ) $(ALL_A)
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) $^ $(ALL_LIBS) $(LDLIBS) -o $@
+	$(ZK_LINK) $(ALL_LIBS) $(LDLIBS) $(ZK_LDLIBS) -o $@
 
 # Library tests link the library alone (and cmocka); tests of tool code
 # link the components (all archives: the linker takes what each test uses)
-# and their system libraries.
-LIB_TESTS := exec fk geometry ik ik_newton intervals jacobian loss model nm nullargs opw path status trig
+# and their system libraries. A library test is one that includes no
+# header of tools/ ("common/...", "jobs/...": the tree says which). Every
+# test links $(LIB_CHECK), the library with its asserts.
+TOOL_DIRS := $(patsubst tools/%/,%,$(wildcard tools/*/))
+zk__empty :=
+zk__alternatives = $(subst $(zk__empty) $(zk__empty),|,$(strip $(1)))
+LIB_TESTS := $(patsubst tests/test_%.c,%,$(shell grep -L -E \
+  '^[[:space:]]*\#[[:space:]]*include[[:space:]]*"($(call zk__alternatives,$(TOOL_DIRS)))/' $(TEST_SRC)))
+TEST_A := $(filter-out $(LIB),$(ALL_A)) $(LIB_CHECK)
 TEST_LIBS := $(ALL_LIBS)
-$(foreach t,$(LIB_TESTS),$(eval $(B)/tests/test_$(t): $(B)/obj/tests/test_$(t).o $(B)/obj/tests/testutil.o $(LIB)))
+$(foreach t,$(LIB_TESTS),$(eval $(B)/tests/test_$(t): $(B)/obj/tests/test_$(t).o $(B)/obj/tests/testutil.o $(LIB_CHECK)))
 $(foreach t,$(LIB_TESTS),$(eval $(B)/tests/test_$(t): TEST_LIBS :=))
 $(foreach t,$(filter-out $(LIB_TESTS),$(TEST_SRC:tests/test_%.c=%)),$(eval \
-  $(B)/tests/test_$(t): $(B)/obj/tests/test_$(t).o $(B)/obj/tests/testutil.o $(ALL_A)))
+  $(B)/tests/test_$(t): $(B)/obj/tests/test_$(t).o $(B)/obj/tests/testutil.o $(TEST_A)))
 $(B)/tests/test_%:
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) $^ -lcmocka $(TEST_LIBS) $(LDLIBS) -o $@
+	$(ZK_LINK) -lcmocka $(TEST_LIBS) $(LDLIBS) $(ZK_LDLIBS) -o $@
 
-$(B)/tests/oracle_%: $(B)/obj/tests/oracle_%.o $(B)/obj/tests/opw_ref.o $(B)/obj/tests/testutil.o $(LIB)
+$(B)/tests/oracle_%: $(B)/obj/tests/oracle_%.o $(B)/obj/tests/opw_ref.o $(B)/obj/tests/testutil.o $(LIB_CHECK)
 	@mkdir -p $(@D)
-	$(CXX) $(LDFLAGS) $^ -lcmocka $(LDLIBS) -o $@
+	$(CXX) $(LDFLAGS) $^ -lcmocka $(LDLIBS) $(ZK_LDLIBS) -o $@
 
 # The libFuzzer target: core and JSON sources rebuilt with clang's
 # sanitizers (tests/fuzz_request.c says how to run it longer).
@@ -211,9 +262,10 @@ SAN_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCM
 SAN_TESTS := $(TEST_SRC:tests/%.c=$(B)/san/%)
 SAN_SRC := tests/testutil.c $(foreach c,$(COMPONENTS),$(call comp_src,$(c))) $(JOB_EMBED) $(ZKD_LIB_SRC) $(LIB_SRC)
 SAN_A := $(B)/san/libzk_san.a
-$(B)/san/obj/%.o: %.c $(LCMGEN_C)/.stamp
+$(B)/san/obj/%.o: %.c
 	@mkdir -p $(@D)
 	$(SAN_CC) -Wall -Wextra -Werror -MMD -MP -c $< -o $@
+$(patsubst %.c,$(B)/san/obj/%.o,$(LCM_USERS)): | $(LCMGEN_C)/.stamp
 # lcm-gen's C is not ours: no -Werror
 $(B)/san/obj/lcmgen/%.o: $(LCMGEN_C)/%.c
 	@mkdir -p $(@D)
@@ -278,8 +330,7 @@ UNITDIR ?= $(if $(zk__usr),/lib/systemd/system,$(PREFIX)/lib/systemd/system)
 PYTHONDIR ?= $(PREFIX)/lib/python3/dist-packages
 ZK_VERSION = $(shell sed -n 's/^#define ZK_VERSION "\(.*\)"/\1/p' include/zednik/zednik.h)
 # lcm-gen's outputs: C as zednik_<type>.c/.h, Python as zednik/<type>.py
-LCMGEN_PY := $(LCM_TYPES:lcmtypes/zednik_%.lcm=%.py) __init__.py
-LCMGEN_CH := $(notdir $(LCMGEN_SRC) $(LCMGEN_SRC:.c=.h))
+LCMGEN_PY := $(addprefix $(B)/lcmgen/python/zednik/,$(LCM_TYPES:lcmtypes/zednik_%.lcm=%.py) __init__.py)
 JOBS := $(wildcard jobs/*.json)
 # the shipped models (SPEC 12.6), found by name (--model gp225) in DATADIR/models
 MODELS := $(wildcard models/*.model) models/README.md
@@ -288,20 +339,35 @@ MANPAGES := $(B)/share/zk.1.gz $(B)/share/zkd.1.gz
 # docs: the tree's name -> the installed name
 INSTALL_DOCS := README.md:README.md docs/reference.md:reference.md \
   tools/deb/README.md:deployment.md tools/python/README.md:python-client.md
-# every file install puts there (uninstall removes exactly these), but the
-# model in SYSCONFDIR, which is the cell's own once calibrated
-INSTALLED = $(BINDIR)/zk $(BINDIR)/zkd $(LIBDIR)/libzednik.a $(PKGCONFIGDIR)/zednik.pc \
-  $(addprefix $(INCLUDEDIR)/zednik/,$(notdir $(wildcard include/zednik/*.h))) \
-  $(addprefix $(DATADIR)/lcmtypes/,$(notdir $(LCM_TYPES))) \
-  $(addprefix $(DATADIR)/c/,$(LCMGEN_CH)) $(addprefix $(DATADIR)/python/zednik/,$(LCMGEN_PY)) \
-  $(DATADIR)/nominal.model $(DATADIR)/examples/brick_cycle.json $(DATADIR)/examples/calib_setup.json \
-  $(DATADIR)/scripts/wall-plots.sh $(addprefix $(DATADIR)/jobs/,$(notdir $(JOBS))) $(addprefix $(DATADIR)/models/,$(notdir $(MODELS))) \
-  $(UNITDIR)/zkd.service $(PYTHONDIR)/zednik_client.py $(addprefix $(PYTHONDIR)/zednik/,$(LCMGEN_PY)) \
-  $(addprefix $(DOCDIR)/,$(foreach d,$(INSTALL_DOCS),$(lastword $(subst :, ,$(d))))) \
-  $(addprefix $(MANDIR)/man1/,$(notdir $(MANPAGES)))
-# zednik's own directories, innermost first (uninstall removes them when empty)
-INSTALLED_DIRS = $(INCLUDEDIR)/zednik $(DATADIR)/lcmtypes $(DATADIR)/c $(DATADIR)/python/zednik \
-  $(DATADIR)/python $(DATADIR)/examples $(DATADIR)/scripts $(DATADIR)/jobs $(DATADIR)/models $(DATADIR) $(PYTHONDIR)/zednik $(DOCDIR) $(SYSCONFDIR)/zednik
+# Every file install copies, one entry MODE:FILE:INSTALLED-PATH each
+# ($(call zk__to,MODE,FILES,DIR) makes them; the recipe iterates the list,
+# uninstall removes INSTALLED), then the two files install writes with the
+# paths in them; the cell's model in SYSCONFDIR is apart (installed when
+# absent, removed while nominal).
+zk__to = $(foreach f,$(2),$(1):$(f):$(3)/$(notdir $(f)))
+INSTALL_FILES = $(call zk__to,755,$(B)/bin/zk $(B)/bin/zkd,$(BINDIR)) \
+  $(call zk__to,644,$(MANPAGES),$(MANDIR)/man1) \
+  $(call zk__to,644,$(LIB),$(LIBDIR)) \
+  $(call zk__to,644,$(wildcard include/zednik/*.h),$(INCLUDEDIR)/zednik) \
+  $(call zk__to,644,$(LCM_TYPES),$(DATADIR)/lcmtypes) \
+  $(call zk__to,644,$(LCMGEN_SRC) $(LCMGEN_HDR),$(DATADIR)/c) \
+  $(call zk__to,644,$(LCMGEN_PY),$(DATADIR)/python/zednik) \
+  $(call zk__to,644,$(LCMGEN_PY),$(PYTHONDIR)/zednik) \
+  $(call zk__to,644,tools/python/zednik_client.py,$(PYTHONDIR)) \
+  $(call zk__to,644,$(NOMINAL_MODEL),$(DATADIR)) \
+  $(call zk__to,644,tests/data/brick_cycle.json tests/data/calib_setup.json,$(DATADIR)/examples) \
+  $(call zk__to,755,tools/wall/wall-plots.sh,$(DATADIR)/scripts) \
+  $(call zk__to,644,$(JOBS),$(DATADIR)/jobs) \
+  $(call zk__to,644,$(MODELS),$(DATADIR)/models) \
+  $(foreach d,$(INSTALL_DOCS),644:$(firstword $(subst :, ,$(d))):$(DOCDIR)/$(lastword $(subst :, ,$(d))))
+INSTALL_WRITTEN = $(PKGCONFIGDIR)/zednik.pc $(UNITDIR)/zkd.service
+INSTALLED = $(foreach e,$(INSTALL_FILES),$(lastword $(subst :, ,$(e)))) $(INSTALL_WRITTEN)
+INSTALL_DIRS = $(sort $(patsubst %/,%,$(dir $(INSTALLED))) $(SYSCONFDIR)/zednik)
+# zednik's own directories: these and every directory between them and an
+# installed file (uninstall removes them when empty, innermost first)
+ZK_OWN_DIRS = $(INCLUDEDIR)/zednik $(DATADIR) $(PYTHONDIR)/zednik $(DOCDIR) $(SYSCONFDIR)/zednik
+zk__up = $(if $(filter $(ZK_OWN_DIRS),$(1)),$(1),$(1) $(call zk__up,$(patsubst %/,%,$(dir $(1)))))
+INSTALLED_DIRS = $(sort $(foreach d,$(filter $(ZK_OWN_DIRS) $(addsuffix /%,$(ZK_OWN_DIRS)),$(INSTALL_DIRS)),$(call zk__up,$(d))))
 
 # the nominal model as `zk model` writes it
 $(NOMINAL_MODEL): $(B)/bin/zk
@@ -318,33 +384,15 @@ MAN_NAME_zkd := the zednik daemon: optimize requests over LCM
 
 .PHONY: uninstall deb
 install: all $(NOMINAL_MODEL) $(MANPAGES)
-	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(PKGCONFIGDIR) \
-	  $(DESTDIR)$(INCLUDEDIR)/zednik $(DESTDIR)$(DATADIR)/lcmtypes $(DESTDIR)$(DATADIR)/c \
-	  $(DESTDIR)$(DATADIR)/python/zednik $(DESTDIR)$(DATADIR)/examples $(DESTDIR)$(DATADIR)/scripts $(DESTDIR)$(UNITDIR) $(DESTDIR)$(PYTHONDIR)/zednik \
-	  $(DESTDIR)$(DOCDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(SYSCONFDIR)/zednik \
-	  $(if $(JOBS),$(DESTDIR)$(DATADIR)/jobs) $(DESTDIR)$(DATADIR)/models
-	install -m 644 $(MANPAGES) $(DESTDIR)$(MANDIR)/man1/
-	install -m 755 $(B)/bin/zk $(B)/bin/zkd $(DESTDIR)$(BINDIR)/
-	install -m 644 $(LIB) $(DESTDIR)$(LIBDIR)/
-	install -m 644 include/zednik/*.h $(DESTDIR)$(INCLUDEDIR)/zednik/
+	install -d $(addprefix $(DESTDIR),$(INSTALL_DIRS))
+	@for e in $(INSTALL_FILES); do m=$${e%%:*}; e=$${e#*:}; f=$${e%%:*}; to=$(DESTDIR)$${e#*:}; \
+	  echo "install -m $$m $$f $$to"; install -m $$m "$$f" "$$to" || exit 1; done
 	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@LIBDIR@|$(LIBDIR)|g' -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|g' \
 	  -e 's|@VERSION@|$(ZK_VERSION)|g' tools/scripts/zednik.pc.in > $(DESTDIR)$(PKGCONFIGDIR)/zednik.pc
 	chmod 644 $(DESTDIR)$(PKGCONFIGDIR)/zednik.pc
-	install -m 644 $(LCM_TYPES) $(DESTDIR)$(DATADIR)/lcmtypes/
-	install -m 644 $(addprefix $(LCMGEN_C)/,$(LCMGEN_CH)) $(DESTDIR)$(DATADIR)/c/
-	install -m 644 $(addprefix $(B)/lcmgen/python/zednik/,$(LCMGEN_PY)) $(DESTDIR)$(DATADIR)/python/zednik/
-	install -m 644 $(addprefix $(B)/lcmgen/python/zednik/,$(LCMGEN_PY)) $(DESTDIR)$(PYTHONDIR)/zednik/
-	install -m 644 tools/python/zednik_client.py $(DESTDIR)$(PYTHONDIR)/
-	install -m 644 $(NOMINAL_MODEL) $(DESTDIR)$(DATADIR)/nominal.model
-	install -m 644 tests/data/brick_cycle.json tests/data/calib_setup.json $(DESTDIR)$(DATADIR)/examples/
-	install -m 755 tools/wall/wall-plots.sh $(DESTDIR)$(DATADIR)/scripts/
-	$(if $(JOBS),install -m 644 $(JOBS) $(DESTDIR)$(DATADIR)/jobs/)
-	install -m 644 $(MODELS) $(DESTDIR)$(DATADIR)/models/
 	sed -e 's|^ExecStart=[^ ]*/zkd |ExecStart=$(BINDIR)/zkd |' -e 's|/etc/zednik/|$(SYSCONFDIR)/zednik/|g' \
 	  tools/zkd/zkd.service > $(DESTDIR)$(UNITDIR)/zkd.service
 	chmod 644 $(DESTDIR)$(UNITDIR)/zkd.service
-	$(foreach d,$(INSTALL_DOCS),install -m 644 $(firstword $(subst :, ,$(d))) \
-	  $(DESTDIR)$(DOCDIR)/$(lastword $(subst :, ,$(d)));)
 	@# the cell's model: installed when absent, never overwritten (it may
 	@# be the calibrated one)
 	@m=$(DESTDIR)$(SYSCONFDIR)/zednik/cell.model; \
@@ -360,7 +408,8 @@ uninstall:
 	@# and what Python compiled from them (py3compile or an import as root)
 	rm -rf $(DESTDIR)$(PYTHONDIR)/__pycache__/zednik_client.*.pyc $(DESTDIR)$(PYTHONDIR)/zednik/__pycache__ \
 	  $(DESTDIR)$(DATADIR)/python/zednik/__pycache__
-	@for d in $(addprefix $(DESTDIR),$(INSTALLED_DIRS)); do \
+	@for d in $(addprefix $(DESTDIR),$(INSTALLED_DIRS)); do echo "$${#d} $$d"; done | sort -k1,1nr | \
+	  while read -r n d; do \
 	  if [ -d "$$d" ]; then rmdir "$$d" 2>/dev/null || echo "uninstall: keeping $$d (not empty)"; fi; done
 
 # The Debian binary package, from make install PREFIX=/usr (no network)
@@ -370,4 +419,4 @@ deb: all $(NOMINAL_MODEL) $(MANPAGES)
 clean:
 	rm -rf $(B)
 
--include $(shell find $(B)/obj $(B)/san -name '*.d' 2>/dev/null)
+-include $(shell find $(B)/obj $(B)/obj-check $(B)/san -name '*.d' 2>/dev/null)
