@@ -215,7 +215,8 @@ $(B)/tests/oracle_%: $(B)/obj/tests/oracle_%.o $(B)/obj/tests/opw_ref.o $(B)/obj
 	$(CXX) $(LDFLAGS) $^ -lcmocka $(LDLIBS) $(ZK_LDLIBS) -o $@
 
 # The libFuzzer target: core and JSON sources rebuilt with clang's
-# sanitizers (tests/fuzz_request.c says how to run it longer).
+# sanitizers (tests/fuzz_request.c says how to run it longer); no NDEBUG,
+# so the library's asserts run.
 FUZZ := $(B)/fuzz/fuzz_request $(B)/fuzz/fuzz_lcm $(B)/fuzz/fuzz_calib
 FUZZ_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
   -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
@@ -255,7 +256,7 @@ $(B)/fuzz/fuzz_lcm: tests/fuzz_lcm.c $(FUZZ_LCM_SRC) $(FUZZ_DEPS) $(FUZZ_LCMGEN_
 
 # The unit tests again under clang's ASan and UBSan (CI runs it after make
 # test): every source compiled once with clang (-Werror, so clang's
-# warnings count too), one archive, a link per test. Its closing line is
+# warnings count too; no NDEBUG), one archive, a link per test. Its closing line is
 # "sanitize: ...", not the "N passed, N failed" of make test.
 SAN_CC = clang -std=c11 -O1 -g -D_DEFAULT_SOURCE -Iinclude -iquote tools -I$(LCMGEN_C) \
   -fsanitize=address,undefined -fno-sanitize-recover=undefined

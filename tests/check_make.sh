@@ -8,8 +8,9 @@
 # -Iinclude and -DNDEBUG beside the user's flag; the C++ and link lines
 # likewise (make -n). The scratch builds also show that an object whose
 # source includes none of lcm-gen's headers does not wait for lcm-gen,
-# while one that does runs it first. BUILD is unused (the builds are
-# scratch ones); a few seconds.
+# while one that does runs it first, and (in BUILD, if built) that a
+# changed .lcm recompiles only the objects that include its headers. A few
+# seconds.
 set -u
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -76,6 +77,19 @@ if [ -n "$first" ] && [ -n "$cc_at" ] && [ "$first" -lt "$cc_at" ]; then
     ok "lcm_conv.o (includes lcm-gen's headers) runs lcm-gen before its compile"
 else
     no "lcm_conv.o's build: lcm-gen at line ${first:-none}, the compile at ${cc_at:-none}"
+fi
+
+# in BUILD (built: the objects' .d files name the headers they include),
+# a changed .lcm recompiles lcm_conv.o and not zk_kin.o (make -n -W)
+B=${1:-build}
+if [ -e "$B/obj/tools/lcm/lcm_conv.d" ] && [ -e "$B/obj/tools/zk/zk_kin.d" ]; then
+    mk -n -W lcmtypes/zednik_status_t.lcm B="$B" "$B/obj/tools/lcm/lcm_conv.o" "$B/obj/tools/zk/zk_kin.o" \
+        > "$tmp/w.log" 2>&1
+    if grep -q -- '-c tools/lcm/lcm_conv.c ' "$tmp/w.log" && ! grep -q -- '-c tools/zk/zk_kin.c ' "$tmp/w.log"; then
+        ok "a changed .lcm rebuilds lcm_conv.o, not zk_kin.o ($B's .d files)"
+    else
+        no "a changed .lcm: $(grep -c -- ' -c ' "$tmp/w.log") compiles: $(grep -o -- '-c [^ ]*' "$tmp/w.log" | tr '\n' ' ')"
+    fi
 fi
 
 # C++, the link, and the tests' builds (make -n: nothing runs)
