@@ -138,8 +138,8 @@ $(LCMGEN_C)/.stamp: $(LCM_TYPES)
 # it a changed .lcm left the old objects in place); the headers too, as the
 # objects' .d files name them
 $(LCMGEN_SRC) $(LCMGEN_HDR): $(LCMGEN_C)/.stamp ;
-# lcm-gen's C is not ours: no warnings, and the user's CFLAGS (default
-# -O2 -g) without -Werror's company
+# lcm-gen's C is not ours: no warnings (-w, so no -Werror either), the
+# user's CFLAGS (default -O2 -g)
 $(B)/obj/lcmgen/%.o: $(LCMGEN_C)/%.c
 	@mkdir -p $(@D)
 	$(CC) $(ZK_CPPFLAGS) $(ZK_NDEBUG) $(CPPFLAGS) -std=c11 $(CFLAGS) -w -c $< -o $@
