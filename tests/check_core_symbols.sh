@@ -61,12 +61,12 @@ if [ -n "$(assert_refs "$tmp/a.o")" ] && [ -z "$(assert_refs "$tmp/a_ndebug.o")"
 else
     echo "FAIL: assert self-check: the __assert_fail reference does not tell NDEBUG"; exit 1
 fi
-live=
-for o in $objs; do [ -n "$(assert_refs "$o")" ] && live="$live $o"; done
+# one nm for all: "FILE:" headers, then each object's undefined symbols
+live=$(nm -u -A $objs | awk '$NF ~ /^__assert/ {sub(/:.*/, "", $1); print $1}' | sort -u | tr '\n' ' ')
 if [ -z "$live" ]; then
     echo "PASS: the user's library references no __assert_fail (NDEBUG)"
 else
-    echo "FAIL: the user's library has live asserts (built without NDEBUG?):$live"; exit 1
+    echo "FAIL: the user's library has live asserts (built without NDEBUG?): $live"; exit 1
 fi
 missing=
 callers=0
@@ -78,7 +78,7 @@ done
 if [ -n "$missing" ]; then
     echo "FAIL: the tests' library lost the asserts of:$missing"; exit 1
 elif [ "$callers" -gt 0 ]; then
-    echo "PASS: the tests' library keeps the asserts ($callers sources of src/ call assert())"
+    echo "PASS: the tests' library keeps the asserts (sources of src/ that call assert(): $callers)"
 else
     echo "PASS: no source of src/ calls assert() yet (the compile lines below show NDEBUG's place)"
 fi
