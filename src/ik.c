@@ -150,6 +150,116 @@ void zk__ik_target(const zk_model_t *m, const zk_tf_t *tool_w, double q0, zk__ta
     }
 }
 
+/* The GP180's M = (R_B^3)^T [x6, -y6, -z6] from frame 3's axes, row by
+ * row, unrolled (a loop over the three axes keeps its counter and pointer
+ * table at -O2); row 2 only at column 2, the one the wrist reads. */
+static inline __attribute__((always_inline)) void
+zk__wrist_m(const double x3[3], const double y3[3], const double z3[3], const double R[3][3],
+            double Ml[3][3])
+{
+    Ml[0][0] = x3[0] * R[0][0] + x3[1] * R[1][0] + x3[2] * R[2][0];
+    Ml[0][1] = -(x3[0] * R[0][1] + x3[1] * R[1][1] + x3[2] * R[2][1]);
+    Ml[0][2] = -(x3[0] * R[0][2] + x3[1] * R[1][2] + x3[2] * R[2][2]);
+    Ml[1][0] = y3[0] * R[0][0] + y3[1] * R[1][0] + y3[2] * R[2][0];
+    Ml[1][1] = -(y3[0] * R[0][1] + y3[1] * R[1][1] + y3[2] * R[2][1]);
+    Ml[1][2] = -(y3[0] * R[0][2] + y3[1] * R[1][2] + y3[2] * R[2][2]);
+    Ml[2][2] = -(z3[0] * R[0][2] + z3[1] * R[1][2] + z3[2] * R[2][2]);
+}
+
+/* The ZYZ angles of M, before the map back to the robot's joints: b (q5),
+ * a with and without the flip (q4; at the wrist singularity both at ref4,
+ * the unflipped one pi away), (ca, sa) the cosine and sine of a_flip, and
+ * c (q6) with and without the flip. */
+typedef struct zk__zyz_t {
+    double sb, b;
+    double a_flip, a_noflip, ca, sa;
+    double c_flip, c_noflip;
+} zk__zyz_t;
+
+/* b and a from column 2 of M. */
+static inline __attribute__((always_inline)) void
+zk__wrist_q4q5(const double (*M)[3], double ref4, double cr4, double sr4, zk__zyz_t *z,
+               const int gen)
+{
+    z->sb = sqrt(M[0][2] * M[0][2] + M[1][2] * M[1][2]);
+    z->b = zk__ik_atan2(gen, z->sb, M[2][2]);
+    if (z->sb > ZK__SING_EPS) {
+        z->a_flip = zk__ik_atan2(gen, M[1][2], M[0][2]);
+        z->a_noflip = z->a_flip;
+        if (gen) { /* one division (the GP180's doubles keep two) */
+            double is = 1.0 / z->sb;
+            z->ca = M[0][2] * is;
+            z->sa = M[1][2] * is;
+        } else {
+            z->ca = M[0][2] / z->sb;
+            z->sa = M[1][2] / z->sb;
+        }
+    } else {
+        /* q4 free: keep it at the reference for both solutions. */
+        z->a_flip = ref4;
+        z->a_noflip = ref4 - M_PI;
+        z->ca = cr4;
+        z->sa = sr4;
+    }
+}
+
+/* c from the accurate combination: a + c away from b = pi, a - c near it.
+ * The side is random: chosen by indexing (no jump to mispredict), each
+ * value the same expression as in its own branch. */
+static inline __attribute__((always_inline)) void zk__wrist_q6(const double (*M)[3], zk__zyz_t *z,
+                                                               const int gen)
+{
+    int near = !(M[2][2] >= 0);
+    double ys[2] = {M[1][0] - M[0][1], -(M[1][0] + M[0][1])};
+    double xs[2] = {M[0][0] + M[1][1], M[1][1] - M[0][0]};
+    double sd = zk__ik_atan2(gen, ys[near], xs[near]); /* a + c, or a - c */
+    double cf[2] = {sd - z->a_flip, z->a_flip - sd}, cn[2] = {sd - z->a_noflip, z->a_noflip - sd};
+    z->c_flip = cf[near];
+    z->c_noflip = cn[near];
+}
+
+/* The GP180's joints: a in [-pi, pi] (or ref4 - pi); c may reach 3 pi at
+ * the singularity. */
+static inline __attribute__((always_inline)) void zk__wrist_joints_gp180(const zk__zyz_t *z,
+                                                                         zk_ik_sol_t *out)
+{
+    zk_ik_sol_t *s = &out[0];
+    s->q[3] = zk__wrap_near(z->a_noflip + M_PI); s->q[4] = z->b;
+    s->q[5] = zk__wrap(z->c_noflip + M_PI);
+    s = &out[1];
+    s->q[3] = zk__wrap_near(z->a_flip); s->q[4] = -z->b; s->q[5] = zk__wrap(z->c_flip);
+}
+
+/* Any other arm's joints: canonical q4, q6 of the unflipped solution are
+ * a + pi, c + pi, and the map's constants hold the pi (one wrap per joint);
+ * q5 is b itself when sigma 1, delta 0 (b in [0, pi]). */
+static inline __attribute__((always_inline)) void
+zk__wrist_joints_gen(const zk__map_t *mp, const zk__zyz_t *z, zk_ik_sol_t *out)
+{
+    zk_ik_sol_t *s = &out[0];
+    s->q[3] = zk__wrapg(mp->s[3] * z->a_noflip + mp->c4[0]);
+    s->q[4] = mp->id[4] ? z->b : zk__wrapg(mp->s[4] * z->b + mp->c[4]);
+    s->q[5] = zk__wrap(mp->s[5] * z->c_noflip + mp->c6[0]);
+    s = &out[1];
+    s->q[3] = zk__wrapg(mp->s[3] * z->a_flip + mp->c4[1]);
+    s->q[4] = mp->id[4] ? -z->b : zk__wrapg(mp->c[4] - mp->s[4] * z->b);
+    s->q[5] = zk__wrap(mp->s[5] * z->c_flip + mp->c6[1]);
+}
+
+/* The bulge of a bulge4 other than (1, 0, 0): bulge4 in frame 4, with
+ * x4 = c x3 + s y3, y4 = z3, z4 = s x3 - c y3 for q4 = (c, s); the
+ * unflipped solution's q4 is the flipped one's + pi away from the
+ * singularity. (wx, wy) = world z along x3, y3; bz the bulge4 = x one. */
+static inline __attribute__((always_inline)) void
+zk__wrist_bulge4(const zk__map_t *mp, const zk__zyz_t *z, double wx, double wy, double bz,
+                 const double wg[3], zk_ik_sol_t *out)
+{
+    const double *b4 = mp->b4;
+    double turn = b4[0] * bz + b4[2] * (z->sa * wx - z->ca * wy), up = b4[1] * wg[2];
+    out[1].bulge_z = turn + up;
+    out[0].bulge_z = (z->sb > ZK__SING_EPS ? -turn : turn) + up;
+}
+
 /* Writes the two wrist solutions for one arm configuration: frame 3's axes
  * x3, y3, z3 (gen 0) or Mg, wg (gen 1: zk__wrist_in_gen). (cr4, sr4): cos
  * and sin of ref4, used only at the wrist singularity. */
@@ -159,88 +269,28 @@ zk__wrist(const zk__map_t *mp, const double x3[3], const double y3[3], const dou
           double cr4, double sr4, double q1, double q2, double q3, unsigned branch,
           zk_ik_sol_t *out, const int gen)
 {
-    /* M = (R_B^3)^T [x6, -y6, -z6] */
     double Ml[3][3];
+    if (!gen) zk__wrist_m(x3, y3, z3, t->R6, Ml);
     const double (*M)[3] = gen ? Mg : (const double (*)[3])Ml;
-    if (!gen) {
-        /* row by row, unrolled (a loop over the three axes keeps its
-         * counter and pointer table at -O2); row 2 only at column 2 */
-        const double (*R)[3] = t->R6;
-        Ml[0][0] = x3[0] * R[0][0] + x3[1] * R[1][0] + x3[2] * R[2][0];
-        Ml[0][1] = -(x3[0] * R[0][1] + x3[1] * R[1][1] + x3[2] * R[2][1]);
-        Ml[0][2] = -(x3[0] * R[0][2] + x3[1] * R[1][2] + x3[2] * R[2][2]);
-        Ml[1][0] = y3[0] * R[0][0] + y3[1] * R[1][0] + y3[2] * R[2][0];
-        Ml[1][1] = -(y3[0] * R[0][1] + y3[1] * R[1][1] + y3[2] * R[2][1]);
-        Ml[1][2] = -(y3[0] * R[0][2] + y3[1] * R[1][2] + y3[2] * R[2][2]);
-        Ml[2][2] = -(z3[0] * R[0][2] + z3[1] * R[1][2] + z3[2] * R[2][2]);
-    }
-    double sb = sqrt(M[0][2] * M[0][2] + M[1][2] * M[1][2]);
-    double b = zk__ik_atan2(gen, sb, M[2][2]);
-    double a_flip, a_noflip, ca, sa;
-    if (sb > ZK__SING_EPS) {
-        a_flip = zk__ik_atan2(gen, M[1][2], M[0][2]);
-        a_noflip = a_flip;
-        if (gen) { /* one division (the GP180's doubles keep two) */
-            double is = 1.0 / sb;
-            ca = M[0][2] * is;
-            sa = M[1][2] * is;
-        } else {
-            ca = M[0][2] / sb;
-            sa = M[1][2] / sb;
-        }
-    } else {
-        /* q4 free: keep it at the reference for both solutions. */
-        a_flip = ref4;
-        a_noflip = ref4 - M_PI;
-        ca = cr4;
-        sa = sr4;
-    }
-    /* q6 from the accurate combination: a + c away from b = pi, a - c near
-     * it. The side is random: chosen by indexing (no jump to mispredict),
-     * each value the same expression as in its own branch. */
-    int near = !(M[2][2] >= 0);
-    double ys[2] = {M[1][0] - M[0][1], -(M[1][0] + M[0][1])};
-    double xs[2] = {M[0][0] + M[1][1], M[1][1] - M[0][0]};
-    double sd = zk__ik_atan2(gen, ys[near], xs[near]); /* a + c, or a - c */
-    double cf[2] = {sd - a_flip, a_flip - sd}, cn[2] = {sd - a_noflip, a_noflip - sd};
-    double c_flip = cf[near], c_noflip = cn[near];
+    zk__zyz_t z;
+    zk__wrist_q4q5(M, ref4, cr4, sr4, &z, gen);
+    zk__wrist_q6(M, &z, gen);
     /* bulge z = cos q4 (wz . x3) + sin q4 (wz . y3); the flip turns it over
      * (at the singularity both keep q4 = ref4) */
     double wx = gen ? wg[0] : zk_vec3_dot(t->wz, x3), wy = gen ? wg[1] : zk_vec3_dot(t->wz, y3);
-    double bz = ca * wx + sa * wy;
-    zk_ik_sol_t *s = &out[0];
-    s->q[0] = q1; s->q[1] = q2; s->q[2] = q3;
-    s->branch = branch;
-    s->bulge_z = sb > ZK__SING_EPS ? -bz : bz;
+    double bz = z.ca * wx + z.sa * wy;
+    out[0].q[0] = q1; out[0].q[1] = q2; out[0].q[2] = q3;
+    out[0].branch = branch;
+    out[0].bulge_z = z.sb > ZK__SING_EPS ? -bz : bz;
     out[1].q[0] = q1; out[1].q[1] = q2; out[1].q[2] = q3;
     out[1].branch = branch | ZK_IK_FLIP;
     out[1].bulge_z = bz;
     if (!gen) {
-        /* a in [-pi, pi] (or ref4 - pi); c may reach 3 pi at the singularity */
-        s->q[3] = zk__wrap_near(a_noflip + M_PI); s->q[4] = b;
-        s->q[5] = zk__wrap(c_noflip + M_PI);
-        s = &out[1];
-        s->q[3] = zk__wrap_near(a_flip); s->q[4] = -b; s->q[5] = zk__wrap(c_flip);
+        zk__wrist_joints_gp180(&z, out);
         return;
     }
-    /* canonical q4, q6 of the unflipped solution are a + pi, c + pi: the
-     * map's constants hold the pi (one wrap per joint) */
-    /* q5: b itself when sigma 1, delta 0 (b in [0, pi]) */
-    s->q[3] = zk__wrapg(mp->s[3] * a_noflip + mp->c4[0]);
-    s->q[4] = mp->id[4] ? b : zk__wrapg(mp->s[4] * b + mp->c[4]);
-    s->q[5] = zk__wrap(mp->s[5] * c_noflip + mp->c6[0]);
-    s = &out[1];
-    s->q[3] = zk__wrapg(mp->s[3] * a_flip + mp->c4[1]);
-    s->q[4] = mp->id[4] ? -b : zk__wrapg(mp->c[4] - mp->s[4] * b);
-    s->q[5] = zk__wrap(mp->s[5] * c_flip + mp->c6[1]);
-    if (mp->b4_x) return; /* bulge4 = (1, 0, 0): the bulge is bz, as above */
-    /* the bulge is bulge4 in frame 4: x4 = c x3 + s y3, y4 = z3,
-     * z4 = s x3 - c y3 for q4 = (c, s); the unflipped solution's q4 is
-     * the flipped one's + pi away from the singularity */
-    const double *b4 = mp->b4;
-    double turn = b4[0] * bz + b4[2] * (sa * wx - ca * wy), up = b4[1] * wg[2];
-    out[1].bulge_z = turn + up;
-    out[0].bulge_z = (sb > ZK__SING_EPS ? -turn : turn) + up;
+    zk__wrist_joints_gen(mp, &z, out);
+    if (!mp->b4_x) zk__wrist_bulge4(mp, &z, wx, wy, bz, wg, out);
 }
 
 
