@@ -77,8 +77,7 @@ zk_status zk_box_prepare(const zk_obstacle_t *o, zk_box_t *out, char *msg, size_
             zk__sb_str(&sb, "non-finite number");
             return ZK_ENONFINITE;
         }
-    double n = sqrt(o->q[0] * o->q[0] + o->q[1] * o->q[1] + o->q[2] * o->q[2] +
-                    o->q[3] * o->q[3]);
+    double n = zk_quat_norm(o->q);
     if (!(fabs(n - 1.0) <= ZK_QUAT_NORM_TOL)) {
         zk__sb_str(&sb, "orientation: quaternion norm ");
         zk__sb_num(&sb, n);

@@ -7,8 +7,7 @@ zk_status zk_pose_normalize(const zk_pose_t *in, zk_pose_t *out)
 {
     if (!in || !out) return ZK_EINVAL;
     if (!zk__all_finite(in->p, 3) || !zk__all_finite(in->q, 4)) return ZK_ENONFINITE;
-    double n = sqrt(in->q[0] * in->q[0] + in->q[1] * in->q[1] +
-                    in->q[2] * in->q[2] + in->q[3] * in->q[3]);
+    double n = zk_quat_norm(in->q);
     if (!(fabs(n - 1.0) <= ZK_QUAT_NORM_TOL)) return ZK_EQUAT;
     for (int i = 0; i < 3; i++) out->p[i] = in->p[i];
     for (int i = 0; i < 4; i++) out->q[i] = in->q[i] / n;

@@ -275,207 +275,236 @@ zk_status zk_request_check_settings(const zk_request_t *r, const zk_model_t *m, 
     return zk_request_check_settings_at(r, m, NULL, msg, msglen);
 }
 
+/* "field[idx]: non-finite number". */
+static zk_status zk__nonfinite(zk__sb_t *sb, const char *field, int idx)
+{
+    zk__bad(sb, ZK_ENONFINITE, field, idx);
+    zk__sb_str(sb, "non-finite number");
+    return ZK_ENONFINITE;
+}
+
+/* A count n of things (noun) in [lo, hi]: below lo "n noun" + few (why
+ * that is too few), above hi "n noun exceed the maximum hi". */
+static zk_status zk__check_count(zk__sb_t *sb, const char *field, int n, int lo, int hi,
+                                 const char *noun, const char *few)
+{
+    if (n >= lo && n <= hi) return ZK_OK;
+    zk__bad(sb, ZK_ESIZE, field, -1);
+    zk__sb_int(sb, n);
+    zk__sb_str(sb, " ");
+    zk__sb_str(sb, noun);
+    if (n < lo) {
+        zk__sb_str(sb, few);
+    } else {
+        zk__sb_str(sb, " exceed the maximum ");
+        zk__sb_int(sb, hi);
+    }
+    return ZK_ESIZE;
+}
+
+/* A list with one entry per thing: "n entries for want noun". */
+static zk_status zk__check_entries(zk__sb_t *sb, const char *field, int n, int want,
+                                   const char *noun)
+{
+    if (n == want) return ZK_OK;
+    zk__bad(sb, ZK_ESIZE, field, -1);
+    zk__sb_int(sb, n);
+    zk__sb_str(sb, " entries for ");
+    zk__sb_int(sb, want);
+    zk__sb_str(sb, " ");
+    zk__sb_str(sb, noun);
+    return ZK_ESIZE;
+}
+
+/* A 0/1 field. */
+static zk_status zk__check_flag(zk__sb_t *sb, const char *field, int idx, int v)
+{
+    if (v == 0 || v == 1) return ZK_OK;
+    zk__bad(sb, ZK_ERANGE, field, idx);
+    zk__sb_int(sb, v);
+    zk__sb_str(sb, " is not true (1) or false (0)");
+    return ZK_ERANGE;
+}
+
+/* A finite value within joint j's limits; which names them ("track",
+ * "joint"). */
+static zk_status zk__check_in_limits(zk__sb_t *sb, const char *field, int idx, double v,
+                                     const zk_joint_t *j, const char *which)
+{
+    if (!isfinite(v)) return zk__nonfinite(sb, field, idx);
+    if (!(v < j->min || v > j->max)) return ZK_OK;
+    zk__bad(sb, ZK_ERANGE, field, idx);
+    zk__sb_exact(sb, v);
+    zk__sb_str(sb, " outside the ");
+    zk__sb_str(sb, which);
+    zk__sb_str(sb, " limits ");
+    zk__range(sb, j->min, j->max);
+    return ZK_ERANGE;
+}
+
+/* poses and start_from_joints; each pose's quaternion normalized in place
+ * (a start given as joints has no pose yet: zk__start_from_seed sets it). */
+static zk_status zk__check_poses(zk__sb_t *sb, zk_request_t *r)
+{
+    zk_status st = zk__check_count(sb, "poses", r->n_poses, 2, ZK_MAX_POSES, "poses",
+                                   "; need the start pose and at least one more");
+    if (!st) st = zk__check_flag(sb, "start_from_joints", -1, r->start_from_joints);
+    for (int i = r->start_from_joints; !st && i < r->n_poses; i++) {
+        zk_pose_t *p = &r->poses[i];
+        if (!zk__all_finite(p->p, 3) || !zk__all_finite(p->q, 4))
+            return zk__nonfinite(sb, "poses", i);
+        st = zk_pose_normalize(p, p);
+        if (st) {
+            zk__bad(sb, st, "poses", i);
+            zk__sb_str(sb, "quaternion norm ");
+            zk__sb_num(sb, zk_quat_norm(p->q));
+            zk__sb_str(sb, " is not within 0.001 of 1");
+        }
+    }
+    return st;
+}
+
+/* group_sizes (every pose but the start in some group, at most all of them
+ * in one) and lin_interpolation, one flag per group. */
+static zk_status zk__check_groups(zk__sb_t *sb, const zk_request_t *r)
+{
+    zk_status st = zk__check_count(sb, "group_sizes", r->n_groups, 1, ZK_MAX_GROUPS, "groups",
+                                   "; need at least one");
+    if (st) return st;
+    long sum = 0;
+    for (int g = 0; g < r->n_groups; g++) {
+        if (r->group_sizes[g] < 1 || r->group_sizes[g] > ZK_MAX_POSES - 1) {
+            zk__bad(sb, ZK_ESIZE, "group_sizes", g);
+            zk__sb_int(sb, r->group_sizes[g]);
+            zk__sb_str(sb, " outside [1, ");
+            zk__sb_int(sb, ZK_MAX_POSES - 1);
+            zk__sb_str(sb, "]");
+            return ZK_ESIZE;
+        }
+        sum += r->group_sizes[g];
+    }
+    if (sum != r->n_poses - 1) {
+        zk__bad(sb, ZK_ESIZE, "group_sizes", -1);
+        zk__sb_str(sb, "sum ");
+        zk__sb_int(sb, sum);
+        zk__sb_str(sb, " != len(poses) - 1 = ");
+        zk__sb_int(sb, r->n_poses - 1);
+        return ZK_ESIZE;
+    }
+    st = zk__check_entries(sb, "lin_interpolation", r->n_lin, r->n_groups, "groups");
+    for (int g = 0; !st && g < r->n_groups; g++)
+        st = zk__check_flag(sb, "lin_interpolation", g, r->lin_interpolation[g]);
+    return st;
+}
+
+/* configuration: none, or U, D or - for every pose. */
+static zk_status zk__check_config(zk__sb_t *sb, const zk_request_t *r)
+{
+    if (r->n_config != 0) {
+        zk_status st = zk__check_entries(sb, "configuration", r->n_config, r->n_poses, "poses");
+        if (st) return st;
+    }
+    for (int i = 0; i < r->n_config; i++) {
+        char c = r->config[i];
+        if (c != 'U' && c != 'D' && c != '-') {
+            zk__bad(sb, ZK_ERANGE, "configuration", i);
+            zk__sb_str(sb, "character code ");
+            zk__sb_int(sb, (unsigned char)c);
+            zk__sb_str(sb, " is not U, D or -");
+            return ZK_ERANGE;
+        }
+    }
+    return ZK_OK;
+}
+
+/* joint_state_seed: required for a start given as joints, within the
+ * joint limits; such a start's pose is then this model's FK of them (the
+ * controller reports joints, so a calibrated model never misses its own
+ * start). */
+static zk_status zk__check_seed(zk__sb_t *sb, zk_request_t *r, const zk_model_t *m)
+{
+    if (r->start_from_joints && !r->has_seed) {
+        zk__bad(sb, ZK_ESEED, "joint_state_seed", -1);
+        zk__sb_str(sb, "missing; the start given as joints (poses[0] null, start_from_joints) needs it");
+        return ZK_ESEED;
+    }
+    if (!r->has_seed) return ZK_OK;
+    for (int i = 0; i < ZK_NARM; i++) {
+        zk_status st = zk__check_in_limits(sb, "joint_state_seed", i, r->seed[i], &m->joint[i + 1],
+                                           "joint");
+        if (st) return st;
+    }
+    if (!r->start_from_joints) return ZK_OK;
+    double q7[ZK_NJ] = {r->start_extaxis};
+    memcpy(q7 + 1, r->seed, sizeof r->seed);
+    zk_tf_t t;
+    zk_status st = zk_fk_tool(m, q7, &t);
+    if (st) return zk__bad(sb, st, "joint_state_seed", -1);
+    zk_pose_from_tf(&t, &r->poses[0]);
+    return ZK_OK;
+}
+
+/* max_joint_speeds, each finite and at least ZK_MIN_SPEED. */
+static zk_status zk__check_speeds(zk__sb_t *sb, const zk_request_t *r)
+{
+    for (int i = 0; i < ZK_NJ; i++) {
+        if (!isfinite(r->speeds[i])) return zk__nonfinite(sb, "max_joint_speeds", i);
+        if (!(r->speeds[i] >= ZK_MIN_SPEED)) {
+            zk__bad(sb, ZK_ERANGE, "max_joint_speeds", i);
+            zk__sb_exact(sb, r->speeds[i]);
+            zk__sb_str(sb, " is below the minimum ");
+            zk__sb_num(sb, ZK_MIN_SPEED);
+            return ZK_ERANGE;
+        }
+    }
+    return ZK_OK;
+}
+
+/* obstacles (SPEC 10.2), each box's quaternion normalized in place as the
+ * poses' are. */
+static zk_status zk__check_obstacles(zk__sb_t *sb, zk_request_t *r)
+{
+    zk_status st = zk__check_count(sb, "obstacles", r->n_obstacles, 0, ZK_MAX_OBSTACLES,
+                                   "obstacles", "");
+    for (int b = 0; !st && b < r->n_obstacles; b++) {
+        zk_box_t box;
+        char inner[ZK_MSG_MAX];
+        st = zk_box_prepare(&r->obstacles[b], &box, inner, sizeof inner);
+        if (st) {
+            zk__bad(sb, st, "obstacles", b);
+            zk__sb_str(sb, inner);
+            return st;
+        }
+        double *q = r->obstacles[b].q;
+        double n = zk_quat_norm(q);
+        for (int i = 0; i < 4; i++) q[i] /= n;
+    }
+    return st;
+}
+
 zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
                               size_t msglen)
 {
     zk__sb_t sb;
     zk__sb_init(&sb, msg, msglen);
-    zk_status st;
     if (!r || !zk_model_ready(m)) {
         zk__sb_str(&sb, "request: NULL or model not validated");
         return ZK_EINVAL;
     }
-    /* poses */
-    if (r->n_poses < 2 || r->n_poses > ZK_MAX_POSES) {
-        st = zk__bad(&sb, ZK_ESIZE, "poses", -1);
-        zk__sb_int(&sb, r->n_poses);
-        zk__sb_str(&sb, r->n_poses < 2 ? " poses; need the start pose and at least one more"
-                                       : " poses exceed the maximum ");
-        if (r->n_poses >= 2) zk__sb_int(&sb, ZK_MAX_POSES);
-        return st;
-    }
-    if (r->start_from_joints != 0 && r->start_from_joints != 1) {
-        st = zk__bad(&sb, ZK_ERANGE, "start_from_joints", -1);
-        zk__sb_int(&sb, r->start_from_joints);
-        zk__sb_str(&sb, " is not true (1) or false (0)");
-        return st;
-    }
-    /* a start given as joints has no pose yet: set below from the seed */
-    for (int i = r->start_from_joints; i < r->n_poses; i++) {
-        zk_pose_t *p = &r->poses[i];
-        if (!zk__all_finite(p->p, 3) || !zk__all_finite(p->q, 4)) {
-            st = zk__bad(&sb, ZK_ENONFINITE, "poses", i);
-            zk__sb_str(&sb, "non-finite number");
-            return st;
-        }
-        st = zk_pose_normalize(p, p);
-        if (st) {
-            double n = sqrt(p->q[0] * p->q[0] + p->q[1] * p->q[1] + p->q[2] * p->q[2] +
-                            p->q[3] * p->q[3]);
-            zk__bad(&sb, st, "poses", i);
-            zk__sb_str(&sb, "quaternion norm ");
-            zk__sb_num(&sb, n);
-            zk__sb_str(&sb, " is not within 0.001 of 1");
-            return st;
-        }
-    }
-    /* groups */
-    if (r->n_groups < 1 || r->n_groups > ZK_MAX_GROUPS) {
-        st = zk__bad(&sb, ZK_ESIZE, "group_sizes", -1);
-        zk__sb_int(&sb, r->n_groups);
-        zk__sb_str(&sb, r->n_groups < 1 ? " groups; need at least one"
-                                        : " groups exceed the maximum ");
-        if (r->n_groups >= 1) zk__sb_int(&sb, ZK_MAX_GROUPS);
-        return st;
-    }
-    long sum = 0;
-    for (int g = 0; g < r->n_groups; g++) {
-        /* at most every pose but the start in one group */
-        if (r->group_sizes[g] < 1 || r->group_sizes[g] > ZK_MAX_POSES - 1) {
-            st = zk__bad(&sb, ZK_ESIZE, "group_sizes", g);
-            zk__sb_int(&sb, r->group_sizes[g]);
-            zk__sb_str(&sb, " outside [1, ");
-            zk__sb_int(&sb, ZK_MAX_POSES - 1);
-            zk__sb_str(&sb, "]");
-            return st;
-        }
-        sum += r->group_sizes[g];
-    }
-    if (sum != r->n_poses - 1) {
-        st = zk__bad(&sb, ZK_ESIZE, "group_sizes", -1);
-        zk__sb_str(&sb, "sum ");
-        zk__sb_int(&sb, sum);
-        zk__sb_str(&sb, " != len(poses) - 1 = ");
-        zk__sb_int(&sb, r->n_poses - 1);
-        return st;
-    }
-    if (r->n_lin != r->n_groups) {
-        st = zk__bad(&sb, ZK_ESIZE, "lin_interpolation", -1);
-        zk__sb_int(&sb, r->n_lin);
-        zk__sb_str(&sb, " entries for ");
-        zk__sb_int(&sb, r->n_groups);
-        zk__sb_str(&sb, " groups");
-        return st;
-    }
-    for (int g = 0; g < r->n_groups; g++)
-        if (r->lin_interpolation[g] != 0 && r->lin_interpolation[g] != 1) {
-            st = zk__bad(&sb, ZK_ERANGE, "lin_interpolation", g);
-            zk__sb_int(&sb, r->lin_interpolation[g]);
-            zk__sb_str(&sb, " is not true (1) or false (0)");
-            return st;
-        }
-    if (r->n_config != 0 && r->n_config != r->n_poses) {
-        st = zk__bad(&sb, ZK_ESIZE, "configuration", -1);
-        zk__sb_int(&sb, r->n_config);
-        zk__sb_str(&sb, " entries for ");
-        zk__sb_int(&sb, r->n_poses);
-        zk__sb_str(&sb, " poses");
-        return st;
-    }
-    for (int i = 0; i < r->n_config; i++) {
-        char c = r->config[i];
-        if (c != 'U' && c != 'D' && c != '-') {
-            st = zk__bad(&sb, ZK_ERANGE, "configuration", i);
-            zk__sb_str(&sb, "character code ");
-            zk__sb_int(&sb, (unsigned char)c);
-            zk__sb_str(&sb, " is not U, D or -");
-            return st;
-        }
-    }
-    /* the track */
-    const zk_joint_t *tr = &m->joint[0];
-    if (!isfinite(r->start_extaxis)) {
-        st = zk__bad(&sb, ZK_ENONFINITE, "start_extaxis", -1);
-        zk__sb_str(&sb, "non-finite number");
-        return st;
-    }
-    if (r->start_extaxis < tr->min || r->start_extaxis > tr->max) {
-        st = zk__bad(&sb, ZK_ERANGE, "start_extaxis", -1);
-        zk__sb_exact(&sb, r->start_extaxis);
-        zk__sb_str(&sb, " outside the track limits ");
-        zk__range(&sb, tr->min, tr->max);
-        return st;
-    }
-    st = zk__check_bounds(&sb, NULL, r, m);
-    if (st) return st;
-    /* the seed */
-    if (r->start_from_joints && !r->has_seed) {
-        st = zk__bad(&sb, ZK_ESEED, "joint_state_seed", -1);
-        zk__sb_str(&sb, "missing; the start given as joints (poses[0] null, start_from_joints) needs it");
-        return st;
-    }
-    if (r->has_seed) {
-        for (int i = 0; i < ZK_NARM; i++) {
-            const zk_joint_t *j = &m->joint[i + 1];
-            if (!isfinite(r->seed[i])) {
-                st = zk__bad(&sb, ZK_ENONFINITE, "joint_state_seed", i);
-                zk__sb_str(&sb, "non-finite number");
-                return st;
-            }
-            if (r->seed[i] < j->min || r->seed[i] > j->max) {
-                st = zk__bad(&sb, ZK_ERANGE, "joint_state_seed", i);
-                zk__sb_exact(&sb, r->seed[i]);
-                zk__sb_str(&sb, " outside the joint limits ");
-                zk__range(&sb, j->min, j->max);
-                return st;
-            }
-        }
-        if (r->start_from_joints) {
-            /* the controller reports joints: the start pose is this model's
-             * FK of them, so a calibrated model never misses its own start */
-            double q7[ZK_NJ] = {r->start_extaxis};
-            memcpy(q7 + 1, r->seed, sizeof r->seed);
-            zk_tf_t t;
-            st = zk_fk_tool(m, q7, &t);
-            if (st) return zk__bad(&sb, st, "joint_state_seed", -1);
-            zk_pose_from_tf(&t, &r->poses[0]);
-        }
-    }
-    /* weights and speeds */
-    st = zk__check_weights(&sb, NULL, r);
-    if (st) return st;
-    for (int i = 0; i < ZK_NJ; i++) {
-        if (!isfinite(r->speeds[i])) {
-            st = zk__bad(&sb, ZK_ENONFINITE, "max_joint_speeds", i);
-            zk__sb_str(&sb, "non-finite number");
-            return st;
-        }
-        if (!(r->speeds[i] >= ZK_MIN_SPEED)) {
-            st = zk__bad(&sb, ZK_ERANGE, "max_joint_speeds", i);
-            zk__sb_exact(&sb, r->speeds[i]);
-            zk__sb_str(&sb, " is below the minimum ");
-            zk__sb_num(&sb, ZK_MIN_SPEED);
-            return st;
-        }
-    }
-    /* budgets */
-    st = zk__check_budgets(&sb, NULL, r);
-    if (st) return st;
-    /* obstacles and the margin (SPEC 10.2-10.3) */
-    if (r->n_obstacles < 0 || r->n_obstacles > ZK_MAX_OBSTACLES) {
-        st = zk__bad(&sb, ZK_ESIZE, "obstacles", -1);
-        zk__sb_int(&sb, r->n_obstacles);
-        zk__sb_str(&sb, r->n_obstacles < 0 ? " obstacles" : " obstacles exceed the maximum ");
-        if (r->n_obstacles >= 0) zk__sb_int(&sb, ZK_MAX_OBSTACLES);
-        return st;
-    }
-    for (int b = 0; b < r->n_obstacles; b++) {
-        zk_box_t box;
-        char inner[ZK_MSG_MAX];
-        st = zk_box_prepare(&r->obstacles[b], &box, inner, sizeof inner);
-        if (st) {
-            zk__bad(&sb, st, "obstacles", b);
-            zk__sb_str(&sb, inner);
-            return st;
-        }
-        /* normalized in place, as the poses' quaternions */
-        double *q = r->obstacles[b].q;
-        double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-        for (int i = 0; i < 4; i++) q[i] /= n;
-    }
-    st = zk__check_margin(&sb, NULL, r);
-    if (st) return st;
-    st = zk__check_time_model(&sb, NULL, r, m);
+    zk_status st = zk__check_poses(&sb, r);
+    if (!st) st = zk__check_groups(&sb, r);
+    if (!st) st = zk__check_config(&sb, r);
+    if (!st)
+        st = zk__check_in_limits(&sb, "start_extaxis", -1, r->start_extaxis, &m->joint[0], "track");
+    if (!st) st = zk__check_bounds(&sb, NULL, r, m);
+    if (!st) st = zk__check_seed(&sb, r, m);
+    if (!st) st = zk__check_weights(&sb, NULL, r);
+    if (!st) st = zk__check_speeds(&sb, r);
+    if (!st) st = zk__check_budgets(&sb, NULL, r);
+    if (!st) st = zk__check_obstacles(&sb, r);
+    /* the margin (SPEC 10.3) and the time model (SPEC 13) */
+    if (!st) st = zk__check_margin(&sb, NULL, r);
+    if (!st) st = zk__check_time_model(&sb, NULL, r, m);
     if (st) return st;
     /* the start must have joints (checks the seed's reproduction) */
     double q7[ZK_NJ];

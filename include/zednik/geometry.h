@@ -90,6 +90,12 @@ static inline void zk_vec3_cross(const double a[3], const double b[3], double ou
 
 static inline double zk_vec3_norm(const double a[3]) { return sqrt(zk_vec3_dot(a, a)); }
 
+/* |q| of a quaternion (w, x, y, z), its squares summed in that order. */
+static inline double zk_quat_norm(const double q[4])
+{
+    return sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+}
+
 /* |a - b| */
 static inline double zk_vec3_dist(const double a[3], const double b[3])
 {
