@@ -186,78 +186,79 @@ static int zk__rot_ok(const double R[3][3])
     return det > 0;
 }
 
-zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen)
+/* The fields outside the joint rows: name, world_base, tool,
+ * carriage_height, cable_limit and the link radii. */
+static zk_status zk__check_frames(zk__sb_t *sb, const zk_model_t *m)
 {
-    zk__sb_t sb;
-    zk__sb_init(&sb, msg, msglen);
-    if (!m) return zk__fail(&sb, ZK_EINVAL, -1, "model", "NULL");
-    m->prep.magic = 0;
     if (!memchr(m->name, '\0', sizeof m->name))
-        return zk__fail(&sb, ZK_ERANGE, -1, "name", "longer than 63 bytes");
+        return zk__fail(sb, ZK_ERANGE, -1, "name", "longer than 63 bytes");
     if (!zk__tf_finite(&m->world_base))
-        return zk__fail(&sb, ZK_ENONFINITE, -1, "world_base", "non-finite number");
+        return zk__fail(sb, ZK_ENONFINITE, -1, "world_base", "non-finite number");
     if (!zk__rot_ok(m->world_base.R))
-        return zk__fail(&sb, ZK_EMODEL, -1, "world_base", "rotation is not orthonormal");
+        return zk__fail(sb, ZK_EMODEL, -1, "world_base", "rotation is not orthonormal");
     if (!zk__tf_finite(&m->tool))
-        return zk__fail(&sb, ZK_ENONFINITE, -1, "tool", "non-finite number");
+        return zk__fail(sb, ZK_ENONFINITE, -1, "tool", "non-finite number");
     if (!zk__rot_ok(m->tool.R))
-        return zk__fail(&sb, ZK_EMODEL, -1, "tool", "rotation is not orthonormal");
+        return zk__fail(sb, ZK_EMODEL, -1, "tool", "rotation is not orthonormal");
     if (!isfinite(m->carriage_height))
-        return zk__fail(&sb, ZK_ENONFINITE, -1, "carriage_height", "non-finite number");
+        return zk__fail(sb, ZK_ENONFINITE, -1, "carriage_height", "non-finite number");
     if (!isfinite(m->cable_limit))
-        return zk__fail(&sb, ZK_ENONFINITE, -1, "cable_limit", "non-finite number");
+        return zk__fail(sb, ZK_ENONFINITE, -1, "cable_limit", "non-finite number");
     if (!(m->cable_limit >= 0))
-        return zk__fail(&sb, ZK_ERANGE, -1, "cable_limit", "must be >= 0 (0: no cable limit)");
-    if (zk__model_check(&sb, -1, "carriage_height", m->carriage_height) ||
-        zk__model_check(&sb, -1, "cable_limit", m->cable_limit))
+        return zk__fail(sb, ZK_ERANGE, -1, "cable_limit", "must be >= 0 (0: no cable limit)");
+    if (zk__model_check(sb, -1, "carriage_height", m->carriage_height) ||
+        zk__model_check(sb, -1, "cable_limit", m->cable_limit))
         return ZK_ERANGE;
     for (int l = 0; l < ZK_NLINKS; l++) {
         if (!isfinite(m->link_radius[l]))
-            return zk__fail(&sb, ZK_ENONFINITE, -1, zk__radius_key[l], "non-finite number");
-        if (zk__model_check(&sb, -1, zk__radius_key[l], m->link_radius[l])) return ZK_ERANGE;
+            return zk__fail(sb, ZK_ENONFINITE, -1, zk__radius_key[l], "non-finite number");
+        if (zk__model_check(sb, -1, zk__radius_key[l], m->link_radius[l])) return ZK_ERANGE;
     }
     for (int i = 0; i < 3; i++)
-        if (zk__model_check(&sb, -1, "world_base", m->world_base.p[i]) ||
-            zk__model_check(&sb, -1, "tool", m->tool.p[i]))
+        if (zk__model_check(sb, -1, "world_base", m->world_base.p[i]) ||
+            zk__model_check(sb, -1, "tool", m->tool.p[i]))
             return ZK_ERANGE;
+    return ZK_OK;
+}
 
-    for (int k = 0; k < ZK_NJ; k++) {
-        const zk_joint_t *j = &m->joint[k];
-        const double vals[] = {j->theta, j->d, j->a, j->alpha, j->dtheta, j->dd,
-                               j->da, j->dalpha, j->beta, j->min, j->max, j->vmax};
-        static const char names[][8] = {"theta", "d", "a", "alpha", "dtheta", "dd",
-                                      "da", "dalpha", "beta", "min", "max", "vmax"};
-        for (int i = 0; i < 12; i++)
-            if (!isfinite(vals[i]))
-                return zk__fail(&sb, ZK_ENONFINITE, k, names[i], "non-finite number");
-        zk_joint_type want = k == 0 ? ZK_PRISMATIC : ZK_REVOLUTE;
-        if (j->type != want)
-            return zk__fail(&sb, ZK_EMODEL, k, "type",
-                            k == 0 ? "must be prismatic" : "must be revolute");
-        if (!(j->min < j->max)) return zk__fail(&sb, ZK_ERANGE, k, "min", "must be < max");
-        if (!(j->vmax > 0)) return zk__fail(&sb, ZK_ERANGE, k, "vmax", "must be > 0");
-        /* amax (SPEC 13): 0 is "none given", else within its box */
-        if (!isfinite(j->amax))
-            return zk__fail(&sb, ZK_ENONFINITE, k, "amax", "non-finite number");
-        if (j->amax != 0 && zk__model_check(&sb, k, "amax", j->amax)) return ZK_ERANGE;
-        /* the plausibility box, in the order of the file's keys */
-        for (int i = 0; i < 12; i++) {
-            const char *f = (i == 9 || i == 10) ? "min/max" : names[i];
-            if (zk__model_check(&sb, k, f, vals[i])) return ZK_ERANGE;
-        }
-        /* row 0 enters the IK exactly, any values, but SPEC 4's intervals
-         * need the S axis square to the track (its lean by row 0's error
-         * terms aside) */
-        if (k == 0 && !(fabs(cos(j->alpha)) <= 1e-9))
-            return zk__fail(&sb, ZK_EMODEL, 0, "alpha",
-                            "must be +-pi/2 (the S axis perpendicular to the track, SPEC 4)");
+/* Joint row k: finite, its type, min < max, vmax > 0, amax, the
+ * plausibility box and (row 0) the S axis square to the track. */
+static zk_status zk__check_joint(zk__sb_t *sb, const zk_model_t *m, int k)
+{
+    const zk_joint_t *j = &m->joint[k];
+    const double vals[] = {j->theta, j->d, j->a, j->alpha, j->dtheta, j->dd,
+                           j->da, j->dalpha, j->beta, j->min, j->max, j->vmax};
+    static const char names[][8] = {"theta", "d", "a", "alpha", "dtheta", "dd",
+                                  "da", "dalpha", "beta", "min", "max", "vmax"};
+    for (int i = 0; i < 12; i++)
+        if (!isfinite(vals[i]))
+            return zk__fail(sb, ZK_ENONFINITE, k, names[i], "non-finite number");
+    zk_joint_type want = k == 0 ? ZK_PRISMATIC : ZK_REVOLUTE;
+    if (j->type != want)
+        return zk__fail(sb, ZK_EMODEL, k, "type", k == 0 ? "must be prismatic" : "must be revolute");
+    if (!(j->min < j->max)) return zk__fail(sb, ZK_ERANGE, k, "min", "must be < max");
+    if (!(j->vmax > 0)) return zk__fail(sb, ZK_ERANGE, k, "vmax", "must be > 0");
+    /* amax (SPEC 13): 0 is "none given", else within its box */
+    if (!isfinite(j->amax)) return zk__fail(sb, ZK_ENONFINITE, k, "amax", "non-finite number");
+    if (j->amax != 0 && zk__model_check(sb, k, "amax", j->amax)) return ZK_ERANGE;
+    /* the plausibility box, in the order of the file's keys */
+    for (int i = 0; i < 12; i++) {
+        const char *f = (i == 9 || i == 10) ? "min/max" : names[i];
+        if (zk__model_check(sb, k, f, vals[i])) return ZK_ERANGE;
     }
-    zk__canon_t canon;
-    {
-        zk_status st = (zk_status)zk__opw_canon(m, &sb, &canon);
-        if (st) return st;
-    }
+    /* row 0 enters the IK exactly, any values, but SPEC 4's intervals
+     * need the S axis square to the track (its lean by row 0's error
+     * terms aside) */
+    if (k == 0 && !(fabs(cos(j->alpha)) <= 1e-9))
+        return zk__fail(sb, ZK_EMODEL, 0, "alpha",
+                        "must be +-pi/2 (the S axis perpendicular to the track, SPEC 4)");
+    return ZK_OK;
+}
 
+/* Each row's fixed transform Rx(alpha) Ry(beta) with its offsets, theta's
+ * constant and the row's kind (an exact +-pi/2, pi or 0 twist). */
+static void zk__prep_rows(zk_model_t *m)
+{
     zk_model_prep_t *p = &m->prep;
     for (int k = 0; k < ZK_NJ; k++) {
         const zk_joint_t *j = &m->joint[k];
@@ -280,37 +281,62 @@ zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen)
             else if (al == 0) p->kind[k] = 4;
         }
     }
-    /* frame 0 = world_base * Tz(q0) * Rz(theta0) * row0; Tz(q0) commutes
-     * with Rz, so q0 only shifts it along world_base's z. */
-    {
-        double c, s;
-        zk__cs_exact(p->theta0[0], &c, &s);
-        zk_tf_t rz;
-        zk_tf_identity(&rz);
-        rz.R[0][0] = c; rz.R[0][1] = -s; rz.R[1][0] = s; rz.R[1][1] = c;
-        zk_tf_mul(&m->world_base, &rz, &p->frame0);
-        zk_tf_mul(&p->frame0, &p->row[0], &p->frame0);
-        for (int i = 0; i < 3; i++) p->track_dir[i] = m->world_base.R[i][2];
-    }
+}
+
+/* frame 0 = world_base * Tz(q0) * Rz(theta0) * row0; Tz(q0) commutes with
+ * Rz, so q0 only shifts it along world_base's z (track_dir). Then the
+ * tool's inverse and whether it is the identity. */
+static void zk__prep_frames(zk_model_t *m)
+{
+    zk_model_prep_t *p = &m->prep;
+    double c, s;
+    zk__cs_exact(p->theta0[0], &c, &s);
+    zk_tf_t rz;
+    zk_tf_identity(&rz);
+    rz.R[0][0] = c; rz.R[0][1] = -s; rz.R[1][0] = s; rz.R[1][1] = c;
+    zk_tf_mul(&m->world_base, &rz, &p->frame0);
+    zk_tf_mul(&p->frame0, &p->row[0], &p->frame0);
+    for (int i = 0; i < 3; i++) p->track_dir[i] = m->world_base.R[i][2];
     zk_tf_inv(&m->tool, &p->tool_inv);
-    {
-        zk_tf_t id;
-        zk_tf_identity(&id);
-        p->tool_identity = memcmp(&id, &m->tool, sizeof id) == 0;
-    }
-    /* SPEC 12: the canonical form of the OPW rows */
-    zk__opw_prep(m, &canon);
-    p->gp180 = 1;
-    for (int k = 1; k < ZK_NJ && p->gp180; k++) {
-        /* row 1's d less the carriage: the arm's own 0.650 on any carriage */
+    zk_tf_t id;
+    zk_tf_identity(&id);
+    p->tool_identity = memcmp(&id, &m->tool, sizeof id) == 0;
+}
+
+/* Whether the arm's rows are the GP180-120's (row 1's d less the
+ * carriage: the arm's own 0.650 on any carriage). */
+static int zk__is_gp180(const zk_model_t *m)
+{
+    for (int k = 1; k < ZK_NJ; k++) {
         double gd = k == 1 ? zk__gp_d[1] - ZK__GP_CARRIAGE + m->carriage_height : zk__gp_d[k];
         const double *ga = zk__gp_a;
         const zk_joint_t *j = &m->joint[k];
         if (!(fabs(j->d - gd) <= 1e-9 && fabs(j->a - ga[k]) <= 1e-9 &&
               fabs(zk__wrap(j->theta - zk__pat_theta[k])) <= 1e-9 &&
               fabs(zk__wrap(j->alpha - zk__pat_alpha[k])) <= 1e-9))
-            p->gp180 = 0;
+            return 0;
     }
+    return 1;
+}
+
+zk_status zk_model_validate(zk_model_t *m, char *msg, size_t msglen)
+{
+    zk__sb_t sb;
+    zk__sb_init(&sb, msg, msglen);
+    if (!m) return zk__fail(&sb, ZK_EINVAL, -1, "model", "NULL");
+    m->prep.magic = 0;
+    zk_status st = zk__check_frames(&sb, m);
+    for (int k = 0; !st && k < ZK_NJ; k++) st = zk__check_joint(&sb, m, k);
+    if (st) return st;
+    zk__canon_t canon;
+    st = (zk_status)zk__opw_canon(m, &sb, &canon);
+    if (st) return st;
+    zk_model_prep_t *p = &m->prep;
+    zk__prep_rows(m);
+    zk__prep_frames(m);
+    /* SPEC 12: the canonical form of the OPW rows */
+    zk__opw_prep(m, &canon);
+    p->gp180 = zk__is_gp180(m);
     if (m->workspace == ZK_WORKSPACE_THESIS || m->workspace == ZK_WORKSPACE_DERIVED)
         p->workspace = m->workspace;
     else if (m->workspace == ZK_WORKSPACE_AUTO)
