@@ -1,7 +1,7 @@
 /* zednik/geometry.h - poses and rigid transforms of the public API, and the
- * one set of 3-vector and rotation helpers that the library and the tools
- * share (nothing else re-derives a dot product, a cross product, R^T v or
- * a rotation vector).
+ * one set of 3-vector, quaternion and rotation helpers that the library and
+ * the tools share (nothing else re-derives a dot product, a cross product,
+ * a quaternion's norm, R^T v or a rotation vector).
  *
  * A pose is a position and a unit quaternion (w, x, y, z); a transform is a
  * rotation matrix (row-major) and a translation. Conversions and the

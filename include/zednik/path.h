@@ -4,8 +4,8 @@
  * each point solved by the nearest-solution rule from the point before.
  *
  * The targets do not depend on the track values, so they are laid out once
- * per request (zk_path_plan); each loss evaluation only solves IK along the
- * plan for a vector t (zk_path_solve).
+ * per request (zk_path_plan); each loss evaluation only solves the plan
+ * for a vector t (zk_path_solve: the IK and, with obstacles, the clearance).
  *
  * With obstacles (SPEC 10.3) the plan holds the prepared boxes, and the
  * solve checks every point k >= 1 with an IK solution and every joint move
@@ -63,10 +63,13 @@ zk_status zk_path_plan(const zk_model_t *m, const zk_request_t *r, zk_path_plan_
  * from the previous group's value (or start_extaxis) on the entry line. */
 double zk_path_track(const zk_path_plan_t *plan, int k, const double *t);
 
-/* Solves every point for t. q[k] = (track, q1..q6); feasible[k] = 1 when
- * an admissible solution exists; an infeasible point keeps the last
- * feasible joints and the next point continues from them. Returns the
- * number of infeasible points. */
+/* Solves every point for t: zk_path_solve_clear without the report, so
+ * with the plan's boxes the clearance is checked too. q[k] = (track,
+ * q1..q6); feasible[k] = 1 when an admissible solution exists and (with
+ * boxes) its clearance is above the margin. A point without IK keeps the
+ * last joints with IK, and the next point continues from them. Returns
+ * the number of infeasible points plus (with boxes) the infeasible
+ * joint-move configurations. */
 int zk_path_solve(const zk_model_t *m, const zk_path_plan_t *plan, const double *t,
                   double q[][ZK_NJ], unsigned char *feasible);
 
