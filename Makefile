@@ -149,7 +149,7 @@ $(B)/bin/zk-bench: $(BENCH_OBJ) $(ALL_A)
 # Library tests link the library alone (and cmocka); tests of tool code
 # link the components (all archives: the linker takes what each test uses)
 # and their system libraries.
-LIB_TESTS := exec fk geometry ik ik_newton intervals jacobian loss model nm nullargs opw path status trig
+LIB_TESTS := exec fk geometry ik ik_newton intervals jacobian loss model nm nullargs opw path request status trig
 TEST_LIBS := $(ALL_LIBS)
 $(foreach t,$(LIB_TESTS),$(eval $(B)/tests/test_$(t): $(B)/obj/tests/test_$(t).o $(B)/obj/tests/testutil.o $(LIB)))
 $(foreach t,$(LIB_TESTS),$(eval $(B)/tests/test_$(t): TEST_LIBS :=))

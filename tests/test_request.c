@@ -1,7 +1,8 @@
 /* tests/test_request.c - request validation (one case per rejected field,
- * the message names it) and the start configuration, on the wall's first
- * cycle, and the start given as joints on a calibrated model (the strict
- * JSON decoding of SPEC 6.2 is in test_json_io.c). */
+ * the message names it) and the start configuration, on a small wall
+ * request built here from the core alone, and the start given as joints on
+ * a calibrated model (the strict JSON decoding of SPEC 6.2 is in
+ * test_json_io.c). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -13,7 +14,6 @@
 #include <string.h>
 
 #include "testutil.h"
-#include "jobs/job.h"
 #include "../src/strbuf.h"
 
 /* the expected messages below spell these maxima */
@@ -560,14 +560,35 @@ static void test_start_from_joints(void **st)
                                 "joint_state_seed, start_extaxis)"));
 }
 
+/* The request every test mutates: the start at q = 0 (seeded), six
+ * bricks laid from above in three groups of 2, 1 and 3 poses, the last two
+ * entered on a straight line (test_path's layout), extaxis_bounds [-1, 1]
+ * (as a job sets them), every other setting the default. */
+static void zk__wall_request(zk_request_t *r)
+{
+    static const double s = 0.70710678118654752;
+    static const double pose[6][7] = {
+        {1.2, -1.0, 1.9, 0, s, -s, 0}, {1.1, -1.2, 1.5, 0, s, -s, 0}, {2.0, -0.4, 1.35, 0, 1, 0, 0},
+        {1.2, 1.6, 0.9, 0, s, s, 0},   {1.0, 1.9, 0.5, 0, s, s, 0},   {1.0, 1.6, 0.5, 0, s, s, 0}};
+    static const int sizes[3] = {2, 1, 3}, lin[3] = {0, 1, 1};
+    zk_test_start_at_zero(r, &M);
+    for (int i = 0; i < 6; i++) {
+        zk_pose_t *p = &r->poses[r->n_poses++];
+        memcpy(p->p, pose[i], sizeof p->p);
+        memcpy(p->q, pose[i] + 3, sizeof p->q);
+    }
+    r->n_groups = r->n_lin = 3;
+    memcpy(r->group_sizes, sizes, sizeof sizes);
+    memcpy(r->lin_interpolation, lin, sizeof lin);
+    r->has_bounds = 1;
+    r->bounds[0] = -1;
+    r->bounds[1] = 1;
+}
+
 int main(void)
 {
     zk_model_nominal(&M);
-    zk_job_t job;
-    char msg[ZK_MSG_MAX];
-    if (zk_job_section8(&job, msg, sizeof msg) || zk_job_request(&job, &M, 1, NULL, 0, &R0, msg, sizeof msg))
-        return 1;
-    zk_job_free(&job); /* the wall's first cycle */
+    zk__wall_request(&R0);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_validation_fields),
         cmocka_unit_test(test_range_messages),
