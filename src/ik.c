@@ -25,6 +25,7 @@
 #include "zk_opw.h"
 #include "ik_priv.h"
 
+#include <assert.h>
 #include <string.h>
 
 #define ZK__SING_EPS 1e-12 /* |sin| below which an angle is free */
@@ -66,7 +67,11 @@ typedef zk_model_ikmap_t zk__map_t;
 void zk__ik_map_prep(zk_model_prep_t *g)
 {
     zk__map_t *mp = &g->ikmap;
+    /* the canonical form (opw.c) of a validated arm: an upper arm and a
+     * forearm (the elbow's 1 / (2 a2 l3)), each joint turned by +-1 */
+    assert(g->a2 > 0 && g->l3 > 0);
     for (int i = 0; i < ZK_NARM; i++) {
+        assert(g->sigma[i + 1] == 1 || g->sigma[i + 1] == -1);
         mp->s[i] = g->sigma[i + 1];
         mp->c[i] = zk__wrap(-g->sigma[i + 1] * g->delta[i + 1]);
     }

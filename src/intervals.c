@@ -17,6 +17,8 @@
 #include "zk_arm.h"
 #include "region_derived.h"
 
+#include <assert.h>
+
 /* Pieces one pose's interval may have: two per slice interval of the
  * derived region (SPEC 12.4); the thesis region gives at most 2. */
 #define ZK__MAX_PIECES (2 * ZK__REGION_MAX_U)
@@ -192,6 +194,7 @@ int zk_pose_track_set(const zk_model_t *m, const zk_pose_t *pose, double lo, dou
     zk__track_frame(m, &T);
     zk_interval_t all[ZK__MAX_PIECES];
     int n = zk__track_set(m, &T, pose, lo, hi, all);
+    assert(n >= 0 && n <= ZK__MAX_PIECES);
     for (int k = 0; k < n && k < 2; k++) out[k] = all[k];
     return n;
 }
@@ -237,6 +240,7 @@ int zk_pose_track_exact(const zk_model_t *m, const zk_pose_t *pose, zk_config cf
         if (in_run && !ok) { run_hi = zk__bisect(m, &t, cfg, prev_x, x); close = 1; }
         else if (in_run && k == n) { run_hi = x; close = 1; }
         if (close) {
+            assert(run_lo <= run_hi); /* both bisected around x_k's side of the run */
             if (run_hi - run_lo > best_len) {
                 best_len = run_hi - run_lo;
                 *out = (zk_interval_t){run_lo, run_hi};
@@ -321,8 +325,10 @@ zk_status zk_intervals(const zk_model_t *m, const zk_request_t *r,
         zk_interval_t acc = {lo, hi};
         int empty_at = -1;
         for (int k = 0; k < r->group_sizes[g]; k++, i++) {
+            assert(i < r->n_poses); /* validated: the groups cover poses[1..] */
             zk_interval_t piece[ZK__MAX_PIECES];
             int np = zk__track_set(m, &T, &r->poses[i], lo, hi, piece);
+            assert(np >= 0 && np <= ZK__MAX_PIECES);
             /* SPEC 4: a pose with two pieces is an error naming it; the
              * derived region's more pieces (a hole in the slice) likewise */
             if (np >= 2) return zk__pieces(&sb, i, np);
@@ -351,6 +357,7 @@ zk_status zk_intervals(const zk_model_t *m, const zk_request_t *r,
             zk__sb_str(&sb, "] on)");
             return ZK_EEMPTY;
         }
+        assert(acc.lo <= acc.hi && acc.lo >= lo && acc.hi <= hi);
         out[g] = acc;
     }
     return ZK_OK;

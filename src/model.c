@@ -8,6 +8,7 @@
 #include "zk_opw.h"
 #include "zk_arm.h"
 
+#include <assert.h>
 #include <string.h>
 
 #define ZK__MODEL_MAGIC 0x7a6b6d31u /* "zkm1" */
@@ -103,6 +104,7 @@ static int zk__field_range(int joint, const char *f, zk__range_t *r)
 /* "joint J field: " (or "field: " for a top-level field). */
 static void zk__field_prefix(zk__sb_t *sb, int joint, const char *field)
 {
+    assert(joint >= -1 && joint < ZK_NJ); /* -1: a top-level field */
     if (joint >= 0) {
         zk__sb_str(sb, "joint ");
         zk__sb_int(sb, joint);

@@ -5,6 +5,7 @@
 #include "request_priv.h"
 #include "zk_math.h"
 
+#include <assert.h>
 #include <string.h>
 
 void zk_slerp(const double a[4], const double b[4], double f, double out[4])
@@ -61,6 +62,10 @@ zk_status zk_path_plan(const zk_model_t *m, const zk_request_t *r, zk_path_plan_
     p->frac[0] = 1.0;
     k = 1;
     for (int g = 0; g < r->n_groups; g++) {
+        /* validated: the group's poses follow i, its points fit the path */
+        assert(i + r->group_sizes[g] < r->n_poses);
+        assert(k + (r->lin_interpolation[g] ? r->interpolation_points : 0) + r->group_sizes[g] <=
+               ZK_MAX_PATH);
         const zk_pose_t *from = &r->poses[i]; /* the last pose before the group */
         const zk_pose_t *to = &r->poses[i + 1];
         int n = r->lin_interpolation[g] ? r->interpolation_points : 0;
@@ -88,6 +93,7 @@ zk_status zk_path_plan(const zk_model_t *m, const zk_request_t *r, zk_path_plan_
             k++;
         }
     }
+    assert(i == r->n_poses - 1); /* every pose but the start in a group */
     p->n = k;
     return ZK_OK;
 }

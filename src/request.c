@@ -9,6 +9,7 @@
 #include "strbuf.h"
 #include "zk_math.h"
 
+#include <assert.h>
 #include <string.h>
 
 /* The sizes request.h documents (in the source, so C++ including the
@@ -88,6 +89,7 @@ static const char *const zk__setting_name[ZK_SETTING_NFIELDS] = {
 static zk_status zk__bad_setting(zk__sb_t *sb, zk_setting_fault_t *f, zk_status st, zk_setting_field field,
                                  int idx)
 {
+    assert(field > ZK_SETTING_NONE && field < ZK_SETTING_NFIELDS);
     zk__bad(sb, st, zk__setting_name[field], idx);
     if (f) *f = (zk_setting_fault_t){field, idx, sb->len};
     return st;
@@ -349,7 +351,8 @@ static zk_status zk__check_poses(zk__sb_t *sb, zk_request_t *r)
     zk_status st = zk__check_count(sb, "poses", r->n_poses, 2, ZK_MAX_POSES, "poses",
                                    "; need the start pose and at least one more");
     if (!st) st = zk__check_flag(sb, "start_from_joints", -1, r->start_from_joints);
-    for (int i = r->start_from_joints; !st && i < r->n_poses; i++) {
+    if (st) return st;
+    for (int i = r->start_from_joints; i < r->n_poses; i++) {
         zk_pose_t *p = &r->poses[i];
         if (!zk__all_finite(p->p, 3) || !zk__all_finite(p->q, 4))
             return zk__nonfinite(sb, "poses", i);
@@ -359,9 +362,10 @@ static zk_status zk__check_poses(zk__sb_t *sb, zk_request_t *r)
             zk__sb_str(sb, "quaternion norm ");
             zk__sb_num(sb, zk_quat_norm(p->q));
             zk__sb_str(sb, " is not within 0.001 of 1");
+            return st;
         }
     }
-    return st;
+    return ZK_OK;
 }
 
 /* group_sizes (every pose but the start in some group, at most all of them
@@ -517,6 +521,7 @@ zk_status zk_request_validate(zk_request_t *r, const zk_model_t *m, char *msg,
 
 zk_config zk__config_at(const zk_request_t *r, int i)
 {
+    assert(i >= 0 && i < ZK_MAX_POSES); /* a pose of a validated request */
     if (i >= r->n_config) return ZK_CONFIG_ANY;
     return r->config[i] == 'U' ? ZK_CONFIG_UP : r->config[i] == 'D' ? ZK_CONFIG_DOWN
                                                                     : ZK_CONFIG_ANY;

@@ -12,6 +12,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "testutil.h"
 #include "../src/strbuf.h"
@@ -560,6 +564,39 @@ static void test_start_from_joints(void **st)
                                 "joint_state_seed, start_extaxis)"));
 }
 
+/* The core's assert()s (live in the test builds, compiled out of the
+ * users' by NDEBUG) hold what validation guarantees: a plan of a request
+ * never validated, whose one group claims five poses after the start where
+ * there are two, stops at the assertion (SIGABRT in a child) instead of
+ * reading poses that are not there. */
+static void test_assert_unvalidated_plan(void **st)
+{
+    (void)st;
+#ifdef NDEBUG
+    skip();
+#else
+    static zk_path_plan_t plan;
+    zk_request_t r = R0;
+    r.n_poses = 3;
+    r.n_groups = r.n_lin = 1;
+    r.group_sizes[0] = 5;
+    fflush(NULL);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        struct rlimit none = {0, 0};
+        setrlimit(RLIMIT_CORE, &none);
+        if (!freopen("/dev/null", "w", stderr)) _exit(2); /* the assertion's line */
+        char msg[ZK_MSG_MAX];
+        zk_path_plan(&M, &r, &plan, msg, sizeof msg);
+        _exit(0);
+    }
+    int ws = 0;
+    assert_int_equal(waitpid(pid, &ws, 0), pid);
+    assert_true(WIFSIGNALED(ws) && WTERMSIG(ws) == SIGABRT);
+#endif
+}
+
 /* The request every test mutates: the start at q = 0 (seeded), six
  * bricks laid from above in three groups of 2, 1 and 3 poses, the last two
  * entered on a straight line (test_path's layout), extaxis_bounds [-1, 1]
@@ -600,6 +637,7 @@ int main(void)
         cmocka_unit_test(test_setting_fault),
         cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_start_from_joints),
+        cmocka_unit_test(test_assert_unvalidated_plan),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
