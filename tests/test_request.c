@@ -1,7 +1,8 @@
 /* tests/test_request.c - request validation (one case per rejected field,
- * the message names it) and the start configuration, on the wall's first
- * cycle, and the start given as joints on a calibrated model (the strict
- * JSON decoding of SPEC 6.2 is in test_json_io.c). */
+ * the message names it) and the start configuration, on a small wall
+ * request built here from the core alone, and the start given as joints on
+ * a calibrated model (the strict JSON decoding of SPEC 6.2 is in
+ * test_json_io.c). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -11,9 +12,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "testutil.h"
-#include "jobs/job.h"
 #include "../src/strbuf.h"
 
 /* the expected messages below spell these maxima */
@@ -560,14 +564,68 @@ static void test_start_from_joints(void **st)
                                 "joint_state_seed, start_extaxis)"));
 }
 
+/* The core's assert()s (live in the test builds, compiled out of the
+ * users' by NDEBUG) hold what validation guarantees: a plan of a request
+ * never validated, whose one group claims five poses after the start where
+ * there are two, stops at the assertion (SIGABRT in a child) instead of
+ * reading poses that are not there. */
+static void test_assert_unvalidated_plan(void **st)
+{
+    (void)st;
+#ifdef NDEBUG
+    skip();
+#else
+    static zk_path_plan_t plan;
+    zk_request_t r = R0;
+    r.n_poses = 3;
+    r.n_groups = r.n_lin = 1;
+    r.group_sizes[0] = 5;
+    fflush(NULL);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        struct rlimit none = {0, 0};
+        setrlimit(RLIMIT_CORE, &none);
+        if (!freopen("/dev/null", "w", stderr)) _exit(2); /* the assertion's line */
+        char msg[ZK_MSG_MAX];
+        zk_path_plan(&M, &r, &plan, msg, sizeof msg);
+        _exit(0);
+    }
+    int ws = 0;
+    assert_int_equal(waitpid(pid, &ws, 0), pid);
+    assert_true(WIFSIGNALED(ws) && WTERMSIG(ws) == SIGABRT);
+#endif
+}
+
+/* The request every test mutates: the start at q = 0 (seeded), six
+ * bricks laid from above in three groups of 2, 1 and 3 poses, the last two
+ * entered on a straight line (test_path's layout), extaxis_bounds [-1, 1]
+ * (as a job sets them), every other setting the default. */
+static void zk__wall_request(zk_request_t *r)
+{
+    static const double s = 0.70710678118654752;
+    static const double pose[6][7] = {
+        {1.2, -1.0, 1.9, 0, s, -s, 0}, {1.1, -1.2, 1.5, 0, s, -s, 0}, {2.0, -0.4, 1.35, 0, 1, 0, 0},
+        {1.2, 1.6, 0.9, 0, s, s, 0},   {1.0, 1.9, 0.5, 0, s, s, 0},   {1.0, 1.6, 0.5, 0, s, s, 0}};
+    static const int sizes[3] = {2, 1, 3}, lin[3] = {0, 1, 1};
+    zk_test_start_at_zero(r, &M);
+    for (int i = 0; i < 6; i++) {
+        zk_pose_t *p = &r->poses[r->n_poses++];
+        memcpy(p->p, pose[i], sizeof p->p);
+        memcpy(p->q, pose[i] + 3, sizeof p->q);
+    }
+    r->n_groups = r->n_lin = 3;
+    memcpy(r->group_sizes, sizes, sizeof sizes);
+    memcpy(r->lin_interpolation, lin, sizeof lin);
+    r->has_bounds = 1;
+    r->bounds[0] = -1;
+    r->bounds[1] = 1;
+}
+
 int main(void)
 {
     zk_model_nominal(&M);
-    zk_job_t job;
-    char msg[ZK_MSG_MAX];
-    if (zk_job_section8(&job, msg, sizeof msg) || zk_job_request(&job, &M, 1, NULL, 0, &R0, msg, sizeof msg))
-        return 1;
-    zk_job_free(&job); /* the wall's first cycle */
+    zk__wall_request(&R0);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_validation_fields),
         cmocka_unit_test(test_range_messages),
@@ -579,6 +637,7 @@ int main(void)
         cmocka_unit_test(test_setting_fault),
         cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_start_from_joints),
+        cmocka_unit_test(test_assert_unvalidated_plan),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

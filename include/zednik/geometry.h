@@ -1,7 +1,7 @@
 /* zednik/geometry.h - poses and rigid transforms of the public API, and the
- * one set of 3-vector and rotation helpers that the library and the tools
- * share (nothing else re-derives a dot product, a cross product, R^T v or
- * a rotation vector).
+ * one set of 3-vector, quaternion and rotation helpers that the library and
+ * the tools share (nothing else re-derives a dot product, a cross product,
+ * a quaternion's norm, R^T v or a rotation vector).
  *
  * A pose is a position and a unit quaternion (w, x, y, z); a transform is a
  * rotation matrix (row-major) and a translation. Conversions and the
@@ -89,6 +89,12 @@ static inline void zk_vec3_cross(const double a[3], const double b[3], double ou
 }
 
 static inline double zk_vec3_norm(const double a[3]) { return sqrt(zk_vec3_dot(a, a)); }
+
+/* |q| of a quaternion (w, x, y, z), its squares summed in that order. */
+static inline double zk_quat_norm(const double q[4])
+{
+    return sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+}
 
 /* |a - b| */
 static inline double zk_vec3_dist(const double a[3], const double b[3])
