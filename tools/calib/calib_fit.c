@@ -351,163 +351,221 @@ static int zk__finite_estimate(const zk__prob_t *p)
     return ok;
 }
 
+/* One LM stage's state: the columns it estimates (n of them, m residual
+ * coordinates), the residuals at the estimate (r; weighted rw) and at a
+ * trial step (rt), b (the step's right-hand side, then the trial's weighted
+ * residuals), the weighted and scaled Jacobian J with More's column scaling
+ * D, the QR's R; the cost F (half the weighted sum of squares) and the
+ * damping mu2 with its growth nu. */
+typedef struct zk__lm_t {
+    int stage, n, m, cols[ZK_CAL_MAX_PARAMS];
+    double *r, *rt, *J, *b, *R, *rw;
+    double D[ZK_CAL_MAX_PARAMS], scale[ZK_CAL_MAX_PARAMS];
+    double F, mu2, nu;
+} zk__lm_t;
+
+enum { ZK__LM_ACCEPTED = 1, ZK__LM_CONVERGED = 2 }; /* zk__lm_step's bits */
+
+static void zk__lm_free(zk__lm_t *w)
+{
+    free(w->r);
+    free(w->rt);
+    free(w->J);
+    free(w->b);
+    free(w->R);
+    free(w->rw);
+}
+
+/* The stage's columns, buffers and the cost at the start (finite, or no
+ * step could be compared with it and the stage would never converge). */
+static int zk__lm_start(const zk__prob_t *p, int stage, zk__lm_t *w, char *msg, size_t cap)
+{
+    *w = (zk__lm_t){.stage = stage, .mu2 = -1, .nu = 2};
+    w->n = zk__columns(p, w->cols);
+    w->m = 9 * p->ncal;
+    size_t m = (size_t)w->m, n = (size_t)w->n;
+    w->r = malloc(sizeof(double) * m);
+    w->rt = malloc(sizeof(double) * m);
+    w->J = malloc(sizeof(double) * m * n);
+    w->b = malloc(sizeof(double) * m);
+    w->R = malloc(sizeof(double) * n * n);
+    w->rw = malloc(sizeof(double) * m);
+    if (!w->r || !w->rt || !w->J || !w->b || !w->R || !w->rw)
+        return zk_fail_msg(msg, cap, "out of memory");
+    if (w->m <= w->n)
+        return zk_fail_msg(msg, cap, "stage %d: %d residuals for %d parameters", stage, w->m, w->n);
+    if (zk__residuals(&p->model, &p->mp, p, w->r))
+        return zk_fail_msg(msg, cap, "stage %d: forward kinematics failed", stage);
+    w->F = zk__weigh(p, w->r, w->rw, w->m);
+    if (!isfinite(w->F))
+        return zk_fail_msg(msg, cap, "stage %d: non-finite residual at the start", stage);
+    return 0;
+}
+
+/* The Jacobian at the estimate, weighted, its columns scaled to unit norm
+ * and then by More's scaling (the largest column norm seen so far). */
+static int zk__lm_jacobian(zk__prob_t *p, zk__lm_t *w, char *msg, size_t cap)
+{
+    int m = w->m, n = w->n;
+    if (zk__jacobian(p, w->cols, n, w->r, w->J))
+        return zk_fail_msg(msg, cap, "stage %d: Jacobian failed", w->stage);
+    zk__weigh_rows(p, w->J, m, n);
+    zk__scale(w->J, m, n, w->scale);
+    for (int j = 0; j < n; j++) {
+        double s = fmax(w->D[j], w->scale[j]);
+        for (int i = 0; i < m; i++) w->J[(size_t)j * (size_t)m + (size_t)i] *= w->scale[j] / s;
+        w->D[j] = s;
+    }
+    if (w->mu2 < 0) w->mu2 = 1e-3;
+    return 0;
+}
+
+/* A step u's predicted decrease L(0) - L(u) = -u.J^T r - |J u|^2 / 2; delta:
+ * the step in the parameters (u undone of More's scaling); *un: |u|^2. */
+static double zk__lm_predicted(const zk__lm_t *w, const double *u, double *delta, double *un)
+{
+    int m = w->m, n = w->n;
+    double jtr_u = 0, ju2 = 0, uu = 0;
+    for (int i = 0; i < m; i++) {
+        double ju = 0;
+        for (int j = 0; j < n; j++) ju += w->J[(size_t)j * (size_t)m + (size_t)i] * u[j];
+        jtr_u += ju * w->rw[i];
+        ju2 += ju * ju;
+    }
+    for (int j = 0; j < n; j++) {
+        delta[j] = u[j] / w->D[j];
+        uu += u[j] * u[j];
+    }
+    *un = uu;
+    return -jtr_u - 0.5 * ju2;
+}
+
+/* Takes a trial estimate (its residuals in rt, weighted in b, cost Ft) and
+ * relaxes the damping by the gain ratio rho (Nielsen). Converged when the
+ * cost or the step is negligible. */
+static int zk__lm_accept(zk__prob_t *p, zk__lm_t *w, const zk_cal_meas_params_t *mp,
+                         const zk_model_t *mm, double Ft, double rho, double un)
+{
+    double dF = w->F - Ft;
+    p->mp = *mp;
+    p->model = *mm;
+    memcpy(w->r, w->rt, sizeof(double) * (size_t)w->m);
+    memcpy(w->rw, w->b, sizeof(double) * (size_t)w->m);
+    w->F = Ft;
+    double x = 2 * rho - 1;
+    w->mu2 *= fmax(1.0 / 3, 1 - x * x * x);
+    w->nu = 2;
+    return ZK__LM_ACCEPTED | (dF <= 1e-12 * w->F || sqrt(un) < 1e-12 ? ZK__LM_CONVERGED : 0);
+}
+
+/* One damped step from the estimate: solved, tried, reported to progress,
+ * accepted (zk__lm_accept) or refused with more damping, converged when
+ * there is nowhere left to go. Returns ZK__LM_* bits or -1. */
+static int zk__lm_step(zk__prob_t *p, zk__lm_t *w, int it, zk_cal_progress_fn progress,
+                       void *ctx, char *msg, size_t cap)
+{
+    int m = w->m, n = w->n;
+    double u[ZK_CAL_MAX_PARAMS], delta[ZK_CAL_MAX_PARAMS], un;
+    for (int i = 0; i < m; i++) w->b[i] = -w->rw[i];
+    if (zk_lsq_damped(p->lsq, w->J, m, n, w->b, sqrt(w->mu2), u))
+        return zk_fail_msg(msg, cap, "stage %d: SPQR solve failed", w->stage);
+    double pred = zk__lm_predicted(w, u, delta, &un);
+    zk_cal_meas_params_t mp;
+    zk_model_t mm;
+    int ok = zk__apply(p, w->cols, n, delta, &mp, &mm) == 0 &&
+             zk__residuals(&mm, &mp, p, w->rt) == 0;
+    double Ft = ok ? zk__weigh(p, w->rt, w->b, m) : INFINITY; /* b: scratch until the next step */
+    double rho = pred > 0 ? (w->F - Ft) / pred : -1;
+    int accepted = ok && Ft < w->F && rho > 0;
+    if (progress)
+        progress(ctx, w->stage, it + 1, sqrt(2 * zk__half_ss(accepted ? w->rt : w->r, m) / m),
+                 w->mu2, accepted);
+    if (accepted) return zk__lm_accept(p, w, &mp, &mm, Ft, rho, un);
+    w->mu2 *= w->nu;
+    w->nu *= 2;
+    return w->nu > 1e12 || pred <= 1e-18 * w->F ? ZK__LM_CONVERGED : 0;
+}
+
+/* The sigmas of a full-rank stage from the QR's R of the scaled Jacobian:
+ * diag((R^T R)^-1) = row sums of squares of R^-1, undone of the scaling. */
+static int zk__lm_sigmas(const zk__lm_t *w, double scaled, zk_cal_result_t *res, char *msg,
+                         size_t cap)
+{
+    int n = w->n;
+    const double *R = w->R;
+    double *Ri = calloc((size_t)n * (size_t)n, sizeof(double));
+    if (!Ri) return zk_fail_msg(msg, cap, "out of memory");
+    for (int j = n - 1; j >= 0; j--) { /* column j of R^-1 (upper triangular) */
+        Ri[(size_t)j * (size_t)n + (size_t)j] = 1 / R[(size_t)j * (size_t)n + (size_t)j];
+        for (int i = j - 1; i >= 0; i--) {
+            double s = 0;
+            for (int k = i + 1; k <= j; k++)
+                s += R[(size_t)k * (size_t)n + (size_t)i] * Ri[(size_t)j * (size_t)n + (size_t)k];
+            Ri[(size_t)j * (size_t)n + (size_t)i] = -s / R[(size_t)i * (size_t)n + (size_t)i];
+        }
+    }
+    for (int i = 0; i < n; i++) {
+        double v = 0;
+        for (int j = i; j < n; j++) v += Ri[(size_t)j * (size_t)n + (size_t)i] * Ri[(size_t)j * (size_t)n + (size_t)i];
+        res->param[w->cols[i]].sigma = sqrt(v) / w->scale[i];
+        res->param[w->cols[i]].sigma_scaled = res->param[w->cols[i]].sigma * scaled;
+    }
+    free(Ri);
+    return 0;
+}
+
+/* The stage's figures after it iterations (a non-finite estimate fails
+ * it) and the covariance from the QR of the scaled Jacobian at the
+ * solution: sigmas a priori (unit weights are the tracker's sigmas) and
+ * scaled by the reduced chi-square (what the residuals say the noise was). */
+static int zk__lm_finish(zk__prob_t *p, zk__lm_t *w, int it, zk_cal_result_t *res, char *msg,
+                         size_t cap)
+{
+    int s = w->stage - 1, m = w->m, n = w->n, live[ZK_CAL_MAX_PARAMS];
+    res->iterations[s] = it;
+    res->rms_residual[s] = sqrt(2 * zk__half_ss(w->r, m) / m);
+    if (!isfinite(w->F) || !zk__finite_estimate(p)) {
+        res->converged[s] = 0;
+        return zk_fail_msg(msg, cap, "stage %d: non-finite parameter or residual after %d iterations",
+                           w->stage, it);
+    }
+    if (zk__jacobian(p, w->cols, n, w->r, w->J))
+        return zk_fail_msg(msg, cap, "stage %d: Jacobian failed", w->stage);
+    zk__weigh_rows(p, w->J, m, n);
+    zk__scale(w->J, m, n, w->scale);
+    res->chi2[s] = 2 * w->F;
+    res->m[s] = m;
+    res->p[s] = n;
+    res->chi2_red[s] = zk_cal_chi2_reduced(2 * w->F, m, n);
+    double scaled = sqrt(res->chi2_red[s]);
+    int rank = zk_lsq_qr(p->lsq, w->J, m, n, 0, live, w->R);
+    for (int jj = 0; jj < n; jj++) res->param[w->cols[jj]].sigma = res->param[w->cols[jj]].sigma_scaled = NAN;
+    return rank == n ? zk__lm_sigmas(w, scaled, res, msg, cap) : 0;
+}
+
 /* LM over the active parameters; fills sigmas of the active parameters. */
 static int zk__lm(zk__prob_t *p, int stage, int max_iter, zk_cal_progress_fn progress, void *ctx,
                   zk_cal_result_t *res, char *msg, size_t cap)
 {
-    int cols[ZK_CAL_MAX_PARAMS], n = zk__columns(p, cols), m = 9 * p->ncal, rc = -1;
-    double *r = malloc(sizeof(double) * (size_t)m), *rt = malloc(sizeof(double) * (size_t)m);
-    double *J = malloc(sizeof(double) * (size_t)m * (size_t)n), *b = malloc(sizeof(double) * (size_t)m);
-    double *R = malloc(sizeof(double) * (size_t)n * (size_t)n);
-    double *rw = malloc(sizeof(double) * (size_t)m); /* weighted residuals */
-    double D[ZK_CAL_MAX_PARAMS] = {0}, scale[ZK_CAL_MAX_PARAMS], u[ZK_CAL_MAX_PARAMS],
-           delta[ZK_CAL_MAX_PARAMS];
-    int live[ZK_CAL_MAX_PARAMS];
-    if (!r || !rt || !J || !b || !R || !rw) {
-        zk_fail_msg(msg, cap, "out of memory");
-        goto out;
-    }
-    if (m <= n) {
-        zk_fail_msg(msg, cap, "stage %d: %d residuals for %d parameters", stage, m, n);
-        goto out;
-    }
-    if (zk__residuals(&p->model, &p->mp, p, r)) {
-        zk_fail_msg(msg, cap, "stage %d: forward kinematics failed", stage);
-        goto out;
-    }
-    double F = zk__weigh(p, r, rw, m), mu2 = -1, nu = 2;
-    if (!isfinite(F)) { /* no step can be compared with it: never "converged" */
-        zk_fail_msg(msg, cap, "stage %d: non-finite residual at the start", stage);
-        goto out;
-    }
-    int it = 0, fresh = 1;
-    for (; it < max_iter; it++) {
-        if (fresh) {
-            if (zk__jacobian(p, cols, n, r, J)) {
-                zk_fail_msg(msg, cap, "stage %d: Jacobian failed", stage);
-                goto out;
-            }
-            zk__weigh_rows(p, J, m, n);
-            zk__scale(J, m, n, scale);
-            /* More's scaling: the largest column norm seen so far */
-            for (int j = 0; j < n; j++) {
-                double s = fmax(D[j], scale[j]);
-                for (int i = 0; i < m; i++) J[(size_t)j * (size_t)m + (size_t)i] *= scale[j] / s;
-                D[j] = s;
-            }
-            if (mu2 < 0) mu2 = 1e-3;
-            fresh = 0;
+    zk__lm_t w;
+    int rc = zk__lm_start(p, stage, &w, msg, cap), it = 0, fresh = 1;
+    for (; rc == 0 && it < max_iter; it++) {
+        int step = fresh && zk__lm_jacobian(p, &w, msg, cap)
+                       ? -1
+                       : zk__lm_step(p, &w, it, progress, ctx, msg, cap);
+        if (step < 0) {
+            rc = -1;
+            break;
         }
-        for (int i = 0; i < m; i++) b[i] = -rw[i];
-        if (zk_lsq_damped(p->lsq, J, m, n, b, sqrt(mu2), u)) {
-            zk_fail_msg(msg, cap, "stage %d: SPQR solve failed", stage);
-            goto out;
-        }
-        /* predicted decrease: L(0) - L(u) = -u.J^T r - |J u|^2 / 2 */
-        double jtr_u = 0, ju2 = 0, un = 0;
-        for (int i = 0; i < m; i++) {
-            double ju = 0;
-            for (int j = 0; j < n; j++) ju += J[(size_t)j * (size_t)m + (size_t)i] * u[j];
-            jtr_u += ju * rw[i];
-            ju2 += ju * ju;
-        }
-        for (int j = 0; j < n; j++) {
-            delta[j] = u[j] / D[j];
-            un += u[j] * u[j];
-        }
-        double pred = -jtr_u - 0.5 * ju2;
-        zk_cal_meas_params_t mp;
-        zk_model_t mm;
-        int ok = zk__apply(p, cols, n, delta, &mp, &mm) == 0 &&
-                 zk__residuals(&mm, &mp, p, rt) == 0;
-        double Ft = ok ? zk__weigh(p, rt, b, m) : INFINITY; /* b: scratch until the next step */
-        double rho = pred > 0 ? (F - Ft) / pred : -1;
-        int accepted = ok && Ft < F && rho > 0;
-        if (progress)
-            progress(ctx, stage, it + 1, sqrt(2 * zk__half_ss(accepted ? rt : r, m) / m), mu2,
-                     accepted);
-        if (accepted) {
-            double dF = F - Ft;
-            p->mp = mp;
-            p->model = mm;
-            memcpy(r, rt, sizeof(double) * (size_t)m);
-            memcpy(rw, b, sizeof(double) * (size_t)m);
-            F = Ft;
-            double x = 2 * rho - 1;
-            mu2 *= fmax(1.0 / 3, 1 - x * x * x);
-            nu = 2;
-            fresh = 1;
-            if (dF <= 1e-12 * F || sqrt(un) < 1e-12) {
-                it++;
-                res->converged[stage - 1] = 1;
-                break;
-            }
-        } else {
-            mu2 *= nu;
-            nu *= 2;
-            if (nu > 1e12 || pred <= 1e-18 * F) { /* nowhere left to go: converged */
-                it++;
-                res->converged[stage - 1] = 1;
-                break;
-            }
+        fresh = step & ZK__LM_ACCEPTED;
+        if (step & ZK__LM_CONVERGED) {
+            it++;
+            res->converged[stage - 1] = 1;
+            break;
         }
     }
-    res->iterations[stage - 1] = it;
-    res->rms_residual[stage - 1] = sqrt(2 * zk__half_ss(r, m) / m);
-    if (!isfinite(F) || !zk__finite_estimate(p)) {
-        res->converged[stage - 1] = 0;
-        zk_fail_msg(msg, cap, "stage %d: non-finite parameter or residual after %d iterations",
-                    stage, it);
-        goto out;
-    }
-    /* covariance from the QR of the scaled Jacobian at the solution */
-    if (zk__jacobian(p, cols, n, r, J)) {
-        zk_fail_msg(msg, cap, "stage %d: Jacobian failed", stage);
-        goto out;
-    }
-    zk__weigh_rows(p, J, m, n);
-    zk__scale(J, m, n, scale);
-    /* a priori sigmas (unit weights are the tracker's sigmas), and scaled by
-     * the reduced chi-square: what the residuals say the noise was */
-    res->chi2[stage - 1] = 2 * F;
-    res->m[stage - 1] = m;
-    res->p[stage - 1] = n;
-    res->chi2_red[stage - 1] = zk_cal_chi2_reduced(2 * F, m, n);
-    double scaled = sqrt(res->chi2_red[stage - 1]);
-    int rank = zk_lsq_qr(p->lsq, J, m, n, 0, live, R);
-    for (int jj = 0; jj < n; jj++) res->param[cols[jj]].sigma = res->param[cols[jj]].sigma_scaled = NAN;
-    if (rank == n) {
-        /* diag((R^T R)^-1) = row sums of squares of R^-1, column by column */
-        double *Ri = calloc((size_t)n * (size_t)n, sizeof(double));
-        if (!Ri) {
-            zk_fail_msg(msg, cap, "out of memory");
-            goto out;
-        }
-        for (int j = n - 1; j >= 0; j--) { /* column j of R^-1 (upper triangular) */
-            Ri[(size_t)j * (size_t)n + (size_t)j] = 1 / R[(size_t)j * (size_t)n + (size_t)j];
-            for (int i = j - 1; i >= 0; i--) {
-                double s = 0;
-                for (int k = i + 1; k <= j; k++)
-                    s += R[(size_t)k * (size_t)n + (size_t)i] * Ri[(size_t)j * (size_t)n + (size_t)k];
-                Ri[(size_t)j * (size_t)n + (size_t)i] = -s / R[(size_t)i * (size_t)n + (size_t)i];
-            }
-        }
-        for (int i = 0; i < n; i++) {
-            double v = 0;
-            for (int j = i; j < n; j++) v += Ri[(size_t)j * (size_t)n + (size_t)i] * Ri[(size_t)j * (size_t)n + (size_t)i];
-            res->param[cols[i]].sigma = sqrt(v) / scale[i];
-            res->param[cols[i]].sigma_scaled = res->param[cols[i]].sigma * scaled;
-        }
-        free(Ri);
-    }
-    rc = 0;
-out:
-    free(r);
-    free(rt);
-    free(J);
-    free(b);
-    free(R);
-    free(rw);
+    if (rc == 0) rc = zk__lm_finish(p, &w, it, res, msg, cap);
+    zk__lm_free(&w);
     return rc;
 }
 
@@ -555,25 +613,19 @@ static void zk__table(const zk__prob_t *p, zk_cal_result_t *res)
     }
 }
 
-int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_list_t *l,
-                 zk_cal_progress_fn progress, void *ctx, zk_cal_result_t *res, char *msg,
-                 size_t cap)
+/* The problem on the model m with its arm terms zeroed (the layout's
+ * nominal rows only: any model validate accepts), checked against the
+ * measurements' joints, and the parameter table's names and stages. */
+static int zk__setup_params(zk__prob_t *p, const zk_model_t *m, const zk_meas_list_t *l,
+                            zk_cal_result_t *res, char *msg, size_t cap)
 {
-    memset(res, 0, sizeof *res);
-    zk__prob_t *p = calloc(1, sizeof *p);
-    int *keep = calloc((size_t)(l->n ? l->n : 1), sizeof(int));
-    int rc = -1;
-    if (!p || !keep) {
-        zk_fail_msg(msg, cap, "out of memory");
-        goto out;
-    }
     p->l = l;
     p->model = *m;
-    zk_cal_layout(m, &res->layout); /* nominal rows only: any model validate accepts */
+    zk_cal_layout(m, &res->layout);
     p->lay = &res->layout;
     for (int i = 0; i < p->lay->n; i++) *zk_cal_term_field(&p->model, &p->lay->term[i]) = 0;
     if (zk_model_validate(&p->model, msg, cap) || zk_meas_check_joints(&p->model, l, msg, cap))
-        goto out;
+        return -1;
     p->np = zk__arm0(p) + p->lay->n;
     res->nparams = p->np;
     for (int j = 0; j < p->np; j++) {
@@ -583,125 +635,161 @@ int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_lis
         pr->identifiable = 1;
         pr->sigma = pr->sigma_scaled = NAN;
     }
-    if (s->ref_set[0] && !s->free_all_track_offsets) {
-        int k = 0;
-        while (k < l->nsets && strcmp(l->set_name[k], s->ref_set)) k++;
-        if (k == l->nsets) {
-            zk_fail_msg(msg, cap, "track_reference_set: no set '%s' in the measurements", s->ref_set);
-            goto out;
-        }
-    }
-    if (zk_cal_filter(l, s->threshold, keep, &res->filter)) {
-        zk_fail_msg(msg, cap, "out of memory");
-        goto out;
-    }
+    return 0;
+}
+
+/* The set named track_reference_set, -1 when there is none of that name. */
+static int zk__ref_set(const zk_cal_setup_t *s, const zk_meas_list_t *l)
+{
+    int k = 0;
+    while (k < l->nsets && strcmp(l->set_name[k], s->ref_set)) k++;
+    return k < l->nsets ? k : -1;
+}
+
+/* The filter (keep[]) and the calibration poses it leaves (at least 10). */
+static int zk__select_poses(zk__prob_t *p, const zk_cal_setup_t *s, int *keep,
+                            zk_cal_result_t *res, char *msg, size_t cap)
+{
+    const zk_meas_list_t *l = p->l;
+    if (zk_cal_filter(l, s->threshold, keep, &res->filter))
+        return zk_fail_msg(msg, cap, "out of memory");
     p->cal = malloc(sizeof(int) * (size_t)(l->n ? l->n : 1));
-    if (!p->cal) {
-        zk_fail_msg(msg, cap, "out of memory");
-        goto out;
-    }
+    if (!p->cal) return zk_fail_msg(msg, cap, "out of memory");
     for (int i = 0; i < l->n; i++)
         if (keep[i] && !l->m[i].val) p->cal[p->ncal++] = i;
-    if (p->ncal < 10) {
-        zk_fail_msg(msg, cap, "%d calibration poses left after filtering (need at least 10; "
-                 "kept %d, dropped %d missing, %d distance)", p->ncal, res->filter.kept,
-                 res->filter.missing, res->filter.distance);
-        goto out;
-    }
+    if (p->ncal < 10)
+        return zk_fail_msg(msg, cap, "%d calibration poses left after filtering (need at least 10; "
+                           "kept %d, dropped %d missing, %d distance)", p->ncal, res->filter.kept,
+                           res->filter.missing, res->filter.distance);
+    return 0;
+}
+
+/* Each residual coordinate's weight: 1 / the tracker's sigma at the
+ * reflector's distance (the tracker stands at L's origin). */
+static int zk__weights(zk__prob_t *p, const zk_cal_setup_t *s, zk_cal_result_t *res, char *msg,
+                       size_t cap)
+{
     res->sigma_const = s->sigma_const;
     res->sigma_per_m = s->sigma_per_m;
     p->w = malloc(sizeof(double) * 9 * (size_t)p->ncal);
-    if (!p->w) {
-        zk_fail_msg(msg, cap, "out of memory");
-        goto out;
-    }
-    for (int i = 0; i < p->ncal; i++) /* the tracker stands at L's origin */
+    if (!p->w) return zk_fail_msg(msg, cap, "out of memory");
+    for (int i = 0; i < p->ncal; i++)
         for (int k = 0; k < ZK_CAL_NREFL; k++) {
             double sg = zk_cal_sigma(s->sigma_const, s->sigma_per_m,
-                                     zk_vec3_norm(l->m[p->cal[i]].r[k]));
+                                     zk_vec3_norm(p->l->m[p->cal[i]].r[k]));
             for (int c = 0; c < 3; c++) p->w[9 * i + 3 * k + c] = 1 / sg;
         }
+    return 0;
+}
+
+/* The initial tracker-world (R, t): a rigid fit of the nominal reflectors
+ * in W to the measured ones in L. */
+static int zk__initial_tracker(zk__prob_t *p, const zk_cal_setup_t *s, char *msg, size_t cap)
+{
+    memcpy(p->mp.refl, s->refl, sizeof p->mp.refl);
+    for (int i = 0; i < 3; i++) p->mp.R[i][i] = 1;
+    int npt = p->ncal * ZK_CAL_NREFL;
+    double (*a)[3] = malloc(sizeof *a * (size_t)npt), (*bq)[3] = malloc(sizeof *bq * (size_t)npt);
+    zk_cal_meas_params_t id = p->mp; /* identity: predictions are in W */
+    if (!a || !bq) {
+        free(a);
+        free(bq);
+        return zk_fail_msg(msg, cap, "out of memory");
+    }
+    int bad = 0;
+    for (int i = 0; i < p->ncal && !bad; i++) {
+        const zk_meas_t *me = &p->l->m[p->cal[i]];
+        bad = zk_cal_predict(&p->model, &id, me, (double (*)[3])a[3 * i]) != ZK_OK;
+        memcpy(bq[3 * i], me->r, sizeof me->r);
+    }
+    bad = bad || zk_rigid_fit((const double (*)[3])a, (const double (*)[3])bq, npt,
+                              p->mp.R, p->mp.t);
+    free(a);
+    free(bq);
+    if (bad) return zk_fail_msg(msg, cap, "initial tracker-world fit failed (degenerate poses)");
+    return 0;
+}
+
+/* Stage 1 (the measurement parameters) or 2 (plus the arm): the active
+ * parameters, the rank check, LM, the errors of both splits into errs. */
+static int zk__stage(zk__prob_t *p, int stage, const zk_cal_setup_t *s, const int *keep,
+                     zk_cal_progress_fn progress, void *ctx, zk_cal_result_t *res,
+                     zk_cal_stats_t errs[2], char *msg, size_t cap)
+{
+    int nact = stage == 1 ? zk__arm0(p) : p->np;
+    for (int j = 0; j < nact; j++) p->active[j] = !res->param[j].fixed;
+    if (stage == 2)
+        for (int j = 0; j < p->np; j++) res->param[j].identifiable = 1;
+    if (zk__rank_check(p, stage, s->rank_tol, res, msg, cap) ||
+        zk__lm(p, stage, s->max_iter, progress, ctx, res, msg, cap))
+        return -1;
+    zk__stats(p, keep, 0, &errs[0]);
+    zk__stats(p, keep, 1, &errs[1]);
+    return 0;
+}
+
+/* The estimate into the result: the table (finite, or no model file is
+ * written), the errors finite, the calibrated model named and valid. */
+static int zk__result(const zk__prob_t *p, const zk_model_t *m, zk_cal_result_t *res, char *msg,
+                      size_t cap)
+{
+    zk__table(p, res);
+    for (int j = 0; j < p->np; j++)
+        if (!isfinite(res->param[j].value))
+            return zk_fail_msg(msg, cap, "%s: non-finite estimate", res->param[j].name);
+    if (!(isfinite(res->after[0].mean) && isfinite(res->after[0].max)))
+        return zk_fail_msg(msg, cap, "non-finite position errors after stage 2");
+    res->meas = p->mp;
+    res->model = p->model;
+    snprintf(res->model.name, sizeof res->model.name, "%.40s calibrated", m->name);
+    return zk_model_validate(&res->model, msg, cap) ? -1 : 0;
+}
+
+/* Everything before stage 1: the parameters, the reference set, the poses,
+ * the weights, the fixed offset, the solver, the initial tracker. */
+static int zk__prepare(zk__prob_t *p, const zk_model_t *m, const zk_cal_setup_t *s,
+                       const zk_meas_list_t *l, int *keep, zk_cal_result_t *res, char *msg,
+                       size_t cap)
+{
+    if (zk__setup_params(p, m, l, res, msg, cap)) return -1;
+    int has_ref = s->ref_set[0] && !s->free_all_track_offsets;
+    if (has_ref && zk__ref_set(s, l) < 0)
+        return zk_fail_msg(msg, cap, "track_reference_set: no set '%s' in the measurements",
+                           s->ref_set);
+    if (zk__select_poses(p, s, keep, res, msg, cap) || zk__weights(p, s, res, msg, cap))
+        return -1;
     /* the reference set holds its offset at 0: it defines track zero. By
      * default the first set with calibration poses (an empty one defines
      * nothing). */
     if (!s->free_all_track_offsets) {
-        int ref = l->m[p->cal[0]].set;
-        if (s->ref_set[0])
-            for (ref = 0; strcmp(l->set_name[ref], s->ref_set); ref++) {} /* checked above */
+        int ref = s->ref_set[0] ? zk__ref_set(s, l) : l->m[p->cal[0]].set;
         res->param[zk__off0() + ref].fixed = 1;
     }
     p->lsq = zk_lsq_start();
-    if (!p->lsq) {
-        zk_fail_msg(msg, cap, "SuiteSparse did not start");
-        goto out;
-    }
-
-    /* initial tracker-world: the nominal reflectors in W against L */
-    memcpy(p->mp.refl, s->refl, sizeof p->mp.refl);
-    for (int i = 0; i < 3; i++) p->mp.R[i][i] = 1;
-    {
-        int npt = p->ncal * ZK_CAL_NREFL;
-        double (*a)[3] = malloc(sizeof *a * (size_t)npt), (*bq)[3] = malloc(sizeof *bq * (size_t)npt);
-        zk_cal_meas_params_t id = p->mp; /* identity: predictions are in W */
-        if (!a || !bq) {
-            free(a);
-            free(bq);
-            zk_fail_msg(msg, cap, "out of memory");
-            goto out;
-        }
-        int bad = 0;
-        for (int i = 0; i < p->ncal && !bad; i++) {
-            const zk_meas_t *me = &l->m[p->cal[i]];
-            bad = zk_cal_predict(&p->model, &id, me, (double (*)[3])a[3 * i]) != ZK_OK;
-            memcpy(bq[3 * i], me->r, sizeof me->r);
-        }
-        bad = bad || zk_rigid_fit((const double (*)[3])a, (const double (*)[3])bq, npt,
-                                  p->mp.R, p->mp.t);
-        free(a);
-        free(bq);
-        if (bad) {
-            zk_fail_msg(msg, cap, "initial tracker-world fit failed (degenerate poses)");
-            goto out;
-        }
-    }
-
-    /* stage 1: the measurement parameters */
+    if (!p->lsq) return zk_fail_msg(msg, cap, "SuiteSparse did not start");
+    if (zk__initial_tracker(p, s, msg, cap)) return -1;
     zk_rot_tapply(p->mp.R, p->mp.t, res->tracker_w_initial); /* the tracker in W: -R^T t */
     for (int i = 0; i < 3; i++) res->tracker_w_initial[i] = -res->tracker_w_initial[i];
-    for (int j = 0; j < zk__arm0(p); j++) p->active[j] = !res->param[j].fixed;
-    if (zk__rank_check(p, 1, s->rank_tol, res, msg, cap) ||
-        zk__lm(p, 1, s->max_iter, progress, ctx, res, msg, cap))
-        goto out;
-    zk__stats(p, keep, 0, &res->before[0]);
-    zk__stats(p, keep, 1, &res->before[1]);
-    res->meas_before = p->mp;
-    res->model_before = p->model;
+    return 0;
+}
 
-    /* stage 2: plus the arm */
-    for (int j = 0; j < p->np; j++) p->active[j] = !res->param[j].fixed;
-    for (int j = 0; j < p->np; j++) res->param[j].identifiable = 1;
-    if (zk__rank_check(p, 2, s->rank_tol, res, msg, cap) ||
-        zk__lm(p, 2, s->max_iter, progress, ctx, res, msg, cap))
-        goto out;
-    zk__stats(p, keep, 0, &res->after[0]);
-    zk__stats(p, keep, 1, &res->after[1]);
-    zk__table(p, res);
-    /* the model file is written only from a finite fit */
-    for (int j = 0; j < p->np; j++)
-        if (!isfinite(res->param[j].value)) {
-            zk_fail_msg(msg, cap, "%s: non-finite estimate", res->param[j].name);
-            goto out;
-        }
-    if (!(isfinite(res->after[0].mean) && isfinite(res->after[0].max))) {
-        zk_fail_msg(msg, cap, "non-finite position errors after stage 2");
-        goto out;
+int zk_calibrate(const zk_model_t *m, const zk_cal_setup_t *s, const zk_meas_list_t *l,
+                 zk_cal_progress_fn progress, void *ctx, zk_cal_result_t *res, char *msg,
+                 size_t cap)
+{
+    memset(res, 0, sizeof *res);
+    zk__prob_t *p = calloc(1, sizeof *p);
+    int *keep = calloc((size_t)(l->n ? l->n : 1), sizeof(int));
+    int rc = -1;
+    if (!p || !keep)
+        zk_fail_msg(msg, cap, "out of memory");
+    else if (zk__prepare(p, m, s, l, keep, res, msg, cap) == 0 &&
+             zk__stage(p, 1, s, keep, progress, ctx, res, res->before, msg, cap) == 0) {
+        res->meas_before = p->mp;
+        res->model_before = p->model;
+        rc = zk__stage(p, 2, s, keep, progress, ctx, res, res->after, msg, cap) ||
+             zk__result(p, m, res, msg, cap) ? -1 : 0;
     }
-    res->meas = p->mp;
-    res->model = p->model;
-    snprintf(res->model.name, sizeof res->model.name, "%.40s calibrated", m->name);
-    if (zk_model_validate(&res->model, msg, cap)) goto out;
-    rc = 0;
-out:
     if (p) {
         zk_lsq_finish(p->lsq);
         free(p->cal);
