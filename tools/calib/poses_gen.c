@@ -99,9 +99,10 @@ static int zk__set(json_t *o, int idx, zk_gen_set_t *s, char *msg, size_t cap)
     return 0;
 }
 
-int zk_cell_parse(const char *text, size_t len, zk_cell_t *c, char *msg, size_t cap)
+/* The setup's tracker, reflectors and normals (genposes needs all three)
+ * and the cell's default shapes and sight limits. */
+static int zk__cell_defaults(const char *text, size_t len, zk_cell_t *c, char *msg, size_t cap)
 {
-    memset(c, 0, sizeof *c);
     zk_cal_setup_t s;
     if (zk_cal_setup_parse(text, len, &s, msg, cap)) return -1;
     if (!s.has_tracker) {
@@ -123,100 +124,138 @@ int zk_cell_parse(const char *text, size_t len, zk_cell_t *c, char *msg, size_t 
     static const double glo[3] = {-0.12, -0.14, 0.0}, ghi[3] = {0.12, 0.14, 0.36};
     memcpy(c->grip_lo, glo, sizeof glo);
     memcpy(c->grip_hi, ghi, sizeof ghi);
+    return 0;
+}
 
-    json_t *root = zk_jload(text, len, msg, cap), *v;
-    if (!root) return -1;
-    int rc = -1;
+/* link_radii (optional): the capsules' radii by link name. */
+static int zk__cell_links(json_t *root, zk_cell_t *c, char *msg, size_t cap)
+{
+    json_t *v = json_object_get(root, "link_radii");
     char key[96];
-    if ((v = json_object_get(root, "link_radii"))) {
-        if (!json_is_object(v) || zk_jknown(v, "link_radii", zk__link_names, msg, cap)) {
-            if (!json_is_object(v)) snprintf(msg, cap, "link_radii: not an object");
-            goto out;
-        }
-        for (int i = 0; i < ZK_CELL_NLINKS; i++) {
-            json_t *e = json_object_get(v, zk__link_names[i]);
-            snprintf(key, sizeof key, "link_radii.%s", zk__link_names[i]);
-            if (e && zk_jreal(e, key, 0.01, 1.0, &c->link_radius[i], msg, cap)) goto out;
-        }
+    if (!v) return 0;
+    if (!json_is_object(v) || zk_jknown(v, "link_radii", zk__link_names, msg, cap)) {
+        if (!json_is_object(v)) snprintf(msg, cap, "link_radii: not an object");
+        return -1;
     }
-    if ((v = json_object_get(root, "gripper_box_tool0"))) {
+    for (int i = 0; i < ZK_CELL_NLINKS; i++) {
+        json_t *e = json_object_get(v, zk__link_names[i]);
+        snprintf(key, sizeof key, "link_radii.%s", zk__link_names[i]);
+        if (e && zk_jreal(e, key, 0.01, 1.0, &c->link_radius[i], msg, cap)) return -1;
+    }
+    return 0;
+}
+
+/* gripper_box_tool0 (optional): min and max; the box (given or the
+ * default) must not be empty. */
+static int zk__cell_gripper(json_t *root, zk_cell_t *c, char *msg, size_t cap)
+{
+    json_t *v = json_object_get(root, "gripper_box_tool0");
+    if (v) {
         /* unknown keys are errors at every level (SPEC 6.7): "mins" was ignored */
         static const char *const gk[] = {"min", "max", NULL};
         if (!json_is_object(v) || zk_jknown(v, "gripper_box_tool0", gk, msg, cap)) {
             if (!json_is_object(v)) snprintf(msg, cap, "gripper_box_tool0: not an object");
-            goto out;
+            return -1;
         }
         if (zk_jnums(json_object_get(v, "min"), "gripper_box_tool0.min", c->grip_lo, 3, msg, cap) ||
             zk_jnums(json_object_get(v, "max"), "gripper_box_tool0.max", c->grip_hi, 3, msg, cap))
-            goto out;
+            return -1;
     }
     for (int i = 0; i < 3; i++)
         if (!(c->grip_hi[i] > c->grip_lo[i])) {
             snprintf(msg, cap, "gripper_box_tool0: max[%d] must exceed min[%d]", i, i);
-            goto out;
+            return -1;
         }
-    if ((v = json_object_get(root, "cage"))) {
-        if (!json_is_array(v) || json_array_size(v) > ZK_CELL_MAX_BOXES) {
-            snprintf(msg, cap, "cage: want an array of at most %d boxes", ZK_CELL_MAX_BOXES);
-            goto out;
-        }
-        static const char *const bk[] = {"name", "min", "max", NULL};
-        for (size_t i = 0; i < json_array_size(v); i++) {
-            json_t *b = json_array_get(v, i);
-            snprintf(key, sizeof key, "cage[%zu]", i);
-            if (!json_is_object(b)) {
-                snprintf(msg, cap, "%s: not an object", key);
-                goto out;
-            }
-            if (zk_jknown(b, key, bk, msg, cap)) goto out;
-            double lo[3], hi[3];
-            char k2[112];
-            snprintf(k2, sizeof k2, "%s.min", key);
-            if (zk_jnums(json_object_get(b, "min"), k2, lo, 3, msg, cap)) goto out;
-            snprintf(k2, sizeof k2, "%s.max", key);
-            if (zk_jnums(json_object_get(b, "max"), k2, hi, 3, msg, cap)) goto out;
-            for (int d = 0; d < 3; d++)
-                if (!(hi[d] > lo[d])) {
-                    snprintf(msg, cap, "%s: max[%d] must exceed min[%d]", key, d, d);
-                    goto out;
-                }
-            const char *nm = json_string_value(json_object_get(b, "name"));
-            if (nm && strlen(nm) >= ZK_CAL_NAME_MAX) {
-                snprintf(msg, cap, "%s.name: longer than %d characters", key, ZK_CAL_NAME_MAX - 1);
-                goto out;
-            }
-            if (nm) strcpy(c->box_name[c->nboxes], nm);
-            else snprintf(c->box_name[c->nboxes], ZK_CAL_NAME_MAX, "box %zu", i);
-            zk_shape_box_aabb(&c->box[c->nboxes++], lo, hi);
-        }
+    return 0;
+}
+
+/* cage[i]: a box {name, min, max} added to the cell. */
+static int zk__cell_box(json_t *b, size_t i, zk_cell_t *c, char *msg, size_t cap)
+{
+    static const char *const bk[] = {"name", "min", "max", NULL};
+    char key[96], k2[112];
+    snprintf(key, sizeof key, "cage[%zu]", i);
+    if (!json_is_object(b)) {
+        snprintf(msg, cap, "%s: not an object", key);
+        return -1;
     }
-    v = json_object_get(root, "sets");
+    if (zk_jknown(b, key, bk, msg, cap)) return -1;
+    double lo[3], hi[3];
+    snprintf(k2, sizeof k2, "%s.min", key);
+    if (zk_jnums(json_object_get(b, "min"), k2, lo, 3, msg, cap)) return -1;
+    snprintf(k2, sizeof k2, "%s.max", key);
+    if (zk_jnums(json_object_get(b, "max"), k2, hi, 3, msg, cap)) return -1;
+    for (int d = 0; d < 3; d++)
+        if (!(hi[d] > lo[d])) {
+            snprintf(msg, cap, "%s: max[%d] must exceed min[%d]", key, d, d);
+            return -1;
+        }
+    const char *nm = json_string_value(json_object_get(b, "name"));
+    if (nm && strlen(nm) >= ZK_CAL_NAME_MAX) {
+        snprintf(msg, cap, "%s.name: longer than %d characters", key, ZK_CAL_NAME_MAX - 1);
+        return -1;
+    }
+    if (nm) strcpy(c->box_name[c->nboxes], nm);
+    else snprintf(c->box_name[c->nboxes], ZK_CAL_NAME_MAX, "box %zu", i);
+    zk_shape_box_aabb(&c->box[c->nboxes++], lo, hi);
+    return 0;
+}
+
+/* cage (optional): at most ZK_CELL_MAX_BOXES boxes. */
+static int zk__cell_cage(json_t *root, zk_cell_t *c, char *msg, size_t cap)
+{
+    json_t *v = json_object_get(root, "cage");
+    if (!v) return 0;
+    if (!json_is_array(v) || json_array_size(v) > ZK_CELL_MAX_BOXES) {
+        snprintf(msg, cap, "cage: want an array of at most %d boxes", ZK_CELL_MAX_BOXES);
+        return -1;
+    }
+    for (size_t i = 0; i < json_array_size(v); i++)
+        if (zk__cell_box(json_array_get(v, i), i, c, msg, cap)) return -1;
+    return 0;
+}
+
+/* sets (optional): the pose sets, names unique, at most
+ * ZK_GEN_MAX_CANDIDATES candidate poses in all. */
+static int zk__cell_sets(json_t *root, zk_cell_t *c, char *msg, size_t cap)
+{
+    json_t *v = json_object_get(root, "sets");
     long cand = 0;
-    if (v) {
-        if (!json_is_array(v) || json_array_size(v) > ZK_GEN_MAX_SETS) {
-            snprintf(msg, cap, "sets: want an array of at most %d sets", ZK_GEN_MAX_SETS);
-            goto out;
-        }
-        for (size_t i = 0; i < json_array_size(v); i++) {
-            if (zk__set(json_array_get(v, i), (int)i, &c->set[i], msg, cap)) goto out;
-            for (size_t k = 0; k < i; k++)
-                if (strcmp(c->set[k].name, c->set[i].name) == 0) {
-                    snprintf(msg, cap, "sets[%zu].name: '%s' is used twice", i, c->set[i].name);
-                    goto out;
-                }
-            const zk_gen_set_t *st = &c->set[i];
-            cand += st->kind == ZK_GEN_GRID ? (long)st->nq[0] * st->nq[1] * st->nq[2] * st->nq[3]
-                  : st->kind == ZK_GEN_TOOL_DOWN ? st->npts : 2L * st->ny * st->nz;
-            if (cand > ZK_GEN_MAX_CANDIDATES) {
-                snprintf(msg, cap, "sets[%zu]: more than %d candidate poses in all", i,
-                         ZK_GEN_MAX_CANDIDATES);
-                goto out;
-            }
-            c->nsets++;
-        }
+    if (!v) return 0;
+    if (!json_is_array(v) || json_array_size(v) > ZK_GEN_MAX_SETS) {
+        snprintf(msg, cap, "sets: want an array of at most %d sets", ZK_GEN_MAX_SETS);
+        return -1;
     }
-    rc = 0;
-out:
+    for (size_t i = 0; i < json_array_size(v); i++) {
+        if (zk__set(json_array_get(v, i), (int)i, &c->set[i], msg, cap)) return -1;
+        for (size_t k = 0; k < i; k++)
+            if (strcmp(c->set[k].name, c->set[i].name) == 0) {
+                snprintf(msg, cap, "sets[%zu].name: '%s' is used twice", i, c->set[i].name);
+                return -1;
+            }
+        const zk_gen_set_t *st = &c->set[i];
+        cand += st->kind == ZK_GEN_GRID ? (long)st->nq[0] * st->nq[1] * st->nq[2] * st->nq[3]
+              : st->kind == ZK_GEN_TOOL_DOWN ? st->npts : 2L * st->ny * st->nz;
+        if (cand > ZK_GEN_MAX_CANDIDATES) {
+            snprintf(msg, cap, "sets[%zu]: more than %d candidate poses in all", i,
+                     ZK_GEN_MAX_CANDIDATES);
+            return -1;
+        }
+        c->nsets++;
+    }
+    return 0;
+}
+
+int zk_cell_parse(const char *text, size_t len, zk_cell_t *c, char *msg, size_t cap)
+{
+    memset(c, 0, sizeof *c);
+    if (zk__cell_defaults(text, len, c, msg, cap)) return -1;
+    json_t *root = zk_jload(text, len, msg, cap);
+    if (!root) return -1;
+    int rc = zk__cell_links(root, c, msg, cap) || zk__cell_gripper(root, c, msg, cap) ||
+                     zk__cell_cage(root, c, msg, cap) || zk__cell_sets(root, c, msg, cap)
+                 ? -1
+                 : 0;
     json_decref(root);
     return rc;
 }
