@@ -134,6 +134,96 @@ static void zk__provenance(FILE *f, const zk_cli_t *c, const zk__input_t *in, in
     fprintf(f, "# model hash %016llx (zk_model_hash: zkd's heartbeat shows it)\n", hash);
 }
 
+/* The inputs as read, with their SHA-256 for the provenance lines: the
+ * setup (in[1]), the measurements (in[0]) and a --model file (in[2]).
+ * Returns how many in[] holds. */
+static int zk__inputs(zk_cli_t *c, const char *setup, zk_cal_setup_t *s, zk_meas_list_t *l,
+                      zk__input_t in[3])
+{
+    zk__setup(c, setup, s, &in[1]);
+    zk__measurements(c, c->pos[0], l, &in[0]);
+    if (!c->model_path || strcmp(c->model_path, "-") == 0) return 2;
+    size_t len;
+    char *text = zk__slurp(c, c->model_path, &len);
+    in[2].path = c->model_path;
+    zk_sha256_hex(text, len, in[2].sha);
+    free(text);
+    return 3;
+}
+
+/* The model file as zkd will load it: written, parsed back, hashed (hex),
+ * then replaced atomically at out (zkd may reload it at any time: never a
+ * part of it) under its provenance lines. Returns 1 when it went to stdout. */
+static int zk__write_model(zk_cli_t *c, const char *out, const zk_cal_result_t *r,
+                           const zk__input_t *in, int nin, const zk_cal_signoff_t *so,
+                           char hex[17])
+{
+    char *mtext = NULL;
+    size_t mlen = 0;
+    FILE *mem = open_memstream(&mtext, &mlen);
+    if (!mem || zk_tool_model_write(mem, &r->model) || fclose(mem))
+        zk_cli_die(c, "out of memory writing the model");
+    zk_model_t back;
+    char inner[ZK_MSG_MAX];
+    if (zk_model_parse(mtext, mlen, &back, inner, sizeof inner))
+        zk_cli_die(c, "the calibrated model does not parse back: %s", inner);
+    unsigned long long hash = (unsigned long long)zk_model_hash(&back);
+    snprintf(hex, 17, "%016llx", hash);
+    zk_atomic_t at;
+    FILE *f = zk_open_atomic(c->name, out, &at);
+    int to_stdout = f == stdout;
+    zk__provenance(f, c, in, nin, r, so, hash);
+    fwrite(mtext, 1, mlen, f);
+    free(mtext);
+    zk_commit_atomic(c->name, f, &at);
+    return to_stdout;
+}
+
+/* --report: the fit report as JSON. */
+static void zk__write_report(zk_cli_t *c, const char *report, const zk_cal_result_t *r,
+                             const zk_cal_signoff_t *so, const zk_cal_pose_t *poses,
+                             const zk_meas_list_t *l, const char *hex)
+{
+    char *js = zk_cal_report_json_full(r, so, poses, l, hex);
+    if (!js) zk_cli_die(c, "%s: out of memory building the report", report);
+    FILE *g = zk__open(c, report);
+    fprintf(g, "%s\n", js);
+    free(js);
+    if (g != stdout) zk__close(c, g, report);
+}
+
+/* The tables, where the model went and the plots' names. */
+static void zk__print_tables(FILE *tab, const zk_cal_result_t *r, const zk_cal_signoff_t *so,
+                             const char *out, const char *hex, const char *plots)
+{
+    zk_cal_report_print_full(tab, r, so);
+    fprintf(tab, "model written to %s, model hash %s (zkd's heartbeat shows it)\n", out, hex);
+    if (plots) {
+        fprintf(tab, "plots in %s:", plots);
+        for (int i = 0; zk_cal_plot_names[i]; i++) fprintf(tab, " %s", zk_cal_plot_names[i]);
+        fprintf(tab, " (data: calib_residuals.csv, calib_hist.csv, calib_normalized.csv; script: calib_plots.gp)\n");
+    }
+}
+
+/* The sign-off's exit status: 4 when the validation split fails
+ * --tolerance or (--strict) a warning was given, else 0. */
+static int zk__signoff_exit(const zk_cal_result_t *r, const zk_cal_signoff_t *so, double tol_mm,
+                            int strict)
+{
+    if (isfinite(so->tolerance) && !so->pass) {
+        fprintf(stderr, "zk calibrate: validation fails the tolerance %.3f mm: mean %.3f mm, "
+                        "max %.3f mm (exit 4)\n", tol_mm, r->after[1].mean * 1e3,
+                r->after[1].max * 1e3);
+        return 4;
+    }
+    if (strict && so->nwarn) {
+        fprintf(stderr, "zk calibrate: %d warning%s with --strict (exit 4)\n", so->nwarn,
+                so->nwarn > 1 ? "s" : "");
+        return 4;
+    }
+    return 0;
+}
+
 int zk_cmd_calibrate(int argc, char **argv)
 {
     zk_cli_t c = {.cmd = "calibrate"};
@@ -168,23 +258,13 @@ int zk_cmd_calibrate(int argc, char **argv)
         zk_cli_die(&c, "--plots %s: %s", plots, strerror(errno));
     zk_cli_model(&c);
     zk__input_t in[3];
-    int nin = 2;
     zk_cal_setup_t s;
     zk_meas_list_t l;
-    zk__setup(&c, setup, &s, &in[1]);
-    zk__measurements(&c, c.pos[0], &l, &in[0]);
-    if (c.model_path && strcmp(c.model_path, "-") != 0) {
-        size_t len;
-        char *text = zk__slurp(&c, c.model_path, &len);
-        in[2].path = c.model_path;
-        zk_sha256_hex(text, len, in[2].sha);
-        free(text);
-        nin = 3;
-    }
+    int nin = zk__inputs(&c, setup, &s, &l, in);
     zk_cal_result_t *r = malloc(sizeof *r);
     zk_cal_pose_t *poses = malloc(sizeof *poses * (size_t)l.n);
     if (!r || !poses) zk_cli_die(&c, "out of memory");
-    char msg[512];
+    char msg[512], hex[17];
     if (zk_calibrate(&c.model, &s, &l, zk__progress, &quiet, r, msg, sizeof msg)) {
         zk_meas_free(&l);
         free(r);
@@ -197,52 +277,10 @@ int zk_cmd_calibrate(int argc, char **argv)
     /* before the model file: a failed plot leaves no model (exit 2) */
     if (plots && zk_cal_plots(plots, gnuplot, r, &so, poses, &l, msg, sizeof msg))
         zk_cli_die(&c, "%s", msg);
-    /* the model as zkd will load it: written, parsed back, hashed */
-    char *mtext = NULL;
-    size_t mlen = 0;
-    FILE *mem = open_memstream(&mtext, &mlen);
-    if (!mem || zk_tool_model_write(mem, &r->model) || fclose(mem))
-        zk_cli_die(&c, "out of memory writing the model");
-    zk_model_t back;
-    char inner[ZK_MSG_MAX];
-    if (zk_model_parse(mtext, mlen, &back, inner, sizeof inner))
-        zk_cli_die(&c, "the calibrated model does not parse back: %s", inner);
-    unsigned long long hash = (unsigned long long)zk_model_hash(&back);
-    char hex[17];
-    snprintf(hex, sizeof hex, "%016llx", hash);
-    zk_atomic_t at; /* zkd may reload the file at any time: never a part of it */
-    FILE *f = zk_open_atomic(c.name, out, &at);
-    zk__provenance(f, &c, in, nin, r, &so, hash);
-    fwrite(mtext, 1, mlen, f);
-    free(mtext);
-    zk_commit_atomic(c.name, f, &at);
-    if (report) {
-        char *js = zk_cal_report_json_full(r, &so, poses, &l, hex);
-        if (!js) zk_cli_die(&c, "%s: out of memory building the report", report);
-        FILE *g = zk__open(&c, report);
-        fprintf(g, "%s\n", js);
-        free(js);
-        if (g != stdout) zk__close(&c, g, report);
-    }
-    FILE *tab = f == stdout ? stderr : stdout; /* the model may own stdout */
-    zk_cal_report_print_full(tab, r, &so);
-    fprintf(tab, "model written to %s, model hash %s (zkd's heartbeat shows it)\n", out, hex);
-    if (plots) {
-        fprintf(tab, "plots in %s:", plots);
-        for (int i = 0; zk_cal_plot_names[i]; i++) fprintf(tab, " %s", zk_cal_plot_names[i]);
-        fprintf(tab, " (data: calib_residuals.csv, calib_hist.csv, calib_normalized.csv; script: calib_plots.gp)\n");
-    }
-    int rc = 0;
-    if (isfinite(so.tolerance) && !so.pass) {
-        fprintf(stderr, "zk calibrate: validation fails the tolerance %.3f mm: mean %.3f mm, "
-                        "max %.3f mm (exit 4)\n", tol_mm, r->after[1].mean * 1e3,
-                r->after[1].max * 1e3);
-        rc = 4;
-    } else if (strict && so.nwarn) {
-        fprintf(stderr, "zk calibrate: %d warning%s with --strict (exit 4)\n", so.nwarn,
-                so.nwarn > 1 ? "s" : "");
-        rc = 4;
-    }
+    int model_on_stdout = zk__write_model(&c, out, r, in, nin, &so, hex);
+    if (report) zk__write_report(&c, report, r, &so, poses, &l, hex);
+    zk__print_tables(model_on_stdout ? stderr : stdout, r, &so, out, hex, plots);
+    int rc = zk__signoff_exit(r, &so, tol_mm, strict);
     zk_meas_free(&l);
     free(r);
     free(poses);
