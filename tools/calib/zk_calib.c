@@ -214,14 +214,14 @@ static int zk__signoff_exit(const zk_cal_result_t *r, const zk_cal_signoff_t *so
         fprintf(stderr, "zk calibrate: validation fails the tolerance %.3f mm: mean %.3f mm, "
                         "max %.3f mm (exit 4)\n", tol_mm, r->after[1].mean * 1e3,
                 r->after[1].max * 1e3);
-        return 4;
+        return ZK_EXIT_SIGNOFF;
     }
     if (strict && so->nwarn) {
         fprintf(stderr, "zk calibrate: %d warning%s with --strict (exit 4)\n", so->nwarn,
                 so->nwarn > 1 ? "s" : "");
-        return 4;
+        return ZK_EXIT_SIGNOFF;
     }
-    return 0;
+    return ZK_EXIT_OK;
 }
 
 int zk_cmd_calibrate(int argc, char **argv)

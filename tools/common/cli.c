@@ -9,13 +9,11 @@
 
 void zk_cli_die(const zk_cli_t *c, const char *fmt, ...)
 {
+    char name[48]; /* c->name may not be set yet: before zk_cli_parse */
+    snprintf(name, sizeof name, "zk %s", c && c->cmd ? c->cmd : "");
     va_list ap;
-    fprintf(stderr, "zk %s: ", c && c->cmd ? c->cmd : "");
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fputc('\n', stderr);
-    exit(ZK_EXIT_BADINPUT);
+    zk_opt_vdie(name, fmt, ap);
 }
 
 void zk_cli_parse(zk_cli_t *c, int argc, char **argv, const char *synopsis,
@@ -92,9 +90,9 @@ void zk_cli_print(FILE *f, const double *v, int n)
 int zk_cli_answer_exit(const zk_cli_t *c, const zk_response_t *r)
 {
     int st = r->status;
-    if (st == ZK_RESULT_CONVERGED || st == ZK_RESULT_BUDGET) return 0;
+    if (st == ZK_RESULT_CONVERGED || st == ZK_RESULT_BUDGET) return ZK_EXIT_OK;
     fprintf(stderr, "zk %s: %s\n", c && c->cmd ? c->cmd : "", r->message);
-    return st == ZK_EINFEASIBLE || st == ZK_ENOFINITE ? 1 : ZK_EXIT_BADINPUT;
+    return st == ZK_EINFEASIBLE || st == ZK_ENOFINITE ? ZK_EXIT_NORESULT : ZK_EXIT_BADINPUT;
 }
 
 int zk_cli_answer(const zk_cli_t *c, const zk_response_t *r)

@@ -19,7 +19,8 @@ typedef struct zk_cli_t {
     char **pos;              /* positional arguments */
 } zk_cli_t;
 
-/* Prints "zk CMD: message" on stderr and exits 2. */
+/* Prints "zk CMD: message" on stderr and exits 2: zk_opt_die (opt.h) with
+ * the subcommand's name. */
 void zk_cli_die(const zk_cli_t *c, const char *fmt, ...)
     __attribute__((format(printf, 2, 3), noreturn));
 

@@ -106,9 +106,8 @@ char *zk_read_file(const char *path, size_t *len, char *msg, size_t cap)
 static void zk__close_fail(const char *name, const char *path, int err)
 {
     /* err 0: an earlier write failed and its errno is gone */
-    if (err) fprintf(stderr, "%s: %s: write error: %s\n", name, path, strerror(err));
-    else fprintf(stderr, "%s: %s: write error\n", name, path);
-    exit(ZK_EXIT_BADINPUT);
+    if (err) zk_opt_die(name, "%s: write error: %s", path, strerror(err));
+    zk_opt_die(name, "%s: write error", path);
 }
 
 void zk_close_or_die(const char *name, FILE *f, const char *path)

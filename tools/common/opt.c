@@ -12,15 +12,19 @@
 #include <stdlib.h>
 #include <string.h>
 
+void zk_opt_vdie(const char *name, const char *fmt, va_list ap)
+{
+    fprintf(stderr, "%s: ", name);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    exit(ZK_EXIT_BADINPUT);
+}
+
 void zk_opt_die(const char *name, const char *fmt, ...)
 {
     va_list ap;
-    fprintf(stderr, "%s: ", name);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fputc('\n', stderr);
-    exit(ZK_EXIT_BADINPUT);
+    zk_opt_vdie(name, fmt, ap);
 }
 
 int zk_opt_parse_ll(const char *s, long long lo, long long hi, long long *out)

@@ -2,13 +2,21 @@
  * subcommands, zkd, zk-bench): a table of named options per program, one
  * strict number parser, `--opt value` and `--opt=value`, --help (usage
  * generated from the table, on stdout, exit 0) and --version everywhere.
- * Every bad option is one line on stderr naming it and exit 2. */
+ * Every bad option is one line on stderr naming it and exit 2. Also the
+ * tools' exit statuses and their one "die" (tools/README.md, "Errors"). */
 #ifndef ZK_TOOLS_OPT_H
 #define ZK_TOOLS_OPT_H
 
+#include <stdarg.h>
 #include <stdio.h>
 
-#define ZK_EXIT_BADINPUT 2
+/* The exit statuses of every program (docs/reference.md 6.3 and the
+ * commands' sections); only the command level exits. */
+#define ZK_EXIT_OK 0       /* done (zk optimize, zk wall: converged or budget) */
+#define ZK_EXIT_NORESULT 1 /* ran, no usable result: a request without a feasible path; zkd: LCM failed */
+#define ZK_EXIT_BADINPUT 2 /* bad input or option, a failed write: one line on stderr */
+#define ZK_EXIT_NOANSWER 3 /* zk send, zk status: nothing came in time */
+#define ZK_EXIT_SIGNOFF 4  /* zk calibrate: not to be signed off; zk status --model: another model */
 
 typedef enum zk_opt_kind {
     ZK_OPT_END = 0, /* terminates a table */
@@ -68,9 +76,13 @@ void zk_opt_parse(const zk_prog_t *p, int argc, char **argv, char **pos, int *np
 /* The usage text of p (what --help prints). */
 void zk_opt_usage(FILE *f, const zk_prog_t *p);
 
-/* "NAME: message" on stderr, exit 2. */
+/* The tools' one die: "NAME: message" and a newline on stderr, exit 2
+ * (ZK_EXIT_BADINPUT). NAME is the program as its user typed it: "zk wall",
+ * "zkd", "zk-bench". zk_cli_die (cli.h) is zk's subcommands' front. */
 void zk_opt_die(const char *name, const char *fmt, ...)
     __attribute__((format(printf, 2, 3), noreturn));
+void zk_opt_vdie(const char *name, const char *fmt, va_list ap)
+    __attribute__((format(printf, 2, 0), noreturn));
 
 /* Strict whole-string integer (base 10, no trailing garbage, within
  * [lo, hi]). Returns 0 on success. */

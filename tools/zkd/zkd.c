@@ -23,7 +23,6 @@
 #include <lcm/lcm.h>
 #include <pthread.h>
 #include <signal.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,18 +56,6 @@ static const char zkd_about[] =
     "READY=1 once subscribed, EXTEND_TIMEOUT_USEC while waiting for the\n"
     "network, WATCHDOG=1 every WatchdogSec/2 (also during a long request and\n"
     "the wait), RELOADING=1 around a reload, STOPPING=1 on a stop.\n";
-
-static void zkd_die(const char *fmt, ...) __attribute__((format(printf, 1, 2), noreturn));
-static void zkd_die(const char *fmt, ...)
-{
-    va_list ap;
-    fprintf(stderr, "zkd: ");
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fputc('\n', stderr);
-    exit(2);
-}
 
 static void zkd_watchdog(void *ctx)
 {
@@ -189,7 +176,7 @@ static lcm_t *zkd_open(zk_serve_t *d, const char *url)
             what = "cannot subscribe (join the multicast group)";
             lcm_destroy(lcm);
         }
-        if (!zk_lcm_url_waits(url)) zkd_die("%s at '%s'", what, url);
+        if (!zk_lcm_url_waits(url)) zk_opt_die("zkd", "%s at '%s'", what, url);
         zk_serve_log(d, ZK_LOG_WARN, "%s at %s (try %ld: no route to the group yet?); trying again in %.1f s",
                      what, url, tries, delay);
         if (tries == 1) /* LCM's advice is for a desk (lo); the cell's is the interface's route */
@@ -203,46 +190,53 @@ static lcm_t *zkd_open(zk_serve_t *d, const char *url)
     return NULL;
 }
 
-int main(int argc, char **argv)
+/* The options into d, *url and *model_path (zkd takes no positionals; the
+ * log level by name): a bad one is one line on stderr and exit 2. */
+static void zkd_options(int argc, char **argv, zk_serve_t *d, const char **url,
+                        const char **model_path)
 {
-    static zk_serve_t d; /* about 290 KB: the workspace, request, response */
-    const char *url = NULL, *model_path = NULL;
-    zk_serve_defaults(&d);
     const char *level = NULL;
     const zk_opt_t opts[] = {
-        ZK_O_STR("--lcm-url", &url, "URL", "the LCM URL; default: LCM_DEFAULT_URL, else " ZK_LCM_DEFAULT_URL),
-        ZK_O_STR("--model", &model_path, "FILE", "the model file (SPEC 1.3; - for stdin); default: the nominal model"),
-        ZK_O_STR("--request-channel", &d.req_ch, "C", "default " ZK_CHANNEL_REQUEST),
-        ZK_O_STR("--response-channel", &d.resp_ch, "C", "default " ZK_CHANNEL_RESPONSE " (or the request's reply_channel)"),
-        ZK_O_STR("--status-channel", &d.status_ch, "C", "the 1 Hz heartbeat; default " ZK_CHANNEL_STATUS),
-        ZK_O_INT("--cache", &d.cache_n, "N", "responses kept for repeated request_ids; default 16", 0, 1024),
+        ZK_O_STR("--lcm-url", url, "URL", "the LCM URL; default: LCM_DEFAULT_URL, else " ZK_LCM_DEFAULT_URL),
+        ZK_O_STR("--model", model_path, "FILE", "the model file (SPEC 1.3; - for stdin); default: the nominal model"),
+        ZK_O_STR("--request-channel", &d->req_ch, "C", "default " ZK_CHANNEL_REQUEST),
+        ZK_O_STR("--response-channel", &d->resp_ch, "C", "default " ZK_CHANNEL_RESPONSE " (or the request's reply_channel)"),
+        ZK_O_STR("--status-channel", &d->status_ch, "C", "the 1 Hz heartbeat; default " ZK_CHANNEL_STATUS),
+        ZK_O_INT("--cache", &d->cache_n, "N", "responses kept for repeated request_ids; default 16", 0, 1024),
         ZK_O_STR("--log-level", &level, "error|warn|info|debug", "default info"),
         ZK_O_END};
     const zk_prog_t prog = {"zkd", NULL, zkd_about, opts, NULL};
     char **pos = calloc((size_t)argc, sizeof *pos);
     int npos = 0;
-    if (!pos) zkd_die("%s", "out of memory");
+    if (!pos) zk_opt_die("zkd", "%s", "out of memory");
     zk_opt_parse(&prog, argc - 1, argv + 1, pos, &npos);
-    if (npos) zkd_die("takes no positional arguments ('%s'; see zkd --help)", pos[0]);
+    if (npos) zk_opt_die("zkd", "takes no positional arguments ('%s'; see zkd --help)", pos[0]);
     free(pos);
     if (level) {
         static const char *lv[] = {"error", "warn", "info", "debug"};
         int k = -1;
         for (int j = 0; j < 4; j++) if (strcmp(level, lv[j]) == 0) k = j;
-        if (k < 0) zkd_die("--log-level: '%s' is not error, warn, info or debug", level);
-        d.level = k;
+        if (k < 0) zk_opt_die("zkd", "--log-level: '%s' is not error, warn, info or debug", level);
+        d->level = k;
     }
-    char msg[512];
-    if (model_path) {
-        char warn[1024];
-        if (zk_tool_model_load_warn(model_path, &d.model, msg, sizeof msg, warn, sizeof warn))
-            zkd_die("%s", msg);
-        if (warn[0]) zk_serve_log(&d, ZK_LOG_WARN, "%s", warn);
-    } else {
-        zk_model_nominal(&d.model);
+}
+
+/* The model in service: --model's file (a bad one: exit 2; its warning
+ * logged) or the nominal model. */
+static void zkd_model(zk_serve_t *d, const char *model_path)
+{
+    char msg[512], warn[1024];
+    if (!model_path) {
+        zk_model_nominal(&d->model);
+        return;
     }
-    const char *url_from;
-    if (zk_lcm_url_option(url, &url, &url_from, msg, sizeof msg) != 0) zkd_die("%s", msg);
+    if (zk_tool_model_load_warn(model_path, &d->model, msg, sizeof msg, warn, sizeof warn))
+        zk_opt_die("zkd", "%s", msg);
+    if (warn[0]) zk_serve_log(d, ZK_LOG_WARN, "%s", warn);
+}
+
+static void zkd_signals(void)
+{
     /* a log reader that goes away must not kill the daemon: writes fail
      * with EPIPE instead, and serving goes on */
     signal(SIGPIPE, SIG_IGN);
@@ -256,54 +250,84 @@ int main(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGHUP, &sa, NULL);
-    d.stop = &zkd_stop;
-    if (zk_serve_alloc(&d) != 0) zkd_die("%s", "out of memory");
-    /* the watchdog beats at half systemd's WatchdogSec, from the loop, from
-     * a long request's progress hook (zk_serve_tick) and while waiting for
-     * the network */
+}
+
+/* The watchdog beats at half systemd's WatchdogSec, from the loop, from a
+ * long request's progress hook (zk_serve_tick) and while waiting for the
+ * network. */
+static void zkd_watchdog_start(zk_serve_t *d)
+{
     uint64_t wd_usec = 0;
     if (getenv("NOTIFY_SOCKET") && sd_watchdog_enabled(0, &wd_usec) > 0 && wd_usec > 0) {
-        d.watchdog = zkd_watchdog;
-        d.watchdog_s = (double)wd_usec / 2e6;
-        zk_serve_log(&d, ZK_LOG_INFO, "systemd watchdog: WATCHDOG=1 every %.3f s", d.watchdog_s);
+        d->watchdog = zkd_watchdog;
+        d->watchdog_s = (double)wd_usec / 2e6;
+        zk_serve_log(d, ZK_LOG_INFO, "systemd watchdog: WATCHDOG=1 every %.3f s", d->watchdog_s);
     }
+}
+
+/* Serves until a stop signal (exit 0) or a failed receive (exit 1), SIGHUP
+ * reloading the model between requests. */
+static int zkd_serve(zk_serve_t *d, zkd_rx_t *rx, const char *model_path)
+{
+    while (!zkd_stop) {
+        if (zkd_hup) {
+            zkd_hup = 0;
+            zkd_reload(d, model_path);
+        }
+        if (atomic_load(&rx->failed)) {
+            zk_serve_log(d, ZK_LOG_ERROR, "LCM receive failed: %s", strerror(rx->err));
+            return ZK_EXIT_NORESULT;
+        }
+        int ms = zk_serve_tick(d);
+        zk_serve_next(d, ms > 200 ? 200 : ms);
+    }
+    return ZK_EXIT_OK;
+}
+
+/* The last log line: why, and the counters. */
+static void zkd_log_stop(zk_serve_t *d)
+{
+    int q;
+    zk_rxq_stats(&d->q, &q, NULL, NULL, NULL, NULL);
+    zk_serve_log(d, ZK_LOG_INFO,
+                 "stopping (%s): %lld requests, %lld errors, %lld undecodable, %lld cached, %lld dropped, %d queued "
+                 "unanswered",
+                 zkd_stop == SIGINT ? "SIGINT" : zkd_stop == SIGTERM ? "SIGTERM" : "receive failed",
+                 (long long)d->requests, (long long)d->errors,
+                 (long long)(d->undecodable + atomic_load(&d->rx_undecodable)), (long long)d->cached,
+                 (long long)atomic_load(&d->rx_dropped), q);
+}
+
+int main(int argc, char **argv)
+{
+    static zk_serve_t d; /* about 290 KB: the workspace, request, response */
+    const char *url = NULL, *model_path = NULL, *url_from;
+    char msg[512];
+    zk_serve_defaults(&d);
+    zkd_options(argc, argv, &d, &url, &model_path);
+    zkd_model(&d, model_path);
+    if (zk_lcm_url_option(url, &url, &url_from, msg, sizeof msg) != 0) zk_opt_die("zkd", "%s", msg);
+    zkd_signals();
+    d.stop = &zkd_stop;
+    if (zk_serve_alloc(&d) != 0) zk_opt_die("zkd", "%s", "out of memory");
+    zkd_watchdog_start(&d);
     lcm_t *lcm = zkd_open(&d, url);
-    int rc = 0;
+    int rc = ZK_EXIT_OK;
     zkd_rx_t rx = {.lcm = lcm, .d = &d};
     pthread_t th;
-    if (lcm && zkd_rx_start(&rx, &th) != 0) zkd_die("%s", "cannot start the receive thread");
+    if (lcm && zkd_rx_start(&rx, &th) != 0) zk_opt_die("zkd", "%s", "cannot start the receive thread");
     if (lcm) {
         zk_serve_log(&d, ZK_LOG_INFO, "serving %s on %s (%s; model '%s' %s)", d.req_ch, url, url_from,
                      d.model.name, d.hash);
         zkd_ready(&d);
-    }
-    while (lcm && !zkd_stop) {
-        if (zkd_hup) {
-            zkd_hup = 0;
-            zkd_reload(&d, model_path);
-        }
-        if (atomic_load(&rx.failed)) {
-            zk_serve_log(&d, ZK_LOG_ERROR, "LCM receive failed: %s", strerror(rx.err));
-            rc = 1;
-            break;
-        }
-        int ms = zk_serve_tick(&d);
-        zk_serve_next(&d, ms > 200 ? 200 : ms);
+        rc = zkd_serve(&d, &rx, model_path);
     }
     sd_notify(0, "STOPPING=1");
     if (lcm) {
         atomic_store(&rx.quit, 1);
         pthread_join(th, NULL);
     }
-    int q;
-    zk_rxq_stats(&d.q, &q, NULL, NULL, NULL, NULL);
-    zk_serve_log(&d, ZK_LOG_INFO,
-                 "stopping (%s): %lld requests, %lld errors, %lld undecodable, %lld cached, %lld dropped, %d queued "
-                 "unanswered",
-                 zkd_stop == SIGINT ? "SIGINT" : zkd_stop == SIGTERM ? "SIGTERM" : "receive failed",
-                 (long long)d.requests, (long long)d.errors,
-                 (long long)(d.undecodable + atomic_load(&d.rx_undecodable)), (long long)d.cached,
-                 (long long)atomic_load(&d.rx_dropped), q);
+    zkd_log_stop(&d);
     zk_serve_end(&d);
     if (lcm) lcm_destroy(lcm);
     return rc;
