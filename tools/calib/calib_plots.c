@@ -7,6 +7,7 @@
  *   residuals.png       the residuals after stage 2 per axis of W, per reflector
  *   normalized.png      residual / tracker sigma against N(0, 1), with chi2 */
 #include "calib/calib.h"
+#include "common/fmt.h"
 
 #include <errno.h>
 #include <math.h>
@@ -224,55 +225,41 @@ int zk_cal_plots(const char *dir, const char *gnuplot, const zk_cal_result_t *r,
     static const char *const files[4] = {"calib_residuals.csv", "calib_hist.csv",
                                          "calib_normalized.csv", "calib_plots.gp"};
     for (int i = 0; i < 4; i++) {
-        if (zk__path(path, sizeof path, dir, files[i])) {
-            snprintf(msg, cap, "--plots %s: path too long", dir);
-            return -1;
-        }
+        if (zk__path(path, sizeof path, dir, files[i]))
+            return zk_fail_msg(msg, cap, "--plots %s: path too long", dir);
         FILE *f = fopen(path, "w");
-        if (!f) {
-            snprintf(msg, cap, "--plots: %s: %s", path, strerror(errno));
-            return -1;
-        }
+        if (!f)
+            return zk_fail_msg(msg, cap, "--plots: %s: %s", path, strerror(errno));
         if (i == 0) zk__csv(f, poses, l);
         else if (i == 1) zk__hist(f, poses, l->n);
         else if (i == 2) zk__norm_hist(poses, l->n, f);
         else zk__script(f, r, so, poses, l);
         int bad = ferror(f);
-        if (fclose(f) || bad) {
-            snprintf(msg, cap, "--plots: %s: write failed", path);
-            return -1;
-        }
+        if (fclose(f) || bad)
+            return zk_fail_msg(msg, cap, "--plots: %s: write failed", path);
     }
     fflush(NULL); /* nothing buffered twice in the child */
     pid_t pid = fork();
-    if (pid < 0) {
-        snprintf(msg, cap, "--plots: fork: %s", strerror(errno));
-        return -1;
-    }
+    if (pid < 0)
+        return zk_fail_msg(msg, cap, "--plots: fork: %s", strerror(errno));
     if (pid == 0) {
         if (chdir(dir) == 0) execlp(gnuplot, gnuplot, files[3], (char *)NULL);
         _exit(127);
     }
     int st;
     while (waitpid(pid, &st, 0) < 0)
-        if (errno != EINTR) {
-            snprintf(msg, cap, "--plots: waitpid: %s", strerror(errno));
-            return -1;
-        }
-    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
-        snprintf(msg, cap, "--plots: %s %s/%s failed (exit %d)", gnuplot, dir, files[3],
-                 WIFEXITED(st) ? WEXITSTATUS(st) : -1);
-        return -1;
-    }
+        if (errno != EINTR)
+            return zk_fail_msg(msg, cap, "--plots: waitpid: %s", strerror(errno));
+    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0)
+        return zk_fail_msg(msg, cap, "--plots: %s %s/%s failed (exit %d)", gnuplot, dir, files[3],
+                           WIFEXITED(st) ? WEXITSTATUS(st) : -1);
     for (int i = 0; zk_cal_plot_names[i]; i++) {
         FILE *f = zk__path(path, sizeof path, dir, zk_cal_plot_names[i]) ? NULL : fopen(path, "rb");
         long sz = -1;
         if (f && fseek(f, 0, SEEK_END) == 0) sz = ftell(f);
         if (f) fclose(f);
-        if (sz <= 0) {
-            snprintf(msg, cap, "--plots: gnuplot left no %s/%s", dir, zk_cal_plot_names[i]);
-            return -1;
-        }
+        if (sz <= 0)
+            return zk_fail_msg(msg, cap, "--plots: gnuplot left no %s/%s", dir, zk_cal_plot_names[i]);
     }
     return 0;
 }

@@ -5,6 +5,7 @@
  * predictions are the calibrator's own (zk_cal_predict on the true model),
  * so a clean run differs from the model only by the noise. */
 #include "calib/calib.h"
+#include "common/fmt.h"
 
 #include <math.h>
 #include <string.h>
@@ -101,11 +102,9 @@ int zk_cal_simulate(const zk_model_t *nominal, const zk_cal_setup_t *s,
         zk_meas_t me = l->m[i];
         zk__sag(truth_model, o->deflection, me.q); /* joints 2-3 give way */
         double pr[ZK_CAL_NREFL][3];
-        if (zk_cal_predict(truth_model, truth, &me, pr)) {
-            snprintf(msg, cap, "pose %d (line %d): forward kinematics failed", i + 1,
-                     l->m[i].line);
-            return -1;
-        }
+        if (zk_cal_predict(truth_model, truth, &me, pr))
+            return zk_fail_msg(msg, cap, "pose %d (line %d): forward kinematics failed", i + 1,
+                               l->m[i].line);
         zk_meas_t *out = &l->m[i];
         for (int k = 0; k < ZK_CAL_NREFL; k++) {
             double d = zk_vec3_norm(pr[k]);
