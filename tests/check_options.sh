@@ -243,5 +243,19 @@ ZK_EXPECT_QUIET=1 expect_error "zk send: --id + --repeat overflow" 2 "overflows"
 ZK_EXPECT_QUIET=1 expect_error "zk send: a reply channel over 63 characters" 2 "--reply-channel: longer than" \
     $ZK send tests/data/brick_cycle.json --reply-channel "$(printf 'r%.0s' $(seq 64))" --lcm-url memq://
 
+# ---- the one die (tools/README.md, Errors): each front's bytes, exit 2 -----------
+die_is() { # NAME WANT CMD...: stderr is exactly WANT and a newline, exit 2
+    local name=$1 want=$2; shift 2
+    "$@" > /dev/null 2> "$tmp/die.err"
+    local rc=$?
+    [ "$rc" -eq 2 ] && [ "$(cat "$tmp/die.err")" = "$want" ] && [ "$(tail -c 1 "$tmp/die.err" | od -An -c | tr -d ' ')" = '\n' ] \
+        && ok "$name" || no "$name (exit $rc, stderr: $(head -c 300 "$tmp/die.err"))"
+}
+die_is "die: zk CMD (zk_cli_die)" "zk fk: want 7 joint values q0 .. q6, got 1" $ZK fk 1
+die_is "die: zkd (zk_opt_die)" "zkd: takes no positional arguments ('x'; see zkd --help)" $ZKD x
+die_is "die: the option layer" "zk-bench: unknown option --x (see zk-bench --help)" $BENCH --x
+[ -w /dev/full ] && die_is "die: a failed write" "zk fk: stdout: write error: No space left on device" \
+    sh -c "exec $ZK fk $q > /dev/full"
+
 echo "check_options: $fails failures"
 exit $((fails > 0))
