@@ -106,6 +106,22 @@ $(LCMGEN_C)/.stamp: $(LCM_TYPES)
 # the empty recipe makes make look at the regenerated files again (without
 # it a changed .lcm left the old objects in place)
 $(LCMGEN_SRC): $(LCMGEN_C)/.stamp ;
+
+# The LCM wire layout (issue 22, item 1): tools/lcm/gen/lcm_wire_gen.c reads
+# lcmtypes/ and writes the layout tables the prechecks walk
+# (tools/lcm/lcm_wire.c) beside lcm-gen's headers, as a prerequisite of
+# lcm-gen's stamp: whatever waits for lcm-gen waits for it, and a changed
+# .lcm or generator regenerates both.
+LCM_WIRE_GEN := $(B)/gen/lcm_wire_gen
+LCM_WIRE_H := $(LCMGEN_C)/lcm_wire_layout.h
+$(LCM_WIRE_GEN): tools/lcm/gen/lcm_wire_gen.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(LDFLAGS) $< -o $@
+$(LCM_WIRE_H): $(LCM_WIRE_GEN) $(LCM_TYPES)
+	@mkdir -p $(@D)
+	$(LCM_WIRE_GEN) $(LCM_TYPES) > $@.tmp && mv $@.tmp $@
+$(LCMGEN_C)/.stamp: $(LCM_WIRE_H)
+
 $(B)/obj/lcmgen/%.o: $(LCMGEN_C)/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -std=c11 -O2 -g -w -c $< -o $@
