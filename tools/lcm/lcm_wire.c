@@ -27,18 +27,26 @@ static const zk_wire_step zk__request_steps[] = {ZK__WREQ(STEPS)};
 static const zk_wire_step zk__response_steps[] = {ZK__WRSP(STEPS)};
 static const zk_wire_step zk__status_steps[] = {ZK_WIRE_zednik_status_t_STEPS};
 
-static uint64_t zk__be(const unsigned char *p, size_t n)
+static uint32_t zk__be32(const unsigned char *p)
 {
-    uint64_t u = 0;
-    for (size_t i = 0; i < n; i++) u = (u << 8) | p[i];
-    return u;
+    return ((uint32_t)p[0] << 24) | ((uint32_t)p[1] << 16) | ((uint32_t)p[2] << 8) | p[3];
+}
+
+/* the fingerprint, request_id and 8-byte counts */
+static uint64_t zk__be64(const unsigned char *p)
+{
+    return ((uint64_t)zk__be32(p) << 32) | zk__be32(p + 4);
 }
 
 /* a count field of 1, 2, 4 or 8 bytes, signed */
 static int64_t zk__count(const unsigned char *p, size_t n)
 {
-    uint64_t u = zk__be(p, n);
-    return n == 1 ? (int8_t)u : n == 2 ? (int16_t)u : n == 4 ? (int32_t)u : (int64_t)u;
+    switch (n) {
+    case 1: return (int8_t)p[0];
+    case 2: return (int16_t)(((unsigned)p[0] << 8) | p[1]);
+    case 4: return (int32_t)zk__be32(p);
+    default: return (int64_t)zk__be64(p);
+    }
 }
 
 typedef struct zk__walk_t {
@@ -56,10 +64,19 @@ static int zk__take(zk__walk_t *w, size_t n)
 static int zk__string(zk__walk_t *w)
 {
     if (w->len - w->pos < 4) return -1;
-    int32_t n = (int32_t)zk__be(w->p + w->pos, 4);
+    int32_t n = (int32_t)zk__be32(w->p + w->pos);
     w->pos += 4;
     if (n < 1 || n > 4096 || (size_t)n > w->len - w->pos) return -1;
-    if (w->p[w->pos + (size_t)n - 1] != '\0' || memchr(w->p + w->pos, '\0', (size_t)n - 1)) return -1;
+    const unsigned char *c = w->p + w->pos;
+    if (c[n - 1] != '\0') return -1;
+    /* no NUL before the last byte; the short ones (configuration's "U")
+     * without a call */
+    if (n <= 8) {
+        for (int32_t i = 0; i < n - 1; i++)
+            if (!c[i]) return -1;
+    } else if (memchr(c, '\0', (size_t)n - 1)) {
+        return -1;
+    }
     w->pos += (size_t)n;
     return 0;
 }
@@ -67,11 +84,14 @@ static int zk__string(zk__walk_t *w)
 /* 0 when p[0, len) holds the whole layout after the fingerprint: every
  * count in [0, max[c]] (no upper bound when max is NULL), every string
  * whole; else -1. */
-static int zk__walk(const zk_wire_step *s, size_t nsteps, const unsigned char *p, size_t len, const int64_t *max)
+static inline __attribute__((always_inline)) int zk__walk(const zk_wire_step *steps, size_t nsteps,
+                                                           const unsigned char *p, size_t len, const int64_t *max)
 {
     int64_t count[ZK__WIRE_COUNTS] = {0};
     zk__walk_t w = {p, len, 8};
-    for (const zk_wire_step *end = s + nsteps; s < end; s++) {
+#pragma GCC unroll 64
+    for (size_t i = 0; i < nsteps; i++) {
+        const zk_wire_step *s = &steps[i];
         switch ((zk_wire_kind)s->kind) {
         case ZK_WIRE_FIXED:
             if (zk__take(&w, s->bytes)) return -1;
@@ -85,13 +105,13 @@ static int zk__walk(const zk_wire_step *s, size_t nsteps, const unsigned char *p
         case ZK_WIRE_STRING:
             if (zk__string(&w)) return -1;
             break;
-        case ZK_WIRE_ARRAY: /* at most INT64_MAX / 2^32: no overflow on 64 bits */
-            if ((uint64_t)count[s->count] > SIZE_MAX / (s->bytes + 1u) ||
-                zk__take(&w, (size_t)count[s->count] * s->bytes))
+        case ZK_WIRE_ARRAY: /* more elements than bytes left never fit (and would overflow) */
+            if (s->bytes && ((uint64_t)count[s->count] > w.len - w.pos ||
+                             zk__take(&w, (size_t)count[s->count] * s->bytes)))
                 return -1;
             break;
         case ZK_WIRE_STRINGS:
-            for (int64_t i = 0; i < count[s->count]; i++)
+            for (int64_t k = 0; k < count[s->count]; k++)
                 if (zk__string(&w)) return -1;
             break;
         }
@@ -104,14 +124,14 @@ static int zk__walk(const zk_wire_step *s, size_t nsteps, const unsigned char *p
 /* the packet's fingerprint (it has 8 bytes) */
 static uint64_t zk__fingerprint(const unsigned char *p)
 {
-    return zk__be(p, 8);
+    return zk__be64(p);
 }
 
 /* -1 with msg unless the request's counts are within the maxima */
 static int zk__request_counts(const unsigned char *p, char *msg, size_t cap)
 {
-    int32_t np = (int32_t)zk__be(p + ZK__WREQ(OFF_n_poses), 4), ng = (int32_t)zk__be(p + ZK__WREQ(OFF_n_groups), 4);
-    int32_t nc = (int32_t)zk__be(p + ZK__WREQ(OFF_n_config), 4), no = (int32_t)zk__be(p + ZK__WREQ(OFF_n_obstacles), 4);
+    int32_t np = (int32_t)zk__be32(p + ZK__WREQ(OFF_n_poses)), ng = (int32_t)zk__be32(p + ZK__WREQ(OFF_n_groups));
+    int32_t nc = (int32_t)zk__be32(p + ZK__WREQ(OFF_n_config)), no = (int32_t)zk__be32(p + ZK__WREQ(OFF_n_obstacles));
     if (np < 0 || np > ZK_MAX_POSES) { snprintf(msg, cap, "n_poses %d outside [0, %d]", np, ZK_MAX_POSES); return -1; }
     if (ng < 0 || ng > ZK_MAX_GROUPS) { snprintf(msg, cap, "n_groups %d outside [0, %d]", ng, ZK_MAX_GROUPS); return -1; }
     if (nc < 0 || nc > ZK_MAX_POSES) { snprintf(msg, cap, "n_config %d outside [0, %d]", nc, ZK_MAX_POSES); return -1; }
@@ -144,7 +164,7 @@ int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg,
 {
     const unsigned char *p = buf;
     if (zk__request_envelope(p, len, msg, cap)) return -1;
-    *id = (int64_t)zk__be(p + ZK__WREQ(OFF_request_id), 8);
+    *id = (int64_t)zk__be64(p + ZK__WREQ(OFF_request_id));
     if (zk__request_counts(p, msg, cap)) return -1;
     if (ZK__WALK(zk__request_steps, p, len, NULL)) {
         snprintf(msg, cap, "truncated or malformed (%zu bytes, id %lld)", len, (long long)*id);
@@ -153,13 +173,13 @@ int zk_lcm_request_precheck(const void *buf, size_t len, int64_t *id, char *msg,
     /* LCM 1.3.1 decodes an empty boolean array with memcpy(NULL, buf, 0)
      * (undefined behaviour); no request has zero groups, so it is answered
      * with the library's error before the decoder sees it */
-    if (zk__be(p + ZK__WREQ(OFF_n_groups), 4) == 0) {
+    if (zk__be32(p + ZK__WREQ(OFF_n_groups)) == 0) {
         snprintf(msg, cap, "group_sizes: 0 groups; need at least one");
         return 1;
     }
     /* more obstacles than a request holds: answered, not decoded (the
      * decoder would allocate them all) */
-    int32_t no = (int32_t)zk__be(p + ZK__WREQ(OFF_n_obstacles), 4);
+    int32_t no = (int32_t)zk__be32(p + ZK__WREQ(OFF_n_obstacles));
     if (no > ZK_MAX_OBSTACLES) {
         snprintf(msg, cap, "n_obstacles: %d obstacles exceed the maximum %d", no, ZK_MAX_OBSTACLES);
         return 1;
