@@ -728,7 +728,7 @@ static void test_watchdog(void **st)
     assert_int_equal(S->watchdog_beats, WD);
 }
 
-/* zk status's decoder of heartbeats from the network (lcm_conv.c): a
+/* zk status's decoder of heartbeats from the network (lcm_wire.c): a
  * whole packet decodes; a cut one, a string without its NUL, a forged
  * string length or another fingerprint is refused with nothing allocated
  * (the generated decoder leaks on the first and hands back the second
