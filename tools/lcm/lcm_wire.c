@@ -21,7 +21,8 @@ _Static_assert(ZK__WREQ(NCOUNTS) == 4 && ZK__WREQ(NSTRINGS) == 1,
 _Static_assert(ZK__WRSP(NCOUNTS) == 2, "optimize_response_t: a new count field: give its maximum below");
 
 #define ZK__WIRE_COUNTS 8 /* count fields per message */
-_Static_assert(ZK__WREQ(NCOUNTS) <= ZK__WIRE_COUNTS && ZK__WRSP(NCOUNTS) <= ZK__WIRE_COUNTS, "ZK__WIRE_COUNTS");
+_Static_assert(ZK__WREQ(NCOUNTS) <= ZK__WIRE_COUNTS && ZK__WRSP(NCOUNTS) <= ZK__WIRE_COUNTS &&
+               ZK_WIRE_zednik_status_t_NCOUNTS <= ZK__WIRE_COUNTS, "ZK__WIRE_COUNTS");
 
 static const zk_wire_step zk__request_steps[] = {ZK__WREQ(STEPS)};
 static const zk_wire_step zk__response_steps[] = {ZK__WRSP(STEPS)};
@@ -83,7 +84,9 @@ static int zk__string(zk__walk_t *w)
 
 /* 0 when p[0, len) holds the whole layout after the fingerprint: every
  * count in [0, max[c]] (no upper bound when max is NULL), every string
- * whole; else -1. */
+ * whole; else -1. Inlined into each precheck with its constant table and
+ * unrolled, so the compiler folds the steps into straight-line code: it
+ * runs per packet (zkd's receive thread, the flood). */
 static inline __attribute__((always_inline)) int zk__walk(const zk_wire_step *steps, size_t nsteps,
                                                            const unsigned char *p, size_t len, const int64_t *max)
 {
