@@ -138,6 +138,21 @@ $(LCMGEN_C)/.stamp: $(LCM_TYPES)
 # it a changed .lcm left the old objects in place); the headers too, as the
 # objects' .d files name them
 $(LCMGEN_SRC) $(LCMGEN_HDR): $(LCMGEN_C)/.stamp ;
+# The LCM wire layout (issue 22, item 1): tools/lcm/gen/lcm_wire_gen.c reads
+# lcmtypes/ and writes the layout tables the prechecks walk
+# (tools/lcm/lcm_wire.c) beside lcm-gen's headers, as a prerequisite of
+# lcm-gen's stamp: whatever waits for lcm-gen waits for it, and a changed
+# .lcm or generator regenerates both.
+LCM_WIRE_GEN := $(B)/gen/lcm_wire_gen
+LCM_WIRE_H := $(LCMGEN_C)/lcm_wire_layout.h
+$(LCM_WIRE_GEN): tools/lcm/gen/lcm_wire_gen.c
+	@mkdir -p $(@D)
+	$(CC) -std=c11 -Wall -Wextra -Werror $(CFLAGS) $(LDFLAGS) $< -o $@
+$(LCM_WIRE_H): $(LCM_WIRE_GEN) $(LCM_TYPES)
+	@mkdir -p $(@D)
+	$(LCM_WIRE_GEN) $(LCM_TYPES) > $@.tmp && mv $@.tmp $@
+$(LCMGEN_C)/.stamp: $(LCM_WIRE_H)
+
 # lcm-gen's C is not ours: no warnings (-w, so no -Werror either), the
 # user's CFLAGS (default -O2 -g)
 $(B)/obj/lcmgen/%.o: $(LCMGEN_C)/%.c
