@@ -138,6 +138,7 @@ $(LCMGEN_C)/.stamp: $(LCM_TYPES)
 # it a changed .lcm left the old objects in place); the headers too, as the
 # objects' .d files name them
 $(LCMGEN_SRC) $(LCMGEN_HDR): $(LCMGEN_C)/.stamp ;
+
 # The LCM wire layout (issue 22, item 1): tools/lcm/gen/lcm_wire_gen.c reads
 # lcmtypes/ and writes the layout tables the prechecks walk
 # (tools/lcm/lcm_wire.c) beside lcm-gen's headers, as a prerequisite of

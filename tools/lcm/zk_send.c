@@ -87,7 +87,7 @@ static int zk__send(zk_cli_t *c, const zk__send_t *o, const zk_request_t *req, z
         if (zk_lcm_client_call(&cl, req, o->id + n, o->timeout, o->retries, resp) != 0) {
             fprintf(stderr, "zk send: no response for request_id %lld within %g s (%d tries)\n",
                     (long long)(o->id + n), o->timeout, o->retries + 1);
-            rc = 3;
+            rc = ZK_EXIT_NOANSWER;
             break;
         }
         if (rtt) rtt[n] = zk_clock_now() - t_req;

@@ -99,7 +99,7 @@ static int zk__serves(const zk_cli_t *c, const zednik_status_t *s, int quiet)
     }
     fprintf(stderr, "zk status: zkd serves another model ('%s' hash %s; %s is '%s' hash %s)\n",
             s->model_name, s->model_hash, c->model_path, c->model.name, want);
-    return 4;
+    return ZK_EXIT_SIGNOFF;
 }
 
 int zk_cmd_status(int argc, char **argv)
@@ -146,7 +146,7 @@ int zk_cmd_status(int argc, char **argv)
             fprintf(stderr, "zk status: no heartbeat on %s within %g s%s\n", channel, timeout,
                     b.bad ? " (packets came that did not decode as zednik.status_t: a zkd of another version?)"
                           : "");
-            rc = 3;
+            rc = ZK_EXIT_NOANSWER;
             break;
         }
         if (watch) zk__line(&b.st);
