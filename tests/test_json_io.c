@@ -56,22 +56,22 @@ static void test_json(void **st)
     assert_int_equal(zk_request_validate(&r, &M, msg, sizeof msg), ZK_OK);
     /* errors name the field */
     struct { const char *json, *expect; } bad[] = {
-        {"{\"poses\": [[1,2,3]], \"group_sizes\": [1]}", "poses[0]: 3 values, want 7"},
-        {"{\"poses\": [[1,2,3,1,0,0,\"x\"]], \"group_sizes\": [1]}", "poses[0][6]: not a number"},
-        {"{\"poses\": [], \"group_sizes\": [1], \"max_fevals\": 3}", "unknown field 'max_fevals'"},
-        {"{\"poses\": [], \"group_sizes\": [1.5]}", "group_sizes[0]: not an integer"},
-        {"{\"poses\": [], \"group_sizes\": [1], \"lin_interpolation\": [1]}", "lin_interpolation[0]: not true or false"},
+        {"{\"poses\": [[1,2,3]], \"group_sizes\": [1]}", "poses[0]: want an array of 7 numbers, got 3"},
+        {"{\"poses\": [[1,2,3,1,0,0,\"x\"]], \"group_sizes\": [1]}", "poses[0][6]: want a number"},
+        {"{\"poses\": [], \"group_sizes\": [1], \"max_fevals\": 3}", "request: unknown key 'max_fevals'"},
+        {"{\"poses\": [], \"group_sizes\": [1.5]}", "group_sizes[0]: want an integer"},
+        {"{\"poses\": [], \"group_sizes\": [1], \"lin_interpolation\": [1]}", "lin_interpolation[0]: want true or false"},
         {"{\"poses\": [], \"group_sizes\": [1], \"configuration\": [\"UP\"]}", "configuration[0]"},
-        {"{\"poses\": [], \"group_sizes\": [1], \"max_feval\": 50.5}", "max_feval: not an integer"},
-        {"{\"poses\": [], \"group_sizes\": [1], \"joint_state_seed\": [0,0]}", "joint_state_seed: 2 values, want 6"},
+        {"{\"poses\": [], \"group_sizes\": [1], \"max_feval\": 50.5}", "max_feval: want an integer"},
+        {"{\"poses\": [], \"group_sizes\": [1], \"joint_state_seed\": [0,0]}", "joint_state_seed: want an array of 6 numbers, got 2"},
         {"{\"poses\": [], \"group_sizes\": [1], \"cond_mode\": \"svd\"}", "cond_mode"},
-        {"{\"group_sizes\": [1]}", "poses: missing"},
-        {"{\"poses\": []}", "group_sizes: missing"},
-        {"[1, 2]", "not a JSON object"},
+        {"{\"group_sizes\": [1]}", "poses: missing (want an array of at most 256 poses)"},
+        {"{\"poses\": []}", "group_sizes: missing (want an array of at most 16 groups)"},
+        {"[1, 2]", "JSON line 1 column 1: want an object"},
         {"{\"poses\": [[1,2,3,4,5,6,7]], \"poses\": []}", "JSON line 1"},
         {"{\"poses\": [[1,2,3,4,5,6,7]]", "JSON line 1"},
         {"{\"poses\": [[NaN,2,3,4,5,6,7]], \"group_sizes\": [1]}", "JSON line 1"},
-        {"{\"poses\": [], \"group_sizes\": [1], \"max_feval\": 99999999999}", "max_feval: 99999999999 is out of range"},
+        {"{\"poses\": [], \"group_sizes\": [1], \"max_feval\": 99999999999}", "max_feval: 99999999999 must be within [-1000000000, 1000000000]"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         zk_status s = decode(bad[i].json, &r, msg, sizeof msg);
@@ -91,7 +91,7 @@ static void test_json(void **st)
     for (int i = 0; i < ZK_MAX_POSES + 1; i++) strcat(big, &POSE[i == 0]); /* no comma before the first */
     strcat(big, "]}");
     assert_int_equal(decode(big, &r, msg, sizeof msg), ZK_ESIZE);
-    assert_non_null(strstr(msg, "poses: 257 poses exceed the maximum 256"));
+    assert_non_null(strstr(msg, "poses: want an array of at most 256 poses, got 257"));
     free(big);
 }
 
@@ -130,7 +130,7 @@ static void test_start_as_joints(void **st)
     /* only the start may be null */
     const char *later = "{\"poses\": [[2.14,0,2.556,0,0.7071,0,0.7071], null], \"group_sizes\": [1]}";
     assert_int_equal(decode(later, &r, msg, sizeof msg), ZK_EPARSE);
-    assert_string_equal(msg, "poses[1]: null (only poses[0], the start, may be null)");
+    assert_string_equal(msg, "poses[1]: want an array of 7 numbers (only poses[0], the start, may be null)");
 }
 
 
@@ -178,22 +178,22 @@ static void test_obstacles(void **st)
     free(text);
     /* each field wrong in turn: refused while decoding, naming it */
     struct { const char *json, *expect; zk_status st; } bad[] = {
-        {REQ_HEAD ", \"obstacles\": 3}", "obstacles: not an array", ZK_EPARSE},
-        {REQ_HEAD ", \"obstacles\": [1]}", "obstacles[0]: not an array", ZK_EPARSE},
+        {REQ_HEAD ", \"obstacles\": 3}", "obstacles: want an array of at most 64 obstacles", ZK_EPARSE},
+        {REQ_HEAD ", \"obstacles\": [1]}", "obstacles[0]: want an array of 10 numbers", ZK_EPARSE},
         {REQ_HEAD ", \"obstacles\": [[1,2,3,0.1,0.1,0.1,1,0,0,0], [1,2,3,0.1,0.1,0.1,1,0,0]]}",
-         "obstacles[1]: 9 values, want 10", ZK_ESIZE},
-        {REQ_HEAD ", \"obstacles\": [[1,2,3,0.1,0.1,0.1,1,0,0,0,0]]}", "obstacles[0]: 11 values, want 10", ZK_ESIZE},
-        {REQ_HEAD ", \"obstacles\": [[1,2,3,0.1,\"x\",0.1,1,0,0,0]]}", "obstacles[0][4]: not a number", ZK_EPARSE},
-        {REQ_HEAD ", \"obstacles\": [[1,2,3,0.1,0.1,0.1,null,0,0,0]]}", "obstacles[0][6]: not a number", ZK_EPARSE},
-        {REQ_HEAD ", \"clearance_margin\": \"0.1\"}", "clearance_margin: not a number", ZK_EPARSE},
-        {REQ_HEAD ", \"clearance_margin\": [0.1]}", "clearance_margin: not a number", ZK_EPARSE},
+         "obstacles[1]: want an array of 10 numbers, got 9", ZK_ESIZE},
+        {REQ_HEAD ", \"obstacles\": [[1,2,3,0.1,0.1,0.1,1,0,0,0,0]]}", "obstacles[0]: want an array of 10 numbers, got 11", ZK_ESIZE},
+        {REQ_HEAD ", \"obstacles\": [[1,2,3,0.1,\"x\",0.1,1,0,0,0]]}", "obstacles[0][4]: want a number", ZK_EPARSE},
+        {REQ_HEAD ", \"obstacles\": [[1,2,3,0.1,0.1,0.1,null,0,0,0]]}", "obstacles[0][6]: want a number", ZK_EPARSE},
+        {REQ_HEAD ", \"clearance_margin\": \"0.1\"}", "clearance_margin: want a number", ZK_EPARSE},
+        {REQ_HEAD ", \"clearance_margin\": [0.1]}", "clearance_margin: want a number", ZK_EPARSE},
         {REQ_HEAD ", \"criteria_coefficients\": [1, 1, 1, 1, 1, 1, 1]}",
-         "criteria_coefficients: 7 values, want 5 or 6", ZK_ESIZE},
-        {REQ_HEAD ", \"criteria_coefficients\": [1, 1, 1, 1]}", "criteria_coefficients: 4 values, want 5 or 6",
+         "criteria_coefficients: want an array of 5 or 6 numbers, got 7", ZK_ESIZE},
+        {REQ_HEAD ", \"criteria_coefficients\": [1, 1, 1, 1]}", "criteria_coefficients: want an array of 5 or 6 numbers, got 4",
          ZK_ESIZE},
-        {REQ_HEAD ", \"criteria_coefficients\": [1, 1, 1, 1, 1, \"1\"]}", "criteria_coefficients[5]: not a number",
+        {REQ_HEAD ", \"criteria_coefficients\": [1, 1, 1, 1, 1, \"1\"]}", "criteria_coefficients[5]: want a number",
          ZK_EPARSE},
-        {REQ_HEAD ", \"obstacle\": []}", "unknown field 'obstacle'", ZK_EPARSE},
+        {REQ_HEAD ", \"obstacle\": []}", "request: unknown key 'obstacle'", ZK_EPARSE},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         zk_status s = decode(bad[i].json, &r, msg, sizeof msg);
@@ -209,7 +209,7 @@ static void test_obstacles(void **st)
     for (int i = 0; i < ZK_MAX_OBSTACLES + 1; i++) strcat(big, i ? ",[1,2,3,0.1,0.1,0.1,1,0,0,0]" : "[1,2,3,0.1,0.1,0.1,1,0,0,0]");
     strcat(big, "]}");
     assert_int_equal(decode(big, &r, msg, sizeof msg), ZK_ESIZE);
-    assert_string_equal(msg, "obstacles: 65 obstacles exceed the maximum 64");
+    assert_string_equal(msg, "obstacles: want an array of at most 64 obstacles, got 65");
     /* 64 are taken */
     char *end = strstr(big, ",[1,2,3,0.1,0.1,0.1,1,0,0,0]]}");
     assert_non_null(end);

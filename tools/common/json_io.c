@@ -1,230 +1,243 @@
 /* tools/common/json_io.c - JSON <-> zk_request_t / zk_response_t (see json_io.h). */
 #include "common/json_io.h"
+#include "common/json_util.h"
 
-#include <errno.h>
-#include <stdarg.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-static zk_status zk__err(char *msg, size_t cap, zk_status st, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
-static zk_status zk__err(char *msg, size_t cap, zk_status st, const char *fmt, ...)
+/* One request being read: where it goes and the message. */
+typedef struct zk__rq_t {
+    zk_request_t *req;
+    char *msg;
+    size_t cap;
+} zk__rq_t;
+
+/* The readers' fault (json_util.h) as the request's status. */
+static zk_status zk__status(int rc)
 {
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, cap, fmt, ap);
-    va_end(ap);
-    return st;
+    return rc == 0 ? ZK_OK : rc == -ZK_JF_SIZE ? ZK_ESIZE : rc == -ZK_JF_RANGE ? ZK_ERANGE : ZK_EPARSE;
 }
 
-/* Reads a JSON array of exactly `want` numbers (want < 0: up to -want,
- * count in *got). */
-static zk_status zk__numbers(json_t *v, const char *name, double *out, int want, int *got,
-                             char *msg, size_t cap)
+static int zk__int(zk__rq_t *c, json_t *v, const char *name, int *out)
 {
-    if (!json_is_array(v))
-        return zk__err(msg, cap, ZK_EPARSE, "%s: not an array", name);
-    long n = (long)json_array_size(v);
-    if (want >= 0 && n != want)
-        return zk__err(msg, cap, ZK_ESIZE, "%s: %ld values, want %d", name, n, want);
-    if (want < 0 && n > -want)
-        return zk__err(msg, cap, ZK_ESIZE, "%s: %ld values exceed the maximum %d", name, n,
-                       -want);
-    for (long i = 0; i < n; i++) {
+    return zk_jint(v, name, -ZK_JINT_LIM, ZK_JINT_LIM, out, c->msg, c->cap);
+}
+
+/* poses: [x, y, z, qw, qx, qy, qz] each; poses[0] null is the start as
+ * joints (its pose is the model's FK of start_extaxis and joint_state_seed,
+ * by validation). */
+static int zk__rq_poses(zk__rq_t *c, json_t *v, const char *key)
+{
+    long n;
+    int rc = zk_jarray(v, key, ZK_MAX_POSES, "poses", &n, c->msg, c->cap);
+    for (long i = 0; !rc && i < n; i++) {
+        char name[48];
+        double x[7];
+        snprintf(name, sizeof name, "poses[%ld]", i);
         json_t *e = json_array_get(v, (size_t)i);
-        if (!json_is_number(e))
-            return zk__err(msg, cap, ZK_EPARSE, "%s[%ld]: not a number", name, i);
-        out[i] = json_number_value(e);
+        if (json_is_null(e) && i > 0)
+            return zk_jwant(c->msg, c->cap, name, "an array of 7 numbers (only poses[0], the start, may be null)");
+        if (json_is_null(e)) {
+            memset(&c->req->poses[0], 0, sizeof c->req->poses[0]);
+            c->req->start_from_joints = 1;
+            continue;
+        }
+        if ((rc = zk_jnums(e, name, x, 7, c->msg, c->cap))) return rc;
+        memcpy(c->req->poses[i].p, x, sizeof c->req->poses[i].p);
+        memcpy(c->req->poses[i].q, x + 3, sizeof c->req->poses[i].q);
     }
-    if (got) *got = (int)n;
-    return ZK_OK;
+    if (!rc) c->req->n_poses = (int)n;
+    return rc;
 }
 
-/* v must be an array of at most max entries; *n gets its size. */
-static zk_status zk__array(json_t *v, const char *name, long max, const char *what, long *n,
-                           char *msg, size_t cap)
+static int zk__rq_groups(zk__rq_t *c, json_t *v, const char *key)
 {
-    if (!json_is_array(v)) return zk__err(msg, cap, ZK_EPARSE, "%s: not an array", name);
-    *n = (long)json_array_size(v);
-    if (*n > max)
-        return zk__err(msg, cap, ZK_ESIZE, "%s: %ld %s exceed the maximum %ld", name, *n, what, max);
-    return ZK_OK;
+    long n;
+    int rc = zk_jarray(v, key, ZK_MAX_GROUPS, "groups", &n, c->msg, c->cap);
+    for (long i = 0; !rc && i < n; i++) {
+        char name[48];
+        snprintf(name, sizeof name, "group_sizes[%ld]", i);
+        rc = zk__int(c, json_array_get(v, (size_t)i), name, &c->req->group_sizes[i]);
+    }
+    if (!rc) c->req->n_groups = (int)n;
+    return rc;
 }
 
-static zk_status zk__int(json_t *v, const char *name, int *out, char *msg, size_t cap)
+static int zk__rq_lin(zk__rq_t *c, json_t *v, const char *key)
 {
-    if (!json_is_integer(v))
-        return zk__err(msg, cap, ZK_EPARSE, "%s: not an integer", name);
-    json_int_t x = json_integer_value(v);
-    if (x < -1000000000 || x > 1000000000)
-        return zk__err(msg, cap, ZK_ERANGE, "%s: %ld is out of range", name, (long)x);
-    *out = (int)x;
-    return ZK_OK;
+    long n;
+    int rc = zk_jarray(v, key, ZK_MAX_GROUPS, "entries", &n, c->msg, c->cap);
+    for (long i = 0; !rc && i < n; i++) {
+        char name[48];
+        snprintf(name, sizeof name, "lin_interpolation[%ld]", i);
+        rc = zk_jbool(json_array_get(v, (size_t)i), name, &c->req->lin_interpolation[i], c->msg, c->cap);
+    }
+    if (!rc) c->req->n_lin = (int)n;
+    return rc;
 }
 
-static zk_status zk__real(json_t *v, const char *name, double *out, char *msg, size_t cap)
+/* configuration: one letter each (validation says which letters). */
+static int zk__rq_config(zk__rq_t *c, json_t *v, const char *key)
 {
-    if (!json_is_number(v)) return zk__err(msg, cap, ZK_EPARSE, "%s: not a number", name);
-    *out = json_number_value(v);
-    return ZK_OK;
+    long n;
+    int rc = zk_jarray(v, key, ZK_MAX_POSES, "entries", &n, c->msg, c->cap);
+    for (long i = 0; !rc && i < n; i++) {
+        const char *s = json_string_value(json_array_get(v, (size_t)i));
+        char name[48];
+        snprintf(name, sizeof name, "configuration[%ld]", i);
+        if (!s || strlen(s) != 1) return zk_jwant(c->msg, c->cap, name, "\"U\", \"D\" or \"-\"");
+        c->req->config[i] = s[0];
+    }
+    if (!rc) c->req->n_config = (int)n;
+    return rc;
+}
+
+static int zk__rq_seed(zk__rq_t *c, json_t *v, const char *key)
+{
+    if (json_is_null(v)) return 0;
+    int rc = zk_jnums(v, key, c->req->seed, ZK_NARM, c->msg, c->cap);
+    if (!rc) c->req->has_seed = 1;
+    return rc;
+}
+
+/* 5 or 6: without the sixth (clearance, SPEC 10.3) it stays 1 */
+static int zk__rq_weights(zk__rq_t *c, json_t *v, const char *key)
+{
+    return zk_jnums_in(v, key, c->req->weights, ZK_NCRIT_BASE, ZK_NCRIT, NULL, c->msg, c->cap);
+}
+
+/* obstacles: [cx, cy, cz, hx, hy, hz, qw, qx, qy, qz] each */
+static int zk__rq_obstacles(zk__rq_t *c, json_t *v, const char *key)
+{
+    long n;
+    int rc = zk_jarray(v, key, ZK_MAX_OBSTACLES, "obstacles", &n, c->msg, c->cap);
+    for (long i = 0; !rc && i < n; i++) {
+        char name[48];
+        double x[10];
+        snprintf(name, sizeof name, "obstacles[%ld]", i);
+        if ((rc = zk_jnums(json_array_get(v, (size_t)i), name, x, 10, c->msg, c->cap))) return rc;
+        zk_obstacle_t *o = &c->req->obstacles[i];
+        memcpy(o->c, x, sizeof o->c);
+        memcpy(o->h, x + 3, sizeof o->h);
+        memcpy(o->q, x + 6, sizeof o->q);
+    }
+    if (!rc) c->req->n_obstacles = (int)n;
+    return rc;
+}
+
+static int zk__rq_speeds(zk__rq_t *c, json_t *v, const char *key)
+{
+    return zk_jnums(v, key, c->req->speeds, ZK_NJ, c->msg, c->cap);
+}
+
+static int zk__rq_bounds(zk__rq_t *c, json_t *v, const char *key)
+{
+    if (json_is_null(v)) return 0;
+    int rc = zk_jnums(v, key, c->req->bounds, 2, c->msg, c->cap);
+    if (!rc) c->req->has_bounds = 1;
+    return rc;
+}
+
+static int zk__rq_scalar(zk__rq_t *c, json_t *v, const char *key)
+{
+    zk_request_t *r = c->req;
+    if (!strcmp(key, "max_feval")) return zk__int(c, v, key, &r->max_feval);
+    if (!strcmp(key, "interpolation_points")) return zk__int(c, v, key, &r->interpolation_points);
+    if (!strcmp(key, "exact_intervals")) return zk_jbool(v, key, &r->exact_intervals, c->msg, c->cap);
+    double *x = !strcmp(key, "start_extaxis")      ? &r->start_extaxis
+                : !strcmp(key, "clearance_margin") ? &r->clearance_margin
+                : !strcmp(key, "time_limit_s")     ? &r->time_limit_s
+                                                   : &r->accel_factor;
+    return zk_jnumber(v, key, x, c->msg, c->cap);
+}
+
+/* cond_mode and time_model (SPEC 13): one of two words each */
+static int zk__rq_word(zk__rq_t *c, json_t *v, const char *key)
+{
+    int cond = strcmp(key, "cond_mode") == 0;
+    const char *s = json_string_value(v), *w0 = cond ? "rows" : "velocity", *w1 = cond ? "wrist" : "accel";
+    int which = s && !strcmp(s, w0) ? 0 : s && !strcmp(s, w1) ? 1 : -1;
+    if (which < 0) return zk_jwant(c->msg, c->cap, key, "\"%s\" or \"%s\"", w0, w1);
+    if (cond) c->req->cond_mode = which ? ZK_COND_WRIST : ZK_COND_ROWS;
+    else c->req->time_model = which ? ZK_TIME_ACCEL : ZK_TIME_VELOCITY;
+    return 0;
+}
+
+typedef int (*zk__rq_fn)(zk__rq_t *c, json_t *v, const char *key);
+
+/* Every field of SPEC 6.2 and its reader. */
+static const struct {
+    const char *key;
+    zk__rq_fn read;
+} zk__rq_fields[] = {
+    {"poses", zk__rq_poses},
+    {"group_sizes", zk__rq_groups},
+    {"lin_interpolation", zk__rq_lin},
+    {"configuration", zk__rq_config},
+    {"start_extaxis", zk__rq_scalar},
+    {"joint_state_seed", zk__rq_seed},
+    {"criteria_coefficients", zk__rq_weights},
+    {"obstacles", zk__rq_obstacles},
+    {"clearance_margin", zk__rq_scalar},
+    {"max_joint_speeds", zk__rq_speeds},
+    {"max_feval", zk__rq_scalar},
+    {"interpolation_points", zk__rq_scalar},
+    {"time_limit_s", zk__rq_scalar},
+    {"extaxis_bounds", zk__rq_bounds},
+    {"cond_mode", zk__rq_word},
+    {"exact_intervals", zk__rq_scalar},
+    {"time_model", zk__rq_word},
+    {"accel_factor", zk__rq_scalar},
+};
+
+/* Each member by its field's reader, in the file's order. */
+static int zk__rq_members(zk__rq_t *c, json_t *root)
+{
+    const char *key;
+    json_t *v;
+    json_object_foreach(root, key, v) {
+        size_t k = 0, nf = sizeof zk__rq_fields / sizeof zk__rq_fields[0];
+        while (k < nf && strcmp(key, zk__rq_fields[k].key)) k++;
+        if (k == nf) {
+            snprintf(c->msg, c->cap, "request: unknown key '%s'", key);
+            return -ZK_JF_UNKNOWN;
+        }
+        int rc = zk__rq_fields[k].read(c, v, key);
+        if (rc) return rc;
+    }
+    return 0;
+}
+
+/* poses and group_sizes are required; lin_interpolation defaults to true
+ * for every group when absent. */
+static int zk__rq_finish(zk__rq_t *c, json_t *root)
+{
+    char want[64];
+    snprintf(want, sizeof want, "an array of at most %d poses", ZK_MAX_POSES);
+    if (!json_object_get(root, "poses")) return zk_jmissing(c->msg, c->cap, "poses", want);
+    snprintf(want, sizeof want, "an array of at most %d groups", ZK_MAX_GROUPS);
+    if (!json_object_get(root, "group_sizes")) return zk_jmissing(c->msg, c->cap, "group_sizes", want);
+    zk_request_t *r = c->req;
+    if (r->n_lin == 0 && !json_object_get(root, "lin_interpolation")) {
+        r->n_lin = r->n_groups;
+        for (int g = 0; g < r->n_groups; g++) r->lin_interpolation[g] = 1;
+    }
+    return 0;
 }
 
 zk_status zk_json_read_request(const char *text, size_t len, const zk_model_t *m,
                                zk_request_t *req, char *msg, size_t cap)
 {
-    json_error_t je;
     zk_request_defaults(req, m);
-    json_t *root = json_loadb(text, len, JSON_REJECT_DUPLICATES, &je);
-    if (!root) {
-        snprintf(msg, cap, "JSON line %d column %d: %s", je.line, je.column, je.text);
-        return ZK_EPARSE;
-    }
-    zk_status st = ZK_OK;
-    if (!json_is_object(root)) {
-        st = zk__err(msg, cap, ZK_EPARSE, "request: not a JSON object");
-        goto done;
-    }
-    const char *key;
-    json_t *v;
-    int have_poses = 0, have_groups = 0;
-    json_object_foreach(root, key, v)
-    {
-        if (strcmp(key, "poses") == 0) {
-            have_poses = 1;
-            long n;
-            if ((st = zk__array(v, key, ZK_MAX_POSES, "poses", &n, msg, cap))) goto done;
-            for (long i = 0; i < n; i++) {
-                char name[48];
-                double x[7];
-                snprintf(name, sizeof name, "poses[%ld]", i);
-                json_t *e = json_array_get(v, (size_t)i);
-                if (json_is_null(e)) {
-                    /* the start as joints: its pose is the model's FK of
-                     * start_extaxis and joint_state_seed (validation) */
-                    if (i > 0) {
-                        st = zk__err(msg, cap, ZK_EPARSE, "%s: null (only poses[0], the start, may be null)", name);
-                        goto done;
-                    }
-                    memset(&req->poses[0], 0, sizeof req->poses[0]);
-                    req->start_from_joints = 1;
-                    continue;
-                }
-                if ((st = zk__numbers(e, name, x, 7, NULL, msg, cap))) goto done;
-                memcpy(req->poses[i].p, x, sizeof req->poses[i].p);
-                memcpy(req->poses[i].q, x + 3, sizeof req->poses[i].q);
-            }
-            req->n_poses = (int)n;
-        } else if (strcmp(key, "group_sizes") == 0) {
-            have_groups = 1;
-            long n;
-            if ((st = zk__array(v, key, ZK_MAX_GROUPS, "groups", &n, msg, cap))) goto done;
-            for (long i = 0; i < n; i++) {
-                char name[48];
-                snprintf(name, sizeof name, "group_sizes[%ld]", i);
-                if ((st = zk__int(json_array_get(v, (size_t)i), name, &req->group_sizes[i], msg, cap))) goto done;
-            }
-            req->n_groups = (int)n;
-        } else if (strcmp(key, "lin_interpolation") == 0) {
-            long n;
-            if ((st = zk__array(v, key, ZK_MAX_GROUPS, "entries", &n, msg, cap))) goto done;
-            for (long i = 0; i < n; i++) {
-                json_t *e = json_array_get(v, (size_t)i);
-                if (!json_is_boolean(e)) {
-                    st = zk__err(msg, cap, ZK_EPARSE, "lin_interpolation[%ld]: not true or false", i);
-                    goto done;
-                }
-                req->lin_interpolation[i] = json_is_true(e);
-            }
-            req->n_lin = (int)n;
-        } else if (strcmp(key, "configuration") == 0) {
-            long n;
-            if ((st = zk__array(v, key, ZK_MAX_POSES, "entries", &n, msg, cap))) goto done;
-            for (long i = 0; i < n; i++) {
-                json_t *e = json_array_get(v, (size_t)i);
-                const char *s = json_string_value(e);
-                if (!s || strlen(s) != 1) {
-                    snprintf(msg, cap, "configuration[%ld]: not \"U\", \"D\" or \"-\"", i);
-                    st = ZK_EPARSE;
-                    goto done;
-                }
-                req->config[i] = s[0];
-            }
-            req->n_config = (int)n;
-        } else if (strcmp(key, "start_extaxis") == 0) {
-            if ((st = zk__real(v, key, &req->start_extaxis, msg, cap))) goto done;
-        } else if (strcmp(key, "joint_state_seed") == 0) {
-            if (json_is_null(v)) continue;
-            if ((st = zk__numbers(v, key, req->seed, ZK_NARM, NULL, msg, cap))) goto done;
-            req->has_seed = 1;
-        } else if (strcmp(key, "criteria_coefficients") == 0) {
-            /* 5 or 6: without the sixth (clearance, SPEC 10.3) it stays 1 */
-            long n = json_is_array(v) ? (long)json_array_size(v) : 0;
-            if (json_is_array(v) && n != ZK_NCRIT_BASE && n != ZK_NCRIT) {
-                st = zk__err(msg, cap, ZK_ESIZE, "%s: %ld values, want %d or %d", key, n, ZK_NCRIT_BASE, ZK_NCRIT);
-                goto done;
-            }
-            if ((st = zk__numbers(v, key, req->weights, (int)n, NULL, msg, cap))) goto done;
-        } else if (strcmp(key, "obstacles") == 0) {
-            long n;
-            if ((st = zk__array(v, key, ZK_MAX_OBSTACLES, "obstacles", &n, msg, cap))) goto done;
-            for (long i = 0; i < n; i++) {
-                char name[48];
-                double x[10];
-                snprintf(name, sizeof name, "obstacles[%ld]", i);
-                if ((st = zk__numbers(json_array_get(v, (size_t)i), name, x, 10, NULL, msg, cap))) goto done;
-                zk_obstacle_t *o = &req->obstacles[i];
-                memcpy(o->c, x, sizeof o->c);
-                memcpy(o->h, x + 3, sizeof o->h);
-                memcpy(o->q, x + 6, sizeof o->q);
-            }
-            req->n_obstacles = (int)n;
-        } else if (strcmp(key, "clearance_margin") == 0) {
-            if ((st = zk__real(v, key, &req->clearance_margin, msg, cap))) goto done;
-        } else if (strcmp(key, "max_joint_speeds") == 0) {
-            if ((st = zk__numbers(v, key, req->speeds, ZK_NJ, NULL, msg, cap))) goto done;
-        } else if (strcmp(key, "max_feval") == 0) {
-            if ((st = zk__int(v, key, &req->max_feval, msg, cap))) goto done;
-        } else if (strcmp(key, "interpolation_points") == 0) {
-            if ((st = zk__int(v, key, &req->interpolation_points, msg, cap))) goto done;
-        } else if (strcmp(key, "time_limit_s") == 0) {
-            if ((st = zk__real(v, key, &req->time_limit_s, msg, cap))) goto done;
-        } else if (strcmp(key, "extaxis_bounds") == 0) {
-            if (json_is_null(v)) continue;
-            if ((st = zk__numbers(v, key, req->bounds, 2, NULL, msg, cap))) goto done;
-            req->has_bounds = 1;
-        } else if (strcmp(key, "cond_mode") == 0) {
-            const char *s = json_string_value(v);
-            if (s && strcmp(s, "rows") == 0) req->cond_mode = ZK_COND_ROWS;
-            else if (s && strcmp(s, "wrist") == 0) req->cond_mode = ZK_COND_WRIST;
-            else { st = zk__err(msg, cap, ZK_EPARSE, "cond_mode: not \"rows\" or \"wrist\""); goto done; }
-        } else if (strcmp(key, "exact_intervals") == 0) {
-            if (!json_is_boolean(v)) { st = zk__err(msg, cap, ZK_EPARSE, "exact_intervals: not true or false"); goto done; }
-            req->exact_intervals = json_is_true(v);
-        } else if (strcmp(key, "time_model") == 0) { /* SPEC 13 */
-            const char *s = json_string_value(v);
-            if (s && strcmp(s, "velocity") == 0) req->time_model = ZK_TIME_VELOCITY;
-            else if (s && strcmp(s, "accel") == 0) req->time_model = ZK_TIME_ACCEL;
-            else { st = zk__err(msg, cap, ZK_EPARSE, "time_model: not \"velocity\" or \"accel\""); goto done; }
-        } else if (strcmp(key, "accel_factor") == 0) {
-            if ((st = zk__real(v, key, &req->accel_factor, msg, cap))) goto done;
-        } else {
-            snprintf(msg, cap, "unknown field '%s'", key);
-            st = ZK_EPARSE;
-            goto done;
-        }
-    }
-    if (!have_poses) { st = zk__err(msg, cap, ZK_EPARSE, "poses: missing"); goto done; }
-    if (!have_groups) { st = zk__err(msg, cap, ZK_EPARSE, "group_sizes: missing"); goto done; }
-    /* lin_interpolation defaults to true for every group when absent */
-    if (req->n_lin == 0 && !json_object_get(root, "lin_interpolation")) {
-        req->n_lin = req->n_groups;
-        for (int g = 0; g < req->n_groups; g++) req->lin_interpolation[g] = 1;
-    }
-done:
+    json_t *root = zk_jload(text, len, msg, cap);
+    if (!root) return ZK_EPARSE;
+    zk__rq_t c = {req, msg, cap};
+    int rc = zk__rq_members(&c, root);
+    if (!rc) rc = zk__rq_finish(&c, root);
     json_decref(root);
-    return st;
+    return zk__status(rc);
 }
 
 

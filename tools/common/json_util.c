@@ -1,55 +1,158 @@
-/* tools/common/json_util.c - see json_util.h. */
+/* tools/common/json_util.c - see json_util.h: the readers and the one place
+ * each fault's wording is written. */
 #include "common/json_util.h"
 #include "common/fmt.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
+int zk_jmissing(char *msg, size_t cap, const char *path, const char *want)
+{
+    if (msg && cap) snprintf(msg, cap, "%s: missing (want %s)", path, want);
+    return -ZK_JF_MISSING;
+}
+
+int zk_jwant(char *msg, size_t cap, const char *path, const char *fmt, ...)
+{
+    char what[256];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    if (msg && cap) snprintf(msg, cap, "%s: want %s", path, what);
+    return -ZK_JF_TYPE;
+}
+
+int zk_jsize(char *msg, size_t cap, const char *path, long got, const char *fmt, ...)
+{
+    char what[256];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    if (msg && cap) snprintf(msg, cap, "%s: want %s, got %ld", path, what, got);
+    return -ZK_JF_SIZE;
+}
+
+int zk_jrange(char *msg, size_t cap, const char *path, const char *value, const char *fmt, ...)
+{
+    char rule[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(rule, sizeof rule, fmt, ap);
+    va_end(ap);
+    if (msg && cap) snprintf(msg, cap, "%s: %s must be %s", path, value, rule);
+    return -ZK_JF_RANGE;
+}
+
+void zk_jcount(char *buf, size_t cap, int nmin, int nmax)
+{
+    if (nmin == nmax) snprintf(buf, cap, "%d", nmin);
+    else if (nmin <= 0) snprintf(buf, cap, "at most %d", nmax);
+    else if (nmax == nmin + 1) snprintf(buf, cap, "%d or %d", nmin, nmax);
+    else snprintf(buf, cap, "%d to %d", nmin, nmax);
+}
+
+int zk_jnums_in(json_t *v, const char *name, double *out, int nmin, int nmax, int *got, char *msg,
+                size_t cap)
+{
+    char count[48];
+    zk_jcount(count, sizeof count, nmin, nmax);
+    char want[80];
+    snprintf(want, sizeof want, "an array of %s numbers", count);
+    if (!v) return zk_jmissing(msg, cap, name, want);
+    if (!json_is_array(v)) return zk_jwant(msg, cap, name, "%s", want);
+    size_t n = json_array_size(v);
+    if (n < (size_t)(nmin > 0 ? nmin : 0) || n > (size_t)nmax)
+        return zk_jsize(msg, cap, name, (long)n, "%s", want);
+    char sub[128];
+    for (size_t i = 0; i < n; i++) {
+        snprintf(sub, sizeof sub, "%s[%zu]", name, i);
+        int rc = zk_jnumber(json_array_get(v, i), sub, &out[i], msg, cap);
+        if (rc) return rc;
+    }
+    if (got) *got = (int)n;
+    return 0;
+}
+
 int zk_jnums(json_t *v, const char *name, double *out, int n, char *msg, size_t cap)
 {
-    if (!json_is_array(v) || json_array_size(v) != (size_t)n)
-        return zk_fail_msg(msg, cap, "%s: want an array of %d numbers", name, n);
-    for (int i = 0; i < n; i++) {
-        json_t *e = json_array_get(v, (size_t)i);
-        if (!json_is_number(e) || !isfinite(json_number_value(e)))
-            return zk_fail_msg(msg, cap, "%s[%d]: not a finite number", name, i);
-        out[i] = json_number_value(e);
-    }
-    return 0;
+    return zk_jnums_in(v, name, out, n, n, NULL, msg, cap);
 }
 
 int zk_jrows(json_t *v, const char *name, double *out, int rows, int n, char *msg, size_t cap)
 {
-    if (!json_is_array(v) || json_array_size(v) != (size_t)rows)
-        return zk_fail_msg(msg, cap, "%s: want %d rows of %d numbers", name, rows, n);
-    char sub[96];
+    char want[64];
+    snprintf(want, sizeof want, "an array of %d rows of %d numbers", rows, n);
+    if (!v) return zk_jmissing(msg, cap, name, want);
+    if (!json_is_array(v)) return zk_jwant(msg, cap, name, "%s", want);
+    if (json_array_size(v) != (size_t)rows)
+        return zk_jsize(msg, cap, name, (long)json_array_size(v), "%s", want);
+    char sub[128];
     for (int r = 0; r < rows; r++) {
         snprintf(sub, sizeof sub, "%s[%d]", name, r);
-        if (zk_jnums(json_array_get(v, (size_t)r), sub, out + r * n, n, msg, cap)) return -1;
+        int rc = zk_jnums(json_array_get(v, (size_t)r), sub, out + r * n, n, msg, cap);
+        if (rc) return rc;
     }
+    return 0;
+}
+
+int zk_jnumber(json_t *v, const char *name, double *out, char *msg, size_t cap)
+{
+    if (!v) return zk_jmissing(msg, cap, name, "a number");
+    /* finite always (jansson refuses overflow); checked so that no reader
+     * ever hands on a NaN */
+    if (!json_is_number(v) || !isfinite(json_number_value(v))) return zk_jwant(msg, cap, name, "a number");
+    *out = json_number_value(v);
     return 0;
 }
 
 int zk_jreal(json_t *v, const char *name, double lo, double hi, double *out, char *msg,
              size_t cap)
 {
-    if (!json_is_number(v) || !isfinite(json_number_value(v)))
-        return zk_fail_msg(msg, cap, "%s: not a finite number", name);
-    double x = json_number_value(v);
-    if (x < lo || x > hi)
-        return zk_fail_msg(msg, cap, "%s: %g is outside [%g, %g]", name, x, lo, hi);
+    double x;
+    int rc = zk_jnumber(v, name, &x, msg, cap);
+    if (rc) return rc;
+    if (!(x >= lo && x <= hi)) {
+        char val[32];
+        zk_fmt_double(val, sizeof val, x);
+        return zk_jrange(msg, cap, name, val, "within [%g, %g]", lo, hi);
+    }
     *out = x;
     return 0;
 }
 
 int zk_jint(json_t *v, const char *name, int lo, int hi, int *out, char *msg, size_t cap)
 {
-    if (!json_is_integer(v)) return zk_fail_msg(msg, cap, "%s: not an integer", name);
+    if (!v) return zk_jmissing(msg, cap, name, "an integer");
+    if (!json_is_integer(v)) return zk_jwant(msg, cap, name, "an integer");
     json_int_t x = json_integer_value(v);
-    if (x < lo || x > hi)
-        return zk_fail_msg(msg, cap, "%s: %lld is outside [%d, %d]", name, (long long)x, lo, hi);
+    if (x < lo || x > hi) {
+        char val[32];
+        snprintf(val, sizeof val, "%lld", (long long)x);
+        return zk_jrange(msg, cap, name, val, "within [%d, %d]", lo, hi);
+    }
     *out = (int)x;
+    return 0;
+}
+
+int zk_jbool(json_t *v, const char *name, int *out, char *msg, size_t cap)
+{
+    if (!v) return zk_jmissing(msg, cap, name, "true or false");
+    if (!json_is_boolean(v)) return zk_jwant(msg, cap, name, "true or false");
+    *out = json_is_true(v);
+    return 0;
+}
+
+int zk_jarray(json_t *v, const char *name, long max, const char *what, long *n, char *msg,
+              size_t cap)
+{
+    if (!v) return zk_jmissing(msg, cap, name, "an array");
+    if (!json_is_array(v)) return zk_jwant(msg, cap, name, "an array of at most %ld %s", max, what);
+    *n = (long)json_array_size(v);
+    if (*n > max) return zk_jsize(msg, cap, name, *n, "an array of at most %ld %s", max, what);
     return 0;
 }
 
@@ -60,9 +163,41 @@ int zk_jknown(json_t *o, const char *where, const char *const *known, char *msg,
     json_object_foreach(o, key, v) {
         int ok = 0;
         for (int i = 0; known[i] && !ok; i++) ok = strcmp(key, known[i]) == 0;
-        if (!ok) return zk_fail_msg(msg, cap, "%s: unknown key '%s'", where, key);
+        if (!ok) {
+            if (msg && cap) snprintf(msg, cap, "%s: unknown key '%s'", where, key);
+            return -ZK_JF_UNKNOWN;
+        }
     }
     return 0;
+}
+
+int zk_jobject(json_t *v, const char *name, const char *const *known, char *msg, size_t cap)
+{
+    if (!v) return zk_jmissing(msg, cap, name, "an object");
+    if (!json_is_object(v)) return zk_jwant(msg, cap, name, "an object");
+    return zk_jknown(v, name, known, msg, cap);
+}
+
+json_t *zk_jmember(json_t *o, const char *prefix, const char *key, char *name, size_t namecap)
+{
+    snprintf(name, namecap, "%s%s", prefix, key);
+    return json_object_get(o, key);
+}
+
+/* The line and column (1-based, as jansson counts) of the first value in
+ * text: where a root that is not an object starts. */
+static void zk__root_at(const char *text, size_t len, int *line, int *col)
+{
+    *line = 1;
+    *col = 1;
+    for (size_t i = 0; i < len && strchr(" \t\r\n", text[i]); i++) {
+        if (text[i] == '\n') {
+            ++*line;
+            *col = 1;
+        } else {
+            ++*col;
+        }
+    }
 }
 
 json_t *zk_jload(const char *text, size_t len, char *msg, size_t cap)
@@ -70,13 +205,14 @@ json_t *zk_jload(const char *text, size_t len, char *msg, size_t cap)
     json_error_t je;
     json_t *root = json_loadb(text, len, JSON_REJECT_DUPLICATES, &je);
     if (!root) {
-        /* as the requests' reader says it (json_io.c): line and column */
-        zk_fail_msg(msg, cap, "JSON line %d column %d: %s", je.line, je.column, je.text);
+        if (msg && cap) snprintf(msg, cap, "JSON line %d column %d: %s", je.line, je.column, je.text);
         return NULL;
     }
     if (!json_is_object(root)) {
+        int line, col;
+        zk__root_at(text, len, &line, &col);
         json_decref(root);
-        zk_fail_msg(msg, cap, "not a JSON object");
+        if (msg && cap) snprintf(msg, cap, "JSON line %d column %d: want an object", line, col);
         return NULL;
     }
     return root;

@@ -82,90 +82,67 @@ typedef struct zk__jp_t {
 
 /* A number out of its range class (value in its shortest round-trip
  * form, so a value just past a bound shows it); 0 when in range. */
-static int zk__range(zk__jp_t *p, const char *path, const char *key, int idx, int range, double x)
+static int zk__range(zk__jp_t *p, const char *name, int range, double x)
 {
-    char v[32], where[96];
-    if (idx >= 0) snprintf(where, sizeof where, "%s%s[%d]", path, key, idx);
-    else snprintf(where, sizeof where, "%s%s", path, key);
+    char v[32], vm[40];
     zk_fmt_double(v, sizeof v, x);
-    if ((range & 3) == ZK__RANGE_GE0 && !(x >= 0)) return zk_fail_msg(p->msg, p->cap, "%s: %s must be >= 0", where, v);
-    if ((range & 3) == ZK__RANGE_GT0 && !(x > 0)) return zk_fail_msg(p->msg, p->cap, "%s: %s must be > 0", where, v);
+    snprintf(vm, sizeof vm, "%s m", v);
+    if ((range & 3) == ZK__RANGE_GE0 && !(x >= 0)) return zk_jrange(p->msg, p->cap, name, v, ">= 0");
+    if ((range & 3) == ZK__RANGE_GT0 && !(x > 0)) return zk_jrange(p->msg, p->cap, name, v, "> 0");
     if ((range & ZK__RANGE_M) && !(fabs(x) <= ZK_JOB_MAX_COORD))
-        return zk_fail_msg(p->msg, p->cap, "%s: %s m is beyond %g m (the cell's size): want metres", where, v,
-                           ZK_JOB_MAX_COORD);
+        return zk_jrange(p->msg, p->cap, name, vm, "within [%g, %g] m (the cell's size): want metres",
+                         -ZK_JOB_MAX_COORD, ZK_JOB_MAX_COORD);
     return 0;
 }
 
-/* A finite number (absent: *out keeps its default). */
+/* An optional number (absent: *out keeps its default) in its range. */
 static int zk__num(zk__jp_t *p, json_t *o, const char *key, const char *path, int range,
                    double *out)
 {
-    json_t *v = json_object_get(o, key);
+    char name[96];
+    double x;
+    json_t *v = zk_jmember(o, path, key, name, sizeof name);
     if (!v) return 0;
-    if (!json_is_number(v) || !isfinite(json_number_value(v)))
-        return zk_fail_msg(p->msg, p->cap, "%s%s: want a finite number", path, key);
-    double x = json_number_value(v);
-    if (zk__range(p, path, key, -1, range, x)) return -1;
+    if (zk_jnumber(v, name, &x, p->msg, p->cap) || zk__range(p, name, range, x)) return -1;
     *out = x;
     return 0;
 }
 
+/* An optional integer in [lo, hi]. */
 static int zk__int(zk__jp_t *p, json_t *o, const char *key, const char *path, int lo, int hi,
                    int *out)
 {
-    json_t *v = json_object_get(o, key);
-    if (!v) return 0;
-    if (!json_is_integer(v)) return zk_fail_msg(p->msg, p->cap, "%s%s: want an integer", path, key);
-    json_int_t x = json_integer_value(v);
-    if (x < lo || x > hi)
-        return zk_fail_msg(p->msg, p->cap, "%s%s: %lld must be within [%d, %d]", path, key,
-                           (long long)x, lo, hi);
-    *out = (int)x;
-    return 0;
+    char name[96];
+    json_t *v = zk_jmember(o, path, key, name, sizeof name);
+    return v && zk_jint(v, name, lo, hi, out, p->msg, p->cap) ? -1 : 0;
 }
 
-/* An array of n finite numbers (nmax > n: n .. nmax entries, count in
- * *got), each in range. */
+/* An optional array of n .. nmax numbers (count in *got), each in range. */
 static int zk__nums(zk__jp_t *p, json_t *o, const char *key, const char *path, int n, int nmax,
                     int range, double *out, int *got)
 {
-    json_t *v = json_object_get(o, key);
+    char name[96], sub[112];
+    double x[ZK_JOB_MAX_WEIGHTS > 3 ? ZK_JOB_MAX_WEIGHTS : 3];
+    int k = 0;
+    json_t *v = zk_jmember(o, path, key, name, sizeof name);
     if (!v) return 0;
-    size_t sz = json_is_array(v) ? json_array_size(v) : 0;
-    if (!json_is_array(v) || sz < (size_t)n || sz > (size_t)nmax) {
-        if (n == nmax) return zk_fail_msg(p->msg, p->cap, "%s%s: want an array of %d numbers", path, key, n);
-        return zk_fail_msg(p->msg, p->cap, "%s%s: want an array of %d to %d numbers", path, key, n, nmax);
+    if (zk_jnums_in(v, name, x, n, nmax, &k, p->msg, p->cap)) return -1;
+    for (int i = 0; i < k; i++) {
+        snprintf(sub, sizeof sub, "%s[%d]", name, i);
+        if (zk__range(p, sub, range, x[i])) return -1;
     }
-    for (size_t i = 0; i < sz; i++) {
-        json_t *e = json_array_get(v, i);
-        if (!json_is_number(e) || !isfinite(json_number_value(e)))
-            return zk_fail_msg(p->msg, p->cap, "%s%s[%zu]: want a finite number", path, key, i);
-        double x = json_number_value(e);
-        if (zk__range(p, path, key, (int)i, range, x)) return -1;
-        out[i] = x;
-    }
-    if (got) *got = (int)sz;
+    memcpy(out, x, (size_t)k * sizeof *out);
+    if (got) *got = k;
     return 0;
 }
 
 /* An optional object member: NULL when absent, -1 (through *bad) when not
  * an object or with an unknown key. */
-static json_t *zk__obj(zk__jp_t *p, json_t *o, const char *key, const char *path,
-                       const char *const *known, int *bad)
+static json_t *zk__obj(zk__jp_t *p, json_t *o, const char *key, const char *const *known, int *bad)
 {
     json_t *v = json_object_get(o, key);
-    if (!v) return NULL;
-    char where[96];
-    snprintf(where, sizeof where, "%s%s", path, key);
-    if (!json_is_object(v)) {
-        *bad = zk_fail_msg(p->msg, p->cap, "%s: want an object", where);
-        return NULL;
-    }
-    if (zk_jknown(v, where, known, p->msg, p->cap)) {
-        *bad = -1;
-        return NULL;
-    }
-    return v;
+    if (v && zk_jobject(v, key, known, p->msg, p->cap)) *bad = -1;
+    return *bad ? NULL : v;
 }
 
 static const char *const zk__top_keys[] = {"format", "brick", "flange_above_top", "walls", "approach",
@@ -187,13 +164,13 @@ static const char *const zk__baseline_keys[] = {"track", "follow_from_row", "fol
  * partly outside it is an error, not silently clipped). */
 static int zk__openings(zk__jp_t *p, json_t *v, const char *path, const zk_job_t *j, zk_job_wall_t *w)
 {
-    json_t *op = json_object_get(v, "openings");
+    char where[96];
+    long n;
+    json_t *op = zk_jmember(v, path, "openings", where, sizeof where);
     if (!op) return 0;
-    if (!json_is_array(op) || json_array_size(op) > ZK_JOB_MAX_OPENINGS)
-        return zk_fail_msg(p->msg, p->cap, "%sopenings: want an array of at most %d [u0, u1, z0, z1]", path,
-                           ZK_JOB_MAX_OPENINGS);
+    if (zk_jarray(op, where, ZK_JOB_MAX_OPENINGS, "[u0, u1, z0, z1]", &n, p->msg, p->cap)) return -1;
     double len = 2 * j->brick[0] * w->pairs, top = j->brick[2] * w->rows;
-    w->n_openings = (int)json_array_size(op);
+    w->n_openings = (int)n;
     for (int k = 0; k < w->n_openings; k++) {
         json_t *e = json_array_get(op, (size_t)k);
         char name[96];
@@ -231,24 +208,26 @@ int zk_job_face_toward(const zk_job_t *j, const zk_job_wall_t *w)
 
 static int zk__face(zk__jp_t *p, json_t *v, const char *path, const zk_job_t *j, zk_job_wall_t *w)
 {
-    json_t *f = json_object_get(v, "face");
+    char name[96];
+    json_t *f = zk_jmember(v, path, "face", name, sizeof name);
     if (f) {
         const char *t = json_is_string(f) ? json_string_value(f) : "";
         if (strcmp(t, "left") && strcmp(t, "right"))
-            return zk_fail_msg(p->msg, p->cap, "%sface: want \"left\" or \"right\" (of the laying direction)", path);
+            return zk_jwant(p->msg, p->cap, name, "\"left\" or \"right\" (of the laying direction)");
         w->face = strcmp(t, "left") ? 1 : -1;
         return 0;
     }
+    /* no face toward the axis: the key is required, and the want says why */
     int toward = zk_job_face_toward(j, w);
+    char want[256];
     if (toward == 0)
-        return zk_fail_msg(p->msg, p->cap,
-                           "%sface: required: direction_deg %g is within 10 deg of perpendicular to the track, so "
-                           "no face is toward its axis; say \"left\" or \"right\" of the laying direction (the face "
-                           "the robot works from)", path, w->direction_deg);
+        snprintf(want, sizeof want, "\"left\" or \"right\" of the laying direction, the face the robot works from; "
+                                    "direction_deg %g is within 10 deg of perpendicular to the track, so no face is "
+                                    "toward its axis", w->direction_deg);
     if (toward == 2)
-        return zk_fail_msg(p->msg, p->cap,
-                           "%sface: required: the wall's midpoint is on the track axis, so no face is toward it; "
-                           "say \"left\" or \"right\" of the laying direction", path);
+        snprintf(want, sizeof want, "\"left\" or \"right\" of the laying direction; the wall's midpoint is on the "
+                                    "track axis, so no face is toward it");
+    if (toward == 0 || toward == 2) return zk_jmissing(p->msg, p->cap, name, want);
     w->face = toward;
     return 0;
 }
@@ -257,8 +236,7 @@ static int zk__wall(zk__jp_t *p, json_t *v, int i, const zk_job_t *j, zk_job_wal
 {
     char path[64];
     snprintf(path, sizeof path, "walls[%d]", i);
-    if (!json_is_object(v)) return zk_fail_msg(p->msg, p->cap, "%s: want an object", path);
-    if (zk_jknown(v, path, zk__wall_keys, p->msg, p->cap)) return -1;
+    if (zk_jobject(v, path, zk__wall_keys, p->msg, p->cap)) return -1;
     zk__wall_defaults(w);
     strcat(path, ".");
     if (zk__nums(p, v, "start", path, 2, 2, ZK__RANGE_M, w->start, NULL) ||
@@ -304,8 +282,7 @@ static int zk__pallet(zk__jp_t *p, json_t *v, int i, zk_job_pallet_t *q)
 {
     char path[64];
     snprintf(path, sizeof path, "pallets[%d]", i);
-    if (!json_is_object(v)) return zk_fail_msg(p->msg, p->cap, "%s: want an object", path);
-    if (zk_jknown(v, path, zk__pallet_keys, p->msg, p->cap)) return -1;
+    if (zk_jobject(v, path, zk__pallet_keys, p->msg, p->cap)) return -1;
     zk__pallet_defaults(q);
     strcat(path, ".");
     if (zk__num(p, v, "centre_x", path, ZK__RANGE_M, &q->centre_x) ||
@@ -331,112 +308,145 @@ static int zk__pallet(zk__jp_t *p, json_t *v, int i, zk_job_pallet_t *q)
     return 0;
 }
 
-static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
+/* format (required) and model. */
+static int zk__read_head(zk__jp_t *p, json_t *root, zk_job_t *j)
 {
-    int bad = 0;
-    if (zk_jknown(root, "job", zk__top_keys, p->msg, p->cap)) return -1;
+    char want[64];
+    snprintf(want, sizeof want, "\"%s\"", ZK_JOB_FORMAT);
     json_t *f = json_object_get(root, "format");
-    if (!f) return zk_fail_msg(p->msg, p->cap, "format: missing (want \"%s\")", ZK_JOB_FORMAT);
+    if (!f) return zk_jmissing(p->msg, p->cap, "format", want);
     if (!json_is_string(f) || strcmp(json_string_value(f), ZK_JOB_FORMAT))
-        return zk_fail_msg(p->msg, p->cap, "format: want \"%s\"", ZK_JOB_FORMAT);
+        return zk_jwant(p->msg, p->cap, "format", "%s", want);
     json_t *mo = json_object_get(root, "model");
     if (mo) {
         const char *v = json_is_string(mo) ? json_string_value(mo) : NULL;
         if (!v || !*v || strlen(v) >= sizeof j->model || strlen(v) != json_string_length(mo))
-            return zk_fail_msg(p->msg, p->cap, "model: want a shipped model's name or a path relative to the job "
-                                               "file (a string of 1 to %d bytes)", ZK_JOB_MODEL_MAX - 1);
+            return zk_jwant(p->msg, p->cap, "model",
+                            "a shipped model's name or a path relative to the job file (a string of 1 to %d bytes)",
+                            ZK_JOB_MODEL_MAX - 1);
         snprintf(j->model, sizeof j->model, "%s", v);
     }
+    return 0;
+}
+
+/* brick, flange_above_top, approach, depart; the brick sizes every
+ * position and box of the plan: bounded, so none is blamed on a wall or an
+ * obstacle it derives. */
+static int zk__read_brick(zk__jp_t *p, json_t *root, zk_job_t *j)
+{
     if (zk__nums(p, root, "brick", "", 3, 3, ZK__RANGE_GT0, j->brick, NULL) ||
         zk__num(p, root, "flange_above_top", "", ZK__RANGE_GE0 | ZK__RANGE_M, &j->flange_above_top) ||
         zk__nums(p, root, "approach", "", 3, 3, ZK__RANGE_M, j->approach, NULL) ||
         zk__num(p, root, "depart", "", ZK__RANGE_GE0 | ZK__RANGE_M, &j->depart))
         return -1;
-    /* the brick sizes every position and box of the plan: bounded, so none
-     * is blamed on a wall or an obstacle it derives */
     for (int k = 0; k < 3; k++) {
-        char v[32];
+        char v[40], name[16];
         zk_fmt_double(v, sizeof v, j->brick[k]);
+        strcat(v, " m");
+        snprintf(name, sizeof name, "brick[%d]", k);
         if (!(j->brick[k] <= ZK_JOB_MAX_BRICK))
-            return zk_fail_msg(p->msg, p->cap, "brick[%d]: %s m is beyond %g m: want metres", k, v, ZK_JOB_MAX_BRICK);
+            return zk_jrange(p->msg, p->cap, name, v, "<= %g m: want metres", ZK_JOB_MAX_BRICK);
         if (!(j->brick[k] >= ZK_JOB_MIN_SIZE)) /* SPEC 11.4: a degenerate brick makes degenerate boxes */
-            return zk_fail_msg(p->msg, p->cap, "brick[%d]: %s m is below %g m (1 mm): want metres", k, v,
-                               ZK_JOB_MIN_SIZE);
+            return zk_jrange(p->msg, p->cap, name, v, ">= %g m (1 mm): want metres", ZK_JOB_MIN_SIZE);
     }
-    json_t *ph = zk__obj(p, root, "pallet_helpers", "", zk__helper_keys, &bad);
-    if (bad) return -1;
-    if (ph && (zk__num(p, ph, "y", "pallet_helpers.", ZK__RANGE_M, &j->helper_y) ||
-               zk__num(p, ph, "z", "pallet_helpers.", ZK__RANGE_M, &j->helper_z) ||
-               zk__num(p, ph, "depart_dx", "pallet_helpers.", ZK__RANGE_GE0 | ZK__RANGE_M, &j->helper_dx)))
+    return 0;
+}
+
+/* pallet_helpers and nozzle; the nozzle's stand (an obstacle) reaches from
+ * the floor to it. */
+static int zk__read_helpers(zk__jp_t *p, json_t *root, zk_job_t *j)
+{
+    int bad = 0;
+    json_t *ph = zk__obj(p, root, "pallet_helpers", zk__helper_keys, &bad);
+    if (bad || (ph && (zk__num(p, ph, "y", "pallet_helpers.", ZK__RANGE_M, &j->helper_y) ||
+                       zk__num(p, ph, "z", "pallet_helpers.", ZK__RANGE_M, &j->helper_z) ||
+                       zk__num(p, ph, "depart_dx", "pallet_helpers.", ZK__RANGE_GE0 | ZK__RANGE_M, &j->helper_dx))))
         return -1;
-    json_t *nz = zk__obj(p, root, "nozzle", "", zk__nozzle_keys, &bad);
-    if (bad) return -1;
-    if (nz && (zk__nums(p, nz, "position", "nozzle.", 3, 3, ZK__RANGE_M, j->nozzle, NULL) ||
-               zk__num(p, nz, "pass_z", "nozzle.", ZK__RANGE_M, &j->pass_z) ||
-               zk__num(p, nz, "pass_half", "nozzle.", ZK__RANGE_GE0 | ZK__RANGE_M, &j->pass_half) ||
-               zk__nums(p, nz, "depart", "nozzle.", 3, 3, ZK__RANGE_M, j->nozzle_depart, NULL)))
+    json_t *nz = zk__obj(p, root, "nozzle", zk__nozzle_keys, &bad);
+    if (bad || (nz && (zk__nums(p, nz, "position", "nozzle.", 3, 3, ZK__RANGE_M, j->nozzle, NULL) ||
+                       zk__num(p, nz, "pass_z", "nozzle.", ZK__RANGE_M, &j->pass_z) ||
+                       zk__num(p, nz, "pass_half", "nozzle.", ZK__RANGE_GE0 | ZK__RANGE_M, &j->pass_half) ||
+                       zk__nums(p, nz, "depart", "nozzle.", 3, 3, ZK__RANGE_M, j->nozzle_depart, NULL))))
         return -1;
-    if (!(j->nozzle[2] >= ZK_JOB_MIN_SIZE)) { /* its stand (an obstacle) reaches from the floor to it */
-        char v[32];
-        zk_fmt_double(v, sizeof v, j->nozzle[2]);
-        if (!(j->nozzle[2] > 0))
-            return zk_fail_msg(p->msg, p->cap, "nozzle.position[2]: %s must be > 0 (above the floor)", v);
-        return zk_fail_msg(p->msg, p->cap, "nozzle.position[2]: %s m is below %g m (1 mm; its stand is an obstacle)",
-                           v, ZK_JOB_MIN_SIZE);
-    }
-    json_t *rq = zk__obj(p, root, "request", "", zk__request_keys, &bad);
+    char v[40];
+    zk_fmt_double(v, sizeof v, j->nozzle[2]);
+    if (!(j->nozzle[2] > 0)) return zk_jrange(p->msg, p->cap, "nozzle.position[2]", v, "> 0 (above the floor)");
+    strcat(v, " m");
+    if (!(j->nozzle[2] >= ZK_JOB_MIN_SIZE))
+        return zk_jrange(p->msg, p->cap, "nozzle.position[2]", v, ">= %g m (1 mm; its stand is an obstacle)",
+                         ZK_JOB_MIN_SIZE);
+    return 0;
+}
+
+/* request: the reader takes each key's type; the limits are the library's
+ * (zk_request_check_settings_at, the track limits waiting for a model:
+ * zk_job_check), said here once in the job's keys, not once per cycle by
+ * validation. */
+static int zk__read_request(zk__jp_t *p, json_t *root, zk_job_t *j)
+{
+    int bad = 0;
+    json_t *rq = zk__obj(p, root, "request", zk__request_keys, &bad);
     if (bad) return -1;
-    if (rq) {
-        const char *P = "request.";
-        if (zk__nums(p, rq, "criteria_coefficients", P, 5, 6, ZK__RANGE_GE0, j->weights, &j->n_weights) ||
-            zk__int(p, rq, "max_feval", P, 1, ZK_MAX_FEVAL, &j->max_feval) ||
-            zk__int(p, rq, "interpolation_points", P, 0, ZK_MAX_INTERP, &j->interpolation_points) ||
-            zk__num(p, rq, "time_limit_s", P, ZK__RANGE_GT0, &j->time_limit_s) ||
-            zk__nums(p, rq, "extaxis_bounds", P, 2, 2, ZK__RANGE_ANY, j->bounds, NULL) ||
-            zk__num(p, rq, "clearance_margin", P, ZK__RANGE_GE0, &j->clearance_margin) ||
-            zk__num(p, rq, "accel_factor", P, ZK__RANGE_GE0, &j->accel_factor))
-            return -1;
-        json_t *tm = json_object_get(rq, "time_model"); /* SPEC 13 */
-        if (tm) {
-            const char *s = json_string_value(tm);
-            if (!s || (strcmp(s, "velocity") && strcmp(s, "accel")))
-                return zk_fail_msg(p->msg, p->cap, "request.time_model: want \"velocity\" or \"accel\"");
-            j->time_model = strcmp(s, "accel") == 0 ? ZK_TIME_ACCEL : ZK_TIME_VELOCITY;
-        }
-        json_t *ob = json_object_get(rq, "obstacles");
-        if (ob) {
-            if (!json_is_boolean(ob)) return zk_fail_msg(p->msg, p->cap, "request.obstacles: want true or false");
-            j->obstacles = json_is_true(ob);
-        }
+    const char *P = "request.";
+    if (rq && (zk__nums(p, rq, "criteria_coefficients", P, 5, 6, ZK__RANGE_ANY, j->weights, &j->n_weights) ||
+               zk__int(p, rq, "max_feval", P, -ZK_JINT_LIM, ZK_JINT_LIM, &j->max_feval) ||
+               zk__int(p, rq, "interpolation_points", P, -ZK_JINT_LIM, ZK_JINT_LIM, &j->interpolation_points) ||
+               zk__num(p, rq, "time_limit_s", P, ZK__RANGE_ANY, &j->time_limit_s) ||
+               zk__nums(p, rq, "extaxis_bounds", P, 2, 2, ZK__RANGE_ANY, j->bounds, NULL) ||
+               zk__num(p, rq, "clearance_margin", P, ZK__RANGE_ANY, &j->clearance_margin) ||
+               zk__num(p, rq, "accel_factor", P, ZK__RANGE_ANY, &j->accel_factor)))
+        return -1;
+    json_t *tm = rq ? json_object_get(rq, "time_model") : NULL; /* SPEC 13 */
+    if (tm) {
+        const char *s = json_string_value(tm);
+        if (!s || (strcmp(s, "velocity") && strcmp(s, "accel")))
+            return zk_jwant(p->msg, p->cap, "request.time_model", "\"velocity\" or \"accel\"");
+        j->time_model = strcmp(s, "accel") == 0 ? ZK_TIME_ACCEL : ZK_TIME_VELOCITY;
     }
-    /* the request settings by the library's rule (the track limits wait
-     * for a model: zk_job_check), refused here naming the key, not once
-     * per cycle by validation */
+    json_t *ob = rq ? json_object_get(rq, "obstacles") : NULL;
+    if (ob && zk_jbool(ob, "request.obstacles", &j->obstacles, p->msg, p->cap)) return -1;
     if (zk_job_check_settings(j, NULL, j->obstacles, NULL, p->msg, p->cap)) {
         char why[ZK_MSG_MAX];
         snprintf(why, sizeof why, "%s", p->msg);
         return zk_fail_msg(p->msg, p->cap, "request.%s", why);
     }
-    json_t *bl = zk__obj(p, root, "baseline", "", zk__baseline_keys, &bad);
-    if (bad) return -1;
-    if (bl && (zk__num(p, bl, "track", "baseline.", ZK__RANGE_ANY, &j->base_track) ||
-               zk__int(p, bl, "follow_from_row", "baseline.", 1, ZK_JOB_MAX_ROWS + 1, &j->follow_from_row) ||
-               zk__num(p, bl, "follow_offset", "baseline.", ZK__RANGE_GE0 | ZK__RANGE_M, &j->follow_offset)))
+    return 0;
+}
+
+static int zk__read_baseline(zk__jp_t *p, json_t *root, zk_job_t *j)
+{
+    int bad = 0;
+    json_t *bl = zk__obj(p, root, "baseline", zk__baseline_keys, &bad);
+    if (bad || (bl && (zk__num(p, bl, "track", "baseline.", ZK__RANGE_ANY, &j->base_track) ||
+                       zk__int(p, bl, "follow_from_row", "baseline.", 1, ZK_JOB_MAX_ROWS + 1, &j->follow_from_row) ||
+                       zk__num(p, bl, "follow_offset", "baseline.", ZK__RANGE_GE0 | ZK__RANGE_M, &j->follow_offset))))
         return -1;
-    /* walls and pallets (required); the walls' checks need the brick */
-    json_t *ws = json_object_get(root, "walls");
-    if (!ws) return zk_fail_msg(p->msg, p->cap, "walls: missing (want an array of 1 to %d walls)", ZK_JOB_MAX_WALLS);
-    if (!json_is_array(ws) || json_array_size(ws) < 1 || json_array_size(ws) > ZK_JOB_MAX_WALLS)
-        return zk_fail_msg(p->msg, p->cap, "walls: want an array of 1 to %d walls", ZK_JOB_MAX_WALLS);
-    j->n_walls = (int)json_array_size(ws);
+    return 0;
+}
+
+/* A required array of 1 .. max objects (what: "walls"); *n its size. */
+static json_t *zk__list(zk__jp_t *p, json_t *root, const char *key, int max, int *n)
+{
+    char want[64];
+    snprintf(want, sizeof want, "an array of 1 to %d %s", max, key);
+    json_t *v = json_object_get(root, key);
+    if (!v) return zk_jmissing(p->msg, p->cap, key, want), NULL;
+    if (!json_is_array(v)) return zk_jwant(p->msg, p->cap, key, "%s", want), NULL;
+    size_t sz = json_array_size(v);
+    if (sz < 1 || sz > (size_t)max) return zk_jsize(p->msg, p->cap, key, (long)sz, "%s", want), NULL;
+    *n = (int)sz;
+    return v;
+}
+
+/* walls and pallets (required); the walls' checks need the brick */
+static int zk__read_walls_pallets(zk__jp_t *p, json_t *root, zk_job_t *j)
+{
+    json_t *ws = zk__list(p, root, "walls", ZK_JOB_MAX_WALLS, &j->n_walls);
+    if (!ws) return -1;
     for (int i = 0; i < j->n_walls; i++)
         if (zk__wall(p, json_array_get(ws, (size_t)i), i, j, &j->walls[i])) return -1;
-    json_t *ps = json_object_get(root, "pallets");
-    if (!ps)
-        return zk_fail_msg(p->msg, p->cap, "pallets: missing (want an array of 1 to %d pallets)", ZK_JOB_MAX_PALLETS);
-    if (!json_is_array(ps) || json_array_size(ps) < 1 || json_array_size(ps) > ZK_JOB_MAX_PALLETS)
-        return zk_fail_msg(p->msg, p->cap, "pallets: want an array of 1 to %d pallets", ZK_JOB_MAX_PALLETS);
-    j->n_pallets = (int)json_array_size(ps);
+    json_t *ps = zk__list(p, root, "pallets", ZK_JOB_MAX_PALLETS, &j->n_pallets);
+    if (!ps) return -1;
     for (int i = 0; i < j->n_pallets; i++) {
         if (zk__pallet(p, json_array_get(ps, (size_t)i), i, &j->pallets[i])) return -1;
         double edge = j->pallets[i].centre_x + 2 * j->brick[0];
@@ -445,6 +455,15 @@ static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
                                "nozzle.position[0]: %g must be larger than pallets[%d].centre_x + 2 L = %g", j->nozzle[0],
                                i, edge);
     }
+    return 0;
+}
+
+static int zk__read(zk__jp_t *p, json_t *root, zk_job_t *j)
+{
+    if (zk_jknown(root, "job", zk__top_keys, p->msg, p->cap) || zk__read_head(p, root, j) ||
+        zk__read_brick(p, root, j) || zk__read_helpers(p, root, j) || zk__read_request(p, root, j) ||
+        zk__read_baseline(p, root, j) || zk__read_walls_pallets(p, root, j))
+        return -1;
     return j->obstacles ? zk_job_obstacle_values(j, p->msg, p->cap) : 0;
 }
 
@@ -452,11 +471,12 @@ int zk_job_obstacle_values(const zk_job_t *j, char *msg, size_t cap)
 {
     for (int i = 0; i < j->n_pallets; i++)
         if (!(j->pallets[i].base >= ZK_JOB_MIN_SIZE)) {
-            char v[32];
+            char v[40], name[32];
             zk_fmt_double(v, sizeof v, j->pallets[i].base);
-            return zk_fail_msg(msg, cap,
-                               "pallets[%d].base: %s m is below %g m (1 mm) with obstacles on: the pallet's base is "
-                               "an obstacle box", i, v, ZK_JOB_MIN_SIZE);
+            strcat(v, " m");
+            snprintf(name, sizeof name, "pallets[%d].base", i);
+            return zk_jrange(msg, cap, name, v, ">= %g m (1 mm) with obstacles on: the pallet's base is an obstacle box",
+                             ZK_JOB_MIN_SIZE) ? -1 : 0;
         }
     return 0;
 }
