@@ -5,7 +5,7 @@
 # here, so a new field is checked the day it is added:
 #  - request (JSON, SPEC 6.2): every identifier-like string literal of
 #    tools/common/json_io.c that the built decoder accepts as a top-level
-#    field (`{"NAME": null}` to zk optimize is not "unknown field 'NAME'");
+#    field (`{"NAME": null}` to zk optimize is not "request: unknown key 'NAME'");
 #  - response (JSON, 6.2): the keys of real zk optimize answers (a budget,
 #    an infeasible and an error answer) and every key that
 #    zk_json_response() sets (json_object_set_new(o, "NAME", ...));
@@ -77,7 +77,7 @@ lcm_fields() { # ROOT: "type.field" per line
 request_keys() {
     local k
     for k in $(literals "$1/tools/common/json_io.c"); do
-        printf '{"%s": null}' "$k" | "$ZK" optimize - 2>&1 >/dev/null | grep -qF "unknown field '$k'" || echo "$k"
+        printf '{"%s": null}' "$k" | "$ZK" optimize - 2>&1 >/dev/null | grep -qF "request: unknown key '$k'" || echo "$k"
     done
 }
 

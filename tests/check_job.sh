@@ -37,9 +37,9 @@ expect_error "an unknown key" 2 "walls[0]: unknown key 'opening'" "$ZK" job chec
 # issue 19: a brick that breaks every derived position is blamed on the brick
 # (main: "walls[0].start: ... y = -nan"); a value past its bound shows it
 printf '{"format": "zednik-job-1", "brick": [1e308, 0.3, 0.25], "walls": [{}], "pallets": [{}, {}]}' > "$tmp/brick.json"
-expect_error "a brick of 1e308 m is named" 2 "brick.json: brick[0]: 1e+308 m is beyond 2 m" "$ZK" job check "$tmp/brick.json"
+expect_error "a brick of 1e308 m is named" 2 "brick.json: brick[0]: 1e+308 m must be <= 2 m" "$ZK" job check "$tmp/brick.json"
 printf '{"format": "zednik-job-1", "walls": [{"start": [-2, 1e300]}], "pallets": [{}, {}]}' > "$tmp/far.json"
-expect_error "a wall 1e300 m away is named, in few digits" 2 "walls[0].start[1]: 1e+300 m is beyond 100 m" \
+expect_error "a wall 1e300 m away is named, in few digits" 2 "walls[0].start[1]: 1e+300 m must be within [-100, 100] m" \
     "$ZK" job check "$tmp/far.json"
 printf '{"format": "zednik-job-1", "walls": [{}], "pallets": [{}, {}], "request": {"clearance_margin": 1.0000001}}' > "$tmp/margin.json"
 expect_error "a margin just past 1 m shows it" 2 "request.clearance_margin: 1.0000001 m outside [0, 1]" \
@@ -50,11 +50,11 @@ expect_error "a margin just past 1 m shows it" 2 "request.clearance_margin: 1.00
 job() { printf '{"format": "zednik-job-1", "walls": [%s], "pallets": [%s]%s}' "$1" "$2" "${3:-}" > "$tmp/$4.json"; }
 job '{}' '{"base": 0}, {"centre_x": -0.7}' '' base0
 expect_error "pallet base 0 with obstacles on is named" 2 \
-    "base0.json: pallets[0].base: 0 m is below 0.001 m (1 mm) with obstacles on: the pallet's base is an obstacle box" \
+    "base0.json: pallets[0].base: 0 m must be >= 0.001 m (1 mm) with obstacles on: the pallet's base is an obstacle box" \
     "$ZK" job check "$tmp/base0.json"
 job '{}' '{"base": 0}, {"centre_x": -0.7}' ', "request": {"obstacles": false}' base0n
 "$ZK" wall --job "$tmp/base0n.json" --obstacles > /dev/null 2> "$tmp/base0n.err"
-[ $? -eq 2 ] && [ "$(head -1 "$tmp/base0n.err")" = "pallets[0].base: 0 m is below 0.001 m (1 mm) with obstacles on: the pallet's base is an obstacle box" ] &&
+[ $? -eq 2 ] && [ "$(head -1 "$tmp/base0n.err")" = "pallets[0].base: 0 m must be >= 0.001 m (1 mm) with obstacles on: the pallet's base is an obstacle box" ] &&
     ! grep -q "half_extents" "$tmp/base0n.err" && ok "zk wall --obstacles refuses base 0 of a job without obstacles, by key" ||
     no "base 0 with --obstacles: $(head -2 "$tmp/base0n.err")"
 job '{"pairs": 8, "rows": 8, "openings": [[2250, 3250, 0, 1500]]}' '{}, {"centre_x": -0.7}' '' mm
@@ -65,10 +65,10 @@ job '{}' '{}, {"centre_x": -0.7}' ', "nozzle": {"position": [2.2, 0, -0.5]}' noz
 expect_error "a nozzle below the floor is named" 2 "nozzle.position[2]: -0.5 must be > 0 (above the floor)" \
     "$ZK" job check "$tmp/nozzle.json"
 job '{}' '{}, {"centre_x": -0.7}' ', "brick": [0.25, 0.0003, 0.25]' brick0
-expect_error "a degenerate brick is named" 2 "brick[1]: 0.0003 m is below 0.001 m (1 mm): want metres" \
+expect_error "a degenerate brick is named" 2 "brick[1]: 0.0003 m must be >= 0.001 m (1 mm): want metres" \
     "$ZK" job check "$tmp/brick0.json"
 job '{"direction_deg": -90}' '{}, {"centre_x": -0.7}' '' face
-expect_error "a perpendicular wall without its face is named" 2 "face.json: walls[0].face: required" \
+expect_error "a perpendicular wall without its face is named" 2 "face.json: walls[0].face: missing (want \"left\" or \"right\"" \
     "$ZK" job check "$tmp/face.json"
 printf '{"format": "zednik-job-1",\n "walls": [{}]\n "pallets": [{}, {}]}\n' > "$tmp/syntax.json"
 expect_error "a job's syntax error has its line and column" 2 "syntax.json: JSON line 3 column 10: '}' expected near '\"pallets\"'" \

@@ -59,7 +59,7 @@ python3 -c "import sys; sys.exit(float('$got') != float('$loss'))" \
 
 bad() { expect_error "bad input: $1" "$3" "$2" "${@:4}"; } # name, fragment, exit, command...
 sed 's/"max_feval": 50/"max_fevals": 50/' "$tmp/req.json" > "$tmp/typo.json"
-bad "unknown field" "unknown field 'max_fevals'" 2 $ZK optimize "$tmp/typo.json"
+bad "unknown field" "request: unknown key 'max_fevals'" 2 $ZK optimize "$tmp/typo.json"
 grep -q '"status":"parse"' "$tmp/expect.out" && ok "an invalid request still gets a JSON answer" \
     || no "no JSON answer for an invalid request: $(cat "$tmp/expect.out")"
 printf '{"poses": [' > "$tmp/trunc.json"
@@ -259,7 +259,7 @@ for pre in a aa; do
     python3 - "$tmp/utf8.out" <<'PY' && ok "a message cut inside a character ($pre): status_message kept" || no "utf8 cut ($pre): $(head -c 200 "$tmp/utf8.out")"
 import json, sys
 r = json.load(open(sys.argv[1], encoding="utf-8"))
-assert r["status"] == "parse" and r["status_message"].startswith("unknown field"), r
+assert r["status"] == "parse" and r["status_message"].startswith("request: unknown key"), r
 PY
 done
 
@@ -379,11 +379,11 @@ for k in ("status", "solutions", "loss", "fevals", "intervals", "infeasible", "j
 assert a["criteria"][:5] == b["criteria"] and len(a["criteria"]) == 6 and a["clearance"] > 25
 PY
 # bad obstacles, each field wrong in turn: exit 2, one line naming it
-bad "an obstacle of 9 numbers" "obstacles[1]: 9 values, want 10" 2 $ZK optimize "$tmp/bad_short.json"
-bad "an obstacle with a string" "obstacles[1][4]: not a number" 2 $ZK optimize "$tmp/bad_string.json"
-bad "65 obstacles" "obstacles: 65 obstacles exceed the maximum 64" 2 $ZK optimize "$tmp/bad_many.json"
-bad "clearance_margin a string" "clearance_margin: not a number" 2 $ZK optimize "$tmp/bad_margin.json"
-bad "7 weights" "criteria_coefficients: 7 values, want 5 or 6" 2 $ZK optimize "$tmp/bad_weights7.json"
+bad "an obstacle of 9 numbers" "obstacles[1]: want an array of 10 numbers, got 9" 2 $ZK optimize "$tmp/bad_short.json"
+bad "an obstacle with a string" "obstacles[1][4]: want a number" 2 $ZK optimize "$tmp/bad_string.json"
+bad "65 obstacles" "obstacles: want an array of at most 64 obstacles, got 65" 2 $ZK optimize "$tmp/bad_many.json"
+bad "clearance_margin a string" "clearance_margin: want a number" 2 $ZK optimize "$tmp/bad_margin.json"
+bad "7 weights" "criteria_coefficients: want an array of 5 or 6 numbers, got 7" 2 $ZK optimize "$tmp/bad_weights7.json"
 # JSON has no NaN or infinity: a number beyond a double is the decoder's error
 sed 's/\[0.7, -1.6, 0.075, 0.5, 0.6, 0.075,/[0.7, -1.6, 1.8e308, 0.5, 0.6, 0.075,/' "$tmp/obst.json" > "$tmp/bad_huge.json"
 bad "an obstacle's centre of 1.8e308" "real number overflow near '1.8e308'" 2 $ZK optimize "$tmp/bad_huge.json"

@@ -647,9 +647,9 @@ static void test_setup_errors(void **st)
 {
     (void)st;
     static const struct { const char *text, *want; } cases[] = {
-        {"[]", "not a JSON object"},
+        {"[]", "JSON line 1 column 1: want an object"},
         {"{}", "reflectors_nominal_tool0: missing"},
-        {"{\"reflectors_nominal_tool0\": [[0,0,0],[1,0,0]]}", "want 3 rows"},
+        {"{\"reflectors_nominal_tool0\": [[0,0,0],[1,0,0]]}", "reflectors_nominal_tool0: want an array of 3 rows of 3 numbers, got 2"},
         {"{\"reflectors_nominal_tool0\": [[0,0,0],[0,0,0.001],[1,0,0]]}", "less than 10 mm"},
         {"{\"reflectors_nominal_tool0\": [[0,0,0],[0.1,0,0],[0,0.1,0]], \"filter_threshold_m\": -1}",
          "filter_threshold_m"},

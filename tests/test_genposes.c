@@ -293,7 +293,7 @@ static void test_cell_errors(void **st)
          "\"y\": [0], \"z\": [1]}]}", "sets[1].name: 'a' is used twice"},
         {"{" RF NR TR ", \"sets\": [{\"name\": \"a,b\", \"kind\": \"plane\", \"track\": 0}]}",
          "sets[0].name"},
-        {"{" RF NR TR ", \"link_radii\": {\"elbow\": 5}}", "link_radii.elbow: 5 is outside"},
+        {"{" RF NR TR ", \"link_radii\": {\"elbow\": 5}}", "link_radii.elbow: 5 must be within [0.01, 1]"},
         {"{" RF NR TR ", \"sets\": [{\"name\": \"a\", \"kind\": \"grid\", \"track\": 0, "
          "\"q1_deg\": [" V16 "], \"q2_deg\": [" V16 "], \"q3_deg\": [" V16 "], \"q4_deg\": [" V16 "]}]}",
          "sets[0]: more than 50000 candidate poses"},

@@ -12,7 +12,7 @@ the answer the dict of its JSON output, key for key. It behaves as
 every try with the same id (zkd answers a repeat from its cache).
 
 - A request the wire cannot carry raises ValueError naming the field
-  before anything is sent ("poses[2]: 6 values, want 7"), as zk optimize
+  before anything is sent ("poses[2]: want an array of 7 numbers, got 6"), as zk optimize
   names it; what the library checks (ranges, group sums, quaternions, the
   model) comes back from zkd as an answer with an error status and a
   status_message naming the field, like zk optimize's.
@@ -72,43 +72,44 @@ def _float(v, name):
 
 def _numbers(v, name, want):
     """A list of exactly `want` numbers (want a tuple: any of those counts)."""
-    if not isinstance(v, (list, tuple)):
-        raise ValueError("%s: not an array" % name)
     wants = want if isinstance(want, tuple) else (want,)
+    count = "an array of %s numbers" % " or ".join(map(str, wants))  # json_util.h's wording
+    if not isinstance(v, (list, tuple)):
+        raise ValueError("%s: want %s" % (name, count))
     if len(v) not in wants:
-        raise ValueError("%s: %d values, want %s" % (name, len(v), " or ".join(map(str, wants))))
+        raise ValueError("%s: want %s, got %d" % (name, count, len(v)))
     for i, e in enumerate(v):
         if not _is_number(e):
-            raise ValueError("%s[%d]: not a number" % (name, i))
+            raise ValueError("%s[%d]: want a number" % (name, i))
     return [_float(e, "%s[%d]" % (name, i)) for i, e in enumerate(v)]
 
 
 def _array(v, name, most, what):
     if not isinstance(v, (list, tuple)):
-        raise ValueError("%s: not an array" % name)
+        raise ValueError("%s: want an array of at most %d %s" % (name, most, what))
     if len(v) > most:
-        raise ValueError("%s: %d %s exceed the maximum %d" % (name, len(v), what, most))
+        raise ValueError("%s: want an array of at most %d %s, got %d" % (name, most, what, len(v)))
     return v
 
 
 def _int(v, name):
     # JSON integers only (zk optimize refuses 50.0 and true alike)
     if not isinstance(v, int) or isinstance(v, bool):
-        raise ValueError("%s: not an integer" % name)
+        raise ValueError("%s: want an integer" % name)
     if v < -1000000000 or v > 1000000000:
-        raise ValueError("%s: %d is out of range" % (name, v))
+        raise ValueError("%s: %d must be within [-1000000000, 1000000000]" % (name, v))
     return v
 
 
 def _real(v, name):
     if not _is_number(v):
-        raise ValueError("%s: not a number" % name)
+        raise ValueError("%s: want a number" % name)
     return _float(v, name)
 
 
 def _bool(v, name):
     if not isinstance(v, bool):
-        raise ValueError("%s: not true or false" % name)
+        raise ValueError("%s: want true or false" % name)
     return v
 
 
@@ -124,7 +125,7 @@ def request_message(request, request_id, reply_channel=""):
     with zk optimize's defaults; ValueError naming the field when the dict
     is not a request."""
     if not isinstance(request, dict):
-        raise ValueError("request: not a JSON object")
+        raise ValueError("want an object")
     m = zednik.optimize_request_t()
     m.request_id = request_id
     m.reply_channel = reply_channel or ""
@@ -151,7 +152,7 @@ def request_message(request, request_id, reply_channel=""):
                     # the start as joints: zkd puts the FK of start_extaxis
                     # and joint_state_seed in its place
                     if i > 0:
-                        raise ValueError("%s: null (only poses[0], the start, may be null)" % name)
+                        raise ValueError("%s: want an array of 7 numbers (only poses[0], the start, may be null)" % name)
                     m.start_from_joints = True
                     poses.append(_pose([0.0] * 7))
                     continue
@@ -166,7 +167,7 @@ def request_message(request, request_id, reply_channel=""):
             config = []
             for i, e in enumerate(_array(v, key, MAX_POSES, "entries")):
                 if not isinstance(e, str) or len(e.encode("utf-8")) != 1:
-                    raise ValueError('configuration[%d]: not "U", "D" or "-"' % i)
+                    raise ValueError('configuration[%d]: want "U", "D" or "-"' % i)
                 config.append(e)
         elif key == "start_extaxis":
             m.start_extaxis = _real(v, key)
@@ -188,7 +189,7 @@ def request_message(request, request_id, reply_channel=""):
                 m.has_bounds, m.extaxis_bounds = True, _numbers(v, key, 2)
         elif key == "cond_mode":
             if v not in ("rows", "wrist") or not isinstance(v, str):
-                raise ValueError('cond_mode: not "rows" or "wrist"')
+                raise ValueError('cond_mode: want "rows" or "wrist"')
             m.cond_mode = 0 if v == "rows" else 1
         elif key == "exact_intervals":
             m.exact_intervals = _bool(v, key)
@@ -199,16 +200,16 @@ def request_message(request, request_id, reply_channel=""):
             margin = _real(v, key)
         elif key == "time_model":
             if not isinstance(v, str) or v not in ("velocity", "accel"):
-                raise ValueError('time_model: not "velocity" or "accel"')
+                raise ValueError('time_model: want "velocity" or "accel"')
             m.time_model = 0 if v == "velocity" else 1
         elif key == "accel_factor":
             m.accel_factor = _real(v, key)
         else:
-            raise ValueError("unknown field '%s'" % key)
+            raise ValueError("request: unknown key '%s'" % key)
     if poses is None:
-        raise ValueError("poses: missing")
+        raise ValueError("poses: missing (want an array of at most %d poses)" % MAX_POSES)
     if groups is None:
-        raise ValueError("group_sizes: missing")
+        raise ValueError("group_sizes: missing (want an array of at most %d groups)" % MAX_GROUPS)
     if lin is None:
         lin = [True] * len(groups)  # zk optimize's default: every group straight
     # the wire has one lin_interpolation per group: a mismatch cannot travel
