@@ -287,7 +287,7 @@ static void test_cell_errors(void **st)
          "sets.a.kind: 'spiral'"},
         {"{" RF NR TR ", \"sets\": [{\"name\": \"a\", \"kind\": \"grid\", \"track\": 0, "
          "\"q1_deg\": [0], \"q2_deg\": [0], \"q3_deg\": [], \"q4_deg\": [0]}]}",
-         "sets.a.q3_deg: want an array of 1..32"},
+         "sets.a.q3_deg: want an array of 1 to 32 numbers, got 0"},
         {"{" RF NR TR ", \"sets\": [{\"name\": \"a\", \"kind\": \"plane\", \"track\": 0, "
          "\"y\": [0], \"z\": [1]}, {\"name\": \"a\", \"kind\": \"plane\", \"track\": 1, "
          "\"y\": [0], \"z\": [1]}]}", "sets[1].name: 'a' is used twice"},

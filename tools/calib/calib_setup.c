@@ -30,10 +30,6 @@ int zk_cal_setup_parse(const char *text, size_t len, zk_cal_setup_t *s, char *ms
     int rc = -1;
     if (zk_jknown(root, "setup", zk__known, msg, cap)) goto out;
     v = json_object_get(root, "reflectors_nominal_tool0");
-    if (!v) {
-        snprintf(msg, cap, "reflectors_nominal_tool0: missing (3 rows [x, y, z], metres)");
-        goto out;
-    }
     if (zk_jrows(v, "reflectors_nominal_tool0", &s->refl[0][0], ZK_CAL_NREFL, 3, msg, cap))
         goto out;
     for (int k = 0; k < ZK_CAL_NREFL; k++)

@@ -29,13 +29,7 @@ static int zk__values(json_t *o, const char *key, const char *set, double scale,
 {
     char name[96];
     snprintf(name, sizeof name, "sets.%s.%s", set, key);
-    json_t *v = json_object_get(o, key);
-    if (!json_is_array(v) || json_array_size(v) == 0 || json_array_size(v) > ZK_GEN_MAX_VALUES) {
-        snprintf(msg, cap, "%s: want an array of 1..%d numbers", name, ZK_GEN_MAX_VALUES);
-        return -1;
-    }
-    *n = (int)json_array_size(v);
-    if (zk_jnums(v, name, out, *n, msg, cap)) return -1;
+    if (zk_jnums_in(json_object_get(o, key), name, out, 1, ZK_GEN_MAX_VALUES, n, msg, cap)) return -1;
     for (int i = 0; i < *n; i++) out[i] *= scale;
     return 0;
 }
@@ -47,11 +41,7 @@ static int zk__set(json_t *o, int idx, zk_gen_set_t *s, char *msg, size_t cap)
                                         "y", "z", NULL};
     char where[64];
     snprintf(where, sizeof where, "sets[%d]", idx);
-    if (!json_is_object(o)) {
-        snprintf(msg, cap, "%s: not an object", where);
-        return -1;
-    }
-    if (zk_jknown(o, where, known, msg, cap)) return -1;
+    if (zk_jobject(o, where, known, msg, cap)) return -1;
     json_t *v = json_object_get(o, "name");
     if (!json_is_string(v) || json_string_length(v) == 0 ||
         json_string_length(v) >= ZK_CAL_NAME_MAX || strchr(json_string_value(v), ',')) {
