@@ -181,8 +181,11 @@ static int zk__openings(zk__jp_t *p, json_t *v, const char *path, const zk_job_t
         for (int i = 0; i < 4; i++) zk_fmt_double(v[i], sizeof v[i], o[i]);
         zk_fmt_double(b[0], sizeof b[0], len);
         zk_fmt_double(b[1], sizeof b[1], top);
-        if (!(o[0] < o[1])) return zk_fail_msg(p->msg, p->cap, "%s: u0 %s must be < u1 %s", name, v[0], v[1]);
-        if (!(o[2] < o[3])) return zk_fail_msg(p->msg, p->cap, "%s: z0 %s must be < z1 %s", name, v[2], v[3]);
+        char u0[40], z0[40];
+        snprintf(u0, sizeof u0, "u0 %s", v[0]);
+        snprintf(z0, sizeof z0, "z0 %s", v[2]);
+        if (!(o[0] < o[1])) return zk_jrange(p->msg, p->cap, name, u0, "< u1 %s", v[1]);
+        if (!(o[2] < o[3])) return zk_jrange(p->msg, p->cap, name, z0, "< z1 %s", v[3]);
         if (!(o[0] >= 0 && o[1] <= len && o[2] >= 0 && o[3] <= top))
             return zk_fail_msg(p->msg, p->cap,
                                "%s: [%s, %s, %s, %s] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
@@ -245,8 +248,11 @@ static int zk__wall(zk__jp_t *p, json_t *v, int i, const zk_job_t *j, zk_job_wal
         zk__int(p, v, "rows", path, 1, ZK_JOB_MAX_ROWS, &w->rows) ||
         zk__num(p, v, "even_row_shift", path, ZK__RANGE_M, &w->even_row_shift))
         return -1;
+    char name[96], val[32];
+    snprintf(name, sizeof name, "%sdirection_deg", path);
+    snprintf(val, sizeof val, "%g", w->direction_deg);
     if (!(w->direction_deg > -180 && w->direction_deg <= 180))
-        return zk_fail_msg(p->msg, p->cap, "%sdirection_deg: %g must be within (-180, 180]", path, w->direction_deg);
+        return zk_jrange(p->msg, p->cap, name, val, "within (-180, 180]");
     if (zk__openings(p, v, path, j, w)) return -1;
     /* derived: the direction; the face, the normal n pointing away from it
      * and the place orientation (tool0 x = n, z = -z_W): from the right
@@ -291,20 +297,21 @@ static int zk__pallet(zk__jp_t *p, json_t *v, int i, zk_job_pallet_t *q)
         zk__int(p, v, "layers", path, 1, ZK_JOB_MAX_STACK, &q->layers) ||
         zk__num(p, v, "base", path, ZK__RANGE_GE0 | ZK__RANGE_M, &q->base))
         return -1;
-    json_t *sd = json_object_get(v, "side");
+    char name[96], val[32];
+    json_t *sd = zk_jmember(v, path, "side", name, sizeof name);
     if (sd) {
         const char *t = json_is_string(sd) ? json_string_value(sd) : "";
         if (strcmp(t, "-y") && strcmp(t, "+y"))
-            return zk_fail_msg(p->msg, p->cap, "%sside: want \"-y\" or \"+y\" (of the track axis)", path);
+            return zk_jwant(p->msg, p->cap, name, "\"-y\" or \"+y\" (of the track axis)");
         q->side = t[0] == '+' ? 1 : -1;
     }
+    snprintf(name, sizeof name, "%snear_edge_y", path);
+    snprintf(val, sizeof val, "%g", q->near_edge_y);
     if (q->side < 0 && !(q->near_edge_y < 0))
-        return zk_fail_msg(p->msg, p->cap,
-                           "%snear_edge_y: %g must be < 0 (a pallet on the -y side; \"side\": \"+y\" stands it on "
-                           "the other)", path, q->near_edge_y);
+        return zk_jrange(p->msg, p->cap, name, val,
+                         "< 0 (a pallet on the -y side; \"side\": \"+y\" stands it on the other)");
     if (q->side > 0 && !(q->near_edge_y > 0))
-        return zk_fail_msg(p->msg, p->cap, "%snear_edge_y: %g must be > 0 (a pallet on the +y side)", path,
-                           q->near_edge_y);
+        return zk_jrange(p->msg, p->cap, name, val, "> 0 (a pallet on the +y side)");
     return 0;
 }
 
@@ -450,10 +457,11 @@ static int zk__read_walls_pallets(zk__jp_t *p, json_t *root, zk_job_t *j)
     for (int i = 0; i < j->n_pallets; i++) {
         if (zk__pallet(p, json_array_get(ps, (size_t)i), i, &j->pallets[i])) return -1;
         double edge = j->pallets[i].centre_x + 2 * j->brick[0];
+        char val[32];
+        snprintf(val, sizeof val, "%g", j->nozzle[0]);
         if (!(j->nozzle[0] > edge))
-            return zk_fail_msg(p->msg, p->cap,
-                               "nozzle.position[0]: %g must be larger than pallets[%d].centre_x + 2 L = %g", j->nozzle[0],
-                               i, edge);
+            return zk_jrange(p->msg, p->cap, "nozzle.position[0]", val,
+                             "larger than pallets[%d].centre_x + 2 L = %g", i, edge);
     }
     return 0;
 }
