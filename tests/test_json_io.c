@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "common/json_io.h"
+#include "common/json_util.h"
 #include "testutil.h"
 #include "jobs/job.h"
 
@@ -263,6 +264,50 @@ static void test_response_clearance(void **st)
     free(a);
 }
 
+/* The readers' one wording (json_util.h): each kind of fault once, its
+ * return value the kind, the status zk_json_read_request maps it to. */
+static void test_json_util_wordings(void **st)
+{
+    (void)st;
+    char msg[256];
+    double x[6];
+    int n = 0;
+    json_t *o = json_loads("{\"a\": [1, 2], \"b\": \"s\", \"c\": 7, \"d\": [1, 2, 3, 4, 5, 6, 7]}", 0, NULL);
+    assert_non_null(o);
+    assert_int_equal(zk_jnums(json_object_get(o, "z"), "k.z", x, 3, msg, sizeof msg), -ZK_JF_MISSING);
+    assert_string_equal(msg, "k.z: missing (want an array of 3 numbers)");
+    assert_int_equal(zk_jnumber(json_object_get(o, "b"), "k.b", x, msg, sizeof msg), -ZK_JF_TYPE);
+    assert_string_equal(msg, "k.b: want a number");
+    assert_int_equal(zk_jnums(json_object_get(o, "a"), "k.a", x, 3, msg, sizeof msg), -ZK_JF_SIZE);
+    assert_string_equal(msg, "k.a: want an array of 3 numbers, got 2");
+    assert_int_equal(zk_jnums_in(json_object_get(o, "d"), "k.d", x, 5, 6, &n, msg, sizeof msg), -ZK_JF_SIZE);
+    assert_string_equal(msg, "k.d: want an array of 5 or 6 numbers, got 7");
+    assert_int_equal(zk_jnums_in(json_object_get(o, "a"), "k.a", x, 1, 6, &n, msg, sizeof msg), 0);
+    assert_int_equal(n, 2);
+    int i = 0;
+    assert_int_equal(zk_jint(json_object_get(o, "c"), "k.c", 1, 5, &i, msg, sizeof msg), -ZK_JF_RANGE);
+    assert_string_equal(msg, "k.c: 7 must be within [1, 5]");
+    assert_int_equal(zk_jreal(json_object_get(o, "c"), "k.c", 0, 0.5, x, msg, sizeof msg), -ZK_JF_RANGE);
+    assert_string_equal(msg, "k.c: 7 must be within [0, 0.5]");
+    static const char *const known[] = {"a", "b", "c", NULL};
+    assert_int_equal(zk_jobject(o, "k", known, msg, sizeof msg), -ZK_JF_UNKNOWN);
+    assert_string_equal(msg, "k: unknown key 'd'");
+    json_decref(o);
+    assert_null(zk_jload("{\n \"a\": 1,\n}", 12, msg, sizeof msg));
+    assert_non_null(strstr(msg, "JSON line 3 column 1: "));
+    /* the status of each kind, through the request reader */
+    zk_request_t r;
+    assert_int_equal(decode("{\"poses\": [], \"group_sizes\": [1], \"max_feval\": 2000000000}", &r, msg, sizeof msg),
+                     ZK_ERANGE);
+    assert_int_equal(decode("{\"poses\": [], \"group_sizes\": [1], \"max_feval\": \"5\"}", &r, msg, sizeof msg),
+                     ZK_EPARSE);
+    assert_int_equal(decode("{\"poses\": [], \"group_sizes\": [1], \"extaxis_bounds\": [1]}", &r, msg, sizeof msg),
+                     ZK_ESIZE);
+    assert_string_equal(msg, "extaxis_bounds: want an array of 2 numbers, got 1");
+    assert_int_equal(decode("{\"poses\": [], \"group_sizes\": [1], \"cond_mode\": 1}", &r, msg, sizeof msg), ZK_EPARSE);
+    assert_string_equal(msg, "cond_mode: want \"rows\" or \"wrist\"");
+}
+
 int main(void)
 {
     zk_model_nominal(&M);
@@ -273,6 +318,7 @@ int main(void)
     zk_job_free(&job); /* the wall's first cycle */
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_json),
+        cmocka_unit_test(test_json_util_wordings),
         cmocka_unit_test(test_start_as_joints),
         cmocka_unit_test(test_obstacles),
         cmocka_unit_test(test_response_clearance),
