@@ -284,7 +284,7 @@ static void test_cell_errors(void **st)
         {"{" RF NR TR ", \"cage\": [{\"min\": [0,0,0], \"max\": [1,1,1], \"size\": 2}]}",
          "cage[0]: unknown key 'size'"},
         {"{" RF NR TR ", \"sets\": [{\"name\": \"a\", \"kind\": \"spiral\", \"track\": 0}]}",
-         "sets.a.kind: 'spiral'"},
+         "sets.a.kind: want grid, tool_down or plane, not 'spiral'"},
         {"{" RF NR TR ", \"sets\": [{\"name\": \"a\", \"kind\": \"grid\", \"track\": 0, "
          "\"q1_deg\": [0], \"q2_deg\": [0], \"q3_deg\": [], \"q4_deg\": [0]}]}",
          "sets.a.q3_deg: want an array of 1 to 32 numbers, got 0"},
@@ -300,7 +300,15 @@ static void test_cell_errors(void **st)
         {"{" RF NR TR ", \"link_radii\": {\"shoulder\": 0.2}}", "link_radii: unknown key 'shoulder'"},
         {"{" RF NR TR ", \"gripper_box_tool0\": {\"min\": [0,0,0], \"max\": [1,1,1], \"mins\": 1}}",
          "gripper_box_tool0: unknown key 'mins'"},
-        {"{" RF NR TR ", \"gripper_box_tool0\": [0, 1]}", "gripper_box_tool0: not an object"},
+        {"{" RF NR TR ", \"gripper_box_tool0\": [0, 1]}", "gripper_box_tool0: want an object"},
+        {"{" RF NR TR ", \"cage\": [3]}", "cage[0]: want an object"},
+        {"{" RF NR TR ", \"link_radii\": [0.2]}", "link_radii: want an object"},
+        {"{" RF NR TR ", \"sets\": [{\"name\": \"a\", \"kind\": \"tool_down\", \"track\": 0, "
+         "\"positions\": []}]}", "sets.a.positions: want an array of 1 to 128 rows [x, y, z], got 0"},
+        {"{" RF NR TR ", \"sets\": [{\"name\": \"a\", \"kind\": \"tool_down\", \"track\": 0}]}",
+         "sets.a.positions: missing (want an array of 1 to 128 rows [x, y, z])"},
+        {"{\"reflectors_nominal_tool0\": [[0,0,0],[0.1,0,0],[0,2.5,0]], " NR TR "}",
+         "reflectors_nominal_tool0[2][1]: 2.5 m must be within 2 m of the flange"},
     };
     zk_cell_t *c = malloc(sizeof *c);
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {

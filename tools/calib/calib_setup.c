@@ -35,8 +35,10 @@ int zk_cal_setup_parse(const char *text, size_t len, zk_cal_setup_t *s, char *ms
     for (int k = 0; k < ZK_CAL_NREFL; k++)
         for (int c = 0; c < 3; c++)
             if (fabs(s->refl[k][c]) > 2.0) {
-                snprintf(msg, cap, "reflectors_nominal_tool0[%d][%d]: %g m is beyond 2 m of "
-                         "the flange", k, c, s->refl[k][c]);
+                char path[48], val[32];
+                snprintf(path, sizeof path, "reflectors_nominal_tool0[%d][%d]", k, c);
+                snprintf(val, sizeof val, "%g m", s->refl[k][c]);
+                zk_jrange(msg, cap, path, val, "within 2 m of the flange");
                 goto out;
             }
     for (int a = 0; a < ZK_CAL_NREFL; a++)

@@ -65,11 +65,13 @@ static int zk__set(json_t *o, int idx, zk_gen_set_t *s, char *msg, size_t cap)
         s->kind = ZK_GEN_TOOL_DOWN;
         v = json_object_get(o, "positions");
         snprintf(key, sizeof key, "%s.positions", where);
-        if (!json_is_array(v) || json_array_size(v) == 0 ||
-            json_array_size(v) > ZK_GEN_MAX_POINTS) {
-            snprintf(msg, cap, "%s: want 1..%d rows [x, y, z]", key, ZK_GEN_MAX_POINTS);
-            return -1;
-        }
+        char count[32], want[64];
+        zk_jcount(count, sizeof count, 1, ZK_GEN_MAX_POINTS);
+        snprintf(want, sizeof want, "an array of %s rows [x, y, z]", count);
+        if (!v) return zk_jmissing(msg, cap, key, want);
+        if (!json_is_array(v)) return zk_jwant(msg, cap, key, "%s", want);
+        if (json_array_size(v) == 0 || json_array_size(v) > ZK_GEN_MAX_POINTS)
+            return zk_jsize(msg, cap, key, (long)json_array_size(v), "%s", want);
         s->npts = (int)json_array_size(v);
         if (zk_jrows(v, key, &s->pts[0][0], s->npts, 3, msg, cap)) return -1;
     } else if (strcmp(kind, "plane") == 0) {
@@ -83,8 +85,8 @@ static int zk__set(json_t *o, int idx, zk_gen_set_t *s, char *msg, size_t cap)
             zk__values(o, "z", s->name, 1, s->z, &s->nz, msg, cap))
             return -1;
     } else {
-        snprintf(msg, cap, "%s.kind: '%s', want grid, tool_down or plane", where, kind);
-        return -1;
+        snprintf(key, sizeof key, "%s.kind", where);
+        return zk_jwant(msg, cap, key, "grid, tool_down or plane, not '%s'", kind);
     }
     return 0;
 }
@@ -123,10 +125,7 @@ static int zk__cell_links(json_t *root, zk_cell_t *c, char *msg, size_t cap)
     json_t *v = json_object_get(root, "link_radii");
     char key[96];
     if (!v) return 0;
-    if (!json_is_object(v) || zk_jknown(v, "link_radii", zk__link_names, msg, cap)) {
-        if (!json_is_object(v)) snprintf(msg, cap, "link_radii: not an object");
-        return -1;
-    }
+    if (zk_jobject(v, "link_radii", zk__link_names, msg, cap)) return -1;
     for (int i = 0; i < ZK_CELL_NLINKS; i++) {
         json_t *e = json_object_get(v, zk__link_names[i]);
         snprintf(key, sizeof key, "link_radii.%s", zk__link_names[i]);
@@ -143,10 +142,7 @@ static int zk__cell_gripper(json_t *root, zk_cell_t *c, char *msg, size_t cap)
     if (v) {
         /* unknown keys are errors at every level (SPEC 6.7): "mins" was ignored */
         static const char *const gk[] = {"min", "max", NULL};
-        if (!json_is_object(v) || zk_jknown(v, "gripper_box_tool0", gk, msg, cap)) {
-            if (!json_is_object(v)) snprintf(msg, cap, "gripper_box_tool0: not an object");
-            return -1;
-        }
+        if (zk_jobject(v, "gripper_box_tool0", gk, msg, cap)) return -1;
         if (zk_jnums(json_object_get(v, "min"), "gripper_box_tool0.min", c->grip_lo, 3, msg, cap) ||
             zk_jnums(json_object_get(v, "max"), "gripper_box_tool0.max", c->grip_hi, 3, msg, cap))
             return -1;
@@ -165,11 +161,7 @@ static int zk__cell_box(json_t *b, size_t i, zk_cell_t *c, char *msg, size_t cap
     static const char *const bk[] = {"name", "min", "max", NULL};
     char key[96], k2[112];
     snprintf(key, sizeof key, "cage[%zu]", i);
-    if (!json_is_object(b)) {
-        snprintf(msg, cap, "%s: not an object", key);
-        return -1;
-    }
-    if (zk_jknown(b, key, bk, msg, cap)) return -1;
+    if (zk_jobject(b, key, bk, msg, cap)) return -1;
     double lo[3], hi[3];
     snprintf(k2, sizeof k2, "%s.min", key);
     if (zk_jnums(json_object_get(b, "min"), k2, lo, 3, msg, cap)) return -1;
