@@ -571,8 +571,8 @@ static int zk__plane(zk__gen_t *g, const zk_gen_set_t *s)
             }
             double q4 = q[4];
             for (int k = 0; k < 2; k++) {
-                q[4] = q4 + k * 3.141592653589793;
-                if (q[4] > 3.141592653589793) q[4] -= 2 * 3.141592653589793;
+                q[4] = q4 + k * M_PI;
+                if (q[4] > M_PI) q[4] -= 2 * M_PI;
                 zk_aim_wrist(g->c, g->m, q);
                 if (zk__emit(g, q, ZK_DROP_NONE)) return -1;
             }
