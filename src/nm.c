@@ -26,18 +26,45 @@ typedef struct zk__nm_t {
     int d;                     /* dimension of the box */
     int nf;                    /* free coordinates; the simplex has nf + 1 vertices */
     int free_[ZK_NM_MAX_DIM];  /* their indices */
-    double t0, slowest;
-    int stop;                  /* 0 or ZK_NM_BUDGET / ZK_NM_DEADLINE / ZK_NM_STOPPED */
+    zk_nm_books_t *b;          /* the run's books: cfg->books, else own */
+    zk_nm_books_t own;
+    int fevals0;               /* b->fevals at the call: res->fevals is the difference */
     double best_u[ZK_NM_MAX_DIM];
 } zk__nm_t;
 
-static double zk__now(const zk__nm_t *s)
+void zk_nm_books_init(zk_nm_books_t *b, int max_feval, double limit_s, double (*clock)(void *ctx),
+                      void *clock_ctx)
 {
-    if (s->cfg->clock) return s->cfg->clock(s->cfg->clock_ctx);
+    *b = (zk_nm_books_t){.max_feval = max_feval, .limit_s = limit_s, .clock = clock, .clock_ctx = clock_ctx};
+    b->t0 = zk_nm_books_now(b);
+}
+
+double zk_nm_books_now(const zk_nm_books_t *b)
+{
+    if (b->clock) return b->clock(b->clock_ctx);
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
+
+int zk_nm_books_open(zk_nm_books_t *b, double *t1)
+{
+    if (b->fevals >= b->max_feval) return b->stop = ZK_NM_BUDGET;
+    if (b->halted) return b->stop = ZK_NM_STOPPED;
+    *t1 = zk_nm_books_now(b);
+    if (b->limit_s > 0 && (*t1 - b->t0) + b->slowest > b->limit_s) return b->stop = ZK_NM_DEADLINE;
+    return 0;
+}
+
+void zk_nm_books_close(zk_nm_books_t *b, double t1)
+{
+    double dt = zk_nm_books_now(b) - t1;
+    if (dt > b->slowest) b->slowest = dt;
+    b->fevals++;
+}
+
+/* Evaluations of this call so far. */
+static int zk__used(const zk__nm_t *s) { return s->b->fevals - s->fevals0; }
 
 void zk_nm_defaults(zk_nm_config_t *cfg, int dim, int max_feval)
 {
@@ -63,6 +90,7 @@ static int zk__eval(zk__nm_t *s, double *u, double *fout)
 {
     const zk_nm_config_t *c = s->cfg;
     zk_nm_work_t *w = s->w;
+    zk_nm_books_t *b = s->b;
     int d = s->d;
     for (int i = 0; i < d; i++) u[i] = u[i] < 0 ? 0 : (u[i] > 1 ? 1 : u[i]);
     for (int k = 0; k < w->cache_n; k++)
@@ -70,22 +98,17 @@ static int zk__eval(zk__nm_t *s, double *u, double *fout)
             *fout = w->cache_f[k];
             return 0;
         }
-    if (s->res->fevals >= c->max_feval) { s->stop = ZK_NM_BUDGET; return 1; }
-    if (c->stop && c->stop(c->stop_ctx)) { s->stop = ZK_NM_STOPPED; return 1; }
-    double t1 = zk__now(s);
-    if (c->time_limit_s > 0 && (t1 - s->t0) + s->slowest > c->time_limit_s) {
-        s->stop = ZK_NM_DEADLINE;
-        return 1;
-    }
+    /* the hook is asked only while there is budget (as before the books) */
+    if (c->stop && b->fevals < b->max_feval && c->stop(c->stop_ctx)) b->halted = 1;
+    double t1;
+    if (zk_nm_books_open(b, &t1)) return 1;
     double x[ZK_NM_MAX_DIM];
     /* lo + u (hi - lo) can round past hi at u = 1: keep x in the box */
     for (int i = 0; i < d; i++) x[i] = fmin(c->lo[i] + u[i] * (c->hi[i] - c->lo[i]), c->hi[i]);
     double f = s->fn(s->ctx, x);
-    double dt = zk__now(s) - t1;
-    if (dt > s->slowest) s->slowest = dt;
+    zk_nm_books_close(b, t1);
     if (isnan(f)) f = INFINITY;
-    int first = s->res->fevals == 0 && !s->cfg->have_f0;
-    s->res->fevals++;
+    int first = zk__used(s) == 1 && !s->cfg->have_f0;
     memcpy(w->cache_u[w->cache_next], u, (size_t)d * sizeof *u);
     w->cache_f[w->cache_next] = f;
     w->cache_next = (w->cache_next + 1) % ZK_NM_CACHE;
@@ -97,7 +120,7 @@ static int zk__eval(zk__nm_t *s, double *u, double *fout)
         memcpy(s->res->x, x, (size_t)d * sizeof *x);
         memcpy(s->best_u, u, (size_t)d * sizeof *u);
     }
-    if (c->trace) c->trace(c->trace_ctx, s->res->fevals, x, f);
+    if (c->trace) c->trace(c->trace_ctx, zk__used(s), x, f);
     *fout = f;
     return 0;
 }
@@ -322,58 +345,68 @@ static int zk__run(zk__nm_t *s)
     }
 }
 
-zk_status zk_nm_minimize(const zk_nm_config_t *cfg, zk_nm_fn f, void *ctx,
-                         zk_nm_work_t *w, zk_nm_result_t *res)
+/* A configuration zk_nm_minimize can run (1), else 0. */
+static int zk__config_ok(const zk_nm_config_t *cfg)
 {
-    if (!cfg || !f || !w || !res) return ZK_EINVAL;
     int d = cfg->dim;
     if (d < 1 || d > ZK_NM_MAX_DIM || cfg->max_feval < 1 || cfg->n_seeds < 0 ||
         cfg->n_seeds > ZK_NM_MAX_SEEDS || !(cfg->xtol >= 0) || !(cfg->ftol >= 0) ||
         isnan(cfg->time_limit_s) || isnan(cfg->step) || (cfg->have_f0 && (!cfg->x0 || isnan(cfg->f0))))
-        return ZK_ERANGE;
+        return 0;
     for (int i = 0; i < d; i++)
         if (!isfinite(cfg->lo[i]) || !isfinite(cfg->hi[i]) || !(cfg->lo[i] <= cfg->hi[i]) ||
             (cfg->x0 && !isfinite(cfg->x0[i])))
-            return ZK_ERANGE;
-    memset(res, 0, sizeof *res);
-    res->f = INFINITY;
-    w->cache_n = w->cache_next = 0;
-    zk__nm_t s;
-    memset(&s, 0, sizeof s);
-    s.cfg = cfg; s.fn = f; s.ctx = ctx; s.w = w; s.res = res; s.d = d;
-    zk__free_all(&s);
-    s.t0 = zk__now(&s);
-    int got;
-    if (cfg->x0) {
-        for (int i = 0; i < d; i++) {
-            double span = cfg->hi[i] - cfg->lo[i];
-            w->seed_u[0][i] = span > 0 ? (cfg->x0[i] - cfg->lo[i]) / span : 0.0;
-        }
-        if (cfg->have_f0) {
-            /* known value: prime the cache and the best point instead */
-            for (int i = 0; i < d; i++)
-                w->seed_u[0][i] = w->seed_u[0][i] < 0 ? 0 : (w->seed_u[0][i] > 1 ? 1 : w->seed_u[0][i]);
-            w->seed_f[0] = cfg->f0;
-            memcpy(w->cache_u[0], w->seed_u[0], (size_t)d * sizeof(double));
-            w->cache_f[0] = cfg->f0;
-            w->cache_n = w->cache_next = 1;
-            res->f = cfg->f0;
-            memcpy(s.best_u, w->seed_u[0], (size_t)d * sizeof(double));
-            for (int i = 0; i < d; i++)
-                res->x[i] = fmin(cfg->lo[i] + s.best_u[i] * (cfg->hi[i] - cfg->lo[i]), cfg->hi[i]);
-            got = 1;
-        } else {
-            got = zk__eval(&s, w->seed_u[0], &w->seed_f[0]) ? 0 : 1;
-        }
-    } else {
-        int ns = cfg->n_seeds ? cfg->n_seeds : zk_nm_default_seeds(d, cfg->max_feval);
-        got = zk__seeds(&s, ns);
+            return 0;
+    return 1;
+}
+
+/* x0 with its known value f0: the first seed, the cache and the best
+ * point primed instead of an evaluation. */
+static void zk__prime_f0(zk__nm_t *s)
+{
+    const zk_nm_config_t *cfg = s->cfg;
+    zk_nm_work_t *w = s->w;
+    int d = s->d;
+    for (int i = 0; i < d; i++)
+        w->seed_u[0][i] = w->seed_u[0][i] < 0 ? 0 : (w->seed_u[0][i] > 1 ? 1 : w->seed_u[0][i]);
+    w->seed_f[0] = cfg->f0;
+    memcpy(w->cache_u[0], w->seed_u[0], (size_t)d * sizeof(double));
+    w->cache_f[0] = cfg->f0;
+    w->cache_n = w->cache_next = 1;
+    s->res->f = cfg->f0;
+    memcpy(s->best_u, w->seed_u[0], (size_t)d * sizeof(double));
+    for (int i = 0; i < d; i++)
+        s->res->x[i] = fmin(cfg->lo[i] + s->best_u[i] * (cfg->hi[i] - cfg->lo[i]), cfg->hi[i]);
+}
+
+/* The starting points: x0 (evaluated, or primed with f0), else the seeds.
+ * Returns how many there are in w->seed_u / seed_f. */
+static int zk__start_points(zk__nm_t *s)
+{
+    const zk_nm_config_t *cfg = s->cfg;
+    zk_nm_work_t *w = s->w;
+    int d = s->d;
+    if (!cfg->x0) return zk__seeds(s, cfg->n_seeds ? cfg->n_seeds : zk_nm_default_seeds(d, cfg->max_feval));
+    for (int i = 0; i < d; i++) {
+        double span = cfg->hi[i] - cfg->lo[i];
+        w->seed_u[0][i] = span > 0 ? (cfg->x0[i] - cfg->lo[i]) / span : 0.0;
     }
-    res->seeds = got;
-    if (got == 0) {
-        res->status = s.stop ? s.stop : ZK_NM_BUDGET;
-        return ZK_OK;
+    if (cfg->have_f0) {
+        zk__prime_f0(s);
+        return 1;
     }
+    return zk__eval(s, w->seed_u[0], &w->seed_f[0]) ? 0 : 1;
+}
+
+/* Nelder-Mead from the best of the got start points: runs, face fixing
+ * and the one restart until converged twice, stuck or stopped. 1 when a
+ * simplex converged. */
+static int zk__search(zk__nm_t *s, int got)
+{
+    const zk_nm_config_t *cfg = s->cfg;
+    zk_nm_work_t *w = s->w;
+    zk_nm_result_t *res = s->res;
+    int d = s->d;
     /* start from the best seed (the first on ties) */
     int b = 0;
     for (int j = 1; j < got; j++)
@@ -381,34 +414,60 @@ zk_status zk_nm_minimize(const zk_nm_config_t *cfg, zk_nm_fn f, void *ctx,
     double h = cfg->x0 ? (cfg->step > 0 ? cfg->step : 0.1) : 0.5 * pow((double)got, -1.0 / d);
     double u0[ZK_NM_MAX_DIM];
     memcpy(u0, w->seed_u[b], (size_t)d * sizeof *u0);
-    int converged = 0, restarted = 0, idle = 0, mark = res->fevals;
-    if (!zk__simplex(&s, u0, w->seed_f[b], h)) {
-        for (;;) {
-            int r = zk__run(&s);
-            /* two rebuild-and-run rounds with no new evaluation: nothing
-             * more to learn (everything asked was cached) */
-            idle = res->fevals == mark ? idle + 1 : 0;
-            mark = res->fevals;
-            if (idle >= 2) break;
-            if (r == 0) break;
-            int left = cfg->max_feval - res->fevals;
-            double hs = h;
-            if (r == 1) {
-                converged = 1;
-                if (restarted || left < d + 2) break;
-                restarted = 1;
-                res->restarts = 1;
-                zk__free_all(&s);
-            } else {
-                /* flattened: fix the faces it lies on, rebuild at its size */
-                hs = fmin(h, fmax(2.0 * zk__spread(&s), 10.0 * cfg->xtol));
-                zk__fix_faces(&s);
-                if (left < s.nf + 1) break;
-            }
-            memcpy(u0, s.best_u, (size_t)d * sizeof *u0);
-            if (zk__simplex(&s, u0, res->f, hs)) break;
+    int converged = 0, restarted = 0, idle = 0, mark = zk__used(s);
+    if (zk__simplex(s, u0, w->seed_f[b], h)) return 0;
+    for (;;) {
+        int r = zk__run(s);
+        /* two rebuild-and-run rounds with no new evaluation: nothing
+         * more to learn (everything asked was cached) */
+        idle = zk__used(s) == mark ? idle + 1 : 0;
+        mark = zk__used(s);
+        if (idle >= 2) break;
+        if (r == 0) break;
+        int left = s->b->max_feval - s->b->fevals;
+        double hs = h;
+        if (r == 1) {
+            converged = 1;
+            if (restarted || left < d + 2) break;
+            restarted = 1;
+            res->restarts = 1;
+            zk__free_all(s);
+        } else {
+            /* flattened: fix the faces it lies on, rebuild at its size */
+            hs = fmin(h, fmax(2.0 * zk__spread(s), 10.0 * cfg->xtol));
+            zk__fix_faces(s);
+            if (left < s->nf + 1) break;
         }
+        memcpy(u0, s->best_u, (size_t)d * sizeof *u0);
+        if (zk__simplex(s, u0, res->f, hs)) break;
     }
-    res->status = converged ? ZK_NM_CONVERGED : (s.stop ? s.stop : ZK_NM_BUDGET);
+    return converged;
+}
+
+zk_status zk_nm_minimize(const zk_nm_config_t *cfg, zk_nm_fn f, void *ctx,
+                         zk_nm_work_t *w, zk_nm_result_t *res)
+{
+    if (!cfg || !f || !w || !res) return ZK_EINVAL;
+    if (!zk__config_ok(cfg)) return ZK_ERANGE;
+    memset(res, 0, sizeof *res);
+    res->f = INFINITY;
+    w->cache_n = w->cache_next = 0;
+    zk__nm_t s;
+    memset(&s, 0, sizeof s);
+    s.cfg = cfg; s.fn = f; s.ctx = ctx; s.w = w; s.res = res; s.d = cfg->dim;
+    zk__free_all(&s);
+    if (cfg->books) {
+        s.b = cfg->books;
+    } else {
+        s.b = &s.own;
+        zk_nm_books_init(s.b, cfg->max_feval, cfg->time_limit_s, cfg->clock, cfg->clock_ctx);
+    }
+    s.b->stop = 0;
+    s.fevals0 = s.b->fevals;
+    int got = zk__start_points(&s);
+    res->seeds = got;
+    int converged = got > 0 && zk__search(&s, got);
+    res->fevals = zk__used(&s);
+    res->status = converged ? ZK_NM_CONVERGED : (s.b->stop ? s.b->stop : ZK_NM_BUDGET);
     return ZK_OK;
 }

@@ -18,18 +18,9 @@
 #include "zk_math.h"
 
 #include <string.h>
-#include <time.h>
 
 /* The size optimize.h documents. */
 _Static_assert(sizeof(zk_workspace_t) <= 224 * 1024, "zk_workspace_t beyond 224 KiB: update optimize.h");
-
-static double zk__mono(const zk_optimize_hooks_t *h)
-{
-    if (h && h->clock) return h->clock(h->clock_ctx);
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static void zk__fail(zk_response_t *resp, zk_status st)
 {
@@ -134,44 +125,42 @@ void zk_response_at(zk_workspace_t *ws, const double *t, zk_response_t *resp)
     zk__response_clearance(ws, resp);
 }
 
-/* One optimization's bookkeeping across the seeding and Nelder-Mead. */
+/* One optimization. The books (evaluations, the slowest one, the
+ * deadline, the clock, the caller's halt) are Nelder-Mead's type, opened
+ * here and counted into by the seeding and by zk_nm_minimize alike; the
+ * best point is this file's (Nelder-Mead starts from it). */
 typedef struct zk__opt_t {
     zk_workspace_t *ws;
     const zk_optimize_hooks_t *hooks;
     int G;
-    int fevals, max_feval;
-    double t0, limit, slowest;
-    int stopped;           /* 1 when the budget or the deadline ended the run */
-    int deadline;
-    int halted;            /* 1 when the progress hook asked to stop */
+    zk_nm_books_t books;
     double best_f;
     double best_t[ZK_MAX_GROUPS];
 } zk__opt_t;
 
-static void zk__progress(zk__opt_t *o, int feval, const double *t, double f)
+/* The progress hook after evaluation feval; a non-zero answer halts the
+ * run before the next evaluation. */
+static void zk__progress(zk__opt_t *o, const double *t, double f)
 {
     const zk_optimize_hooks_t *h = o->hooks;
-    if (h && h->progress && h->progress(h->progress_ctx, feval, t, f)) o->halted = 1;
+    if (h && h->progress && h->progress(h->progress_ctx, o->books.fevals, t, f)) o->books.halted = 1;
 }
 
 /* Evaluates t if budget, time and the progress hook allow (0), else 1. */
 static int zk__eval(zk__opt_t *o, const double *t, double *f)
 {
-    if (o->halted || o->fevals >= o->max_feval) { o->stopped = 1; return 1; }
-    double t1 = zk__mono(o->hooks);
-    if ((t1 - o->t0) + o->slowest > o->limit) { o->stopped = o->deadline = 1; return 1; }
+    double t1;
+    if (zk_nm_books_open(&o->books, &t1)) return 1;
     double crit[ZK_NCRIT];
     *f = zk_loss_at(o->ws, t, crit, NULL);
-    double dt = zk__mono(o->hooks) - t1;
-    if (dt > o->slowest) o->slowest = dt;
-    o->fevals++;
+    zk_nm_books_close(&o->books, t1);
     /* the first evaluation is the best so far even at +inf, so the answer
      * is always an evaluated point inside the box */
-    if (o->fevals == 1 || *f < o->best_f) {
+    if (o->books.fevals == 1 || *f < o->best_f) {
         o->best_f = *f;
         memcpy(o->best_t, t, (size_t)o->G * sizeof *t);
     }
-    zk__progress(o, o->fevals, t, *f);
+    zk__progress(o, t, *f);
     return 0;
 }
 
@@ -225,26 +214,19 @@ static void zk__best_combination(const zk_workspace_t *ws, int K, int G, int sta
     memcpy(best, c, (size_t)G * sizeof *c);
 }
 
-typedef struct zk__nmctx_t {
-    zk__opt_t *o;
-} zk__nmctx_t;
-
 static double zk__nm_fn(void *ctx, const double *t)
 {
-    zk__opt_t *o = ((zk__nmctx_t *)ctx)->o;
+    zk__opt_t *o = ctx;
     double crit[ZK_NCRIT];
     return zk_loss_at(o->ws, t, crit, NULL);
 }
 
+/* Nelder-Mead's trace: the books already count its evaluation. */
 static void zk__nm_trace(void *ctx, int k, const double *t, double f)
 {
-    zk__opt_t *o = ((zk__nmctx_t *)ctx)->o;
-    zk__progress(o, o->fevals + k, t, f);
+    (void)k;
+    zk__progress(ctx, t, f);
 }
-
-static int zk__nm_stop(void *ctx) { return ((zk__nmctx_t *)ctx)->o->halted; }
-
-static double zk__nm_clock(void *ctx) { return zk__mono(((zk__nmctx_t *)ctx)->o->hooks); }
 
 /* Points named in an infeasible answer's message; the rest are counted. */
 #define ZK__NAME_MAX 3
@@ -375,146 +357,185 @@ static void zk__name_infeasible(zk__sb_t *sb, const zk_workspace_t *ws)
     }
 }
 
+/* Why no loss was finite: "no finite loss in N evaluations; at the best t:
+ * cond_t, cond_r = +inf (a singular configuration)", the criteria named
+ * from the table. Validation keeps weights and speeds finite, so an
+ * infinite weighted criterion is why. */
+static void zk__name_infinite(zk__sb_t *sb, const zk_request_t *req, const zk_response_t *resp)
+{
+    zk__sb_str(sb, "no finite loss in ");
+    zk__sb_int(sb, resp->fevals);
+    zk__sb_str(sb, " evaluations; at the best t:");
+    int named = 0, why[ZK_CRIT_INF_NONE + 1] = {0};
+    for (int j = 0; j < ZK_NCRIT; j++)
+        if (req->weights[j] != 0 && !isfinite(resp->criteria[j])) {
+            zk__sb_str(sb, named ? ", " : " ");
+            zk__sb_str(sb, zk_crit_table[j].name);
+            named++;
+            why[zk_crit_table[j].inf] = 1;
+        }
+    int singular = why[ZK_CRIT_INF_SINGULAR], limit = why[ZK_CRIT_INF_LIMIT];
+    if (!named) zk__sb_str(sb, " the weighted criteria overflow");
+    else zk__sb_str(sb, singular && limit ? " = +inf (a singular configuration, a joint on its limit)"
+                        : singular     ? " = +inf (a singular configuration)"
+                                       : " = +inf (a joint on its limit)");
+}
+
 zk_status zk_optimize(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws,
                       zk_response_t *resp)
 {
     return zk_optimize_with(m, req, ws, NULL, resp);
 }
 
+/* The point at fraction u_g of each group's interval. */
+static void zk__at_fractions(const zk_workspace_t *ws, int G, const double *u, double *t)
+{
+    for (int g = 0; g < G; g++) t[g] = ws->box[g].lo + u[g] * (ws->box[g].hi - ws->box[g].lo);
+}
+
+/* 1. The diagonal: K points, every group at the same fraction, each
+ * group's parts kept. Returns how many were evaluated, *best_k the best. */
+static int zk__diagonal(zk__opt_t *o, int K, int *best_k)
+{
+    zk_workspace_t *ws = o->ws;
+    int G = o->G, done = 0;
+    double best_diag = INFINITY;
+    *best_k = 0;
+    for (int k = 0; k < K; k++) {
+        double u[ZK_MAX_GROUPS], t[ZK_MAX_GROUPS], f;
+        for (int g = 0; g < G; g++) u[g] = ((double)k + 0.5) / (double)K;
+        zk__at_fractions(ws, G, u, t);
+        if (zk__eval(o, t, &f)) break;
+        memcpy(ws->seed_parts[k], ws->parts, (size_t)G * sizeof ws->parts[0]);
+        if (f < best_diag) { best_diag = f; *best_k = k; }
+        done++;
+    }
+    return done;
+}
+
+/* 2. The best recombination of the groups' parts, evaluated when it is
+ * off the diagonal. */
+static void zk__recombine(zk__opt_t *o, int K, int best_k)
+{
+    int G = o->G, c[ZK_MAX_GROUPS], diag = 1;
+    zk__best_combination(o->ws, K, G, best_k, c);
+    double u[ZK_MAX_GROUPS], t[ZK_MAX_GROUPS], f;
+    for (int g = 0; g < G; g++) {
+        u[g] = ((double)c[g] + 0.5) / (double)K;
+        if (c[g] != c[0]) diag = 0;
+    }
+    zk__at_fractions(o->ws, G, u, t);
+    if (!diag) zk__eval(o, t, &f);
+}
+
+/* 3. Nelder-Mead from the best point (already paid for), a simplex of
+ * half the seed spacing, counting into the run's books. 1 when it
+ * converged. */
+static int zk__polish(zk__opt_t *o, int K)
+{
+    zk_workspace_t *ws = o->ws;
+    int G = o->G;
+    zk_nm_config_t cfg;
+    zk_nm_defaults(&cfg, G, o->books.max_feval - o->books.fevals);
+    for (int g = 0; g < G; g++) {
+        cfg.lo[g] = ws->box[g].lo;
+        cfg.hi[g] = ws->box[g].hi;
+    }
+    cfg.books = &o->books;
+    cfg.step = 0.5 / (double)K;
+    cfg.trace = zk__nm_trace;
+    cfg.trace_ctx = o;
+    double x0[ZK_MAX_GROUPS];
+    memcpy(x0, o->best_t, sizeof x0);
+    cfg.x0 = x0;
+    cfg.have_f0 = 1; /* already evaluated: no second payment */
+    cfg.f0 = o->best_f;
+    zk_nm_result_t nr;
+    if (zk_nm_minimize(&cfg, zk__nm_fn, o, &ws->nm, &nr) != ZK_OK) return 0;
+    if (nr.f < o->best_f) {
+        o->best_f = nr.f;
+        memcpy(o->best_t, nr.x, (size_t)G * sizeof nr.x[0]);
+    }
+    return nr.status == ZK_NM_CONVERGED;
+}
+
+/* An infeasible best point: the points without IK, then the clearance
+ * failures. */
+static void zk__name_infeasible_answer(zk__sb_t *sb, const zk_workspace_t *ws, const zk_response_t *resp)
+{
+    /* without obstacles every infeasible point lacks IK */
+    int n_ik = 0;
+    for (int k = 1; k < ws->plan.n; k++) n_ik += !ws->feasible[k] && !zk__clearance_failed(ws, k);
+    if (n_ik > 0) {
+        zk__sb_int(sb, n_ik);
+        zk__sb_str(sb, n_ik == 1 ? " path point" : " path points");
+        zk__sb_str(sb, " without an admissible IK solution at the best t found");
+        zk__name_infeasible(sb, ws);
+    }
+    if (resp->infeasible > n_ik) {
+        zk__sb_str(sb, n_ik ? "; " : "");
+        zk__name_clearance(sb, ws, resp->infeasible - n_ik);
+        if (!n_ik) zk__sb_str(sb, " at the best t found");
+    }
+}
+
+/* The answer at the best point: its path, status and message. */
+static void zk__answer(zk__opt_t *o, const zk_request_t *req, int nm_converged, zk__sb_t *sb, zk_response_t *resp)
+{
+    const zk_nm_books_t *b = &o->books;
+    /* the path at the best t (re-solved; not counted) */
+    zk_response_at(o->ws, o->best_t, resp);
+    resp->fevals = b->fevals;
+    if (resp->infeasible > 0) {
+        zk__fail(resp, ZK_EINFEASIBLE);
+        zk__name_infeasible_answer(sb, o->ws, resp);
+    } else if (!isfinite(resp->loss)) {
+        zk__fail(resp, ZK_ENOFINITE);
+        zk__name_infinite(sb, req, resp);
+    } else if (b->halted) {
+        resp->status = ZK_RESULT_BUDGET;
+        zk__sb_str(sb, o->hooks->stop_message ? o->hooks->stop_message
+                                              : "stopped by the caller; best point returned");
+    } else if (nm_converged) {
+        resp->status = ZK_RESULT_CONVERGED;
+        resp->converged = 1;
+        zk__sb_str(sb, "converged");
+    } else {
+        resp->status = ZK_RESULT_BUDGET;
+        zk__sb_str(sb, b->stop == ZK_NM_DEADLINE ? "time limit reached; best point returned"
+                                                 : "max_feval used up; best point returned");
+    }
+}
+
 zk_status zk_optimize_with(const zk_model_t *m, zk_request_t *req, zk_workspace_t *ws,
                            const zk_optimize_hooks_t *hooks, zk_response_t *resp)
 {
     if (!resp) return ZK_EINVAL;
-    double t0 = zk__mono(hooks);
+    zk__opt_t o = {.ws = ws, .hooks = hooks, .best_f = INFINITY};
+    /* the books open before validation: elapsed_s and the deadline count it */
+    zk_nm_books_init(&o.books, 0, 0, hooks ? hooks->clock : NULL, hooks ? hooks->clock_ctx : NULL);
     zk_status st = zk_optimize_prepare(m, req, ws, resp);
     if (st) {
-        resp->elapsed_s = zk__mono(hooks) - t0;
+        resp->elapsed_s = zk_nm_books_now(&o.books) - o.books.t0;
         return st;
     }
-    int G = req->n_groups;
-    zk__opt_t o = {ws, hooks, G, 0, req->max_feval, t0, req->time_limit_s, 0, 0, 0, 0, INFINITY, {0}};
-    /* 1. the diagonal */
-    int K = req->max_feval < ZK_OPT_DIAG ? req->max_feval : ZK_OPT_DIAG;
-    int done = 0, best_k = 0;
-    double best_diag = INFINITY;
-    for (int k = 0; k < K; k++) {
-        double u = ((double)k + 0.5) / (double)K, t[ZK_MAX_GROUPS], f;
-        for (int g = 0; g < G; g++) t[g] = ws->box[g].lo + u * (ws->box[g].hi - ws->box[g].lo);
-        if (zk__eval(&o, t, &f)) break;
-        memcpy(ws->seed_parts[k], ws->parts, (size_t)G * sizeof ws->parts[0]);
-        if (f < best_diag) { best_diag = f; best_k = k; }
-        done++;
-    }
-    /* 2. the best recombination of the groups' parts */
-    if (done == K && G > 1) {
-        int c[ZK_MAX_GROUPS], diag = 1;
-        zk__best_combination(ws, K, G, best_k, c);
-        double t[ZK_MAX_GROUPS], f;
-        for (int g = 0; g < G; g++) {
-            double u = ((double)c[g] + 0.5) / (double)K;
-            t[g] = ws->box[g].lo + u * (ws->box[g].hi - ws->box[g].lo);
-            if (c[g] != c[0]) diag = 0;
-        }
-        if (!diag) zk__eval(&o, t, &f);
-    }
-    /* 3. Nelder-Mead from the best point */
+    o.G = req->n_groups;
+    o.books.max_feval = req->max_feval; /* validated: >= 1, time_limit_s > 0 */
+    o.books.limit_s = req->time_limit_s;
+    int K = req->max_feval < ZK_OPT_DIAG ? req->max_feval : ZK_OPT_DIAG, best_k;
+    int done = zk__diagonal(&o, K, &best_k);
+    if (done == K && o.G > 1) zk__recombine(&o, K, best_k);
     int nm_converged = 0;
-    if (!o.stopped && o.fevals > 0 && o.max_feval - o.fevals >= 2) {
-        zk_nm_config_t cfg;
-        zk_nm_defaults(&cfg, G, o.max_feval - o.fevals);
-        for (int g = 0; g < G; g++) {
-            cfg.lo[g] = ws->box[g].lo;
-            cfg.hi[g] = ws->box[g].hi;
-        }
-        cfg.time_limit_s = req->time_limit_s - (zk__mono(hooks) - t0) - o.slowest;
-        if (cfg.time_limit_s <= 0) cfg.time_limit_s = 1e-12;
-        cfg.step = 0.5 / (double)K;
-        zk__nmctx_t ctx = {&o};
-        cfg.trace = zk__nm_trace;
-        cfg.trace_ctx = &ctx;
-        cfg.stop = zk__nm_stop;
-        cfg.stop_ctx = &ctx;
-        cfg.clock = zk__nm_clock;
-        cfg.clock_ctx = &ctx;
-        double x0[ZK_MAX_GROUPS];
-        memcpy(x0, o.best_t, sizeof x0);
-        cfg.x0 = x0;
-        cfg.have_f0 = 1; /* already evaluated: no second payment */
-        cfg.f0 = o.best_f;
-        zk_nm_result_t nr;
-        if (zk_nm_minimize(&cfg, zk__nm_fn, &ctx, &ws->nm, &nr) == ZK_OK) {
-            o.fevals += nr.fevals;
-            if (nr.f < o.best_f) {
-                o.best_f = nr.f;
-                memcpy(o.best_t, nr.x, (size_t)G * sizeof nr.x[0]);
-            }
-            nm_converged = nr.status == ZK_NM_CONVERGED;
-            if (nr.status == ZK_NM_DEADLINE) o.deadline = 1;
-            if (nr.status == ZK_NM_STOPPED) nm_converged = 0;
-        }
-    }
+    if (!o.books.stop && o.books.fevals > 0 && o.books.max_feval - o.books.fevals >= 2)
+        nm_converged = zk__polish(&o, K);
     zk__sb_t sb;
     zk__sb_init(&sb, resp->message, sizeof resp->message);
-    if (o.fevals == 0) {
+    if (o.books.fevals == 0) {
         zk__fail(resp, ZK_ERANGE);
         zk__sb_str(&sb, "time_limit_s: no evaluation fitted in the time limit");
-        resp->elapsed_s = zk__mono(hooks) - t0;
-        return ZK_ERANGE;
-    }
-    /* the answer: the path at the best t (re-solved; not counted) */
-    zk_response_at(ws, o.best_t, resp);
-    resp->fevals = o.fevals;
-    if (resp->infeasible > 0) {
-        zk__fail(resp, ZK_EINFEASIBLE);
-        /* without obstacles every infeasible point lacks IK */
-        int n_ik = 0;
-        for (int k = 1; k < ws->plan.n; k++) n_ik += !ws->feasible[k] && !zk__clearance_failed(ws, k);
-        if (n_ik > 0) {
-            zk__sb_int(&sb, n_ik);
-            zk__sb_str(&sb, n_ik == 1 ? " path point" : " path points");
-            zk__sb_str(&sb, " without an admissible IK solution at the best t found");
-            zk__name_infeasible(&sb, ws);
-        }
-        if (resp->infeasible > n_ik) {
-            zk__sb_str(&sb, n_ik ? "; " : "");
-            zk__name_clearance(&sb, ws, resp->infeasible - n_ik);
-            if (!n_ik) zk__sb_str(&sb, " at the best t found");
-        }
-    } else if (!isfinite(resp->loss)) {
-        /* validation keeps weights and speeds finite, so an infinite
-         * criterion is why: a singular point or a joint on its limit */
-        static const char crit[ZK_NCRIT][10] = {"time", "cond_t", "cond_r", "limits", "track",
-                                                "clearance"};
-        zk__fail(resp, ZK_ENOFINITE);
-        zk__sb_str(&sb, "no finite loss in ");
-        zk__sb_int(&sb, o.fevals);
-        zk__sb_str(&sb, " evaluations; at the best t:");
-        int named = 0, singular = 0, limit = 0;
-        for (int j = 0; j < ZK_NCRIT; j++)
-            if (req->weights[j] != 0 && !isfinite(resp->criteria[j])) {
-                zk__sb_str(&sb, named ? ", " : " ");
-                zk__sb_str(&sb, crit[j]);
-                named++;
-                if (j == ZK_CRIT_COND_T || j == ZK_CRIT_COND_R) singular = 1;
-                else if (j != ZK_CRIT_CLEARANCE) limit = 1;
-            }
-        if (!named) zk__sb_str(&sb, " the weighted criteria overflow");
-        else zk__sb_str(&sb, singular && limit ? " = +inf (a singular configuration, a joint on its limit)"
-                             : singular     ? " = +inf (a singular configuration)"
-                                            : " = +inf (a joint on its limit)");
-    } else if (o.halted) {
-        resp->status = ZK_RESULT_BUDGET;
-        zk__sb_str(&sb, hooks->stop_message ? hooks->stop_message
-                                            : "stopped by the caller; best point returned");
-    } else if (nm_converged) {
-        resp->status = ZK_RESULT_CONVERGED;
-        resp->converged = 1;
-        zk__sb_str(&sb, "converged");
     } else {
-        resp->status = ZK_RESULT_BUDGET;
-        zk__sb_str(&sb, o.deadline ? "time limit reached; best point returned"
-                                   : "max_feval used up; best point returned");
+        zk__answer(&o, req, nm_converged, &sb, resp);
     }
-    resp->elapsed_s = zk__mono(hooks) - t0;
+    resp->elapsed_s = zk_nm_books_now(&o.books) - o.books.t0;
     return resp->status < 0 ? (zk_status)resp->status : ZK_OK;
 }

@@ -123,7 +123,8 @@ static zk_status zk__check_bounds(zk__sb_t *sb, zk_setting_fault_t *f, const zk_
 }
 
 /* criteria_coefficients: each in [0, ZK_MAX_WEIGHT], not all zero (the
- * sixth counts with obstacles only, SPEC 10.3). */
+ * criteria table's obstacles-only ones, clearance, count with obstacles
+ * only, SPEC 10.3). */
 static zk_status zk__check_weights(zk__sb_t *sb, zk_setting_fault_t *f, const zk_request_t *r)
 {
     zk_status st;
@@ -142,14 +143,21 @@ static zk_status zk__check_weights(zk__sb_t *sb, zk_setting_fault_t *f, const zk
             zk__range(sb, 0, ZK_MAX_WEIGHT);
             return st;
         }
-        if (j != ZK_CRIT_CLEARANCE || r->n_obstacles > 0) wsum += w;
+        if (!zk_crit_table[j].obstacles_only || r->n_obstacles > 0) wsum += w;
     }
     if (!(wsum > 0)) {
         st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_WEIGHTS, -1);
         zk__sb_str(sb, "all zero");
-        /* a sixth weight given alone: say why it is not enough */
-        if (r->n_obstacles == 0 && r->weights[ZK_CRIT_CLEARANCE] > 0)
-            zk__sb_str(sb, " (the sixth counts only with obstacles)");
+        /* an obstacles-only weight given alone: say why it is not enough */
+        static const char *const nth[] = {"first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth"};
+        _Static_assert(ZK_NCRIT <= (int)(sizeof nth / sizeof nth[0]), "an ordinal per criterion");
+        for (int j = 0; j < ZK_NCRIT && r->n_obstacles == 0; j++)
+            if (zk_crit_table[j].obstacles_only && r->weights[j] > 0) {
+                zk__sb_str(sb, " (the ");
+                zk__sb_str(sb, nth[j]);
+                zk__sb_str(sb, " counts only with obstacles)");
+                break;
+            }
         return st;
     }
     return ZK_OK;

@@ -6,6 +6,7 @@
 #ifndef ZEDNIK_LOSS_H
 #define ZEDNIK_LOSS_H
 
+#include "zednik/criteria.h"
 #include "zednik/jacobian.h"
 #include "zednik/path.h"
 
@@ -13,12 +14,7 @@
 extern "C" {
 #endif
 
-#define ZK_CRIT_TIME 0
-#define ZK_CRIT_COND_T 1
-#define ZK_CRIT_COND_R 2
-#define ZK_CRIT_LIMITS 3
-#define ZK_CRIT_TRACK 4
-#define ZK_CRIT_CLEARANCE 5 /* 0.1 m / least clearance; 0 without obstacles */
+/* ZK_CRIT_* and the criteria's names: zednik/criteria.h */
 #define ZK_INFEASIBLE_LOSS 1e9
 
 /* One group's share of the criteria: the time of the segments ending at

@@ -6,6 +6,8 @@
 #ifndef ZEDNIK_MAXIMA_H
 #define ZEDNIK_MAXIMA_H
 
+#include "zednik/criteria.h" /* ZK_NCRIT, ZK_NCRIT_BASE: the criteria and their table */
+
 #define ZK_NJ 7              /* joints: track (0) + arm S L U R B T (1..6) */
 #define ZK_NARM 6            /* arm joints 1..6 */
 #define ZK_IK_MAX_BRANCHES 8 /* shoulder x elbow x wrist */
@@ -26,8 +28,6 @@
  * 1e16); other criteria may still be +inf (a singular configuration). */
 #define ZK_MAX_WEIGHT 1e6    /* criteria_coefficients within [0, 1e6] */
 #define ZK_MIN_SPEED 1e-6    /* max_joint_speeds >= 1e-6 m/s or rad/s */
-#define ZK_NCRIT 6           /* criteria of SPEC 3 and clearance (SPEC 10.3) */
-#define ZK_NCRIT_BASE 5      /* without obstacles: the five of SPEC 3 */
 #define ZK_NM_CACHE 64       /* optimizer: remembered evaluations */
 #define ZK_MSG_MAX 320       /* validation / parse message buffer, bytes */
 

@@ -26,6 +26,44 @@ extern "C" {
 
 typedef double (*zk_nm_fn)(void *ctx, const double *x);
 
+#define ZK_NM_CONVERGED 0 /* a simplex converged */
+#define ZK_NM_BUDGET 1    /* max_feval used up (or less than a simplex left) */
+#define ZK_NM_DEADLINE 2  /* time limit */
+#define ZK_NM_STOPPED 3   /* the stop hook (or zk_nm_books_t.halted) ended the run */
+
+/* The books of a run, kept here and nowhere else: the evaluations paid
+ * for, the slowest one, the deadline and its clock, the caller's halt and
+ * why the run was refused an evaluation. zk_nm_minimize keeps its own
+ * from the config, or counts into a caller's (zk_nm_config_t.books: the
+ * optimizer's, whose seeding evaluations come first), so one run has one
+ * count, one clock and one deadline. */
+typedef struct zk_nm_books_t {
+    int fevals;                  /* evaluations paid for (a cached point costs none) */
+    int max_feval;               /* the cap on fevals */
+    double t0;                   /* the clock at the start */
+    double limit_s;              /* deadline t0 + limit_s (<= 0: none) */
+    double slowest;              /* the slowest evaluation so far, s */
+    int halted;                  /* 1: the caller asked to stop (seen before the next evaluation) */
+    int stop;                    /* 0, or why an evaluation was refused: ZK_NM_BUDGET / _DEADLINE / _STOPPED */
+    double (*clock)(void *ctx);  /* seconds; NULL: CLOCK_MONOTONIC */
+    void *clock_ctx;
+} zk_nm_books_t;
+
+/* Opens the books at the clock's now. */
+void zk_nm_books_init(zk_nm_books_t *b, int max_feval, double limit_s, double (*clock)(void *ctx),
+                      void *clock_ctx);
+
+/* The books' clock, s. */
+double zk_nm_books_now(const zk_nm_books_t *b);
+
+/* Before an evaluation: 0 with *t1 (its start) when the budget, the halt
+ * flag and the deadline (elapsed plus the slowest evaluation so far) allow
+ * one more; else b->stop says which did not (returned). */
+int zk_nm_books_open(zk_nm_books_t *b, double *t1);
+
+/* After it: counts it and its time. */
+void zk_nm_books_close(zk_nm_books_t *b, double t1);
+
 typedef struct zk_nm_config_t {
     int dim;                     /* 1 .. ZK_NM_MAX_DIM */
     double lo[ZK_NM_MAX_DIM];    /* the box; lo == hi fixes a coordinate */
@@ -49,17 +87,16 @@ typedef struct zk_nm_config_t {
      * (status ZK_NM_STOPPED, the best point so far returned). */
     int (*stop)(void *ctx);
     void *stop_ctx;
+    /* Optional: the caller's books, counted into (see zk_nm_books_t);
+     * then they, not max_feval, time_limit_s and clock, hold the budget,
+     * the deadline and the clock. */
+    zk_nm_books_t *books;
 } zk_nm_config_t;
-
-#define ZK_NM_CONVERGED 0 /* a simplex converged */
-#define ZK_NM_BUDGET 1    /* max_feval used up (or less than a simplex left) */
-#define ZK_NM_DEADLINE 2  /* time limit */
-#define ZK_NM_STOPPED 3   /* the stop hook asked to end the run */
 
 typedef struct zk_nm_result_t {
     double x[ZK_NM_MAX_DIM];
     double f;
-    int fevals;
+    int fevals;                  /* of this call (the books hold the run's) */
     int status;                  /* ZK_NM_* */
     int restarts;
     int seeds;                   /* seed points evaluated */

@@ -5,6 +5,7 @@
 #define ZK_VERSION "0.1.0"
 
 #include "zednik/maxima.h"
+#include "zednik/criteria.h"
 #include "zednik/status.h"
 #include "zednik/geometry.h"
 #include "zednik/model.h"
