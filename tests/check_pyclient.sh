@@ -30,6 +30,16 @@ where=$("$PY" -c 'import zednik_client, zednik; print(zednik_client.__file__, ze
 [ "$where" = "$(realpath tools/python/zednik_client.py) $(realpath "$B/lcmgen/python/zednik/__init__.py")" ] &&
     ok "the client and the types come from the tree and the build" || no "imported from: $where"
 
+# the criteria counts are the schema's (NCRIT, NCRIT_BASE and its arrays),
+# NCRIT_BASE the library's: the criteria of an answer without obstacles
+nb=$("$ZK" optimize tests/data/brick_cycle.json 2>/dev/null | python3 -c 'import json, sys; print(len(json.load(sys.stdin)["criteria"]))')
+"$PY" - "$nb" <<'PY' && ok "the client's criteria counts are the schema's and the library's ($nb)" || no "criteria counts"
+import sys, zednik, zednik_client as c
+r, a = zednik.optimize_request_t(), zednik.optimize_response_t()
+assert (c.NCRIT, c.NCRIT_BASE) == (r.NCRIT, r.NCRIT_BASE), (c.NCRIT, c.NCRIT_BASE)
+assert c.NCRIT == len(r.criteria_coefficients) == len(a.criteria) and c.NCRIT_BASE == int(sys.argv[1])
+PY
+
 # --- in-process (memq://, no network): ids, retries, timeout split
 tool memq
 

@@ -19,7 +19,7 @@
 #define ZK_JOB_MAX_WALLS 16
 #define ZK_JOB_MAX_OPENINGS 32  /* per wall */
 #define ZK_JOB_MAX_PALLETS 12   /* pick + extras + foam + lay <= ZK_MAX_GROUPS */
-#define ZK_JOB_MAX_WEIGHTS 6    /* criteria_coefficients: 5 or 6 entries */
+#define ZK_JOB_MAX_WEIGHTS ZK_NCRIT /* criteria_coefficients: ZK_NCRIT_BASE .. ZK_NCRIT entries */
 /* A wall the cell reaches is a few metres long and high; these bound the
  * plan (at most 16 x 100 x 100 cycles) and every loop over it. */
 #define ZK_JOB_MAX_ROWS 100

@@ -333,3 +333,11 @@ zk_status zk_lcm_to_response(const zednik_optimize_response_t *in, zk_response_t
     if (in->clearance_link && in->clearance_link[0] && out->clearance_link < 0) return ZK_EPARSE;
     return ZK_OK;
 }
+
+/* The wire's criteria arrays and counts are the criteria table's
+ * (zednik/criteria.h); the Python client reads them from the schema. */
+_Static_assert(ZEDNIK_OPTIMIZE_REQUEST_T_NCRIT == ZK_NCRIT && ZEDNIK_OPTIMIZE_REQUEST_T_NCRIT_BASE == ZK_NCRIT_BASE,
+               "lcmtypes' NCRIT, NCRIT_BASE are criteria.h's");
+_Static_assert(sizeof(((zednik_optimize_request_t *)0)->criteria_coefficients) == ZK_NCRIT * sizeof(double) &&
+                   sizeof(((zednik_optimize_response_t *)0)->criteria) == ZK_NCRIT * sizeof(double),
+               "lcmtypes' criteria arrays have ZK_NCRIT entries");

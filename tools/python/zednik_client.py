@@ -41,7 +41,12 @@ MAX_POSES = 256      # zednik/maxima.h
 MAX_GROUPS = 16
 MAX_OBSTACLES = 64
 MAX_CHANNEL = 63     # LCM's longest channel name
-NCRIT = 6            # criteria with clearance (SPEC 10.3); five without obstacles
+# The criteria counts from the wire's schema (lcmtypes' NCRIT, NCRIT_BASE,
+# which the C build asserts equal zednik/criteria.h's ZK_NCRIT and
+# ZK_NCRIT_BASE): the weights given are NCRIT_BASE .. NCRIT, and an answer
+# without obstacles carries the first NCRIT_BASE criteria.
+NCRIT = zednik.optimize_request_t.NCRIT
+NCRIT_BASE = zednik.optimize_request_t.NCRIT_BASE
 LINKS = ("base", "lower_arm", "elbow", "forearm")   # SPEC 10.1, for clearance_at
 
 
@@ -174,7 +179,7 @@ def request_message(request, request_id, reply_channel=""):
             if v is not None:
                 m.has_seed, m.joint_state_seed = True, _numbers(v, key, 6)
         elif key == "criteria_coefficients":
-            weights = _numbers(v, key, (NCRIT - 1, NCRIT))
+            weights = _numbers(v, key, tuple(range(NCRIT_BASE, NCRIT + 1)))
         elif key == "max_joint_speeds":
             m.has_speeds, m.max_joint_speeds = True, _numbers(v, key, 7)
         elif key == "max_feval":
@@ -238,7 +243,7 @@ def response_dict(msg):
         "status_message": msg.status_message,
         "solutions": [] if error_without_path else [_num(t) for t in msg.solutions[:msg.n_groups]],
         "loss": _num(msg.loss),
-        "criteria": [_num(c) for c in msg.criteria[:NCRIT if msg.has_clearance else NCRIT - 1]],
+        "criteria": [_num(c) for c in msg.criteria[:NCRIT if msg.has_clearance else NCRIT_BASE]],
         "fevals": msg.fevals,
         "elapsed_s": _num(msg.elapsed_s),
         "intervals": [[_num(lo), _num(hi)] for lo, hi in

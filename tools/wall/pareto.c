@@ -12,6 +12,20 @@
 
 const int zk_pareto_sense[ZK_PARETO_OBJ] = {+1, +1, +1, -1, -1};
 
+/* The criterion each objective comes from, whose name it carries (the
+ * total time, the worst cond_t and cond_r, the least limit distance of
+ * criteria 4 and 5 as "limits", the least clearance). */
+static const int zk__obj_crit[ZK_PARETO_OBJ] = {
+    [ZK_PARETO_OBJ_TIME] = ZK_CRIT_TIME, [ZK_PARETO_OBJ_COND_T] = ZK_CRIT_COND_T,
+    [ZK_PARETO_OBJ_COND_R] = ZK_CRIT_COND_R, [ZK_PARETO_OBJ_LIMITS] = ZK_CRIT_LIMITS,
+    [ZK_PARETO_OBJ_CLEARANCE] = ZK_CRIT_CLEARANCE};
+
+static const char *zk__obj_name(int j) { return zk_crit_table[zk__obj_crit[j]].name; }
+
+/* The grid dimension that weights each criterion. */
+static const int zk__dim_of[ZK_NCRIT] = {[ZK_CRIT_TIME] = 0, [ZK_CRIT_COND_T] = 1, [ZK_CRIT_COND_R] = 1,
+                                         [ZK_CRIT_LIMITS] = 2, [ZK_CRIT_TRACK] = 2, [ZK_CRIT_CLEARANCE] = 3};
+
 static const char *const zk__dim_name[ZK_PARETO_DIMS] = {"time", "conditioning", "limit distance",
                                                           "clearance"};
 
@@ -144,12 +158,9 @@ int zk_pareto_grid_points(const zk_pareto_grid_t *g, int obstacles, double (*w)[
     return n;
 }
 
-void zk_pareto_coefficients(const double w[ZK_PARETO_DIMS], double coef[6])
+void zk_pareto_coefficients(const double w[ZK_PARETO_DIMS], double coef[ZK_NCRIT])
 {
-    coef[0] = w[0];
-    coef[1] = coef[2] = w[1];
-    coef[3] = coef[4] = w[2];
-    coef[5] = w[3];
+    for (int j = 0; j < ZK_NCRIT; j++) coef[j] = w[zk__dim_of[j]];
 }
 
 /* a dominates b: no worse anywhere, better somewhere. */
@@ -240,7 +251,7 @@ int zk_pareto_study(const zk_pareto_grid_t *g, int obstacles, int cycles, int ma
     int tty = isatty(fileno(stderr));
     double t0 = zk_clock_now();
     for (int i = 0; i < n; i++) {
-        double coef[6];
+        double coef[ZK_NCRIT];
         memcpy(pt[i].w, w[i], sizeof pt[i].w);
         zk_pareto_coefficients(w[i], coef);
         pt[i].infeasible = run(ctx, coef, pt[i].obj);
@@ -266,14 +277,17 @@ int zk_pareto_study(const zk_pareto_grid_t *g, int obstacles, int cycles, int ma
         while (j > 0 && pt[order[j - 1]].obj[0] > pt[i].obj[0]) { order[j] = order[j - 1]; j--; }
         order[j] = i;
     }
-    fprintf(out, "%7s %7s %7s %7s  %9s %7s %7s %7s %9s\n", "w_time", "w_cond", "w_limit", "w_clear", "time_o",
-            "cond_t", "cond_r", "limits", "clearance");
+    char time_o[32];
+    snprintf(time_o, sizeof time_o, "%s_o", zk__obj_name(ZK_PARETO_OBJ_TIME));
+    fprintf(out, "%7s %7s %7s %7s  %9s %7s %7s %7s %9s\n", "w_time", "w_cond", "w_limit", "w_clear", time_o,
+            zk__obj_name(1), zk__obj_name(2), zk__obj_name(3), zk__obj_name(4));
     int def = -1;
     for (int i = 0; i < n; i++)
         if (zk__is_default(pt[i].w)) def = i;
     for (int k = 0; k < nk; k++) zk__pt_line(out, &pt[order[k]], obstacles, order[k] == def ? "* default" : "");
-    fprintf(out, "(%d of %d weight vectors non-dominated: time, cond_t, cond_r minimized, limits%s maximized)\n",
-            kept, n, obstacles ? " and clearance" : "");
+    fprintf(out, "(%d of %d weight vectors non-dominated: %s, %s, %s minimized, %s%s%s maximized)\n", kept, n,
+            zk__obj_name(0), zk__obj_name(1), zk__obj_name(2), zk__obj_name(3), obstacles ? " and " : "",
+            obstacles ? zk__obj_name(4) : "");
     int n_inf = 0;
     for (int i = 0; i < n; i++) n_inf += pt[i].infeasible > 0;
     if (n_inf) fprintf(out, "(%d weight vectors left out: a cycle without a feasible path)\n", n_inf);
@@ -282,8 +296,9 @@ int zk_pareto_study(const zk_pareto_grid_t *g, int obstacles, int cycles, int ma
         zk__pt_line(out, &pt[def], obstacles, pt[def].infeasible ? "default (infeasible)" : "default (dominated)");
     }
     if (csv) {
-        fprintf(csv, "w_time,w_cond,w_limits,w_clearance,time,cond_t,cond_r,limits,clearance,nondominated,"
-                     "default,infeasible\n");
+        fprintf(csv, "w_time,w_cond,w_limits,w_clearance");
+        for (int j = 0; j < ZK_PARETO_OBJ; j++) fprintf(csv, ",%s", zk__obj_name(j));
+        fprintf(csv, ",nondominated,default,infeasible\n");
         for (int i = 0; i < n; i++)
             fprintf(csv, "%g,%g,%g,%g,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d\n", pt[i].w[0], pt[i].w[1], pt[i].w[2],
                     pt[i].w[3], pt[i].obj[0], pt[i].obj[1], pt[i].obj[2], pt[i].obj[3], pt[i].obj[4], keep[i],

@@ -6,6 +6,8 @@
 #ifndef ZK_TOOLS_WALL_PARETO_H
 #define ZK_TOOLS_WALL_PARETO_H
 
+#include "zednik/criteria.h"
+
 #include <stddef.h>
 #include <stdio.h>
 
@@ -45,9 +47,10 @@ int zk_pareto_grid_parse(const char *s, zk_pareto_grid_t *g, char *err, size_t e
 int zk_pareto_grid_points(const zk_pareto_grid_t *g, int obstacles, double (*w)[ZK_PARETO_DIMS],
                           int max, char *err, size_t errlen);
 
-/* The six criteria coefficients of a grid point: (time, cond, cond,
- * limits, limits, clearance). */
-void zk_pareto_coefficients(const double w[ZK_PARETO_DIMS], double coef[6]);
+/* The ZK_NCRIT criteria coefficients of a grid point, each criterion
+ * weighted by its dimension: (time, cond, cond, limits, limits,
+ * clearance). */
+void zk_pareto_coefficients(const double w[ZK_PARETO_DIMS], double coef[ZK_NCRIT]);
 
 /* Which of n points (obj: n rows of m objectives, sense[j] +1 minimize or
  * -1 maximize) no other point dominates: keep[i] = 1 for those. A point
@@ -63,7 +66,7 @@ void zk_pareto_progress(FILE *err, int tty, int done, int total, double elapsed_
 /* One study at the criteria coefficients coef: fills obj (the five
  * objectives; obj[4] NaN without obstacles) and returns the count of
  * cycles without a feasible path (such a run is left out of the set). */
-typedef int (*zk_pareto_run_fn)(void *ctx, const double coef[6], double obj[ZK_PARETO_OBJ]);
+typedef int (*zk_pareto_run_fn)(void *ctx, const double coef[ZK_NCRIT], double obj[ZK_PARETO_OBJ]);
 
 /* Runs every point of the grid through run, then prints on out the
  * non-dominated set with the weights of each point (sorted by time, the

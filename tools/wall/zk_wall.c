@@ -159,6 +159,115 @@ static double zk__exec(zk_cli_t *c, const zk__study_t *s, int k, const zk_reques
     return t;
 }
 
+/* --write-requests: the optimized chain's request of cycle k as
+ * DIR/cycle_NN.json. */
+static void zk__write_request(zk_cli_t *c, const zk__study_t *s, int k)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/cycle_%02d.json", s->write_dir, k);
+    char *json = zk_json_request(&s->req);
+    if (!json) zk_cli_die(c, "%s: cannot encode the request", path);
+    FILE *f = zk_open_or_die(c->name, path);
+    fprintf(f, "%s\n", json);
+    zk_close_or_die(c->name, f, path);
+    free(json);
+}
+
+/* Fresh ids for every run (zkd answers a repeated id from its cache,
+ * which would be wrong for a sweep's next weight): microseconds * 1024
+ * plus the pid, then one id per cycle. */
+static int64_t zk__first_id(void)
+{
+    struct timespec now;
+    clock_gettime(CLOCK_REALTIME, &now);
+    return ((int64_t)now.tv_sec * 1000000 + now.tv_nsec / 1000) * 1024 + (getpid() & 1023);
+}
+
+/* The paths of an earlier run released: the study starts empty. */
+static void zk__reset_paths(zk__study_t *s)
+{
+    for (int k = 0; k < s->n; k++) {
+        free(s->path_opt[k]);
+        free(s->path_base[k]);
+        s->path_opt[k] = s->path_base[k] = NULL;
+    }
+    s->n = 0;
+}
+
+/* The optimized chain's cycle k (from prev, the previous path's end, NULL
+ * for cycle 1), in-process or through zkd (cl non-NULL, id its request
+ * id); *prev becomes its path's end. */
+static void zk__optimized_cycle(zk_cli_t *c, zk__study_t *s, int k, zk__cycle_t *cy, zk_lcm_client_t *cl,
+                                int64_t id, double prev[ZK_NJ])
+{
+    zk__request(c, s, k, k == 1 ? NULL : prev, &s->req);
+    if (s->write_dir) zk__write_request(c, s, k);
+    double t1 = zk_clock_now();
+    zk_status st;
+    if (cl) {
+        if (zk_lcm_client_call(cl, &s->req, id, 30.0, 2, &s->resp) != 0)
+            zk_cli_die(c, "cycle %d: no answer from zkd at %s", k, s->lcm_url);
+        st = s->resp.status < 0 ? (zk_status)s->resp.status : ZK_OK;
+    } else {
+        st = zk_optimize(&c->model, &s->req, &s->ws, &s->resp);
+    }
+    cy->opt_s = zk_clock_now() - t1;
+    if (st && st != ZK_EINFEASIBLE) zk_cli_die(c, "cycle %d: %s", k, s->resp.message);
+    cy->n_groups = s->resp.n_groups;
+    memcpy(cy->t_opt, s->resp.solutions, sizeof cy->t_opt);
+    memcpy(cy->box, s->resp.intervals, sizeof cy->box);
+    memcpy(cy->crit_opt, s->resp.criteria, sizeof cy->crit_opt);
+    cy->loss_opt = s->resp.loss;
+    cy->infeasible_opt = s->resp.infeasible;
+    cy->travel_opt = zk__travel(&s->resp);
+    cy->fevals = s->resp.fevals;
+    cy->status = s->resp.status;
+    cy->n_path_opt = s->resp.n_path;
+    cy->clr_opt = s->resp.has_clearance ? s->resp.clearance : NAN;
+    cy->clr_link = s->resp.has_clearance ? s->resp.clearance_link : -1;
+    cy->clr_obstacle = s->resp.has_clearance ? s->resp.clearance_obstacle : -1;
+    s->path_opt[k - 1] = zk__keep_path(c, &s->resp);
+    cy->exec_opt = zk__exec(c, s, k, &s->req, (const double(*)[ZK_NJ])s->path_opt[k - 1], cy->n_path_opt);
+    memcpy(prev, s->path_opt[k - 1][cy->n_path_opt - 1], ZK_NJ * sizeof *prev);
+}
+
+/* The baseline chain's cycle k, the same loss; after a cycle without a
+ * feasible baseline path (*broken) the next one starts from its request's
+ * own start (the previous depart pose at that track value, its IK nearest
+ * q = 0), never from the broken path's end. *prev becomes its path's end;
+ * *broken whether it has none usable. */
+static void zk__baseline_cycle(zk_cli_t *c, zk__study_t *s, int k, zk__cycle_t *cy, double prev[ZK_NJ],
+                               int *broken)
+{
+    zk__request(c, s, k, k == 1 ? NULL : prev, &s->req2);
+    if (*broken) s->req2.has_seed = 0;
+    *broken = 0;
+    if (zk_optimize_prepare(&c->model, &s->req2, &s->ws, &s->resp) != ZK_OK) {
+        zk_job_baseline(&s->job, k, NULL, cy->t_base);
+        cy->infeasible_base = -1;
+        cy->loss_base = NAN;
+        for (int j = 0; j < ZK_NCRIT; j++) cy->crit_base[j] = NAN;
+        cy->n_path_base = 0;
+        s->path_base[k - 1] = NULL;
+        *broken = 1;
+        cy->clr_base = NAN;
+        cy->exec_base = NAN;
+        return;
+    }
+    zk_job_baseline(&s->job, k, s->ws.box, cy->t_base);
+    zk_response_at(&s->ws, cy->t_base, &s->resp);
+    memcpy(cy->crit_base, s->resp.criteria, sizeof cy->crit_base);
+    cy->loss_base = s->resp.loss;
+    cy->infeasible_base = s->resp.infeasible;
+    cy->travel_base = zk__travel(&s->resp);
+    cy->n_path_base = s->resp.n_path;
+    cy->clr_base = s->resp.has_clearance ? s->resp.clearance : NAN;
+    s->path_base[k - 1] = zk__keep_path(c, &s->resp);
+    cy->exec_base = zk__exec(c, s, k, &s->req2, (const double(*)[ZK_NJ])s->path_base[k - 1], cy->n_path_base);
+    memcpy(prev, s->path_base[k - 1][cy->n_path_base - 1], ZK_NJ * sizeof *prev);
+    *broken = cy->infeasible_base != 0;
+}
+
 /* Runs the study: both chains over cycles 1 .. last (the chain needs every
  * cycle before the row range; only the range is reported). */
 static void zk__run(zk_cli_t *c, zk__study_t *s)
@@ -170,94 +279,14 @@ static void zk__run(zk_cli_t *c, zk__study_t *s)
     if (s->lcm_url && zk_lcm_client_open(&cl, s->lcm_url, NULL, NULL) != 0)
         zk_cli_die(c, "cannot open LCM at '%s'", s->lcm_url);
     double t0 = zk_clock_now();
-    /* fresh ids for every run (zkd answers a repeated id from its cache,
-     * which would be wrong for a sweep's next weight): microseconds * 1024
-     * plus the pid, then one id per cycle */
-    struct timespec now;
-    clock_gettime(CLOCK_REALTIME, &now);
-    int64_t id0 = ((int64_t)now.tv_sec * 1000000 + now.tv_nsec / 1000) * 1024 + (getpid() & 1023);
-    for (int k = 0; k < s->n; k++) {
-        free(s->path_opt[k]);
-        free(s->path_base[k]);
-        s->path_opt[k] = s->path_base[k] = NULL;
-    }
-    s->n = 0;
+    int64_t id0 = zk__first_id();
+    zk__reset_paths(s);
     for (int k = 1; k <= last; k++) {
         zk__cycle_t *cy = &s->cyc[k - 1];
         cy->info = s->job.cycles[k - 1];
-        /* optimized chain */
-        zk__request(c, s, k, k == 1 ? NULL : prev_opt, &s->req);
-        if (s->write_dir) {
-            char path[1024];
-            snprintf(path, sizeof path, "%s/cycle_%02d.json", s->write_dir, k);
-            char *json = zk_json_request(&s->req);
-            if (!json) zk_cli_die(c, "%s: cannot encode the request", path);
-            FILE *f = zk_open_or_die(c->name, path);
-            fprintf(f, "%s\n", json);
-            zk_close_or_die(c->name, f, path);
-            free(json);
-        }
-        double t1 = zk_clock_now();
-        zk_status st;
-        if (s->lcm_url) {
-            if (zk_lcm_client_call(&cl, &s->req, id0 + k, 30.0, 2, &s->resp) != 0)
-                zk_cli_die(c, "cycle %d: no answer from zkd at %s", k, s->lcm_url);
-            st = s->resp.status < 0 ? (zk_status)s->resp.status : ZK_OK;
-        } else {
-            st = zk_optimize(&c->model, &s->req, &s->ws, &s->resp);
-        }
-        cy->opt_s = zk_clock_now() - t1;
-        if (st && st != ZK_EINFEASIBLE) zk_cli_die(c, "cycle %d: %s", k, s->resp.message);
-        cy->n_groups = s->resp.n_groups;
-        memcpy(cy->t_opt, s->resp.solutions, sizeof cy->t_opt);
-        memcpy(cy->box, s->resp.intervals, sizeof cy->box);
-        memcpy(cy->crit_opt, s->resp.criteria, sizeof cy->crit_opt);
-        cy->loss_opt = s->resp.loss;
-        cy->infeasible_opt = s->resp.infeasible;
-        cy->travel_opt = zk__travel(&s->resp);
-        cy->fevals = s->resp.fevals;
-        cy->status = s->resp.status;
-        cy->n_path_opt = s->resp.n_path;
-        cy->clr_opt = s->resp.has_clearance ? s->resp.clearance : NAN;
-        cy->clr_link = s->resp.has_clearance ? s->resp.clearance_link : -1;
-        cy->clr_obstacle = s->resp.has_clearance ? s->resp.clearance_obstacle : -1;
-        s->path_opt[k - 1] = zk__keep_path(c, &s->resp);
-        cy->exec_opt = zk__exec(c, s, k, &s->req, (const double(*)[ZK_NJ])s->path_opt[k - 1], cy->n_path_opt);
-        memcpy(prev_opt, s->path_opt[k - 1][cy->n_path_opt - 1], sizeof prev_opt);
+        zk__optimized_cycle(c, s, k, cy, s->lcm_url ? &cl : NULL, id0 + k, prev_opt);
         s->n = k;
-        /* baseline chain, the same loss; after a cycle without a feasible
-         * baseline path the next one starts from its request's own start
-         * (the previous depart pose at that track value, its IK nearest
-         * q = 0), never from the broken path's end */
-        zk__request(c, s, k, k == 1 ? NULL : prev_base, &s->req2);
-        if (base_broken) s->req2.has_seed = 0;
-        base_broken = 0;
-        if (zk_optimize_prepare(&c->model, &s->req2, &s->ws, &s->resp) != ZK_OK) {
-            zk_job_baseline(&s->job, k, NULL, cy->t_base);
-            cy->infeasible_base = -1;
-            cy->loss_base = NAN;
-            for (int j = 0; j < ZK_NCRIT; j++) cy->crit_base[j] = NAN;
-            cy->n_path_base = 0;
-            s->path_base[k - 1] = NULL;
-            base_broken = 1;
-            cy->clr_base = NAN;
-            cy->exec_base = NAN;
-            zk__clearance_extras(c, s, k, cy);
-            if (!s->quiet) zk__progress(k, last, t0);
-            continue;
-        }
-        zk_job_baseline(&s->job, k, s->ws.box, cy->t_base);
-        zk_response_at(&s->ws, cy->t_base, &s->resp);
-        memcpy(cy->crit_base, s->resp.criteria, sizeof cy->crit_base);
-        cy->loss_base = s->resp.loss;
-        cy->infeasible_base = s->resp.infeasible;
-        cy->travel_base = zk__travel(&s->resp);
-        cy->n_path_base = s->resp.n_path;
-        cy->clr_base = s->resp.has_clearance ? s->resp.clearance : NAN;
-        s->path_base[k - 1] = zk__keep_path(c, &s->resp);
-        cy->exec_base = zk__exec(c, s, k, &s->req2, (const double(*)[ZK_NJ])s->path_base[k - 1], cy->n_path_base);
-        memcpy(prev_base, s->path_base[k - 1][cy->n_path_base - 1], sizeof prev_base);
-        base_broken = cy->infeasible_base != 0;
+        zk__baseline_cycle(c, s, k, cy, prev_base, &base_broken);
         zk__clearance_extras(c, s, k, cy);
         if (!s->quiet) zk__progress(k, last, t0);
     }
@@ -350,7 +379,7 @@ static void zk__row_line(FILE *out, const char *name, const zk__sum_t *a, double
 static void zk__summary(const zk__study_t *s, zk__sum_t *tot, FILE *out)
 {
     if (out) fprintf(out, "%-6s %8s %8s %8s %9s %9s %8s %7s %7s %6s  %6s %7s %7s %6s %7s", "row", "time_b", "time_o",
-           "change", "loss_b", "loss_o", "change", "cond_t", "cond_r", "|t-x|", "mean", "trk_b",
+           "change", "loss_b", "loss_o", "change", zk_crit_table[ZK_CRIT_COND_T].name, zk_crit_table[ZK_CRIT_COND_R].name, "|t-x|", "mean", "trk_b",
            "trk_o", "fevals", "opt_ms");
     if (out && s->accel > 0) zk_exec_header(out);
     if (out) fputc('\n', out);
@@ -390,6 +419,13 @@ static void zk__jnum(FILE *f, double v)
 static void zk__jkey(FILE *f, const char *key, double v)
 {
     fprintf(f, ", \"%s\": ", key);
+    zk__jnum(f, v);
+}
+
+/* `, "PRE<criterion j's name>POST": v` */
+static void zk__jcrit(FILE *f, const char *pre, int j, const char *post, double v)
+{
+    fprintf(f, ", \"%s%s%s\": ", pre, zk_crit_table[j].name, post);
     zk__jnum(f, v);
 }
 
@@ -456,19 +492,19 @@ static void zk__json_body(FILE *f, const zk__study_t *s, const zk__sum_t *tot)
         fprintf(f, ", \"infeasible\": %d", cy->infeasible_opt);
         zk__jkey(f, "loss_baseline", cy->loss_base);
         zk__jkey(f, "loss_optimized", cy->loss_opt);
-        zk__jkey(f, "time_baseline", cy->crit_base[0]);
-        zk__jkey(f, "time_optimized", cy->crit_opt[0]);
+        zk__jcrit(f, "", ZK_CRIT_TIME, "_baseline", cy->crit_base[ZK_CRIT_TIME]);
+        zk__jcrit(f, "", ZK_CRIT_TIME, "_optimized", cy->crit_opt[ZK_CRIT_TIME]);
         if (s->accel > 0) zk_exec_json_cycle(f, cy->exec_base, cy->exec_opt);
         fprintf(f, ", \"fevals\": %d, \"status\": \"%s\"}", cy->fevals, zk_result_name(cy->status));
     }
-    fprintf(f, "],\n \"total\": {\"time_baseline\": ");
+    fprintf(f, "],\n \"total\": {\"%s_baseline\": ", zk_crit_table[ZK_CRIT_TIME].name);
     zk__jnum(f, tot->time_b);
-    zk__jkey(f, "time_optimized", tot->time_o);
+    zk__jcrit(f, "", ZK_CRIT_TIME, "_optimized", tot->time_o);
     if (s->accel > 0) zk_exec_json_total(f, s->accel, tot->exec_b, tot->exec_o);
     zk__jkey(f, "loss_baseline", tot->loss_b);
     zk__jkey(f, "loss_optimized", tot->loss_o);
-    zk__jkey(f, "worst_cond_t", tot->ct);
-    zk__jkey(f, "worst_cond_r", tot->cr);
+    zk__jcrit(f, "worst_", ZK_CRIT_COND_T, "", tot->ct);
+    zk__jcrit(f, "worst_", ZK_CRIT_COND_R, "", tot->cr);
     zk__jdist(f, s, tot);
     zk__jkey(f, "track_travel_baseline", tot->travel_b);
     zk__jkey(f, "track_travel_optimized", tot->travel_o);
@@ -487,12 +523,21 @@ static void zk__write_json(zk_cli_t *c, const zk__study_t *s, const zk__sum_t *t
     zk_close_or_die(c->name, f, f == stdout ? "stdout" : path);
 }
 
+/* ",time,cond_t,cond_r,limits,track": the CSV columns of the criteria
+ * every request has (the table's first ZK_NCRIT_BASE). */
+static void zk__crit_names(FILE *f)
+{
+    for (int j = 0; j < ZK_NCRIT_BASE; j++) fprintf(f, ",%s", zk_crit_table[j].name);
+}
+
 static void zk__write_csv(zk_cli_t *c, const zk__study_t *s)
 {
     char path[1024];
     snprintf(path, sizeof path, "%s/cycles.csv", s->out_dir);
     FILE *f = zk_open_or_die(c->name, path);
-    fprintf(f, "cycle,row,col,place_x,group,kind,t,time,cond_t,cond_r,limits,track,loss,fevals,opt_ms\n");
+    fprintf(f, "cycle,row,col,place_x,group,kind,t");
+    zk__crit_names(f); /* the criteria without obstacles */
+    fprintf(f, ",loss,fevals,opt_ms\n");
     for (int k = 0; k < s->n; k++) {
         const zk__cycle_t *cy = &s->cyc[k];
         static const char *gname[] = {"pick", "extra", "foam", "lay"};
@@ -500,10 +545,10 @@ static void zk__write_csv(zk_cli_t *c, const zk__study_t *s)
             int kind = g == cy->info.g_pick ? 0 : g < cy->info.g_foam ? 1 : g == cy->info.g_foam ? 2 : 3;
             for (int b = 0; b < 2; b++) {
                 const double *cr = b ? cy->crit_opt : cy->crit_base;
-                fprintf(f, "%d,%d,%d,%.6f,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%.3f\n",
-                        cy->info.cycle, cy->info.row, cy->info.pair, cy->info.place[0], gname[kind],
-                        b ? "optimized" : "baseline", b ? cy->t_opt[g] : cy->t_base[g], cr[0], cr[1],
-                        cr[2], cr[3], cr[4], b ? cy->loss_opt : cy->loss_base, b ? cy->fevals : 0,
+                fprintf(f, "%d,%d,%d,%.6f,%s,%s,%.6f", cy->info.cycle, cy->info.row, cy->info.pair,
+                        cy->info.place[0], gname[kind], b ? "optimized" : "baseline", b ? cy->t_opt[g] : cy->t_base[g]);
+                for (int j = 0; j < ZK_NCRIT_BASE; j++) fprintf(f, ",%.6f", cr[j]);
+                fprintf(f, ",%.6f,%d,%.3f\n", b ? cy->loss_opt : cy->loss_base, b ? cy->fevals : 0,
                         b ? 1e3 * cy->opt_s : 0.0);
             }
         }
@@ -610,7 +655,9 @@ static void zk__progress_csv(zk_cli_t *c, zk__study_t *s, int k)
     zk__trace_t tr = {zk_open_or_die(c->name, path), &s->ws, s->req.n_groups};
     fprintf(tr.f, "feval");
     for (int g = 0; g < tr.G; g++) fprintf(tr.f, ",t%d", g);
-    fprintf(tr.f, ",loss,time,cond_t,cond_r,limits,track\n");
+    fprintf(tr.f, ",loss");
+    zk__crit_names(tr.f);
+    fputc('\n', tr.f);
     zk_optimize_hooks_t hooks = {.progress = zk__trace, .progress_ctx = &tr};
     zk_optimize_with(&c->model, &s->req, &s->ws, &hooks, &s->resp);
     zk_close_or_die(c->name, tr.f, path);
@@ -661,9 +708,9 @@ static void zk__clearance_study(zk_cli_t *c, zk__study_t *s, const char *json)
         "run c: with obstacles, criterion 6 weighted 0 (clearance only as the hard constraint)"};
     static const int order[ZK_CLR_RUNS] = {0, 2, 1};
     zk_job_t *J = &s->job;
-    for (int j = J->n_weights; j < 6; j++) J->weights[j] = 1; /* the defaults of the missing ones */
-    J->n_weights = 6;
-    double w6 = J->weights[5];
+    for (int j = J->n_weights; j < ZK_NCRIT; j++) J->weights[j] = 1; /* the defaults of the missing ones */
+    J->n_weights = ZK_NCRIT;
+    double w6 = J->weights[ZK_CRIT_CLEARANCE];
     zk_clr_study_t cs = {.n = zk__last_cycle(J, s->row_hi), .row_lo = s->row_lo, .row_hi = s->row_hi};
     const char *write_dir = s->write_dir;
     char *table[ZK_CLR_RUNS] = {NULL, NULL, NULL};
@@ -678,7 +725,7 @@ static void zk__clearance_study(zk_cli_t *c, zk__study_t *s, const char *json)
         s->obstacles = r > 0;
         s->measure = r == 0;
         s->spread = r == 1;
-        J->weights[5] = r == 2 ? 0 : w6;
+        J->weights[ZK_CRIT_CLEARANCE] = r == 2 ? 0 : w6;
         s->write_dir = r == 1 ? write_dir : NULL;
         zk__run(c, s);
         fprintf(t, "%s== %s", r ? "\n" : "", title[r]);
@@ -757,11 +804,11 @@ typedef struct zk__pareto_ctx_t {
     zk__study_t *s;
 } zk__pareto_ctx_t;
 
-static int zk__pareto_run(void *ctx, const double coef[6], double obj[ZK_PARETO_OBJ])
+static int zk__pareto_run(void *ctx, const double coef[ZK_NCRIT], double obj[ZK_PARETO_OBJ])
 {
     zk__pareto_ctx_t *p = ctx;
-    for (int j = 0; j < 6; j++) p->s->job.weights[j] = coef[j];
-    p->s->job.n_weights = 6;
+    for (int j = 0; j < ZK_NCRIT; j++) p->s->job.weights[j] = coef[j];
+    p->s->job.n_weights = ZK_NCRIT;
     zk__run(p->c, p->s);
     zk__sum_t tot;
     zk__summary(p->s, &tot, NULL);
@@ -946,7 +993,8 @@ static int zk__exit_status(const zk__study_t *s, int allow)
 static void zk__sweep(zk_cli_t *c, zk__study_t *s, const zk__wall_opt_t *o)
 {
     zk__sum_t tot;
-    printf("%-8s %9s %9s %8s %8s %8s %10s\n", "w_time", "time_b", "time_o", "change", "cond_t", "cond_r", "loss_o");
+    printf("%-8s %9s %9s %8s %8s %8s %10s\n", "w_time", "time_b", "time_o", "change", zk_crit_table[ZK_CRIT_COND_T].name, zk_crit_table[ZK_CRIT_COND_R].name,
+           "loss_o");
     for (int i = 0; i < o->nsweep; i++) {
         s->job.weights[0] = o->sweep[i];
         zk__run(c, s);
@@ -973,49 +1021,52 @@ static void zk__study_alloc(zk_cli_t *c, zk__study_t *s)
         zk_cli_die(c, "%s: %s", s->out_dir, strerror(errno));
 }
 
-int zk_cmd_wall(int argc, char **argv)
+#define ZK__STR2(x) #x
+#define ZK__STR(x) ZK__STR2(x) /* "5" from ZK_NCRIT_BASE */
+
+/* zk wall's command line into s and o: the options, --slice's spaced
+ * form and --pareto's positional grid. */
+static void zk__wall_parse(zk_cli_t *c, int argc, char **argv, zk__study_t *s, zk__wall_opt_t *o)
 {
-    zk_cli_t c = {.cmd = "wall"};
-    zk__study_t *s = calloc(1, sizeof *s);
-    if (!s) zk_cli_die(&c, "out of memory");
-    zk__wall_opt_t o = {.weights = {1, 1, 1, 1, 1, 1}, .step = 0.05};
+    *o = (zk__wall_opt_t){.step = 0.05};
+    for (int j = 0; j < ZK_JOB_MAX_WEIGHTS; j++) o->weights[j] = 1; /* --weights' missing ones */
     const zk_opt_t opts[] = {
-        ZK_O_STR("--job", &o.job, "FILE", "the job file (SPEC 11); default the shipped section-8 job"),
-        ZK_O_FLAG("--obstacles", &o.obstacles, "the cell's obstacles (SPEC 10.4, 11.2): three runs (a: none, b: with "
+        ZK_O_STR("--job", &o->job, "FILE", "the job file (SPEC 11); default the shipped section-8 job"),
+        ZK_O_FLAG("--obstacles", &o->obstacles, "the cell's obstacles (SPEC 10.4, 11.2): three runs (a: none, b: with "
                   "criterion 6, c: it weighted 0) and the clearance report; with --pareto: the grid with them"),
         ZK_O_STR("--lcm-url", &s->lcm_url, "URL", "run the optimizer in a zkd at URL (default: in-process)",
                  .alias = "--lcm"),
-        ZK_O_LIST("--weights", o.weights, "w1,..,w5[,w6]", "the criteria coefficients (SPEC 5, 10.3); default the job's",
-                  0, 0, 5, ZK_JOB_MAX_WEIGHTS, .count = &o.nweights),
-        ZK_O_INT("--max-feval", &o.max_feval, "N", "the optimizer's budget per cycle; default the job's (50)", 1,
-                 ZK_MAX_FEVAL, .seen = &o.seen_feval),
-        ZK_O_INT("--interp", &o.interp, "N", "interpolation points per segment; default the job's (5)", 0,
-                 ZK_MAX_INTERP, .seen = &o.seen_interp),
-        ZK_O_LIST("--bounds", o.bounds, "lo,hi", "the track bounds; default the job's (-1,1)", 0, 0, 2, 2,
-                  .count = &o.nbounds),
-        ZK_O_STR("--rows", &o.rows, "A-B", "report rows A .. B of the job's (the chain runs from 1); default all"),
-        ZK_O_STR("--json", &o.json, "FILE", "the per-cycle results and the totals as JSON (- for stdout)"),
+        ZK_O_LIST("--weights", o->weights, "w1,..,w" ZK__STR(ZK_NCRIT_BASE) "[,w" ZK__STR(ZK_NCRIT) "]", "the criteria coefficients (SPEC 5, 10.3); default the job's",
+                  0, 0, ZK_NCRIT_BASE, ZK_JOB_MAX_WEIGHTS, .count = &o->nweights),
+        ZK_O_INT("--max-feval", &o->max_feval, "N", "the optimizer's budget per cycle; default the job's (50)", 1,
+                 ZK_MAX_FEVAL, .seen = &o->seen_feval),
+        ZK_O_INT("--interp", &o->interp, "N", "interpolation points per segment; default the job's (5)", 0,
+                 ZK_MAX_INTERP, .seen = &o->seen_interp),
+        ZK_O_LIST("--bounds", o->bounds, "lo,hi", "the track bounds; default the job's (-1,1)", 0, 0, 2, 2,
+                  .count = &o->nbounds),
+        ZK_O_STR("--rows", &o->rows, "A-B", "report rows A .. B of the job's (the chain runs from 1); default all"),
+        ZK_O_STR("--json", &o->json, "FILE", "the per-cycle results and the totals as JSON (- for stdout)"),
         ZK_O_STR("--out", &s->out_dir, "DIR", "cycles.csv and path.csv (and the --slice, --progress files) in DIR"),
         ZK_O_STR("--write-requests", &s->write_dir, "DIR", "each cycle's request as DIR/cycle_NN.json"),
-        ZK_O_LIST("--sweep-time-weight", o.sweep, "w,w,..", "one study per time weight (up to 16): a table of the totals",
-                  0, ZK_MAX_WEIGHT, 1, 16, .count = &o.nsweep),
-        ZK_O_STR("--slice", &o.slice, "CYCLE,G1,G2", "DIR/slice.csv: the loss over two groups' track values (or CYCLE G1 G2)"),
-        ZK_O_DBL("--step", &o.step, "S", "the --slice grid step; default 0.05", 0.001, 1),
-        ZK_O_INT("--progress", &o.prog_c, "CYCLE", "DIR/progress.csv: the optimizer's trace for one cycle", 1, 1000000),
-        ZK_O_FLAG("--pareto", &o.pareto, "one study per weight vector of a grid (--grid, or GRID after --pareto): "
-                  "the non-dominated set; DIR/pareto.csv"),
-        ZK_O_STR("--workspace", &o.workspace, "thesis|derived", "the wrist centre's region of the intervals "
+        ZK_O_LIST("--sweep-time-weight", o->sweep, "w,w,..", "one study per time weight (up to 16): a table of the totals",
+                  0, ZK_MAX_WEIGHT, 1, 16, .count = &o->nsweep),
+        ZK_O_STR("--slice", &o->slice, "CYCLE,G1,G2", "DIR/slice.csv: the loss over two groups' track values (or CYCLE G1 G2)"),
+        ZK_O_DBL("--step", &o->step, "S", "the --slice grid step; default 0.05", 0.001, 1),
+        ZK_O_INT("--progress", &o->prog_c, "CYCLE", "DIR/progress.csv: the optimizer's trace for one cycle", 1, 1000000),
+        ZK_O_FLAG("--pareto", &o->pareto, "one study per weight vector of a grid (--grid, or GRID after --pareto): "
+                  "the non-dominated set; DIR/pareto->csv"),
+        ZK_O_STR("--workspace", &o->workspace, "thesis|derived", "the wrist centre's region of the intervals "
                  "(SPEC 4's circles or 12.4's derived one); default the model's choice"),
         ZK_O_DBL("--accel", &s->accel, "K", "SPEC 13's executed time beside criterion 1, a_i = K v_i (1/s) on every "
                  "axis without the model's amax: per row, for the wall, in --json", ZK_ACCEL_K_MIN, ZK_ACCEL_K_MAX),
-        ZK_O_FLAG("--allow-infeasible-baseline", &o.allow_base, "run a job with baseline cycles without a feasible "
+        ZK_O_FLAG("--allow-infeasible-baseline", &o->allow_base, "run a job with baseline cycles without a feasible "
                   "path (SPEC 11.5: refused by default, as zk job check does)", .alias = "--allow-collisions"),
-        ZK_O_FLAG("--allow-infeasible", &o.allow_infeasible, "exit 0 although an optimized cycle has no feasible "
+        ZK_O_FLAG("--allow-infeasible", &o->allow_infeasible, "exit 0 although an optimized cycle has no feasible "
                   "path (default: exit 1, as zk optimize)"),
-        ZK_O_STR("--grid", &o.grid, "T/C/L/K", "the --pareto grid: weight lists for time/conditioning/limit "
+        ZK_O_STR("--grid", &o->grid, "T/C/L/K", "the --pareto grid: weight lists for time/conditioning/limit "
                  "distance/clearance; default " ZK_PARETO_DEFAULT_GRID),
         ZK_O_END};
-    zk_cli_parse(&c, argc, argv, NULL,
+    zk_cli_parse(c, argc, argv, NULL,
                  "The wall study of SPEC 8 for a job (SPEC 11; --job FILE, default the shipped\n"
                  "section-8 job): the job checked (SPEC 11.3, as zk job check; an unreachable\n"
                  "job is refused), its chained brick cycles optimized against the job's\n"
@@ -1023,49 +1074,62 @@ int zk_cmd_wall(int argc, char **argv)
                  "the job's request settings. The model: --model, else the job's `model`\n"
                  "(SPEC 12.3), else the nominal one. --lcm is the old name of --lcm-url.\n", opts);
     /* --slice CYCLE G1 G2 (spaces, as the study was first asked for) or CYCLE,G1,G2 */
-    if (o.slice && !strchr(o.slice, ',') && c.npos == 2) {
-        snprintf(o.slice_buf, sizeof o.slice_buf, "%s,%s,%s", o.slice, c.pos[0], c.pos[1]);
-        o.slice = o.slice_buf;
-        c.npos = 0;
+    if (o->slice && !strchr(o->slice, ',') && c->npos == 2) {
+        snprintf(o->slice_buf, sizeof o->slice_buf, "%s,%s,%s", o->slice, c->pos[0], c->pos[1]);
+        o->slice = o->slice_buf;
+        c->npos = 0;
     }
     /* --pareto GRID: the grid as the one positional */
-    if (o.pareto && !o.grid && c.npos == 1) {
-        o.grid = c.pos[0];
-        c.npos = 0;
+    if (o->pareto && !o->grid && c->npos == 1) {
+        o->grid = c->pos[0];
+        c->npos = 0;
     }
-    if (c.npos) zk_cli_die(&c, "takes no positional arguments (see zk wall --help)");
-    if (o.grid && !o.pareto) zk_cli_die(&c, "--grid needs --pareto");
+    if (c->npos) zk_cli_die(c, "takes no positional arguments (see zk wall --help)");
+    if (o->grid && !o->pareto) zk_cli_die(c, "--grid needs --pareto");
+}
+
+/* The job (--job or the shipped one), its model, the options over its
+ * settings, their checks and the job check (SPEC 11.3, 11.4) before
+ * anything is optimized; --pareto's grid into *pgrid, --slice's cycle and
+ * groups into sl. */
+static void zk__wall_load(zk_cli_t *c, zk__study_t *s, const zk__wall_opt_t *o, zk_pareto_grid_t *pgrid, int sl[3])
+{
     char msg[ZK_MSG_MAX];
-    if (o.job ? zk_job_load(o.job, &s->job, msg, sizeof msg) : zk_job_section8(&s->job, msg, sizeof msg))
-        zk_cli_die(&c, "%s%s", o.job ? "" : "the section-8 job: ", msg); /* a file's names it */
+    if (o->job ? zk_job_load(o->job, &s->job, msg, sizeof msg) : zk_job_section8(&s->job, msg, sizeof msg))
+        zk_cli_die(c, "%s%s", o->job ? "" : "the section-8 job: ", msg); /* a file's names it */
     zk_job_t *J = &s->job;
     /* SPEC 12.3: the job's model unless --model says otherwise */
-    if (!c.model_path && J->model_path[0]) c.model_path = J->model_path;
-    zk_cli_model(&c);
-    zk__apply_workspace(&c, s, o.workspace);
-    zk__apply_options(s, &o);
-    zk_pareto_grid_t pgrid;
-    zk__check_options(&c, s, &o, &pgrid);
-    int sl[3] = {0, 0, 0};
-    zk__check_cycles(&c, s, &o, sl);
+    if (!c->model_path && J->model_path[0]) c->model_path = J->model_path;
+    zk_cli_model(c);
+    zk__apply_workspace(c, s, o->workspace);
+    zk__apply_options(s, o);
+    zk__check_options(c, s, o, pgrid);
+    zk__check_cycles(c, s, o, sl);
     /* SPEC 11.3, 11.4 before anything is optimized */
-    zk__job_check(&c, s, o.job ? o.job : "the section-8 job", o.allow_base);
-    zk__study_alloc(&c, s);
-    if (o.pareto) {
-        if (o.nsweep || o.slice || o.prog_c || o.json || s->write_dir || s->accel > 0)
-            zk_cli_die(&c, "--pareto runs alone (not with --sweep-time-weight, --slice, --progress, --json, --write-requests, "
+    zk__job_check(c, s, o->job ? o->job : "the section-8 job", o->allow_base);
+}
+
+/* The study the options ask for: --pareto, --sweep-time-weight,
+ * --obstacles' three runs or one run with its table, JSON and CSVs, then
+ * --slice and --progress. */
+static void zk__wall_study(zk_cli_t *c, zk__study_t *s, const zk__wall_opt_t *o, const zk_pareto_grid_t *pgrid,
+                           const int sl[3])
+{
+    if (o->pareto) {
+        if (o->nsweep || o->slice || o->prog_c || o->json || s->write_dir || s->accel > 0)
+            zk_cli_die(c, "--pareto runs alone (not with --sweep-time-weight, --slice, --progress, --json, --write-requests, "
                            "--accel)");
-        zk__pareto(&c, s, &pgrid, s->obstacles);
-    } else if (o.nsweep && (o.obstacles || s->accel > 0)) {
-        zk_cli_die(&c, "%s does not go with --sweep-time-weight", o.obstacles ? "--obstacles" : "--accel");
-    } else if (o.nsweep) {
-        zk__sweep(&c, s, &o);
+        zk__pareto(c, s, pgrid, s->obstacles);
+    } else if (o->nsweep && (o->obstacles || s->accel > 0)) {
+        zk_cli_die(c, "%s does not go with --sweep-time-weight", o->obstacles ? "--obstacles" : "--accel");
+    } else if (o->nsweep) {
+        zk__sweep(c, s, o);
     } else {
-        if (o.obstacles) {
-            zk__clearance_study(&c, s, o.json);
+        if (o->obstacles) {
+            zk__clearance_study(c, s, o->json);
         } else {
             zk__sum_t tot;
-            zk__run(&c, s);
+            zk__run(c, s);
             zk__summary(s, &tot, stdout);
             s->n_infeasible += tot.infeasible, s->n_runs++;
             /* a job that asks for its obstacles says so under its table */
@@ -1075,12 +1139,26 @@ int zk_cmd_wall(int argc, char **argv)
                 zk__len(co, sizeof co, tot.clr_o);
                 printf("obstacles: each cycle's (SPEC 11.2); least clearance %s baseline, %s optimized\n", cb, co);
             }
-            if (o.json) zk__write_json(&c, s, &tot, o.json);
-            if (s->out_dir) zk__write_csv(&c, s);
+            if (o->json) zk__write_json(c, s, &tot, o->json);
+            if (s->out_dir) zk__write_csv(c, s);
         }
-        if (sl[0]) zk__slice(&c, s, sl[0], sl[1], sl[2], o.step);
-        if (o.prog_c) zk__progress_csv(&c, s, o.prog_c);
+        if (sl[0]) zk__slice(c, s, sl[0], sl[1], sl[2], o->step);
+        if (o->prog_c) zk__progress_csv(c, s, o->prog_c);
     }
+}
+
+int zk_cmd_wall(int argc, char **argv)
+{
+    zk_cli_t c = {.cmd = "wall"};
+    zk__study_t *s = calloc(1, sizeof *s);
+    if (!s) zk_cli_die(&c, "out of memory");
+    zk__wall_opt_t o;
+    zk__wall_parse(&c, argc, argv, s, &o);
+    zk_pareto_grid_t pgrid;
+    int sl[3] = {0, 0, 0};
+    zk__wall_load(&c, s, &o, &pgrid, sl);
+    zk__study_alloc(&c, s);
+    zk__wall_study(&c, s, &o, &pgrid, sl);
     if (s->out_dir && !o.nsweep) zk__write_study(&c, s, sl[0], o.prog_c);
     int rc = zk__exit_status(s, o.allow_infeasible);
     zk__study_free(s);
