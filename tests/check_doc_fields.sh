@@ -16,7 +16,9 @@
 #    each level) and the set kinds (strcmp(kind, "NAME"));
 #  - LCM (6.1): the fields of every struct in lcmtypes/*.lcm;
 #  - job file (11.1): every key table of tools/jobs/job_parse.c
-#    (zk__*_keys, one per level of the file).
+#    (zk__*_keys, one per level of the file);
+#  - criteria (3): every name of the criteria table, src/criteria.c (the
+#    names the tables, CSV columns, JSON keys and messages use).
 # First proves on planted copies that a missing field fails and that a key
 # added to a parser's table is picked up.
 set -u
@@ -73,6 +75,11 @@ lcm_fields() { # ROOT: "type.field" per line
     done
 }
 
+criteria_names() { # ROOT: the .name of every row of zk_crit_table
+    awk '/zk_crit_table\[ZK_NCRIT\] = \{/ {on = 1} on {print} on && /^};/ {exit}' "$1/src/criteria.c" |
+        grep -o '\.name = "[^"]*"' | grep -o '"[^"]*"' | tr -d '"'
+}
+
 # request_keys ROOT: the literals of json_io.c the built decoder accepts.
 request_keys() {
     local k
@@ -123,6 +130,10 @@ got=$(model_keys "$bad" | undocumented "$bad/docs/reference.md" | tr '\n' ' ')
     no "planted model keys: got '$got'"
 got=$(setup_keys "$bad" | undocumented "$bad/docs/reference.md" | tr '\n' ' ')
 [ "$got" = "planted_set_key " ] && ok "planted: a new setup key is found" || no "planted setup keys: got '$got'"
+cp src/criteria.c "$bad/src/"
+sed -i 's/^};/    [ZK_NCRIT] = {.name = "planted_criterion"},\n&/' "$bad/src/criteria.c"
+got=$(criteria_names "$bad" | undocumented "$bad/docs/reference.md" | tr '\n' ' ')
+[ "$got" = "planted_criterion " ] && ok "planted: a new criterion's name is found" || no "planted criteria: got '$got'"
 got=$(lcm_fields "$bad" | sed 's/.*\.//' | undocumented "$bad/docs/reference.md" | tr '\n' ' ')
 [ "$got" = "planted_lcm_field " ] && ok "planted: a new LCM field is found" || no "planted LCM fields: got '$got'"
 
@@ -134,6 +145,7 @@ model=$(model_keys .)
 setup=$(setup_keys .)
 lcm=$(lcm_fields .)
 job=$(job_keys .)
+crit=$(criteria_names .)
 has() { printf '%s\n' "$1" | grep -qxF "$2"; }
 sane=1
 for k in poses group_sizes joint_state_seed exact_intervals cond_mode; do has "$req" "$k" || sane=0; done
@@ -158,6 +170,9 @@ for k in optimize_request_t.request_id optimize_request_t.exact_intervals optimi
 sane=1
 for k in format walls openings pallets depart_dx pass_half criteria_coefficients follow_offset; do has "$job" "$k" || sane=0; done
 [ "$sane" -eq 1 ] && ok "job file keys from the reader's tables ($(echo $job | wc -w))" || no "job keys: $(echo $job)"
+
+[ "$(echo $crit)" = "time cond_t cond_r limits track clearance" ] && ok "criteria names from the table ($(echo $crit | wc -w))" ||
+    no "criteria names: $(echo $crit)"
 
 # --- the tree: every field documented in its section of the reference
 doc=docs/reference.md
@@ -192,6 +207,7 @@ report "response field (JSON)" 6.2 "$resp"
 report "model file key" 6.6 "$model"
 report "setup key and set kind" 6.7 "$setup"
 report "job file key" 11.1 "$job"
+report "criterion name" 3 "$crit"
 section 6.1 "$doc" > "$tmp/sec61"
 miss=$(printf '%s\n' "$lcm" | while read -r tf; do
     grep -qF "\`${tf#*.}\`" "$tmp/sec61" || echo "$tf"; done | tr '\n' ' ')

@@ -193,6 +193,35 @@ static void test_clearance_criterion(void **st)
     assert_true(red[ZK_CRIT_CLEARANCE] == 0);
 }
 
+/* The criteria table (criteria.h): a row per criterion, each named (a
+ * distinct C identifier, as CSV columns and JSON keys take it) with a unit
+ * and a line saying what it measures; the obstacles-only ones are exactly
+ * those after ZK_NCRIT_BASE (the weights rule and the JSON's counts rest
+ * on it); the positions' names are the outputs' of before. */
+static void test_criteria_table(void **st)
+{
+    (void)st;
+    for (int j = 0; j < ZK_NCRIT; j++) {
+        const zk_criterion_t *c = &zk_crit_table[j];
+        assert_non_null(c->name);
+        assert_non_null(c->unit);
+        assert_non_null(c->what);
+        assert_true(c->name[0] >= 'a' && c->name[0] <= 'z' && c->unit[0] && strlen(c->what) > 20);
+        for (const char *p = c->name; *p; p++) assert_true((*p >= 'a' && *p <= 'z') || (*p >= '0' && *p <= '9') || *p == '_');
+        for (int k = 0; k < j; k++) assert_string_not_equal(c->name, zk_crit_table[k].name);
+        assert_int_equal(c->obstacles_only, j >= ZK_NCRIT_BASE);
+        assert_true(c->inf >= ZK_CRIT_INF_LIMIT && c->inf <= ZK_CRIT_INF_NONE);
+    }
+    assert_string_equal(zk_crit_table[ZK_CRIT_TIME].name, "time");
+    assert_string_equal(zk_crit_table[ZK_CRIT_COND_T].name, "cond_t");
+    assert_string_equal(zk_crit_table[ZK_CRIT_COND_R].name, "cond_r");
+    assert_string_equal(zk_crit_table[ZK_CRIT_LIMITS].name, "limits");
+    assert_string_equal(zk_crit_table[ZK_CRIT_TRACK].name, "track");
+    assert_string_equal(zk_crit_table[ZK_CRIT_CLEARANCE].name, "clearance");
+    assert_int_equal(zk_crit_table[ZK_CRIT_COND_T].inf, ZK_CRIT_INF_SINGULAR);
+    assert_int_equal(zk_crit_table[ZK_CRIT_TRACK].inf, ZK_CRIT_INF_LIMIT);
+}
+
 int main(void)
 {
     zk_model_nominal(&M);
@@ -200,6 +229,7 @@ int main(void)
         cmocka_unit_test(test_criteria_recomputed),
         cmocka_unit_test(test_infeasible_and_weights),
         cmocka_unit_test(test_clearance_criterion),
+        cmocka_unit_test(test_criteria_table),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -342,6 +342,49 @@ static void test_box_rounding(void **st)
     assert_true(r.x[0] == 0.3);
 }
 
+/* A caller's books (zk_nm_books_t): Nelder-Mead counts into them, so the
+ * run has one count, one deadline from the caller's start and one halt
+ * flag; res->fevals is this call's share. */
+static void test_callers_books(void **st)
+{
+    (void)st;
+    zk_nm_config_t cfg;
+    zk_nm_defaults(&cfg, 2, 1); /* ignored: the books hold the budget */
+    cfg.lo[0] = cfg.lo[1] = -1;
+    counter_t k = {.c = {0.2, -0.3}, .dim = 2};
+    zk_nm_books_t b;
+    zk_nm_books_init(&b, 12, 0, fake_clock, &k);
+    b.fevals = 4; /* the caller's own evaluations came first */
+    cfg.books = &b;
+    zk_nm_result_t r;
+    assert_int_equal(zk_nm_minimize(&cfg, quad, &k, &W, &r), ZK_OK);
+    assert_int_equal(b.fevals, 12);
+    assert_int_equal(r.fevals, 8);
+    assert_int_equal(k.calls, 8);
+    assert_int_equal(r.status, ZK_NM_BUDGET);
+    assert_int_equal(b.stop, ZK_NM_BUDGET);
+    /* the deadline counts from the books' t0 with their slowest (binary
+     * fractions, exact): 0.25 s per call, 0.5 s elapsed before the call,
+     * limit 1.5 s, slowest 0.25 so far: starts at 0.5, 0.75, 1.0 and 1.25
+     * (1.25 + 0.25 <= 1.5) run, 1.5 + 0.25 stops: 4 evaluations */
+    counter_t kd = {.c = {0.2, -0.3}, .dim = 2, .now = 0.5, .per_call = 0.25};
+    zk_nm_books_init(&b, 100, 1.5, fake_clock, &kd);
+    b.t0 = 0;
+    b.slowest = 0.25;
+    assert_int_equal(zk_nm_minimize(&cfg, quad, &kd, &W, &r), ZK_OK);
+    assert_int_equal(r.status, ZK_NM_DEADLINE);
+    assert_int_equal(r.fevals, 4);
+    assert_int_equal(b.fevals, 4);
+    /* halted before the call: stopped, nothing evaluated */
+    counter_t kh = {.c = {0.2, -0.3}, .dim = 2};
+    zk_nm_books_init(&b, 100, 0, fake_clock, &kh);
+    b.halted = 1;
+    assert_int_equal(zk_nm_minimize(&cfg, quad, &kh, &W, &r), ZK_OK);
+    assert_int_equal(r.status, ZK_NM_STOPPED);
+    assert_int_equal(kh.calls, 0);
+    assert_int_equal(r.seeds, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -356,6 +399,7 @@ int main(void)
         cmocka_unit_test(test_bad_config),
         cmocka_unit_test(test_nowhere_finite),
         cmocka_unit_test(test_box_rounding),
+        cmocka_unit_test(test_callers_books),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -336,6 +336,26 @@ static void test_clock_hook(void **st)
     assert_memory_equal(&first, &A, sizeof A);
 }
 
+/* One deadline for the whole run (the books of zk_nm_books_t): with the
+ * 1 ms-per-reading clock, t0 is one reading and each evaluation two (its
+ * start, its end: 1 ms, the slowest), so evaluation n starts at 2n - 1 ms
+ * after t0 and runs while 2n - 1 + 1 <= 20.5 ms: 10 of them, over the
+ * diagonal (8), the recombination (9) and Nelder-Mead (10); the 11th
+ * start is refused, and the answer's reading is 22 ms after t0. */
+static void test_one_deadline(void **st)
+{
+    (void)st;
+    zk_request_t r = REQ[8];
+    r.time_limit_s = 0.0205;
+    r.max_feval = 1000;
+    fake_now = 100;
+    zk_optimize_hooks_t h = {.clock = fake_clock};
+    assert_int_equal(zk_optimize_with(&M, &r, &WS, &h, &A), ZK_OK);
+    assert_int_equal(A.fevals, 10);
+    assert_string_equal(A.message, "time limit reached; best point returned");
+    zk_assert_near(A.elapsed_s, 0.022, 1e-9, "elapsed");
+}
+
 /* Weights or speeds that overflow the loss are refused before any
  * evaluation: every loss was +inf and the answer was t = 0, never
  * evaluated, outside the box, with status budget. */
@@ -745,6 +765,7 @@ int main(void)
         cmocka_unit_test(test_dirty_workspace),
         cmocka_unit_test(test_stop_hook),
         cmocka_unit_test(test_clock_hook),
+        cmocka_unit_test(test_one_deadline),
         cmocka_unit_test(test_overflow_refused),
         cmocka_unit_test(test_answers_inside_box),
         cmocka_unit_test(test_null_arguments),
