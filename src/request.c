@@ -149,7 +149,7 @@ static zk_status zk__check_weights(zk__sb_t *sb, zk_setting_fault_t *f, const zk
         st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_WEIGHTS, -1);
         zk__sb_str(sb, "all zero");
         /* an obstacles-only weight given alone: say why it is not enough */
-        static const char *const nth[] = {"first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth"};
+        static const char nth[][8] = {"first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth"};
         _Static_assert(ZK_NCRIT <= (int)(sizeof nth / sizeof nth[0]), "an ordinal per criterion");
         for (int j = 0; j < ZK_NCRIT && r->n_obstacles == 0; j++)
             if (zk_crit_table[j].obstacles_only && r->weights[j] > 0) {

@@ -34,10 +34,12 @@ typedef enum zk_crit_inf {
     ZK_CRIT_INF_NONE = 2      /* nothing named (clearance: a contact is infeasible instead) */
 } zk_crit_inf;
 
+/* The strings are in the row (no pointers: the table is read-only data,
+ * with no relocation to write, tests/check_core_symbols.sh). */
 typedef struct zk_criterion_t {
-    const char *name;   /* "time", "cond_t", ...: a C identifier */
-    const char *unit;   /* "s", "1" (a ratio), ... */
-    const char *what;   /* what it measures, one line */
+    char name[16];      /* "time", "cond_t", ...: a C identifier */
+    char unit[8];       /* "s", "1" (a ratio), ... */
+    char what[128];     /* what it measures, one line */
     int obstacles_only; /* 1: counts only with obstacles (index >= ZK_NCRIT_BASE) */
     zk_crit_inf inf;
 } zk_criterion_t;

@@ -277,8 +277,10 @@ int zk_pareto_study(const zk_pareto_grid_t *g, int obstacles, int cycles, int ma
         while (j > 0 && pt[order[j - 1]].obj[0] > pt[i].obj[0]) { order[j] = order[j - 1]; j--; }
         order[j] = i;
     }
-    char time_o[32];
-    snprintf(time_o, sizeof time_o, "%s_o", zk__obj_name(ZK_PARETO_OBJ_TIME));
+    char time_o[sizeof zk_crit_table[0].name + 2];
+    size_t tn = strnlen(zk__obj_name(ZK_PARETO_OBJ_TIME), sizeof zk_crit_table[0].name - 1);
+    memcpy(time_o, zk__obj_name(ZK_PARETO_OBJ_TIME), tn);
+    memcpy(time_o + tn, "_o", 3); /* "time_o" */
     fprintf(out, "%7s %7s %7s %7s  %9s %7s %7s %7s %9s\n", "w_time", "w_cond", "w_limit", "w_clear", time_o,
             zk__obj_name(1), zk__obj_name(2), zk__obj_name(3), zk__obj_name(4));
     int def = -1;

@@ -1036,7 +1036,8 @@ static void zk__wall_parse(zk_cli_t *c, int argc, char **argv, zk__study_t *s, z
                   "criterion 6, c: it weighted 0) and the clearance report; with --pareto: the grid with them"),
         ZK_O_STR("--lcm-url", &s->lcm_url, "URL", "run the optimizer in a zkd at URL (default: in-process)",
                  .alias = "--lcm"),
-        ZK_O_LIST("--weights", o->weights, "w1,..,w" ZK__STR(ZK_NCRIT_BASE) "[,w" ZK__STR(ZK_NCRIT) "]", "the criteria coefficients (SPEC 5, 10.3); default the job's",
+        ZK_O_LIST("--weights", o->weights, "w1,..,w" ZK__STR(ZK_NCRIT_BASE) "[,w" ZK__STR(ZK_NCRIT) "]",
+                  "the criteria coefficients (SPEC 5, 10.3); default the job's",
                   0, 0, ZK_NCRIT_BASE, ZK_JOB_MAX_WEIGHTS, .count = &o->nweights),
         ZK_O_INT("--max-feval", &o->max_feval, "N", "the optimizer's budget per cycle; default the job's (50)", 1,
                  ZK_MAX_FEVAL, .seen = &o->seen_feval),
@@ -1054,7 +1055,7 @@ static void zk__wall_parse(zk_cli_t *c, int argc, char **argv, zk__study_t *s, z
         ZK_O_DBL("--step", &o->step, "S", "the --slice grid step; default 0.05", 0.001, 1),
         ZK_O_INT("--progress", &o->prog_c, "CYCLE", "DIR/progress.csv: the optimizer's trace for one cycle", 1, 1000000),
         ZK_O_FLAG("--pareto", &o->pareto, "one study per weight vector of a grid (--grid, or GRID after --pareto): "
-                  "the non-dominated set; DIR/pareto->csv"),
+                  "the non-dominated set; DIR/pareto.csv"),
         ZK_O_STR("--workspace", &o->workspace, "thesis|derived", "the wrist centre's region of the intervals "
                  "(SPEC 4's circles or 12.4's derived one); default the model's choice"),
         ZK_O_DBL("--accel", &s->accel, "K", "SPEC 13's executed time beside criterion 1, a_i = K v_i (1/s) on every "
