@@ -7,7 +7,13 @@
  * that every vertex has on the same bound are fixed there and the search
  * goes on in the remaining ones (a smaller simplex, rebuilt around the
  * best point). The restart frees every coordinate again, so a bound that
- * was only touched on the way is left. */
+ * was only touched on the way is left.
+ *
+ * Books. zk_nm_books_t (its functions are here) owns the evaluations paid
+ * for, the slowest one, the deadline and the one clock of a run; a call
+ * keeps its own from the config or counts into the caller's
+ * (zk_nm_config_t.books, the optimizer's). This file owns the simplex, the
+ * cache and the call's best point (zk_nm_result_t). */
 #include "zednik/nm.h"
 #include "zk_math.h"
 

@@ -10,7 +10,12 @@
  * rest. The best estimated combination is evaluated once; Nelder-Mead
  * starts from the best point so far with a simplex of half the seed
  * spacing. On the wall study this halves the 50-evaluation gap to a long
- * multi-start run against seeding Nelder-Mead with a space-filling set. */
+ * multi-start run against seeding Nelder-Mead with a space-filling set.
+ *
+ * Books. One zk_nm_books_t per run (nm.h) owns the evaluation count, the
+ * slowest evaluation, the deadline, the clock and the caller's halt; the
+ * seeding and zk_nm_minimize count into it, so nothing is stitched after
+ * Nelder-Mead. This file owns the best point and the answer. */
 #include "zednik/optimize.h"
 #include "zednik/exec.h"
 #include "request_priv.h"
