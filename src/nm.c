@@ -41,12 +41,14 @@ typedef struct zk__nm_t {
 void zk_nm_books_init(zk_nm_books_t *b, int max_feval, double limit_s, double (*clock)(void *ctx),
                       void *clock_ctx)
 {
+    if (!b) return;
     *b = (zk_nm_books_t){.max_feval = max_feval, .limit_s = limit_s, .clock = clock, .clock_ctx = clock_ctx};
     b->t0 = zk_nm_books_now(b);
 }
 
 double zk_nm_books_now(const zk_nm_books_t *b)
 {
+    if (!b) return NAN;
     if (b->clock) return b->clock(b->clock_ctx);
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -55,6 +57,7 @@ double zk_nm_books_now(const zk_nm_books_t *b)
 
 int zk_nm_books_open(zk_nm_books_t *b, double *t1)
 {
+    if (!b || !t1) return ZK_NM_STOPPED;
     if (b->fevals >= b->max_feval) return b->stop = ZK_NM_BUDGET;
     if (b->halted) return b->stop = ZK_NM_STOPPED;
     *t1 = zk_nm_books_now(b);
@@ -64,6 +67,7 @@ int zk_nm_books_open(zk_nm_books_t *b, double *t1)
 
 void zk_nm_books_close(zk_nm_books_t *b, double t1)
 {
+    if (!b) return;
     double dt = zk_nm_books_now(b) - t1;
     if (dt > b->slowest) b->slowest = dt;
     b->fevals++;

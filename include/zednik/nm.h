@@ -49,7 +49,8 @@ typedef struct zk_nm_books_t {
     void *clock_ctx;
 } zk_nm_books_t;
 
-/* Opens the books at the clock's now. */
+/* Opens the books at the clock's now. (NULL books: a no-op; the clock
+ * reads NaN; open refuses, ZK_NM_STOPPED.) */
 void zk_nm_books_init(zk_nm_books_t *b, int max_feval, double limit_s, double (*clock)(void *ctx),
                       void *clock_ctx);
 
