@@ -15,6 +15,7 @@
  * (zk_nm_config_t.books, the optimizer's). This file owns the simplex, the
  * cache and the call's best point (zk_nm_result_t). */
 #include "zednik/nm.h"
+#include "nm_priv.h"
 #include "zk_math.h"
 
 #include <string.h>
@@ -43,34 +44,7 @@ void zk_nm_books_init(zk_nm_books_t *b, int max_feval, double limit_s, double (*
 {
     if (!b) return;
     *b = (zk_nm_books_t){.max_feval = max_feval, .limit_s = limit_s, .clock = clock, .clock_ctx = clock_ctx};
-    b->t0 = zk_nm_books_now(b);
-}
-
-double zk_nm_books_now(const zk_nm_books_t *b)
-{
-    if (!b) return NAN;
-    if (b->clock) return b->clock(b->clock_ctx);
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-int zk_nm_books_open(zk_nm_books_t *b, double *t1)
-{
-    if (!b || !t1) return ZK_NM_STOPPED;
-    if (b->fevals >= b->max_feval) return b->stop = ZK_NM_BUDGET;
-    if (b->halted) return b->stop = ZK_NM_STOPPED;
-    *t1 = zk_nm_books_now(b);
-    if (b->limit_s > 0 && (*t1 - b->t0) + b->slowest > b->limit_s) return b->stop = ZK_NM_DEADLINE;
-    return 0;
-}
-
-void zk_nm_books_close(zk_nm_books_t *b, double t1)
-{
-    if (!b) return;
-    double dt = zk_nm_books_now(b) - t1;
-    if (dt > b->slowest) b->slowest = dt;
-    b->fevals++;
+    b->t0 = zk__books_now(b);
 }
 
 /* Evaluations of this call so far. */
@@ -111,12 +85,12 @@ static int zk__eval(zk__nm_t *s, double *u, double *fout)
     /* the hook is asked only while there is budget (as before the books) */
     if (c->stop && b->fevals < b->max_feval && c->stop(c->stop_ctx)) b->halted = 1;
     double t1;
-    if (zk_nm_books_open(b, &t1)) return 1;
+    if (zk__books_open(b, &t1)) return 1;
     double x[ZK_NM_MAX_DIM];
     /* lo + u (hi - lo) can round past hi at u = 1: keep x in the box */
     for (int i = 0; i < d; i++) x[i] = fmin(c->lo[i] + u[i] * (c->hi[i] - c->lo[i]), c->hi[i]);
     double f = s->fn(s->ctx, x);
-    zk_nm_books_close(b, t1);
+    zk__books_close(b, t1);
     if (isnan(f)) f = INFINITY;
     int first = zk__used(s) == 1 && !s->cfg->have_f0;
     memcpy(w->cache_u[w->cache_next], u, (size_t)d * sizeof *u);

@@ -18,6 +18,7 @@
  * Nelder-Mead. This file owns the best point and the answer. */
 #include "zednik/optimize.h"
 #include "zednik/exec.h"
+#include "nm_priv.h"
 #include "request_priv.h"
 #include "strbuf.h"
 #include "zk_math.h"
@@ -155,10 +156,10 @@ static void zk__progress(zk__opt_t *o, const double *t, double f)
 static int zk__eval(zk__opt_t *o, const double *t, double *f)
 {
     double t1;
-    if (zk_nm_books_open(&o->books, &t1)) return 1;
+    if (zk__books_open(&o->books, &t1)) return 1;
     double crit[ZK_NCRIT];
     *f = zk_loss_at(o->ws, t, crit, NULL);
-    zk_nm_books_close(&o->books, t1);
+    zk__books_close(&o->books, t1);
     /* the first evaluation is the best so far even at +inf, so the answer
      * is always an evaluated point inside the box */
     if (o->books.fevals == 1 || *f < o->best_f) {
@@ -521,7 +522,7 @@ zk_status zk_optimize_with(const zk_model_t *m, zk_request_t *req, zk_workspace_
     zk_nm_books_init(&o.books, 0, 0, hooks ? hooks->clock : NULL, hooks ? hooks->clock_ctx : NULL);
     zk_status st = zk_optimize_prepare(m, req, ws, resp);
     if (st) {
-        resp->elapsed_s = zk_nm_books_now(&o.books) - o.books.t0;
+        resp->elapsed_s = zk__books_now(&o.books) - o.books.t0;
         return st;
     }
     o.G = req->n_groups;
@@ -541,6 +542,6 @@ zk_status zk_optimize_with(const zk_model_t *m, zk_request_t *req, zk_workspace_
     } else {
         zk__answer(&o, req, nm_converged, &sb, resp);
     }
-    resp->elapsed_s = zk_nm_books_now(&o.books) - o.books.t0;
+    resp->elapsed_s = zk__books_now(&o.books) - o.books.t0;
     return resp->status < 0 ? (zk_status)resp->status : ZK_OK;
 }

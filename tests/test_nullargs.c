@@ -137,16 +137,8 @@ static void test_model_request_optimize(void **st)
     assert_int_equal(zk_nm_minimize(&cfg, NULL, NULL, &w, &res), ZK_EINVAL);
     assert_int_equal(zk_nm_minimize(&cfg, one, NULL, NULL, &res), ZK_EINVAL);
     assert_int_equal(zk_nm_minimize(&cfg, one, NULL, &w, NULL), ZK_EINVAL);
-    /* the books: NULL is a no-op, a NaN clock, a refused evaluation */
-    zk_nm_books_t books;
-    double t1;
+    /* the books: NULL is a no-op */
     zk_nm_books_init(NULL, 1, 0, NULL, NULL);
-    zk_nm_books_close(NULL, 0);
-    assert_true(isnan(zk_nm_books_now(NULL)));
-    assert_int_equal(zk_nm_books_open(NULL, &t1), ZK_NM_STOPPED);
-    zk_nm_books_init(&books, 1, 0, NULL, NULL);
-    assert_int_equal(zk_nm_books_open(&books, NULL), ZK_NM_STOPPED);
-    assert_int_equal(books.fevals, 0);
     /* the value helpers: NaN or a no-op */
     double crit[ZK_NCRIT], t[ZK_MAX_GROUPS] = {0};
     assert_true(isnan(zk_loss_at(NULL, t, crit, NULL)));

@@ -49,21 +49,11 @@ typedef struct zk_nm_books_t {
     void *clock_ctx;
 } zk_nm_books_t;
 
-/* Opens the books at the clock's now. (NULL books: a no-op; the clock
- * reads NaN; open refuses, ZK_NM_STOPPED.) */
+/* Opens the books at the clock's now (NULL: a no-op). The rest of their
+ * rule (the check before an evaluation, the count after it) is
+ * zk_nm_minimize's and the optimizer's, src/nm_priv.h. */
 void zk_nm_books_init(zk_nm_books_t *b, int max_feval, double limit_s, double (*clock)(void *ctx),
                       void *clock_ctx);
-
-/* The books' clock, s. */
-double zk_nm_books_now(const zk_nm_books_t *b);
-
-/* Before an evaluation: 0 with *t1 (its start) when the budget, the halt
- * flag and the deadline (elapsed plus the slowest evaluation so far) allow
- * one more; else b->stop says which did not (returned). */
-int zk_nm_books_open(zk_nm_books_t *b, double *t1);
-
-/* After it: counts it and its time. */
-void zk_nm_books_close(zk_nm_books_t *b, double t1);
 
 typedef struct zk_nm_config_t {
     int dim;                     /* 1 .. ZK_NM_MAX_DIM */
