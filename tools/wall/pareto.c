@@ -22,7 +22,9 @@ static const int zk__obj_crit[ZK_PARETO_OBJ] = {
 
 static const char *zk__obj_name(int j) { return zk_crit_table[zk__obj_crit[j]].name; }
 
-/* The grid dimension that weights each criterion. */
+/* The grid dimension that weights each criterion (a new criterion is
+ * given one here: the assert keeps it from silently weighting by time). */
+_Static_assert(ZK_NCRIT == 6, "a new criterion: its --pareto grid dimension in zk__dim_of");
 static const int zk__dim_of[ZK_NCRIT] = {[ZK_CRIT_TIME] = 0, [ZK_CRIT_COND_T] = 1, [ZK_CRIT_COND_R] = 1,
                                          [ZK_CRIT_LIMITS] = 2, [ZK_CRIT_TRACK] = 2, [ZK_CRIT_CLEARANCE] = 3};
 
