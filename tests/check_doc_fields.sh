@@ -39,10 +39,10 @@ table() {
 }
 
 # jknown_tables ROOT FILE: the literals of every table FILE passes to
-# zk_jknown(obj, where, TABLE, ...).
+# zk_jknown(obj, where, TABLE, ...) or zk_jobject(v, name, TABLE, ...).
 jknown_tables() {
     local t
-    for t in $(grep -o 'zk_jknown([^;]*' "$1/$2" | awk -F, '{gsub(/ /, "", $3); print $3}' | sort -u); do
+    for t in $(grep -oE 'zk_j(known|object)\([^;]*' "$1/$2" | awk -F, '{gsub(/ /, "", $3); print $3}' | sort -u); do
         table "$1" "$2" "$t"
     done
 }

@@ -110,7 +110,7 @@ mk '{"time_model": "accel", "accel_factor": 2}' > "$tmp/acc2.json"
 expect_error "accel without amax or accel_factor refused naming time_model" 2 \
     'time_model: "accel" needs acceleration limits: joint 0 has no amax' $ZK optimize "$tmp/acc0.json"
 mk '{"time_model": "fast"}' > "$tmp/bad.json"
-expect_error "time_model \"fast\" refused" 2 'time_model: not "velocity" or "accel"' $ZK optimize "$tmp/bad.json"
+expect_error "time_model \"fast\" refused" 2 'time_model: want "velocity" or "accel"' $ZK optimize "$tmp/bad.json"
 mk '{"time_model": "accel", "accel_factor": -1}' > "$tmp/bad.json"
 expect_error "accel_factor -1 refused" 2 "accel_factor: -1 1/s: want 0 (the model's amax only) or within [0.001, 1000]" $ZK optimize "$tmp/bad.json"
 mk '{"time_model": "accel", "accel_factor": 1e-300}' > "$tmp/bad.json"
