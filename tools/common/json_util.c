@@ -55,45 +55,65 @@ void zk_jcount(char *buf, size_t cap, int nmin, int nmax)
     else snprintf(buf, cap, "%d to %d", nmin, nmax);
 }
 
-int zk_jnums_in(json_t *v, const char *name, double *out, int nmin, int nmax, int *got, char *msg,
-                size_t cap)
+/* The readers' paths and wants are written only for a fault: a request's
+ * hundreds of numbers cost no formatting when they are right. */
+static int zk__nums_fault(json_t *v, const char *name, int nmin, int nmax, char *msg, size_t cap)
 {
-    char count[48];
+    char count[48], want[80];
     zk_jcount(count, sizeof count, nmin, nmax);
-    char want[80];
     snprintf(want, sizeof want, "an array of %s numbers", count);
     if (!v) return zk_jmissing(msg, cap, name, want);
     if (!json_is_array(v)) return zk_jwant(msg, cap, name, "%s", want);
-    size_t n = json_array_size(v);
-    if (n < (size_t)(nmin > 0 ? nmin : 0) || n > (size_t)nmax)
-        return zk_jsize(msg, cap, name, (long)n, "%s", want);
-    char sub[128];
+    return zk_jsize(msg, cap, name, (long)json_array_size(v), "%s", want);
+}
+
+/* v is an array of nmin .. nmax numbers; its path is name, or name[row]
+ * when row >= 0 (a row of zk_jrows). */
+static int zk__nums(json_t *v, const char *name, int row, double *out, int nmin, int nmax, int *got,
+                    char *msg, size_t cap)
+{
+    size_t n = json_is_array(v) ? json_array_size(v) : 0;
+    char path[128], sub[160];
+    if (!json_is_array(v) || n < (size_t)(nmin > 0 ? nmin : 0) || n > (size_t)nmax) {
+        if (row >= 0) snprintf(path, sizeof path, "%s[%d]", name, row);
+        return zk__nums_fault(v, row >= 0 ? path : name, nmin, nmax, msg, cap);
+    }
     for (size_t i = 0; i < n; i++) {
-        snprintf(sub, sizeof sub, "%s[%zu]", name, i);
-        int rc = zk_jnumber(json_array_get(v, i), sub, &out[i], msg, cap);
-        if (rc) return rc;
+        json_t *e = json_array_get(v, i);
+        if (json_is_number(e) && isfinite(json_number_value(e))) {
+            out[i] = json_number_value(e);
+            continue;
+        }
+        if (row >= 0) snprintf(path, sizeof path, "%s[%d]", name, row);
+        snprintf(sub, sizeof sub, "%s[%zu]", row >= 0 ? path : name, i);
+        return zk_jnumber(e, sub, &out[i], msg, cap);
     }
     if (got) *got = (int)n;
     return 0;
 }
 
+int zk_jnums_in(json_t *v, const char *name, double *out, int nmin, int nmax, int *got, char *msg,
+                size_t cap)
+{
+    return zk__nums(v, name, -1, out, nmin, nmax, got, msg, cap);
+}
+
 int zk_jnums(json_t *v, const char *name, double *out, int n, char *msg, size_t cap)
 {
-    return zk_jnums_in(v, name, out, n, n, NULL, msg, cap);
+    return zk__nums(v, name, -1, out, n, n, NULL, msg, cap);
 }
 
 int zk_jrows(json_t *v, const char *name, double *out, int rows, int n, char *msg, size_t cap)
 {
-    char want[64];
-    snprintf(want, sizeof want, "an array of %d rows of %d numbers", rows, n);
-    if (!v) return zk_jmissing(msg, cap, name, want);
-    if (!json_is_array(v)) return zk_jwant(msg, cap, name, "%s", want);
-    if (json_array_size(v) != (size_t)rows)
+    if (!json_is_array(v) || json_array_size(v) != (size_t)rows) {
+        char want[64];
+        snprintf(want, sizeof want, "an array of %d rows of %d numbers", rows, n);
+        if (!v) return zk_jmissing(msg, cap, name, want);
+        if (!json_is_array(v)) return zk_jwant(msg, cap, name, "%s", want);
         return zk_jsize(msg, cap, name, (long)json_array_size(v), "%s", want);
-    char sub[128];
+    }
     for (int r = 0; r < rows; r++) {
-        snprintf(sub, sizeof sub, "%s[%d]", name, r);
-        int rc = zk_jnums(json_array_get(v, (size_t)r), sub, out + r * n, n, msg, cap);
+        int rc = zk__nums(json_array_get(v, (size_t)r), name, r, out + r * n, n, n, NULL, msg, cap);
         if (rc) return rc;
     }
     return 0;
