@@ -134,9 +134,11 @@ $(LCMGEN_C)/.stamp: $(LCM_TYPES)
 	$(LCM_GEN) -c --c-cpath $(LCMGEN_C) --c-hpath $(LCMGEN_C) $(LCM_TYPES)
 	$(LCM_GEN) -p --ppath $(B)/lcmgen/python $(LCM_TYPES)
 	@touch $@
+	@touch -r $@ $(LCMGEN_SRC) $(LCMGEN_HDR)
 # the empty recipe makes make look at the regenerated files again (without
 # it a changed .lcm left the old objects in place); the headers too, as the
-# objects' .d files name them
+# objects' .d files name them. The generated files take the stamp's time
+# (touch -r above), so a finished build is up to date (make -q, make -n)
 $(LCMGEN_SRC) $(LCMGEN_HDR): $(LCMGEN_C)/.stamp ;
 
 # The LCM wire layout (issue 22, item 1): tools/lcm/gen/lcm_wire_gen.c reads
@@ -146,9 +148,13 @@ $(LCMGEN_SRC) $(LCMGEN_HDR): $(LCMGEN_C)/.stamp ;
 # .lcm or generator regenerates both.
 LCM_WIRE_GEN := $(B)/gen/lcm_wire_gen
 LCM_WIRE_H := $(LCMGEN_C)/lcm_wire_layout.h
+# it runs on the build machine: BUILD_CC and BUILD_CFLAGS (a cross build
+# sets them; by default the compiler and flags of everything else)
+BUILD_CC ?= $(CC)
+BUILD_CFLAGS ?= $(CFLAGS)
 $(LCM_WIRE_GEN): tools/lcm/gen/lcm_wire_gen.c
 	@mkdir -p $(@D)
-	$(CC) -std=c11 -Wall -Wextra -Werror $(CFLAGS) $(LDFLAGS) $< -o $@
+	$(BUILD_CC) -std=c11 -Wall -Wextra -Werror $(BUILD_CFLAGS) $< -o $@
 $(LCM_WIRE_H): $(LCM_WIRE_GEN) $(LCM_TYPES)
 	@mkdir -p $(@D)
 	$(LCM_WIRE_GEN) $(LCM_TYPES) > $@.tmp && mv $@.tmp $@

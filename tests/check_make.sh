@@ -90,6 +90,16 @@ if [ -e "$B/obj/tools/lcm/lcm_conv.d" ] && [ -e "$B/obj/tools/zk/zk_kin.d" ]; th
     else
         no "a changed .lcm: $(grep -c -- ' -c ' "$tmp/w.log") compiles: $(grep -o -- '-c [^ ]*' "$tmp/w.log" | tr '\n' ' ')"
     fi
+    # and with nothing changed, nothing: the generated files are not newer
+    # than lcm-gen's stamp (else the line above would pass on any build)
+    mk -n B="$B" "$B/obj/tools/lcm/lcm_conv.o" "$B/obj/tools/zk/zk_kin.o" > "$tmp/w0.log" 2>&1
+    if ! grep -q -- ' -c ' "$tmp/w0.log"; then
+        ok "a built tree with no .lcm changed recompiles nothing (lcm-gen's files not newer than its stamp)"
+    else
+        no "nothing changed, yet: $(grep -o -- '-c [^ ]*' "$tmp/w0.log" | tr '\n' ' ')"
+    fi
+else
+    no "$B is not built (no .d files of lcm_conv.o and zk_kin.o): run make first"
 fi
 
 # C++, the link, and the tests' builds (make -n: nothing runs)
