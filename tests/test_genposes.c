@@ -302,6 +302,8 @@ static void test_cell_errors(void **st)
          "gripper_box_tool0: unknown key 'mins'"},
         {"{" RF NR TR ", \"gripper_box_tool0\": [0, 1]}", "gripper_box_tool0: want an object"},
         {"{" RF NR TR ", \"cage\": [3]}", "cage[0]: want an object"},
+        {"{" RF NR TR ", \"cage\": {}}", "cage: want an array of at most 64 boxes"},
+        {"{" RF NR TR ", \"sets\": 1}", "sets: want an array of at most 32 sets"},
         {"{" RF NR TR ", \"link_radii\": [0.2]}", "link_radii: want an object"},
         {"{" RF NR TR ", \"sets\": [{\"name\": \"a\", \"kind\": \"tool_down\", \"track\": 0, "
          "\"positions\": []}]}", "sets.a.positions: want an array of 1 to 128 rows [x, y, z], got 0"},

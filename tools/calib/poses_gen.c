@@ -65,13 +65,8 @@ static int zk__set(json_t *o, int idx, zk_gen_set_t *s, char *msg, size_t cap)
         s->kind = ZK_GEN_TOOL_DOWN;
         v = json_object_get(o, "positions");
         snprintf(key, sizeof key, "%s.positions", where);
-        char count[32], want[64];
-        zk_jcount(count, sizeof count, 1, ZK_GEN_MAX_POINTS);
-        snprintf(want, sizeof want, "an array of %s rows [x, y, z]", count);
-        if (!v) return zk_jmissing(msg, cap, key, want);
-        if (!json_is_array(v)) return zk_jwant(msg, cap, key, "%s", want);
-        if (json_array_size(v) == 0 || json_array_size(v) > ZK_GEN_MAX_POINTS)
-            return zk_jsize(msg, cap, key, (long)json_array_size(v), "%s", want);
+        long n;
+        if (zk_jlist(v, key, 1, ZK_GEN_MAX_POINTS, "rows [x, y, z]", &n, msg, cap)) return -1;
         s->npts = (int)json_array_size(v);
         if (zk_jrows(v, key, &s->pts[0][0], s->npts, 3, msg, cap)) return -1;
     } else if (strcmp(kind, "plane") == 0) {
@@ -188,10 +183,8 @@ static int zk__cell_cage(json_t *root, zk_cell_t *c, char *msg, size_t cap)
 {
     json_t *v = json_object_get(root, "cage");
     if (!v) return 0;
-    if (!json_is_array(v) || json_array_size(v) > ZK_CELL_MAX_BOXES) {
-        snprintf(msg, cap, "cage: want an array of at most %d boxes", ZK_CELL_MAX_BOXES);
-        return -1;
-    }
+    long n;
+    if (zk_jarray(v, "cage", ZK_CELL_MAX_BOXES, "boxes", &n, msg, cap)) return -1;
     for (size_t i = 0; i < json_array_size(v); i++)
         if (zk__cell_box(json_array_get(v, i), i, c, msg, cap)) return -1;
     return 0;
@@ -204,10 +197,8 @@ static int zk__cell_sets(json_t *root, zk_cell_t *c, char *msg, size_t cap)
     json_t *v = json_object_get(root, "sets");
     long cand = 0;
     if (!v) return 0;
-    if (!json_is_array(v) || json_array_size(v) > ZK_GEN_MAX_SETS) {
-        snprintf(msg, cap, "sets: want an array of at most %d sets", ZK_GEN_MAX_SETS);
-        return -1;
-    }
+    long n;
+    if (zk_jarray(v, "sets", ZK_GEN_MAX_SETS, "sets", &n, msg, cap)) return -1;
     for (size_t i = 0; i < json_array_size(v); i++) {
         if (zk__set(json_array_get(v, i), (int)i, &c->set[i], msg, cap)) return -1;
         for (size_t k = 0; k < i; k++)

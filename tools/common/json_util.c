@@ -166,14 +166,26 @@ int zk_jbool(json_t *v, const char *name, int *out, char *msg, size_t cap)
     return 0;
 }
 
+int zk_jlist(json_t *v, const char *name, long min, long max, const char *what, long *n, char *msg,
+             size_t cap)
+{
+    long got = json_is_array(v) ? (long)json_array_size(v) : -1;
+    if (got >= min && got <= max) {
+        *n = got;
+        return 0;
+    }
+    char count[48], want[96];
+    zk_jcount(count, sizeof count, (int)min, (int)max);
+    snprintf(want, sizeof want, "an array of %s %s", count, what);
+    if (!v) return zk_jmissing(msg, cap, name, want);
+    if (!json_is_array(v)) return zk_jwant(msg, cap, name, "%s", want);
+    return zk_jsize(msg, cap, name, got, "%s", want);
+}
+
 int zk_jarray(json_t *v, const char *name, long max, const char *what, long *n, char *msg,
               size_t cap)
 {
-    if (!v) return zk_jmissing(msg, cap, name, "an array");
-    if (!json_is_array(v)) return zk_jwant(msg, cap, name, "an array of at most %ld %s", max, what);
-    *n = (long)json_array_size(v);
-    if (*n > max) return zk_jsize(msg, cap, name, *n, "an array of at most %ld %s", max, what);
-    return 0;
+    return zk_jlist(v, name, 0, max, what, n, msg, cap);
 }
 
 int zk_jknown(json_t *o, const char *where, const char *const *known, char *msg, size_t cap)

@@ -63,6 +63,10 @@ int zk_jreal(json_t *v, const char *name, double lo, double hi, double *out, cha
 int zk_jint(json_t *v, const char *name, int lo, int hi, int *out, char *msg, size_t cap);
 /* v is true or false. */
 int zk_jbool(json_t *v, const char *name, int *out, char *msg, size_t cap);
+/* v is an array of min .. max entries (what: "walls"; min 0: at most
+ * max); *n its size. Its want: "an array of 1 to 16 walls". */
+int zk_jlist(json_t *v, const char *name, long min, long max, const char *what, long *n, char *msg,
+             size_t cap);
 /* v is an array of at most max entries (what: "poses"); *n its size. */
 int zk_jarray(json_t *v, const char *name, long max, const char *what, long *n, char *msg,
               size_t cap);

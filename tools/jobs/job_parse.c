@@ -427,14 +427,10 @@ static int zk__read_baseline(zk__jp_t *p, json_t *root, zk_job_t *j)
 /* A required array of 1 .. max objects (what: "walls"); *n its size. */
 static json_t *zk__list(zk__jp_t *p, json_t *root, const char *key, int max, int *n)
 {
-    char want[64];
-    snprintf(want, sizeof want, "an array of 1 to %d %s", max, key);
     json_t *v = json_object_get(root, key);
-    if (!v) return zk_jmissing(p->msg, p->cap, key, want), NULL;
-    if (!json_is_array(v)) return zk_jwant(p->msg, p->cap, key, "%s", want), NULL;
-    size_t sz = json_array_size(v);
-    if (sz < 1 || sz > (size_t)max) return zk_jsize(p->msg, p->cap, key, (long)sz, "%s", want), NULL;
-    *n = (int)sz;
+    long got;
+    if (zk_jlist(v, key, 1, max, key, &got, p->msg, p->cap)) return NULL;
+    *n = (int)got;
     return v;
 }
 
