@@ -18,7 +18,14 @@ _Static_assert(ZK__WREQ(OFF_reply_channel) == ZK__WREQ(PREFIX),
 /* ZK_LCM_REQUEST_MAX has a maximum for each of these */
 _Static_assert(ZK__WREQ(NCOUNTS) == 4 && ZK__WREQ(NSTRINGS) == 1,
                "optimize_request_t: a new count or string field: give its maximum in ZK_LCM_REQUEST_MAX");
-_Static_assert(ZK__WRSP(NCOUNTS) == 2, "optimize_response_t: a new count field: give its maximum below");
+/* ... and for the strings of each array: configuration's one, no other */
+_Static_assert(ZK__WREQ(STRS_n_poses) == 0 && ZK__WREQ(STRS_n_groups) == 0 && ZK__WREQ(STRS_n_config) == 1 &&
+               ZK__WREQ(STRS_n_obstacles) == 0,
+               "optimize_request_t: a new string array: give its maximum in ZK_LCM_REQUEST_MAX");
+/* ZK_LCM_RESPONSE_MAX (lcm_wire.h) counts two arrays and three strings */
+_Static_assert(ZK__WRSP(NCOUNTS) == 2 && ZK__WRSP(NSTRINGS) == 3 && ZK__WRSP(STRS_n_groups) == 0 &&
+               ZK__WRSP(STRS_n_path) == 0,
+               "optimize_response_t: a new count or string field: give its maximum in ZK_LCM_RESPONSE_MAX");
 
 #define ZK__WIRE_COUNTS 8 /* count fields per message */
 _Static_assert(ZK__WREQ(NCOUNTS) <= ZK__WIRE_COUNTS && ZK__WRSP(NCOUNTS) <= ZK__WIRE_COUNTS &&

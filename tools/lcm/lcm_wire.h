@@ -32,8 +32,10 @@ typedef struct {
  * The precheck refuses anything longer as undecodable, and zkd's receive
  * thread drops it before it is kept. The fixed part (the fingerprint, the
  * fields of fixed size, every length) and the bytes per pose, group,
- * configuration and obstacle come from the schema; a new count or string
- * field needs its maximum here (lcm_wire.c asserts there are none). */
+ * configuration and obstacle come from the schema; a new count, string
+ * or string array needs its maximum here (lcm_wire.c's static asserts
+ * stop the build until it has one; a fixed-size field or a numeric array
+ * on an existing count needs nothing). */
 #define ZK_LCM_CHANNEL_MAX 63 /* LCM_MAX_CHANNEL_NAME_LENGTH */
 #define ZK_LCM_REQUEST_MAX (ZK__WREQ(FIXED) + (ZK_LCM_CHANNEL_MAX + 1) + \
                             ZK_MAX_POSES * ZK__WREQ(PER_n_poses) + ZK_MAX_GROUPS * ZK__WREQ(PER_n_groups) + \
@@ -42,7 +44,8 @@ typedef struct {
 
 /* Largest encoded response: every array at its maximum; status_name and
  * status_message ZK_MSG_MAX + 16 bytes each, the clearance link's name 16
- * (with their NULs; the lengths are in the fixed part). */
+ * (with their NULs; the lengths are in the fixed part). A new count or
+ * string needs its maximum here too (asserted in lcm_wire.c). */
 #define ZK_LCM_RESPONSE_MAX (ZK__WRSP(FIXED) + 2 * (ZK_MSG_MAX + 16) + 16 + \
                              ZK_MAX_GROUPS * ZK__WRSP(PER_n_groups) + ZK_MAX_PATH * ZK__WRSP(PER_n_path))
 
