@@ -6,9 +6,14 @@ closing brace, one "LINES FILE:LINE NAME" line each, longest first.
 Comments, strings and character literals are skipped, so braces inside them
 do not count; a brace block at file level is a function when the text before
 it (since the previous ';', '}' or preprocessor line) ends in a parameter list
-and is not an initializer (no '=') or a struct/enum/union body."""
+and is not an initializer (no '=') or a struct/enum/union body (a function
+returning a pointer to an array, `double (*f(void))[3]`, counts too)."""
 import re
 import sys
+
+
+TYPES = {"void", "char", "short", "int", "long", "float", "double", "signed", "unsigned",
+         "const", "static", "inline", "_Bool", "__attribute__"}
 
 
 def strip(text):
@@ -41,8 +46,14 @@ def strip(text):
 def functions(path):
     with open(path, encoding="utf-8") as f:
         lines = strip(f.read()).split("\n")
-    # preprocessor lines end a declaration's text, as ';' does
-    lines = ["" if l.lstrip().startswith("#") else l for l in lines]
+    # preprocessor lines (with their continuations) end a declaration's
+    # text, as ';' does
+    out, cont = [], False
+    for l in lines:
+        pp = cont or l.lstrip().startswith("#")
+        cont = pp and l.rstrip().endswith("\\")
+        out.append("" if pp else l)
+    lines = out
     depth, head, start, found = 0, "", None, []
     head_line = None
     for ln, line in enumerate(lines, 1):
@@ -50,10 +61,14 @@ def functions(path):
             if depth == 0:
                 if c == "{":
                     h = re.sub(r"__attribute__\s*\(\((?:[^()]|\([^()]*\))*\)\)", "", head).strip()
-                    m = re.search(r"([A-Za-z_]\w*)\s*\([^;{}]*\)\s*$", h)
+                    m = re.search(r"([A-Za-z_]\w*)\s*\([^;{}]*\)\s*\)?\s*(?:\[[^\]]*\]\s*)*$", h)
                     is_fn = (m is not None and "=" not in h and
                              not re.match(r"(typedef\s+)?(struct|enum|union)\b", h))
-                    start = (head_line, m.group(1)) if is_fn else None
+                    if is_fn:  # the name: the first identifier before a '(' that is no type
+                        names = [n for n in re.findall(r"([A-Za-z_]\w*)\s*\(", h) if n not in TYPES]
+                        start = (head_line, names[0] if names else m.group(1))
+                    else:
+                        start = None
                     depth = 1
                     continue
                 if c in ";}":
