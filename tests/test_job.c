@@ -546,7 +546,7 @@ static void test_corner(void **st)
     assert_true(j.cycles[4].wall == 0 && j.cycles[5].wall == 1 && j.cycles[8].wall == 1 && j.cycles[9].row == 2 &&
                 j.cycles[9].wall == 0);
     /* wall 1 at -30 deg: place pose tool0 x = n, y = u, z down */
-    double a = -30 * 3.14159265358979323846 / 180, u[3] = {cos(a), sin(a), 0}, n[3] = {-sin(a), cos(a), 0};
+    double a = -30 * M_PI / 180, u[3] = {cos(a), sin(a), 0}, n[3] = {-sin(a), cos(a), 0};
     zk_request_t *r = calloc(1, sizeof *r);
     char msg[ZK_MSG_MAX];
     assert_int_equal(zk_job_request(&j, &M, 7, NULL, 1, r, msg, sizeof msg), 0); /* row 1, wall 1, pair 1 */
@@ -940,7 +940,7 @@ static void test_l_shaped(void **st)
     assert_int_equal(j.n_cycles, 36);
     assert_int_equal(j.n_skipped, 6);
     assert_int_equal(j.walls[1].face, 1); /* toward the axis: its right, n = z_W x u */
-    double a = -60 * 3.14159265358979323846 / 180, n[3] = {-sin(a), cos(a), 0};
+    double a = -60 * M_PI / 180, n[3] = {-sin(a), cos(a), 0};
     check_lay(&j, 6, n); /* row 1, wall 1, pair 0 */
     assert_int_equal(j.cycles[5].wall, 1);
     assert_int_equal(zk_job_check_layout(&j, &M, NULL, NULL), 0);

@@ -364,7 +364,9 @@ int zk_job_pose_labels(const zk_job_t *j, int cycle, zk_job_pose_label_t out[ZK_
 {
     if (cycle < 1 || cycle > j->n_cycles) return -1;
     /* chained as the study runs it: cycle 1 from q = 0, the others from
-     * the previous cycle's depart */
+     * the previous cycle's depart. Only poses[0], the start, depends on
+     * it: zk job check runs every cycle from q = 0 and names poses from
+     * index 1 on, which are the same either way. */
     zk__poses_t s = {NULL, NULL, out, 0};
     zk__cycle_poses(j, NULL, &j->cycles[cycle - 1], cycle != 1, NULL, &s);
     return s.n;
