@@ -341,7 +341,11 @@ char *zk_json_request(const zk_request_t *r)
     if (r->n_config) json_object_set_new(o, "configuration", cf);
     else json_decref(cf);
     if (r->has_seed) json_object_set_new(o, "joint_state_seed", zk__arr(r->seed, ZK_NARM));
-    int nw = r->n_obstacles > 0 || r->weights[ZK_CRIT_CLEARANCE] != 1 ? ZK_NCRIT : ZK_NCRIT_BASE;
+    /* the weights after ZK_NCRIT_BASE only when they count or differ
+     * from their default 1 (criteria.h) */
+    int nw = r->n_obstacles > 0 ? ZK_NCRIT : ZK_NCRIT_BASE;
+    for (int k = ZK_NCRIT_BASE; k < ZK_NCRIT; k++)
+        if (r->weights[k] != 1) nw = ZK_NCRIT;
     json_object_set_new(o, "criteria_coefficients", zk__arr(r->weights, nw));
     json_object_set_new(o, "max_joint_speeds", zk__arr(r->speeds, ZK_NJ));
     json_object_set_new(o, "max_feval", json_integer(r->max_feval));
