@@ -25,73 +25,80 @@ static int zk__int(zk__rq_t *c, json_t *v, const char *name, int *out)
     return zk_jint(v, name, -ZK_JINT_LIM, ZK_JINT_LIM, out, c->msg, c->cap);
 }
 
+/* An array of at most max entries (what: "poses"), each read by elem
+ * under its path key[i]; *count its size once all are read. */
+typedef int (*zk__rq_elem)(zk__rq_t *c, json_t *e, const char *name, long i);
+static int zk__rq_list(zk__rq_t *c, json_t *v, const char *key, long max, const char *what, zk__rq_elem elem,
+                       int *count)
+{
+    long n;
+    int rc = zk_jarray(v, key, max, what, &n, c->msg, c->cap);
+    for (long i = 0; !rc && i < n; i++) {
+        char name[48];
+        snprintf(name, sizeof name, "%s[%ld]", key, i);
+        rc = elem(c, json_array_get(v, (size_t)i), name, i);
+    }
+    if (!rc) *count = (int)n;
+    return rc;
+}
+
 /* poses: [x, y, z, qw, qx, qy, qz] each; poses[0] null is the start as
  * joints (its pose is the model's FK of start_extaxis and joint_state_seed,
  * by validation). */
+static int zk__rq_pose(zk__rq_t *c, json_t *e, const char *name, long i)
+{
+    double x[7];
+    if (json_is_null(e) && i > 0)
+        return zk_jwant(c->msg, c->cap, name, "an array of 7 numbers (only poses[0], the start, may be null)");
+    if (json_is_null(e)) {
+        memset(&c->req->poses[0], 0, sizeof c->req->poses[0]);
+        c->req->start_from_joints = 1;
+        return 0;
+    }
+    int rc = zk_jnums(e, name, x, 7, c->msg, c->cap);
+    if (rc) return rc;
+    memcpy(c->req->poses[i].p, x, sizeof c->req->poses[i].p);
+    memcpy(c->req->poses[i].q, x + 3, sizeof c->req->poses[i].q);
+    return 0;
+}
+
 static int zk__rq_poses(zk__rq_t *c, json_t *v, const char *key)
 {
-    long n;
-    int rc = zk_jarray(v, key, ZK_MAX_POSES, "poses", &n, c->msg, c->cap);
-    for (long i = 0; !rc && i < n; i++) {
-        char name[48];
-        double x[7];
-        snprintf(name, sizeof name, "poses[%ld]", i);
-        json_t *e = json_array_get(v, (size_t)i);
-        if (json_is_null(e) && i > 0)
-            return zk_jwant(c->msg, c->cap, name, "an array of 7 numbers (only poses[0], the start, may be null)");
-        if (json_is_null(e)) {
-            memset(&c->req->poses[0], 0, sizeof c->req->poses[0]);
-            c->req->start_from_joints = 1;
-            continue;
-        }
-        if ((rc = zk_jnums(e, name, x, 7, c->msg, c->cap))) return rc;
-        memcpy(c->req->poses[i].p, x, sizeof c->req->poses[i].p);
-        memcpy(c->req->poses[i].q, x + 3, sizeof c->req->poses[i].q);
-    }
-    if (!rc) c->req->n_poses = (int)n;
-    return rc;
+    return zk__rq_list(c, v, key, ZK_MAX_POSES, "poses", zk__rq_pose, &c->req->n_poses);
+}
+
+static int zk__rq_group(zk__rq_t *c, json_t *e, const char *name, long i)
+{
+    return zk__int(c, e, name, &c->req->group_sizes[i]);
 }
 
 static int zk__rq_groups(zk__rq_t *c, json_t *v, const char *key)
 {
-    long n;
-    int rc = zk_jarray(v, key, ZK_MAX_GROUPS, "groups", &n, c->msg, c->cap);
-    for (long i = 0; !rc && i < n; i++) {
-        char name[48];
-        snprintf(name, sizeof name, "group_sizes[%ld]", i);
-        rc = zk__int(c, json_array_get(v, (size_t)i), name, &c->req->group_sizes[i]);
-    }
-    if (!rc) c->req->n_groups = (int)n;
-    return rc;
+    return zk__rq_list(c, v, key, ZK_MAX_GROUPS, "groups", zk__rq_group, &c->req->n_groups);
+}
+
+static int zk__rq_lin1(zk__rq_t *c, json_t *e, const char *name, long i)
+{
+    return zk_jbool(e, name, &c->req->lin_interpolation[i], c->msg, c->cap);
 }
 
 static int zk__rq_lin(zk__rq_t *c, json_t *v, const char *key)
 {
-    long n;
-    int rc = zk_jarray(v, key, ZK_MAX_GROUPS, "entries", &n, c->msg, c->cap);
-    for (long i = 0; !rc && i < n; i++) {
-        char name[48];
-        snprintf(name, sizeof name, "lin_interpolation[%ld]", i);
-        rc = zk_jbool(json_array_get(v, (size_t)i), name, &c->req->lin_interpolation[i], c->msg, c->cap);
-    }
-    if (!rc) c->req->n_lin = (int)n;
-    return rc;
+    return zk__rq_list(c, v, key, ZK_MAX_GROUPS, "entries", zk__rq_lin1, &c->req->n_lin);
 }
 
 /* configuration: one letter each (validation says which letters). */
+static int zk__rq_letter(zk__rq_t *c, json_t *e, const char *name, long i)
+{
+    const char *s = json_string_value(e);
+    if (!s || strlen(s) != 1) return zk_jwant(c->msg, c->cap, name, "\"U\", \"D\" or \"-\"");
+    c->req->config[i] = s[0];
+    return 0;
+}
+
 static int zk__rq_config(zk__rq_t *c, json_t *v, const char *key)
 {
-    long n;
-    int rc = zk_jarray(v, key, ZK_MAX_POSES, "entries", &n, c->msg, c->cap);
-    for (long i = 0; !rc && i < n; i++) {
-        const char *s = json_string_value(json_array_get(v, (size_t)i));
-        char name[48];
-        snprintf(name, sizeof name, "configuration[%ld]", i);
-        if (!s || strlen(s) != 1) return zk_jwant(c->msg, c->cap, name, "\"U\", \"D\" or \"-\"");
-        c->req->config[i] = s[0];
-    }
-    if (!rc) c->req->n_config = (int)n;
-    return rc;
+    return zk__rq_list(c, v, key, ZK_MAX_POSES, "entries", zk__rq_letter, &c->req->n_config);
 }
 
 static int zk__rq_seed(zk__rq_t *c, json_t *v, const char *key)

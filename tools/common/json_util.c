@@ -14,13 +14,19 @@ int zk_jmissing(char *msg, size_t cap, const char *path, const char *want)
     return -ZK_JF_MISSING;
 }
 
+/* BUF (an array) from the caller's format and its variadic arguments */
+#define ZK__VTEXT(buf, fmt)                          \
+    do {                                             \
+        va_list ap_;                                 \
+        va_start(ap_, fmt);                          \
+        vsnprintf(buf, sizeof buf, fmt, ap_);        \
+        va_end(ap_);                                 \
+    } while (0)
+
 int zk_jwant(char *msg, size_t cap, const char *path, const char *fmt, ...)
 {
     char what[256];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
-    va_end(ap);
+    ZK__VTEXT(what, fmt);
     if (msg && cap) snprintf(msg, cap, "%s: want %s", path, what);
     return -ZK_JF_TYPE;
 }
@@ -28,10 +34,7 @@ int zk_jwant(char *msg, size_t cap, const char *path, const char *fmt, ...)
 int zk_jsize(char *msg, size_t cap, const char *path, long got, const char *fmt, ...)
 {
     char what[256];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
-    va_end(ap);
+    ZK__VTEXT(what, fmt);
     if (msg && cap) snprintf(msg, cap, "%s: want %s, got %ld", path, what, got);
     return -ZK_JF_SIZE;
 }
@@ -39,10 +42,7 @@ int zk_jsize(char *msg, size_t cap, const char *path, long got, const char *fmt,
 int zk_jrange(char *msg, size_t cap, const char *path, const char *value, const char *fmt, ...)
 {
     char rule[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(rule, sizeof rule, fmt, ap);
-    va_end(ap);
+    ZK__VTEXT(rule, fmt);
     if (msg && cap) snprintf(msg, cap, "%s: %s must be %s", path, value, rule);
     return -ZK_JF_RANGE;
 }
