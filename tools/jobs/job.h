@@ -48,10 +48,11 @@ typedef struct zk_job_wall_t {
      * z_W x u, section 8), -1 the left (n = -(z_W x u)); the key `face`,
      * else the face toward the track axis */
     int face;
-    /* derived by the reader: u = (cos a, sin a, 0), n (above), and the
+    /* derived by the reader: u = (cos a, sin a, 0), n (above), the
      * place orientation (tool0 x = n, y = -z_W x n: u from the right face,
-     * -u from the left, z = -z_W) */
-    double u[3], n[3], q_place[4];
+     * -u from the left, z = -z_W) and the turn by a about z_W (the wall
+     * runs' boxes; zk_job_direction) */
+    double u[3], n[3], q_place[4], turn[4];
 } zk_job_wall_t;
 
 typedef struct zk_job_pallet_t {

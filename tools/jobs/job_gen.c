@@ -445,9 +445,7 @@ static void zk__run(const zk_job_t *j, int w, int r, double a, double b, int k0,
     double m = (a + b) / 2, zm = ((r - 1) * H + r * H) / 2;
     double c[3] = {wl->start[0] + m * wl->u[0], wl->start[1] + m * wl->u[1], zm};
     double h[3] = {(b - a) / 2, D / 2, H / 2};
-    double u[2], q[4];
-    zk_job_direction(wl->direction_deg, u, q);
-    zk__box(bx, c, h, q, (zk_job_box_label_t){ZK_JOB_BOX_WALL, w, r, -1, k0, k1});
+    zk__box(bx, c, h, wl->turn, (zk_job_box_label_t){ZK_JOB_BOX_WALL, w, r, -1, k0, k1});
 }
 
 static int zk__obstacles(const zk_job_t *j, int cycle, zk__boxes_t *bx)

@@ -257,10 +257,9 @@ static int zk__wall(zk__jp_t *p, json_t *v, int i, const zk_job_t *j, zk_job_wal
      * and the place orientation (tool0 x = n, z = -z_W): from the right
      * face Rz(a) (0, 1/sqrt2, 1/sqrt2, 0) (y = u; a = 0 gives SPEC 8's
      * numbers exactly), from the left the same turned by 180 deg (y = -u) */
-    double turn[4];
-    zk_job_direction(w->direction_deg, w->u, turn);
+    zk_job_direction(w->direction_deg, w->u, w->turn);
     if (zk__face(p, v, path, j, w)) return -1;
-    double c = turn[0], s = turn[3];
+    double c = w->turn[0], s = w->turn[3];
     if (w->face > 0) {
         w->n[0] = 0.0 - w->u[1];
         w->n[1] = w->u[0];
