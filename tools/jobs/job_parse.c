@@ -81,17 +81,26 @@ typedef struct zk__jp_t {
 
 /* A number out of its range class (value in its shortest round-trip
  * form, so a value just past a bound shows it); 0 when in range. */
+static int zk__sign_bad(int range, double x)
+{
+    return ((range & 3) == ZK__RANGE_GE0 && !(x >= 0)) || ((range & 3) == ZK__RANGE_GT0 && !(x > 0));
+}
+
+static int zk__size_bad(int range, double x)
+{
+    return (range & ZK__RANGE_M) && !(fabs(x) <= ZK_JOB_MAX_COORD);
+}
+
 static int zk__range(zk__jp_t *p, const char *name, int range, double x)
 {
+    int sign_bad = zk__sign_bad(range, x);
+    if (!sign_bad && !zk__size_bad(range, x)) return 0; /* the common case: no text made */
     char v[32], vm[40];
     zk_fmt_double(v, sizeof v, x);
+    if (sign_bad) return zk_jrange(p->msg, p->cap, name, v, (range & 3) == ZK__RANGE_GE0 ? ">= 0" : "> 0");
     snprintf(vm, sizeof vm, "%s m", v);
-    if ((range & 3) == ZK__RANGE_GE0 && !(x >= 0)) return zk_jrange(p->msg, p->cap, name, v, ">= 0");
-    if ((range & 3) == ZK__RANGE_GT0 && !(x > 0)) return zk_jrange(p->msg, p->cap, name, v, "> 0");
-    if ((range & ZK__RANGE_M) && !(fabs(x) <= ZK_JOB_MAX_COORD))
-        return zk_jrange(p->msg, p->cap, name, vm, "within [%g, %g] m (the cell's size): want metres",
-                         -ZK_JOB_MAX_COORD, ZK_JOB_MAX_COORD);
-    return 0;
+    return zk_jrange(p->msg, p->cap, name, vm, "within [%g, %g] m (the cell's size): want metres",
+                     -ZK_JOB_MAX_COORD, ZK_JOB_MAX_COORD);
 }
 
 /* An optional number (absent: *out keeps its default) in its range. */
@@ -127,8 +136,9 @@ static int zk__nums(zk__jp_t *p, json_t *o, const char *key, const char *path, i
     if (!v) return 0;
     if (zk_jnums_in(v, name, x, n, nmax, &k, p->msg, p->cap)) return -1;
     for (int i = 0; i < k; i++) {
+        if (!zk__sign_bad(range, x[i]) && !zk__size_bad(range, x[i])) continue;
         snprintf(sub, sizeof sub, "%s[%d]", name, i);
-        if (zk__range(p, sub, range, x[i])) return -1;
+        return zk__range(p, sub, range, x[i]);
     }
     memcpy(out, x, (size_t)k * sizeof *out);
     if (got) *got = k;
