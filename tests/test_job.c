@@ -31,6 +31,15 @@ static int parse(const char *walls, const char *pallets, const char *extra, zk_j
 }
 
 #define P2 "{}, {\"centre_x\": -0.7}"
+/* the two long refusals of 11.4, by their values */
+#define ZK_T_OUTSIDE(o, ulen, ztop)                                                                     \
+    "walls[0].openings[0]: [" o "] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "     \
+    "the wall from its start within [0, " ulen "] (pairs x 2 L), z from the floor within [0, " ztop "] " \
+    "(rows x H)"
+#define ZK_T_PERP(deg)                                                                                 \
+    "walls[0].face: missing (want \"left\" or \"right\" of the laying direction, the face the robot " \
+    "works from; direction_deg " deg " is within 10 deg of perpendicular to the track, so no face is "  \
+    "toward its axis)"
 
 static void test_errors(void **st)
 {
@@ -59,11 +68,9 @@ static void test_errors(void **st)
         {"{\"direction_deg\": -180}", P2, "", "walls[0].direction_deg: -180 must be within (-180, 180]"},
         /* SPEC 11.4: within 10 deg of perpendicular the face is the user's */
         {"{\"direction_deg\": -90}", P2, "",
-         "walls[0].face: missing (want \"left\" or \"right\" of the laying direction, the face the robot works from; "
-         "direction_deg -90 is within 10 deg of perpendicular to the track, so no face is toward its axis)"},
+         ZK_T_PERP("-90")},
         {"{\"direction_deg\": 80.5}", P2, "",
-         "walls[0].face: missing (want \"left\" or \"right\" of the laying direction, the face the robot works from; "
-         "direction_deg 80.5 is within 10 deg of perpendicular to the track, so no face is toward its axis)"},
+         ZK_T_PERP("80.5")},
         {"{\"face\": \"inside\"}", P2, "", "walls[0].face: want \"left\" or \"right\" (of the laying direction)"},
         {"{\"face\": 1}", P2, "", "walls[0].face: want \"left\" or \"right\" (of the laying direction)"},
         {"{\"start\": [3.0, 0.0], \"pairs\": 2}", P2, "",
@@ -83,20 +90,15 @@ static void test_errors(void **st)
         /* SPEC 11.4: an opening (partly) outside its wall is refused, not
          * ignored: millimetres for metres, beyond the ends, the top, the floor */
         {"{\"openings\": [[2250, 3250, 0, 1500]]}", P2, "",
-         "walls[0].openings[0]: [2250, 3250, 0, 1500] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
-         "the wall from its start within [0, 4] (pairs x 2 L), z from the floor within [0, 2.5] (rows x H)"},
+         ZK_T_OUTSIDE("2250, 3250, 0, 1500", "4", "2.5")},
         {"{\"openings\": [[-0.1, 1, 0, 1]]}", P2, "",
-         "walls[0].openings[0]: [-0.1, 1, 0, 1] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
-         "the wall from its start within [0, 4] (pairs x 2 L), z from the floor within [0, 2.5] (rows x H)"},
+         ZK_T_OUTSIDE("-0.1, 1, 0, 1", "4", "2.5")},
         {"{\"pairs\": 4, \"openings\": [[1, 2.01, 0, 1]]}", P2, "",
-         "walls[0].openings[0]: [1, 2.01, 0, 1] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
-         "the wall from its start within [0, 2] (pairs x 2 L), z from the floor within [0, 2.5] (rows x H)"},
+         ZK_T_OUTSIDE("1, 2.01, 0, 1", "2", "2.5")},
         {"{\"rows\": 4, \"openings\": [[1, 2, 0.5, 1.25]]}", P2, "",
-         "walls[0].openings[0]: [1, 2, 0.5, 1.25] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
-         "the wall from its start within [0, 4] (pairs x 2 L), z from the floor within [0, 1] (rows x H)"},
+         ZK_T_OUTSIDE("1, 2, 0.5, 1.25", "4", "1")},
         {"{\"openings\": [[1, 2, -0.5, 1]]}", P2, "",
-         "walls[0].openings[0]: [1, 2, -0.5, 1] lies outside the wall: want [u0, u1, z0, z1] in metres, u along "
-         "the wall from its start within [0, 4] (pairs x 2 L), z from the floor within [0, 2.5] (rows x H)"},
+         ZK_T_OUTSIDE("1, 2, -0.5, 1", "4", "2.5")},
         {"{}", "", "", "pallets: want an array of 1 to 12 pallets, got 0"},
         {"{}", "{}", "", "pallets: 40 pairs for the walls' 80 laid pairs"},
         {"{}", "{}, {\"size\": 3}", "", "pallets[1]: unknown key 'size'"},
