@@ -313,26 +313,29 @@ static double fake_clock(void *ctx)
     return fake_now += 1e-3;
 }
 
-static void test_clock_hook(void **st)
+/* REQ[8] with the fake clock from 100 s, a budget the clock ends first and
+ * time limit limit_s; the answer in A. */
+static void fake_clock_run(double limit_s)
 {
-    (void)st;
     zk_request_t r = REQ[8];
-    r.time_limit_s = 0.02;
+    r.time_limit_s = limit_s;
     r.max_feval = 1000;
     fake_now = 100;
     zk_optimize_hooks_t h = {.clock = fake_clock};
     assert_int_equal(zk_optimize_with(&M, &r, &WS, &h, &A), ZK_OK);
+}
+
+static void test_clock_hook(void **st)
+{
+    (void)st;
+    fake_clock_run(0.02);
     assert_int_equal(A.status, ZK_RESULT_BUDGET);
     assert_non_null(strstr(A.message, "time limit"));
     assert_true(A.fevals >= 1 && A.fevals < 20);
     assert_true(A.elapsed_s > 0 && A.elapsed_s <= 0.03);
     /* the same clock, the same answer (the deadline is deterministic now) */
     zk_response_t first = A;
-    r = REQ[8];
-    r.time_limit_s = 0.02;
-    r.max_feval = 1000;
-    fake_now = 100;
-    assert_int_equal(zk_optimize_with(&M, &r, &WS, &h, &A), ZK_OK);
+    fake_clock_run(0.02);
     assert_memory_equal(&first, &A, sizeof A);
 }
 
@@ -345,12 +348,7 @@ static void test_clock_hook(void **st)
 static void test_one_deadline(void **st)
 {
     (void)st;
-    zk_request_t r = REQ[8];
-    r.time_limit_s = 0.0205;
-    r.max_feval = 1000;
-    fake_now = 100;
-    zk_optimize_hooks_t h = {.clock = fake_clock};
-    assert_int_equal(zk_optimize_with(&M, &r, &WS, &h, &A), ZK_OK);
+    fake_clock_run(0.0205);
     assert_int_equal(A.fevals, 10);
     assert_string_equal(A.message, "time limit reached; best point returned");
     zk_assert_near(A.elapsed_s, 0.022, 1e-9, "elapsed");
