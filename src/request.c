@@ -95,6 +95,43 @@ static zk_status zk__bad_setting(zk__sb_t *sb, zk_setting_fault_t *f, zk_status 
     return st;
 }
 
+/* A setting's non-finite value. */
+static zk_status zk__set_nonfinite(zk__sb_t *sb, zk_setting_fault_t *f, zk_setting_field field, int idx)
+{
+    zk__bad_setting(sb, f, ZK_ENONFINITE, field, idx);
+    zk__sb_str(sb, "non-finite number");
+    return ZK_ENONFINITE;
+}
+
+/* A setting's finite value v in [lo, hi] ((lo, hi] when lo_open), else
+ * "v<unit> outside [lo, hi]"; non-finite as zk__set_nonfinite. */
+static zk_status zk__set_real(zk__sb_t *sb, zk_setting_fault_t *f, zk_setting_field field, int idx, double v,
+                              double lo, double hi, int lo_open, const char *unit)
+{
+    if (!isfinite(v)) return zk__set_nonfinite(sb, f, field, idx);
+    if ((lo_open ? v > lo : v >= lo) && v <= hi) return ZK_OK;
+    zk__bad_setting(sb, f, ZK_ERANGE, field, idx);
+    zk__sb_exact(sb, v);
+    zk__sb_str(sb, unit);
+    zk__sb_str(sb, " outside ");
+    zk__sb_str(sb, lo_open ? "(" : "[");
+    zk__sb_num(sb, lo);
+    zk__sb_str(sb, ", ");
+    zk__sb_num(sb, hi);
+    zk__sb_str(sb, "]");
+    return ZK_ERANGE;
+}
+
+/* A setting that is one of a few integers: "v" + is_not (which ones). */
+static zk_status zk__set_choice(zk__sb_t *sb, zk_setting_fault_t *f, zk_setting_field field, int v,
+                                const char *is_not)
+{
+    zk__bad_setting(sb, f, ZK_ERANGE, field, -1);
+    zk__sb_int(sb, v);
+    zk__sb_str(sb, is_not);
+    return ZK_ERANGE;
+}
+
 /* extaxis_bounds; m NULL: without the track limits. */
 static zk_status zk__check_bounds(zk__sb_t *sb, zk_setting_fault_t *f, const zk_request_t *r,
                                   const zk_model_t *m)
@@ -102,11 +139,7 @@ static zk_status zk__check_bounds(zk__sb_t *sb, zk_setting_fault_t *f, const zk_
     zk_status st;
     if (!r->has_bounds) return ZK_OK;
     double lo = r->bounds[0], hi = r->bounds[1];
-    if (!isfinite(lo) || !isfinite(hi)) {
-        st = zk__bad_setting(sb, f, ZK_ENONFINITE, ZK_SETTING_BOUNDS, -1);
-        zk__sb_str(sb, "non-finite number");
-        return st;
-    }
+    if (!isfinite(lo) || !isfinite(hi)) return zk__set_nonfinite(sb, f, ZK_SETTING_BOUNDS, -1);
     if (!(lo < hi)) {
         st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_BOUNDS, -1);
         zk__range_exact(sb, lo, hi);
@@ -133,18 +166,7 @@ static zk_status zk__check_weights(zk__sb_t *sb, zk_setting_fault_t *f, const zk
     double wsum = 0;
     for (int j = 0; j < ZK_NCRIT; j++) {
         double w = r->weights[j];
-        if (!isfinite(w)) {
-            st = zk__bad_setting(sb, f, ZK_ENONFINITE, ZK_SETTING_WEIGHTS, j);
-            zk__sb_str(sb, "non-finite number");
-            return st;
-        }
-        if (!(w >= 0 && w <= ZK_MAX_WEIGHT)) {
-            st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_WEIGHTS, j);
-            zk__sb_exact(sb, w);
-            zk__sb_str(sb, " outside ");
-            zk__range(sb, 0, ZK_MAX_WEIGHT);
-            return st;
-        }
+        if ((st = zk__set_real(sb, f, ZK_SETTING_WEIGHTS, j, w, 0, ZK_MAX_WEIGHT, 0, ""))) return st;
         if (!zk_crit_table[j].obstacles_only || r->n_obstacles > 0) wsum += w;
     }
     if (!(wsum > 0)) {
@@ -185,50 +207,18 @@ static zk_status zk__check_budgets(zk__sb_t *sb, zk_setting_fault_t *f, const zk
         zk__sb_str(sb, "]");
         return st;
     }
-    if (!isfinite(r->time_limit_s)) {
-        st = zk__bad_setting(sb, f, ZK_ENONFINITE, ZK_SETTING_TIME_LIMIT, -1);
-        zk__sb_str(sb, "non-finite number");
+    if ((st = zk__set_real(sb, f, ZK_SETTING_TIME_LIMIT, -1, r->time_limit_s, 0, ZK_MAX_TIME_S, 1, "")))
         return st;
-    }
-    if (!(r->time_limit_s > 0) || r->time_limit_s > ZK_MAX_TIME_S) {
-        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_TIME_LIMIT, -1);
-        zk__sb_exact(sb, r->time_limit_s);
-        zk__sb_str(sb, " outside (0, ");
-        zk__sb_num(sb, ZK_MAX_TIME_S);
-        zk__sb_str(sb, "]");
-        return st;
-    }
-    if (r->cond_mode != ZK_COND_ROWS && r->cond_mode != ZK_COND_WRIST) {
-        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_COND_MODE, -1);
-        zk__sb_int(sb, (int)r->cond_mode);
-        zk__sb_str(sb, " is not rows (0) or wrist (1)");
-        return st;
-    }
-    if (r->exact_intervals != 0 && r->exact_intervals != 1) {
-        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_EXACT, -1);
-        zk__sb_int(sb, r->exact_intervals);
-        zk__sb_str(sb, " is not true (1) or false (0)");
-        return st;
-    }
+    if (r->cond_mode != ZK_COND_ROWS && r->cond_mode != ZK_COND_WRIST)
+        return zk__set_choice(sb, f, ZK_SETTING_COND_MODE, (int)r->cond_mode, " is not rows (0) or wrist (1)");
+    if (r->exact_intervals != 0 && r->exact_intervals != 1)
+        return zk__set_choice(sb, f, ZK_SETTING_EXACT, r->exact_intervals, " is not true (1) or false (0)");
     return ZK_OK;
 }
 
 static zk_status zk__check_margin(zk__sb_t *sb, zk_setting_fault_t *f, const zk_request_t *r)
 {
-    zk_status st;
-    if (!isfinite(r->clearance_margin)) {
-        st = zk__bad_setting(sb, f, ZK_ENONFINITE, ZK_SETTING_MARGIN, -1);
-        zk__sb_str(sb, "non-finite number");
-        return st;
-    }
-    if (!(r->clearance_margin >= 0 && r->clearance_margin <= ZK_MAX_CLEARANCE_MARGIN)) {
-        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_MARGIN, -1);
-        zk__sb_exact(sb, r->clearance_margin);
-        zk__sb_str(sb, " m outside ");
-        zk__range(sb, 0, ZK_MAX_CLEARANCE_MARGIN);
-        return st;
-    }
-    return ZK_OK;
+    return zk__set_real(sb, f, ZK_SETTING_MARGIN, -1, r->clearance_margin, 0, ZK_MAX_CLEARANCE_MARGIN, 0, " m");
 }
 
 /* time_model and accel_factor (SPEC 13); with m, "accel" needs each
@@ -237,18 +227,14 @@ static zk_status zk__check_time_model(zk__sb_t *sb, zk_setting_fault_t *f, const
                                       const zk_model_t *m)
 {
     zk_status st;
-    if (r->time_model != ZK_TIME_VELOCITY && r->time_model != ZK_TIME_ACCEL) {
-        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_TIME_MODEL, -1);
-        zk__sb_int(sb, r->time_model);
-        zk__sb_str(sb, " is not velocity (0) or accel (1)");
-        return st;
-    }
+    if (r->time_model != ZK_TIME_VELOCITY && r->time_model != ZK_TIME_ACCEL)
+        return zk__set_choice(sb, f, ZK_SETTING_TIME_MODEL, r->time_model, " is not velocity (0) or accel (1)");
     double k = r->accel_factor;
-    if (!isfinite(k) || !(k == 0 || (k >= ZK_ACCEL_K_MIN && k <= ZK_ACCEL_K_MAX))) {
-        st = zk__bad_setting(sb, f, isfinite(k) ? ZK_ERANGE : ZK_ENONFINITE, ZK_SETTING_ACCEL_FACTOR, -1);
-        if (!isfinite(k)) zk__sb_str(sb, "non-finite number");
-        else zk__sb_exact(sb, k);
-        if (isfinite(k)) zk__sb_str(sb, " 1/s: want 0 (the model's amax only) or within [0.001, 1000]");
+    if (!isfinite(k)) return zk__set_nonfinite(sb, f, ZK_SETTING_ACCEL_FACTOR, -1);
+    if (!(k == 0 || (k >= ZK_ACCEL_K_MIN && k <= ZK_ACCEL_K_MAX))) {
+        st = zk__bad_setting(sb, f, ZK_ERANGE, ZK_SETTING_ACCEL_FACTOR, -1);
+        zk__sb_exact(sb, k);
+        zk__sb_str(sb, " 1/s: want 0 (the model's amax only) or within [0.001, 1000]");
         return st;
     }
     for (int i = 0; m && r->time_model == ZK_TIME_ACCEL && i < ZK_NJ; i++)
