@@ -78,8 +78,9 @@ static void zk__range_exact(zk__sb_t *sb, double lo, double hi)
     zk__sb_str(sb, "]");
 }
 
-/* The settings' field names, by zk_setting_field. */
-static const char *const zk__setting_name[ZK_SETTING_NFIELDS] = {
+/* The settings' field names, by zk_setting_field (in the rows, not
+ * pointers: read-only data with no relocation, tests/check_core_symbols.sh). */
+static const char zk__setting_name[ZK_SETTING_NFIELDS][24] = {
     "", "extaxis_bounds", "criteria_coefficients", "max_feval", "interpolation_points",
     "time_limit_s", "cond_mode", "exact_intervals", "clearance_margin", "time_model", "accel_factor"};
 
